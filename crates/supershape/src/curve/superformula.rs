@@ -1,0 +1,624 @@
+//! Gielis' superformula r(φ) = (|cos(m1·φ/4 + α)/a|^n2 + |sin(m2·φ/4 + β)/b|^n3)^(−1/n1),
+//! with rational or irrational symmetry numbers and an optional modulating factor f(φ).
+
+use super::superellipse::CurveSample;
+use super::Curve2;
+use crate::math::quadrature::{integrate_pieces, Integral};
+use crate::math::{gcd, lcm, rational_approximation};
+use crate::{check_range, Error};
+use nalgebra::{Point2, Vector2};
+use serde::{Deserialize, Serialize};
+use std::f64::consts::{FRAC_PI_2, PI, TAU};
+
+/// Largest number of turns a curve may take (its closing period or the `turns` given).
+pub const MAX_TURNS: f64 = 10_000.0;
+
+/// A symmetry number m: rational `p/q` (the curve closes) or irrational (it never does).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum Symmetry {
+    /// m = p/q, kept in lowest terms.
+    Rational {
+        /// Numerator.
+        p: u64,
+        /// Denominator (≥ 1).
+        q: u64,
+    },
+    /// An irrational (or not exactly rational) m ≥ 0.
+    Real(f64),
+}
+
+impl Symmetry {
+    /// m = p/q in lowest terms; `q = 0` is an error.
+    pub fn rational(p: u64, q: u64) -> Result<Self, Error> {
+        if q == 0 || p > 1_000_000 || q > 1_000_000 {
+            return Err(Error::invalid(
+                "m",
+                format!("{p}/{q}"),
+                "needs 0 ≤ p ≤ 1e6 and 1 ≤ q ≤ 1e6",
+            ));
+        }
+        let g = gcd(p, q).max(1);
+        Ok(Symmetry::Rational { p: p / g, q: q / g })
+    }
+
+    /// An integer m.
+    pub fn integer(m: u64) -> Self {
+        Symmetry::Rational { p: m, q: 1 }
+    }
+
+    /// From a real number: recognised as `p/q` when it equals one with `q ≤ 10⁴` to 1e-12
+    /// (so `2.5` is 5/2), otherwise irrational.
+    pub fn from_f64(m: f64) -> Result<Self, Error> {
+        check_range("m", m, 0.0, 1e6, false)?;
+        Ok(match rational_approximation(m, 10_000, 1e-12) {
+            Some((p, q)) if p >= 0 => Symmetry::rational(p as u64, q)?,
+            _ => Symmetry::Real(m),
+        })
+    }
+
+    /// Parses `6`, `7/6`, `2.5` or `3.14159…`.
+    pub fn parse(text: &str) -> Result<Self, Error> {
+        let text = text.trim();
+        let bad = || Error::invalid("m", text, "expected a number or a ratio p/q of integers");
+        if let Some((p, q)) = text.split_once('/') {
+            let p: u64 = p.trim().parse().map_err(|_| bad())?;
+            let q: u64 = q.trim().parse().map_err(|_| bad())?;
+            return Symmetry::rational(p, q);
+        }
+        Symmetry::from_f64(text.parse().map_err(|_| bad())?)
+    }
+
+    /// The value of m.
+    pub fn value(&self) -> f64 {
+        match *self {
+            Symmetry::Rational { p, q } => p as f64 / q as f64,
+            Symmetry::Real(m) => m,
+        }
+    }
+
+    /// Turns after which |cos(mφ/4 + α)| and |sin(mφ/4 + β)| repeat: 2q/gcd(p, 2) for
+    /// m = p/q (DESIGN §3), `None` if m is irrational.
+    pub fn closing_turns(&self) -> Option<u64> {
+        match *self {
+            Symmetry::Rational { p: 0, .. } => Some(1),
+            Symmetry::Rational { p, q } => Some(2 * q / gcd(p, 2)),
+            Symmetry::Real(_) => None,
+        }
+    }
+}
+
+impl std::fmt::Display for Symmetry {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match *self {
+            Symmetry::Rational { p, q: 1 } => write!(f, "{p}"),
+            Symmetry::Rational { p, q } => write!(f, "{p}/{q}"),
+            Symmetry::Real(m) => write!(f, "{m}"),
+        }
+    }
+}
+
+/// A factor f(φ) multiplying the superformula radius.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, Default)]
+#[serde(tag = "type", rename_all = "snake_case")]
+pub enum Modulation {
+    /// f = 1.
+    #[default]
+    None,
+    /// f = `scale`, a constant.
+    Constant {
+        /// The constant factor (> 0).
+        scale: f64,
+    },
+    /// Rhodonea f = cos(kφ): the radius changes sign, giving rose-like petals.
+    Rhodonea {
+        /// The petal number k.
+        k: Symmetry,
+    },
+    /// Archimedean spiral f = 1 + g·φ/(2π): the radius grows by g per turn.
+    Archimedean {
+        /// Growth per turn g (> 0).
+        growth: f64,
+    },
+    /// Logarithmic spiral f = exp(g·φ/(2π)): the radius grows by a factor e^g per turn.
+    Logarithmic {
+        /// Growth rate per turn g (≠ 0).
+        growth: f64,
+    },
+}
+
+impl Modulation {
+    /// (f(φ), f′(φ)).
+    #[inline]
+    fn eval(&self, phi: f64) -> (f64, f64) {
+        match *self {
+            Modulation::None => (1.0, 0.0),
+            Modulation::Constant { scale } => (scale, 0.0),
+            Modulation::Rhodonea { k } => {
+                let k = k.value();
+                let (s, c) = (k * phi).sin_cos();
+                (c, -k * s)
+            }
+            Modulation::Archimedean { growth } => (1.0 + growth * phi / TAU, growth / TAU),
+            Modulation::Logarithmic { growth } => {
+                let f = (growth * phi / TAU).exp();
+                (f, growth / TAU * f)
+            }
+        }
+    }
+
+    /// Turns after which f repeats: 1 for constants, q for a rhodonea with k = p/q, `None`
+    /// for spirals and irrational k.
+    fn closing_turns(&self) -> Option<u64> {
+        match *self {
+            Modulation::None | Modulation::Constant { .. } => Some(1),
+            Modulation::Rhodonea {
+                k: Symmetry::Rational { q, .. },
+            } => Some(q),
+            _ => None,
+        }
+    }
+
+    fn validate(&self) -> Result<(), Error> {
+        match *self {
+            Modulation::Constant { scale } => {
+                check_range("scale", scale, 0.0, f64::MAX, true).map(drop)
+            }
+            Modulation::Archimedean { growth } => {
+                check_range("growth", growth, 0.0, 1e6, true).map(drop)
+            }
+            Modulation::Logarithmic { growth } => {
+                check_range("growth", growth, -100.0, 100.0, false)?;
+                if growth == 0.0 {
+                    return Err(Error::invalid(
+                        "growth",
+                        growth,
+                        "a logarithmic spiral needs growth ≠ 0",
+                    ));
+                }
+                Ok(())
+            }
+            Modulation::Rhodonea { k } => check_range("k", k.value(), 0.0, 1e6, false).map(drop),
+            Modulation::None => Ok(()),
+        }
+    }
+}
+
+/// The parameters of a superformula (DESIGN §2 names). Build a [`Superformula`] from them with
+/// [`Superformula::new`], which validates them.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SuperformulaParams {
+    /// Symmetry number of the cosine term.
+    pub m1: Symmetry,
+    /// Symmetry number of the sine term (usually equal to `m1`).
+    pub m2: Symmetry,
+    /// Overall exponent n1 (≠ 0).
+    pub n1: f64,
+    /// Exponent of the cosine term (≥ 0).
+    pub n2: f64,
+    /// Exponent of the sine term (≥ 0).
+    pub n3: f64,
+    /// Scale of the cosine term (> 0).
+    pub a: f64,
+    /// Scale of the sine term (> 0).
+    pub b: f64,
+    /// Phase of the cosine term, radians.
+    pub alpha: f64,
+    /// Phase of the sine term, radians.
+    pub beta: f64,
+    /// Factor f(φ) multiplying r.
+    pub modulation: Modulation,
+    /// Number of turns φ ∈ [0, 2π·turns]; `None` takes the closing period.
+    pub turns: Option<f64>,
+}
+
+impl SuperformulaParams {
+    /// m1 = m2 = m, a = b = 1, no phases, no modulation.
+    pub fn new(m: Symmetry, n1: f64, n2: f64, n3: f64) -> Self {
+        SuperformulaParams {
+            m1: m,
+            m2: m,
+            n1,
+            n2,
+            n3,
+            a: 1.0,
+            b: 1.0,
+            alpha: 0.0,
+            beta: 0.0,
+            modulation: Modulation::None,
+            turns: None,
+        }
+    }
+}
+
+/// A validated superformula curve ρ(φ) = f(φ)·r(φ), φ ∈ [0, 2π·turns].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Superformula {
+    params: SuperformulaParams,
+    m1: f64,
+    m2: f64,
+    turns: f64,
+    closed: bool,
+}
+
+/// A point of the superformula in polar form.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PolarSample {
+    /// The polar angle φ.
+    pub phi: f64,
+    /// The modulated radius ρ = f·r (may be negative for a rhodonea).
+    pub r: f64,
+    /// dρ/dφ (infinite at a cusp, where n2 or n3 < 1).
+    pub dr: f64,
+}
+
+/// Which trig term of the superformula vanishes at a break, for exact evaluation near it.
+#[derive(Clone, Copy, Default, Debug)]
+struct BreakKind {
+    cos_zero: bool,
+    sin_zero: bool,
+}
+
+impl Superformula {
+    /// Validates `params` (every exponent finite, n1 ≠ 0, a, b > 0, a closing period or
+    /// `turns` ≤ 10⁴).
+    pub fn new(params: SuperformulaParams) -> Result<Self, Error> {
+        let p = &params;
+        let n1 = check_range("n1", p.n1, -1000.0, 1000.0, false)?;
+        if n1.abs() < 1e-3 {
+            return Err(Error::invalid("n1", n1, "|n1| must be at least 1e-3"));
+        }
+        check_range("n2", p.n2, 0.0, 1000.0, false)?;
+        check_range("n3", p.n3, 0.0, 1000.0, false)?;
+        check_range("a", p.a, 0.0, 1e12, true)?;
+        check_range("b", p.b, 0.0, 1e12, true)?;
+        check_range("alpha", p.alpha, -1e6, 1e6, false)?;
+        check_range("beta", p.beta, -1e6, 1e6, false)?;
+        let m1 = check_range("m1", p.m1.value(), 0.0, 1e6, false)?;
+        let m2 = check_range("m2", p.m2.value(), 0.0, 1e6, false)?;
+        p.modulation.validate()?;
+        let symmetric = p.m1 == p.m2 && p.alpha == p.beta && p.a == p.b && p.n2 == p.n3;
+        let period = match (p.m1, p.m1.closing_turns(), p.m2.closing_turns()) {
+            (Symmetry::Rational { q, .. }, Some(_), Some(_)) if symmetric => Some(q),
+            (_, Some(k1), Some(k2)) => Some(lcm(k1, k2)),
+            _ => None,
+        }
+        .and_then(|k| p.modulation.closing_turns().map(|km| lcm(k, km)));
+        let (turns, closed) = match (p.turns, period) {
+            (Some(t), period) => {
+                let t = check_range("turns", t, 0.0, MAX_TURNS, true)?;
+                let closed = period.is_some_and(|k| (t / k as f64).fract() == 0.0);
+                (t, closed)
+            }
+            (None, Some(k)) if k as f64 <= MAX_TURNS => (k as f64, true),
+            (None, Some(k)) => {
+                return Err(Error::invalid(
+                    "turns",
+                    k,
+                    format!("the curve closes only after {k} turns; give turns ≤ {MAX_TURNS}"),
+                ))
+            }
+            (None, None) => {
+                return Err(Error::invalid(
+                    "turns",
+                    "none",
+                    "an irrational m or a spiral never closes: give the number of turns",
+                ))
+            }
+        };
+        Ok(Superformula {
+            params,
+            m1,
+            m2,
+            turns,
+            closed,
+        })
+    }
+
+    /// The common case r(φ) with m1 = m2 = m and a = b = 1.
+    pub fn simple(m: f64, n1: f64, n2: f64, n3: f64) -> Result<Self, Error> {
+        Self::new(SuperformulaParams::new(Symmetry::from_f64(m)?, n1, n2, n3))
+    }
+
+    /// The parameters it was built from.
+    pub fn params(&self) -> &SuperformulaParams {
+        &self.params
+    }
+
+    /// Number of turns of the domain φ ∈ [0, 2π·turns].
+    pub fn turns(&self) -> f64 {
+        self.turns
+    }
+
+    /// Whether the curve closes on its domain.
+    pub fn closes(&self) -> bool {
+        self.closed
+    }
+
+    /// Whether the curve is a plain function of one turn: it closes after one turn, with no
+    /// sign-changing or spiral factor — the requirement for a factor of a 3D product.
+    pub fn is_single_turn(&self) -> bool {
+        self.closed
+            && self.turns == 1.0
+            && matches!(
+                self.params.modulation,
+                Modulation::None | Modulation::Constant { .. }
+            )
+    }
+
+    /// The superformula radius r(φ) without modulation.
+    pub fn radius(&self, phi: f64) -> f64 {
+        self.polar_raw(phi).0
+    }
+
+    /// ρ(φ) = f(φ)·r(φ) and its derivative.
+    pub fn polar(&self, phi: f64) -> PolarSample {
+        let (r, dr) = self.polar_raw(phi);
+        self.modulate(phi, r, dr)
+    }
+
+    fn modulate(&self, phi: f64, r: f64, dr: f64) -> PolarSample {
+        let (f, df) = self.params.modulation.eval(phi);
+        PolarSample {
+            phi,
+            r: r * f,
+            dr: dr * f + r * df,
+        }
+    }
+
+    /// (r, r′) from φ directly.
+    fn polar_raw(&self, phi: f64) -> (f64, f64) {
+        let (s1, c1) = (self.m1 * phi / 4.0 + self.params.alpha).sin_cos();
+        let (s2, c2) = (self.m2 * phi / 4.0 + self.params.beta).sin_cos();
+        self.radius_from_terms(c1, s1, s2, c2)
+    }
+
+    /// (r, r′) given cos ψ1 (`c1`), sin ψ1, sin ψ2 (`s2`) and cos ψ2, ψ1 = m1φ/4 + α,
+    /// ψ2 = m2φ/4 + β.
+    #[inline]
+    fn radius_from_terms(&self, c1: f64, s1: f64, s2: f64, c2: f64) -> (f64, f64) {
+        let p = &self.params;
+        let ca = c1.abs() / p.a;
+        let sb = s2.abs() / p.b;
+        let u = ca.powf(p.n2);
+        let v = sb.powf(p.n3);
+        let sum = u + v;
+        let r = sum.powf(-1.0 / p.n1);
+        // d|c|^n/dφ = n|c|^(n−1)·sign(c)·dc/dφ; the n = 0 term is constant.
+        let du = if p.n2 == 0.0 {
+            0.0
+        } else {
+            p.n2 * ca.powf(p.n2 - 1.0) * c1.signum() * (-s1) * self.m1 / (4.0 * p.a)
+        };
+        let dv = if p.n3 == 0.0 {
+            0.0
+        } else {
+            p.n3 * sb.powf(p.n3 - 1.0) * s2.signum() * c2 * self.m2 / (4.0 * p.b)
+        };
+        let dr = -r / (p.n1 * sum) * (du + dv);
+        (r, dr)
+    }
+
+    /// The point ρ(φ)·(cos φ, sin φ).
+    pub fn point_at_angle(&self, phi: f64) -> Point2<f64> {
+        let rho = self.polar(phi).r;
+        let (s, c) = phi.sin_cos();
+        Point2::new(rho * c, rho * s)
+    }
+
+    /// Point and support-normalised outward normal (n·p = 1) at angle φ:
+    /// n = (ρ cos φ + ρ′ sin φ, ρ sin φ − ρ′ cos φ)/ρ². Not finite at a cusp or where ρ = 0.
+    pub fn sample(&self, phi: f64) -> CurveSample {
+        let q = self.polar(phi);
+        let (s, c) = phi.sin_cos();
+        let normal = Vector2::new(q.r * c + q.dr * s, q.r * s - q.dr * c) / (q.r * q.r);
+        CurveSample {
+            point: Point2::new(q.r * c, q.r * s),
+            normal,
+        }
+    }
+
+    /// Angles in [lo, hi] where a trig term vanishes (kinks or cusps of r), with [lo, hi] as
+    /// the first and last entries.
+    fn breaks(&self, lo: f64, hi: f64) -> Vec<(f64, BreakKind)> {
+        let mut out = vec![(lo, BreakKind::default()), (hi, BreakKind::default())];
+        let mut push_zeros = |m: f64, phase: f64, offset: f64, cos_zero: bool| {
+            if m == 0.0 {
+                return;
+            }
+            // m·φ/4 + phase = offset + jπ
+            let j0 = ((m * lo / 4.0 + phase - offset) / PI).ceil() as i64;
+            let j1 = ((m * hi / 4.0 + phase - offset) / PI).floor() as i64;
+            for j in j0..=j1 {
+                let phi = (offset + j as f64 * PI - phase) * 4.0 / m;
+                if phi >= lo && phi <= hi {
+                    out.push((
+                        phi,
+                        BreakKind {
+                            cos_zero,
+                            sin_zero: !cos_zero,
+                        },
+                    ));
+                }
+            }
+        };
+        push_zeros(self.m1, self.params.alpha, FRAC_PI_2, true);
+        push_zeros(self.m2, self.params.beta, 0.0, false);
+        out.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let scale = hi.abs().max(lo.abs()).max(1.0) * 1e-14;
+        let mut merged: Vec<(f64, BreakKind)> = Vec::with_capacity(out.len());
+        for (phi, kind) in out {
+            match merged.last_mut() {
+                Some(last) if phi - last.0 <= scale => {
+                    last.1.cos_zero |= kind.cos_zero;
+                    last.1.sin_zero |= kind.sin_zero;
+                }
+                _ => merged.push((phi, kind)),
+            }
+        }
+        // The first and last entries must be exactly lo and hi.
+        merged[0].0 = lo;
+        let n = merged.len();
+        merged[n - 1].0 = hi;
+        merged
+    }
+
+    /// ∫ g(ρ, ρ′, φ) dφ over [lo, hi] to relative tolerance `rel_tol` (relative to ∫|g|).
+    ///
+    /// The interval is split at every zero of cos ψ1 and sin ψ2 (where r has kinks and, for
+    /// exponents below 1, integrable cusps) and each piece in four. Near a zero, the vanishing
+    /// term is evaluated as ±sin(m·d/4) from the exact distance d to the break, so cusps of any
+    /// strength integrate to full precision.
+    pub fn integrate(
+        &self,
+        lo: f64,
+        hi: f64,
+        rel_tol: f64,
+        g: impl Fn(&PolarSample) -> f64,
+    ) -> Result<Integral, Error> {
+        const SUBDIVISIONS: usize = 4;
+        let breaks = self.breaks(lo, hi);
+        let mut pieces: Vec<f64> = Vec::new();
+        let mut kinds: Vec<(BreakKind, BreakKind)> = Vec::new();
+        for w in breaks.windows(2) {
+            let ((x0, k0), (x1, k1)) = (w[0], w[1]);
+            for i in 0..SUBDIVISIONS {
+                pieces.push(x0 + (x1 - x0) * i as f64 / SUBDIVISIONS as f64);
+                let left = if i == 0 { k0 } else { BreakKind::default() };
+                let right = if i + 1 == SUBDIVISIONS {
+                    k1
+                } else {
+                    BreakKind::default()
+                };
+                kinds.push((left, right));
+            }
+        }
+        pieces.push(hi);
+        let p = &self.params;
+        integrate_pieces(
+            |piece, phi, dl, dr| {
+                let (left, right) = kinds[piece];
+                let (s1, mut c1) = (self.m1 * phi / 4.0 + p.alpha).sin_cos();
+                let (mut s2, c2) = (self.m2 * phi / 4.0 + p.beta).sin_cos();
+                let near_left = dl <= dr;
+                let d = if near_left { dl } else { dr };
+                let (cos_zero, sin_zero) = if near_left {
+                    (left.cos_zero, left.sin_zero)
+                } else {
+                    (right.cos_zero, right.sin_zero)
+                };
+                if cos_zero {
+                    c1 = (self.m1 * d / 4.0).sin().abs().copysign(c1);
+                }
+                if sin_zero {
+                    s2 = (self.m2 * d / 4.0).sin().abs().copysign(s2);
+                }
+                let (r, dr_) = self.radius_from_terms(c1, s1, s2, c2);
+                g(&self.modulate(phi, r, dr_))
+            },
+            &pieces,
+            rel_tol,
+        )
+    }
+
+    /// The domain [0, 2π·turns].
+    pub fn angle_domain(&self) -> [f64; 2] {
+        [0.0, TAU * self.turns]
+    }
+}
+
+impl Curve2 for Superformula {
+    fn domain(&self) -> [f64; 2] {
+        self.angle_domain()
+    }
+    fn is_closed(&self) -> bool {
+        self.closed
+    }
+    fn point(&self, t: f64) -> Point2<f64> {
+        self.point_at_angle(t)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn closing_periods() {
+        let sf = |m: &str, a: f64| {
+            let mut p = SuperformulaParams::new(Symmetry::parse(m).unwrap(), 1.0, 1.0, 1.0);
+            p.a = a;
+            Superformula::new(p).unwrap().turns()
+        };
+        assert_eq!(sf("6", 1.0), 1.0);
+        assert_eq!(sf("3", 2.0), 2.0); // odd m, a ≠ b: 2 turns
+        assert_eq!(sf("7/6", 1.0), 6.0); // a = b, n2 = n3: q turns
+        assert_eq!(sf("7/6", 2.0), 12.0); // 2q / gcd(7, 2)
+        assert_eq!(sf("8/3", 2.0), 3.0); // 2q / gcd(8, 2)
+        let irrational =
+            SuperformulaParams::new(Symmetry::parse("3.14159265358979").unwrap(), 1.0, 1.0, 1.0);
+        assert!(Superformula::new(irrational).is_err());
+        let with_turns = SuperformulaParams {
+            turns: Some(5.0),
+            ..irrational
+        };
+        assert!(!Superformula::new(with_turns).unwrap().closes());
+    }
+
+    #[test]
+    fn curve_really_closes_after_its_period() {
+        for m in ["7/6", "5/2", "3", "8/3", "11/4"] {
+            for a in [1.0, 1.7] {
+                let mut p = SuperformulaParams::new(Symmetry::parse(m).unwrap(), 0.7, 1.3, 2.1);
+                p.a = a;
+                let s = Superformula::new(p).unwrap();
+                let span = TAU * s.turns();
+                for i in 0..20 {
+                    let phi = 0.31 * i as f64;
+                    let (r0, r1) = (s.radius(phi), s.radius(phi + span));
+                    assert!((r0 - r1).abs() < 1e-9 * r0, "m = {m}, a = {a}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn derivative_matches_finite_difference() {
+        let mut p = SuperformulaParams::new(Symmetry::integer(5), 0.8, 1.7, 2.3);
+        p.a = 1.3;
+        p.alpha = 0.2;
+        p.modulation = Modulation::Rhodonea {
+            k: Symmetry::integer(2),
+        };
+        let s = Superformula::new(p).unwrap();
+        for i in 0..40 {
+            let phi = 0.123 + 0.157 * i as f64;
+            let h = 1e-6;
+            let fd = (s.polar(phi + h).r - s.polar(phi - h).r) / (2.0 * h);
+            let an = s.polar(phi).dr;
+            assert!(
+                (fd - an).abs() < 1e-6 * (1.0 + an.abs()),
+                "phi {phi}: {fd} vs {an}"
+            );
+        }
+    }
+
+    #[test]
+    fn rejects_bad_parameters() {
+        let ok = SuperformulaParams::new(Symmetry::integer(4), 1.0, 1.0, 1.0);
+        assert!(Superformula::new(SuperformulaParams { n1: 0.0, ..ok }).is_err());
+        assert!(Superformula::new(SuperformulaParams { n2: f64::NAN, ..ok }).is_err());
+        assert!(Superformula::new(SuperformulaParams { a: -1.0, ..ok }).is_err());
+        assert!(Superformula::new(SuperformulaParams {
+            modulation: Modulation::Archimedean { growth: 1.0 },
+            ..ok
+        })
+        .is_err());
+        assert!(Symmetry::parse("7/0").is_err());
+        assert!(Symmetry::parse("x").is_err());
+        assert_eq!(
+            Symmetry::parse("14/12").unwrap(),
+            Symmetry::Rational { p: 7, q: 6 }
+        );
+    }
+}

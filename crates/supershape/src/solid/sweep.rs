@@ -1,0 +1,253 @@
+//! Sweeps: a superformula cross-section carried along a line or a helix, its parameters
+//! interpolated from start to end (Gielis' generalised cylinders and helices).
+
+use super::{check_pose, supershape3d::extent, Pose};
+use crate::curve::{Superformula, SuperformulaParams};
+use crate::{check_range, Error};
+use nalgebra::{Point2, Point3};
+use std::f64::consts::TAU;
+
+/// The path a sweep follows.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum SweepPath {
+    /// Straight along +z from z = 0 to `length`; cross-section in the xy plane.
+    Line {
+        /// Length (> 0).
+        length: f64,
+    },
+    /// A helix about z: the cross-section lies in the meridian plane (x: radial, y: along z)
+    /// at angle ψ ∈ [0, 2π·turns], its centre at radius `radius + growth·ψ/2π` and height
+    /// `pitch·ψ/2π`.
+    Helix {
+        /// Radius of the centre line at ψ = 0.
+        radius: f64,
+        /// Rise per turn.
+        pitch: f64,
+        /// Number of turns (> 0).
+        turns: f64,
+        /// Radius increase per turn (≥ 0 keeps turns from crossing each other inward).
+        growth: f64,
+    },
+}
+
+/// A cross-section swept along a path: at path fraction t ∈ [0, 1] the cross-section has the
+/// parameters n1, n2, n3, a, b, α, β and the size `scale` linearly interpolated from `start` to
+/// `end` (m cannot change: a non-integer intermediate m would not close). Both ends are capped
+/// with flat faces, so the solid is closed.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Sweep {
+    start: Superformula,
+    end: Superformula,
+    scale: [f64; 2],
+    path: SweepPath,
+    pose: Pose,
+}
+
+impl Sweep {
+    /// A sweep of the cross-section `start` (scaled by `scale[0]`) into `end` (scaled by
+    /// `scale[1]`) along `path`. Rejected: cross-sections that do not close in one turn or whose
+    /// m differ; a helix whose tube crosses the axis (radius ≤ largest x-extent) or whose turns
+    /// overlap (pitch ≤ height of the cross-section); both checked on 4096-point samplings.
+    pub fn new(
+        start: Superformula,
+        end: Superformula,
+        scale: [f64; 2],
+        path: SweepPath,
+    ) -> Result<Self, Error> {
+        for r in [&start, &end] {
+            if !r.is_single_turn() {
+                return Err(Error::invalid(
+                    "cross-section",
+                    format!("{:?}", r.params().m1),
+                    "must close after one turn, without spiral or rhodonea factor",
+                ));
+            }
+        }
+        let (ps, pe) = (start.params(), end.params());
+        if ps.m1 != pe.m1 || ps.m2 != pe.m2 {
+            return Err(Error::invalid(
+                "m",
+                format!("{} → {}", ps.m1, pe.m1),
+                "start and end cross-sections must have the same m",
+            ));
+        }
+        for s in scale {
+            check_range("scale", s, 0.0, 1e12, true)?;
+        }
+        let sweep = Sweep {
+            start,
+            end,
+            scale,
+            path,
+            pose: Pose::identity(),
+        };
+        // Extents over 17 cross-sections along the path.
+        let (mut max_r, mut min_r) = (0.0f64, f64::INFINITY);
+        for k in 0..=16 {
+            let (section, s) = sweep.cross_section(k as f64 / 16.0)?;
+            let (lo, hi) = extent(&section);
+            min_r = min_r.min(lo * s);
+            max_r = max_r.max(hi * s);
+        }
+        if !(min_r > 0.0 && max_r.is_finite()) {
+            return Err(Error::invalid(
+                "cross-section",
+                min_r,
+                "the radius must stay positive and finite along the path",
+            ));
+        }
+        match path {
+            SweepPath::Line { length } => {
+                check_range("length", length, 0.0, 1e12, true)?;
+            }
+            SweepPath::Helix {
+                radius,
+                pitch,
+                turns,
+                growth,
+            } => {
+                check_range("turns", turns, 0.0, 1000.0, true)?;
+                check_range("growth", growth, 0.0, 1e12, false)?;
+                check_range("pitch", pitch, 0.0, 1e12, false)?;
+                check_range("radius", radius, max_r, 1e12, true).map_err(|_| {
+                    Error::invalid(
+                        "radius",
+                        radius,
+                        format!("must exceed the cross-section's largest radius {max_r:.6}"),
+                    )
+                })?;
+                if turns > 1.0 && pitch <= 2.0 * max_r {
+                    return Err(Error::invalid("pitch", pitch, format!("successive turns overlap: need pitch > {:.6} (the cross-section's height)", 2.0 * max_r)));
+                }
+            }
+        }
+        Ok(sweep)
+    }
+
+    /// The same sweep placed by `pose`.
+    pub fn with_pose(mut self, pose: Pose) -> Result<Self, Error> {
+        check_pose(&pose)?;
+        self.pose = pose;
+        Ok(self)
+    }
+
+    /// The path.
+    pub fn path(&self) -> SweepPath {
+        self.path
+    }
+    /// World-from-shape pose.
+    pub fn pose(&self) -> &Pose {
+        &self.pose
+    }
+    /// The cross-section at the start.
+    pub fn start(&self) -> &Superformula {
+        &self.start
+    }
+    /// The cross-section at the end.
+    pub fn end(&self) -> &Superformula {
+        &self.end
+    }
+    /// Cross-section sizes at start and end.
+    pub fn scale(&self) -> [f64; 2] {
+        self.scale
+    }
+
+    /// The cross-section at path fraction `t ∈ [0, 1]` and its size factor.
+    pub fn cross_section(&self, t: f64) -> Result<(Superformula, f64), Error> {
+        let (ps, pe) = (self.start.params(), self.end.params());
+        let lerp = |a: f64, b: f64| a + (b - a) * t;
+        let params = SuperformulaParams {
+            n1: lerp(ps.n1, pe.n1),
+            n2: lerp(ps.n2, pe.n2),
+            n3: lerp(ps.n3, pe.n3),
+            a: lerp(ps.a, pe.a),
+            b: lerp(ps.b, pe.b),
+            alpha: lerp(ps.alpha, pe.alpha),
+            beta: lerp(ps.beta, pe.beta),
+            ..*ps
+        };
+        Ok((
+            Superformula::new(params)?,
+            lerp(self.scale[0], self.scale[1]),
+        ))
+    }
+
+    /// The centre of the cross-section at path fraction t, shape frame.
+    pub fn centre(&self, t: f64) -> Point3<f64> {
+        self.place(t, Point2::origin())
+    }
+
+    /// Places a cross-section point `q` (already scaled) at path fraction t, shape frame.
+    pub(crate) fn place(&self, t: f64, q: Point2<f64>) -> Point3<f64> {
+        match self.path {
+            SweepPath::Line { length } => Point3::new(q.x, q.y, length * t),
+            SweepPath::Helix {
+                radius,
+                pitch,
+                turns,
+                growth,
+            } => {
+                let psi = TAU * turns * t;
+                let ring = radius + growth * turns * t + q.x;
+                let (s, c) = psi.sin_cos();
+                Point3::new(ring * c, ring * s, pitch * turns * t + q.y)
+            }
+        }
+    }
+
+    /// The surface point at path fraction t ∈ [0, 1] and cross-section angle θ, world frame.
+    pub fn point(&self, t: f64, theta: f64) -> Result<Point3<f64>, Error> {
+        let (section, s) = self.cross_section(t)?;
+        Ok(self.pose * self.place(t, section.point_at_angle(theta) * s))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn validation() {
+        let c = Superformula::simple(4.0, 2.0, 2.0, 2.0).unwrap();
+        let star = Superformula::simple(5.0, 2.0, 7.0, 7.0).unwrap();
+        assert!(Sweep::new(c, star, [1.0, 1.0], SweepPath::Line { length: 2.0 }).is_err()); // m differs
+        assert!(Sweep::new(
+            c,
+            c,
+            [0.3, 0.3],
+            SweepPath::Helix {
+                radius: 0.2,
+                pitch: 1.0,
+                turns: 2.0,
+                growth: 0.0
+            }
+        )
+        .is_err());
+        assert!(Sweep::new(
+            c,
+            c,
+            [0.3, 0.3],
+            SweepPath::Helix {
+                radius: 1.0,
+                pitch: 0.5,
+                turns: 2.0,
+                growth: 0.0
+            }
+        )
+        .is_err());
+        let h = Sweep::new(
+            c,
+            c,
+            [0.3, 0.2],
+            SweepPath::Helix {
+                radius: 1.0,
+                pitch: 1.0,
+                turns: 2.0,
+                growth: 0.0,
+            },
+        )
+        .unwrap();
+        let p = h.point(0.5, 0.0).unwrap();
+        assert!((p - Point3::new(1.0 + 0.25, 0.0, 1.0)).norm() < 1e-12);
+    }
+}
