@@ -141,7 +141,8 @@ fn profile_segments(n: usize, cross_length: f64, profile_length: f64, min: usize
 }
 
 impl Superellipsoid {
-    /// A closed, oriented, manifold triangle mesh with analytic per-vertex normals, world frame.
+    /// A closed, oriented, manifold triangle mesh with analytic per-vertex normals, world frame
+    /// (face normals for ε > 2, whose surface has cusps on the axes).
     ///
     /// `opts.resolution` segments around the equator (rounded, see [`MeshOptions`]); about as
     /// many rings from pole to pole as keep quads square, thinned near the poles.
@@ -176,14 +177,15 @@ impl Superellipsoid {
                 .collect(),
             poles: Some([unit.sample(-2.0), unit.sample(2.0)]),
             offset: 0.0,
-            analytic_normals: true,
+            analytic_normals: self.eps1() <= 2.0 && self.eps2() <= 2.0,
         };
         Ok(product.mesh(self.pose(), |_| None))
     }
 }
 
 impl Supertoroid {
-    /// A closed, oriented, manifold (genus-1) triangle mesh with analytic normals.
+    /// A closed, oriented, manifold (genus-1) triangle mesh with analytic normals (face normals
+    /// for ε > 2).
     pub fn mesh(&self, opts: &MeshOptions) -> Result<TriMesh, Error> {
         let n = check_options(opts)?;
         let [a1, a2, a3] = self.scale();
@@ -208,7 +210,7 @@ impl Supertoroid {
                 .collect(),
             poles: None,
             offset: self.a4(),
-            analytic_normals: true,
+            analytic_normals: self.eps1() <= 2.0 && self.eps2() <= 2.0,
         };
         Ok(product.mesh(self.pose(), |_| None))
     }

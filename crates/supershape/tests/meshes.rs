@@ -1,0 +1,264 @@
+//! Parametric meshes: closed manifolds whose measures converge to the closed forms.
+
+use nalgebra::{Translation3, UnitQuaternion};
+use supershape::mesh::{MeshOptions, TriMesh};
+use supershape::{
+    Pose, Superellipsoid, Superformula, SuperformulaParams, Supershape3d, Supertoroid, Sweep,
+    SweepPath, Symmetry,
+};
+
+fn pose() -> Pose {
+    Pose::from_parts(
+        Translation3::new(1.0, -2.0, 0.5),
+        UnitQuaternion::from_euler_angles(0.4, 1.1, -0.3),
+    )
+}
+
+/// Closed, oriented, every position distinct (poles and seams are single vertices), unit normals
+/// that point away from the faces' inside.
+fn assert_well_formed(mesh: &TriMesh, euler: i64, what: &str) {
+    let report = mesh.manifold_report();
+    assert!(report.is_closed_manifold(), "{what}: {report:?}");
+    assert_eq!(mesh.euler_characteristic(), euler, "{what}");
+    let mut keys: Vec<[i64; 3]> = mesh
+        .positions
+        .iter()
+        .map(|p| [p.x, p.y, p.z].map(|c| (c * 1e9).round() as i64))
+        .collect();
+    keys.sort_unstable();
+    keys.dedup();
+    assert_eq!(
+        keys.len(),
+        mesh.positions.len(),
+        "{what}: duplicated vertex positions"
+    );
+    assert_eq!(mesh.normals.len(), mesh.positions.len());
+    let mut face_normals = vec![nalgebra::Vector3::zeros(); mesh.positions.len()];
+    for t in &mesh.triangles {
+        let [a, b, c] = t.map(|i| mesh.positions[i as usize]);
+        let n = (b - a).cross(&(c - a));
+        for &i in t {
+            face_normals[i as usize] += n;
+        }
+    }
+    let inward = mesh
+        .normals
+        .iter()
+        .zip(&face_normals)
+        .filter(|(n, f)| n.dot(f) <= 0.0)
+        .count();
+    assert_eq!(inward, 0, "{what}: normals against the faces");
+    assert!(
+        mesh.normals.iter().all(|n| (n.norm() - 1.0).abs() < 1e-12),
+        "{what}"
+    );
+    assert!(mesh.volume() > 0.0, "{what}: inward winding");
+}
+
+fn rel(a: f64, b: f64) -> f64 {
+    (a / b - 1.0).abs()
+}
+
+#[test]
+fn superellipsoids_are_watertight_and_converge_to_closed_forms() {
+    for &(e1, e2) in &[
+        (1.0, 1.0),
+        (0.1, 0.1),
+        (0.01, 0.01),
+        (0.01, 1.0),
+        (1.9, 0.3),
+        (2.0, 2.0),
+        (3.5, 3.0),
+        (0.5, 1.5),
+    ] {
+        let s = Superellipsoid::new(e1, e2, [1.0, 2.0, 3.0])
+            .unwrap()
+            .with_pose(pose())
+            .unwrap();
+        let coarse = s.mesh(&MeshOptions::with_resolution(128)).unwrap();
+        let fine = s.mesh(&MeshOptions::with_resolution(512)).unwrap();
+        let what = format!("superellipsoid eps = ({e1}, {e2})");
+        assert_well_formed(&coarse, 2, &what);
+        assert_well_formed(&fine, 2, &what);
+        let v = s.volume();
+        let (ec, ef) = (rel(coarse.volume(), v), rel(fine.volume(), v));
+        assert!(ef < 2e-3, "{what}: volume error {ef}");
+        assert!(
+            ef < ec / 3.0 || ef < 1e-6,
+            "{what}: volume does not converge ({ec} → {ef})"
+        );
+        // Inertia about the centroid, compared in world axes.
+        let mp = fine.mass_properties();
+        assert!(
+            (mp.centroid.coords - s.pose().translation.vector).norm() < 3e-3,
+            "{what}"
+        );
+        let i = s.inertia();
+        assert!(
+            (mp.inertia - i).norm() / i.norm() < 5e-3,
+            "{what}: inertia {} vs {}",
+            mp.inertia,
+            i
+        );
+        if e1 <= 2.0 && e2 <= 2.0 {
+            let area = s.surface_area(1e-10).unwrap();
+            assert!(
+                rel(fine.surface_area(), area) < 2e-3,
+                "{what}: area {} vs {area}",
+                fine.surface_area()
+            );
+        }
+    }
+}
+
+#[test]
+fn small_eps_meshes_have_no_slivers() {
+    for &(e1, e2) in &[(0.01, 0.01), (0.05, 1.0), (1.0, 0.02)] {
+        let s = Superellipsoid::new(e1, e2, [1.0, 1.0, 1.0]).unwrap();
+        let m = s.mesh(&MeshOptions::with_resolution(128)).unwrap();
+        let min = m.min_angle().to_degrees();
+        assert!(min > 4.0, "eps = ({e1}, {e2}): smallest angle {min}°");
+    }
+}
+
+#[test]
+fn surface_area_quadrature_agrees_with_mesh_limit_at_small_eps() {
+    // Richardson extrapolation of the mesh area (second order) must meet the quadrature.
+    let s = Superellipsoid::new(0.05, 0.05, [1.0, 1.5, 0.7]).unwrap();
+    let a1 = s
+        .mesh(&MeshOptions::with_resolution(512))
+        .unwrap()
+        .surface_area();
+    let a2 = s
+        .mesh(&MeshOptions::with_resolution(1024))
+        .unwrap()
+        .surface_area();
+    let extrapolated = (4.0 * a2 - a1) / 3.0;
+    let exact = s.surface_area(1e-10).unwrap();
+    assert!(
+        rel(extrapolated, exact) < 2e-4,
+        "{extrapolated} vs {exact} ({a1}, {a2})"
+    );
+}
+
+#[test]
+fn supertoroids_are_genus_one() {
+    for &(e1, e2) in &[(1.0, 1.0), (0.1, 0.1), (0.3, 1.7), (1.5, 0.5)] {
+        let t = Supertoroid::new(e1, e2, [1.0, 1.3, 0.6], 2.5)
+            .unwrap()
+            .with_pose(pose())
+            .unwrap();
+        let m = t.mesh(&MeshOptions::with_resolution(384)).unwrap();
+        let what = format!("supertoroid eps = ({e1}, {e2})");
+        assert_well_formed(&m, 0, &what);
+        assert!(
+            rel(m.volume(), t.volume()) < 2e-3,
+            "{what}: {} vs {}",
+            m.volume(),
+            t.volume()
+        );
+    }
+}
+
+fn sf(m: &str, n1: f64, n2: f64, n3: f64) -> Superformula {
+    Superformula::new(SuperformulaParams::new(
+        Symmetry::parse(m).unwrap(),
+        n1,
+        n2,
+        n3,
+    ))
+    .unwrap()
+}
+
+#[test]
+fn supershapes_mesh_and_volume() {
+    let cases = [
+        (sf("6", 1.0, 7.0, 8.0), sf("4", 12.0, 15.0, 15.0)),
+        (sf("5", 2.0, 7.0, 7.0), sf("3", 5.0, 6.0, 6.0)),
+        (sf("4", 2.0, 2.0, 2.0), sf("4", 2.0, 2.0, 2.0)),
+        (sf("8", 1.5, 3.0, 3.0), sf("2", 0.8, 1.0, 1.0)),
+    ];
+    for (r1, r2) in cases {
+        let s = Supershape3d::spherical(r1, r2)
+            .unwrap()
+            .with_pose(pose())
+            .unwrap();
+        let v = s.volume(1e-10).unwrap();
+        let m = s.mesh(&MeshOptions::with_resolution(512)).unwrap();
+        assert_well_formed(&m, 2, "spherical supershape");
+        assert!(
+            rel(m.volume(), v) < 3e-3,
+            "spherical: {} vs {v}",
+            m.volume()
+        );
+        // Twisting turns each slice rigidly: the volume stays.
+        let twisted = s.clone().with_twist(0.7).unwrap();
+        let mt = twisted.mesh(&MeshOptions::with_resolution(512)).unwrap();
+        assert_well_formed(&mt, 2, "twisted supershape");
+        assert!(
+            rel(mt.volume(), v) < 3e-3,
+            "twisted: {} vs {v}",
+            mt.volume()
+        );
+        let t = Supershape3d::toroidal(r1, r2, 3.0).unwrap();
+        let vt = t.volume(1e-10).unwrap();
+        let m = t.mesh(&MeshOptions::with_resolution(512)).unwrap();
+        assert_well_formed(&m, 0, "toroidal supershape");
+        assert!(
+            rel(m.volume(), vt) < 3e-3,
+            "toroidal: {} vs {vt}",
+            m.volume()
+        );
+    }
+}
+
+#[test]
+fn twisted_ring_closes_and_keeps_its_volume() {
+    let square = sf("4", 10.0, 10.0, 10.0);
+    let ring = sf("4", 2.0, 2.0, 2.0);
+    let t = Supershape3d::toroidal(ring, square, 3.0).unwrap();
+    let plain = t.volume(1e-10).unwrap();
+    let twisted = t.with_twist(0.25).unwrap();
+    let m = twisted.mesh(&MeshOptions::with_resolution(256)).unwrap();
+    assert_well_formed(&m, 0, "twisted ring");
+    let v = twisted.volume(1e-10).unwrap();
+    // A square centred on its rotation centre: rotation does not move mass radially on average.
+    assert!(rel(v, plain) < 1e-9);
+    assert!(rel(m.volume(), v) < 5e-3, "{} vs {v}", m.volume());
+}
+
+#[test]
+fn sweeps_are_capped_solids() {
+    let start = sf("5", 2.0, 7.0, 7.0);
+    let mut end_params = *start.params();
+    end_params.n1 = 0.8;
+    let end = Superformula::new(end_params).unwrap();
+    let line = Sweep::new(start, end, [1.0, 0.5], SweepPath::Line { length: 3.0 }).unwrap();
+    let helix = Sweep::new(
+        start,
+        end,
+        [0.15, 0.1],
+        SweepPath::Helix {
+            radius: 1.5,
+            pitch: 2.0,
+            turns: 2.5,
+            growth: 0.2,
+        },
+    )
+    .unwrap()
+    .with_pose(pose())
+    .unwrap();
+    for (what, s) in [("line sweep", line), ("helix sweep", helix)] {
+        let v = s.volume(1e-10).unwrap();
+        let m = s.mesh(&MeshOptions::with_resolution(256)).unwrap();
+        assert_well_formed(&m, 2, what);
+        assert!(rel(m.volume(), v) < 3e-3, "{what}: {} vs {v}", m.volume());
+    }
+}
+
+#[test]
+fn bad_resolution_is_an_error() {
+    let s = Superellipsoid::new(1.0, 1.0, [1.0; 3]).unwrap();
+    assert!(s.mesh(&MeshOptions::with_resolution(2)).is_err());
+    assert!(s.mesh(&MeshOptions::with_resolution(1 << 20)).is_err());
+}
