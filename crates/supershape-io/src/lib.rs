@@ -1,1 +1,183 @@
+//! # supershape-io
+//!
+//! Writers (and, for round trips and later input, readers) of the formats supershape meshes
+//! and curves travel in: OBJ, STL (binary and ASCII), PLY (ASCII and binary little-endian),
+//! glTF 2.0 binary (GLB), and SVG / CSV polylines for 2D curves.
+//!
+//! STL goes through `stl_io`, PLY through `ply-rs-bw`, OBJ is read with `tobj`; OBJ writing,
+//! GLB and SVG are small enough to write by hand (GLB: a JSON chunk and a binary chunk).
 
+mod curve;
+mod gltf;
+mod obj;
+mod ply;
+mod stl;
+
+pub use curve::{write_csv, write_svg};
+pub use gltf::{read_glb, write_glb, GlbNode};
+
+use std::io::{BufRead, Read, Seek, Write};
+use std::path::Path;
+use supershape::mesh::TriMesh;
+
+/// Errors of reading and writing.
+#[derive(Debug, thiserror::Error)]
+pub enum IoError {
+    /// An I/O error from the reader or writer.
+    #[error("{0}")]
+    Io(#[from] std::io::Error),
+    /// The data is not valid in its format.
+    #[error("malformed {format} data: {reason}")]
+    Malformed {
+        /// The format being read.
+        format: &'static str,
+        /// What is wrong.
+        reason: String,
+    },
+    /// A file extension or format that is not supported here.
+    #[error("unsupported format: {0}")]
+    Unsupported(String),
+}
+
+impl IoError {
+    pub(crate) fn malformed(format: &'static str, reason: impl Into<String>) -> Self {
+        IoError::Malformed {
+            format,
+            reason: reason.into(),
+        }
+    }
+}
+
+/// A mesh file format.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum MeshFormat {
+    /// Wavefront OBJ with vertex normals.
+    Obj,
+    /// Binary STL (per-face normals).
+    StlBinary,
+    /// ASCII STL.
+    StlAscii,
+    /// ASCII PLY with normals.
+    PlyAscii,
+    /// Binary little-endian PLY with normals.
+    PlyBinary,
+    /// glTF 2.0 binary container.
+    Glb,
+}
+
+impl MeshFormat {
+    /// The format named by a path's extension (`.obj`, `.stl`, `.ply`, `.glb`); `ascii` selects
+    /// the text variant of STL and PLY.
+    pub fn from_path(path: &Path, ascii: bool) -> Result<Self, IoError> {
+        let ext = path
+            .extension()
+            .and_then(|e| e.to_str())
+            .map(str::to_ascii_lowercase);
+        match (ext.as_deref(), ascii) {
+            (Some("obj"), _) => Ok(MeshFormat::Obj),
+            (Some("stl"), false) => Ok(MeshFormat::StlBinary),
+            (Some("stl"), true) => Ok(MeshFormat::StlAscii),
+            (Some("ply"), false) => Ok(MeshFormat::PlyBinary),
+            (Some("ply"), true) => Ok(MeshFormat::PlyAscii),
+            (Some("glb"), _) => Ok(MeshFormat::Glb),
+            _ => Err(IoError::Unsupported(format!(
+                "{}: expected a .obj, .stl, .ply or .glb file",
+                path.display()
+            ))),
+        }
+    }
+}
+
+/// Writes `mesh` in `format`.
+pub fn write_mesh<W: Write>(
+    out: &mut W,
+    mesh: &TriMesh,
+    format: MeshFormat,
+) -> Result<(), IoError> {
+    match format {
+        MeshFormat::Obj => obj::write(out, mesh),
+        MeshFormat::StlBinary => stl::write_binary(out, mesh),
+        MeshFormat::StlAscii => stl::write_ascii(out, mesh),
+        MeshFormat::PlyAscii => ply::write(out, mesh, false),
+        MeshFormat::PlyBinary => ply::write(out, mesh, true),
+        MeshFormat::Glb => write_glb(
+            out,
+            &[GlbNode {
+                name: "supershape",
+                mesh,
+                color: [0.8, 0.55, 0.25, 1.0],
+            }],
+        ),
+    }
+}
+
+/// Reads a mesh in `format`. STL vertices are merged by exact position (STL stores triangles
+/// only); its normals are recomputed from the faces.
+pub fn read_mesh<R: Read + Seek + BufRead>(
+    input: &mut R,
+    format: MeshFormat,
+) -> Result<TriMesh, IoError> {
+    match format {
+        MeshFormat::Obj => obj::read(input),
+        MeshFormat::StlBinary | MeshFormat::StlAscii => stl::read(input),
+        MeshFormat::PlyAscii | MeshFormat::PlyBinary => ply::read(input),
+        MeshFormat::Glb => {
+            let mut bytes = Vec::new();
+            input.read_to_end(&mut bytes)?;
+            read_glb(&bytes)
+        }
+    }
+}
+
+/// Writes `mesh` to `path`, the format from its extension.
+pub fn save_mesh(path: &Path, mesh: &TriMesh, ascii: bool) -> Result<(), IoError> {
+    let format = MeshFormat::from_path(path, ascii)?;
+    let mut out = std::io::BufWriter::new(std::fs::File::create(path)?);
+    write_mesh(&mut out, mesh, format)?;
+    out.flush()?;
+    Ok(())
+}
+
+/// Face normals' area-weighted mean per vertex, for formats without vertex normals.
+fn vertex_normals_from_faces(mesh: &mut TriMesh) {
+    use nalgebra::Vector3;
+    let mut normals = vec![Vector3::zeros(); mesh.positions.len()];
+    for t in &mesh.triangles {
+        let [a, b, c] = t.map(|i| mesh.positions[i as usize]);
+        let n = (b - a).cross(&(c - a));
+        for &i in t {
+            normals[i as usize] += n;
+        }
+    }
+    mesh.normals = normals
+        .into_iter()
+        .map(|n| n.try_normalize(0.0).unwrap_or(Vector3::z()))
+        .collect();
+}
+
+/// Checks what a reader produced (finite coordinates, indices in range) and fills in vertex
+/// normals from the faces when the file had none.
+pub(crate) fn validated(mut mesh: TriMesh, format: &'static str) -> Result<TriMesh, IoError> {
+    if let Some(p) = mesh
+        .positions
+        .iter()
+        .find(|p| !p.coords.iter().all(|c| c.is_finite()))
+    {
+        return Err(IoError::malformed(format, format!("non-finite vertex {p}")));
+    }
+    let n = mesh.positions.len() as u64;
+    if let Some(t) = mesh
+        .triangles
+        .iter()
+        .find(|t| t.iter().any(|&i| u64::from(i) >= n))
+    {
+        return Err(IoError::malformed(
+            format,
+            format!("face {t:?} refers past the {n} vertices"),
+        ));
+    }
+    if mesh.normals.len() != mesh.positions.len() {
+        vertex_normals_from_faces(&mut mesh);
+    }
+    Ok(mesh)
+}
