@@ -1,1 +1,301 @@
-fn main() {}
+//! `supershape`: superquadrics and Gielis supershapes from the command line.
+//!
+//! A thin layer: argument parsing and output formatting over the `supershape` and
+//! `supershape-io` libraries.
+
+mod demo;
+mod measure;
+mod shapes;
+
+use anyhow::{bail, Context, Result};
+use clap::{Parser, Subcommand};
+use serde_json::json;
+use shapes::{CurveArgs, ShapeArgs, SolidArgs};
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use supershape::mesh::MeshOptions;
+use supershape::{measure as measures, Curve2};
+
+#[derive(Parser)]
+#[command(
+    name = "supershape",
+    version,
+    about = "Superquadrics and Gielis supershapes: shapes, exact measures, watertight meshes."
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Mesh a 3D shape to OBJ, STL, PLY or GLB (format from the extension).
+    #[command(
+        after_help = "Examples:\n  supershape mesh superellipsoid --eps1 0.5 --eps2 1.5 --scale 1,2,3 -o rounded.glb\n  supershape mesh supershape3d --r1 6,1,7,8 --r2 4,12,15,15 --resolution 512 -o flower.stl\n  supershape mesh supertoroid --eps1 0.3 --a4 3 -o ring.ply --ascii\n  supershape mesh sweep --start 5,2,7,7 --helix 1.5,1.5,3 -o spring.obj"
+    )]
+    Mesh {
+        #[command(subcommand)]
+        shape: SolidArgs,
+        /// Output file: .obj, .stl, .ply or .glb.
+        #[arg(short, long, global = true)]
+        output: Option<PathBuf>,
+        /// Segments around the longest ring.
+        #[arg(long, global = true, default_value_t = 128)]
+        resolution: usize,
+        /// Write ASCII STL or PLY instead of binary.
+        #[arg(long, global = true)]
+        ascii: bool,
+        /// Print a JSON summary instead of text.
+        #[arg(long, global = true)]
+        json: bool,
+    },
+    /// Write a 2D curve as SVG or CSV.
+    #[command(
+        after_help = "Examples:\n  supershape curve superformula --m 7/6 --n1 0.3 --n2 0.3 --n3 0.3 -o rational.svg\n  supershape curve superellipse --a 2 --b 1 --n 4.394 -o compact.csv\n  supershape curve superformula --m 5 --n1 2 --n2 7 --n3 7 --archimedean 0.5 --turns 4 -o spiral.svg"
+    )]
+    Curve {
+        #[command(subcommand)]
+        shape: CurveArgs,
+        /// Output file: .svg or .csv.
+        #[arg(short, long, global = true)]
+        output: Option<PathBuf>,
+        /// Number of points, spread by arc length.
+        #[arg(long, global = true, default_value_t = 2000)]
+        points: usize,
+        /// Print a JSON summary instead of text.
+        #[arg(long, global = true)]
+        json: bool,
+    },
+    /// Print every measure of a shape (area, perimeter, moments, volume, surface area, inertia…).
+    #[command(
+        after_help = "Examples:\n  supershape measure superellipsoid --eps1 0.1 --eps2 0.1 --scale 1,2,3 --json\n  supershape measure superformula --m 4 --n1 2 --n2 2 --n3 2 --a 2\n  supershape measure superellipse --n 4.394"
+    )]
+    Measure {
+        #[command(subcommand)]
+        shape: ShapeArgs,
+        /// Relative tolerance of the quadratures.
+        #[arg(long, global = true, default_value_t = measures::DEFAULT_TOLERANCE)]
+        tolerance: f64,
+        /// Print JSON (DESIGN §2 measure keys) instead of a table.
+        #[arg(long, global = true)]
+        json: bool,
+    },
+    /// The supercircle constant π_n (half the perimeter of |x|^n + |y|^n = 1).
+    #[command(
+        after_help = "Examples:\n  supershape pi-n 1          # 2√2\n  supershape pi-n 0.5\n  supershape pi-n --solve pi # the n < 2 with π_n = π (≈ 0.561494)"
+    )]
+    PiN {
+        /// The exponent n.
+        #[arg(required_unless_present = "solve")]
+        n: Option<f64>,
+        /// Solve for the exponent instead: `pi` finds the n < 2 with π_n = π.
+        #[arg(long, value_parser = ["pi"])]
+        solve: Option<String>,
+        #[arg(long)]
+        json: bool,
+    },
+    /// Compactness (area / perimeter) of the unit supercircle, or the n that maximises it.
+    #[command(
+        after_help = "Examples:\n  supershape compactness 2          # 0.5, the circle\n  supershape compactness --maximize # n ≈ 4.394"
+    )]
+    Compactness {
+        /// The exponent n.
+        #[arg(required_unless_present = "maximize")]
+        n: Option<f64>,
+        /// Find the exponent of greatest compactness.
+        #[arg(long)]
+        maximize: bool,
+        #[arg(long)]
+        json: bool,
+    },
+    /// Run the main job on built-in examples: a gallery of meshes and curves in ./supershape-demo/
+    /// and a table of measures checked against meshes.
+    #[command(after_help = "Example:\n  supershape demo --out /tmp/gallery")]
+    Demo {
+        /// Output folder.
+        #[arg(long, default_value = "supershape-demo")]
+        out: PathBuf,
+        /// Segments around each mesh.
+        #[arg(long, default_value_t = 256)]
+        resolution: usize,
+        #[arg(long)]
+        json: bool,
+    },
+}
+
+fn required_output(output: &Option<PathBuf>) -> Result<&Path> {
+    output
+        .as_deref()
+        .context("an output file is required: -o FILE")
+}
+
+fn print_json(value: &serde_json::Value) {
+    println!(
+        "{}",
+        serde_json::to_string_pretty(value).expect("JSON values always serialise")
+    );
+}
+
+fn run(cli: Cli) -> Result<()> {
+    match cli.command {
+        Command::Mesh {
+            shape,
+            output,
+            resolution,
+            ascii,
+            json,
+        } => {
+            let path = required_output(&output)?;
+            let solid = shape.build()?;
+            let start = std::time::Instant::now();
+            let mesh = solid.mesh(&MeshOptions::with_resolution(resolution))?;
+            let seconds = start.elapsed().as_secs_f64();
+            supershape_io::save_mesh(path, &mesh, ascii)
+                .with_context(|| format!("writing {}", path.display()))?;
+            let summary = json!({"kind": solid.kind(), "output": path, "vertices": mesh.positions.len(), "triangles": mesh.triangles.len(), "volume": mesh.volume(), "closed_manifold": mesh.is_closed_manifold(), "seconds": seconds});
+            if json {
+                print_json(&summary);
+            } else {
+                println!(
+                    "{}: {} vertices, {} triangles, mesh volume {:.9}, written to {}",
+                    solid.kind(),
+                    mesh.positions.len(),
+                    mesh.triangles.len(),
+                    mesh.volume(),
+                    path.display()
+                );
+            }
+        }
+        Command::Curve {
+            shape,
+            output,
+            points,
+            json,
+        } => {
+            let path = required_output(&output)?;
+            if !(2..=10_000_000).contains(&points) {
+                bail!("--points must be in [2, 10000000]");
+            }
+            let (kind, pts, closed) = match &shape {
+                CurveArgs::Superellipse(a) => {
+                    let e = a.build()?;
+                    (
+                        "superellipse",
+                        e.even_parameters(points)
+                            .into_iter()
+                            .map(|t| e.point(t))
+                            .collect::<Vec<_>>(),
+                        true,
+                    )
+                }
+                CurveArgs::Superformula(a) => {
+                    let s = a.build()?;
+                    (
+                        "superformula",
+                        s.even_parameters(points)
+                            .into_iter()
+                            .map(|t| s.point(t))
+                            .collect(),
+                        s.closes(),
+                    )
+                }
+            };
+            write_curve(path, &pts, closed)?;
+            if json {
+                print_json(
+                    &json!({"kind": kind, "output": path, "points": pts.len(), "closed": closed}),
+                );
+            } else {
+                println!(
+                    "{kind}: {} points, written to {}",
+                    pts.len(),
+                    path.display()
+                );
+            }
+        }
+        Command::Measure {
+            shape,
+            tolerance,
+            json,
+        } => {
+            if !(tolerance > 0.0 && tolerance < 1.0) {
+                bail!("--tolerance must be in (0, 1)");
+            }
+            let report = measure::report(&shape, tolerance)?;
+            if json {
+                print_json(&report.to_json());
+            } else {
+                print!("{}", report.to_table());
+            }
+        }
+        Command::PiN { n, solve, json } => {
+            let (n, value) = match (solve, n) {
+                (Some(_), _) => {
+                    let n = measures::pi_n_equals_pi()?;
+                    (n, measures::pi_n(n)?)
+                }
+                (None, Some(n)) => (n, measures::pi_n(n)?),
+                (None, None) => bail!("give n or --solve pi"),
+            };
+            if json {
+                print_json(&json!({"n": n, "pi_n": value}));
+            } else {
+                println!("n = {n:.15}  pi_n = {value:.15}");
+            }
+        }
+        Command::Compactness { n, maximize, json } => {
+            let n = if maximize {
+                measures::most_compact_supercircle()?
+            } else {
+                n.context("give n or --maximize")?
+            };
+            let c = measures::compactness(n)?;
+            if json {
+                print_json(&json!({"n": n, "compactness": c}));
+            } else {
+                println!("n = {n:.15}  compactness = {c:.15}");
+            }
+        }
+        Command::Demo {
+            out,
+            resolution,
+            json,
+        } => demo::run(&out, resolution, json)?,
+    }
+    Ok(())
+}
+
+pub(crate) fn write_curve(
+    path: &Path,
+    points: &[nalgebra::Point2<f64>],
+    closed: bool,
+) -> Result<()> {
+    let ext = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase);
+    let svg = match ext.as_deref() {
+        Some("svg") => true,
+        Some("csv") => false,
+        _ => bail!("{}: expected a .svg or .csv file", path.display()),
+    };
+    let mut file = std::io::BufWriter::new(
+        std::fs::File::create(path).with_context(|| format!("creating {}", path.display()))?,
+    );
+    if svg {
+        supershape_io::write_svg(&mut file, points, closed)?;
+    } else {
+        supershape_io::write_csv(&mut file, points)?;
+    }
+    Ok(())
+}
+
+fn main() -> ExitCode {
+    match run(Cli::parse()) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {}", format!("{e:#}").replace('\n', " "));
+            ExitCode::FAILURE
+        }
+    }
+}

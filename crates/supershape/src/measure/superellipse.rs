@@ -152,7 +152,7 @@ mod tests {
         // Large n, the trap of the (cos t)^(2/n) parametrisation. Reference: mpmath 1.3, 30
         // digits, tanh-sinh in Y on 40 pieces.
         assert!((pi_n(100.0).unwrap() / 3.977_968_827_915_262_6 - 1.0).abs() < 1e-14);
-        assert!((pi_n(1000.0).unwrap() / 3.997_787_797_188_946_2 - 1.0).abs() < 1e-14);
+        assert!((pi_n(1000.0).unwrap() / 3.997_787_797_188_946 - 1.0).abs() < 1e-14);
         assert!((pi_n(4.394).unwrap() / 3.547_862_806_437_449_6 - 1.0).abs() < 1e-14);
     }
 

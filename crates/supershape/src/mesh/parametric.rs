@@ -134,8 +134,10 @@ impl Product {
     }
 }
 
-/// Profile ring count keeping quads near-square: segments along the profile ≈ its length over
-/// the cross-section spacing.
+/// Profile ring count keeping quads near-square — segments along the profile ≈ its length over
+/// the cross-section spacing — but at least `min`, so a spiky cross-section (whose long
+/// perimeter would otherwise leave the profile with a handful of rings) still gets a profile
+/// resolved to the same order.
 fn profile_segments(n: usize, cross_length: f64, profile_length: f64, min: usize) -> usize {
     ((n as f64 * profile_length / cross_length).round() as usize).max(min)
 }
@@ -161,7 +163,7 @@ impl Superellipsoid {
         let unit = Superellipse::new(1.0, a3, 2.0 / self.eps1())?;
         let cross_length = curve_length(|s| cross_curve.sample(s).point, 0.0, 8.0, true);
         let profile_length = curve_length(|s| placement.sample(s).point, -2.0, 2.0, false);
-        let segments = profile_segments(n, cross_length, profile_length, 4);
+        let segments = profile_segments(n, cross_length, profile_length, n / 4);
         let params = even_parameters(
             |s| placement.sample(s).point,
             -2.0,
@@ -231,7 +233,7 @@ impl Supershape3d {
             Supershape3dKind::Spherical => {
                 let profile_length =
                     curve_length(|t| r2.point_at_angle(t), -FRAC_PI_2, FRAC_PI_2, false);
-                let segments = profile_segments(n, cross_length, profile_length, 4);
+                let segments = profile_segments(n, cross_length, profile_length, n / 4);
                 let phis = even_parameters(
                     |t| r2.point_at_angle(t),
                     -FRAC_PI_2,

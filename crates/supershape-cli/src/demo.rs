@@ -1,0 +1,251 @@
+//! `supershape demo`: a gallery of every shape kind, written to a folder, and a table of their
+//! measures with each closed form or quadrature checked against its own mesh.
+
+use anyhow::{Context, Result};
+use indicatif::{ProgressBar, ProgressStyle};
+use serde_json::json;
+use std::path::Path;
+use supershape::mesh::MeshOptions;
+use supershape::solid::{Solid, Supershape3d, Sweep, SweepPath};
+use supershape::{
+    measure, Curve2, Modulation, Superellipse, Superellipsoid, Superformula, SuperformulaParams,
+    Supertoroid, Symmetry,
+};
+
+fn sf(m: &str, n1: f64, n2: f64, n3: f64) -> Result<Superformula> {
+    Ok(Superformula::new(SuperformulaParams::new(
+        Symmetry::parse(m)?,
+        n1,
+        n2,
+        n3,
+    ))?)
+}
+
+fn solids() -> Result<Vec<(&'static str, &'static str, Solid)>> {
+    let pose = supershape::Pose::new(
+        nalgebra::Vector3::new(0.0, 0.0, 0.5),
+        nalgebra::Vector3::new(0.3, 0.2, 0.0),
+    );
+    let mut spring_end = *sf("4", 2.0, 2.0, 2.0)?.params();
+    spring_end.n1 = 0.7;
+    Ok(vec![
+        (
+            "rounded_box.glb",
+            "superellipsoid ε=(0.1, 0.1) a=(1, 1.5, 0.7)",
+            Solid::Superellipsoid(Superellipsoid::new(0.1, 0.1, [1.0, 1.5, 0.7])?),
+        ),
+        (
+            "pillow.stl",
+            "superellipsoid ε=(1.5, 0.4) a=(1, 1, 1), posed",
+            Solid::Superellipsoid(Superellipsoid::new(1.5, 0.4, [1.0, 1.0, 1.0])?.with_pose(pose)?),
+        ),
+        (
+            "square_ring.glb",
+            "supertoroid ε=(0.2, 0.2) a4=2.5",
+            Solid::Supertoroid(Supertoroid::new(0.2, 0.2, [1.0, 1.0, 0.6], 2.5)?),
+        ),
+        (
+            "flower.glb",
+            "supershape3d r1=6,1,7,8 r2=4,12,15,15",
+            Solid::Supershape3d(Supershape3d::spherical(
+                sf("6", 1.0, 7.0, 8.0)?,
+                sf("4", 12.0, 15.0, 15.0)?,
+            )?),
+        ),
+        (
+            "twisted_star.obj",
+            "supershape3d r1=5,2,7,7 r2=2,1,1,1 twist 1.2",
+            Solid::Supershape3d(
+                Supershape3d::spherical(sf("5", 2.0, 7.0, 7.0)?, sf("2", 1.0, 1.0, 1.0)?)?
+                    .with_twist(1.2)?,
+            ),
+        ),
+        (
+            "star_torus.ply",
+            "supershape3d toroidal R=3 r1=4,2,2,2 r2=5,2,7,7",
+            Solid::Supershape3d(Supershape3d::toroidal(
+                sf("4", 2.0, 2.0, 2.0)?,
+                sf("5", 2.0, 7.0, 7.0)?,
+                3.0,
+            )?),
+        ),
+        (
+            "spring.glb",
+            "sweep helix R=1.5 pitch=1.2 3 turns, circle → rounded square",
+            Solid::Sweep(Sweep::new(
+                sf("4", 2.0, 2.0, 2.0)?,
+                Superformula::new(spring_end)?,
+                [0.35, 0.25],
+                SweepPath::Helix {
+                    radius: 1.5,
+                    pitch: 1.2,
+                    turns: 3.0,
+                    growth: 0.0,
+                },
+            )?),
+        ),
+        (
+            "column.glb",
+            "sweep line L=4, star m=8 tapering",
+            Solid::Sweep(Sweep::new(
+                sf("8", 1.0, 4.0, 4.0)?,
+                sf("8", 3.0, 4.0, 4.0)?,
+                [0.6, 0.4],
+                SweepPath::Line { length: 4.0 },
+            )?),
+        ),
+    ])
+}
+
+/// A gallery curve: file name, description, points, closed.
+type GalleryCurve = (&'static str, &'static str, Vec<nalgebra::Point2<f64>>, bool);
+
+fn curves() -> Result<Vec<GalleryCurve>> {
+    let mut out = Vec::new();
+    let sample = |c: &dyn Curve2, n: usize| -> Vec<nalgebra::Point2<f64>> {
+        c.even_parameters(n)
+            .into_iter()
+            .map(|t| c.point(t))
+            .collect()
+    };
+    let compact = Superellipse::new(1.0, 1.0, measure::most_compact_supercircle()?)?;
+    out.push((
+        "most_compact_supercircle.svg",
+        "superellipse n = 4.394… (maximal compactness)",
+        sample(&compact, 800),
+        true,
+    ));
+    let starfish = sf("5", 2.0, 7.0, 7.0)?;
+    out.push((
+        "starfish.svg",
+        "superformula m=5 n=(2, 7, 7)",
+        sample(&starfish, 2000),
+        true,
+    ));
+    let rational = sf("7/6", 0.3, 0.3, 0.3)?;
+    out.push((
+        "rational_m_7_6.svg",
+        "superformula m=7/6 n=(0.3, 0.3, 0.3), closes after 6 turns",
+        sample(&rational, 6000),
+        true,
+    ));
+    let mut rose = *sf("6", 1.0, 7.0, 8.0)?.params();
+    rose.modulation = Modulation::Rhodonea {
+        k: Symmetry::integer(3),
+    };
+    let rose = Superformula::new(rose)?;
+    out.push((
+        "rhodonea.svg",
+        "superformula m=6 n=(1, 7, 8) × cos 3φ",
+        sample(&rose, 3000),
+        true,
+    ));
+    let mut spiral = *sf("5", 2.0, 7.0, 7.0)?.params();
+    spiral.modulation = Modulation::Archimedean { growth: 0.6 };
+    spiral.turns = Some(4.0);
+    let spiral = Superformula::new(spiral)?;
+    out.push((
+        "spiral.svg",
+        "superformula m=5 with an Archimedean spiral, 4 turns",
+        sample(&spiral, 4000),
+        false,
+    ));
+    Ok(out)
+}
+
+pub fn run(out: &Path, resolution: usize, json: bool) -> Result<()> {
+    std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
+    let solids = solids()?;
+    let curves = curves()?;
+    let bar = ProgressBar::new((solids.len() + curves.len()) as u64);
+    bar.set_style(
+        ProgressStyle::with_template("{bar:40} {pos}/{len} {msg}").expect("static template"),
+    );
+    let mut rows = Vec::new();
+    for (file, what, solid) in &solids {
+        bar.set_message(*file);
+        // A long sweep gets as many rings as keep its quads square: fewer segments around.
+        let around = if matches!(solid, Solid::Sweep(_)) {
+            (resolution / 4).max(16)
+        } else {
+            resolution
+        };
+        let mesh = solid.mesh(&MeshOptions::with_resolution(around))?;
+        let path = out.join(file);
+        supershape_io::save_mesh(&path, &mesh, false)
+            .with_context(|| format!("writing {}", path.display()))?;
+        let exact = match solid {
+            Solid::Superellipsoid(s) => s.volume(),
+            Solid::Supertoroid(s) => s.volume(),
+            Solid::Supershape3d(s) => s.volume(measure::DEFAULT_TOLERANCE)?,
+            Solid::Sweep(s) => s.volume(measure::DEFAULT_TOLERANCE)?,
+        };
+        let mesh_volume = mesh.volume();
+        rows.push(json!({"file": file, "shape": what, "kind": solid.kind(), "volume": exact, "mesh_volume": mesh_volume,
+            "relative_difference": (mesh_volume / exact - 1.0).abs(), "triangles": mesh.triangles.len(), "closed_manifold": mesh.is_closed_manifold()}));
+        bar.inc(1);
+    }
+    let mut curve_rows = Vec::new();
+    for (file, what, points, closed) in &curves {
+        bar.set_message(*file);
+        crate::write_curve(&out.join(file), points, *closed)?;
+        curve_rows.push(json!({"file": file, "shape": what, "points": points.len()}));
+        bar.inc(1);
+    }
+    bar.finish_and_clear();
+
+    let ellipse = {
+        let mut p = SuperformulaParams::new(Symmetry::integer(4), 2.0, 2.0, 2.0);
+        p.a = 2.0;
+        Superformula::new(p)?
+    };
+    let constants = json!({
+        "pi_1": measure::pi_n(1.0)?, "pi_2": measure::pi_n(2.0)?, "pi_2/3": measure::pi_n(2.0 / 3.0)?,
+        "n_with_pi_n_equal_pi": measure::pi_n_equals_pi()?, "n_of_max_compactness": measure::most_compact_supercircle()?,
+        "max_compactness": measure::compactness(measure::most_compact_supercircle()?)?,
+        "ellipse_2x1_perimeter": ellipse.perimeter(1e-12)?,
+    });
+    if json {
+        println!(
+            "{}",
+            serde_json::to_string_pretty(
+                &json!({"output": out, "solids": rows, "curves": curve_rows, "constants": constants})
+            )?
+        );
+        return Ok(());
+    }
+    println!("Gallery written to {}/\n", out.display());
+    println!(
+        "{:<20} {:<62} {:>18} {:>18} {:>9} {:>9} watertight",
+        "file", "shape", "volume (exact)", "mesh volume", "rel.diff", "triangles"
+    );
+    for r in &rows {
+        println!(
+            "{:<20} {:<62} {:>18.12} {:>18.12} {:>9.2e} {:>9} {}",
+            r["file"].as_str().unwrap_or(""),
+            r["shape"].as_str().unwrap_or(""),
+            r["volume"].as_f64().unwrap_or(f64::NAN),
+            r["mesh_volume"].as_f64().unwrap_or(f64::NAN),
+            r["relative_difference"].as_f64().unwrap_or(f64::NAN),
+            r["triangles"],
+            if r["closed_manifold"].as_bool() == Some(true) {
+                "yes"
+            } else {
+                "NO"
+            }
+        );
+    }
+    println!();
+    for r in &curve_rows {
+        println!(
+            "{:<30} {}",
+            r["file"].as_str().unwrap_or(""),
+            r["shape"].as_str().unwrap_or("")
+        );
+    }
+    println!("\nSupercircle constants (Gielis):");
+    for (k, v) in constants.as_object().into_iter().flatten() {
+        println!("  {:<24} {:.15}", k, v.as_f64().unwrap_or(f64::NAN));
+    }
+    Ok(())
+}

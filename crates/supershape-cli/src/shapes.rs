@@ -1,0 +1,373 @@
+//! Command-line parameters of each shape kind (DESIGN §2 names) and their conversion into
+//! library shapes.
+
+use anyhow::{bail, Context, Result};
+use clap::{Args, Subcommand};
+use nalgebra::{Rotation3, Translation3, UnitQuaternion};
+use std::str::FromStr;
+use supershape::solid::{Solid, Supershape3d, Sweep, SweepPath};
+use supershape::{
+    Modulation, Pose, Superellipse, Superellipsoid, Superformula, SuperformulaParams, Supertoroid,
+    Symmetry,
+};
+
+/// A comma-separated list of numbers, e.g. `1,2,3`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Numbers(pub Vec<f64>);
+
+impl FromStr for Numbers {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        s.split(',')
+            .map(|t| {
+                t.trim()
+                    .parse::<f64>()
+                    .map_err(|_| format!("{t:?} is not a number"))
+            })
+            .collect::<Result<Vec<_>, _>>()
+            .map(Numbers)
+    }
+}
+
+impl Numbers {
+    fn exactly<const N: usize>(&self, what: &str) -> Result<[f64; N]> {
+        <[f64; N]>::try_from(self.0.as_slice()).map_err(|_| {
+            anyhow::anyhow!(
+                "{what} needs {N} comma-separated numbers, got {}",
+                self.0.len()
+            )
+        })
+    }
+}
+
+/// A superformula given as `m,n1,n2,n3[,a,b]` (m may be `p/q`).
+#[derive(Clone, Debug)]
+pub struct FormulaSpec(pub SuperformulaParams);
+
+impl FromStr for FormulaSpec {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        let parts: Vec<&str> = s.split(',').map(str::trim).collect();
+        if !(parts.len() == 4 || parts.len() == 6) {
+            return Err(format!("expected m,n1,n2,n3[,a,b], got {s:?}"));
+        }
+        let m = Symmetry::parse(parts[0]).map_err(|e| e.to_string())?;
+        let num = |t: &str| {
+            t.parse::<f64>()
+                .map_err(|_| format!("{t:?} is not a number"))
+        };
+        let mut p = SuperformulaParams::new(m, num(parts[1])?, num(parts[2])?, num(parts[3])?);
+        if parts.len() == 6 {
+            p.a = num(parts[4])?;
+            p.b = num(parts[5])?;
+        }
+        Ok(FormulaSpec(p))
+    }
+}
+
+/// Where the shape sits: `p_world = R·p + t`.
+#[derive(Args, Clone, Debug, Default)]
+pub struct PoseArgs {
+    /// Translation t as x,y,z.
+    #[arg(long, value_name = "X,Y,Z", allow_hyphen_values = true)]
+    pub translate: Option<Numbers>,
+    /// Rotation as ZYX intrinsic Euler angles in degrees (R = Rz·Ry·Rx), as z,y,x.
+    #[arg(long, value_name = "Z,Y,X", allow_hyphen_values = true)]
+    pub euler_zyx: Option<Numbers>,
+}
+
+impl PoseArgs {
+    pub fn pose(&self) -> Result<Pose> {
+        let t = match &self.translate {
+            Some(n) => n.exactly::<3>("--translate")?,
+            None => [0.0; 3],
+        };
+        let [z, y, x] = match &self.euler_zyx {
+            Some(n) => n.exactly::<3>("--euler-zyx")?.map(f64::to_radians),
+            None => [0.0; 3],
+        };
+        let r = Rotation3::from_axis_angle(&nalgebra::Vector3::z_axis(), z)
+            * Rotation3::from_axis_angle(&nalgebra::Vector3::y_axis(), y)
+            * Rotation3::from_axis_angle(&nalgebra::Vector3::x_axis(), x);
+        Ok(Pose::from_parts(
+            Translation3::new(t[0], t[1], t[2]),
+            UnitQuaternion::from_rotation_matrix(&r),
+        ))
+    }
+}
+
+#[derive(Args, Clone, Debug)]
+pub struct SuperellipseArgs {
+    /// Semi-axis along x.
+    #[arg(long, default_value_t = 1.0)]
+    pub a: f64,
+    /// Semi-axis along y.
+    #[arg(long, default_value_t = 1.0)]
+    pub b: f64,
+    /// Exponent n (|x/a|^n + |y/b|^n = 1).
+    #[arg(long, default_value_t = 2.0)]
+    pub n: f64,
+    /// Separate exponent of the x term (overrides n).
+    #[arg(long)]
+    pub nx: Option<f64>,
+    /// Separate exponent of the y term (overrides n).
+    #[arg(long)]
+    pub ny: Option<f64>,
+}
+
+impl SuperellipseArgs {
+    pub fn build(&self) -> Result<Superellipse> {
+        Ok(Superellipse::with_exponents(
+            self.a,
+            self.b,
+            self.nx.unwrap_or(self.n),
+            self.ny.unwrap_or(self.n),
+        )?)
+    }
+}
+
+#[derive(Args, Clone, Debug)]
+pub struct SuperformulaArgs {
+    /// Symmetry m (integer, p/q, or a decimal); sets m1 and m2.
+    #[arg(long, default_value = "6")]
+    pub m: String,
+    /// Symmetry of the cosine term (overrides m).
+    #[arg(long)]
+    pub m1: Option<String>,
+    /// Symmetry of the sine term (overrides m).
+    #[arg(long)]
+    pub m2: Option<String>,
+    #[arg(long, default_value_t = 1.0, allow_hyphen_values = true)]
+    pub n1: f64,
+    #[arg(long, default_value_t = 7.0)]
+    pub n2: f64,
+    #[arg(long, default_value_t = 8.0)]
+    pub n3: f64,
+    #[arg(long, default_value_t = 1.0)]
+    pub a: f64,
+    #[arg(long, default_value_t = 1.0)]
+    pub b: f64,
+    /// Phase of the cosine term, radians.
+    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
+    pub alpha: f64,
+    /// Phase of the sine term, radians.
+    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
+    pub beta: f64,
+    /// Number of turns (default: the closing period; required for irrational m or spirals).
+    #[arg(long)]
+    pub turns: Option<f64>,
+    /// Multiply r by cos(k·φ) (a rhodonea; k may be p/q).
+    #[arg(long, value_name = "K", conflicts_with_all = ["archimedean", "log_spiral"])]
+    pub rhodonea: Option<String>,
+    /// Multiply r by 1 + g·φ/2π (Archimedean spiral, growth g per turn).
+    #[arg(long, value_name = "G", conflicts_with = "log_spiral")]
+    pub archimedean: Option<f64>,
+    /// Multiply r by exp(g·φ/2π) (logarithmic spiral).
+    #[arg(long, value_name = "G", allow_hyphen_values = true)]
+    pub log_spiral: Option<f64>,
+}
+
+impl SuperformulaArgs {
+    pub fn build(&self) -> Result<Superformula> {
+        let m = Symmetry::parse(&self.m)?;
+        let m1 = self
+            .m1
+            .as_deref()
+            .map(Symmetry::parse)
+            .transpose()?
+            .unwrap_or(m);
+        let m2 = self
+            .m2
+            .as_deref()
+            .map(Symmetry::parse)
+            .transpose()?
+            .unwrap_or(m);
+        let modulation = match (&self.rhodonea, self.archimedean, self.log_spiral) {
+            (Some(k), _, _) => Modulation::Rhodonea {
+                k: Symmetry::parse(k)?,
+            },
+            (_, Some(growth), _) => Modulation::Archimedean { growth },
+            (_, _, Some(growth)) => Modulation::Logarithmic { growth },
+            _ => Modulation::None,
+        };
+        let params = SuperformulaParams {
+            m1,
+            m2,
+            n1: self.n1,
+            n2: self.n2,
+            n3: self.n3,
+            a: self.a,
+            b: self.b,
+            alpha: self.alpha,
+            beta: self.beta,
+            modulation,
+            turns: self.turns,
+        };
+        Ok(Superformula::new(params)?)
+    }
+}
+
+#[derive(Args, Clone, Debug)]
+pub struct SuperellipsoidArgs {
+    /// North–south exponent ε1.
+    #[arg(long, default_value_t = 1.0)]
+    pub eps1: f64,
+    /// East–west exponent ε2.
+    #[arg(long, default_value_t = 1.0)]
+    pub eps2: f64,
+    /// Semi-axes a1,a2,a3.
+    #[arg(long, value_name = "A1,A2,A3", default_value = "1,1,1")]
+    pub scale: Numbers,
+    #[command(flatten)]
+    pub pose: PoseArgs,
+}
+
+#[derive(Args, Clone, Debug)]
+pub struct SupertoroidArgs {
+    /// Tube exponent ε1.
+    #[arg(long, default_value_t = 1.0)]
+    pub eps1: f64,
+    /// Ring exponent ε2.
+    #[arg(long, default_value_t = 1.0)]
+    pub eps2: f64,
+    /// Semi-axes a1,a2,a3.
+    #[arg(long, value_name = "A1,A2,A3", default_value = "1,1,1")]
+    pub scale: Numbers,
+    /// Ring offset a4 (> 1).
+    #[arg(long, default_value_t = 2.0)]
+    pub a4: f64,
+    #[command(flatten)]
+    pub pose: PoseArgs,
+}
+
+#[derive(Args, Clone, Debug)]
+pub struct Supershape3dArgs {
+    /// Cross-section superformula m,n1,n2,n3[,a,b].
+    #[arg(long, default_value = "6,1,7,8")]
+    pub r1: FormulaSpec,
+    /// Profile superformula m,n1,n2,n3[,a,b].
+    #[arg(long, default_value = "4,12,15,15")]
+    pub r2: FormulaSpec,
+    /// Toroidal product with this major radius.
+    #[arg(long, value_name = "R")]
+    pub torus: Option<f64>,
+    /// Twist τ: radians of cross-section rotation per radian of φ (spherical) or θ (toroidal).
+    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
+    pub twist: f64,
+    #[command(flatten)]
+    pub pose: PoseArgs,
+}
+
+#[derive(Args, Clone, Debug)]
+pub struct SweepArgs {
+    /// Cross-section at the start, m,n1,n2,n3[,a,b].
+    #[arg(long, default_value = "5,2,7,7")]
+    pub start: FormulaSpec,
+    /// Cross-section at the end (same m), default: the start.
+    #[arg(long)]
+    pub end: Option<FormulaSpec>,
+    /// Cross-section size at start and end, s0,s1.
+    #[arg(long, value_name = "S0,S1", default_value = "0.3,0.3")]
+    pub size: Numbers,
+    /// A straight path of this length along z.
+    #[arg(long, value_name = "LENGTH", conflicts_with = "helix")]
+    pub line: Option<f64>,
+    /// A helix: radius,pitch,turns[,growth per turn].
+    #[arg(
+        long,
+        value_name = "R,PITCH,TURNS[,GROWTH]",
+        default_value = "1.5,1.5,3"
+    )]
+    pub helix: Numbers,
+    #[command(flatten)]
+    pub pose: PoseArgs,
+}
+
+/// A 3D shape kind and its parameters.
+#[derive(Subcommand, Clone, Debug)]
+pub enum SolidArgs {
+    /// Barr superellipsoid (eps1, eps2, scale).
+    Superellipsoid(SuperellipsoidArgs),
+    /// Barr supertoroid (eps1, eps2, scale, a4).
+    Supertoroid(SupertoroidArgs),
+    /// Gielis 3D supershape: spherical or toroidal product of two superformulas.
+    Supershape3d(Supershape3dArgs),
+    /// A superformula cross-section swept along a line or helix.
+    Sweep(SweepArgs),
+}
+
+impl SolidArgs {
+    pub fn build(&self) -> Result<Solid> {
+        Ok(match self {
+            SolidArgs::Superellipsoid(a) => Solid::Superellipsoid(
+                Superellipsoid::new(a.eps1, a.eps2, a.scale.exactly::<3>("--scale")?)?
+                    .with_pose(a.pose.pose()?)?,
+            ),
+            SolidArgs::Supertoroid(a) => Solid::Supertoroid(
+                Supertoroid::new(a.eps1, a.eps2, a.scale.exactly::<3>("--scale")?, a.a4)?
+                    .with_pose(a.pose.pose()?)?,
+            ),
+            SolidArgs::Supershape3d(a) => {
+                let r1 = Superformula::new(a.r1.0).context("--r1")?;
+                let r2 = Superformula::new(a.r2.0).context("--r2")?;
+                let s = match a.torus {
+                    Some(radius) => Supershape3d::toroidal(r1, r2, radius)?,
+                    None => Supershape3d::spherical(r1, r2)?,
+                };
+                Solid::Supershape3d(s.with_twist(a.twist)?.with_pose(a.pose.pose()?)?)
+            }
+            SolidArgs::Sweep(a) => {
+                let start = Superformula::new(a.start.0).context("--start")?;
+                let end = match &a.end {
+                    Some(e) => Superformula::new(e.0).context("--end")?,
+                    None => start,
+                };
+                let path = match a.line {
+                    Some(length) => SweepPath::Line { length },
+                    None => {
+                        let h = &a.helix.0;
+                        if !(h.len() == 3 || h.len() == 4) {
+                            bail!("--helix needs radius,pitch,turns[,growth]");
+                        }
+                        SweepPath::Helix {
+                            radius: h[0],
+                            pitch: h[1],
+                            turns: h[2],
+                            growth: h.get(3).copied().unwrap_or(0.0),
+                        }
+                    }
+                };
+                Solid::Sweep(
+                    Sweep::new(start, end, a.size.exactly::<2>("--size")?, path)?
+                        .with_pose(a.pose.pose()?)?,
+                )
+            }
+        })
+    }
+}
+
+/// A 2D curve kind and its parameters.
+#[derive(Subcommand, Clone, Debug)]
+pub enum CurveArgs {
+    /// Lamé curve |x/a|^n + |y/b|^n = 1.
+    Superellipse(SuperellipseArgs),
+    /// Gielis superformula.
+    Superformula(SuperformulaArgs),
+}
+
+/// Any shape kind, for `measure`.
+#[derive(Subcommand, Clone, Debug)]
+pub enum ShapeArgs {
+    /// Lamé curve |x/a|^n + |y/b|^n = 1.
+    Superellipse(SuperellipseArgs),
+    /// Gielis superformula.
+    Superformula(SuperformulaArgs),
+    /// Barr superellipsoid.
+    Superellipsoid(SuperellipsoidArgs),
+    /// Barr supertoroid.
+    Supertoroid(SupertoroidArgs),
+    /// Gielis 3D supershape.
+    Supershape3d(Supershape3dArgs),
+    /// Swept superformula.
+    Sweep(SweepArgs),
+}
