@@ -287,12 +287,16 @@ pub struct SweepArgs {
 #[derive(Subcommand, Clone, Debug)]
 pub enum SolidArgs {
     /// Barr superellipsoid (eps1, eps2, scale).
+    #[command(allow_negative_numbers = true)]
     Superellipsoid(SuperellipsoidArgs),
     /// Barr supertoroid (eps1, eps2, scale, a4).
+    #[command(allow_negative_numbers = true)]
     Supertoroid(SupertoroidArgs),
     /// Gielis 3D supershape: spherical or toroidal product of two superformulas.
+    #[command(allow_negative_numbers = true)]
     Supershape3d(Supershape3dArgs),
     /// A superformula cross-section swept along a line or helix.
+    #[command(allow_negative_numbers = true)]
     Sweep(SweepArgs),
 }
 
@@ -350,8 +354,10 @@ impl SolidArgs {
 #[derive(Subcommand, Clone, Debug)]
 pub enum CurveArgs {
     /// Lamé curve |x/a|^n + |y/b|^n = 1.
+    #[command(allow_negative_numbers = true)]
     Superellipse(SuperellipseArgs),
     /// Gielis superformula.
+    #[command(allow_negative_numbers = true)]
     Superformula(SuperformulaArgs),
 }
 
@@ -359,15 +365,21 @@ pub enum CurveArgs {
 #[derive(Subcommand, Clone, Debug)]
 pub enum ShapeArgs {
     /// Lamé curve |x/a|^n + |y/b|^n = 1.
+    #[command(allow_negative_numbers = true)]
     Superellipse(SuperellipseArgs),
     /// Gielis superformula.
+    #[command(allow_negative_numbers = true)]
     Superformula(SuperformulaArgs),
     /// Barr superellipsoid.
+    #[command(allow_negative_numbers = true)]
     Superellipsoid(SuperellipsoidArgs),
     /// Barr supertoroid.
+    #[command(allow_negative_numbers = true)]
     Supertoroid(SupertoroidArgs),
     /// Gielis 3D supershape.
+    #[command(allow_negative_numbers = true)]
     Supershape3d(Supershape3dArgs),
     /// Swept superformula.
+    #[command(allow_negative_numbers = true)]
     Sweep(SweepArgs),
 }

@@ -203,6 +203,9 @@ impl TriMesh {
 
     /// Applies a rigid transform to positions and normals.
     pub fn transform(&mut self, pose: &crate::Pose) {
+        if *pose == crate::Pose::identity() {
+            return;
+        }
         for p in &mut self.positions {
             *p = pose * *p;
         }

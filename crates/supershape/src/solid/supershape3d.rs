@@ -70,7 +70,7 @@ impl Supershape3d {
     ) -> Result<Self, Error> {
         for (name, r) in [("r1", &r1), ("r2", &r2)] {
             if !r.is_single_turn() {
-                return Err(Error::invalid(name, format!("{:?}", r.params().m1), "a 3D supershape factor must close after one turn (integer m, or m = p/q with q = 1 after symmetry) and have no spiral or rhodonea factor"));
+                return Err(Error::invalid(name, r.params().m1, "a 3D supershape factor must close after one turn (integer m, or m = p/q with q = 1 after symmetry) and have no spiral or rhodonea factor"));
             }
             let (lo, hi) = extent(r);
             if !(lo > 0.0 && hi.is_finite()) {

@@ -58,7 +58,7 @@ impl Sweep {
             if !r.is_single_turn() {
                 return Err(Error::invalid(
                     "cross-section",
-                    format!("{:?}", r.params().m1),
+                    r.params().m1,
                     "must close after one turn, without spiral or rhodonea factor",
                 ));
             }
