@@ -53,7 +53,7 @@ impl Report {
 
 fn fmt(v: &Value) -> String {
     match v {
-        Value::Number(n) => n.as_f64().map_or(n.to_string(), |x| format!("{x:.15e}")),
+        Value::Number(n) => n.as_f64().map_or(n.to_string(), |x| format!("{x}")),
         Value::String(s) => s.clone(),
         other => other.to_string(),
     }
