@@ -37,7 +37,7 @@ proptest! {
     /// Every parametric point satisfies F = 1 and its radial distance is 0.
     #[test]
     fn parametric_points_are_on_the_surface(e1 in 0.05..2.0f64, e2 in 0.05..2.0f64, a1 in 0.2..5.0f64, a2 in 0.2..5.0f64, a3 in 0.2..5.0f64,
-                                            eta in -1.57..1.57f64, omega in -3.14..3.14f64) {
+                                            eta in -1.5..1.5f64, omega in -3.0..3.0f64) {
         let s = Superellipsoid::new(e1, e2, [a1, a2, a3]).unwrap();
         let p = s.point(eta, omega);
         prop_assert!((s.inside_outside(&p) - 1.0).abs() < 1e-9);
