@@ -1,6 +1,6 @@
 //! The `measure` reports: a flat list of named values (DESIGN §2 measure JSON keys).
 
-use crate::shapes::{ShapeArgs, SolidArgs};
+use crate::shapes::{CurveArgs, ShapeArgs};
 use anyhow::Result;
 use nalgebra::Matrix3;
 use serde_json::{json, Map, Value};
@@ -120,15 +120,8 @@ pub fn solid_report(solid: &Solid, tol: f64) -> Result<Report> {
 
 pub fn report(shape: &ShapeArgs, tol: f64) -> Result<Report> {
     match shape {
-        ShapeArgs::Superellipse(a) => superellipse_report(&a.build()?, tol),
-        ShapeArgs::Superformula(a) => superformula_report(&a.build()?, tol),
-        ShapeArgs::Superellipsoid(a) => {
-            solid_report(&SolidArgs::Superellipsoid(a.clone()).build()?, tol)
-        }
-        ShapeArgs::Supertoroid(a) => solid_report(&SolidArgs::Supertoroid(a.clone()).build()?, tol),
-        ShapeArgs::Supershape3d(a) => {
-            solid_report(&SolidArgs::Supershape3d(a.clone()).build()?, tol)
-        }
-        ShapeArgs::Sweep(a) => solid_report(&SolidArgs::Sweep(a.clone()).build()?, tol),
+        ShapeArgs::Curve(CurveArgs::Superellipse(a)) => superellipse_report(&a.build()?, tol),
+        ShapeArgs::Curve(CurveArgs::Superformula(a)) => superformula_report(&a.build()?, tol),
+        ShapeArgs::Solid(s) => solid_report(&s.build()?, tol),
     }
 }

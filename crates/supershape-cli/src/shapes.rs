@@ -364,22 +364,8 @@ pub enum CurveArgs {
 /// Any shape kind, for `measure`.
 #[derive(Subcommand, Clone, Debug)]
 pub enum ShapeArgs {
-    /// Lamé curve |x/a|^n + |y/b|^n = 1.
-    #[command(allow_negative_numbers = true)]
-    Superellipse(SuperellipseArgs),
-    /// Gielis superformula.
-    #[command(allow_negative_numbers = true)]
-    Superformula(SuperformulaArgs),
-    /// Barr superellipsoid.
-    #[command(allow_negative_numbers = true)]
-    Superellipsoid(SuperellipsoidArgs),
-    /// Barr supertoroid.
-    #[command(allow_negative_numbers = true)]
-    Supertoroid(SupertoroidArgs),
-    /// Gielis 3D supershape.
-    #[command(allow_negative_numbers = true)]
-    Supershape3d(Supershape3dArgs),
-    /// Swept superformula.
-    #[command(allow_negative_numbers = true)]
-    Sweep(SweepArgs),
+    #[command(flatten)]
+    Curve(CurveArgs),
+    #[command(flatten)]
+    Solid(SolidArgs),
 }
