@@ -31,6 +31,7 @@ pub mod curve;
 pub mod math;
 pub mod measure;
 pub mod mesh;
+pub mod sample;
 pub mod solid;
 
 pub use curve::{Curve2, Modulation, Superellipse, Superformula, SuperformulaParams, Symmetry};

@@ -43,76 +43,118 @@ pub fn even_parameters(
     closed: bool,
 ) -> Vec<f64> {
     let count = count.max(2);
-    let fine = (64 * count).max(8192);
-    let ts: Vec<f64> = (0..=fine)
-        .map(|i| t0 + (t1 - t0) * i as f64 / fine as f64)
-        .collect();
-    let pts: Vec<Point2<f64>> = ts.iter().map(|&t| point(t)).collect();
-    let chords: Vec<f64> = pts.windows(2).map(|w| (w[1] - w[0]).norm()).collect();
-    let length: f64 = chords.iter().sum();
-    if !(length.is_finite() && length > 0.0) {
-        return (0..count)
-            .map(|i| t0 + (t1 - t0) * i as f64 / (count - usize::from(!closed)) as f64)
+    ArcLengthTable::new(point, t0, t1, (64 * count).max(8192), closed, 3.0).parameters(count)
+}
+
+/// Cumulative (weighted) arc length of a curve on a fine uniform grid of its parameter, for
+/// placing any number of points along it by inverting the table.
+pub struct ArcLengthTable {
+    ts: Vec<f64>,
+    cumulative: Vec<f64>,
+    closed: bool,
+}
+
+impl ArcLengthTable {
+    /// Tabulates `point` at `fine + 1` parameters in [t0, t1]. Each segment counts its chord
+    /// length times (1 + min(κR, `corner_weight`)) — `corner_weight = 0` is pure arc length.
+    pub fn new(
+        point: impl Fn(f64) -> Point2<f64>,
+        t0: f64,
+        t1: f64,
+        fine: usize,
+        closed: bool,
+        corner_weight: f64,
+    ) -> Self {
+        let fine = fine.max(2);
+        let ts: Vec<f64> = (0..=fine)
+            .map(|i| t0 + (t1 - t0) * i as f64 / fine as f64)
             .collect();
-    }
-    let reference_radius = length / std::f64::consts::TAU;
-    // Turning angle at each fine vertex, split evenly between its two segments.
-    let direction = |i: usize| -> Option<Vector2<f64>> {
-        let d = pts[i + 1] - pts[i];
-        (d.norm() > 0.0).then(|| d.normalize())
-    };
-    let dirs: Vec<Option<Vector2<f64>>> = (0..fine).map(direction).collect();
-    let turn_at = |i: usize| -> f64 {
-        // vertex i between segment i-1 and i
-        let (prev, next) = if i == 0 {
-            if !closed {
-                return 0.0;
+        let pts: Vec<Point2<f64>> = ts.iter().map(|&t| point(t)).collect();
+        let chords: Vec<f64> = pts.windows(2).map(|w| (w[1] - w[0]).norm()).collect();
+        let length: f64 = chords.iter().sum();
+        let mut cumulative = Vec::with_capacity(fine + 1);
+        cumulative.push(0.0);
+        if !(length.is_finite() && length > 0.0) {
+            // Degenerate curve: fall back to uniform parameters.
+            cumulative.extend((1..=fine).map(|i| i as f64));
+            return ArcLengthTable {
+                ts,
+                cumulative,
+                closed,
+            };
+        }
+        let reference_radius = length / std::f64::consts::TAU;
+        let dirs: Vec<Option<Vector2<f64>>> = (0..fine)
+            .map(|i| (chords[i] > 0.0).then(|| (pts[i + 1] - pts[i]) / chords[i]))
+            .collect();
+        // Turning angle at vertex i, between segments i−1 and i.
+        let turn_at = |i: usize| -> f64 {
+            let (prev, next) = match i {
+                0 if closed => (dirs[fine - 1], dirs[0]),
+                0 => return 0.0,
+                i if i == fine => return 0.0,
+                i => (dirs[i - 1], dirs[i]),
+            };
+            match (prev, next) {
+                (Some(p), Some(n)) => p.perp(&n).atan2(p.dot(&n)).abs(),
+                _ => 0.0,
             }
-            (dirs[fine - 1], dirs[0])
-        } else if i == fine {
-            return 0.0;
-        } else {
-            (dirs[i - 1], dirs[i])
         };
-        match (prev, next) {
-            (Some(p), Some(n)) => p.perp(&n).atan2(p.dot(&n)).abs(),
-            _ => 0.0,
+        let turns: Vec<f64> = if corner_weight > 0.0 {
+            (0..=fine).map(turn_at).collect()
+        } else {
+            vec![0.0; fine + 1]
+        };
+        let mut acc = 0.0;
+        for i in 0..fine {
+            let chord = chords[i];
+            let turn = 0.5 * (turns[i] + turns[i + 1]);
+            let densify = if chord > 0.0 {
+                (turn * reference_radius / chord).min(corner_weight)
+            } else {
+                0.0
+            };
+            acc += chord * (1.0 + densify);
+            cumulative.push(acc);
         }
-    };
-    let turns: Vec<f64> = (0..=fine).map(turn_at).collect();
-    let mut cumulative = Vec::with_capacity(fine + 1);
-    cumulative.push(0.0);
-    let mut acc = 0.0;
-    for i in 0..fine {
-        let chord = chords[i];
-        let turn = 0.5 * (turns[i] + turns[i + 1]);
-        let densify = if chord > 0.0 {
-            (turn * reference_radius / chord).min(3.0)
-        } else {
-            0.0
-        };
-        acc += chord * (1.0 + densify);
-        cumulative.push(acc);
-    }
-    let slots = if closed { count } else { count - 1 };
-    let mut out = Vec::with_capacity(count);
-    let mut j = 0;
-    for k in 0..count {
-        let target = acc * k as f64 / slots as f64;
-        while j + 1 < fine && cumulative[j + 1] < target {
-            j += 1;
+        ArcLengthTable {
+            ts,
+            cumulative,
+            closed,
         }
-        let span = cumulative[j + 1] - cumulative[j];
-        let frac = if span > 0.0 {
-            ((target - cumulative[j]) / span).clamp(0.0, 1.0)
-        } else {
-            0.0
-        };
-        out.push(ts[j] + frac * (ts[j + 1] - ts[j]));
     }
-    if !closed {
-        out[count - 1] = t1;
+
+    /// Total (weighted) length.
+    pub fn length(&self) -> f64 {
+        *self.cumulative.last().expect("at least two entries")
     }
-    out[0] = t0;
-    out
+
+    /// `count` parameters at equal (weighted) length: for a closed curve starting at t0 with
+    /// the end implied, for an open one including both ends.
+    pub fn parameters(&self, count: usize) -> Vec<f64> {
+        let count = count.max(if self.closed { 1 } else { 2 });
+        let slots = if self.closed { count } else { count - 1 };
+        let total = self.length();
+        let fine = self.ts.len() - 1;
+        let mut out = Vec::with_capacity(count);
+        let mut j = 0;
+        for k in 0..count {
+            let target = total * k as f64 / slots as f64;
+            while j + 1 < fine && self.cumulative[j + 1] < target {
+                j += 1;
+            }
+            let span = self.cumulative[j + 1] - self.cumulative[j];
+            let frac = if span > 0.0 {
+                ((target - self.cumulative[j]) / span).clamp(0.0, 1.0)
+            } else {
+                0.0
+            };
+            out.push(self.ts[j] + frac * (self.ts[j + 1] - self.ts[j]));
+        }
+        out[0] = self.ts[0];
+        if !self.closed {
+            out[count - 1] = self.ts[fine];
+        }
+        out
+    }
 }
