@@ -28,6 +28,7 @@
 //! ```
 
 pub mod curve;
+pub mod fit;
 pub mod math;
 pub mod measure;
 pub mod mesh;
@@ -56,6 +57,9 @@ pub enum Error {
     /// A root finder failed.
     #[error("root finding failed: {0}")]
     Root(String),
+    /// Input data (a point cloud) that cannot be used.
+    #[error("invalid input: {0}")]
+    InvalidInput(String),
     /// A mesh could not be built as asked.
     #[error("meshing failed: {0}")]
     Mesh(String),

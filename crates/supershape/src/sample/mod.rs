@@ -1,11 +1,13 @@
 //! Points on surfaces: equal-distance sampling of superellipsoids, area-uniform random sampling
 //! of superellipsoids and triangle meshes, and uniformly random rotations.
 
+pub mod synth;
+
 use crate::curve::{ArcLengthTable, Superellipse};
 use crate::mesh::{MeshOptions, TriMesh};
 use crate::solid::Superellipsoid;
 use crate::Error;
-use nalgebra::{Point3, Rotation3, UnitQuaternion, Vector3};
+use nalgebra::{Point3, Rotation3, UnitQuaternion};
 use rand::{Rng, RngExt};
 
 /// Points on a superellipsoid about `spacing` apart (world frame), every one with F = 1 to
@@ -127,14 +129,6 @@ pub fn random_rotation(rng: &mut impl Rng) -> Rotation3<f64> {
         b * (tau * u3).sin(),
     );
     UnitQuaternion::from_quaternion(q).to_rotation_matrix()
-}
-
-/// A uniformly random unit vector.
-pub fn random_direction(rng: &mut impl Rng) -> Vector3<f64> {
-    let z: f64 = rng.random_range(-1.0..1.0);
-    let phi: f64 = rng.random_range(0.0..std::f64::consts::TAU);
-    let r = (1.0 - z * z).sqrt();
-    Vector3::new(r * phi.cos(), r * phi.sin(), z)
 }
 
 #[cfg(test)]

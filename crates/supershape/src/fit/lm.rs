@@ -1,0 +1,116 @@
+//! A bounded, weighted Levenberg–Marquardt for the 11 superquadric parameters.
+//!
+//! Written here rather than taken from the `levenberg-marquardt` crate because that crate has
+//! no bounds (ε and the semi-axes must stay in range, which here is a projection of each step)
+//! and no per-point weights (EMS weights every residual by its inlier posterior), and because
+//! it stores the N×11 Jacobian: here JᵀWJ and JᵀWr are accumulated point by point in one pass
+//! that also yields the residuals, so a trial step costs exactly one sweep over the cloud.
+//! Damping follows Marquardt (1963): (JᵀWJ + λ·diag(JᵀWJ))Δ = −JᵀWr, λ ÷ 3 on success, × 4 on
+//! failure.
+
+use super::model::{Bounds, Model, Row, N_PARAMS};
+use nalgebra::{Point3, SMatrix, SVector};
+
+type Matrix = SMatrix<f64, N_PARAMS, N_PARAMS>;
+type Vector = SVector<f64, N_PARAMS>;
+
+/// The normal equations at one model.
+struct Normal {
+    cost: f64,
+    jtj: Matrix,
+    jtr: Vector,
+}
+
+fn accumulate(
+    model: &Model,
+    points: &[Point3<f64>],
+    weights: Option<&[f64]>,
+    residual: fn(&Model, &Point3<f64>) -> Row,
+) -> Normal {
+    let mut jtj = Matrix::zeros();
+    let mut jtr = Vector::zeros();
+    let mut cost = 0.0;
+    for (i, p) in points.iter().enumerate() {
+        let w = weights.map_or(1.0, |w| w[i]);
+        if w <= 1e-12 {
+            continue;
+        }
+        let (r, g) = residual(model, p);
+        if !r.is_finite() || g.iter().any(|v| !v.is_finite()) {
+            continue;
+        }
+        let j = Vector::from_column_slice(&g);
+        cost += w * r * r;
+        jtr += j * (w * r);
+        // Rank-one update of the upper triangle; mirrored once at the end.
+        for a in 0..N_PARAMS {
+            let wa = w * j[a];
+            for b in a..N_PARAMS {
+                jtj[(a, b)] += wa * j[b];
+            }
+        }
+    }
+    for a in 0..N_PARAMS {
+        for b in 0..a {
+            jtj[(a, b)] = jtj[(b, a)];
+        }
+    }
+    Normal { cost, jtj, jtr }
+}
+
+/// Result of a minimisation.
+pub(crate) struct Minimum {
+    pub model: Model,
+    pub cost: f64,
+    pub evaluations: usize,
+}
+
+/// Minimises Σ wᵢ rᵢ² from `start` for at most `max_iterations` accepted or rejected steps,
+/// stopping when a step lowers the cost by less than `rel_tol` of it.
+pub(crate) fn minimise(
+    start: Model,
+    points: &[Point3<f64>],
+    weights: Option<&[f64]>,
+    residual: fn(&Model, &Point3<f64>) -> Row,
+    bounds: &Bounds,
+    max_iterations: usize,
+    rel_tol: f64,
+) -> Minimum {
+    let mut model = start;
+    let mut normal = accumulate(&model, points, weights, residual);
+    let mut evaluations = 1;
+    let mut lambda = 1e-3;
+    for _ in 0..max_iterations {
+        let mut damped = normal.jtj;
+        for k in 0..N_PARAMS {
+            damped[(k, k)] += lambda * normal.jtj[(k, k)].max(1e-12) + 1e-15;
+        }
+        let Some(chol) = damped.cholesky() else {
+            lambda *= 4.0;
+            continue;
+        };
+        let step = -chol.solve(&normal.jtr);
+        let candidate = model.stepped(&step.into(), bounds);
+        let trial = accumulate(&candidate, points, weights, residual);
+        evaluations += 1;
+        if trial.cost.is_finite() && trial.cost < normal.cost {
+            let gain = (normal.cost - trial.cost) / normal.cost.max(f64::MIN_POSITIVE);
+            model = candidate;
+            normal = trial;
+            lambda = (lambda / 3.0).max(1e-9);
+            if gain < rel_tol {
+                break;
+            }
+        } else {
+            lambda *= 4.0;
+            if lambda > 1e8 {
+                break;
+            }
+        }
+    }
+    Minimum {
+        model,
+        cost: normal.cost,
+        evaluations,
+    }
+}

@@ -1,0 +1,241 @@
+//! Recovery of one superquadric from a point cloud: Solina–Bajcsy least squares, radial-distance
+//! least squares, and the probabilistic EMS method (Liu et al., CVPR 2022).
+//!
+//! Every method works on a normalised copy of the cloud — centred on its centroid and scaled to
+//! unit RMS radius — so defaults mean the same at any units, and maps the result back; the fit
+//! of a cloud scaled by k or moved rigidly is the fit of the original scaled or moved likewise.
+
+mod ems;
+mod lm;
+pub mod metrics;
+mod model;
+
+use crate::solid::Superellipsoid;
+use crate::{Error, Pose};
+use model::{Bounds, Model};
+use nalgebra::{Matrix3, Point3, Rotation3, SymmetricEigen, UnitQuaternion, Vector3};
+
+/// Which objective to minimise.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum FitMethod {
+    /// EMS: a Gaussian–uniform mixture on the radial distance, fitted by EM with weighted
+    /// Levenberg–Marquardt M-steps and switching between similar parameter sets.
+    Ems,
+    /// Least squares on the radial (Euclidean along the ray) distance.
+    Radial,
+    /// Solina & Bajcsy (1990): least squares on √(a1a2a3)(F^ε1 − 1).
+    Lsq,
+}
+
+impl std::str::FromStr for FitMethod {
+    type Err = Error;
+    fn from_str(s: &str) -> Result<Self, Error> {
+        match s {
+            "ems" => Ok(FitMethod::Ems),
+            "radial" => Ok(FitMethod::Radial),
+            "lsq" => Ok(FitMethod::Lsq),
+            _ => Err(Error::invalid("method", s, "expected ems, radial or lsq")),
+        }
+    }
+}
+
+impl FitMethod {
+    /// The name used in the fit JSON.
+    pub fn name(&self) -> &'static str {
+        match self {
+            FitMethod::Ems => "ems",
+            FitMethod::Radial => "radial",
+            FitMethod::Lsq => "lsq",
+        }
+    }
+}
+
+/// Options of [`fit`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FitOptions {
+    /// The objective.
+    pub method: FitMethod,
+    /// EMS: the prior probability that a point is an outlier. `None` estimates it from the data
+    /// (the EM update of the mixture weight), which is what makes 50 % outliers work.
+    pub outlier_ratio: Option<f64>,
+    /// Bounds on ε1, ε2.
+    pub eps_bounds: [f64; 2],
+}
+
+impl Default for FitOptions {
+    fn default() -> Self {
+        FitOptions {
+            method: FitMethod::Ems,
+            outlier_ratio: None,
+            eps_bounds: [0.004, 2.0],
+        }
+    }
+}
+
+/// A recovered superquadric.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Fit {
+    /// The superquadric, world frame.
+    pub superellipsoid: Superellipsoid,
+    /// Per input point, the posterior probability that it is an inlier (1 for the
+    /// least-squares methods).
+    pub inlier_posteriors: Vec<f64>,
+    /// Share of points with inlier posterior > 1/2.
+    pub inlier_ratio: f64,
+    /// RMS radial distance of the inliers (posterior > 1/2), world units.
+    pub residual: f64,
+    /// Passes over the cloud (residual and Jacobian evaluations).
+    pub evaluations: usize,
+}
+
+/// The normalisation applied before fitting: q = (p − centre)/scale.
+#[derive(Clone, Copy, Debug)]
+struct Frame {
+    centre: Vector3<f64>,
+    scale: f64,
+}
+
+/// Checks the cloud and returns its normalised copy with the frame and principal axes.
+fn normalise(
+    points: &[Point3<f64>],
+) -> Result<(Vec<Point3<f64>>, Frame, SymmetricEigen<f64, nalgebra::U3>), Error> {
+    const MIN_POINTS: usize = 10;
+    if points.len() < MIN_POINTS {
+        return Err(Error::InvalidInput(format!(
+            "{} points; a fit needs at least {MIN_POINTS}",
+            points.len()
+        )));
+    }
+    if let Some((i, p)) = points
+        .iter()
+        .enumerate()
+        .find(|(_, p)| !p.coords.iter().all(|c| c.is_finite()))
+    {
+        return Err(Error::InvalidInput(format!("point {i} is not finite: {p}")));
+    }
+    let n = points.len() as f64;
+    let centre = points
+        .iter()
+        .fold(Vector3::zeros(), |acc, p| acc + p.coords)
+        / n;
+    let mut cov = Matrix3::zeros();
+    for p in points {
+        let d = p.coords - centre;
+        cov += d * d.transpose();
+    }
+    cov /= n;
+    let scale = cov.trace().sqrt();
+    if !(scale > 1e-300 && scale.is_finite()) {
+        return Err(Error::InvalidInput("all points are identical".into()));
+    }
+    let eigen = SymmetricEigen::new(cov / (scale * scale));
+    let mut sorted = eigen.eigenvalues.as_slice().to_vec();
+    sorted.sort_by(f64::total_cmp);
+    if sorted[1] < 1e-12 * sorted[2] {
+        return Err(Error::InvalidInput("the points are collinear".into()));
+    }
+    let normalised = points
+        .iter()
+        .map(|p| Point3::from((p.coords - centre) / scale))
+        .collect();
+    Ok((normalised, Frame { centre, scale }, eigen))
+}
+
+/// Initial model from the principal axes: semi-axis √(3λ) along each eigenvector (the
+/// variance of a uniform distribution on [−a, a]), ε = (1, 1), centred on the centroid.
+fn initial_model(eigen: &SymmetricEigen<f64, nalgebra::U3>) -> Model {
+    let mut axes = eigen.eigenvectors;
+    if axes.determinant() < 0.0 {
+        axes.column_mut(2).neg_mut();
+    }
+    let rotation = Rotation3::from_matrix_unchecked(axes);
+    let scale = [0, 1, 2].map(|k| (3.0 * eigen.eigenvalues[k].max(0.0)).sqrt().max(0.05));
+    Model {
+        eps: [1.0, 1.0],
+        scale,
+        rotation,
+        translation: Vector3::zeros(),
+    }
+}
+
+fn bounds(options: &FitOptions) -> Bounds {
+    Bounds {
+        eps: options.eps_bounds,
+        scale: [1e-3, 20.0],
+    }
+}
+
+/// Fits one superquadric to `points` (world frame) by `options.method`.
+///
+/// Errors on fewer than 10 points, non-finite coordinates, identical or collinear points.
+/// Deterministic: the same input gives the same output bits.
+pub fn fit(points: &[Point3<f64>], options: &FitOptions) -> Result<Fit, Error> {
+    let [lo, hi] = options.eps_bounds;
+    if !(lo > 0.0 && lo < hi && hi <= crate::solid::MAX_EPS) {
+        return Err(Error::invalid(
+            "eps_bounds",
+            format!("[{lo}, {hi}]"),
+            "need 0 < lower < upper ≤ 4",
+        ));
+    }
+    if let Some(w) = options.outlier_ratio {
+        crate::check_range("outlier_ratio", w, 0.0, 0.99, false)?;
+    }
+    let (cloud, frame, eigen) = normalise(points)?;
+    let start = initial_model(&eigen);
+    let bounds = bounds(options);
+    let (model, posteriors, evaluations) = match options.method {
+        FitMethod::Ems => ems::ems(&cloud, start, options.outlier_ratio, &bounds),
+        FitMethod::Radial => least_squares(&cloud, start, Model::radial, &bounds),
+        FitMethod::Lsq => least_squares(&cloud, start, Model::implicit, &bounds),
+    };
+    let world = Superellipsoid::new(
+        model.eps[0].clamp(crate::solid::MIN_EPS, crate::solid::MAX_EPS),
+        model.eps[1].clamp(crate::solid::MIN_EPS, crate::solid::MAX_EPS),
+        model.scale.map(|a| a * frame.scale),
+    )?
+    .with_pose(Pose::from_parts(
+        (model.translation * frame.scale + frame.centre).into(),
+        UnitQuaternion::from_rotation_matrix(&model.rotation),
+    ))?;
+    let inliers: Vec<usize> = (0..cloud.len()).filter(|&i| posteriors[i] > 0.5).collect();
+    let residual = if inliers.is_empty() {
+        0.0
+    } else {
+        (inliers
+            .iter()
+            .map(|&i| model.radial_distance(&cloud[i]).powi(2))
+            .sum::<f64>()
+            / inliers.len() as f64)
+            .sqrt()
+            * frame.scale
+    };
+    Ok(Fit {
+        superellipsoid: world,
+        inlier_ratio: inliers.len() as f64 / cloud.len() as f64,
+        inlier_posteriors: posteriors,
+        residual,
+        evaluations,
+    })
+}
+
+/// Plain least squares from the start and from its "similar" alternatives; the lowest cost wins.
+fn least_squares(
+    cloud: &[Point3<f64>],
+    start: Model,
+    residual: fn(&Model, &Point3<f64>) -> model::Row,
+    bounds: &Bounds,
+) -> (Model, Vec<f64>, usize) {
+    let mut evaluations = 0;
+    let mut best: Option<lm::Minimum> = None;
+    for candidate in ems::axis_orders(&start) {
+        let m = lm::minimise(candidate, cloud, None, residual, bounds, 60, 1e-10);
+        evaluations += m.evaluations;
+        if best.as_ref().is_none_or(|b| m.cost < b.cost) {
+            best = Some(m);
+        }
+    }
+    let best = best.expect("at least one candidate");
+    (best.model, vec![1.0; cloud.len()], evaluations)
+}

@@ -1,0 +1,196 @@
+//! Ground-truth synthetic point clouds for recovery benchmarks: random superquadrics sampled
+//! with noise, outliers and partial views, by named recipe.
+
+use super::{random_rotation, random_surface_samples};
+use crate::solid::Superellipsoid;
+use crate::{Error, Pose};
+use nalgebra::{Point3, Translation3, UnitQuaternion, Vector3};
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use rand_distr::{Distribution, Normal};
+
+/// A named recipe.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SynthSet {
+    /// Surface points only.
+    Clean,
+    /// Gaussian noise σ = 2 % of the mean semi-axis.
+    Noise,
+    /// Gaussian noise σ = 5 % of the mean semi-axis.
+    Noise5,
+    /// 20 % of the cloud uniform outliers in the bounding box enlarged 1.5×.
+    Outlier20,
+    /// 50 % of the cloud uniform outliers.
+    Outlier50,
+    /// A contiguous patch of 60 % of the surface points (the nearest to a random surface point).
+    Partial60,
+    /// A contiguous 30 % patch.
+    Partial30,
+    /// The EMS authors' demo recipe: ε ∈ [0.004, 2], semi-axes in [0.5, 2.5], a 60 % patch,
+    /// uniform noise ±5 % of a1, and Gaussian outliers N(t, 2I) numbering 40 % of the points.
+    Demo,
+}
+
+impl SynthSet {
+    /// Every recipe, in report order.
+    pub const ALL: [SynthSet; 8] = [
+        SynthSet::Clean,
+        SynthSet::Noise,
+        SynthSet::Noise5,
+        SynthSet::Outlier20,
+        SynthSet::Outlier50,
+        SynthSet::Partial60,
+        SynthSet::Partial30,
+        SynthSet::Demo,
+    ];
+
+    /// The recipe's name (`clean`, `noise`, …).
+    pub fn name(&self) -> &'static str {
+        match self {
+            SynthSet::Clean => "clean",
+            SynthSet::Noise => "noise",
+            SynthSet::Noise5 => "noise5",
+            SynthSet::Outlier20 => "outlier20",
+            SynthSet::Outlier50 => "outlier50",
+            SynthSet::Partial60 => "partial60",
+            SynthSet::Partial30 => "partial30",
+            SynthSet::Demo => "demo",
+        }
+    }
+
+    /// The recipe of a name.
+    pub fn from_name(name: &str) -> Result<Self, Error> {
+        SynthSet::ALL
+            .into_iter()
+            .find(|s| s.name() == name)
+            .ok_or_else(|| {
+                Error::invalid(
+                    "set",
+                    name,
+                    format!(
+                        "expected one of {}",
+                        SynthSet::ALL.map(|s| s.name()).join(", ")
+                    ),
+                )
+            })
+    }
+}
+
+/// A synthetic cloud with its ground truth.
+#[derive(Clone, Debug)]
+pub struct SynthCloud {
+    /// The superquadric the surface points were drawn from.
+    pub truth: Superellipsoid,
+    /// The cloud: surface points (noisy) then outliers, shuffled.
+    pub points: Vec<Point3<f64>>,
+    /// Per point, whether it is an outlier.
+    pub is_outlier: Vec<bool>,
+}
+
+/// Draws cloud number `index` of a set from `seed` (deterministic), with `surface_points`
+/// points on the visible surface before outliers are added.
+pub fn synthesize(
+    set: SynthSet,
+    seed: u64,
+    index: u64,
+    surface_points: usize,
+) -> Result<SynthCloud, Error> {
+    if surface_points < 10 {
+        return Err(Error::invalid("points", surface_points, "need at least 10"));
+    }
+    let mut rng = ChaCha8Rng::seed_from_u64(
+        seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) ^ index.wrapping_add(set as u64 * 1_000_003),
+    );
+    let (eps_range, axis_range) = if set == SynthSet::Demo {
+        ((0.004, 2.0), (0.5, 2.5))
+    } else {
+        ((0.1, 1.9), (0.5, 3.0))
+    };
+    let eps = [
+        rng.random_range(eps_range.0..eps_range.1),
+        rng.random_range(eps_range.0..eps_range.1),
+    ];
+    let scale = [0; 3].map(|_| rng.random_range(axis_range.0..axis_range.1));
+    let rotation = UnitQuaternion::from_rotation_matrix(&random_rotation(&mut rng));
+    let t = Vector3::from_fn(|_, _| rng.random_range(-1.0..1.0));
+    let truth = Superellipsoid::new(eps[0], eps[1], scale)?
+        .with_pose(Pose::from_parts(Translation3::from(t), rotation))?;
+    let mean_axis = scale.iter().sum::<f64>() / 3.0;
+
+    let patch = match set {
+        SynthSet::Partial60 | SynthSet::Demo => Some(0.6),
+        SynthSet::Partial30 => Some(0.3),
+        _ => None,
+    };
+    let drawn = patch.map_or(surface_points, |share| {
+        (surface_points as f64 / share).round() as usize
+    });
+    let mut surface = random_surface_samples(&truth, drawn, &mut rng)?;
+    if patch.is_some() {
+        // The surface_points nearest to a random surface point: a contiguous view.
+        let centre = surface[rng.random_range(0..surface.len())];
+        surface.sort_by(|a, b| {
+            (a - centre)
+                .norm_squared()
+                .total_cmp(&(b - centre).norm_squared())
+        });
+        surface.truncate(surface_points);
+    }
+    match set {
+        SynthSet::Noise | SynthSet::Noise5 => {
+            let sigma = if set == SynthSet::Noise { 0.02 } else { 0.05 } * mean_axis;
+            let normal = Normal::new(0.0, sigma).expect("σ > 0");
+            for p in &mut surface {
+                *p += Vector3::from_fn(|_, _| normal.sample(&mut rng));
+            }
+        }
+        SynthSet::Demo => {
+            let half = 0.05 * scale[0];
+            for p in &mut surface {
+                *p += Vector3::from_fn(|_, _| rng.random_range(-half..half));
+            }
+        }
+        _ => {}
+    }
+    let mut outliers = Vec::new();
+    match set {
+        SynthSet::Outlier20 | SynthSet::Outlier50 => {
+            let share = if set == SynthSet::Outlier20 { 0.2 } else { 0.5 };
+            let count = (surface.len() as f64 * share / (1.0 - share)).round() as usize;
+            let (lo, hi) = surface
+                .iter()
+                .fold((surface[0], surface[0]), |(lo, hi), p| {
+                    (lo.inf(p), hi.sup(p))
+                });
+            let (centre, half) = (nalgebra::center(&lo, &hi), (hi - lo) * 0.75);
+            for _ in 0..count {
+                outliers
+                    .push(centre + Vector3::from_fn(|k, _| rng.random_range(-half[k]..=half[k])));
+            }
+        }
+        SynthSet::Demo => {
+            let normal = Normal::new(0.0, 2f64.sqrt()).expect("σ > 0");
+            let count = (surface.len() as f64 * 0.4).round() as usize;
+            for _ in 0..count {
+                outliers.push(Point3::from(
+                    t + Vector3::from_fn(|_, _| normal.sample(&mut rng)),
+                ));
+            }
+        }
+        _ => {}
+    }
+    let mut tagged: Vec<(Point3<f64>, bool)> = surface
+        .into_iter()
+        .map(|p| (p, false))
+        .chain(outliers.into_iter().map(|p| (p, true)))
+        .collect();
+    // Fisher–Yates with the seeded generator: outliers are not all at the end.
+    for i in (1..tagged.len()).rev() {
+        tagged.swap(i, rng.random_range(0..=i));
+    }
+    Ok(SynthCloud {
+        truth,
+        points: tagged.iter().map(|t| t.0).collect(),
+        is_outlier: tagged.iter().map(|t| t.1).collect(),
+    })
+}
