@@ -46,6 +46,13 @@ fn inside_outside(c: &mut Criterion) {
     group.bench_function("superellipsoid_gradient_100k_points", |b| {
         b.iter(|| pts.iter().map(|p| s.gradient(black_box(p)).x).sum::<f64>())
     });
+    group.bench_function("radial_residual_and_jacobian_100k_points", |b| {
+        b.iter(|| {
+            pts.iter()
+                .map(|p| supershape::fit::radial_residual(&s, black_box(p)).1[3])
+                .sum::<f64>()
+        })
+    });
     group.finish();
 }
 

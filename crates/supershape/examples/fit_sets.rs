@@ -12,7 +12,8 @@ fn main() {
         if only.as_deref().is_some_and(|o| o != set.name()) {
             continue;
         }
-        let (mut ious, mut times, mut good) = (vec![], vec![], 0);
+        let (mut ious, mut times, mut good, mut evals): (Vec<f64>, Vec<f64>, usize, Vec<usize>) =
+            (vec![], vec![], 0, vec![]);
         for i in 0..20 {
             let c = synthesize(set, 1, i, 1000).unwrap();
             let t = std::time::Instant::now();
@@ -41,14 +42,17 @@ fn main() {
             }
             ious.push(iou);
             times.push(dt);
+            evals.push(f.evaluations);
         }
         ious.sort_by(f64::total_cmp);
         times.sort_by(f64::total_cmp);
+        evals.sort();
         println!(
-            "{:<10} IoU>0.9 {good:>2}/20  median IoU {:.4}  median ms/1k {:.2}",
+            "{:<10} IoU>0.9 {good:>2}/20  median IoU {:.4}  median ms/1k {:.2}  passes {}",
             set.name(),
             ious[10],
-            times[10]
+            times[10],
+            evals[10]
         );
     }
 }

@@ -12,14 +12,12 @@
 //! with the highest likelihood is kept; this escapes the local minima of the axis-order and
 //! squareness ambiguities.
 
-use super::lm::minimise;
+use super::lm::Normal;
 use super::model::{Bounds, Model};
 use nalgebra::{Point3, Rotation3, Vector3};
 
 const MAX_EM_ITERATIONS: usize = 40;
-const CANDIDATE_EM_ITERATIONS: usize = 12;
 const MAX_SWITCHES: usize = 3;
-const LM_ITERATIONS_PER_M_STEP: usize = 3;
 
 /// EM state.
 #[derive(Clone, Copy, Debug)]
@@ -41,68 +39,109 @@ struct Mixture<'a> {
 }
 
 impl Mixture<'_> {
-    /// Posteriors and the negative log-likelihood at `state`.
-    fn e_step(&mut self, state: &State, z: &mut Vec<f64>, d2: &mut Vec<f64>) -> f64 {
+    /// Inlier posterior and mixture density of a point at squared distance `d_sq`.
+    #[inline]
+    fn posterior(state: &State, norm: f64, outlier: f64, d_sq: f64) -> (f64, f64) {
+        let inlier = (1.0 - state.w) * norm * (-0.5 * d_sq / state.sigma2).exp();
+        let total = inlier + outlier;
+        (if total > 0.0 { inlier / total } else { 0.0 }, total)
+    }
+
+    /// The Gaussian's normalisation (2πσ²)^(−3/2).
+    fn gaussian_norm(state: &State) -> f64 {
+        (std::f64::consts::TAU * state.sigma2).powf(-1.5)
+    }
+
+    /// Posteriors and the negative log-likelihood at `state` (distances only).
+    fn e_step(&mut self, state: &State, z: &mut Vec<f64>) -> f64 {
         self.evaluations += 1;
         z.clear();
-        d2.clear();
-        let norm = (std::f64::consts::TAU * state.sigma2).powf(-1.5);
+        let norm = Self::gaussian_norm(state);
         let outlier = state.w * self.p0;
         let mut nll = 0.0;
         for p in self.cloud {
             let d = state.model.radial_distance(p);
-            let d_sq = if d.is_finite() { d * d } else { f64::INFINITY };
-            let inlier = (1.0 - state.w) * norm * (-0.5 * d_sq / state.sigma2).exp();
-            let total = inlier + outlier;
-            z.push(if total > 0.0 { inlier / total } else { 0.0 });
-            d2.push(d_sq);
+            let (zi, total) = Self::posterior(
+                state,
+                norm,
+                outlier,
+                if d.is_finite() { d * d } else { f64::INFINITY },
+            );
+            z.push(zi);
             nll -= total.max(f64::MIN_POSITIVE).ln();
         }
         nll
     }
 
-    /// Runs EM from `state` for at most `iterations` rounds.
+    /// Runs EM from `state` for at most `iterations` rounds. Each round makes one pass that
+    /// computes the residuals, the posteriors (E) and the weighted normal equations together,
+    /// updates σ² and w, and takes one damped Gauss–Newton step on Σ zᵢdᵢ² (M), checked by a
+    /// distance-only pass and retried with more damping if it does not lower the cost.
     fn run(&mut self, mut state: State, iterations: usize) -> State {
-        let (mut z, mut d2) = (
-            Vec::with_capacity(self.cloud.len()),
-            Vec::with_capacity(self.cloud.len()),
-        );
-        state.nll = self.e_step(&state, &mut z, &mut d2);
+        let mut z = Vec::with_capacity(self.cloud.len());
+        let mut lambda = 1e-3;
+        state.nll = f64::INFINITY;
         for _ in 0..iterations {
-            let m = minimise(
-                state.model,
-                self.cloud,
-                Some(&z),
-                Model::radial,
-                self.bounds,
-                LM_ITERATIONS_PER_M_STEP,
-                1e-6,
-            );
-            self.evaluations += m.evaluations;
-            let moved = change(&state.model, &m.model);
-            state.model = m.model;
-            // σ² and w from the posteriors at the new model.
-            let zsum: f64 = z.iter().sum();
-            let weighted: f64 = z
-                .iter()
-                .zip(&d2)
-                .map(|(zi, di)| if zi > &0.0 { zi * di } else { 0.0 })
-                .sum();
-            let sigma2 = if zsum > 0.0 {
-                (m.cost.min(weighted)) / (3.0 * zsum)
-            } else {
-                state.sigma2
-            };
-            state.sigma2 = sigma2.max(1e-10);
+            self.evaluations += 1;
+            let norm = Self::gaussian_norm(&state);
+            let outlier = state.w * self.p0;
+            let mut normal = Normal::zero();
+            let (mut nll, mut zsum, mut zd2) = (0.0, 0.0, 0.0);
+            z.clear();
+            for p in self.cloud {
+                let (d, g) = state.model.radial(p);
+                let d_sq = if d.is_finite() { d * d } else { f64::INFINITY };
+                let (zi, total) = Self::posterior(&state, norm, outlier, d_sq);
+                z.push(zi);
+                nll -= total.max(f64::MIN_POSITIVE).ln();
+                if zi > 1e-12 && d.is_finite() && g.iter().all(|v| v.is_finite()) {
+                    zsum += zi;
+                    zd2 += zi * d_sq;
+                    normal.add(zi, d, &g);
+                }
+            }
+            normal.mirror();
+            let previous = state.nll;
+            state.nll = nll;
+            if (previous - nll).abs() <= 1e-6 * nll.abs().max(1.0) {
+                break;
+            }
+            if zsum > 0.0 {
+                state.sigma2 = (zd2 / (3.0 * zsum)).max(1e-10);
+            }
             if self.fixed_w.is_none() {
                 state.w = (1.0 - zsum / self.cloud.len() as f64).clamp(1e-3, 0.95);
             }
-            let previous = state.nll;
-            state.nll = self.e_step(&state, &mut z, &mut d2);
-            if moved < 1e-5 && (previous - state.nll).abs() <= 1e-7 * previous.abs().max(1.0) {
+            // M: one accepted damped step (at most four tries).
+            let mut moved = 0.0;
+            for _ in 0..4 {
+                let Some(step) = normal.step(lambda) else {
+                    lambda *= 4.0;
+                    continue;
+                };
+                let candidate = state.model.stepped(&step, self.bounds);
+                self.evaluations += 1;
+                let cost: f64 = self
+                    .cloud
+                    .iter()
+                    .zip(&z)
+                    .filter(|(_, &zi)| zi > 1e-12)
+                    .map(|(p, zi)| zi * candidate.radial_distance(p).powi(2))
+                    .sum();
+                if cost.is_finite() && cost < normal.cost {
+                    moved = change(&state.model, &candidate);
+                    state.model = candidate;
+                    lambda = (lambda / 3.0).max(1e-9);
+                    break;
+                }
+                lambda *= 4.0;
+            }
+            if moved < 1e-5 && lambda > 1e6 {
                 break;
             }
         }
+        // The likelihood of the final model (the loop's last one may predate the last step).
+        state.nll = self.e_step(&state, &mut z);
         state
     }
 }
@@ -173,7 +212,15 @@ fn similar(m: &Model, bounds: &Bounds) -> Vec<Model> {
     out
 }
 
+/// Points used for the coarse search over starts and switching candidates.
+const COARSE_POINTS: usize = 200;
+const COARSE_EM_ITERATIONS: usize = 10;
+
 /// EMS from `start`. Returns the model, the inlier posteriors and the number of passes.
+///
+/// The search is coarse-to-fine: every start (three axis orders × two sizes, since outliers
+/// inflate the principal-axis extents) and every switching candidate is first refined by a few
+/// EM rounds on a regular subsample of the cloud; only the likeliest is refined on all points.
 pub(crate) fn ems(
     cloud: &[Point3<f64>],
     start: Model,
@@ -184,44 +231,71 @@ pub(crate) fn ems(
         .iter()
         .fold((cloud[0], cloud[0]), |(lo, hi), p| (lo.inf(p), hi.sup(p)));
     let extent = hi - lo;
-    let volume = extent.x.max(1e-3) * extent.y.max(1e-3) * extent.z.max(1e-3);
-    let mut mixture = Mixture {
-        cloud,
-        p0: 1.0 / volume,
+    let p0 = 1.0 / (extent.x.max(1e-3) * extent.y.max(1e-3) * extent.z.max(1e-3));
+    let stride = cloud.len().div_ceil(COARSE_POINTS);
+    let coarse_cloud: Vec<Point3<f64>> = cloud.iter().step_by(stride).copied().collect();
+    let mut coarse = Mixture {
+        cloud: &coarse_cloud,
+        p0,
         fixed_w: outlier_ratio,
         bounds,
         evaluations: 0,
     };
-    let initial_d2 = cloud
-        .iter()
-        .map(|p| start.radial_distance(p).powi(2))
-        .sum::<f64>()
-        / cloud.len() as f64;
-    let seed = State {
-        model: start,
-        sigma2: (initial_d2 / 3.0).max(1e-4),
-        w: outlier_ratio.unwrap_or(0.2),
-        nll: f64::INFINITY,
+    let mut fine = Mixture {
+        cloud,
+        p0,
+        fixed_w: outlier_ratio,
+        bounds,
+        evaluations: 0,
     };
-    // Start from each axis order; keep the likeliest.
-    let mut best = axis_orders(&start)
-        .into_iter()
-        .map(|m| mixture.run(State { model: m, ..seed }, MAX_EM_ITERATIONS))
+    let seed_state = |m: Model| {
+        // A robust initial σ²: the median squared radial distance, not the mean, which
+        // outliers dominate.
+        let mut d2: Vec<f64> = coarse_cloud
+            .iter()
+            .map(|p| m.radial_distance(p).powi(2))
+            .collect();
+        d2.sort_by(f64::total_cmp);
+        State {
+            model: m,
+            sigma2: (d2[d2.len() / 2] / 3.0).max(1e-4),
+            w: outlier_ratio.unwrap_or(0.3),
+            nll: f64::INFINITY,
+        }
+    };
+    let starts = axis_orders(&start).into_iter().flat_map(|m| {
+        [
+            m,
+            Model {
+                scale: m.scale.map(|a| 0.6 * a),
+                ..m
+            },
+        ]
+    });
+    let best_start = starts
+        .map(|m| coarse.run(seed_state(m), COARSE_EM_ITERATIONS))
         .min_by(|a, b| a.nll.total_cmp(&b.nll))
-        .expect("three starts");
+        .expect("six starts");
+    let mut best = fine.run(best_start, MAX_EM_ITERATIONS);
     for _ in 0..MAX_SWITCHES {
+        let current = coarse.e_step(&best, &mut Vec::new());
         let candidate = similar(&best.model, bounds)
             .into_iter()
-            .map(|m| mixture.run(State { model: m, ..best }, CANDIDATE_EM_ITERATIONS))
+            .map(|m| coarse.run(State { model: m, ..best }, COARSE_EM_ITERATIONS))
             .min_by(|a, b| a.nll.total_cmp(&b.nll));
         match candidate {
-            Some(c) if c.nll < best.nll - 1e-6 * best.nll.abs().max(1.0) => {
-                best = mixture.run(c, MAX_EM_ITERATIONS)
+            Some(c) if c.nll < current - 1e-6 * current.abs().max(1.0) => {
+                let refined = fine.run(c, MAX_EM_ITERATIONS);
+                if refined.nll < best.nll {
+                    best = refined;
+                } else {
+                    break;
+                }
             }
             _ => break,
         }
     }
-    let (mut z, mut d2) = (Vec::new(), Vec::new());
-    mixture.e_step(&best, &mut z, &mut d2);
-    (best.model, z, mixture.evaluations)
+    let mut z = Vec::new();
+    fine.e_step(&best, &mut z);
+    (best.model, z, coarse.evaluations + fine.evaluations)
 }

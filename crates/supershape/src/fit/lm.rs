@@ -15,10 +15,51 @@ type Matrix = SMatrix<f64, N_PARAMS, N_PARAMS>;
 type Vector = SVector<f64, N_PARAMS>;
 
 /// The normal equations at one model.
-struct Normal {
-    cost: f64,
-    jtj: Matrix,
-    jtr: Vector,
+pub(crate) struct Normal {
+    pub cost: f64,
+    pub jtj: Matrix,
+    pub jtr: Vector,
+}
+
+impl Normal {
+    pub fn zero() -> Self {
+        Normal {
+            cost: 0.0,
+            jtj: Matrix::zeros(),
+            jtr: Vector::zeros(),
+        }
+    }
+
+    /// Adds one weighted residual row (upper triangle of JᵀWJ only; see [`Normal::mirror`]).
+    #[inline]
+    pub fn add(&mut self, w: f64, r: f64, g: &[f64; N_PARAMS]) {
+        self.cost += w * r * r;
+        for a in 0..N_PARAMS {
+            let wa = w * g[a];
+            self.jtr[a] += wa * r;
+            for b in a..N_PARAMS {
+                self.jtj[(a, b)] += wa * g[b];
+            }
+        }
+    }
+
+    /// Completes JᵀWJ from its upper triangle.
+    pub fn mirror(&mut self) {
+        for a in 0..N_PARAMS {
+            for b in 0..a {
+                self.jtj[(a, b)] = self.jtj[(b, a)];
+            }
+        }
+    }
+
+    /// The damped Gauss–Newton step (JᵀWJ + λ·diag)Δ = −JᵀWr, if the system is solvable.
+    pub fn step(&self, lambda: f64) -> Option<[f64; N_PARAMS]> {
+        let mut damped = self.jtj;
+        for k in 0..N_PARAMS {
+            damped[(k, k)] += lambda * self.jtj[(k, k)].max(1e-12) + 1e-15;
+        }
+        damped.cholesky().map(|c| (-c.solve(&self.jtr)).into())
+    }
 }
 
 fn accumulate(
@@ -27,35 +68,19 @@ fn accumulate(
     weights: Option<&[f64]>,
     residual: fn(&Model, &Point3<f64>) -> Row,
 ) -> Normal {
-    let mut jtj = Matrix::zeros();
-    let mut jtr = Vector::zeros();
-    let mut cost = 0.0;
+    let mut normal = Normal::zero();
     for (i, p) in points.iter().enumerate() {
         let w = weights.map_or(1.0, |w| w[i]);
         if w <= 1e-12 {
             continue;
         }
         let (r, g) = residual(model, p);
-        if !r.is_finite() || g.iter().any(|v| !v.is_finite()) {
-            continue;
-        }
-        let j = Vector::from_column_slice(&g);
-        cost += w * r * r;
-        jtr += j * (w * r);
-        // Rank-one update of the upper triangle; mirrored once at the end.
-        for a in 0..N_PARAMS {
-            let wa = w * j[a];
-            for b in a..N_PARAMS {
-                jtj[(a, b)] += wa * j[b];
-            }
+        if r.is_finite() && g.iter().all(|v| v.is_finite()) {
+            normal.add(w, r, &g);
         }
     }
-    for a in 0..N_PARAMS {
-        for b in 0..a {
-            jtj[(a, b)] = jtj[(b, a)];
-        }
-    }
-    Normal { cost, jtj, jtr }
+    normal.mirror();
+    normal
 }
 
 /// Result of a minimisation.
@@ -81,16 +106,11 @@ pub(crate) fn minimise(
     let mut evaluations = 1;
     let mut lambda = 1e-3;
     for _ in 0..max_iterations {
-        let mut damped = normal.jtj;
-        for k in 0..N_PARAMS {
-            damped[(k, k)] += lambda * normal.jtj[(k, k)].max(1e-12) + 1e-15;
-        }
-        let Some(chol) = damped.cholesky() else {
+        let Some(step) = normal.step(lambda) else {
             lambda *= 4.0;
             continue;
         };
-        let step = -chol.solve(&normal.jtr);
-        let candidate = model.stepped(&step.into(), bounds);
+        let candidate = model.stepped(&step, bounds);
         let trial = accumulate(&candidate, points, weights, residual);
         evaluations += 1;
         if trial.cost.is_finite() && trial.cost < normal.cost {

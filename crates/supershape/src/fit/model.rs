@@ -25,13 +25,17 @@ pub(crate) struct Model {
 /// A residual and its gradient with respect to the 11 parameters.
 pub(crate) type Row = (f64, [f64; N_PARAMS]);
 
+/// (ln(eᵃ + eᵇ), eᵃ/(eᵃ + eᵇ), eᵇ/(eᵃ + eᵇ)); all shares 0 when both are −∞.
 #[inline]
-fn lse(a: f64, b: f64) -> f64 {
+fn lse_shares(a: f64, b: f64) -> (f64, f64, f64) {
     let m = a.max(b);
     if m == f64::NEG_INFINITY {
-        return m;
+        return (m, 0.0, 0.0);
     }
-    m + (-(a - b).abs()).exp().ln_1p()
+    let e = (-(a - b).abs()).exp();
+    let (big, small) = (1.0 / (1.0 + e), e / (1.0 + e));
+    let (sa, sb) = if a >= b { (big, small) } else { (small, big) };
+    (m + e.ln_1p(), sa, sb)
 }
 
 /// ln F and its derivatives at a local point.
@@ -51,33 +55,38 @@ impl Model {
             .inverse_transform_vector(&(p.coords - self.translation))
     }
 
-    fn log_f(&self, x: &Vector3<f64>) -> LogF {
+    /// ln G, ln F and the shares (w_x, w_y, s_G, s_Z) of their terms, from one exp and one
+    /// ln_1p per log-sum-exp: with e = exp(−|a − b|), lse = max + ln(1 + e) and the shares are
+    /// 1/(1+e) and e/(1+e).
+    #[inline]
+    fn log_terms(&self, x: &Vector3<f64>) -> ([f64; 3], f64, f64, [f64; 4]) {
         let [e1, e2] = self.eps;
         let [a1, a2, a3] = self.scale;
-        let (lx, ly, lz) = (
+        let logs = [
             (x.x.abs() / a1).ln(),
             (x.y.abs() / a2).ln(),
             (x.z.abs() / a3).ln(),
-        );
-        let (u, v) = (2.0 / e2 * lx, 2.0 / e2 * ly);
-        let ln_g = lse(u, v);
-        let (wx, wy) = if ln_g == f64::NEG_INFINITY {
-            (0.0, 0.0)
-        } else {
-            ((u - ln_g).exp(), (v - ln_g).exp())
-        };
-        let p = if ln_g == f64::NEG_INFINITY {
-            f64::NEG_INFINITY
-        } else {
-            e2 / e1 * ln_g
-        };
-        let q = 2.0 / e1 * lz;
-        let ln_f = lse(p, q);
-        let (sg, sz) = if ln_f == f64::NEG_INFINITY {
-            (0.0, 0.0)
-        } else {
-            ((p - ln_f).exp(), (q - ln_f).exp())
-        };
+        ];
+        let (u, v) = (2.0 / e2 * logs[0], 2.0 / e2 * logs[1]);
+        let (ln_g, wx, wy) = lse_shares(u, v);
+        let p = e2 / e1 * ln_g;
+        let q = 2.0 / e1 * logs[2];
+        let (ln_f, sg, sz) = lse_shares(p, q);
+        (logs, ln_g, ln_f, [wx, wy, sg, sz])
+    }
+
+    /// ln F only.
+    #[inline]
+    pub fn ln_f(&self, x: &Vector3<f64>) -> f64 {
+        self.log_terms(x).2
+    }
+
+    fn log_f(&self, x: &Vector3<f64>) -> LogF {
+        let [e1, e2] = self.eps;
+        let [a1, a2, a3] = self.scale;
+        let (logs, ln_g, ln_f, [wx, wy, sg, sz]) = self.log_terms(x);
+        let (u, v) = (2.0 / e2 * logs[0], 2.0 / e2 * logs[1]);
+        let (p, q) = (e2 / e1 * ln_g, 2.0 / e1 * logs[2]);
         // s·(log-term) with the convention 0·(−∞) = 0
         let times = |s: f64, l: f64| if s == 0.0 { 0.0 } else { s * l };
         let d_e1 = -(times(sg, p) + times(sz, q)) / e1;
@@ -146,7 +155,7 @@ impl Model {
         if n == 0.0 {
             return -self.scale.iter().fold(f64::INFINITY, |m, &a| m.min(a));
         }
-        n * (1.0 - (-0.5 * self.eps[0] * self.log_f(&x).ln_f).exp())
+        n * (1.0 - (-0.5 * self.eps[0] * self.ln_f(&x)).exp())
     }
 
     /// Solina & Bajcsy (1990): √(a1a2a3)·(F^ε1 − 1), and its gradient.
