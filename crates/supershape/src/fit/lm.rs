@@ -37,8 +37,8 @@ impl Normal {
         for a in 0..N_PARAMS {
             let wa = w * g[a];
             self.jtr[a] += wa * r;
-            for b in a..N_PARAMS {
-                self.jtj[(a, b)] += wa * g[b];
+            for (b, gb) in g.iter().enumerate().skip(a) {
+                self.jtj[(a, b)] += wa * gb;
             }
         }
     }

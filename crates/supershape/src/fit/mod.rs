@@ -144,7 +144,7 @@ fn normalise(
 
 /// Initial model from the principal axes: semi-axis √(3λ) along each eigenvector (the
 /// variance of a uniform distribution on [−a, a]), ε = (1, 1), centred on the centroid.
-fn initial_model(eigen: &SymmetricEigen<f64, nalgebra::U3>) -> Model {
+fn initial_model(eigen: &Axes) -> Model {
     let mut axes = eigen.eigenvectors;
     if axes.determinant() < 0.0 {
         axes.column_mut(2).neg_mut();
