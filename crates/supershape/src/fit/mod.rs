@@ -96,10 +96,11 @@ struct Frame {
     scale: f64,
 }
 
+/// Principal axes of a cloud (eigen-decomposition of its covariance).
+type Axes = SymmetricEigen<f64, nalgebra::U3>;
+
 /// Checks the cloud and returns its normalised copy with the frame and principal axes.
-fn normalise(
-    points: &[Point3<f64>],
-) -> Result<(Vec<Point3<f64>>, Frame, SymmetricEigen<f64, nalgebra::U3>), Error> {
+fn normalise(points: &[Point3<f64>]) -> Result<(Vec<Point3<f64>>, Frame, Axes), Error> {
     const MIN_POINTS: usize = 10;
     if points.len() < MIN_POINTS {
         return Err(Error::InvalidInput(format!(
