@@ -5,6 +5,7 @@
 
 mod demo;
 mod measure;
+mod recover;
 mod shapes;
 
 use anyhow::{bail, Context, Result};
@@ -14,6 +15,8 @@ use shapes::{CurveArgs, ShapeArgs, SolidArgs};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use supershape::mesh::MeshOptions;
+use supershape::sample::synth::SynthSet;
+use supershape::solid::Solid;
 use supershape::{measure as measures, Curve2};
 
 #[derive(Parser)]
@@ -108,6 +111,86 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Recover a superquadric from a point cloud (PLY, PCD, XYZ/CSV/TXT, or a mesh OBJ/STL/OFF/PLY),
+    /// or from every cloud in a folder, in parallel.
+    #[command(
+        after_help = "Examples:\n  supershape fit scan.ply\n  supershape fit scan.pcd --method radial --json -o fitted.glb\n  supershape fit mesh.obj --sample 2000\n  supershape fit clouds/ --json > fits.json"
+    )]
+    Fit {
+        /// A point cloud or mesh file, or a folder of them.
+        input: PathBuf,
+        /// ems (robust to noise, outliers, partial views), radial or lsq.
+        #[arg(long, default_value = "ems")]
+        method: String,
+        /// EMS outlier prior w in [0, 0.99); default: estimated from the data.
+        #[arg(long)]
+        outlier_ratio: Option<f64>,
+        /// For a mesh input: fit N area-uniform surface samples instead of its vertices.
+        #[arg(long, value_name = "N")]
+        sample: Option<usize>,
+        /// Write the fitted superquadric as a mesh (.glb, .obj, .stl, .ply).
+        #[arg(short, long)]
+        output: Option<PathBuf>,
+        /// Print the DESIGN §2 fit JSON.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Write points on a superellipsoid: equal-distance (--spacing) or area-uniform (--random).
+    #[command(
+        after_help = "Examples:\n  supershape sample superellipsoid --eps1 0.3 --eps2 1 --scale 1,2,3 --spacing 0.05 -o cloud.ply\n  supershape sample superellipsoid --random 5000 --seed 3 -o cloud.xyz"
+    )]
+    Sample {
+        #[command(subcommand)]
+        shape: SampleShape,
+        /// Spacing between neighbouring points (equal-distance sampling).
+        #[arg(long, global = true)]
+        spacing: Option<f64>,
+        /// Number of area-uniform random points.
+        #[arg(long, global = true)]
+        random: Option<usize>,
+        #[arg(long, global = true, default_value_t = 0)]
+        seed: u64,
+        /// Output .ply, .xyz, .txt or .csv.
+        #[arg(short, long, global = true)]
+        output: Option<PathBuf>,
+        /// ASCII PLY.
+        #[arg(long, global = true)]
+        ascii: bool,
+    },
+    /// Generate random ground-truth superquadric clouds (PLY + truth JSON per cloud).
+    #[command(
+        after_help = "Sets: clean, noise, noise5, outlier20, outlier50, partial60, partial30, demo, all.\nExamples:\n  supershape synth --set all --count 20 --out bench/\n  supershape synth --set outlier50 --count 5 --points 2000 --seed 7 --out /tmp/o50"
+    )]
+    Synth {
+        /// A set name, a comma-separated list, or `all`.
+        #[arg(long, default_value = "all")]
+        set: String,
+        /// Clouds per set.
+        #[arg(long, default_value_t = 20)]
+        count: usize,
+        /// Surface points per cloud (before outliers).
+        #[arg(long, default_value_t = 1000)]
+        points: usize,
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Output folder.
+        #[arg(long, default_value = "synth")]
+        out: PathBuf,
+    },
+    /// Fit every cloud in a folder that has a ground-truth JSON beside it; report time, IoU,
+    /// Chamfer distance and outlier precision/recall per set.
+    #[command(
+        after_help = "Example:\n  supershape synth --out bench && supershape eval bench --method ems"
+    )]
+    Eval {
+        dir: PathBuf,
+        #[arg(long, default_value = "ems")]
+        method: String,
+        #[arg(long)]
+        outlier_ratio: Option<f64>,
+        #[arg(long)]
+        json: bool,
+    },
     /// Run the main job on built-in examples: a gallery of meshes and curves in ./supershape-demo/
     /// and a table of measures checked against meshes.
     #[command(after_help = "Example:\n  supershape demo --out /tmp/gallery")]
@@ -121,6 +204,14 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+}
+
+/// Shapes `sample` accepts.
+#[derive(Subcommand)]
+enum SampleShape {
+    /// Barr superellipsoid.
+    #[command(allow_negative_numbers = true)]
+    Superellipsoid(shapes::SuperellipsoidArgs),
 }
 
 fn required_output(output: &Option<PathBuf>) -> Result<&Path> {
@@ -261,6 +352,58 @@ fn run(cli: Cli) -> Result<()> {
             resolution,
             json,
         } => demo::run(&out, resolution, json)?,
+        Command::Fit {
+            input,
+            method,
+            outlier_ratio,
+            sample,
+            output,
+            json,
+        } => recover::run_fit(
+            &input,
+            &recover::options(&method, outlier_ratio)?,
+            sample,
+            output.as_deref(),
+            json,
+        )?,
+        Command::Sample {
+            shape: SampleShape::Superellipsoid(args),
+            spacing,
+            random,
+            seed,
+            output,
+            ascii,
+        } => {
+            let path = required_output(&output)?;
+            let Solid::Superellipsoid(s) = SolidArgs::Superellipsoid(args).build()? else {
+                unreachable!("built from superellipsoid arguments")
+            };
+            let n = recover::run_sample(&s, spacing, random, seed, path, ascii)?;
+            println!("{n} points written to {}", path.display());
+        }
+        Command::Synth {
+            set,
+            count,
+            points,
+            seed,
+            out,
+        } => {
+            let sets = if set == "all" {
+                SynthSet::ALL.to_vec()
+            } else {
+                set.split(',')
+                    .map(|s| SynthSet::from_name(s.trim()))
+                    .collect::<Result<_, _>>()?
+            };
+            let n = recover::run_synth(&sets, count, points, seed, &out)?;
+            println!("{n} clouds with ground truth written to {}", out.display());
+        }
+        Command::Eval {
+            dir,
+            method,
+            outlier_ratio,
+            json,
+        } => recover::run_eval(&dir, &recover::options(&method, outlier_ratio)?, json)?,
     }
     Ok(())
 }

@@ -7,14 +7,18 @@
 //! STL goes through `stl_io`, PLY through `ply-rs-bw`, OBJ is read with `tobj`; OBJ writing,
 //! GLB and SVG are small enough to write by hand (GLB: a JSON chunk and a binary chunk).
 
+mod cloud;
 mod curve;
 mod gltf;
+mod json;
 mod obj;
 mod ply;
 mod stl;
 
+pub use cloud::{read_points, write_points, MeshPoints};
 pub use curve::{write_csv, write_svg};
 pub use gltf::{read_glb, write_glb, GlbNode};
+pub use json::{superquadric_json, superquadrics_from_json};
 
 use std::io::{BufRead, Read, Seek, Write};
 use std::path::Path;

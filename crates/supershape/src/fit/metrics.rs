@@ -3,6 +3,7 @@
 use crate::sample::random_surface_samples;
 use crate::solid::Superellipsoid;
 use crate::Error;
+use kiddo::{ImmutableKdTree, SquaredEuclidean};
 use nalgebra::{Point3, Vector3};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -37,8 +38,14 @@ pub fn volumetric_iou(a: &Superellipsoid, b: &Superellipsoid, samples: usize, se
     }
 }
 
-/// Symmetric Chamfer distance between the surfaces, ½(mean over A of the distance to B + mean
-/// over B of the distance to A), each surface sampled area-uniformly with `samples` points.
+/// Symmetric Chamfer distance between the surfaces: ½(mean over A of the distance to B + mean
+/// over B of the distance to A), each mean over `samples` area-uniform points.
+///
+/// The distance from a point to the other surface is taken to a 10× denser area-uniform sample
+/// of it (nearest neighbour by k-d tree), corrected to the tangent plane at that neighbour
+/// (|(p − q)·n̂(q)|, n̂ the unit gradient) when the neighbour lies within three sample spacings:
+/// without the correction the estimate of two identical surfaces is the sampling spacing
+/// itself, ~4 % of the size at 20k points, instead of ~1e-5.
 pub fn chamfer_distance(
     a: &Superellipsoid,
     b: &Superellipsoid,
@@ -46,18 +53,34 @@ pub fn chamfer_distance(
     seed: u64,
 ) -> Result<f64, Error> {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let pa = random_surface_samples(a, samples, &mut rng)?;
-    let pb = random_surface_samples(b, samples, &mut rng)?;
-    let one_way = |from: &[Point3<f64>], to: &[Point3<f64>]| -> f64 {
-        from.iter()
-            .map(|p| {
-                to.iter()
-                    .map(|q| (p - q).norm_squared())
-                    .fold(f64::INFINITY, f64::min)
-                    .sqrt()
-            })
-            .sum::<f64>()
-            / from.len() as f64
-    };
-    Ok(0.5 * (one_way(&pa, &pb) + one_way(&pb, &pa)))
+    let one_way =
+        |from: &Superellipsoid, to: &Superellipsoid, rng: &mut ChaCha8Rng| -> Result<f64, Error> {
+            let queries = random_surface_samples(from, samples, rng)?;
+            let dense_count = 10 * samples;
+            let dense = random_surface_samples(to, dense_count, rng)?;
+            let area = to.surface_area(1e-6)?;
+            let spacing = (area / dense_count as f64).sqrt();
+            let entries: Vec<[f64; 3]> = dense.iter().map(|p| [p.x, p.y, p.z]).collect();
+            let tree = ImmutableKdTree::new_from_slice(&entries)
+                .map_err(|e| Error::InvalidInput(format!("k-d tree: {e:?}")))?;
+            let total: f64 = queries
+                .iter()
+                .map(|p| {
+                    let nearest = tree
+                        .query(&[p.x, p.y, p.z])
+                        .nearest_one::<SquaredEuclidean<f64>>()
+                        .execute();
+                    let q = dense[nearest.item as usize];
+                    let offset = p - q;
+                    let d = offset.norm();
+                    if d < 3.0 * spacing {
+                        offset.dot(&to.gradient(&q).normalize()).abs()
+                    } else {
+                        d
+                    }
+                })
+                .sum();
+            Ok(total / queries.len() as f64)
+        };
+    Ok(0.5 * (one_way(a, b, &mut rng)? + one_way(b, a, &mut rng)?))
 }
