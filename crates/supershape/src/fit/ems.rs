@@ -17,6 +17,9 @@ use super::model::{Bounds, Model};
 use nalgebra::{Point3, Rotation3, Vector3};
 
 const MAX_EM_ITERATIONS: usize = 40;
+/// Smallest σ² (the cloud is normalised to unit RMS radius): a noise-free cloud would otherwise
+/// shrink σ² geometrically and never meet the likelihood's convergence test.
+const SIGMA2_FLOOR: f64 = 1e-8;
 const MAX_SWITCHES: usize = 3;
 
 /// EM state.
@@ -79,8 +82,12 @@ impl Mixture<'_> {
     /// distance-only pass and retried with more damping if it does not lower the cost.
     fn run(&mut self, mut state: State, iterations: usize) -> State {
         let mut z = Vec::with_capacity(self.cloud.len());
-        let mut lambda = 1e-3;
-        state.nll = f64::INFINITY;
+        let mut lambda: f64 = 1e-3;
+        // σ² may shrink but not grow past where the run started: growing σ² is how EM drifts
+        // into the degenerate optimum where one fat shell explains inliers and outliers alike.
+        let sigma2_cap = state.sigma2;
+        // The last state whose pass lowered the likelihood's negative, with its normal equations.
+        let mut accepted: Option<(State, Normal)> = None;
         for _ in 0..iterations {
             self.evaluations += 1;
             let norm = Self::gaussian_norm(&state);
@@ -101,61 +108,51 @@ impl Mixture<'_> {
                 }
             }
             normal.mirror();
-            let previous = state.nll;
             state.nll = nll;
-            if (previous - nll).abs() <= 1e-6 * nll.abs().max(1.0) {
-                break;
-            }
-            if zsum > 0.0 {
-                state.sigma2 = (zd2 / (3.0 * zsum)).max(1e-10);
-            }
-            if self.fixed_w.is_none() {
-                state.w = (1.0 - zsum / self.cloud.len() as f64).clamp(1e-3, 0.95);
-            }
-            // M: one accepted damped step (at most four tries).
-            let mut moved = 0.0;
-            for _ in 0..4 {
-                let Some(step) = normal.step(lambda) else {
+            // The step is taken unchecked and judged by the next pass, which computes the new
+            // likelihood anyway: a worse one reverts to the last accepted state with more damping.
+            let (base, base_normal) = match accepted.take() {
+                Some((previous, previous_normal)) if !(nll < previous.nll) => {
                     lambda *= 4.0;
-                    continue;
-                };
-                let candidate = state.model.stepped(&step, self.bounds);
-                self.evaluations += 1;
-                let cost: f64 = self
-                    .cloud
-                    .iter()
-                    .zip(&z)
-                    .filter(|(_, &zi)| zi > 1e-12)
-                    .map(|(p, zi)| zi * candidate.radial_distance(p).powi(2))
-                    .sum();
-                if cost.is_finite() && cost < normal.cost {
-                    moved = change(&state.model, &candidate);
-                    state.model = candidate;
-                    lambda = (lambda / 3.0).max(1e-9);
-                    break;
+                    if lambda > 1e6 {
+                        state = previous;
+                        break;
+                    }
+                    (previous, previous_normal)
                 }
-                lambda *= 4.0;
-            }
-            if moved < 1e-5 && lambda > 1e6 {
+                previous => {
+                    let converged = previous
+                        .is_some_and(|(p, _)| (p.nll - nll).abs() <= 1e-5 * nll.abs().max(1.0));
+                    if zsum > 0.0 {
+                        state.sigma2 = (zd2 / (3.0 * zsum)).clamp(SIGMA2_FLOOR, sigma2_cap);
+                    }
+                    if self.fixed_w.is_none() {
+                        state.w = (1.0 - zsum / self.cloud.len() as f64).clamp(1e-3, 0.95);
+                    }
+                    if converged {
+                        break;
+                    }
+                    lambda = (lambda / 3.0).max(1e-9);
+                    (state, normal)
+                }
+            };
+            let Some(step) = base_normal.step(lambda) else {
+                state = base;
+                break;
+            };
+            state = State {
+                model: base.model.stepped(&step, self.bounds),
+                ..base
+            };
+            accepted = Some((base, base_normal));
+            if step.iter().all(|v| v.abs() < 1e-6) {
                 break;
             }
         }
-        // The likelihood of the final model (the loop's last one may predate the last step).
+        // The likelihood of the final model with its final σ² and w.
         state.nll = self.e_step(&state, &mut z);
         state
     }
-}
-
-/// Largest relative change of the shape and translation parameters.
-fn change(a: &Model, b: &Model) -> f64 {
-    let mut c = (a.translation - b.translation).norm();
-    for k in 0..2 {
-        c = c.max((a.eps[k] - b.eps[k]).abs());
-    }
-    for k in 0..3 {
-        c = c.max((a.scale[k] - b.scale[k]).abs() / a.scale[k]);
-    }
-    c.max(a.rotation.angle_to(&b.rotation))
 }
 
 /// The model with its axes cycled so that x, y or z of the start becomes z (ε unchanged).
@@ -214,16 +211,19 @@ fn similar(m: &Model, bounds: &Bounds) -> Vec<Model> {
 
 /// Points used for the coarse search over starts and switching candidates.
 const COARSE_POINTS: usize = 200;
-const COARSE_EM_ITERATIONS: usize = 10;
+const COARSE_EM_ITERATIONS: usize = 8;
+/// Points and EM rounds of the first screening of all starts.
+const SCREEN_POINTS: usize = 100;
+const SCREEN_EM_ITERATIONS: usize = 4;
 
 /// EMS from `start`. Returns the model, the inlier posteriors and the number of passes.
 ///
-/// The search is coarse-to-fine: every start (three axis orders × two sizes, since outliers
-/// inflate the principal-axis extents) and every switching candidate is first refined by a few
+/// The search is coarse-to-fine: every start (each of `starts` in its three axis orders) and
+/// every switching candidate is first refined by a few
 /// EM rounds on a regular subsample of the cloud; only the likeliest is refined on all points.
 pub(crate) fn ems(
     cloud: &[Point3<f64>],
-    start: Model,
+    starts: &[Model],
     outlier_ratio: Option<f64>,
     bounds: &Bounds,
 ) -> (Model, Vec<f64>, usize) {
@@ -263,25 +263,45 @@ pub(crate) fn ems(
             nll: f64::INFINITY,
         }
     };
-    let starts = axis_orders(&start).into_iter().flat_map(|m| {
-        [
-            m,
-            Model {
-                scale: m.scale.map(|a| 0.6 * a),
-                ..m
-            },
-        ]
-    });
-    let best_start = starts
-        .map(|m| coarse.run(seed_state(m), COARSE_EM_ITERATIONS))
+    let starts = starts.iter().flat_map(axis_orders);
+    // Successive halving: every start gets a few EM rounds on a sparse subsample, the three
+    // likeliest two a longer run on the coarse one, the best of those the full cloud.
+    let screen_cloud: Vec<Point3<f64>> = cloud
+        .iter()
+        .step_by(cloud.len().div_ceil(SCREEN_POINTS))
+        .copied()
+        .collect();
+    let mut screen = Mixture {
+        cloud: &screen_cloud,
+        p0,
+        fixed_w: outlier_ratio,
+        bounds,
+        evaluations: 0,
+    };
+    let mut screened: Vec<State> = starts
+        .map(|m| screen.run(seed_state(m), SCREEN_EM_ITERATIONS))
+        .collect();
+    screened.sort_by(|a, b| a.nll.total_cmp(&b.nll));
+    let best_start = screened
+        .into_iter()
+        .take(2)
+        .map(|s| {
+            coarse.run(
+                State {
+                    nll: f64::INFINITY,
+                    ..s
+                },
+                COARSE_EM_ITERATIONS,
+            )
+        })
         .min_by(|a, b| a.nll.total_cmp(&b.nll))
-        .expect("six starts");
+        .expect("at least one start");
     let mut best = fine.run(best_start, MAX_EM_ITERATIONS);
     for _ in 0..MAX_SWITCHES {
-        let current = coarse.e_step(&best, &mut Vec::new());
+        let current = screen.e_step(&best, &mut Vec::new());
         let candidate = similar(&best.model, bounds)
             .into_iter()
-            .map(|m| coarse.run(State { model: m, ..best }, COARSE_EM_ITERATIONS))
+            .map(|m| screen.run(State { model: m, ..best }, COARSE_EM_ITERATIONS))
             .min_by(|a, b| a.nll.total_cmp(&b.nll));
         match candidate {
             Some(c) if c.nll < current - 1e-6 * current.abs().max(1.0) => {
@@ -297,5 +317,15 @@ pub(crate) fn ems(
     }
     let mut z = Vec::new();
     fine.e_step(&best, &mut z);
-    (best.model, z, coarse.evaluations + fine.evaluations)
+    if std::env::var("EMS_DEBUG").is_ok() {
+        eprintln!(
+            "screen {} coarse {} fine {}",
+            screen.evaluations, coarse.evaluations, fine.evaluations
+        );
+    }
+    (
+        best.model,
+        z,
+        screen.evaluations + coarse.evaluations + fine.evaluations,
+    )
 }

@@ -143,6 +143,46 @@ fn normalise(points: &[Point3<f64>]) -> Result<(Vec<Point3<f64>>, Frame, Axes), 
     Ok((normalised, Frame { centre, scale }, eigen))
 }
 
+/// Centroid and principal axes of the denser half of the cloud — the points whose 8th nearest
+/// neighbour is closer than the median — which are surface points when outliers are scattered
+/// through the volume (uniform or Gaussian clutter is far sparser than a sampled surface).
+fn dense_core(cloud: &[Point3<f64>]) -> Option<(Vector3<f64>, Axes)> {
+    use kiddo::{ImmutableKdTree, SquaredEuclidean};
+    const K: usize = 9; // the point itself and 8 neighbours
+    if cloud.len() < 4 * K {
+        return None;
+    }
+    let entries: Vec<[f64; 3]> = cloud.iter().map(|p| [p.x, p.y, p.z]).collect();
+    let tree = ImmutableKdTree::new_from_slice(&entries).ok()?;
+    let k = std::num::NonZero::new(K).expect("K > 0");
+    let radius: Vec<f64> = entries
+        .iter()
+        .map(|q| {
+            tree.query(q)
+                .nearest_n::<SquaredEuclidean<f64>>(k)
+                .execute()
+                .last()
+                .map_or(f64::INFINITY, |r| r.distance)
+        })
+        .collect();
+    let mut sorted = radius.clone();
+    sorted.sort_by(f64::total_cmp);
+    let median = sorted[sorted.len() / 2];
+    let core: Vec<&Point3<f64>> = cloud
+        .iter()
+        .zip(&radius)
+        .filter(|(_, &r)| r <= median)
+        .map(|(p, _)| p)
+        .collect();
+    let n = core.len() as f64;
+    let centre = core.iter().fold(Vector3::zeros(), |acc, p| acc + p.coords) / n;
+    let cov = core.iter().fold(Matrix3::zeros(), |acc, p| {
+        let d = p.coords - centre;
+        acc + d * d.transpose()
+    }) / n;
+    Some((centre, SymmetricEigen::new(cov)))
+}
+
 /// Initial model from the principal axes: semi-axis √(3λ) along each eigenvector (the
 /// variance of a uniform distribution on [−a, a]), ε = (1, 1), centred on the centroid.
 fn initial_model(eigen: &Axes) -> Model {
@@ -185,9 +225,25 @@ pub fn fit(points: &[Point3<f64>], options: &FitOptions) -> Result<Fit, Error> {
     }
     let (cloud, frame, eigen) = normalise(points)?;
     let start = initial_model(&eigen);
+    let dense_start = dense_core(&cloud).map(|(centre, axes)| Model {
+        translation: centre,
+        ..initial_model(&axes)
+    });
     let bounds = bounds(options);
     let (model, posteriors, evaluations) = match options.method {
-        FitMethod::Ems => ems::ems(&cloud, start, options.outlier_ratio, &bounds),
+        FitMethod::Ems => {
+            // Outliers inflate the principal extents of the whole cloud: also start smaller, and
+            // from the dense core.
+            let shrunk = Model {
+                scale: start.scale.map(|a| 0.6 * a),
+                ..start
+            };
+            let starts: Vec<Model> = [Some(start), Some(shrunk), dense_start]
+                .into_iter()
+                .flatten()
+                .collect();
+            ems::ems(&cloud, &starts, options.outlier_ratio, &bounds)
+        }
         FitMethod::Radial => least_squares(&cloud, start, Model::radial, &bounds),
         FitMethod::Lsq => least_squares(&cloud, start, Model::implicit, &bounds),
     };
