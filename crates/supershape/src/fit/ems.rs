@@ -112,7 +112,7 @@ impl Mixture<'_> {
             // The step is taken unchecked and judged by the next pass, which computes the new
             // likelihood anyway: a worse one reverts to the last accepted state with more damping.
             let (base, base_normal) = match accepted.take() {
-                Some((previous, previous_normal)) if !(nll < previous.nll) => {
+                Some((previous, previous_normal)) if nll.is_nan() || nll >= previous.nll => {
                     lambda *= 4.0;
                     if lambda > 1e6 {
                         state = previous;
