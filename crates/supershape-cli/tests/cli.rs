@@ -192,7 +192,18 @@ fn bad_input_fails_with_one_readable_line() {
 
 #[test]
 fn every_command_has_help_with_an_example() {
-    for cmd in ["mesh", "curve", "measure", "pi-n", "compactness", "demo"] {
+    for cmd in [
+        "mesh",
+        "curve",
+        "measure",
+        "pi-n",
+        "compactness",
+        "demo",
+        "fit",
+        "sample",
+        "synth",
+        "eval",
+    ] {
         let o = supershape(&[cmd, "--help"]);
         assert!(o.status.success());
         assert!(stdout(&o).contains("Example"), "{cmd}");
@@ -225,4 +236,127 @@ fn demo_writes_the_gallery() {
         .unwrap()
         .iter()
         .any(|c| c["file"].as_str().unwrap().contains("rational")));
+}
+
+#[test]
+fn synth_fit_and_eval_round_trip() {
+    let dir = temp("synth");
+    let o = supershape(&[
+        "synth",
+        "--set",
+        "clean,outlier20",
+        "--count",
+        "3",
+        "--points",
+        "400",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let cloud = dir.join("outlier20_000.ply");
+    let glb = temp("fitted.glb");
+    let v = json(&[
+        "fit",
+        cloud.to_str().unwrap(),
+        "--json",
+        "-o",
+        glb.to_str().unwrap(),
+    ]);
+    // DESIGN §2 fit JSON
+    let s = &v["superquadrics"][0];
+    for key in [
+        "eps1",
+        "eps2",
+        "scale",
+        "rotation",
+        "translation",
+        "inlier_ratio",
+        "residual",
+    ] {
+        assert!(!s[key].is_null(), "{key}");
+    }
+    assert_eq!(v["method"], "ems");
+    assert_eq!(v["points"], 500);
+    assert!(v["seconds"].is_number());
+    assert!((s["inlier_ratio"].as_f64().unwrap() - 0.8).abs() < 0.03);
+    assert!(glb.exists());
+    // the ground truth parses as a fit document too, and the fit is close to it
+    let truth: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("outlier20_000.json")).unwrap())
+            .unwrap();
+    let t = supershape_io::superquadrics_from_json(&truth).unwrap();
+    let f = supershape_io::superquadrics_from_json(&v).unwrap();
+    assert!(supershape::fit::metrics::volumetric_iou(&t[0], &f[0], 20_000, 1) > 0.95);
+    // a folder, in parallel
+    let all = json(&["fit", dir.to_str().unwrap(), "--json"]);
+    assert_eq!(all["fits"].as_array().unwrap().len(), 6);
+    // eval
+    let e = json(&["eval", dir.to_str().unwrap(), "--json"]);
+    let sets = e["sets"].as_array().unwrap();
+    assert_eq!(sets.len(), 2);
+    for s in sets {
+        assert_eq!(s["iou_above_0.9"], 3, "{s}");
+        assert!(s["median_chamfer_over_mean_axis"].as_f64().unwrap() < 0.005);
+    }
+    for method in ["radial", "lsq"] {
+        let v = json(&[
+            "fit",
+            dir.join("clean_001.ply").to_str().unwrap(),
+            "--method",
+            method,
+            "--json",
+        ]);
+        assert_eq!(v["method"], method);
+    }
+}
+
+#[test]
+fn sample_writes_points_on_the_surface() {
+    let out = temp("s.xyz");
+    let o = supershape(&[
+        "sample",
+        "superellipsoid",
+        "--eps1",
+        "0.3",
+        "--eps2",
+        "1",
+        "--scale",
+        "1,2,3",
+        "--spacing",
+        "0.1",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let pts = supershape_io::read_points(&out, supershape_io::MeshPoints::Vertices).unwrap();
+    let s = supershape::Superellipsoid::new(0.3, 1.0, [1.0, 2.0, 3.0]).unwrap();
+    assert!(pts.len() > 1000);
+    assert!(pts
+        .iter()
+        .all(|p| (s.inside_outside(p) - 1.0).abs() < 1e-12));
+    assert!(
+        !supershape(&["sample", "superellipsoid", "-o", out.to_str().unwrap()])
+            .status
+            .success()
+    );
+}
+
+#[test]
+fn bad_clouds_fail_cleanly() {
+    let cases: [(&str, &[u8]); 5] = [
+        ("empty.xyz", b""),
+        ("nan.xyz", b"nan nan nan\nnan 1 2\n"),
+        ("few.xyz", b"0 0 0\n1 0 0\n0 1 0\n"),
+        ("line.xyz", b"0 0 0\n1 1 1\n2 2 2\n3 3 3\n4 4 4\n5 5 5\n6 6 6\n7 7 7\n8 8 8\n9 9 9\n10 10 10\n11 11 11\n"),
+        ("garbage.ply", b"ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nend_header\n1\n2\n"),
+    ];
+    for (name, bytes) in cases {
+        let path = temp(name);
+        std::fs::write(&path, bytes).unwrap();
+        let o = supershape(&["fit", path.to_str().unwrap()]);
+        assert!(!o.status.success(), "{name}");
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(err.trim().lines().count(), 1, "{name}: {err}");
+        assert!(!err.contains("panicked"));
+    }
 }

@@ -503,3 +503,25 @@ pub fn write_points(path: &Path, points: &[Point3<f64>], ascii: bool) -> Result<
     out.flush()?;
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::lzf_decompress;
+
+    #[test]
+    fn lzf_back_references() {
+        // literal "abc", then a 6-byte match at distance 3
+        assert_eq!(
+            lzf_decompress(&[2, b'a', b'b', b'c', 0x80, 2], 9).unwrap(),
+            b"abcabcabc"
+        );
+        // long match: length field 7 plus an extra byte (7 + 3 + 2 = 12 bytes), distance 1
+        assert_eq!(
+            lzf_decompress(&[0, b'z', 0xE0, 3, 0], 13).unwrap(),
+            vec![b'z'; 13]
+        );
+        assert!(lzf_decompress(&[0x80, 5], 10).is_err()); // reference before the start
+        assert!(lzf_decompress(&[5, b'a'], 6).is_err()); // literal past the end
+        assert!(lzf_decompress(&[0, b'a'], 2).is_err()); // shorter than declared
+    }
+}
