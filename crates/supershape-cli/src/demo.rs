@@ -205,11 +205,12 @@ pub fn run(out: &Path, resolution: usize, json: bool) -> Result<()> {
         "max_compactness": measure::compactness(measure::most_compact_supercircle()?)?,
         "ellipse_2x1_perimeter": ellipse.perimeter(1e-12)?,
     });
+    let recovery = recovery(out)?;
     if json {
         println!(
             "{}",
             serde_json::to_string_pretty(
-                &json!({"output": out, "solids": rows, "curves": curve_rows, "constants": constants})
+                &json!({"output": out, "solids": rows, "curves": curve_rows, "constants": constants, "recovery": recovery})
             )?
         );
         return Ok(());
@@ -247,5 +248,82 @@ pub fn run(out: &Path, resolution: usize, json: bool) -> Result<()> {
     for (k, v) in constants.as_object().into_iter().flatten() {
         println!("  {:<24} {:.15}", k, v.as_f64().unwrap_or(f64::NAN));
     }
+    println!(
+        "\nRecovery (EMS) of {} — {} points: {}",
+        recovery["cloud"].as_str().unwrap_or(""),
+        recovery["points"],
+        recovery["recipe"].as_str().unwrap_or("")
+    );
+    println!("  {:<14} {:>34} {:>34}", "", "ground truth", "fit");
+    for key in ["eps1", "eps2", "scale", "translation", "euler_zyx_deg"] {
+        println!(
+            "  {:<14} {:>34} {:>34}",
+            key,
+            compact(&recovery["truth"][key]),
+            compact(&recovery["fit"][key])
+        );
+    }
+    println!(
+        "  volumetric IoU {:.4}, Chamfer/ā {:.5}, outliers found {:.1} % (precision {:.3}), {:.2} ms; fitted mesh {}",
+        recovery["iou"].as_f64().unwrap_or(f64::NAN),
+        recovery["chamfer_over_mean_axis"].as_f64().unwrap_or(f64::NAN),
+        100.0 * recovery["outlier_recall"].as_f64().unwrap_or(f64::NAN),
+        recovery["outlier_precision"].as_f64().unwrap_or(f64::NAN),
+        recovery["milliseconds"].as_f64().unwrap_or(f64::NAN),
+        recovery["fitted_mesh"].as_str().unwrap_or("")
+    );
     Ok(())
+}
+
+/// A JSON number or array of numbers, four decimals.
+fn compact(v: &serde_json::Value) -> String {
+    match v {
+        serde_json::Value::Array(a) => {
+            format!("[{}]", a.iter().map(compact).collect::<Vec<_>>().join(", "))
+        }
+        serde_json::Value::Number(n) => format!("{:.4}", n.as_f64().unwrap_or(f64::NAN)),
+        other => other.to_string(),
+    }
+}
+
+/// The fitting part: a synthetic cloud with noise, a partial view and outliers (the EMS
+/// authors' demo recipe), its EMS fit, and the truth beside it.
+fn recovery(out: &Path) -> Result<serde_json::Value> {
+    use supershape::fit::{fit, metrics, FitOptions};
+    use supershape::sample::synth::{synthesize, SynthSet};
+    let cloud = synthesize(SynthSet::Demo, 2026, 0, 1000)?;
+    let cloud_path = out.join("noisy_partial_cloud.ply");
+    supershape_io::write_points(&cloud_path, &cloud.points, false)?;
+    let start = std::time::Instant::now();
+    let f = fit(&cloud.points, &FitOptions::default())?;
+    let milliseconds = start.elapsed().as_secs_f64() * 1e3;
+    let mesh_path = out.join("noisy_partial_cloud_fit.glb");
+    supershape_io::save_mesh(
+        &mesh_path,
+        &f.superellipsoid.mesh(&MeshOptions::with_resolution(128))?,
+        false,
+    )?;
+    let describe = |s: &Superellipsoid| {
+        let (roll, pitch, yaw) = s.pose().rotation.euler_angles();
+        let t = s.pose().translation.vector;
+        json!({"eps1": s.eps1(), "eps2": s.eps2(), "scale": s.scale(), "translation": [t.x, t.y, t.z],
+               "euler_zyx_deg": [yaw.to_degrees(), pitch.to_degrees(), roll.to_degrees()]})
+    };
+    let flagged: Vec<bool> = f.inlier_posteriors.iter().map(|&z| z < 0.5).collect();
+    let true_outliers = cloud.is_outlier.iter().filter(|&&o| o).count() as f64;
+    let hits = flagged
+        .iter()
+        .zip(&cloud.is_outlier)
+        .filter(|(a, b)| **a && **b)
+        .count() as f64;
+    let mean_axis = cloud.truth.scale().iter().sum::<f64>() / 3.0;
+    Ok(json!({
+        "cloud": cloud_path, "fitted_mesh": mesh_path, "points": cloud.points.len(),
+        "recipe": "60 % partial view, uniform noise ±5 % of a1, Gaussian outliers N(t, 2I) = 40 % of the surface points",
+        "truth": describe(&cloud.truth), "fit": describe(&f.superellipsoid),
+        "iou": metrics::volumetric_iou(&f.superellipsoid, &cloud.truth, 100_000, 1),
+        "chamfer_over_mean_axis": metrics::chamfer_distance(&f.superellipsoid, &cloud.truth, 2000, 2)? / mean_axis,
+        "outlier_recall": hits / true_outliers, "outlier_precision": hits / flagged.iter().filter(|&&o| o).count().max(1) as f64,
+        "milliseconds": milliseconds,
+    }))
 }

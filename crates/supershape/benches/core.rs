@@ -97,5 +97,36 @@ fn measures(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, inside_outside, meshing, measures);
+fn recovery(c: &mut Criterion) {
+    use supershape::fit::{fit, FitMethod, FitOptions};
+    use supershape::sample::synth::{synthesize, SynthSet};
+    let mut group = c.benchmark_group("fit");
+    group.sample_size(30);
+    for set in [
+        SynthSet::Clean,
+        SynthSet::Noise,
+        SynthSet::Outlier50,
+        SynthSet::Demo,
+    ] {
+        // 1000 surface points (the outlier sets add theirs on top).
+        let cloud = synthesize(set, 1, 0, 1000).unwrap();
+        group.throughput(Throughput::Elements(cloud.points.len() as u64));
+        group.bench_function(format!("ems_fit_1k_points_{}", set.name()), |b| {
+            b.iter(|| fit(black_box(&cloud.points), &FitOptions::default()).unwrap())
+        });
+    }
+    let cloud = synthesize(SynthSet::Noise, 1, 0, 1000).unwrap();
+    for method in [FitMethod::Radial, FitMethod::Lsq] {
+        let opts = FitOptions {
+            method,
+            ..FitOptions::default()
+        };
+        group.bench_function(format!("{}_fit_1k_points_noise", method.name()), |b| {
+            b.iter(|| fit(black_box(&cloud.points), &opts).unwrap())
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, inside_outside, meshing, measures, recovery);
 criterion_main!(benches);
