@@ -7,25 +7,14 @@ use serde_json::json;
 use std::path::Path;
 use supershape::mesh::MeshOptions;
 use supershape::solid::{Solid, Supershape3d, Sweep, SweepPath};
-use supershape::{
-    measure, Curve2, Modulation, Superellipse, Superellipsoid, Superformula, SuperformulaParams,
-    Supertoroid, Symmetry,
-};
+use supershape::{measure, Curve2, Modulation, Superellipse, Superellipsoid, Superformula, SuperformulaParams, Supertoroid, Symmetry};
 
 fn sf(m: &str, n1: f64, n2: f64, n3: f64) -> Result<Superformula> {
-    Ok(Superformula::new(SuperformulaParams::new(
-        Symmetry::parse(m)?,
-        n1,
-        n2,
-        n3,
-    ))?)
+    Ok(Superformula::new(SuperformulaParams::new(Symmetry::parse(m)?, n1, n2, n3))?)
 }
 
 fn solids() -> Result<Vec<(&'static str, &'static str, Solid)>> {
-    let pose = supershape::Pose::new(
-        nalgebra::Vector3::new(0.0, 0.0, 0.5),
-        nalgebra::Vector3::new(0.3, 0.2, 0.0),
-    );
+    let pose = supershape::Pose::new(nalgebra::Vector3::new(0.0, 0.0, 0.5), nalgebra::Vector3::new(0.3, 0.2, 0.0));
     let mut spring_end = *sf("4", 2.0, 2.0, 2.0)?.params();
     spring_end.n1 = 0.7;
     Ok(vec![
@@ -39,35 +28,21 @@ fn solids() -> Result<Vec<(&'static str, &'static str, Solid)>> {
             "superellipsoid ε=(1.5, 0.4) a=(1, 1, 1), posed",
             Solid::Superellipsoid(Superellipsoid::new(1.5, 0.4, [1.0, 1.0, 1.0])?.with_pose(pose)?),
         ),
-        (
-            "square_ring.glb",
-            "supertoroid ε=(0.2, 0.2) a4=2.5",
-            Solid::Supertoroid(Supertoroid::new(0.2, 0.2, [1.0, 1.0, 0.6], 2.5)?),
-        ),
+        ("square_ring.glb", "supertoroid ε=(0.2, 0.2) a4=2.5", Solid::Supertoroid(Supertoroid::new(0.2, 0.2, [1.0, 1.0, 0.6], 2.5)?)),
         (
             "flower.glb",
             "supershape3d r1=6,1,7,8 r2=4,12,15,15",
-            Solid::Supershape3d(Supershape3d::spherical(
-                sf("6", 1.0, 7.0, 8.0)?,
-                sf("4", 12.0, 15.0, 15.0)?,
-            )?),
+            Solid::Supershape3d(Supershape3d::spherical(sf("6", 1.0, 7.0, 8.0)?, sf("4", 12.0, 15.0, 15.0)?)?),
         ),
         (
             "twisted_star.obj",
             "supershape3d r1=5,2,7,7 r2=2,1,1,1 twist 1.2",
-            Solid::Supershape3d(
-                Supershape3d::spherical(sf("5", 2.0, 7.0, 7.0)?, sf("2", 1.0, 1.0, 1.0)?)?
-                    .with_twist(1.2)?,
-            ),
+            Solid::Supershape3d(Supershape3d::spherical(sf("5", 2.0, 7.0, 7.0)?, sf("2", 1.0, 1.0, 1.0)?)?.with_twist(1.2)?),
         ),
         (
             "star_torus.ply",
             "supershape3d toroidal R=3 r1=4,2,2,2 r2=5,2,7,7",
-            Solid::Supershape3d(Supershape3d::toroidal(
-                sf("4", 2.0, 2.0, 2.0)?,
-                sf("5", 2.0, 7.0, 7.0)?,
-                3.0,
-            )?),
+            Solid::Supershape3d(Supershape3d::toroidal(sf("4", 2.0, 2.0, 2.0)?, sf("5", 2.0, 7.0, 7.0)?, 3.0)?),
         ),
         (
             "spring.glb",
@@ -76,23 +51,13 @@ fn solids() -> Result<Vec<(&'static str, &'static str, Solid)>> {
                 sf("4", 2.0, 2.0, 2.0)?,
                 Superformula::new(spring_end)?,
                 [0.35, 0.25],
-                SweepPath::Helix {
-                    radius: 1.5,
-                    pitch: 1.2,
-                    turns: 3.0,
-                    growth: 0.0,
-                },
+                SweepPath::Helix { radius: 1.5, pitch: 1.2, turns: 3.0, growth: 0.0 },
             )?),
         ),
         (
             "column.glb",
             "sweep line L=4, star m=8 tapering",
-            Solid::Sweep(Sweep::new(
-                sf("8", 1.0, 4.0, 4.0)?,
-                sf("8", 3.0, 4.0, 4.0)?,
-                [0.6, 0.4],
-                SweepPath::Line { length: 4.0 },
-            )?),
+            Solid::Sweep(Sweep::new(sf("8", 1.0, 4.0, 4.0)?, sf("8", 3.0, 4.0, 4.0)?, [0.6, 0.4], SweepPath::Line { length: 4.0 })?),
         ),
     ])
 }
@@ -102,54 +67,23 @@ type GalleryCurve = (&'static str, &'static str, Vec<nalgebra::Point2<f64>>, boo
 
 fn curves() -> Result<Vec<GalleryCurve>> {
     let mut out = Vec::new();
-    let sample = |c: &dyn Curve2, n: usize| -> Vec<nalgebra::Point2<f64>> {
-        c.even_parameters(n)
-            .into_iter()
-            .map(|t| c.point(t))
-            .collect()
-    };
+    let sample =
+        |c: &dyn Curve2, n: usize| -> Vec<nalgebra::Point2<f64>> { c.even_parameters(n).into_iter().map(|t| c.point(t)).collect() };
     let compact = Superellipse::new(1.0, 1.0, measure::most_compact_supercircle()?)?;
-    out.push((
-        "most_compact_supercircle.svg",
-        "superellipse n = 4.394… (maximal compactness)",
-        sample(&compact, 800),
-        true,
-    ));
+    out.push(("most_compact_supercircle.svg", "superellipse n = 4.394… (maximal compactness)", sample(&compact, 800), true));
     let starfish = sf("5", 2.0, 7.0, 7.0)?;
-    out.push((
-        "starfish.svg",
-        "superformula m=5 n=(2, 7, 7)",
-        sample(&starfish, 2000),
-        true,
-    ));
+    out.push(("starfish.svg", "superformula m=5 n=(2, 7, 7)", sample(&starfish, 2000), true));
     let rational = sf("7/6", 0.3, 0.3, 0.3)?;
-    out.push((
-        "rational_m_7_6.svg",
-        "superformula m=7/6 n=(0.3, 0.3, 0.3), closes after 6 turns",
-        sample(&rational, 6000),
-        true,
-    ));
+    out.push(("rational_m_7_6.svg", "superformula m=7/6 n=(0.3, 0.3, 0.3), closes after 6 turns", sample(&rational, 6000), true));
     let mut rose = *sf("6", 1.0, 7.0, 8.0)?.params();
-    rose.modulation = Modulation::Rhodonea {
-        k: Symmetry::integer(3),
-    };
+    rose.modulation = Modulation::Rhodonea { k: Symmetry::integer(3) };
     let rose = Superformula::new(rose)?;
-    out.push((
-        "rhodonea.svg",
-        "superformula m=6 n=(1, 7, 8) × cos 3φ",
-        sample(&rose, 3000),
-        true,
-    ));
+    out.push(("rhodonea.svg", "superformula m=6 n=(1, 7, 8) × cos 3φ", sample(&rose, 3000), true));
     let mut spiral = *sf("5", 2.0, 7.0, 7.0)?.params();
     spiral.modulation = Modulation::Archimedean { growth: 0.6 };
     spiral.turns = Some(4.0);
     let spiral = Superformula::new(spiral)?;
-    out.push((
-        "spiral.svg",
-        "superformula m=5 with an Archimedean spiral, 4 turns",
-        sample(&spiral, 4000),
-        false,
-    ));
+    out.push(("spiral.svg", "superformula m=5 with an Archimedean spiral, 4 turns", sample(&spiral, 4000), false));
     Ok(out)
 }
 
@@ -158,22 +92,15 @@ pub fn run(out: &Path, resolution: usize, json: bool) -> Result<()> {
     let solids = solids()?;
     let curves = curves()?;
     let bar = ProgressBar::new((solids.len() + curves.len()) as u64);
-    bar.set_style(
-        ProgressStyle::with_template("{bar:40} {pos}/{len} {msg}").expect("static template"),
-    );
+    bar.set_style(ProgressStyle::with_template("{bar:40} {pos}/{len} {msg}").expect("static template"));
     let mut rows = Vec::new();
     for (file, what, solid) in &solids {
         bar.set_message(*file);
         // A long sweep gets as many rings as keep its quads square: fewer segments around.
-        let around = if matches!(solid, Solid::Sweep(_)) {
-            (resolution / 4).max(16)
-        } else {
-            resolution
-        };
+        let around = if matches!(solid, Solid::Sweep(_)) { (resolution / 4).max(16) } else { resolution };
         let mesh = solid.mesh(&MeshOptions::with_resolution(around))?;
         let path = out.join(file);
-        supershape_io::save_mesh(&path, &mesh, false)
-            .with_context(|| format!("writing {}", path.display()))?;
+        supershape_io::save_mesh(&path, &mesh, false).with_context(|| format!("writing {}", path.display()))?;
         let exact = match solid {
             Solid::Superellipsoid(s) => s.volume(),
             Solid::Supertoroid(s) => s.volume(),
@@ -229,20 +156,12 @@ pub fn run(out: &Path, resolution: usize, json: bool) -> Result<()> {
             r["mesh_volume"].as_f64().unwrap_or(f64::NAN),
             r["relative_difference"].as_f64().unwrap_or(f64::NAN),
             r["triangles"],
-            if r["closed_manifold"].as_bool() == Some(true) {
-                "yes"
-            } else {
-                "NO"
-            }
+            if r["closed_manifold"].as_bool() == Some(true) { "yes" } else { "NO" }
         );
     }
     println!();
     for r in &curve_rows {
-        println!(
-            "{:<30} {}",
-            r["file"].as_str().unwrap_or(""),
-            r["shape"].as_str().unwrap_or("")
-        );
+        println!("{:<30} {}", r["file"].as_str().unwrap_or(""), r["shape"].as_str().unwrap_or(""));
     }
     println!("\nSupercircle constants (Gielis):");
     for (k, v) in constants.as_object().into_iter().flatten() {
@@ -256,12 +175,7 @@ pub fn run(out: &Path, resolution: usize, json: bool) -> Result<()> {
     );
     println!("  {:<14} {:>34} {:>34}", "", "ground truth", "fit");
     for key in ["eps1", "eps2", "scale", "translation", "euler_zyx_deg"] {
-        println!(
-            "  {:<14} {:>34} {:>34}",
-            key,
-            compact(&recovery["truth"][key]),
-            compact(&recovery["fit"][key])
-        );
+        println!("  {:<14} {:>34} {:>34}", key, compact(&recovery["truth"][key]), compact(&recovery["fit"][key]));
     }
     println!(
         "  volumetric IoU {:.4}, Chamfer/ā {:.5}, outliers found {:.1} % (precision {:.3}), {:.2} ms; fitted mesh {}",
@@ -298,11 +212,7 @@ fn recovery(out: &Path) -> Result<serde_json::Value> {
     let f = fit(&cloud.points, &FitOptions::default())?;
     let milliseconds = start.elapsed().as_secs_f64() * 1e3;
     let mesh_path = out.join("noisy_partial_cloud_fit.glb");
-    supershape_io::save_mesh(
-        &mesh_path,
-        &f.superellipsoid.mesh(&MeshOptions::with_resolution(128))?,
-        false,
-    )?;
+    supershape_io::save_mesh(&mesh_path, &f.superellipsoid.mesh(&MeshOptions::with_resolution(128))?, false)?;
     let describe = |s: &Superellipsoid| {
         let (roll, pitch, yaw) = s.pose().rotation.euler_angles();
         let t = s.pose().translation.vector;
@@ -311,11 +221,7 @@ fn recovery(out: &Path) -> Result<serde_json::Value> {
     };
     let flagged: Vec<bool> = f.inlier_posteriors.iter().map(|&z| z < 0.5).collect();
     let true_outliers = cloud.is_outlier.iter().filter(|&&o| o).count() as f64;
-    let hits = flagged
-        .iter()
-        .zip(&cloud.is_outlier)
-        .filter(|(a, b)| **a && **b)
-        .count() as f64;
+    let hits = flagged.iter().zip(&cloud.is_outlier).filter(|(a, b)| **a && **b).count() as f64;
     let mean_axis = cloud.truth.scale().iter().sum::<f64>() / 3.0;
     Ok(json!({
         "cloud": cloud_path, "fitted_mesh": mesh_path, "points": cloud.points.len(),

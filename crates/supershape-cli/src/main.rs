@@ -20,11 +20,7 @@ use supershape::solid::Solid;
 use supershape::{measure as measures, Curve2};
 
 #[derive(Parser)]
-#[command(
-    name = "supershape",
-    version,
-    about = "Superquadrics and Gielis supershapes: shapes, exact measures, watertight meshes."
-)]
+#[command(name = "supershape", version, about = "Superquadrics and Gielis supershapes: shapes, exact measures, watertight meshes.")]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -179,9 +175,7 @@ enum Command {
     },
     /// Fit every cloud in a folder that has a ground-truth JSON beside it; report time, IoU,
     /// Chamfer distance and outlier precision/recall per set.
-    #[command(
-        after_help = "Example:\n  supershape synth --out bench && supershape eval bench --method ems"
-    )]
+    #[command(after_help = "Example:\n  supershape synth --out bench && supershape eval bench --method ems")]
     Eval {
         dir: PathBuf,
         #[arg(long, default_value = "ems")]
@@ -215,34 +209,22 @@ enum SampleShape {
 }
 
 fn required_output(output: &Option<PathBuf>) -> Result<&Path> {
-    output
-        .as_deref()
-        .context("an output file is required: -o FILE")
+    output.as_deref().context("an output file is required: -o FILE")
 }
 
 fn print_json(value: &serde_json::Value) {
-    println!(
-        "{}",
-        serde_json::to_string_pretty(value).expect("JSON values always serialise")
-    );
+    println!("{}", serde_json::to_string_pretty(value).expect("JSON values always serialise"));
 }
 
 fn run(cli: Cli) -> Result<()> {
     match cli.command {
-        Command::Mesh {
-            shape,
-            output,
-            resolution,
-            ascii,
-            json,
-        } => {
+        Command::Mesh { shape, output, resolution, ascii, json } => {
             let path = required_output(&output)?;
             let solid = shape.build()?;
             let start = std::time::Instant::now();
             let mesh = solid.mesh(&MeshOptions::with_resolution(resolution))?;
             let seconds = start.elapsed().as_secs_f64();
-            supershape_io::save_mesh(path, &mesh, ascii)
-                .with_context(|| format!("writing {}", path.display()))?;
+            supershape_io::save_mesh(path, &mesh, ascii).with_context(|| format!("writing {}", path.display()))?;
             let summary = json!({"kind": solid.kind(), "output": path, "vertices": mesh.positions.len(), "triangles": mesh.triangles.len(), "volume": mesh.volume(), "closed_manifold": mesh.is_closed_manifold(), "seconds": seconds});
             if json {
                 print_json(&summary);
@@ -257,12 +239,7 @@ fn run(cli: Cli) -> Result<()> {
                 );
             }
         }
-        Command::Curve {
-            shape,
-            output,
-            points,
-            json,
-        } => {
+        Command::Curve { shape, output, points, json } => {
             let path = required_output(&output)?;
             if !(2..=10_000_000).contains(&points) {
                 bail!("--points must be in [2, 10000000]");
@@ -270,45 +247,21 @@ fn run(cli: Cli) -> Result<()> {
             let (kind, pts, closed) = match &shape {
                 CurveArgs::Superellipse(a) => {
                     let e = a.build()?;
-                    (
-                        "superellipse",
-                        e.even_parameters(points)
-                            .into_iter()
-                            .map(|t| e.point(t))
-                            .collect::<Vec<_>>(),
-                        true,
-                    )
+                    ("superellipse", e.even_parameters(points).into_iter().map(|t| e.point(t)).collect::<Vec<_>>(), true)
                 }
                 CurveArgs::Superformula(a) => {
                     let s = a.build()?;
-                    (
-                        "superformula",
-                        s.even_parameters(points)
-                            .into_iter()
-                            .map(|t| s.point(t))
-                            .collect(),
-                        s.closes(),
-                    )
+                    ("superformula", s.even_parameters(points).into_iter().map(|t| s.point(t)).collect(), s.closes())
                 }
             };
             write_curve(path, &pts, closed)?;
             if json {
-                print_json(
-                    &json!({"kind": kind, "output": path, "points": pts.len(), "closed": closed}),
-                );
+                print_json(&json!({"kind": kind, "output": path, "points": pts.len(), "closed": closed}));
             } else {
-                println!(
-                    "{kind}: {} points, written to {}",
-                    pts.len(),
-                    path.display()
-                );
+                println!("{kind}: {} points, written to {}", pts.len(), path.display());
             }
         }
-        Command::Measure {
-            shape,
-            tolerance,
-            json,
-        } => {
+        Command::Measure { shape, tolerance, json } => {
             if !(tolerance > 0.0 && tolerance < 1.0) {
                 bail!("--tolerance must be in (0, 1)");
             }
@@ -335,11 +288,7 @@ fn run(cli: Cli) -> Result<()> {
             }
         }
         Command::Compactness { n, maximize, json } => {
-            let n = if maximize {
-                measures::most_compact_supercircle()?
-            } else {
-                n.context("give n or --maximize")?
-            };
+            let n = if maximize { measures::most_compact_supercircle()? } else { n.context("give n or --maximize")? };
             let c = measures::compactness(n)?;
             if json {
                 print_json(&json!({"n": n, "compactness": c}));
@@ -347,33 +296,11 @@ fn run(cli: Cli) -> Result<()> {
                 println!("n = {n:.15}  compactness = {c:.15}");
             }
         }
-        Command::Demo {
-            out,
-            resolution,
-            json,
-        } => demo::run(&out, resolution, json)?,
-        Command::Fit {
-            input,
-            method,
-            outlier_ratio,
-            sample,
-            output,
-            json,
-        } => recover::run_fit(
-            &input,
-            &recover::options(&method, outlier_ratio)?,
-            sample,
-            output.as_deref(),
-            json,
-        )?,
-        Command::Sample {
-            shape: SampleShape::Superellipsoid(args),
-            spacing,
-            random,
-            seed,
-            output,
-            ascii,
-        } => {
+        Command::Demo { out, resolution, json } => demo::run(&out, resolution, json)?,
+        Command::Fit { input, method, outlier_ratio, sample, output, json } => {
+            recover::run_fit(&input, &recover::options(&method, outlier_ratio)?, sample, output.as_deref(), json)?
+        }
+        Command::Sample { shape: SampleShape::Superellipsoid(args), spacing, random, seed, output, ascii } => {
             let path = required_output(&output)?;
             let Solid::Superellipsoid(s) = SolidArgs::Superellipsoid(args).build()? else {
                 unreachable!("built from superellipsoid arguments")
@@ -381,50 +308,28 @@ fn run(cli: Cli) -> Result<()> {
             let n = recover::run_sample(&s, spacing, random, seed, path, ascii)?;
             println!("{n} points written to {}", path.display());
         }
-        Command::Synth {
-            set,
-            count,
-            points,
-            seed,
-            out,
-        } => {
+        Command::Synth { set, count, points, seed, out } => {
             let sets = if set == "all" {
                 SynthSet::ALL.to_vec()
             } else {
-                set.split(',')
-                    .map(|s| SynthSet::from_name(s.trim()))
-                    .collect::<Result<_, _>>()?
+                set.split(',').map(|s| SynthSet::from_name(s.trim())).collect::<Result<_, _>>()?
             };
             let n = recover::run_synth(&sets, count, points, seed, &out)?;
             println!("{n} clouds with ground truth written to {}", out.display());
         }
-        Command::Eval {
-            dir,
-            method,
-            outlier_ratio,
-            json,
-        } => recover::run_eval(&dir, &recover::options(&method, outlier_ratio)?, json)?,
+        Command::Eval { dir, method, outlier_ratio, json } => recover::run_eval(&dir, &recover::options(&method, outlier_ratio)?, json)?,
     }
     Ok(())
 }
 
-pub(crate) fn write_curve(
-    path: &Path,
-    points: &[nalgebra::Point2<f64>],
-    closed: bool,
-) -> Result<()> {
-    let ext = path
-        .extension()
-        .and_then(|e| e.to_str())
-        .map(str::to_ascii_lowercase);
+pub(crate) fn write_curve(path: &Path, points: &[nalgebra::Point2<f64>], closed: bool) -> Result<()> {
+    let ext = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
     let svg = match ext.as_deref() {
         Some("svg") => true,
         Some("csv") => false,
         _ => bail!("{}: expected a .svg or .csv file", path.display()),
     };
-    let mut file = std::io::BufWriter::new(
-        std::fs::File::create(path).with_context(|| format!("creating {}", path.display()))?,
-    );
+    let mut file = std::io::BufWriter::new(std::fs::File::create(path).with_context(|| format!("creating {}", path.display()))?);
     if svg {
         supershape_io::write_svg(&mut file, points, closed)?;
     } else {

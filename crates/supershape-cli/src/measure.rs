@@ -19,12 +19,7 @@ impl Report {
 
     /// The flat JSON object.
     pub fn to_json(&self) -> Value {
-        Value::Object(
-            self.0
-                .iter()
-                .map(|(k, v)| (k.to_string(), v.clone()))
-                .collect::<Map<_, _>>(),
-        )
+        Value::Object(self.0.iter().map(|(k, v)| (k.to_string(), v.clone())).collect::<Map<_, _>>())
     }
 
     /// An aligned two-column table.
@@ -34,14 +29,8 @@ impl Report {
             match v {
                 Value::Array(rows) if rows.iter().all(Value::is_array) => {
                     for (i, row) in rows.iter().enumerate() {
-                        let cells: Vec<String> = row
-                            .as_array()
-                            .into_iter()
-                            .flatten()
-                            .map(|c| format!("{:>22}", fmt(c)))
-                            .collect();
-                        out +=
-                            &format!("{:<16}{}\n", if i == 0 { *k } else { "" }, cells.join(" "));
+                        let cells: Vec<String> = row.as_array().into_iter().flatten().map(|c| format!("{:>22}", fmt(c))).collect();
+                        out += &format!("{:<16}{}\n", if i == 0 { *k } else { "" }, cells.join(" "));
                     }
                 }
                 _ => out += &format!("{:<16}{}\n", k, fmt(v)),
@@ -60,9 +49,7 @@ fn fmt(v: &Value) -> String {
 }
 
 fn matrix(m: &Matrix3<f64>) -> Value {
-    json!((0..3)
-        .map(|i| (0..3).map(|j| m[(i, j)]).collect::<Vec<_>>())
-        .collect::<Vec<_>>())
+    json!((0..3).map(|i| (0..3).map(|j| m[(i, j)]).collect::<Vec<_>>()).collect::<Vec<_>>())
 }
 
 pub fn superellipse_report(e: &Superellipse, tol: f64) -> Result<Report> {

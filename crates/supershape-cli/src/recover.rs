@@ -11,21 +11,13 @@ use supershape::fit::{fit, metrics, Fit, FitMethod, FitOptions};
 use supershape::mesh::MeshOptions;
 use supershape::sample::synth::{synthesize, SynthSet};
 use supershape::Superellipsoid;
-use supershape_io::{
-    read_points, superquadric_json, superquadrics_from_json, write_points, MeshPoints,
-};
+use supershape_io::{read_points, superquadric_json, superquadrics_from_json, write_points, MeshPoints};
 
 /// Extensions `fit DIR` and `eval DIR` pick up.
-const CLOUD_EXTENSIONS: [&str; 9] = [
-    "ply", "pcd", "xyz", "csv", "txt", "pts", "obj", "stl", "off",
-];
+const CLOUD_EXTENSIONS: [&str; 9] = ["ply", "pcd", "xyz", "csv", "txt", "pts", "obj", "stl", "off"];
 
 pub fn options(method: &str, outlier_ratio: Option<f64>) -> Result<FitOptions> {
-    Ok(FitOptions {
-        method: method.parse()?,
-        outlier_ratio,
-        ..FitOptions::default()
-    })
+    Ok(FitOptions { method: method.parse()?, outlier_ratio, ..FitOptions::default() })
 }
 
 /// The DESIGN §2 fit document of one fit.
@@ -34,21 +26,14 @@ pub fn fit_document(f: &Fit, method: FitMethod, points: usize, seconds: f64) -> 
 }
 
 fn mesh_points(sample: Option<usize>) -> MeshPoints {
-    sample.map_or(MeshPoints::Vertices, |count| MeshPoints::Sample {
-        count,
-        seed: 0,
-    })
+    sample.map_or(MeshPoints::Vertices, |count| MeshPoints::Sample { count, seed: 0 })
 }
 
 fn clouds_in(dir: &Path) -> Result<Vec<PathBuf>> {
     let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
         .with_context(|| format!("reading {}", dir.display()))?
         .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| {
-            p.extension()
-                .and_then(|e| e.to_str())
-                .is_some_and(|e| CLOUD_EXTENSIONS.contains(&e.to_ascii_lowercase().as_str()))
-        })
+        .filter(|p| p.extension().and_then(|e| e.to_str()).is_some_and(|e| CLOUD_EXTENSIONS.contains(&e.to_ascii_lowercase().as_str())))
         .collect();
     files.sort();
     Ok(files)
@@ -56,21 +41,12 @@ fn clouds_in(dir: &Path) -> Result<Vec<PathBuf>> {
 
 fn progress(len: usize) -> ProgressBar {
     let bar = ProgressBar::new(len as u64);
-    bar.set_style(
-        ProgressStyle::with_template("{bar:40} {pos}/{len} {msg} ({eta})")
-            .expect("static template"),
-    );
+    bar.set_style(ProgressStyle::with_template("{bar:40} {pos}/{len} {msg} ({eta})").expect("static template"));
     bar
 }
 
 /// `supershape fit INPUT`: one cloud, or every cloud of a folder in parallel.
-pub fn run_fit(
-    input: &Path,
-    opts: &FitOptions,
-    sample: Option<usize>,
-    output: Option<&Path>,
-    json_out: bool,
-) -> Result<()> {
+pub fn run_fit(input: &Path, opts: &FitOptions, sample: Option<usize>, output: Option<&Path>, json_out: bool) -> Result<()> {
     if input.is_dir() {
         let files = clouds_in(input)?;
         if files.is_empty() {
@@ -93,10 +69,7 @@ pub fn run_fit(
             .collect();
         bar.finish_and_clear();
         if json_out {
-            println!(
-                "{}",
-                serde_json::to_string_pretty(&json!({"fits": results}))?
-            );
+            println!("{}", serde_json::to_string_pretty(&json!({"fits": results}))?);
         } else {
             for r in &results {
                 match (&r["error"], r["superquadrics"].get(0)) {
@@ -120,8 +93,7 @@ pub fn run_fit(
     let (doc, f) = fit_file(input, opts, sample)?;
     if let Some(path) = output {
         let mesh = f.superellipsoid.mesh(&MeshOptions::with_resolution(128))?;
-        supershape_io::save_mesh(path, &mesh, false)
-            .with_context(|| format!("writing {}", path.display()))?;
+        supershape_io::save_mesh(path, &mesh, false).with_context(|| format!("writing {}", path.display()))?;
     }
     if json_out {
         println!("{}", serde_json::to_string_pretty(&doc)?);
@@ -135,18 +107,10 @@ pub fn run_fit(
             doc["seconds"].as_f64().unwrap_or(0.0) * 1e3
         );
         println!("eps1 {:.6}  eps2 {:.6}", s.eps1(), s.eps2());
-        println!(
-            "scale {:.6} {:.6} {:.6}",
-            s.scale()[0],
-            s.scale()[1],
-            s.scale()[2]
-        );
+        println!("scale {:.6} {:.6} {:.6}", s.scale()[0], s.scale()[1], s.scale()[2]);
         println!("translation {:.6} {:.6} {:.6}", t.x, t.y, t.z);
         println!("rotation (ZYX Euler, degrees) {:?}", euler_zyx_degrees(s));
-        println!(
-            "inlier ratio {:.4}  residual {:.6}",
-            f.inlier_ratio, f.residual
-        );
+        println!("inlier ratio {:.4}  residual {:.6}", f.inlier_ratio, f.residual);
     }
     Ok(())
 }
@@ -165,22 +129,11 @@ fn fit_file(path: &Path, opts: &FitOptions, sample: Option<usize>) -> Result<(Va
 }
 
 /// `supershape sample`: points on a superellipsoid, equal-distance or area-uniform.
-pub fn run_sample(
-    s: &Superellipsoid,
-    spacing: Option<f64>,
-    random: Option<usize>,
-    seed: u64,
-    output: &Path,
-    ascii: bool,
-) -> Result<usize> {
+pub fn run_sample(s: &Superellipsoid, spacing: Option<f64>, random: Option<usize>, seed: u64, output: &Path, ascii: bool) -> Result<usize> {
     use rand::SeedableRng;
     let points = match (spacing, random) {
         (Some(d), None) => supershape::sample::equal_distance_samples(s, d)?,
-        (None, Some(n)) => supershape::sample::random_surface_samples(
-            s,
-            n,
-            &mut rand_chacha::ChaCha8Rng::seed_from_u64(seed),
-        )?,
+        (None, Some(n)) => supershape::sample::random_surface_samples(s, n, &mut rand_chacha::ChaCha8Rng::seed_from_u64(seed))?,
         _ => bail!("give exactly one of --spacing D or --random N"),
     };
     write_points(output, &points, ascii)?;
@@ -188,13 +141,7 @@ pub fn run_sample(
 }
 
 /// `supershape synth`: ground-truth clouds of the named sets, with their truth as fit JSON.
-pub fn run_synth(
-    sets: &[SynthSet],
-    count: usize,
-    points: usize,
-    seed: u64,
-    out: &Path,
-) -> Result<usize> {
+pub fn run_synth(sets: &[SynthSet], count: usize, points: usize, seed: u64, out: &Path) -> Result<usize> {
     std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
     let mut written = 0;
     for &set in sets {
@@ -202,19 +149,10 @@ pub fn run_synth(
             let c = synthesize(set, seed, i as u64, points)?;
             let stem = format!("{}_{i:03}", set.name());
             write_points(&out.join(format!("{stem}.ply")), &c.points, false)?;
-            let outliers: Vec<usize> = c
-                .is_outlier
-                .iter()
-                .enumerate()
-                .filter(|(_, &o)| o)
-                .map(|(k, _)| k)
-                .collect();
+            let outliers: Vec<usize> = c.is_outlier.iter().enumerate().filter(|(_, &o)| o).map(|(k, _)| k).collect();
             let truth = json!({"superquadrics": [superquadric_json(&c.truth, 1.0 - outliers.len() as f64 / c.points.len() as f64, 0.0)],
                 "method": "ground_truth", "points": c.points.len(), "seconds": 0.0, "set": set.name(), "seed": seed, "outlier_indices": outliers});
-            std::fs::write(
-                out.join(format!("{stem}.json")),
-                serde_json::to_string_pretty(&truth)?,
-            )?;
+            std::fs::write(out.join(format!("{stem}.json")), serde_json::to_string_pretty(&truth)?)?;
             written += 1;
         }
     }
@@ -231,7 +169,9 @@ struct Evaluation {
     outlier_precision_recall: Option<(f64, f64)>,
 }
 
-fn median(mut v: Vec<f64>) -> f64 {
+/// Median of the non-NaN values (NaN if there are none).
+fn median(v: Vec<f64>) -> f64 {
+    let mut v: Vec<f64> = v.into_iter().filter(|x| !x.is_nan()).collect();
     if v.is_empty() {
         return f64::NAN;
     }
@@ -247,12 +187,8 @@ fn median(mut v: Vec<f64>) -> f64 {
 /// `supershape eval DIR`: fits each cloud that has a ground-truth JSON beside it (one thread per
 /// fit, timed) and reports per set.
 pub fn run_eval(dir: &Path, opts: &FitOptions, json_out: bool) -> Result<()> {
-    let files: Vec<(PathBuf, PathBuf)> = clouds_in(dir)?
-        .into_iter()
-        .map(|p| (p.with_extension("json"), p))
-        .filter(|(j, _)| j.exists())
-        .map(|(j, p)| (p, j))
-        .collect();
+    let files: Vec<(PathBuf, PathBuf)> =
+        clouds_in(dir)?.into_iter().map(|p| (p.with_extension("json"), p)).filter(|(j, _)| j.exists()).map(|(j, p)| (p, j)).collect();
     if files.is_empty() {
         bail!("{}: no clouds with a ground-truth .json beside them (make some with `supershape synth`)", dir.display());
     }
@@ -260,72 +196,37 @@ pub fn run_eval(dir: &Path, opts: &FitOptions, json_out: bool) -> Result<()> {
     // Timing is measured one fit at a time so it is not disturbed by parallel fits.
     let mut evaluations = Vec::new();
     for (cloud, truth_path) in &files {
-        bar.set_message(
-            cloud
-                .file_name()
-                .and_then(|n| n.to_str())
-                .unwrap_or("")
-                .to_string(),
-        );
-        let doc: Value = serde_json::from_str(&std::fs::read_to_string(truth_path)?)
-            .with_context(|| truth_path.display().to_string())?;
-        let truth = superquadrics_from_json(&doc)?
-            .into_iter()
-            .next()
-            .context("ground truth has no superquadric")?;
+        bar.set_message(cloud.file_name().and_then(|n| n.to_str()).unwrap_or("").to_string());
+        let doc: Value = serde_json::from_str(&std::fs::read_to_string(truth_path)?).with_context(|| truth_path.display().to_string())?;
+        let truth = superquadrics_from_json(&doc)?.into_iter().next().context("ground truth has no superquadric")?;
         let points: Vec<Point3<f64>> = read_points(cloud, MeshPoints::Vertices)?;
         let start = Instant::now();
         let f = fit(&points, opts).with_context(|| cloud.display().to_string())?;
         let seconds = start.elapsed().as_secs_f64();
         let iou = metrics::volumetric_iou(&f.superellipsoid, &truth, 40_000, 11);
         let mean_axis = truth.scale().iter().sum::<f64>() / 3.0;
-        let chamfer_rel =
-            metrics::chamfer_distance(&f.superellipsoid, &truth, 2000, 13)? / mean_axis;
-        let outlier_precision_recall = doc["outlier_indices"]
-            .as_array()
-            .filter(|a| !a.is_empty())
-            .map(|a| {
-                let truth: std::collections::HashSet<usize> = a
-                    .iter()
-                    .filter_map(|v| v.as_u64().map(|v| v as usize))
-                    .collect();
-                let predicted: Vec<usize> = (0..points.len())
-                    .filter(|&i| f.inlier_posteriors[i] < 0.5)
-                    .collect();
-                let hits = predicted.iter().filter(|i| truth.contains(i)).count() as f64;
-                let precision = if predicted.is_empty() {
-                    1.0
-                } else {
-                    hits / predicted.len() as f64
-                };
-                (precision, hits / truth.len() as f64)
-            });
+        let chamfer_rel = metrics::chamfer_distance(&f.superellipsoid, &truth, 2000, 13)? / mean_axis;
+        let outlier_precision_recall = doc["outlier_indices"].as_array().filter(|a| !a.is_empty()).map(|a| {
+            let truth: std::collections::HashSet<usize> = a.iter().filter_map(|v| v.as_u64().map(|v| v as usize)).collect();
+            let predicted: Vec<usize> = (0..points.len()).filter(|&i| f.inlier_posteriors[i] < 0.5).collect();
+            let hits = predicted.iter().filter(|i| truth.contains(i)).count() as f64;
+            let precision = if predicted.is_empty() {
+                f64::NAN // undefined when nothing is flagged
+            } else {
+                hits / predicted.len() as f64
+            };
+            (precision, hits / truth.len() as f64)
+        });
         let set = doc["set"].as_str().map(str::to_string).unwrap_or_else(|| {
-            cloud
-                .file_stem()
-                .and_then(|s| s.to_str())
-                .and_then(|s| s.rsplit_once('_'))
-                .map_or("all".into(), |(a, _)| a.to_string())
+            cloud.file_stem().and_then(|s| s.to_str()).and_then(|s| s.rsplit_once('_')).map_or("all".into(), |(a, _)| a.to_string())
         });
-        evaluations.push(Evaluation {
-            set,
-            points: points.len(),
-            seconds,
-            iou,
-            chamfer_rel,
-            outlier_precision_recall,
-        });
+        evaluations.push(Evaluation { set, points: points.len(), seconds, iou, chamfer_rel, outlier_precision_recall });
         bar.inc(1);
     }
     bar.finish_and_clear();
     let mut sets: Vec<String> = evaluations.iter().map(|e| e.set.clone()).collect();
     sets.dedup();
-    sets.sort_by_key(|s| {
-        SynthSet::ALL
-            .iter()
-            .position(|k| k.name() == s)
-            .unwrap_or(usize::MAX)
-    });
+    sets.sort_by_key(|s| SynthSet::ALL.iter().position(|k| k.name() == s).unwrap_or(usize::MAX));
     sets.dedup();
     let rows: Vec<Value> = sets
         .iter()
@@ -343,10 +244,7 @@ pub fn run_eval(dir: &Path, opts: &FitOptions, json_out: bool) -> Result<()> {
         })
         .collect();
     if json_out {
-        println!(
-            "{}",
-            serde_json::to_string_pretty(&json!({"method": opts.method.name(), "sets": rows}))?
-        );
+        println!("{}", serde_json::to_string_pretty(&json!({"method": opts.method.name(), "sets": rows}))?);
         return Ok(());
     }
     println!(
@@ -373,9 +271,7 @@ pub fn run_eval(dir: &Path, opts: &FitOptions, json_out: bool) -> Result<()> {
             r["median_iou"].as_f64().unwrap_or(f64::NAN),
             r["iou_above_0.9"],
             r["clouds"],
-            r["median_chamfer_over_mean_axis"]
-                .as_f64()
-                .unwrap_or(f64::NAN),
+            r["median_chamfer_over_mean_axis"].as_f64().unwrap_or(f64::NAN),
             f("outlier_precision"),
             f("outlier_recall")
         );

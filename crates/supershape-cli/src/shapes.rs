@@ -6,10 +6,7 @@ use clap::{Args, Subcommand};
 use nalgebra::{Rotation3, Translation3, UnitQuaternion};
 use std::str::FromStr;
 use supershape::solid::{Solid, Supershape3d, Sweep, SweepPath};
-use supershape::{
-    Modulation, Pose, Superellipse, Superellipsoid, Superformula, SuperformulaParams, Supertoroid,
-    Symmetry,
-};
+use supershape::{Modulation, Pose, Superellipse, Superellipsoid, Superformula, SuperformulaParams, Supertoroid, Symmetry};
 
 /// A comma-separated list of numbers, e.g. `1,2,3`.
 #[derive(Clone, Debug, PartialEq)]
@@ -19,11 +16,7 @@ impl FromStr for Numbers {
     type Err = String;
     fn from_str(s: &str) -> Result<Self, String> {
         s.split(',')
-            .map(|t| {
-                t.trim()
-                    .parse::<f64>()
-                    .map_err(|_| format!("{t:?} is not a number"))
-            })
+            .map(|t| t.trim().parse::<f64>().map_err(|_| format!("{t:?} is not a number")))
             .collect::<Result<Vec<_>, _>>()
             .map(Numbers)
     }
@@ -31,12 +24,8 @@ impl FromStr for Numbers {
 
 impl Numbers {
     fn exactly<const N: usize>(&self, what: &str) -> Result<[f64; N]> {
-        <[f64; N]>::try_from(self.0.as_slice()).map_err(|_| {
-            anyhow::anyhow!(
-                "{what} needs {N} comma-separated numbers, got {}",
-                self.0.len()
-            )
-        })
+        <[f64; N]>::try_from(self.0.as_slice())
+            .map_err(|_| anyhow::anyhow!("{what} needs {N} comma-separated numbers, got {}", self.0.len()))
     }
 }
 
@@ -52,10 +41,7 @@ impl FromStr for FormulaSpec {
             return Err(format!("expected m,n1,n2,n3[,a,b], got {s:?}"));
         }
         let m = Symmetry::parse(parts[0]).map_err(|e| e.to_string())?;
-        let num = |t: &str| {
-            t.parse::<f64>()
-                .map_err(|_| format!("{t:?} is not a number"))
-        };
+        let num = |t: &str| t.parse::<f64>().map_err(|_| format!("{t:?} is not a number"));
         let mut p = SuperformulaParams::new(m, num(parts[1])?, num(parts[2])?, num(parts[3])?);
         if parts.len() == 6 {
             p.a = num(parts[4])?;
@@ -89,10 +75,7 @@ impl PoseArgs {
         let r = Rotation3::from_axis_angle(&nalgebra::Vector3::z_axis(), z)
             * Rotation3::from_axis_angle(&nalgebra::Vector3::y_axis(), y)
             * Rotation3::from_axis_angle(&nalgebra::Vector3::x_axis(), x);
-        Ok(Pose::from_parts(
-            Translation3::new(t[0], t[1], t[2]),
-            UnitQuaternion::from_rotation_matrix(&r),
-        ))
+        Ok(Pose::from_parts(Translation3::new(t[0], t[1], t[2]), UnitQuaternion::from_rotation_matrix(&r)))
     }
 }
 
@@ -117,12 +100,7 @@ pub struct SuperellipseArgs {
 
 impl SuperellipseArgs {
     pub fn build(&self) -> Result<Superellipse> {
-        Ok(Superellipse::with_exponents(
-            self.a,
-            self.b,
-            self.nx.unwrap_or(self.n),
-            self.ny.unwrap_or(self.n),
-        )?)
+        Ok(Superellipse::with_exponents(self.a, self.b, self.nx.unwrap_or(self.n), self.ny.unwrap_or(self.n))?)
     }
 }
 
@@ -170,22 +148,10 @@ pub struct SuperformulaArgs {
 impl SuperformulaArgs {
     pub fn build(&self) -> Result<Superformula> {
         let m = Symmetry::parse(&self.m)?;
-        let m1 = self
-            .m1
-            .as_deref()
-            .map(Symmetry::parse)
-            .transpose()?
-            .unwrap_or(m);
-        let m2 = self
-            .m2
-            .as_deref()
-            .map(Symmetry::parse)
-            .transpose()?
-            .unwrap_or(m);
+        let m1 = self.m1.as_deref().map(Symmetry::parse).transpose()?.unwrap_or(m);
+        let m2 = self.m2.as_deref().map(Symmetry::parse).transpose()?.unwrap_or(m);
         let modulation = match (&self.rhodonea, self.archimedean, self.log_spiral) {
-            (Some(k), _, _) => Modulation::Rhodonea {
-                k: Symmetry::parse(k)?,
-            },
+            (Some(k), _, _) => Modulation::Rhodonea { k: Symmetry::parse(k)? },
             (_, Some(growth), _) => Modulation::Archimedean { growth },
             (_, _, Some(growth)) => Modulation::Logarithmic { growth },
             _ => Modulation::None,
@@ -273,11 +239,7 @@ pub struct SweepArgs {
     #[arg(long, value_name = "LENGTH", conflicts_with = "helix")]
     pub line: Option<f64>,
     /// A helix: radius,pitch,turns[,growth per turn].
-    #[arg(
-        long,
-        value_name = "R,PITCH,TURNS[,GROWTH]",
-        default_value = "1.5,1.5,3"
-    )]
+    #[arg(long, value_name = "R,PITCH,TURNS[,GROWTH]", default_value = "1.5,1.5,3")]
     pub helix: Numbers,
     #[command(flatten)]
     pub pose: PoseArgs,
@@ -303,14 +265,12 @@ pub enum SolidArgs {
 impl SolidArgs {
     pub fn build(&self) -> Result<Solid> {
         Ok(match self {
-            SolidArgs::Superellipsoid(a) => Solid::Superellipsoid(
-                Superellipsoid::new(a.eps1, a.eps2, a.scale.exactly::<3>("--scale")?)?
-                    .with_pose(a.pose.pose()?)?,
-            ),
-            SolidArgs::Supertoroid(a) => Solid::Supertoroid(
-                Supertoroid::new(a.eps1, a.eps2, a.scale.exactly::<3>("--scale")?, a.a4)?
-                    .with_pose(a.pose.pose()?)?,
-            ),
+            SolidArgs::Superellipsoid(a) => {
+                Solid::Superellipsoid(Superellipsoid::new(a.eps1, a.eps2, a.scale.exactly::<3>("--scale")?)?.with_pose(a.pose.pose()?)?)
+            }
+            SolidArgs::Supertoroid(a) => {
+                Solid::Supertoroid(Supertoroid::new(a.eps1, a.eps2, a.scale.exactly::<3>("--scale")?, a.a4)?.with_pose(a.pose.pose()?)?)
+            }
             SolidArgs::Supershape3d(a) => {
                 let r1 = Superformula::new(a.r1.0).context("--r1")?;
                 let r2 = Superformula::new(a.r2.0).context("--r2")?;
@@ -333,18 +293,10 @@ impl SolidArgs {
                         if !(h.len() == 3 || h.len() == 4) {
                             bail!("--helix needs radius,pitch,turns[,growth]");
                         }
-                        SweepPath::Helix {
-                            radius: h[0],
-                            pitch: h[1],
-                            turns: h[2],
-                            growth: h.get(3).copied().unwrap_or(0.0),
-                        }
+                        SweepPath::Helix { radius: h[0], pitch: h[1], turns: h[2], growth: h.get(3).copied().unwrap_or(0.0) }
                     }
                 };
-                Solid::Sweep(
-                    Sweep::new(start, end, a.size.exactly::<2>("--size")?, path)?
-                        .with_pose(a.pose.pose()?)?,
-                )
+                Solid::Sweep(Sweep::new(start, end, a.size.exactly::<2>("--size")?, path)?.with_pose(a.pose.pose()?)?)
             }
         })
     }

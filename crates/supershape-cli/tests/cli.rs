@@ -4,10 +4,7 @@ use std::path::PathBuf;
 use std::process::{Command, Output};
 
 fn supershape(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_supershape"))
-        .args(args)
-        .output()
-        .expect("binary runs")
+    Command::new(env!("CARGO_BIN_EXE_supershape")).args(args).output().expect("binary runs")
 }
 
 fn stdout(o: &Output) -> String {
@@ -16,11 +13,7 @@ fn stdout(o: &Output) -> String {
 
 fn json(args: &[&str]) -> serde_json::Value {
     let o = supershape(args);
-    assert!(
-        o.status.success(),
-        "{args:?}: {}",
-        String::from_utf8_lossy(&o.stderr)
-    );
+    assert!(o.status.success(), "{args:?}: {}", String::from_utf8_lossy(&o.stderr));
     serde_json::from_slice(&o.stdout).expect("valid JSON")
 }
 
@@ -55,60 +48,27 @@ fn mesh_writes_every_format_and_reads_back_closed() {
         let mut f = std::io::BufReader::new(std::fs::File::open(&path).unwrap());
         let mesh = supershape_io::read_mesh(&mut f, format).unwrap();
         assert!(mesh.is_closed_manifold(), "{ext}");
-        assert_eq!(
-            mesh.triangles.len() as u64,
-            v["triangles"].as_u64().unwrap()
-        );
+        assert_eq!(mesh.triangles.len() as u64, v["triangles"].as_u64().unwrap());
     }
 }
 
 #[test]
 fn measure_json_has_the_contract_keys() {
-    let v = json(&[
-        "measure",
-        "superellipsoid",
-        "--eps1",
-        "1",
-        "--eps2",
-        "1",
-        "--scale",
-        "1,2,3",
-        "--json",
-    ]);
+    let v = json(&["measure", "superellipsoid", "--eps1", "1", "--eps2", "1", "--scale", "1,2,3", "--json"]);
     assert!((v["volume"].as_f64().unwrap() - 8.0 * std::f64::consts::PI).abs() < 1e-12);
     assert!((v["surface_area"].as_f64().unwrap() - 48.88214630258206).abs() < 1e-8);
     let inertia = v["inertia"].as_array().unwrap();
     assert_eq!(inertia.len(), 3);
     // ellipsoid: I_xx = V (b² + c²)/5
-    assert!(
-        (inertia[0][0].as_f64().unwrap() - 8.0 * std::f64::consts::PI * 13.0 / 5.0).abs() < 1e-11
-    );
-    let v = json(&[
-        "measure",
-        "superformula",
-        "--m",
-        "4",
-        "--n1",
-        "2",
-        "--n2",
-        "2",
-        "--n3",
-        "2",
-        "--a",
-        "2",
-        "--json",
-    ]);
+    assert!((inertia[0][0].as_f64().unwrap() - 8.0 * std::f64::consts::PI * 13.0 / 5.0).abs() < 1e-11);
+    let v = json(&["measure", "superformula", "--m", "4", "--n1", "2", "--n2", "2", "--n3", "2", "--a", "2", "--json"]);
     assert!((v["perimeter"].as_f64().unwrap() - 9.688448220547676).abs() < 1e-9);
     for key in ["area", "Ix", "Iy", "J", "compactness"] {
         assert!(v[key].is_number(), "{key}");
     }
     let v = json(&["measure", "superellipse", "--n", "2", "--json"]);
     assert!((v["pi_n"].as_f64().unwrap() - std::f64::consts::PI).abs() < 1e-14);
-    for kind in [
-        &["supertoroid"][..],
-        &["supershape3d", "--torus", "3"],
-        &["sweep", "--line", "2"],
-    ] {
+    for kind in [&["supertoroid"][..], &["supershape3d", "--torus", "3"], &["sweep", "--line", "2"]] {
         let mut args = vec!["measure"];
         args.extend_from_slice(kind);
         args.push("--json");
@@ -129,34 +89,12 @@ fn constants() {
 #[test]
 fn curves_write_svg_and_csv() {
     let svg = temp("c.svg");
-    let v = json(&[
-        "curve",
-        "superformula",
-        "--m",
-        "7/6",
-        "--n1",
-        "0.3",
-        "--n2",
-        "0.3",
-        "--n3",
-        "0.3",
-        "-o",
-        svg.to_str().unwrap(),
-        "--json",
-    ]);
+    let v =
+        json(&["curve", "superformula", "--m", "7/6", "--n1", "0.3", "--n2", "0.3", "--n3", "0.3", "-o", svg.to_str().unwrap(), "--json"]);
     assert_eq!(v["closed"], true);
     assert!(std::fs::read_to_string(&svg).unwrap().contains("<path"));
     let csv = temp("c.csv");
-    let o = supershape(&[
-        "curve",
-        "superellipse",
-        "--n",
-        "4",
-        "--points",
-        "100",
-        "-o",
-        csv.to_str().unwrap(),
-    ]);
+    let o = supershape(&["curve", "superellipse", "--n", "4", "--points", "100", "-o", csv.to_str().unwrap()]);
     assert!(o.status.success());
     assert_eq!(std::fs::read_to_string(&csv).unwrap().lines().count(), 101);
 }
@@ -182,28 +120,14 @@ fn bad_input_fails_with_one_readable_line() {
         let r = supershape(args);
         assert!(!r.status.success(), "{args:?} should fail");
         let err = String::from_utf8_lossy(&r.stderr);
-        assert!(
-            err.trim().lines().count() == 1 || err.contains("Usage"),
-            "{args:?}: {err}"
-        );
+        assert!(err.trim().lines().count() == 1 || err.contains("Usage"), "{args:?}: {err}");
         assert!(!err.contains("panicked"), "{args:?}: {err}");
     }
 }
 
 #[test]
 fn every_command_has_help_with_an_example() {
-    for cmd in [
-        "mesh",
-        "curve",
-        "measure",
-        "pi-n",
-        "compactness",
-        "demo",
-        "fit",
-        "sample",
-        "synth",
-        "eval",
-    ] {
+    for cmd in ["mesh", "curve", "measure", "pi-n", "compactness", "demo", "fit", "sample", "synth", "eval"] {
         let o = supershape(&[cmd, "--help"]);
         assert!(o.status.success());
         assert!(stdout(&o).contains("Example"), "{cmd}");
@@ -213,14 +137,7 @@ fn every_command_has_help_with_an_example() {
 #[test]
 fn demo_writes_the_gallery() {
     let dir = temp("demo");
-    let v = json(&[
-        "demo",
-        "--out",
-        dir.to_str().unwrap(),
-        "--resolution",
-        "48",
-        "--json",
-    ]);
+    let v = json(&["demo", "--out", dir.to_str().unwrap(), "--resolution", "48", "--json"]);
     let solids = v["solids"].as_array().unwrap();
     assert!(solids.len() >= 8);
     for s in solids {
@@ -231,48 +148,20 @@ fn demo_writes_the_gallery() {
     for kind in ["superellipsoid", "supertoroid", "supershape3d", "sweep"] {
         assert!(solids.iter().any(|s| s["kind"] == kind), "{kind}");
     }
-    assert!(v["curves"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .any(|c| c["file"].as_str().unwrap().contains("rational")));
+    assert!(v["curves"].as_array().unwrap().iter().any(|c| c["file"].as_str().unwrap().contains("rational")));
 }
 
 #[test]
 fn synth_fit_and_eval_round_trip() {
     let dir = temp("synth");
-    let o = supershape(&[
-        "synth",
-        "--set",
-        "clean,outlier20",
-        "--count",
-        "3",
-        "--points",
-        "400",
-        "--out",
-        dir.to_str().unwrap(),
-    ]);
+    let o = supershape(&["synth", "--set", "clean,outlier20", "--count", "3", "--points", "400", "--out", dir.to_str().unwrap()]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let cloud = dir.join("outlier20_000.ply");
     let glb = temp("fitted.glb");
-    let v = json(&[
-        "fit",
-        cloud.to_str().unwrap(),
-        "--json",
-        "-o",
-        glb.to_str().unwrap(),
-    ]);
+    let v = json(&["fit", cloud.to_str().unwrap(), "--json", "-o", glb.to_str().unwrap()]);
     // DESIGN §2 fit JSON
     let s = &v["superquadrics"][0];
-    for key in [
-        "eps1",
-        "eps2",
-        "scale",
-        "rotation",
-        "translation",
-        "inlier_ratio",
-        "residual",
-    ] {
+    for key in ["eps1", "eps2", "scale", "rotation", "translation", "inlier_ratio", "residual"] {
         assert!(!s[key].is_null(), "{key}");
     }
     assert_eq!(v["method"], "ems");
@@ -281,9 +170,7 @@ fn synth_fit_and_eval_round_trip() {
     assert!((s["inlier_ratio"].as_f64().unwrap() - 0.8).abs() < 0.03);
     assert!(glb.exists());
     // the ground truth parses as a fit document too, and the fit is close to it
-    let truth: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(dir.join("outlier20_000.json")).unwrap())
-            .unwrap();
+    let truth: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.join("outlier20_000.json")).unwrap()).unwrap();
     let t = supershape_io::superquadrics_from_json(&truth).unwrap();
     let f = supershape_io::superquadrics_from_json(&v).unwrap();
     assert!(supershape::fit::metrics::volumetric_iou(&t[0], &f[0], 20_000, 1) > 0.95);
@@ -299,13 +186,7 @@ fn synth_fit_and_eval_round_trip() {
         assert!(s["median_chamfer_over_mean_axis"].as_f64().unwrap() < 0.005);
     }
     for method in ["radial", "lsq"] {
-        let v = json(&[
-            "fit",
-            dir.join("clean_001.ply").to_str().unwrap(),
-            "--method",
-            method,
-            "--json",
-        ]);
+        let v = json(&["fit", dir.join("clean_001.ply").to_str().unwrap(), "--method", method, "--json"]);
         assert_eq!(v["method"], method);
     }
 }
@@ -331,14 +212,8 @@ fn sample_writes_points_on_the_surface() {
     let pts = supershape_io::read_points(&out, supershape_io::MeshPoints::Vertices).unwrap();
     let s = supershape::Superellipsoid::new(0.3, 1.0, [1.0, 2.0, 3.0]).unwrap();
     assert!(pts.len() > 1000);
-    assert!(pts
-        .iter()
-        .all(|p| (s.inside_outside(p) - 1.0).abs() < 1e-12));
-    assert!(
-        !supershape(&["sample", "superellipsoid", "-o", out.to_str().unwrap()])
-            .status
-            .success()
-    );
+    assert!(pts.iter().all(|p| (s.inside_outside(p) - 1.0).abs() < 1e-12));
+    assert!(!supershape(&["sample", "superellipsoid", "-o", out.to_str().unwrap()]).status.success());
 }
 
 #[test]

@@ -29,17 +29,8 @@ pub enum MeshPoints {
 /// from the extension. Points with a non-finite coordinate are dropped (organised PCD clouds mark
 /// missing pixels with NaN); a file with no finite point is an error.
 pub fn read_points(path: &Path, mesh_points: MeshPoints) -> Result<Vec<Point3<f64>>, IoError> {
-    let ext = path
-        .extension()
-        .and_then(|e| e.to_str())
-        .map(str::to_ascii_lowercase)
-        .unwrap_or_default();
-    let bytes = std::fs::read(path).map_err(|e| {
-        IoError::Io(std::io::Error::new(
-            e.kind(),
-            format!("{}: {e}", path.display()),
-        ))
-    })?;
+    let ext = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).unwrap_or_default();
+    let bytes = std::fs::read(path).map_err(|e| IoError::Io(std::io::Error::new(e.kind(), format!("{}: {e}", path.display()))))?;
     let points = match ext.as_str() {
         "pcd" => read_pcd(&bytes)?,
         "xyz" | "csv" | "txt" | "pts" => read_xyz(&bytes)?,
@@ -53,10 +44,7 @@ pub fn read_points(path: &Path, mesh_points: MeshPoints) -> Result<Vec<Point3<f6
         "off" => mesh_to_points(read_off(&bytes)?, mesh_points)?,
         "obj" | "stl" => {
             let format = crate::MeshFormat::from_path(path, false)?;
-            mesh_to_points(
-                crate::read_mesh(&mut Cursor::new(bytes), format)?,
-                mesh_points,
-            )?
+            mesh_to_points(crate::read_mesh(&mut Cursor::new(bytes), format)?, mesh_points)?
         }
         _ => {
             return Err(IoError::Unsupported(format!(
@@ -65,15 +53,9 @@ pub fn read_points(path: &Path, mesh_points: MeshPoints) -> Result<Vec<Point3<f6
             )))
         }
     };
-    let finite: Vec<Point3<f64>> = points
-        .into_iter()
-        .filter(|p| p.coords.iter().all(|c| c.is_finite()))
-        .collect();
+    let finite: Vec<Point3<f64>> = points.into_iter().filter(|p| p.coords.iter().all(|c| c.is_finite())).collect();
     if finite.is_empty() {
-        return Err(IoError::malformed(
-            "point cloud",
-            format!("{}: no finite points", path.display()),
-        ));
+        return Err(IoError::malformed("point cloud", format!("{}: no finite points", path.display())));
     }
     Ok(finite)
 }
@@ -88,27 +70,18 @@ fn mesh_to_points(mesh: TriMesh, how: MeshPoints) -> Result<Vec<Point3<f64>>, Io
 fn sample(mesh: &TriMesh, count: usize, seed: u64) -> Result<Vec<Point3<f64>>, IoError> {
     use rand::SeedableRng;
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
-    supershape::sample::mesh_surface_samples(mesh, count, &mut rng)
-        .map_err(|e| IoError::malformed("mesh", e.to_string()))
+    supershape::sample::mesh_surface_samples(mesh, count, &mut rng).map_err(|e| IoError::malformed("mesh", e.to_string()))
 }
 
 /// PLY vertices (x, y, z of any numeric type) and, if the file has faces, the mesh.
 fn read_ply_cloud(bytes: &[u8]) -> Result<(Vec<Point3<f64>>, Option<TriMesh>), IoError> {
-    let ply = Parser::<DefaultElement>::new()
-        .read_ply(&mut Cursor::new(bytes))
-        .map_err(|e| IoError::malformed("PLY", e.to_string()))?;
+    let ply = Parser::<DefaultElement>::new().read_ply(&mut Cursor::new(bytes)).map_err(|e| IoError::malformed("PLY", e.to_string()))?;
     let has_faces = ply.payload.get("face").is_some_and(|f| !f.is_empty());
     if has_faces {
-        let mesh = crate::read_mesh(
-            &mut Cursor::new(bytes.to_vec()),
-            crate::MeshFormat::PlyBinary,
-        )?;
+        let mesh = crate::read_mesh(&mut Cursor::new(bytes.to_vec()), crate::MeshFormat::PlyBinary)?;
         return Ok((mesh.positions.clone(), Some(mesh)));
     }
-    let vertices = ply
-        .payload
-        .get("vertex")
-        .ok_or_else(|| IoError::malformed("PLY", "no vertex element"))?;
+    let vertices = ply.payload.get("vertex").ok_or_else(|| IoError::malformed("PLY", "no vertex element"))?;
     let points = vertices
         .iter()
         .map(|v| {
@@ -125,32 +98,19 @@ fn read_ply_cloud(bytes: &[u8]) -> Result<(Vec<Point3<f64>>, Option<TriMesh>), I
 /// Whitespace- or comma-separated text, x y z in the first three columns; leading lines that do
 /// not parse (headers) and lines starting with `#` or `//` are skipped.
 fn read_xyz(bytes: &[u8]) -> Result<Vec<Point3<f64>>, IoError> {
-    let text =
-        std::str::from_utf8(bytes).map_err(|_| IoError::malformed("XYZ", "not UTF-8 text"))?;
+    let text = std::str::from_utf8(bytes).map_err(|_| IoError::malformed("XYZ", "not UTF-8 text"))?;
     let mut points = Vec::new();
     for (number, line) in text.lines().enumerate() {
         let line = line.trim();
         if line.is_empty() || line.starts_with('#') || line.starts_with("//") {
             continue;
         }
-        let fields: Vec<&str> = line
-            .split(|c: char| c == ',' || c == ';' || c.is_whitespace())
-            .filter(|f| !f.is_empty())
-            .collect();
-        let parsed: Option<Vec<f64>> = fields
-            .iter()
-            .take(3)
-            .map(|f| f.parse::<f64>().ok())
-            .collect();
+        let fields: Vec<&str> = line.split(|c: char| c == ',' || c == ';' || c.is_whitespace()).filter(|f| !f.is_empty()).collect();
+        let parsed: Option<Vec<f64>> = fields.iter().take(3).map(|f| f.parse::<f64>().ok()).collect();
         match parsed {
             Some(v) if v.len() == 3 => points.push(Point3::new(v[0], v[1], v[2])),
             _ if points.is_empty() => continue, // a header line
-            _ => {
-                return Err(IoError::malformed(
-                    "XYZ",
-                    format!("line {}: expected three numbers, got {line:?}", number + 1),
-                ))
-            }
+            _ => return Err(IoError::malformed("XYZ", format!("line {}: expected three numbers, got {line:?}", number + 1))),
         }
     }
     Ok(points)
@@ -158,42 +118,24 @@ fn read_xyz(bytes: &[u8]) -> Result<Vec<Point3<f64>>, IoError> {
 
 /// Object File Format: `OFF`, counts, vertices, polygon faces (fan-triangulated).
 fn read_off(bytes: &[u8]) -> Result<TriMesh, IoError> {
-    let text =
-        std::str::from_utf8(bytes).map_err(|_| IoError::malformed("OFF", "not UTF-8 text"))?;
-    let mut tokens = text
-        .lines()
-        .map(|l| l.split('#').next().unwrap_or(""))
-        .flat_map(str::split_whitespace);
+    let text = std::str::from_utf8(bytes).map_err(|_| IoError::malformed("OFF", "not UTF-8 text"))?;
+    let mut tokens = text.lines().map(|l| l.split('#').next().unwrap_or("")).flat_map(str::split_whitespace);
     match tokens.next() {
         Some("OFF") => {}
-        other => {
-            return Err(IoError::malformed(
-                "OFF",
-                format!("expected the OFF keyword, found {other:?}"),
-            ))
-        }
+        other => return Err(IoError::malformed("OFF", format!("expected the OFF keyword, found {other:?}"))),
     }
     let mut next_num = |what: &str| -> Result<f64, IoError> {
-        tokens
-            .next()
-            .and_then(|t| t.parse::<f64>().ok())
-            .ok_or_else(|| IoError::malformed("OFF", format!("expected {what}")))
+        tokens.next().and_then(|t| t.parse::<f64>().ok()).ok_or_else(|| IoError::malformed("OFF", format!("expected {what}")))
     };
-    let (nv, nf) = (
-        next_num("a vertex count")? as usize,
-        next_num("a face count")? as usize,
-    );
+    let (nv, nf) = (next_num("a vertex count")? as usize, next_num("a face count")? as usize);
     next_num("an edge count")?;
     let mut mesh = TriMesh::default();
     for _ in 0..nv {
-        mesh.positions
-            .push(Point3::new(next_num("x")?, next_num("y")?, next_num("z")?));
+        mesh.positions.push(Point3::new(next_num("x")?, next_num("y")?, next_num("z")?));
     }
     for _ in 0..nf {
         let n = next_num("a face size")? as usize;
-        let idx: Vec<u32> = (0..n)
-            .map(|_| next_num("a vertex index").map(|v| v as u32))
-            .collect::<Result<_, _>>()?;
+        let idx: Vec<u32> = (0..n).map(|_| next_num("a vertex index").map(|v| v as u32)).collect::<Result<_, _>>()?;
         for k in 1..n.saturating_sub(1) {
             mesh.triangles.push([idx[0], idx[k], idx[k + 1]]);
         }
@@ -216,14 +158,7 @@ struct PcdHeader {
 fn read_pcd(bytes: &[u8]) -> Result<Vec<Point3<f64>>, IoError> {
     let bad = |r: &str| IoError::malformed("PCD", r);
     let mut cursor = Cursor::new(bytes);
-    let mut header = PcdHeader {
-        fields: vec![],
-        sizes: vec![],
-        types: vec![],
-        counts: vec![],
-        points: 0,
-        data: String::new(),
-    };
+    let mut header = PcdHeader { fields: vec![], sizes: vec![], types: vec![], counts: vec![], points: 0, data: String::new() };
     let (mut width, mut height) = (0usize, 1usize);
     loop {
         let mut line = String::new();
@@ -234,23 +169,13 @@ fn read_pcd(bytes: &[u8]) -> Result<Vec<Point3<f64>>, IoError> {
         let Some(key) = parts.next() else { continue };
         let rest: Vec<&str> = parts.collect();
         let nums = |r: &[&str]| {
-            r.iter()
-                .map(|t| {
-                    t.parse::<usize>()
-                        .map_err(|_| bad(&format!("bad number {t:?} in {key}")))
-                })
-                .collect::<Result<Vec<_>, _>>()
+            r.iter().map(|t| t.parse::<usize>().map_err(|_| bad(&format!("bad number {t:?} in {key}")))).collect::<Result<Vec<_>, _>>()
         };
         match key {
             k if k.starts_with('#') => {}
             "FIELDS" => header.fields = rest.iter().map(|s| s.to_string()).collect(),
             "SIZE" => header.sizes = nums(&rest)?,
-            "TYPE" => {
-                header.types = rest
-                    .iter()
-                    .map(|s| s.chars().next().unwrap_or('?'))
-                    .collect()
-            }
+            "TYPE" => header.types = rest.iter().map(|s| s.chars().next().unwrap_or('?')).collect(),
             "COUNT" => header.counts = nums(&rest)?,
             "WIDTH" => width = nums(&rest)?.first().copied().unwrap_or(0),
             "HEIGHT" => height = nums(&rest)?.first().copied().unwrap_or(1),
@@ -272,13 +197,7 @@ fn read_pcd(bytes: &[u8]) -> Result<Vec<Point3<f64>>, IoError> {
     if header.sizes.len() != nf || header.types.len() != nf || header.counts.len() != nf {
         return Err(bad("FIELDS, SIZE, TYPE and COUNT disagree in length"));
     }
-    let column = |name: &str| {
-        header
-            .fields
-            .iter()
-            .position(|f| f == name)
-            .ok_or_else(|| bad(&format!("no {name} field")))
-    };
+    let column = |name: &str| header.fields.iter().position(|f| f == name).ok_or_else(|| bad(&format!("no {name} field")));
     let xyz = [column("x")?, column("y")?, column("z")?];
     let start = cursor.position() as usize;
     let body = &bytes[start..];
@@ -301,22 +220,14 @@ fn read_pcd(bytes: &[u8]) -> Result<Vec<Point3<f64>>, IoError> {
                 .take(n)
                 .map(|l| {
                     let v: Vec<&str> = l.split_whitespace().collect();
-                    let get = |k: usize| {
-                        v.get(offsets[xyz[k]])
-                            .and_then(|t| t.parse::<f64>().ok())
-                            .ok_or_else(|| bad(&format!("bad row {l:?}")))
-                    };
+                    let get =
+                        |k: usize| v.get(offsets[xyz[k]]).and_then(|t| t.parse::<f64>().ok()).ok_or_else(|| bad(&format!("bad row {l:?}")));
                     Ok(Point3::new(get(0)?, get(1)?, get(2)?))
                 })
                 .collect()
         }
         "binary" => {
-            let record: usize = header
-                .sizes
-                .iter()
-                .zip(&header.counts)
-                .map(|(s, c)| s * c)
-                .sum();
+            let record: usize = header.sizes.iter().zip(&header.counts).map(|(s, c)| s * c).sum();
             let offsets: Vec<usize> = header
                 .sizes
                 .iter()
@@ -332,13 +243,7 @@ fn read_pcd(bytes: &[u8]) -> Result<Vec<Point3<f64>>, IoError> {
             }
             (0..n)
                 .map(|i| {
-                    let get = |k: usize| {
-                        value(
-                            &body[i * record + offsets[xyz[k]]..],
-                            header.types[xyz[k]],
-                            header.sizes[xyz[k]],
-                        )
-                    };
+                    let get = |k: usize| value(&body[i * record + offsets[xyz[k]]..], header.types[xyz[k]], header.sizes[xyz[k]]);
                     Ok(Point3::new(get(0)?, get(1)?, get(2)?))
                 })
                 .collect()
@@ -350,9 +255,7 @@ fn read_pcd(bytes: &[u8]) -> Result<Vec<Point3<f64>>, IoError> {
                     .ok_or_else(|| bad("truncated compressed header"))
             };
             let (compressed, raw) = (word(0)?, word(4)?);
-            let data = body
-                .get(8..8 + compressed)
-                .ok_or_else(|| bad("truncated compressed data"))?;
+            let data = body.get(8..8 + compressed).ok_or_else(|| bad("truncated compressed data"))?;
             let plain = lzf_decompress(data, raw)?;
             // Column-major: all values of field 0, then field 1, …
             let mut offsets = Vec::with_capacity(nf);
@@ -368,11 +271,7 @@ fn read_pcd(bytes: &[u8]) -> Result<Vec<Point3<f64>>, IoError> {
                 .map(|i| {
                     let get = |k: usize| {
                         let f = xyz[k];
-                        value(
-                            &plain[offsets[f] + i * header.sizes[f] * header.counts[f]..],
-                            header.types[f],
-                            header.sizes[f],
-                        )
+                        value(&plain[offsets[f] + i * header.sizes[f] * header.counts[f]..], header.types[f], header.sizes[f])
                     };
                     Ok(Point3::new(get(0)?, get(1)?, get(2)?))
                 })
@@ -384,9 +283,7 @@ fn read_pcd(bytes: &[u8]) -> Result<Vec<Point3<f64>>, IoError> {
 
 /// One little-endian scalar of PCD type `kind` (F, I, U) and `size` bytes.
 fn value(b: &[u8], kind: char, size: usize) -> Result<f64, IoError> {
-    let bytes = b
-        .get(..size)
-        .ok_or_else(|| IoError::malformed("PCD", "truncated value"))?;
+    let bytes = b.get(..size).ok_or_else(|| IoError::malformed("PCD", "truncated value"))?;
     let mut buf = [0u8; 8];
     buf[..size].copy_from_slice(bytes);
     Ok(match (kind, size) {
@@ -398,12 +295,7 @@ fn value(b: &[u8], kind: char, size: usize) -> Result<f64, IoError> {
         ('I', 1) => (buf[0] as i8).into(),
         ('I', 2) => i16::from_le_bytes([buf[0], buf[1]]).into(),
         ('I', 4) => i32::from_le_bytes([buf[0], buf[1], buf[2], buf[3]]).into(),
-        _ => {
-            return Err(IoError::malformed(
-                "PCD",
-                format!("unsupported field type {kind}{size}"),
-            ))
-        }
+        _ => return Err(IoError::malformed("PCD", format!("unsupported field type {kind}{size}"))),
     })
 }
 
@@ -419,9 +311,7 @@ pub(crate) fn lzf_decompress(input: &[u8], expected: usize) -> Result<Vec<u8>, I
         let ctrl = input[i] as usize;
         i += 1;
         if ctrl < 32 {
-            let run = input
-                .get(i..i + ctrl + 1)
-                .ok_or_else(|| bad("literal run past the end"))?;
+            let run = input.get(i..i + ctrl + 1).ok_or_else(|| bad("literal run past the end"))?;
             out.extend_from_slice(run);
             i += ctrl + 1;
         } else {
@@ -433,10 +323,7 @@ pub(crate) fn lzf_decompress(input: &[u8], expected: usize) -> Result<Vec<u8>, I
             let low = *input.get(i).ok_or_else(|| bad("truncated offset"))? as usize;
             i += 1;
             let distance = ((ctrl & 31) << 8) + low + 1;
-            let from = out
-                .len()
-                .checked_sub(distance)
-                .ok_or_else(|| bad("reference before the start"))?;
+            let from = out.len().checked_sub(distance).ok_or_else(|| bad("reference before the start"))?;
             for k in 0..len + 2 {
                 let byte = out[from + k];
                 out.push(byte);
@@ -447,10 +334,7 @@ pub(crate) fn lzf_decompress(input: &[u8], expected: usize) -> Result<Vec<u8>, I
         }
     }
     if out.len() != expected {
-        return Err(bad(&format!(
-            "{} bytes decompressed, {expected} declared",
-            out.len()
-        )));
+        return Err(bad(&format!("{} bytes decompressed, {expected} declared", out.len())));
     }
     Ok(out)
 }
@@ -459,21 +343,12 @@ pub(crate) fn lzf_decompress(input: &[u8], expected: usize) -> Result<Vec<u8>, I
 /// for `.xyz`/`.txt`/`.csv` (comma separated for `.csv`), the format from the extension.
 pub fn write_points(path: &Path, points: &[Point3<f64>], ascii: bool) -> Result<(), IoError> {
     use std::io::Write;
-    let ext = path
-        .extension()
-        .and_then(|e| e.to_str())
-        .map(str::to_ascii_lowercase)
-        .unwrap_or_default();
+    let ext = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).unwrap_or_default();
     let separator = match ext.as_str() {
         "ply" => None,
         "xyz" | "txt" => Some(' '),
         "csv" => Some(','),
-        _ => {
-            return Err(IoError::Unsupported(format!(
-                "{}: expected .ply, .xyz, .txt or .csv",
-                path.display()
-            )))
-        }
+        _ => return Err(IoError::Unsupported(format!("{}: expected .ply, .xyz, .txt or .csv", path.display()))),
     };
     let mut out = std::io::BufWriter::new(std::fs::File::create(path)?);
     match separator {
@@ -483,11 +358,7 @@ pub fn write_points(path: &Path, points: &[Point3<f64>], ascii: bool) -> Result<
             }
         }
         None => {
-            let encoding = if ascii {
-                "ascii"
-            } else {
-                "binary_little_endian"
-            };
+            let encoding = if ascii { "ascii" } else { "binary_little_endian" };
             write!(out, "ply\nformat {encoding} 1.0\ncomment supershape point cloud\nelement vertex {}\nproperty double x\nproperty double y\nproperty double z\nend_header\n", points.len())?;
             for p in points {
                 if ascii {
@@ -511,15 +382,9 @@ mod tests {
     #[test]
     fn lzf_back_references() {
         // literal "abc", then a 6-byte match at distance 3
-        assert_eq!(
-            lzf_decompress(&[2, b'a', b'b', b'c', 0x80, 2], 9).unwrap(),
-            b"abcabcabc"
-        );
+        assert_eq!(lzf_decompress(&[2, b'a', b'b', b'c', 0x80, 2], 9).unwrap(), b"abcabcabc");
         // long match: length field 7 plus an extra byte (7 + 3 + 2 = 12 bytes), distance 1
-        assert_eq!(
-            lzf_decompress(&[0, b'z', 0xE0, 3, 0], 13).unwrap(),
-            vec![b'z'; 13]
-        );
+        assert_eq!(lzf_decompress(&[0, b'z', 0xE0, 3, 0], 13).unwrap(), vec![b'z'; 13]);
         assert!(lzf_decompress(&[0x80, 5], 10).is_err()); // reference before the start
         assert!(lzf_decompress(&[5, b'a'], 6).is_err()); // literal past the end
         assert!(lzf_decompress(&[0, b'a'], 2).is_err()); // shorter than declared

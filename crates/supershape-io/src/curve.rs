@@ -7,19 +7,10 @@ use std::io::Write;
 /// Writes a polyline as an SVG document: y points up (the drawing is flipped into SVG's
 /// y-down frame), the view box fits the curve with a 5 % margin, the stroke is 0.4 % of the
 /// larger extent. A closed curve becomes a filled path ending in `Z`.
-pub fn write_svg<W: Write>(
-    out: &mut W,
-    points: &[Point2<f64>],
-    closed: bool,
-) -> Result<(), IoError> {
-    let finite: Vec<&Point2<f64>> = points
-        .iter()
-        .filter(|p| p.x.is_finite() && p.y.is_finite())
-        .collect();
+pub fn write_svg<W: Write>(out: &mut W, points: &[Point2<f64>], closed: bool) -> Result<(), IoError> {
+    let finite: Vec<&Point2<f64>> = points.iter().filter(|p| p.x.is_finite() && p.y.is_finite()).collect();
     if finite.len() < 2 || finite.len() != points.len() {
-        return Err(IoError::Unsupported(
-            "an SVG curve needs at least two points, all finite".into(),
-        ));
+        return Err(IoError::Unsupported("an SVG curve needs at least two points, all finite".into()));
     }
     let (mut lo, mut hi) = (*finite[0], *finite[0]);
     for p in &finite {

@@ -32,30 +32,20 @@ pub struct GlbNode<'a> {
 /// Writes the nodes as one GLB scene.
 pub fn write_glb<W: Write>(out: &mut W, nodes: &[GlbNode]) -> Result<(), IoError> {
     let mut bin: Vec<u8> = Vec::new();
-    let (mut views, mut accessors, mut meshes, mut materials, mut scene_nodes) =
-        (vec![], vec![], vec![], vec![], vec![]);
+    let (mut views, mut accessors, mut meshes, mut materials, mut scene_nodes) = (vec![], vec![], vec![], vec![], vec![]);
     let mut push_view = |bin: &mut Vec<u8>, bytes: &[u8], target: u32| -> usize {
         let offset = bin.len();
         bin.extend_from_slice(bytes);
         bin.resize(bin.len().next_multiple_of(4), 0);
-        views.push(
-            json!({"buffer": 0, "byteOffset": offset, "byteLength": bytes.len(), "target": target}),
-        );
+        views.push(json!({"buffer": 0, "byteOffset": offset, "byteLength": bytes.len(), "target": target}));
         views.len() - 1
     };
     for (i, node) in nodes.iter().enumerate() {
         let mesh = node.mesh;
         if mesh.positions.is_empty() || mesh.triangles.is_empty() {
-            return Err(IoError::Unsupported(format!(
-                "node {:?} has an empty mesh; glTF needs at least one triangle",
-                node.name
-            )));
+            return Err(IoError::Unsupported(format!("node {:?} has an empty mesh; glTF needs at least one triangle", node.name)));
         }
-        let positions: Vec<[f32; 3]> = mesh
-            .positions
-            .iter()
-            .map(|p| [p.x as f32, p.y as f32, p.z as f32])
-            .collect();
+        let positions: Vec<[f32; 3]> = mesh.positions.iter().map(|p| [p.x as f32, p.y as f32, p.z as f32]).collect();
         let normals: Vec<[f32; 3]> = mesh
             .normals
             .iter()
@@ -66,12 +56,7 @@ pub fn write_glb<W: Write>(out: &mut W, nodes: &[GlbNode]) -> Result<(), IoError
             })
             .collect();
         if normals.len() != positions.len() {
-            return Err(IoError::Unsupported(format!(
-                "node {:?}: {} normals for {} vertices",
-                node.name,
-                normals.len(),
-                positions.len()
-            )));
+            return Err(IoError::Unsupported(format!("node {:?}: {} normals for {} vertices", node.name, normals.len(), positions.len())));
         }
         let (mut lo, mut hi) = ([f32::INFINITY; 3], [f32::NEG_INFINITY; 3]);
         for p in &positions {
@@ -103,12 +88,10 @@ pub fn write_glb<W: Write>(out: &mut W, nodes: &[GlbNode]) -> Result<(), IoError
         "bufferViews": views,
         "buffers": [{"byteLength": bin.len()}],
     });
-    let mut text =
-        serde_json::to_vec(&doc).map_err(|e| IoError::malformed("glTF", e.to_string()))?;
+    let mut text = serde_json::to_vec(&doc).map_err(|e| IoError::malformed("glTF", e.to_string()))?;
     text.resize(text.len().next_multiple_of(4), b' ');
     let total = 12 + 8 + text.len() + 8 + bin.len();
-    let total =
-        u32::try_from(total).map_err(|_| IoError::Unsupported("GLB larger than 4 GiB".into()))?;
+    let total = u32::try_from(total).map_err(|_| IoError::Unsupported("GLB larger than 4 GiB".into()))?;
     let mut out = std::io::BufWriter::new(out);
     for word in [MAGIC, 2, total, text.len() as u32, CHUNK_JSON] {
         out.write_all(&word.to_le_bytes())?;
@@ -128,10 +111,7 @@ pub fn write_glb<W: Write>(out: &mut W, nodes: &[GlbNode]) -> Result<(), IoError
 pub fn read_glb(bytes: &[u8]) -> Result<TriMesh, IoError> {
     let bad = |reason: &str| IoError::malformed("GLB", reason);
     let word = |at: usize| -> Result<u32, IoError> {
-        bytes
-            .get(at..at + 4)
-            .map(|b| u32::from_le_bytes([b[0], b[1], b[2], b[3]]))
-            .ok_or_else(|| bad("truncated"))
+        bytes.get(at..at + 4).map(|b| u32::from_le_bytes([b[0], b[1], b[2], b[3]])).ok_or_else(|| bad("truncated"))
     };
     if word(0)? != MAGIC || word(4)? != 2 {
         return Err(bad("not a glTF 2.0 binary"));
@@ -140,36 +120,22 @@ pub fn read_glb(bytes: &[u8]) -> Result<TriMesh, IoError> {
     if word(16)? != CHUNK_JSON {
         return Err(bad("first chunk is not JSON"));
     }
-    let json_bytes = bytes
-        .get(20..20 + json_len)
-        .ok_or_else(|| bad("truncated JSON chunk"))?;
+    let json_bytes = bytes.get(20..20 + json_len).ok_or_else(|| bad("truncated JSON chunk"))?;
     let doc: Value = serde_json::from_slice(json_bytes).map_err(|e| bad(&e.to_string()))?;
     let bin_at = 20 + json_len;
     let bin_len = word(bin_at)? as usize;
     if word(bin_at + 4)? != CHUNK_BIN {
         return Err(bad("second chunk is not BIN"));
     }
-    let bin = bytes
-        .get(bin_at + 8..bin_at + 8 + bin_len)
-        .ok_or_else(|| bad("truncated BIN chunk"))?;
+    let bin = bytes.get(bin_at + 8..bin_at + 8 + bin_len).ok_or_else(|| bad("truncated BIN chunk"))?;
     let accessor_bytes = |index: &Value, width: usize| -> Result<(&[u8], u64), IoError> {
         let acc = &doc["accessors"][index.as_u64().ok_or_else(|| bad("accessor index"))? as usize];
-        let view = &doc["bufferViews"][acc["bufferView"]
-            .as_u64()
-            .ok_or_else(|| bad("bufferView index"))?
-            as usize];
+        let view = &doc["bufferViews"][acc["bufferView"].as_u64().ok_or_else(|| bad("bufferView index"))? as usize];
         let count = acc["count"].as_u64().ok_or_else(|| bad("accessor count"))? as usize;
-        let kind = acc["componentType"]
-            .as_u64()
-            .ok_or_else(|| bad("componentType"))?;
-        let start = (view["byteOffset"].as_u64().unwrap_or(0)
-            + acc["byteOffset"].as_u64().unwrap_or(0)) as usize;
-        let size = count
-            .checked_mul(width)
-            .ok_or_else(|| bad("accessor size"))?;
-        let data = bin
-            .get(start..start + size)
-            .ok_or_else(|| bad("accessor outside the BIN chunk"))?;
+        let kind = acc["componentType"].as_u64().ok_or_else(|| bad("componentType"))?;
+        let start = (view["byteOffset"].as_u64().unwrap_or(0) + acc["byteOffset"].as_u64().unwrap_or(0)) as usize;
+        let size = count.checked_mul(width).ok_or_else(|| bad("accessor size"))?;
+        let data = bin.get(start..start + size).ok_or_else(|| bad("accessor outside the BIN chunk"))?;
         Ok((data, kind))
     };
     let mut mesh = TriMesh::default();
@@ -183,36 +149,20 @@ pub fn read_glb(bytes: &[u8]) -> Result<TriMesh, IoError> {
             if kind != u64::from(FLOAT) {
                 return Err(bad("POSITION must be float"));
             }
-            let floats: Vec<f32> = data
-                .chunks_exact(4)
-                .map(|b| f32::from_le_bytes([b[0], b[1], b[2], b[3]]))
-                .collect();
-            mesh.positions.extend(
-                floats
-                    .chunks_exact(3)
-                    .map(|c| Point3::new(c[0].into(), c[1].into(), c[2].into())),
-            );
+            let floats: Vec<f32> = data.chunks_exact(4).map(|b| f32::from_le_bytes([b[0], b[1], b[2], b[3]])).collect();
+            mesh.positions.extend(floats.chunks_exact(3).map(|c| Point3::new(c[0].into(), c[1].into(), c[2].into())));
             if prim["attributes"]["NORMAL"].is_u64() {
                 let (data, _) = accessor_bytes(&prim["attributes"]["NORMAL"], 12)?;
-                let floats: Vec<f32> = data
-                    .chunks_exact(4)
-                    .map(|b| f32::from_le_bytes([b[0], b[1], b[2], b[3]]))
-                    .collect();
-                mesh.normals.extend(
-                    floats
-                        .chunks_exact(3)
-                        .map(|c| Vector3::new(c[0].into(), c[1].into(), c[2].into())),
-                );
+                let floats: Vec<f32> = data.chunks_exact(4).map(|b| f32::from_le_bytes([b[0], b[1], b[2], b[3]])).collect();
+                mesh.normals.extend(floats.chunks_exact(3).map(|c| Vector3::new(c[0].into(), c[1].into(), c[2].into())));
             }
-            let index_width = match doc["accessors"]
-                [prim["indices"].as_u64().ok_or_else(|| bad("indices"))? as usize]["componentType"]
-                .as_u64()
-            {
-                Some(5125) => 4,
-                Some(5123) => 2,
-                Some(5121) => 1,
-                _ => return Err(bad("indices must be unsigned integers")),
-            };
+            let index_width =
+                match doc["accessors"][prim["indices"].as_u64().ok_or_else(|| bad("indices"))? as usize]["componentType"].as_u64() {
+                    Some(5125) => 4,
+                    Some(5123) => 2,
+                    Some(5121) => 1,
+                    _ => return Err(bad("indices must be unsigned integers")),
+                };
             let (data, _) = accessor_bytes(&prim["indices"], index_width)?;
             let idx: Vec<u32> = data
                 .chunks_exact(index_width)
@@ -222,10 +172,7 @@ pub fn read_glb(bytes: &[u8]) -> Result<TriMesh, IoError> {
                     _ => u32::from(b[0]),
                 })
                 .collect();
-            mesh.triangles.extend(
-                idx.chunks_exact(3)
-                    .map(|c| [c[0] + base, c[1] + base, c[2] + base]),
-            );
+            mesh.triangles.extend(idx.chunks_exact(3).map(|c| [c[0] + base, c[1] + base, c[2] + base]));
         }
     }
     crate::validated(mesh, "GLB")

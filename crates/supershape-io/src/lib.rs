@@ -45,10 +45,7 @@ pub enum IoError {
 
 impl IoError {
     pub(crate) fn malformed(format: &'static str, reason: impl Into<String>) -> Self {
-        IoError::Malformed {
-            format,
-            reason: reason.into(),
-        }
+        IoError::Malformed { format, reason: reason.into() }
     }
 }
 
@@ -73,10 +70,7 @@ impl MeshFormat {
     /// The format named by a path's extension (`.obj`, `.stl`, `.ply`, `.glb`); `ascii` selects
     /// the text variant of STL and PLY.
     pub fn from_path(path: &Path, ascii: bool) -> Result<Self, IoError> {
-        let ext = path
-            .extension()
-            .and_then(|e| e.to_str())
-            .map(str::to_ascii_lowercase);
+        let ext = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
         match (ext.as_deref(), ascii) {
             (Some("obj"), _) => Ok(MeshFormat::Obj),
             (Some("stl"), false) => Ok(MeshFormat::StlBinary),
@@ -84,43 +78,26 @@ impl MeshFormat {
             (Some("ply"), false) => Ok(MeshFormat::PlyBinary),
             (Some("ply"), true) => Ok(MeshFormat::PlyAscii),
             (Some("glb"), _) => Ok(MeshFormat::Glb),
-            _ => Err(IoError::Unsupported(format!(
-                "{}: expected a .obj, .stl, .ply or .glb file",
-                path.display()
-            ))),
+            _ => Err(IoError::Unsupported(format!("{}: expected a .obj, .stl, .ply or .glb file", path.display()))),
         }
     }
 }
 
 /// Writes `mesh` in `format`.
-pub fn write_mesh<W: Write>(
-    out: &mut W,
-    mesh: &TriMesh,
-    format: MeshFormat,
-) -> Result<(), IoError> {
+pub fn write_mesh<W: Write>(out: &mut W, mesh: &TriMesh, format: MeshFormat) -> Result<(), IoError> {
     match format {
         MeshFormat::Obj => obj::write(out, mesh),
         MeshFormat::StlBinary => stl::write_binary(out, mesh),
         MeshFormat::StlAscii => stl::write_ascii(out, mesh),
         MeshFormat::PlyAscii => ply::write(out, mesh, false),
         MeshFormat::PlyBinary => ply::write(out, mesh, true),
-        MeshFormat::Glb => write_glb(
-            out,
-            &[GlbNode {
-                name: "supershape",
-                mesh,
-                color: [0.8, 0.55, 0.25, 1.0],
-            }],
-        ),
+        MeshFormat::Glb => write_glb(out, &[GlbNode { name: "supershape", mesh, color: [0.8, 0.55, 0.25, 1.0] }]),
     }
 }
 
 /// Reads a mesh in `format`. STL vertices are merged by exact position (STL stores triangles
 /// only); its normals are recomputed from the faces.
-pub fn read_mesh<R: Read + Seek + BufRead>(
-    input: &mut R,
-    format: MeshFormat,
-) -> Result<TriMesh, IoError> {
+pub fn read_mesh<R: Read + Seek + BufRead>(input: &mut R, format: MeshFormat) -> Result<TriMesh, IoError> {
     match format {
         MeshFormat::Obj => obj::read(input),
         MeshFormat::StlBinary | MeshFormat::StlAscii => stl::read(input),
@@ -153,32 +130,18 @@ fn vertex_normals_from_faces(mesh: &mut TriMesh) {
             normals[i as usize] += n;
         }
     }
-    mesh.normals = normals
-        .into_iter()
-        .map(|n| n.try_normalize(0.0).unwrap_or(Vector3::z()))
-        .collect();
+    mesh.normals = normals.into_iter().map(|n| n.try_normalize(0.0).unwrap_or(Vector3::z())).collect();
 }
 
 /// Checks what a reader produced (finite coordinates, indices in range) and fills in vertex
 /// normals from the faces when the file had none.
 pub(crate) fn validated(mut mesh: TriMesh, format: &'static str) -> Result<TriMesh, IoError> {
-    if let Some(p) = mesh
-        .positions
-        .iter()
-        .find(|p| !p.coords.iter().all(|c| c.is_finite()))
-    {
+    if let Some(p) = mesh.positions.iter().find(|p| !p.coords.iter().all(|c| c.is_finite())) {
         return Err(IoError::malformed(format, format!("non-finite vertex {p}")));
     }
     let n = mesh.positions.len() as u64;
-    if let Some(t) = mesh
-        .triangles
-        .iter()
-        .find(|t| t.iter().any(|&i| u64::from(i) >= n))
-    {
-        return Err(IoError::malformed(
-            format,
-            format!("face {t:?} refers past the {n} vertices"),
-        ));
+    if let Some(t) = mesh.triangles.iter().find(|t| t.iter().any(|&i| u64::from(i) >= n)) {
+        return Err(IoError::malformed(format, format!("face {t:?} refers past the {n} vertices")));
     }
     if mesh.normals.len() != mesh.positions.len() {
         vertex_normals_from_faces(&mut mesh);

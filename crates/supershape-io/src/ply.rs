@@ -4,10 +4,7 @@
 use crate::{validated, IoError};
 use nalgebra::{Point3, Vector3};
 use ply_rs_bw::parser::Parser;
-use ply_rs_bw::ply::{
-    Addable, DefaultElement, ElementDef, Encoding, Ply, Property, PropertyDef, PropertyType,
-    ScalarType,
-};
+use ply_rs_bw::ply::{Addable, DefaultElement, ElementDef, Encoding, Ply, Property, PropertyDef, PropertyType, ScalarType};
 use ply_rs_bw::writer::Writer;
 use std::io::{BufRead, Write};
 use supershape::mesh::TriMesh;
@@ -16,25 +13,15 @@ const VERTEX_FIELDS: [&str; 6] = ["x", "y", "z", "nx", "ny", "nz"];
 
 pub(crate) fn write<W: Write>(out: &mut W, mesh: &TriMesh, binary: bool) -> Result<(), IoError> {
     let mut ply = Ply::<DefaultElement>::new();
-    ply.header.encoding = if binary {
-        Encoding::BinaryLittleEndian
-    } else {
-        Encoding::Ascii
-    };
+    ply.header.encoding = if binary { Encoding::BinaryLittleEndian } else { Encoding::Ascii };
     ply.header.comments.push("supershape".to_string());
     let mut vertex = ElementDef::new("vertex".to_string());
     for name in VERTEX_FIELDS {
-        vertex.properties.add(PropertyDef::new(
-            name.to_string(),
-            PropertyType::Scalar(ScalarType::Double),
-        ));
+        vertex.properties.add(PropertyDef::new(name.to_string(), PropertyType::Scalar(ScalarType::Double)));
     }
     ply.header.elements.add(vertex);
     let mut face = ElementDef::new("face".to_string());
-    face.properties.add(PropertyDef::new(
-        "vertex_indices".to_string(),
-        PropertyType::List(ScalarType::UChar, ScalarType::UInt),
-    ));
+    face.properties.add(PropertyDef::new("vertex_indices".to_string(), PropertyType::List(ScalarType::UChar, ScalarType::UInt)));
     ply.header.elements.add(face);
     let vertices = mesh
         .positions
@@ -80,11 +67,7 @@ pub(crate) fn scalar(p: &Property) -> Option<f64> {
 }
 
 fn indices(p: &Property) -> Option<Vec<u32>> {
-    let convert = |v: Vec<i64>| {
-        v.into_iter()
-            .map(|i| u32::try_from(i).ok())
-            .collect::<Option<Vec<u32>>>()
-    };
+    let convert = |v: Vec<i64>| v.into_iter().map(|i| u32::try_from(i).ok()).collect::<Option<Vec<u32>>>();
     match p {
         Property::ListChar(v) => convert(v.iter().map(|&i| i.into()).collect()),
         Property::ListUChar(v) => convert(v.iter().map(|&i| i.into()).collect()),
@@ -97,13 +80,8 @@ fn indices(p: &Property) -> Option<Vec<u32>> {
 }
 
 pub(crate) fn read<R: BufRead>(input: &mut R) -> Result<TriMesh, IoError> {
-    let ply = Parser::<DefaultElement>::new()
-        .read_ply(input)
-        .map_err(|e| IoError::malformed("PLY", e.to_string()))?;
-    let vertices = ply
-        .payload
-        .get("vertex")
-        .ok_or_else(|| IoError::malformed("PLY", "no vertex element"))?;
+    let ply = Parser::<DefaultElement>::new().read_ply(input).map_err(|e| IoError::malformed("PLY", e.to_string()))?;
+    let vertices = ply.payload.get("vertex").ok_or_else(|| IoError::malformed("PLY", "no vertex element"))?;
     let mut mesh = TriMesh::default();
     let mut have_normals = true;
     for v in vertices {

@@ -9,15 +9,9 @@ use supershape::mesh::TriMesh;
 fn triangles(mesh: &TriMesh) -> impl ExactSizeIterator<Item = Triangle> + '_ {
     mesh.triangles.iter().map(|t| {
         let [a, b, c] = t.map(|i| mesh.positions[i as usize]);
-        let n = (b - a)
-            .cross(&(c - a))
-            .try_normalize(0.0)
-            .unwrap_or_default();
+        let n = (b - a).cross(&(c - a)).try_normalize(0.0).unwrap_or_default();
         let v = |p: Point3<f64>| Vertex::new([p.x as f32, p.y as f32, p.z as f32]);
-        Triangle {
-            normal: Normal::new([n.x as f32, n.y as f32, n.z as f32]),
-            vertices: [v(a), v(b), v(c)],
-        }
+        Triangle { normal: Normal::new([n.x as f32, n.y as f32, n.z as f32]), vertices: [v(a), v(b), v(c)] }
     })
 }
 
@@ -46,17 +40,9 @@ pub(crate) fn write_ascii<W: Write>(out: &mut W, mesh: &TriMesh) -> Result<(), I
 pub(crate) fn read<R: Read + Seek>(input: &mut R) -> Result<TriMesh, IoError> {
     let indexed = stl_io::read_stl(input).map_err(|e| IoError::malformed("STL", e.to_string()))?;
     let mesh = TriMesh {
-        positions: indexed
-            .vertices
-            .iter()
-            .map(|v| Point3::new(f64::from(v[0]), f64::from(v[1]), f64::from(v[2])))
-            .collect(),
+        positions: indexed.vertices.iter().map(|v| Point3::new(f64::from(v[0]), f64::from(v[1]), f64::from(v[2]))).collect(),
         normals: Vec::new(),
-        triangles: indexed
-            .faces
-            .iter()
-            .map(|f| f.vertices.map(|i| i as u32))
-            .collect(),
+        triangles: indexed.faces.iter().map(|f| f.vertices.map(|i| i as u32)).collect(),
     };
     validated(mesh, "STL")
 }

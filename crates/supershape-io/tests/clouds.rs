@@ -18,9 +18,7 @@ fn write(name: &str, bytes: &[u8]) -> PathBuf {
 }
 
 fn cloud() -> Vec<Point3<f64>> {
-    (0..37)
-        .map(|i| Point3::new(i as f64 * 0.5, (i as f64).sin(), -(i as f64) / 3.0))
-        .collect()
+    (0..37).map(|i| Point3::new(i as f64 * 0.5, (i as f64).sin(), -(i as f64) / 3.0)).collect()
 }
 
 fn close(a: &[Point3<f64>], b: &[Point3<f64>], tol: f64) {
@@ -30,48 +28,28 @@ fn close(a: &[Point3<f64>], b: &[Point3<f64>], tol: f64) {
     }
 }
 
-fn pcd_header(
-    fields: &str,
-    size: &str,
-    kind: &str,
-    n: usize,
-    width: usize,
-    height: usize,
-    data: &str,
-) -> String {
+fn pcd_header(fields: &str, size: &str, kind: &str, n: usize, width: usize, height: usize, data: &str) -> String {
     format!("# .PCD v0.7 - Point Cloud Data file format\nVERSION 0.7\nFIELDS {fields}\nSIZE {size}\nTYPE {kind}\nCOUNT 1 1 1 1\nWIDTH {width}\nHEIGHT {height}\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS {n}\nDATA {data}\n")
 }
 
 /// LZF "compression" with literal runs only (a valid LZF stream).
 fn lzf_literals(data: &[u8]) -> Vec<u8> {
-    data.chunks(32)
-        .flat_map(|c| std::iter::once((c.len() - 1) as u8).chain(c.iter().copied()))
-        .collect()
+    data.chunks(32).flat_map(|c| std::iter::once((c.len() - 1) as u8).chain(c.iter().copied())).collect()
 }
 
 #[test]
 fn pcd_ascii_binary_and_compressed_with_extra_fields_and_nans() {
     let pts = cloud();
     let n = pts.len() + 1; // one NaN point, as in an organised cloud
-    let mut with_nan: Vec<[f32; 4]> = pts
-        .iter()
-        .map(|p| [p.x as f32, p.y as f32, p.z as f32, 7.0])
-        .collect();
+    let mut with_nan: Vec<[f32; 4]> = pts.iter().map(|p| [p.x as f32, p.y as f32, p.z as f32, 7.0]).collect();
     with_nan.insert(3, [f32::NAN, f32::NAN, f32::NAN, 0.0]);
-    let expected: Vec<Point3<f64>> = pts
-        .iter()
-        .map(|p| Point3::new(p.x as f32 as f64, p.y as f32 as f64, p.z as f32 as f64))
-        .collect();
+    let expected: Vec<Point3<f64>> = pts.iter().map(|p| Point3::new(p.x as f32 as f64, p.y as f32 as f64, p.z as f32 as f64)).collect();
 
     let mut ascii = pcd_header("x y z rgba", "4 4 4 4", "F F F F", n, n, 1, "ascii");
     for r in &with_nan {
         ascii += &format!("{} {} {} {}\n", r[0], r[1], r[2], r[3]);
     }
-    close(
-        &read_points(&write("a.pcd", ascii.as_bytes()), MeshPoints::Vertices).unwrap(),
-        &expected,
-        1e-6,
-    );
+    close(&read_points(&write("a.pcd", ascii.as_bytes()), MeshPoints::Vertices).unwrap(), &expected, 1e-6);
 
     let mut binary = pcd_header("x y z rgba", "4 4 4 4", "F F F F", n, n, 1, "binary").into_bytes();
     for r in &with_nan {
@@ -79,11 +57,7 @@ fn pcd_ascii_binary_and_compressed_with_extra_fields_and_nans() {
             binary.extend_from_slice(&v.to_le_bytes());
         }
     }
-    close(
-        &read_points(&write("b.pcd", &binary), MeshPoints::Vertices).unwrap(),
-        &expected,
-        0.0,
-    );
+    close(&read_points(&write("b.pcd", &binary), MeshPoints::Vertices).unwrap(), &expected, 0.0);
 
     // binary_compressed: column-major fields, LZF, organised 2 × (n/2) is not required: HEIGHT 1.
     let mut columns = Vec::new();
@@ -93,39 +67,17 @@ fn pcd_ascii_binary_and_compressed_with_extra_fields_and_nans() {
         }
     }
     let packed = lzf_literals(&columns);
-    let mut compressed = pcd_header(
-        "x y z rgba",
-        "4 4 4 4",
-        "F F F F",
-        n,
-        n,
-        1,
-        "binary_compressed",
-    )
-    .into_bytes();
+    let mut compressed = pcd_header("x y z rgba", "4 4 4 4", "F F F F", n, n, 1, "binary_compressed").into_bytes();
     compressed.extend_from_slice(&(packed.len() as u32).to_le_bytes());
     compressed.extend_from_slice(&(columns.len() as u32).to_le_bytes());
     compressed.extend_from_slice(&packed);
-    close(
-        &read_points(&write("c.pcd", &compressed), MeshPoints::Vertices).unwrap(),
-        &expected,
-        0.0,
-    );
+    close(&read_points(&write("c.pcd", &compressed), MeshPoints::Vertices).unwrap(), &expected, 0.0);
 
     // corrupt: truncated compressed data, wrong declared size
-    assert!(read_points(
-        &write("d.pcd", &compressed[..compressed.len() - 10]),
-        MeshPoints::Vertices
-    )
-    .is_err());
-    let all_nan = pcd_header("x y z rgba", "4 4 4 4", "F F F F", 2, 2, 1, "ascii")
-        + "nan nan nan 0\nnan nan nan 0\n";
+    assert!(read_points(&write("d.pcd", &compressed[..compressed.len() - 10]), MeshPoints::Vertices).is_err());
+    let all_nan = pcd_header("x y z rgba", "4 4 4 4", "F F F F", 2, 2, 1, "ascii") + "nan nan nan 0\nnan nan nan 0\n";
     assert!(read_points(&write("e.pcd", all_nan.as_bytes()), MeshPoints::Vertices).is_err());
-    assert!(read_points(
-        &write("f.pcd", b"VERSION 0.7\nFIELDS a b\n"),
-        MeshPoints::Vertices
-    )
-    .is_err());
+    assert!(read_points(&write("f.pcd", b"VERSION 0.7\nFIELDS a b\n"), MeshPoints::Vertices).is_err());
 }
 
 #[test]
@@ -154,36 +106,15 @@ fn text_clouds_and_meshes() {
     write_points(&p, &pts, false).unwrap();
     close(&read_points(&p, MeshPoints::Vertices).unwrap(), &pts, 0.0);
     let csv = "x,y,z\n1,2,3\n4,5,6\n# comment\n7, 8, 9\n";
-    assert_eq!(
-        read_points(&write("h.csv", csv.as_bytes()), MeshPoints::Vertices)
-            .unwrap()
-            .len(),
-        3
-    );
+    assert_eq!(read_points(&write("h.csv", csv.as_bytes()), MeshPoints::Vertices).unwrap().len(), 3);
     assert!(read_points(&write("bad.csv", b"1,2,3\n4,x,6\n"), MeshPoints::Vertices).is_err());
     let off = "OFF\n4 2 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n3 0 1 2\n3 0 2 3\n";
     let off_path = write("q.off", off.as_bytes());
-    assert_eq!(
-        read_points(&off_path, MeshPoints::Vertices).unwrap().len(),
-        4
-    );
-    let sampled = read_points(
-        &off_path,
-        MeshPoints::Sample {
-            count: 500,
-            seed: 1,
-        },
-    )
-    .unwrap();
+    assert_eq!(read_points(&off_path, MeshPoints::Vertices).unwrap().len(), 4);
+    let sampled = read_points(&off_path, MeshPoints::Sample { count: 500, seed: 1 }).unwrap();
     assert_eq!(sampled.len(), 500);
-    assert!(sampled
-        .iter()
-        .all(|p| p.z == 0.0 && (0.0..=1.0).contains(&p.x) && (0.0..=1.0).contains(&p.y)));
-    assert!(read_points(
-        &write("bad.off", b"OFF\n3 1 0\n0 0 0\n"),
-        MeshPoints::Vertices
-    )
-    .is_err());
+    assert!(sampled.iter().all(|p| p.z == 0.0 && (0.0..=1.0).contains(&p.x) && (0.0..=1.0).contains(&p.y)));
+    assert!(read_points(&write("bad.off", b"OFF\n3 1 0\n0 0 0\n"), MeshPoints::Vertices).is_err());
     assert!(read_points(&write("x.las", b"LASF"), MeshPoints::Vertices).is_err());
     assert!(read_points(&dir().join("missing.ply"), MeshPoints::Vertices).is_err());
     assert!(read_points(&write("empty.xyz", b""), MeshPoints::Vertices).is_err());

@@ -6,10 +6,7 @@ use supershape::{Superellipsoid, Supertoroid};
 use supershape_io::{read_mesh, write_mesh, IoError, MeshFormat};
 
 fn sample() -> TriMesh {
-    Superellipsoid::new(0.4, 1.3, [1.0, 2.0, 0.7])
-        .unwrap()
-        .mesh(&MeshOptions::with_resolution(48))
-        .unwrap()
+    Superellipsoid::new(0.4, 1.3, [1.0, 2.0, 0.7]).unwrap().mesh(&MeshOptions::with_resolution(48)).unwrap()
 }
 
 /// Same triangles with bit-identical corner positions and normals (a reader may renumber
@@ -20,10 +17,7 @@ fn assert_identical_corners(a: &TriMesh, b: &TriMesh, what: &str) {
     for (ta, tb) in a.triangles.iter().zip(&b.triangles) {
         for k in 0..3 {
             let (ia, ib) = (ta[k] as usize, tb[k] as usize);
-            assert!(
-                a.positions[ia] == b.positions[ib] && a.normals[ia] == b.normals[ib],
-                "{what}: corner differs"
-            );
+            assert!(a.positions[ia] == b.positions[ib] && a.normals[ia] == b.normals[ib], "{what}: corner differs");
         }
     }
 }
@@ -60,18 +54,11 @@ fn glb_is_exact_to_f32() {
 
 #[test]
 fn stl_keeps_the_closed_surface() {
-    let mesh = Supertoroid::new(0.5, 1.0, [1.0; 3], 2.0)
-        .unwrap()
-        .mesh(&MeshOptions::with_resolution(64))
-        .unwrap();
+    let mesh = Supertoroid::new(0.5, 1.0, [1.0; 3], 2.0).unwrap().mesh(&MeshOptions::with_resolution(64)).unwrap();
     for format in [MeshFormat::StlBinary, MeshFormat::StlAscii] {
         let back = roundtrip(&mesh, format);
         assert_eq!(back.triangles.len(), mesh.triangles.len());
-        assert_eq!(
-            back.positions.len(),
-            mesh.positions.len(),
-            "{format:?}: vertices re-merged"
-        );
+        assert_eq!(back.positions.len(), mesh.positions.len(), "{format:?}: vertices re-merged");
         assert!(back.is_closed_manifold(), "{format:?}");
         assert!((back.volume() / mesh.volume() - 1.0).abs() < 1e-6);
     }
@@ -80,18 +67,9 @@ fn stl_keeps_the_closed_surface() {
 #[test]
 fn format_from_extension() {
     use std::path::Path;
-    assert_eq!(
-        MeshFormat::from_path(Path::new("a.GLB"), false).unwrap(),
-        MeshFormat::Glb
-    );
-    assert_eq!(
-        MeshFormat::from_path(Path::new("a.stl"), true).unwrap(),
-        MeshFormat::StlAscii
-    );
-    assert_eq!(
-        MeshFormat::from_path(Path::new("a.ply"), false).unwrap(),
-        MeshFormat::PlyBinary
-    );
+    assert_eq!(MeshFormat::from_path(Path::new("a.GLB"), false).unwrap(), MeshFormat::Glb);
+    assert_eq!(MeshFormat::from_path(Path::new("a.stl"), true).unwrap(), MeshFormat::StlAscii);
+    assert_eq!(MeshFormat::from_path(Path::new("a.ply"), false).unwrap(), MeshFormat::PlyBinary);
     assert!(MeshFormat::from_path(Path::new("a.fbx"), false).is_err());
     assert!(MeshFormat::from_path(Path::new("noext"), false).is_err());
 }
@@ -109,16 +87,11 @@ fn malformed_input_is_an_error_not_a_panic() {
     assert!(read_mesh(&mut Cursor::new(bad_obj), MeshFormat::Obj).is_err());
     let nan_obj = b"v nan 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n".to_vec();
     assert!(read_mesh(&mut Cursor::new(nan_obj), MeshFormat::Obj).is_err());
-    let bad_ply =
-        b"ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nend_header\n1\n".to_vec();
+    let bad_ply = b"ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nend_header\n1\n".to_vec();
     assert!(read_mesh(&mut Cursor::new(bad_ply), MeshFormat::PlyAscii).is_err());
     let ply_bad_index = b"ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 5\n".to_vec();
     assert!(read_mesh(&mut Cursor::new(ply_bad_index), MeshFormat::PlyAscii).is_err());
-    assert!(read_mesh(
-        &mut Cursor::new(b"solid x\nfacet normal".to_vec()),
-        MeshFormat::StlAscii
-    )
-    .is_err());
+    assert!(read_mesh(&mut Cursor::new(b"solid x\nfacet normal".to_vec()), MeshFormat::StlAscii).is_err());
     let empty = TriMesh::default();
     assert!(write_mesh(&mut Vec::new(), &empty, MeshFormat::Glb).is_err());
 }
@@ -127,11 +100,7 @@ fn malformed_input_is_an_error_not_a_panic() {
 fn svg_and_csv_are_well_formed() {
     use supershape::Curve2;
     let s = supershape::Superformula::simple(7.0 / 6.0, 0.3, 0.3, 0.3).unwrap();
-    let pts: Vec<_> = s
-        .even_parameters(2000)
-        .into_iter()
-        .map(|t| s.point(t))
-        .collect();
+    let pts: Vec<_> = s.even_parameters(2000).into_iter().map(|t| s.point(t)).collect();
     let mut svg = Vec::new();
     supershape_io::write_svg(&mut svg, &pts, true).unwrap();
     let text = String::from_utf8(svg).unwrap();
@@ -151,9 +120,6 @@ fn svg_and_csv_are_well_formed() {
             (x.parse().unwrap(), y.parse().unwrap())
         })
         .collect();
-    assert!(parsed
-        .iter()
-        .zip(&pts)
-        .all(|(a, p)| a.0 == p.x && a.1 == p.y));
+    assert!(parsed.iter().zip(&pts).all(|(a, p)| a.0 == p.x && a.1 == p.y));
     assert!(supershape_io::write_svg(&mut Vec::new(), &[pts[0]], false).is_err());
 }

@@ -15,43 +15,22 @@ fn points(n: usize) -> Vec<Point3<f64>> {
     (0..n)
         .map(|i| {
             let i = i as f64;
-            Point3::new(
-                4.0 * (0.5 + a1 * i).fract() - 2.0,
-                4.0 * (0.5 + a2 * i).fract() - 2.0,
-                4.0 * (0.5 + a3 * i).fract() - 2.0,
-            )
+            Point3::new(4.0 * (0.5 + a1 * i).fract() - 2.0, 4.0 * (0.5 + a2 * i).fract() - 2.0, 4.0 * (0.5 + a3 * i).fract() - 2.0)
         })
         .collect()
 }
 
 fn inside_outside(c: &mut Criterion) {
-    let pose = Pose::from_parts(
-        Translation3::new(0.1, 0.2, 0.3),
-        UnitQuaternion::from_euler_angles(0.3, 0.2, 0.1),
-    );
-    let s = Superellipsoid::new(0.6, 1.3, [1.0, 1.5, 0.8])
-        .unwrap()
-        .with_pose(pose)
-        .unwrap();
+    let pose = Pose::from_parts(Translation3::new(0.1, 0.2, 0.3), UnitQuaternion::from_euler_angles(0.3, 0.2, 0.1));
+    let s = Superellipsoid::new(0.6, 1.3, [1.0, 1.5, 0.8]).unwrap().with_pose(pose).unwrap();
     let pts = points(100_000);
     let mut group = c.benchmark_group("inside_outside");
     group.throughput(Throughput::Elements(pts.len() as u64));
-    group.bench_function("superellipsoid_posed_100k_points", |b| {
-        b.iter(|| {
-            pts.iter()
-                .map(|p| s.inside_outside(black_box(p)))
-                .sum::<f64>()
-        })
-    });
-    group.bench_function("superellipsoid_gradient_100k_points", |b| {
-        b.iter(|| pts.iter().map(|p| s.gradient(black_box(p)).x).sum::<f64>())
-    });
+    group
+        .bench_function("superellipsoid_posed_100k_points", |b| b.iter(|| pts.iter().map(|p| s.inside_outside(black_box(p))).sum::<f64>()));
+    group.bench_function("superellipsoid_gradient_100k_points", |b| b.iter(|| pts.iter().map(|p| s.gradient(black_box(p)).x).sum::<f64>()));
     group.bench_function("radial_residual_and_jacobian_100k_points", |b| {
-        b.iter(|| {
-            pts.iter()
-                .map(|p| supershape::fit::radial_residual(&s, black_box(p)).1[3])
-                .sum::<f64>()
-        })
+        b.iter(|| pts.iter().map(|p| supershape::fit::radial_residual(&s, black_box(p)).1[3]).sum::<f64>())
     });
     group.finish();
 }
@@ -64,16 +43,9 @@ fn meshing(c: &mut Criterion) {
     let mut group = c.benchmark_group("mesh");
     group.sample_size(20);
     group.throughput(Throughput::Elements(triangles as u64));
-    group.bench_function(
-        format!("mesh_superellipsoid_{}k_triangles", triangles / 1000),
-        |b| {
-            b.iter_batched(
-                || (),
-                |_| s.mesh(black_box(&opts)).unwrap(),
-                BatchSize::PerIteration,
-            )
-        },
-    );
+    group.bench_function(format!("mesh_superellipsoid_{}k_triangles", triangles / 1000), |b| {
+        b.iter_batched(|| (), |_| s.mesh(black_box(&opts)).unwrap(), BatchSize::PerIteration)
+    });
     group.finish();
 }
 
@@ -81,19 +53,11 @@ fn measures(c: &mut Criterion) {
     let flower = Superformula::simple(6.0, 1.0, 7.0, 8.0).unwrap();
     let cusps = Superformula::simple(5.0, 1.0, 0.3, 0.3).unwrap();
     let mut group = c.benchmark_group("measure");
-    group.bench_function("superformula_perimeter_1e-10_m6", |b| {
-        b.iter(|| black_box(&flower).perimeter(1e-10).unwrap())
-    });
-    group.bench_function("superformula_perimeter_1e-10_cusps", |b| {
-        b.iter(|| black_box(&cusps).perimeter(1e-10).unwrap())
-    });
-    group.bench_function("pi_n_2.5", |b| {
-        b.iter(|| supershape::measure::pi_n(black_box(2.5)).unwrap())
-    });
+    group.bench_function("superformula_perimeter_1e-10_m6", |b| b.iter(|| black_box(&flower).perimeter(1e-10).unwrap()));
+    group.bench_function("superformula_perimeter_1e-10_cusps", |b| b.iter(|| black_box(&cusps).perimeter(1e-10).unwrap()));
+    group.bench_function("pi_n_2.5", |b| b.iter(|| supershape::measure::pi_n(black_box(2.5)).unwrap()));
     let s = Superellipsoid::new(0.1, 0.3, [1.0, 2.0, 3.0]).unwrap();
-    group.bench_function("superellipsoid_surface_area_1e-9", |b| {
-        b.iter(|| black_box(&s).surface_area(1e-9).unwrap())
-    });
+    group.bench_function("superellipsoid_surface_area_1e-9", |b| b.iter(|| black_box(&s).surface_area(1e-9).unwrap()));
     group.finish();
 }
 
@@ -102,12 +66,7 @@ fn recovery(c: &mut Criterion) {
     use supershape::sample::synth::{synthesize, SynthSet};
     let mut group = c.benchmark_group("fit");
     group.sample_size(30);
-    for set in [
-        SynthSet::Clean,
-        SynthSet::Noise,
-        SynthSet::Outlier50,
-        SynthSet::Demo,
-    ] {
+    for set in [SynthSet::Clean, SynthSet::Noise, SynthSet::Outlier50, SynthSet::Demo] {
         // 1000 surface points (the outlier sets add theirs on top).
         let cloud = synthesize(set, 1, 0, 1000).unwrap();
         group.throughput(Throughput::Elements(cloud.points.len() as u64));
@@ -117,13 +76,9 @@ fn recovery(c: &mut Criterion) {
     }
     let cloud = synthesize(SynthSet::Noise, 1, 0, 1000).unwrap();
     for method in [FitMethod::Radial, FitMethod::Lsq] {
-        let opts = FitOptions {
-            method,
-            ..FitOptions::default()
-        };
-        group.bench_function(format!("{}_fit_1k_points_noise", method.name()), |b| {
-            b.iter(|| fit(black_box(&cloud.points), &opts).unwrap())
-        });
+        let opts = FitOptions { method, ..FitOptions::default() };
+        group
+            .bench_function(format!("{}_fit_1k_points_noise", method.name()), |b| b.iter(|| fit(black_box(&cloud.points), &opts).unwrap()));
     }
     group.finish();
 }

@@ -66,36 +66,18 @@ pub enum Error {
 }
 
 impl Error {
-    pub(crate) fn invalid(
-        name: &'static str,
-        value: impl std::fmt::Display,
-        reason: impl Into<String>,
-    ) -> Self {
-        Error::InvalidParameter {
-            name,
-            value: value.to_string(),
-            reason: reason.into(),
-        }
+    pub(crate) fn invalid(name: &'static str, value: impl std::fmt::Display, reason: impl Into<String>) -> Self {
+        Error::InvalidParameter { name, value: value.to_string(), reason: reason.into() }
     }
 }
 
 /// `Ok(x)` if `x` is finite and `lo < x ≤ hi` (or `lo ≤ x` when `open_low` is false).
-pub(crate) fn check_range(
-    name: &'static str,
-    x: f64,
-    lo: f64,
-    hi: f64,
-    open_low: bool,
-) -> Result<f64, Error> {
+pub(crate) fn check_range(name: &'static str, x: f64, lo: f64, hi: f64, open_low: bool) -> Result<f64, Error> {
     let above = if open_low { x > lo } else { x >= lo };
     if x.is_finite() && above && x <= hi {
         Ok(x)
     } else {
         let bracket = if open_low { "(" } else { "[" };
-        Err(Error::invalid(
-            name,
-            x,
-            format!("must be a finite number in {bracket}{lo}, {hi}]"),
-        ))
+        Err(Error::invalid(name, x, format!("must be a finite number in {bracket}{lo}, {hi}]")))
     }
 }

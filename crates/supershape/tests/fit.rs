@@ -6,10 +6,7 @@ use supershape::sample::synth::{synthesize, SynthSet};
 use supershape::{Error, Pose, Superellipsoid};
 
 fn opts(method: FitMethod) -> FitOptions {
-    FitOptions {
-        method,
-        ..FitOptions::default()
-    }
+    FitOptions { method, ..FitOptions::default() }
 }
 
 #[test]
@@ -19,12 +16,7 @@ fn every_method_recovers_clean_clouds() {
         for i in 0..5 {
             let c = synthesize(SynthSet::Clean, 3, i, 600).unwrap();
             let f = fit(&c.points, &opts(method)).unwrap();
-            ious.push(metrics::volumetric_iou(
-                &f.superellipsoid,
-                &c.truth,
-                20_000,
-                1,
-            ));
+            ious.push(metrics::volumetric_iou(&f.superellipsoid, &c.truth, 20_000, 1));
         }
         ious.sort_by(f64::total_cmp);
         // LSQ on the inside-outside function is biased for elongated shapes; radial and EMS are exact.
@@ -43,12 +35,7 @@ fn ems_is_robust_to_outliers_and_labels_them() {
             assert!(iou > 0.9, "{set:?} {i}: IoU {iou}");
             if set == SynthSet::Outlier50 {
                 let flagged: Vec<bool> = f.inlier_posteriors.iter().map(|&z| z < 0.5).collect();
-                let agree = flagged
-                    .iter()
-                    .zip(&c.is_outlier)
-                    .filter(|(a, b)| a == b)
-                    .count() as f64
-                    / flagged.len() as f64;
+                let agree = flagged.iter().zip(&c.is_outlier).filter(|(a, b)| a == b).count() as f64 / flagged.len() as f64;
                 assert!(agree > 0.97, "outlier labels agree on {agree}");
                 assert!((f.inlier_ratio - 0.5).abs() < 0.05);
             }
@@ -59,34 +46,19 @@ fn ems_is_robust_to_outliers_and_labels_them() {
 #[test]
 fn fit_is_equivariant_under_scale_and_rigid_motion() {
     let c = synthesize(SynthSet::Noise, 9, 0, 700).unwrap();
-    let base = fit(&c.points, &opts(FitMethod::Ems))
-        .unwrap()
-        .superellipsoid;
+    let base = fit(&c.points, &opts(FitMethod::Ems)).unwrap().superellipsoid;
     // ×100
-    let scaled: Vec<Point3<f64>> = c
-        .points
-        .iter()
-        .map(|p| Point3::from(p.coords * 100.0))
-        .collect();
+    let scaled: Vec<Point3<f64>> = c.points.iter().map(|p| Point3::from(p.coords * 100.0)).collect();
     let f = fit(&scaled, &opts(FitMethod::Ems)).unwrap().superellipsoid;
     for k in 0..3 {
-        assert!(
-            (f.scale()[k] / (100.0 * base.scale()[k]) - 1.0).abs() < 1e-6,
-            "scale {k}"
-        );
+        assert!((f.scale()[k] / (100.0 * base.scale()[k]) - 1.0).abs() < 1e-6, "scale {k}");
     }
     assert!((f.eps1() - base.eps1()).abs() < 1e-6 && (f.eps2() - base.eps2()).abs() < 1e-6);
     // rigid motion
-    let motion = Isometry3::from_parts(
-        Translation3::new(5.0, -3.0, 2.0),
-        UnitQuaternion::from_euler_angles(0.7, -0.2, 1.9),
-    );
+    let motion = Isometry3::from_parts(Translation3::new(5.0, -3.0, 2.0), UnitQuaternion::from_euler_angles(0.7, -0.2, 1.9));
     let moved: Vec<Point3<f64>> = c.points.iter().map(|p| motion * p).collect();
     let f = fit(&moved, &opts(FitMethod::Ems)).unwrap().superellipsoid;
-    let expected = Superellipsoid::new(base.eps1(), base.eps2(), base.scale())
-        .unwrap()
-        .with_pose(motion * base.pose())
-        .unwrap();
+    let expected = Superellipsoid::new(base.eps1(), base.eps2(), base.scale()).unwrap().with_pose(motion * base.pose()).unwrap();
     let iou = metrics::volumetric_iou(&f, &expected, 40_000, 3);
     assert!(iou > 0.995, "moved fit vs moved base: IoU {iou}");
 }
@@ -107,43 +79,21 @@ fn degenerate_clouds_are_errors() {
     assert!(matches!(ok(&few), Err(Error::InvalidInput(_))));
     let same = vec![Point3::new(1.0, 2.0, 3.0); 50];
     assert!(matches!(ok(&same), Err(Error::InvalidInput(_))));
-    let line: Vec<Point3<f64>> = (0..50)
-        .map(|i| Point3::new(i as f64, 2.0 * i as f64, -(i as f64)))
-        .collect();
+    let line: Vec<Point3<f64>> = (0..50).map(|i| Point3::new(i as f64, 2.0 * i as f64, -(i as f64))).collect();
     assert!(matches!(ok(&line), Err(Error::InvalidInput(_))));
     let mut nan = synthesize(SynthSet::Clean, 1, 0, 100).unwrap().points;
     nan[7].y = f64::NAN;
     assert!(matches!(ok(&nan), Err(Error::InvalidInput(_))));
     let good = synthesize(SynthSet::Clean, 1, 0, 100).unwrap().points;
-    assert!(fit(
-        &good,
-        &FitOptions {
-            outlier_ratio: Some(1.5),
-            ..FitOptions::default()
-        }
-    )
-    .is_err());
-    assert!(fit(
-        &good,
-        &FitOptions {
-            eps_bounds: [0.0, 2.0],
-            ..FitOptions::default()
-        }
-    )
-    .is_err());
+    assert!(fit(&good, &FitOptions { outlier_ratio: Some(1.5), ..FitOptions::default() }).is_err());
+    assert!(fit(&good, &FitOptions { eps_bounds: [0.0, 2.0], ..FitOptions::default() }).is_err());
 }
 
 #[test]
 fn the_pose_convention_matches_design() {
     // p_world = R·p_shape + t: a cloud sampled from a posed shape fits back to that pose.
-    let pose = Pose::from_parts(
-        Translation3::new(1.0, 2.0, 3.0),
-        UnitQuaternion::from_euler_angles(0.1, 0.2, 0.3),
-    );
-    let truth = Superellipsoid::new(0.5, 1.0, [1.0, 1.6, 2.3])
-        .unwrap()
-        .with_pose(pose)
-        .unwrap();
+    let pose = Pose::from_parts(Translation3::new(1.0, 2.0, 3.0), UnitQuaternion::from_euler_angles(0.1, 0.2, 0.3));
+    let truth = Superellipsoid::new(0.5, 1.0, [1.0, 1.6, 2.3]).unwrap().with_pose(pose).unwrap();
     let pts = supershape::sample::equal_distance_samples(&truth, 0.1).unwrap();
     let f = fit(&pts, &FitOptions::default()).unwrap();
     assert!((f.superellipsoid.pose().translation.vector - pose.translation.vector).norm() < 1e-4);

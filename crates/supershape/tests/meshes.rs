@@ -2,16 +2,10 @@
 
 use nalgebra::{Translation3, UnitQuaternion};
 use supershape::mesh::{MeshOptions, TriMesh};
-use supershape::{
-    Pose, Superellipsoid, Superformula, SuperformulaParams, Supershape3d, Supertoroid, Sweep,
-    SweepPath, Symmetry,
-};
+use supershape::{Pose, Superellipsoid, Superformula, SuperformulaParams, Supershape3d, Supertoroid, Sweep, SweepPath, Symmetry};
 
 fn pose() -> Pose {
-    Pose::from_parts(
-        Translation3::new(1.0, -2.0, 0.5),
-        UnitQuaternion::from_euler_angles(0.4, 1.1, -0.3),
-    )
+    Pose::from_parts(Translation3::new(1.0, -2.0, 0.5), UnitQuaternion::from_euler_angles(0.4, 1.1, -0.3))
 }
 
 /// Closed, oriented, every position distinct (poles and seams are single vertices), unit normals
@@ -20,18 +14,10 @@ fn assert_well_formed(mesh: &TriMesh, euler: i64, what: &str) {
     let report = mesh.manifold_report();
     assert!(report.is_closed_manifold(), "{what}: {report:?}");
     assert_eq!(mesh.euler_characteristic(), euler, "{what}");
-    let mut keys: Vec<[i64; 3]> = mesh
-        .positions
-        .iter()
-        .map(|p| [p.x, p.y, p.z].map(|c| (c * 1e9).round() as i64))
-        .collect();
+    let mut keys: Vec<[i64; 3]> = mesh.positions.iter().map(|p| [p.x, p.y, p.z].map(|c| (c * 1e9).round() as i64)).collect();
     keys.sort_unstable();
     keys.dedup();
-    assert_eq!(
-        keys.len(),
-        mesh.positions.len(),
-        "{what}: duplicated vertex positions"
-    );
+    assert_eq!(keys.len(), mesh.positions.len(), "{what}: duplicated vertex positions");
     assert_eq!(mesh.normals.len(), mesh.positions.len());
     let mut face_normals = vec![nalgebra::Vector3::zeros(); mesh.positions.len()];
     for t in &mesh.triangles {
@@ -41,17 +27,9 @@ fn assert_well_formed(mesh: &TriMesh, euler: i64, what: &str) {
             face_normals[i as usize] += n;
         }
     }
-    let inward = mesh
-        .normals
-        .iter()
-        .zip(&face_normals)
-        .filter(|(n, f)| n.dot(f) <= 0.0)
-        .count();
+    let inward = mesh.normals.iter().zip(&face_normals).filter(|(n, f)| n.dot(f) <= 0.0).count();
     assert_eq!(inward, 0, "{what}: normals against the faces");
-    assert!(
-        mesh.normals.iter().all(|n| (n.norm() - 1.0).abs() < 1e-12),
-        "{what}"
-    );
+    assert!(mesh.normals.iter().all(|n| (n.norm() - 1.0).abs() < 1e-12), "{what}");
     assert!(mesh.volume() > 0.0, "{what}: inward winding");
 }
 
@@ -61,20 +39,8 @@ fn rel(a: f64, b: f64) -> f64 {
 
 #[test]
 fn superellipsoids_are_watertight_and_converge_to_closed_forms() {
-    for &(e1, e2) in &[
-        (1.0, 1.0),
-        (0.1, 0.1),
-        (0.01, 0.01),
-        (0.01, 1.0),
-        (1.9, 0.3),
-        (2.0, 2.0),
-        (3.5, 3.0),
-        (0.5, 1.5),
-    ] {
-        let s = Superellipsoid::new(e1, e2, [1.0, 2.0, 3.0])
-            .unwrap()
-            .with_pose(pose())
-            .unwrap();
+    for &(e1, e2) in &[(1.0, 1.0), (0.1, 0.1), (0.01, 0.01), (0.01, 1.0), (1.9, 0.3), (2.0, 2.0), (3.5, 3.0), (0.5, 1.5)] {
+        let s = Superellipsoid::new(e1, e2, [1.0, 2.0, 3.0]).unwrap().with_pose(pose()).unwrap();
         let coarse = s.mesh(&MeshOptions::with_resolution(128)).unwrap();
         let fine = s.mesh(&MeshOptions::with_resolution(512)).unwrap();
         let what = format!("superellipsoid eps = ({e1}, {e2})");
@@ -83,30 +49,15 @@ fn superellipsoids_are_watertight_and_converge_to_closed_forms() {
         let v = s.volume();
         let (ec, ef) = (rel(coarse.volume(), v), rel(fine.volume(), v));
         assert!(ef < 2e-3, "{what}: volume error {ef}");
-        assert!(
-            ef < ec / 3.0 || ef < 1e-6,
-            "{what}: volume does not converge ({ec} → {ef})"
-        );
+        assert!(ef < ec / 3.0 || ef < 1e-6, "{what}: volume does not converge ({ec} → {ef})");
         // Inertia about the centroid, compared in world axes.
         let mp = fine.mass_properties();
-        assert!(
-            (mp.centroid.coords - s.pose().translation.vector).norm() < 3e-3,
-            "{what}"
-        );
+        assert!((mp.centroid.coords - s.pose().translation.vector).norm() < 3e-3, "{what}");
         let i = s.inertia();
-        assert!(
-            (mp.inertia - i).norm() / i.norm() < 5e-3,
-            "{what}: inertia {} vs {}",
-            mp.inertia,
-            i
-        );
+        assert!((mp.inertia - i).norm() / i.norm() < 5e-3, "{what}: inertia {} vs {}", mp.inertia, i);
         if e1 <= 2.0 && e2 <= 2.0 {
             let area = s.surface_area(1e-10).unwrap();
-            assert!(
-                rel(fine.surface_area(), area) < 2e-3,
-                "{what}: area {} vs {area}",
-                fine.surface_area()
-            );
+            assert!(rel(fine.surface_area(), area) < 2e-3, "{what}: area {} vs {area}", fine.surface_area());
         }
     }
 }
@@ -125,49 +76,26 @@ fn small_eps_meshes_have_no_slivers() {
 fn surface_area_quadrature_agrees_with_mesh_limit_at_small_eps() {
     // Richardson extrapolation of the mesh area (second order) must meet the quadrature.
     let s = Superellipsoid::new(0.05, 0.05, [1.0, 1.5, 0.7]).unwrap();
-    let a1 = s
-        .mesh(&MeshOptions::with_resolution(512))
-        .unwrap()
-        .surface_area();
-    let a2 = s
-        .mesh(&MeshOptions::with_resolution(1024))
-        .unwrap()
-        .surface_area();
+    let a1 = s.mesh(&MeshOptions::with_resolution(512)).unwrap().surface_area();
+    let a2 = s.mesh(&MeshOptions::with_resolution(1024)).unwrap().surface_area();
     let extrapolated = (4.0 * a2 - a1) / 3.0;
     let exact = s.surface_area(1e-10).unwrap();
-    assert!(
-        rel(extrapolated, exact) < 2e-4,
-        "{extrapolated} vs {exact} ({a1}, {a2})"
-    );
+    assert!(rel(extrapolated, exact) < 2e-4, "{extrapolated} vs {exact} ({a1}, {a2})");
 }
 
 #[test]
 fn supertoroids_are_genus_one() {
     for &(e1, e2) in &[(1.0, 1.0), (0.1, 0.1), (0.3, 1.7), (1.5, 0.5)] {
-        let t = Supertoroid::new(e1, e2, [1.0, 1.3, 0.6], 2.5)
-            .unwrap()
-            .with_pose(pose())
-            .unwrap();
+        let t = Supertoroid::new(e1, e2, [1.0, 1.3, 0.6], 2.5).unwrap().with_pose(pose()).unwrap();
         let m = t.mesh(&MeshOptions::with_resolution(384)).unwrap();
         let what = format!("supertoroid eps = ({e1}, {e2})");
         assert_well_formed(&m, 0, &what);
-        assert!(
-            rel(m.volume(), t.volume()) < 2e-3,
-            "{what}: {} vs {}",
-            m.volume(),
-            t.volume()
-        );
+        assert!(rel(m.volume(), t.volume()) < 2e-3, "{what}: {} vs {}", m.volume(), t.volume());
     }
 }
 
 fn sf(m: &str, n1: f64, n2: f64, n3: f64) -> Superformula {
-    Superformula::new(SuperformulaParams::new(
-        Symmetry::parse(m).unwrap(),
-        n1,
-        n2,
-        n3,
-    ))
-    .unwrap()
+    Superformula::new(SuperformulaParams::new(Symmetry::parse(m).unwrap(), n1, n2, n3)).unwrap()
 }
 
 #[test]
@@ -179,36 +107,21 @@ fn supershapes_mesh_and_volume() {
         (sf("8", 1.5, 3.0, 3.0), sf("2", 0.8, 1.0, 1.0)),
     ];
     for (r1, r2) in cases {
-        let s = Supershape3d::spherical(r1, r2)
-            .unwrap()
-            .with_pose(pose())
-            .unwrap();
+        let s = Supershape3d::spherical(r1, r2).unwrap().with_pose(pose()).unwrap();
         let v = s.volume(1e-10).unwrap();
         let m = s.mesh(&MeshOptions::with_resolution(512)).unwrap();
         assert_well_formed(&m, 2, "spherical supershape");
-        assert!(
-            rel(m.volume(), v) < 3e-3,
-            "spherical: {} vs {v}",
-            m.volume()
-        );
+        assert!(rel(m.volume(), v) < 3e-3, "spherical: {} vs {v}", m.volume());
         // Twisting turns each slice rigidly: the volume stays.
         let twisted = s.clone().with_twist(0.7).unwrap();
         let mt = twisted.mesh(&MeshOptions::with_resolution(512)).unwrap();
         assert_well_formed(&mt, 2, "twisted supershape");
-        assert!(
-            rel(mt.volume(), v) < 3e-3,
-            "twisted: {} vs {v}",
-            mt.volume()
-        );
+        assert!(rel(mt.volume(), v) < 3e-3, "twisted: {} vs {v}", mt.volume());
         let t = Supershape3d::toroidal(r1, r2, 3.0).unwrap();
         let vt = t.volume(1e-10).unwrap();
         let m = t.mesh(&MeshOptions::with_resolution(512)).unwrap();
         assert_well_formed(&m, 0, "toroidal supershape");
-        assert!(
-            rel(m.volume(), vt) < 3e-3,
-            "toroidal: {} vs {vt}",
-            m.volume()
-        );
+        assert!(rel(m.volume(), vt) < 3e-3, "toroidal: {} vs {vt}", m.volume());
     }
 }
 
@@ -234,20 +147,10 @@ fn sweeps_are_capped_solids() {
     end_params.n1 = 0.8;
     let end = Superformula::new(end_params).unwrap();
     let line = Sweep::new(start, end, [1.0, 0.5], SweepPath::Line { length: 3.0 }).unwrap();
-    let helix = Sweep::new(
-        start,
-        end,
-        [0.15, 0.1],
-        SweepPath::Helix {
-            radius: 1.5,
-            pitch: 2.0,
-            turns: 2.5,
-            growth: 0.2,
-        },
-    )
-    .unwrap()
-    .with_pose(pose())
-    .unwrap();
+    let helix = Sweep::new(start, end, [0.15, 0.1], SweepPath::Helix { radius: 1.5, pitch: 2.0, turns: 2.5, growth: 0.2 })
+        .unwrap()
+        .with_pose(pose())
+        .unwrap();
     for (what, s) in [("line sweep", line), ("helix sweep", helix)] {
         let v = s.volume(1e-10).unwrap();
         let m = s.mesh(&MeshOptions::with_resolution(256)).unwrap();

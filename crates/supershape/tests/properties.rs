@@ -2,18 +2,10 @@
 
 use proptest::prelude::*;
 use supershape::mesh::MeshOptions;
-use supershape::{
-    Superellipse, Superellipsoid, Superformula, SuperformulaParams, Supertoroid, Symmetry,
-};
+use supershape::{Superellipse, Superellipsoid, Superformula, SuperformulaParams, Supertoroid, Symmetry};
 
 fn any_f64() -> impl Strategy<Value = f64> {
-    prop_oneof![
-        any::<f64>(),
-        Just(f64::NAN),
-        Just(f64::INFINITY),
-        Just(0.0),
-        -10.0..10.0f64
-    ]
+    prop_oneof![any::<f64>(), Just(f64::NAN), Just(f64::INFINITY), Just(0.0), -10.0..10.0f64]
 }
 
 proptest! {

@@ -35,13 +35,7 @@ pub trait Curve2 {
 }
 
 /// See [`Curve2::even_parameters`]; `point` is evaluated on a fine uniform grid of `[t0, t1]`.
-pub fn even_parameters(
-    point: impl Fn(f64) -> Point2<f64>,
-    t0: f64,
-    t1: f64,
-    count: usize,
-    closed: bool,
-) -> Vec<f64> {
+pub fn even_parameters(point: impl Fn(f64) -> Point2<f64>, t0: f64, t1: f64, count: usize, closed: bool) -> Vec<f64> {
     let count = count.max(2);
     ArcLengthTable::new(point, t0, t1, (64 * count).max(8192), closed, 3.0).parameters(count)
 }
@@ -57,18 +51,9 @@ pub struct ArcLengthTable {
 impl ArcLengthTable {
     /// Tabulates `point` at `fine + 1` parameters in [t0, t1]. Each segment counts its chord
     /// length times (1 + min(κR, `corner_weight`)) — `corner_weight = 0` is pure arc length.
-    pub fn new(
-        point: impl Fn(f64) -> Point2<f64>,
-        t0: f64,
-        t1: f64,
-        fine: usize,
-        closed: bool,
-        corner_weight: f64,
-    ) -> Self {
+    pub fn new(point: impl Fn(f64) -> Point2<f64>, t0: f64, t1: f64, fine: usize, closed: bool, corner_weight: f64) -> Self {
         let fine = fine.max(2);
-        let ts: Vec<f64> = (0..=fine)
-            .map(|i| t0 + (t1 - t0) * i as f64 / fine as f64)
-            .collect();
+        let ts: Vec<f64> = (0..=fine).map(|i| t0 + (t1 - t0) * i as f64 / fine as f64).collect();
         let pts: Vec<Point2<f64>> = ts.iter().map(|&t| point(t)).collect();
         let chords: Vec<f64> = pts.windows(2).map(|w| (w[1] - w[0]).norm()).collect();
         let length: f64 = chords.iter().sum();
@@ -77,16 +62,10 @@ impl ArcLengthTable {
         if !(length.is_finite() && length > 0.0) {
             // Degenerate curve: fall back to uniform parameters.
             cumulative.extend((1..=fine).map(|i| i as f64));
-            return ArcLengthTable {
-                ts,
-                cumulative,
-                closed,
-            };
+            return ArcLengthTable { ts, cumulative, closed };
         }
         let reference_radius = length / std::f64::consts::TAU;
-        let dirs: Vec<Option<Vector2<f64>>> = (0..fine)
-            .map(|i| (chords[i] > 0.0).then(|| (pts[i + 1] - pts[i]) / chords[i]))
-            .collect();
+        let dirs: Vec<Option<Vector2<f64>>> = (0..fine).map(|i| (chords[i] > 0.0).then(|| (pts[i + 1] - pts[i]) / chords[i])).collect();
         // Turning angle at vertex i, between segments i−1 and i.
         let turn_at = |i: usize| -> f64 {
             let (prev, next) = match i {
@@ -100,28 +79,16 @@ impl ArcLengthTable {
                 _ => 0.0,
             }
         };
-        let turns: Vec<f64> = if corner_weight > 0.0 {
-            (0..=fine).map(turn_at).collect()
-        } else {
-            vec![0.0; fine + 1]
-        };
+        let turns: Vec<f64> = if corner_weight > 0.0 { (0..=fine).map(turn_at).collect() } else { vec![0.0; fine + 1] };
         let mut acc = 0.0;
         for i in 0..fine {
             let chord = chords[i];
             let turn = 0.5 * (turns[i] + turns[i + 1]);
-            let densify = if chord > 0.0 {
-                (turn * reference_radius / chord).min(corner_weight)
-            } else {
-                0.0
-            };
+            let densify = if chord > 0.0 { (turn * reference_radius / chord).min(corner_weight) } else { 0.0 };
             acc += chord * (1.0 + densify);
             cumulative.push(acc);
         }
-        ArcLengthTable {
-            ts,
-            cumulative,
-            closed,
-        }
+        ArcLengthTable { ts, cumulative, closed }
     }
 
     /// Total (weighted) length.
@@ -144,11 +111,7 @@ impl ArcLengthTable {
                 j += 1;
             }
             let span = self.cumulative[j + 1] - self.cumulative[j];
-            let frac = if span > 0.0 {
-                ((target - self.cumulative[j]) / span).clamp(0.0, 1.0)
-            } else {
-                0.0
-            };
+            let frac = if span > 0.0 { ((target - self.cumulative[j]) / span).clamp(0.0, 1.0) } else { 0.0 };
             out.push(self.ts[j] + frac * (self.ts[j + 1] - self.ts[j]));
         }
         out[0] = self.ts[0];

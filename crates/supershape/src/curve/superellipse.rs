@@ -48,18 +48,8 @@ impl Superellipse {
         check_range("b", b, 0.0, f64::MAX, true)?;
         check_range("n", nx, MIN_EXPONENT, MAX_EXPONENT, false)?;
         check_range("n", ny, MIN_EXPONENT, MAX_EXPONENT, false)?;
-        let split = if nx == ny {
-            0.5f64.powf(1.0 / nx)
-        } else {
-            brent_root(|d| d.powf(nx) + d.powf(ny) - 1.0, 0.0, 1.0, 1e-16)?
-        };
-        Ok(Superellipse {
-            a,
-            b,
-            nx,
-            ny,
-            split,
-        })
+        let split = if nx == ny { 0.5f64.powf(1.0 / nx) } else { brent_root(|d| d.powf(nx) + d.powf(ny) - 1.0, 0.0, 1.0, 1e-16)? };
+        Ok(Superellipse { a, b, nx, ny, split })
     }
 
     /// The unit supercircle |x|^n + |y|^n = 1.
@@ -101,12 +91,9 @@ impl Superellipse {
     pub fn radius(&self, phi: f64) -> f64 {
         let (s, c) = phi.sin_cos();
         if self.nx == self.ny {
-            return ((c / self.a).abs().powf(self.nx) + (s / self.b).abs().powf(self.ny))
-                .powf(-1.0 / self.nx);
+            return ((c / self.a).abs().powf(self.nx) + (s / self.b).abs().powf(self.ny)).powf(-1.0 / self.nx);
         }
-        let g = |r: f64| {
-            (r * c / self.a).abs().powf(self.nx) + (r * s / self.b).abs().powf(self.ny) - 1.0
-        };
+        let g = |r: f64| (r * c / self.a).abs().powf(self.nx) + (r * s / self.b).abs().powf(self.ny) - 1.0;
         let hi = self.a.max(self.b) * 2f64.powf(1.0 / self.nx.min(self.ny)) * 1.01;
         brent_root(g, 0.0, hi, 1e-15 * hi).unwrap_or(f64::NAN)
     }
@@ -159,10 +146,7 @@ impl Superellipse {
         let gy = spow(y, self.ny - 1.0) * self.ny / self.b;
         let g = Vector2::new(gx, gy);
         let support = g.dot(&point.coords);
-        CurveSample {
-            point,
-            normal: g / support,
-        }
+        CurveSample { point, normal: g / support }
     }
 
     /// Normalised (X, Y) in the first quadrant at `along ∈ [0, 2]` (0: (1, 0), 1: diagonal,
@@ -211,21 +195,14 @@ mod tests {
 
     #[test]
     fn samples_lie_on_the_curve_with_unit_support() {
-        for &(a, b, nx, ny) in &[
-            (1.0, 1.0, 2.0, 2.0),
-            (2.0, 0.5, 5.0, 5.0),
-            (1.0, 3.0, 0.6, 0.6),
-            (1.5, 1.0, 3.0, 1.2),
-            (1.0, 1.0, 200.0, 200.0),
-        ] {
+        for &(a, b, nx, ny) in
+            &[(1.0, 1.0, 2.0, 2.0), (2.0, 0.5, 5.0, 5.0), (1.0, 3.0, 0.6, 0.6), (1.5, 1.0, 3.0, 1.2), (1.0, 1.0, 200.0, 200.0)]
+        {
             let e = Superellipse::with_exponents(a, b, nx, ny).unwrap();
             for i in 0..=800 {
                 let s = i as f64 / 100.0;
                 let q = e.sample(s);
-                assert!(
-                    (e.inside_outside(q.point) - 1.0).abs() < 1e-12,
-                    "{a} {b} {nx} {ny} s={s}"
-                );
+                assert!((e.inside_outside(q.point) - 1.0).abs() < 1e-12, "{a} {b} {nx} {ny} s={s}");
                 if q.normal.iter().all(|v| v.is_finite()) {
                     assert!((q.normal.dot(&q.point.coords) - 1.0).abs() < 1e-12);
                 }
@@ -234,10 +211,7 @@ mod tests {
             for k in 0..8 {
                 let p0 = e.sample(k as f64 - 1e-12).point;
                 let p1 = e.sample(k as f64 + 1e-12).point;
-                assert!(
-                    (p0 - p1).norm() < 1e-9,
-                    "jump at octant {k} for {a} {b} {nx} {ny}"
-                );
+                assert!((p0 - p1).norm() < 1e-9, "jump at octant {k} for {a} {b} {nx} {ny}");
             }
             // counter-clockwise
             let p = e.sample(1.5).point;

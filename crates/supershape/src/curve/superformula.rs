@@ -32,11 +32,7 @@ impl Symmetry {
     /// m = p/q in lowest terms; `q = 0` is an error.
     pub fn rational(p: u64, q: u64) -> Result<Self, Error> {
         if q == 0 || p > 1_000_000 || q > 1_000_000 {
-            return Err(Error::invalid(
-                "m",
-                format!("{p}/{q}"),
-                "needs 0 ≤ p ≤ 1e6 and 1 ≤ q ≤ 1e6",
-            ));
+            return Err(Error::invalid("m", format!("{p}/{q}"), "needs 0 ≤ p ≤ 1e6 and 1 ≤ q ≤ 1e6"));
         }
         let g = gcd(p, q).max(1);
         Ok(Symmetry::Rational { p: p / g, q: q / g })
@@ -152,29 +148,19 @@ impl Modulation {
     fn closing_turns(&self) -> Option<u64> {
         match *self {
             Modulation::None | Modulation::Constant { .. } => Some(1),
-            Modulation::Rhodonea {
-                k: Symmetry::Rational { q, .. },
-            } => Some(q),
+            Modulation::Rhodonea { k: Symmetry::Rational { q, .. } } => Some(q),
             _ => None,
         }
     }
 
     fn validate(&self) -> Result<(), Error> {
         match *self {
-            Modulation::Constant { scale } => {
-                check_range("scale", scale, 0.0, f64::MAX, true).map(drop)
-            }
-            Modulation::Archimedean { growth } => {
-                check_range("growth", growth, 0.0, 1e6, true).map(drop)
-            }
+            Modulation::Constant { scale } => check_range("scale", scale, 0.0, f64::MAX, true).map(drop),
+            Modulation::Archimedean { growth } => check_range("growth", growth, 0.0, 1e6, true).map(drop),
             Modulation::Logarithmic { growth } => {
                 check_range("growth", growth, -100.0, 100.0, false)?;
                 if growth == 0.0 {
-                    return Err(Error::invalid(
-                        "growth",
-                        growth,
-                        "a logarithmic spiral needs growth ≠ 0",
-                    ));
+                    return Err(Error::invalid("growth", growth, "a logarithmic spiral needs growth ≠ 0"));
                 }
                 Ok(())
             }
@@ -215,19 +201,7 @@ pub struct SuperformulaParams {
 impl SuperformulaParams {
     /// m1 = m2 = m, a = b = 1, no phases, no modulation.
     pub fn new(m: Symmetry, n1: f64, n2: f64, n3: f64) -> Self {
-        SuperformulaParams {
-            m1: m,
-            m2: m,
-            n1,
-            n2,
-            n3,
-            a: 1.0,
-            b: 1.0,
-            alpha: 0.0,
-            beta: 0.0,
-            modulation: Modulation::None,
-            turns: None,
-        }
+        SuperformulaParams { m1: m, m2: m, n1, n2, n3, a: 1.0, b: 1.0, alpha: 0.0, beta: 0.0, modulation: Modulation::None, turns: None }
     }
 }
 
@@ -292,27 +266,13 @@ impl Superformula {
             }
             (None, Some(k)) if k as f64 <= MAX_TURNS => (k as f64, true),
             (None, Some(k)) => {
-                return Err(Error::invalid(
-                    "turns",
-                    k,
-                    format!("the curve closes only after {k} turns; give turns ≤ {MAX_TURNS}"),
-                ))
+                return Err(Error::invalid("turns", k, format!("the curve closes only after {k} turns; give turns ≤ {MAX_TURNS}")))
             }
             (None, None) => {
-                return Err(Error::invalid(
-                    "turns",
-                    "none",
-                    "an irrational m or a spiral never closes: give the number of turns",
-                ))
+                return Err(Error::invalid("turns", "none", "an irrational m or a spiral never closes: give the number of turns"))
             }
         };
-        Ok(Superformula {
-            params,
-            m1,
-            m2,
-            turns,
-            closed,
-        })
+        Ok(Superformula { params, m1, m2, turns, closed })
     }
 
     /// The common case r(φ) with m1 = m2 = m and a = b = 1.
@@ -338,12 +298,7 @@ impl Superformula {
     /// Whether the curve is a plain function of one turn: it closes after one turn, with no
     /// sign-changing or spiral factor — the requirement for a factor of a 3D product.
     pub fn is_single_turn(&self) -> bool {
-        self.closed
-            && self.turns == 1.0
-            && matches!(
-                self.params.modulation,
-                Modulation::None | Modulation::Constant { .. }
-            )
+        self.closed && self.turns == 1.0 && matches!(self.params.modulation, Modulation::None | Modulation::Constant { .. })
     }
 
     /// The superformula radius r(φ) without modulation.
@@ -359,11 +314,7 @@ impl Superformula {
 
     fn modulate(&self, phi: f64, r: f64, dr: f64) -> PolarSample {
         let (f, df) = self.params.modulation.eval(phi);
-        PolarSample {
-            phi,
-            r: r * f,
-            dr: dr * f + r * df,
-        }
+        PolarSample { phi, r: r * f, dr: dr * f + r * df }
     }
 
     /// (r, r′) from φ directly.
@@ -385,16 +336,8 @@ impl Superformula {
         let sum = u + v;
         let r = sum.powf(-1.0 / p.n1);
         // d|c|^n/dφ = n|c|^(n−1)·sign(c)·dc/dφ; the n = 0 term is constant.
-        let du = if p.n2 == 0.0 {
-            0.0
-        } else {
-            p.n2 * ca.powf(p.n2 - 1.0) * c1.signum() * (-s1) * self.m1 / (4.0 * p.a)
-        };
-        let dv = if p.n3 == 0.0 {
-            0.0
-        } else {
-            p.n3 * sb.powf(p.n3 - 1.0) * s2.signum() * c2 * self.m2 / (4.0 * p.b)
-        };
+        let du = if p.n2 == 0.0 { 0.0 } else { p.n2 * ca.powf(p.n2 - 1.0) * c1.signum() * (-s1) * self.m1 / (4.0 * p.a) };
+        let dv = if p.n3 == 0.0 { 0.0 } else { p.n3 * sb.powf(p.n3 - 1.0) * s2.signum() * c2 * self.m2 / (4.0 * p.b) };
         let dr = -r / (p.n1 * sum) * (du + dv);
         (r, dr)
     }
@@ -412,10 +355,7 @@ impl Superformula {
         let q = self.polar(phi);
         let (s, c) = phi.sin_cos();
         let normal = Vector2::new(q.r * c + q.dr * s, q.r * s - q.dr * c) / (q.r * q.r);
-        CurveSample {
-            point: Point2::new(q.r * c, q.r * s),
-            normal,
-        }
+        CurveSample { point: Point2::new(q.r * c, q.r * s), normal }
     }
 
     /// Angles in [lo, hi] where a trig term vanishes (kinks or cusps of r), with [lo, hi] as
@@ -432,13 +372,7 @@ impl Superformula {
             for j in j0..=j1 {
                 let phi = (offset + j as f64 * PI - phase) * 4.0 / m;
                 if phi >= lo && phi <= hi {
-                    out.push((
-                        phi,
-                        BreakKind {
-                            cos_zero,
-                            sin_zero: !cos_zero,
-                        },
-                    ));
+                    out.push((phi, BreakKind { cos_zero, sin_zero: !cos_zero }));
                 }
             }
         };
@@ -469,13 +403,7 @@ impl Superformula {
     /// exponents below 1, integrable cusps) and each piece in four. Near a zero, the vanishing
     /// term is evaluated as ±sin(m·d/4) from the exact distance d to the break, so cusps of any
     /// strength integrate to full precision.
-    pub fn integrate(
-        &self,
-        lo: f64,
-        hi: f64,
-        rel_tol: f64,
-        g: impl Fn(&PolarSample) -> f64,
-    ) -> Result<Integral, Error> {
+    pub fn integrate(&self, lo: f64, hi: f64, rel_tol: f64, g: impl Fn(&PolarSample) -> f64) -> Result<Integral, Error> {
         const SUBDIVISIONS: usize = 4;
         let breaks = self.breaks(lo, hi);
         let mut pieces: Vec<f64> = Vec::new();
@@ -485,11 +413,7 @@ impl Superformula {
             for i in 0..SUBDIVISIONS {
                 pieces.push(x0 + (x1 - x0) * i as f64 / SUBDIVISIONS as f64);
                 let left = if i == 0 { k0 } else { BreakKind::default() };
-                let right = if i + 1 == SUBDIVISIONS {
-                    k1
-                } else {
-                    BreakKind::default()
-                };
+                let right = if i + 1 == SUBDIVISIONS { k1 } else { BreakKind::default() };
                 kinds.push((left, right));
             }
         }
@@ -502,11 +426,7 @@ impl Superformula {
                 let (mut s2, c2) = (self.m2 * phi / 4.0 + p.beta).sin_cos();
                 let near_left = dl <= dr;
                 let d = if near_left { dl } else { dr };
-                let (cos_zero, sin_zero) = if near_left {
-                    (left.cos_zero, left.sin_zero)
-                } else {
-                    (right.cos_zero, right.sin_zero)
-                };
+                let (cos_zero, sin_zero) = if near_left { (left.cos_zero, left.sin_zero) } else { (right.cos_zero, right.sin_zero) };
                 if cos_zero {
                     c1 = (self.m1 * d / 4.0).sin().abs().copysign(c1);
                 }
@@ -555,13 +475,9 @@ mod tests {
         assert_eq!(sf("7/6", 1.0), 6.0); // a = b, n2 = n3: q turns
         assert_eq!(sf("7/6", 2.0), 12.0); // 2q / gcd(7, 2)
         assert_eq!(sf("8/3", 2.0), 3.0); // 2q / gcd(8, 2)
-        let irrational =
-            SuperformulaParams::new(Symmetry::parse("3.14159265358979").unwrap(), 1.0, 1.0, 1.0);
+        let irrational = SuperformulaParams::new(Symmetry::parse("3.14159265358979").unwrap(), 1.0, 1.0, 1.0);
         assert!(Superformula::new(irrational).is_err());
-        let with_turns = SuperformulaParams {
-            turns: Some(5.0),
-            ..irrational
-        };
+        let with_turns = SuperformulaParams { turns: Some(5.0), ..irrational };
         assert!(!Superformula::new(with_turns).unwrap().closes());
     }
 
@@ -587,19 +503,14 @@ mod tests {
         let mut p = SuperformulaParams::new(Symmetry::integer(5), 0.8, 1.7, 2.3);
         p.a = 1.3;
         p.alpha = 0.2;
-        p.modulation = Modulation::Rhodonea {
-            k: Symmetry::integer(2),
-        };
+        p.modulation = Modulation::Rhodonea { k: Symmetry::integer(2) };
         let s = Superformula::new(p).unwrap();
         for i in 0..40 {
             let phi = 0.123 + 0.157 * i as f64;
             let h = 1e-6;
             let fd = (s.polar(phi + h).r - s.polar(phi - h).r) / (2.0 * h);
             let an = s.polar(phi).dr;
-            assert!(
-                (fd - an).abs() < 1e-6 * (1.0 + an.abs()),
-                "phi {phi}: {fd} vs {an}"
-            );
+            assert!((fd - an).abs() < 1e-6 * (1.0 + an.abs()), "phi {phi}: {fd} vs {an}");
         }
     }
 
@@ -609,16 +520,9 @@ mod tests {
         assert!(Superformula::new(SuperformulaParams { n1: 0.0, ..ok }).is_err());
         assert!(Superformula::new(SuperformulaParams { n2: f64::NAN, ..ok }).is_err());
         assert!(Superformula::new(SuperformulaParams { a: -1.0, ..ok }).is_err());
-        assert!(Superformula::new(SuperformulaParams {
-            modulation: Modulation::Archimedean { growth: 1.0 },
-            ..ok
-        })
-        .is_err());
+        assert!(Superformula::new(SuperformulaParams { modulation: Modulation::Archimedean { growth: 1.0 }, ..ok }).is_err());
         assert!(Symmetry::parse("7/0").is_err());
         assert!(Symmetry::parse("x").is_err());
-        assert_eq!(
-            Symmetry::parse("14/12").unwrap(),
-            Symmetry::Rational { p: 7, q: 6 }
-        );
+        assert_eq!(Symmetry::parse("14/12").unwrap(), Symmetry::Rational { p: 7, q: 6 });
     }
 }

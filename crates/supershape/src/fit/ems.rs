@@ -64,12 +64,7 @@ impl Mixture<'_> {
         let mut nll = 0.0;
         for p in self.cloud {
             let d = state.model.radial_distance(p);
-            let (zi, total) = Self::posterior(
-                state,
-                norm,
-                outlier,
-                if d.is_finite() { d * d } else { f64::INFINITY },
-            );
+            let (zi, total) = Self::posterior(state, norm, outlier, if d.is_finite() { d * d } else { f64::INFINITY });
             z.push(zi);
             nll -= total.max(f64::MIN_POSITIVE).ln();
         }
@@ -121,8 +116,7 @@ impl Mixture<'_> {
                     (previous, previous_normal)
                 }
                 previous => {
-                    let converged = previous
-                        .is_some_and(|(p, _)| (p.nll - nll).abs() <= 1e-5 * nll.abs().max(1.0));
+                    let converged = previous.is_some_and(|(p, _)| (p.nll - nll).abs() <= 1e-5 * nll.abs().max(1.0));
                     if zsum > 0.0 {
                         state.sigma2 = (zd2 / (3.0 * zsum)).clamp(SIGMA2_FLOOR, sigma2_cap);
                     }
@@ -140,10 +134,7 @@ impl Mixture<'_> {
                 state = base;
                 break;
             };
-            state = State {
-                model: base.model.stepped(&step, self.bounds),
-                ..base
-            };
+            state = State { model: base.model.stepped(&step, self.bounds), ..base };
             accepted = Some((base, base_normal));
             if step.iter().all(|v| v.abs() < 1e-6) {
                 break;
@@ -168,25 +159,12 @@ fn cycled(m: &Model, k: usize, swap_eps: bool) -> Model {
     for _ in 0..k {
         let r = rotation.matrix();
         // new columns (x', y', z') = (y, z, x) keeps a right-handed frame
-        let columns: [Vector3<f64>; 3] = [
-            r.column(1).into_owned(),
-            r.column(2).into_owned(),
-            r.column(0).into_owned(),
-        ];
+        let columns: [Vector3<f64>; 3] = [r.column(1).into_owned(), r.column(2).into_owned(), r.column(0).into_owned()];
         rotation = Rotation3::from_matrix_unchecked(nalgebra::Matrix3::from_columns(&columns));
         scale = [scale[1], scale[2], scale[0]];
     }
-    let eps = if swap_eps && k > 0 {
-        [m.eps[1], m.eps[0]]
-    } else {
-        m.eps
-    };
-    Model {
-        eps,
-        scale,
-        rotation,
-        ..*m
-    }
+    let eps = if swap_eps && k > 0 { [m.eps[1], m.eps[0]] } else { m.eps };
+    Model { eps, scale, rotation, ..*m }
 }
 
 /// Parameter sets describing nearly the same surface as `m` (the S-step candidates).
@@ -199,12 +177,7 @@ fn similar(m: &Model, bounds: &Bounds) -> Vec<Model> {
         let eps2 = (2.0 - m.eps[1]).clamp(bounds.eps[0], bounds.eps[1]);
         let a = 0.5 * (a1 + a2) * 2f64.powf((1.0 - m.eps[1]) / 2.0);
         let turn = Rotation3::from_axis_angle(&Vector3::z_axis(), std::f64::consts::FRAC_PI_4);
-        out.push(Model {
-            eps: [m.eps[0], eps2],
-            scale: [a, a, m.scale[2]],
-            rotation: m.rotation * turn,
-            ..*m
-        });
+        out.push(Model { eps: [m.eps[0], eps2], scale: [a, a, m.scale[2]], rotation: m.rotation * turn, ..*m });
     }
     out
 }
@@ -221,79 +194,32 @@ const SCREEN_EM_ITERATIONS: usize = 4;
 /// The search is coarse-to-fine: every start (each of `starts` in its three axis orders) and
 /// every switching candidate is first refined by a few
 /// EM rounds on a regular subsample of the cloud; only the likeliest is refined on all points.
-pub(crate) fn ems(
-    cloud: &[Point3<f64>],
-    starts: &[Model],
-    outlier_ratio: Option<f64>,
-    bounds: &Bounds,
-) -> (Model, Vec<f64>, usize) {
-    let (lo, hi) = cloud
-        .iter()
-        .fold((cloud[0], cloud[0]), |(lo, hi), p| (lo.inf(p), hi.sup(p)));
+pub(crate) fn ems(cloud: &[Point3<f64>], starts: &[Model], outlier_ratio: Option<f64>, bounds: &Bounds) -> (Model, Vec<f64>, usize) {
+    let (lo, hi) = cloud.iter().fold((cloud[0], cloud[0]), |(lo, hi), p| (lo.inf(p), hi.sup(p)));
     let extent = hi - lo;
     let p0 = 1.0 / (extent.x.max(1e-3) * extent.y.max(1e-3) * extent.z.max(1e-3));
     let stride = cloud.len().div_ceil(COARSE_POINTS);
     let coarse_cloud: Vec<Point3<f64>> = cloud.iter().step_by(stride).copied().collect();
-    let mut coarse = Mixture {
-        cloud: &coarse_cloud,
-        p0,
-        fixed_w: outlier_ratio,
-        bounds,
-        evaluations: 0,
-    };
-    let mut fine = Mixture {
-        cloud,
-        p0,
-        fixed_w: outlier_ratio,
-        bounds,
-        evaluations: 0,
-    };
+    let mut coarse = Mixture { cloud: &coarse_cloud, p0, fixed_w: outlier_ratio, bounds, evaluations: 0 };
+    let mut fine = Mixture { cloud, p0, fixed_w: outlier_ratio, bounds, evaluations: 0 };
     let seed_state = |m: Model| {
         // A robust initial σ²: the median squared radial distance, not the mean, which
         // outliers dominate.
-        let mut d2: Vec<f64> = coarse_cloud
-            .iter()
-            .map(|p| m.radial_distance(p).powi(2))
-            .collect();
+        let mut d2: Vec<f64> = coarse_cloud.iter().map(|p| m.radial_distance(p).powi(2)).collect();
         d2.sort_by(f64::total_cmp);
-        State {
-            model: m,
-            sigma2: (d2[d2.len() / 2] / 3.0).max(1e-4),
-            w: outlier_ratio.unwrap_or(0.3),
-            nll: f64::INFINITY,
-        }
+        State { model: m, sigma2: (d2[d2.len() / 2] / 3.0).max(1e-4), w: outlier_ratio.unwrap_or(0.3), nll: f64::INFINITY }
     };
     let starts = starts.iter().flat_map(axis_orders);
     // Successive halving: every start gets a few EM rounds on a sparse subsample, the three
     // likeliest two a longer run on the coarse one, the best of those the full cloud.
-    let screen_cloud: Vec<Point3<f64>> = cloud
-        .iter()
-        .step_by(cloud.len().div_ceil(SCREEN_POINTS))
-        .copied()
-        .collect();
-    let mut screen = Mixture {
-        cloud: &screen_cloud,
-        p0,
-        fixed_w: outlier_ratio,
-        bounds,
-        evaluations: 0,
-    };
-    let mut screened: Vec<State> = starts
-        .map(|m| screen.run(seed_state(m), SCREEN_EM_ITERATIONS))
-        .collect();
+    let screen_cloud: Vec<Point3<f64>> = cloud.iter().step_by(cloud.len().div_ceil(SCREEN_POINTS)).copied().collect();
+    let mut screen = Mixture { cloud: &screen_cloud, p0, fixed_w: outlier_ratio, bounds, evaluations: 0 };
+    let mut screened: Vec<State> = starts.map(|m| screen.run(seed_state(m), SCREEN_EM_ITERATIONS)).collect();
     screened.sort_by(|a, b| a.nll.total_cmp(&b.nll));
     let best_start = screened
         .into_iter()
         .take(2)
-        .map(|s| {
-            coarse.run(
-                State {
-                    nll: f64::INFINITY,
-                    ..s
-                },
-                COARSE_EM_ITERATIONS,
-            )
-        })
+        .map(|s| coarse.run(State { nll: f64::INFINITY, ..s }, COARSE_EM_ITERATIONS))
         .min_by(|a, b| a.nll.total_cmp(&b.nll))
         .expect("at least one start");
     let mut best = fine.run(best_start, MAX_EM_ITERATIONS);
@@ -318,14 +244,7 @@ pub(crate) fn ems(
     let mut z = Vec::new();
     fine.e_step(&best, &mut z);
     if std::env::var("EMS_DEBUG").is_ok() {
-        eprintln!(
-            "screen {} coarse {} fine {}",
-            screen.evaluations, coarse.evaluations, fine.evaluations
-        );
+        eprintln!("screen {} coarse {} fine {}", screen.evaluations, coarse.evaluations, fine.evaluations);
     }
-    (
-        best.model,
-        z,
-        screen.evaluations + coarse.evaluations + fine.evaluations,
-    )
+    (best.model, z, screen.evaluations + coarse.evaluations + fine.evaluations)
 }

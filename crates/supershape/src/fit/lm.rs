@@ -23,11 +23,7 @@ pub(crate) struct Normal {
 
 impl Normal {
     pub fn zero() -> Self {
-        Normal {
-            cost: 0.0,
-            jtj: Matrix::zeros(),
-            jtr: Vector::zeros(),
-        }
+        Normal { cost: 0.0, jtj: Matrix::zeros(), jtr: Vector::zeros() }
     }
 
     /// Adds one weighted residual row (upper triangle of JᵀWJ only; see [`Normal::mirror`]).
@@ -62,12 +58,7 @@ impl Normal {
     }
 }
 
-fn accumulate(
-    model: &Model,
-    points: &[Point3<f64>],
-    weights: Option<&[f64]>,
-    residual: fn(&Model, &Point3<f64>) -> Row,
-) -> Normal {
+fn accumulate(model: &Model, points: &[Point3<f64>], weights: Option<&[f64]>, residual: fn(&Model, &Point3<f64>) -> Row) -> Normal {
     let mut normal = Normal::zero();
     for (i, p) in points.iter().enumerate() {
         let w = weights.map_or(1.0, |w| w[i]);
@@ -128,9 +119,5 @@ pub(crate) fn minimise(
             }
         }
     }
-    Minimum {
-        model,
-        cost: normal.cost,
-        evaluations,
-    }
+    Minimum { model, cost: normal.cost, evaluations }
 }

@@ -46,41 +46,31 @@ pub fn volumetric_iou(a: &Superellipsoid, b: &Superellipsoid, samples: usize, se
 /// (|(p − q)·n̂(q)|, n̂ the unit gradient) when the neighbour lies within three sample spacings:
 /// without the correction the estimate of two identical surfaces is the sampling spacing
 /// itself, ~4 % of the size at 20k points, instead of ~1e-5.
-pub fn chamfer_distance(
-    a: &Superellipsoid,
-    b: &Superellipsoid,
-    samples: usize,
-    seed: u64,
-) -> Result<f64, Error> {
+pub fn chamfer_distance(a: &Superellipsoid, b: &Superellipsoid, samples: usize, seed: u64) -> Result<f64, Error> {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let one_way =
-        |from: &Superellipsoid, to: &Superellipsoid, rng: &mut ChaCha8Rng| -> Result<f64, Error> {
-            let queries = random_surface_samples(from, samples, rng)?;
-            let dense_count = 10 * samples;
-            let dense = random_surface_samples(to, dense_count, rng)?;
-            let area = to.surface_area(1e-6)?;
-            let spacing = (area / dense_count as f64).sqrt();
-            let entries: Vec<[f64; 3]> = dense.iter().map(|p| [p.x, p.y, p.z]).collect();
-            let tree = ImmutableKdTree::new_from_slice(&entries)
-                .map_err(|e| Error::InvalidInput(format!("k-d tree: {e:?}")))?;
-            let total: f64 = queries
-                .iter()
-                .map(|p| {
-                    let nearest = tree
-                        .query(&[p.x, p.y, p.z])
-                        .nearest_one::<SquaredEuclidean<f64>>()
-                        .execute();
-                    let q = dense[nearest.item as usize];
-                    let offset = p - q;
-                    let d = offset.norm();
-                    if d < 3.0 * spacing {
-                        offset.dot(&to.gradient(&q).normalize()).abs()
-                    } else {
-                        d
-                    }
-                })
-                .sum();
-            Ok(total / queries.len() as f64)
-        };
+    let one_way = |from: &Superellipsoid, to: &Superellipsoid, rng: &mut ChaCha8Rng| -> Result<f64, Error> {
+        let queries = random_surface_samples(from, samples, rng)?;
+        let dense_count = 10 * samples;
+        let dense = random_surface_samples(to, dense_count, rng)?;
+        let area = to.surface_area(1e-6)?;
+        let spacing = (area / dense_count as f64).sqrt();
+        let entries: Vec<[f64; 3]> = dense.iter().map(|p| [p.x, p.y, p.z]).collect();
+        let tree = ImmutableKdTree::new_from_slice(&entries).map_err(|e| Error::InvalidInput(format!("k-d tree: {e:?}")))?;
+        let total: f64 = queries
+            .iter()
+            .map(|p| {
+                let nearest = tree.query(&[p.x, p.y, p.z]).nearest_one::<SquaredEuclidean<f64>>().execute();
+                let q = dense[nearest.item as usize];
+                let offset = p - q;
+                let d = offset.norm();
+                if d < 3.0 * spacing {
+                    offset.dot(&to.gradient(&q).normalize()).abs()
+                } else {
+                    d
+                }
+            })
+            .sum();
+        Ok(total / queries.len() as f64)
+    };
     Ok(0.5 * (one_way(a, b, &mut rng)? + one_way(b, a, &mut rng)?))
 }

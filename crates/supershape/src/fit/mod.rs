@@ -65,11 +65,7 @@ pub struct FitOptions {
 
 impl Default for FitOptions {
     fn default() -> Self {
-        FitOptions {
-            method: FitMethod::Ems,
-            outlier_ratio: None,
-            eps_bounds: [0.004, 2.0],
-        }
+        FitOptions { method: FitMethod::Ems, outlier_ratio: None, eps_bounds: [0.004, 2.0] }
     }
 }
 
@@ -103,23 +99,13 @@ type Axes = SymmetricEigen<f64, nalgebra::U3>;
 fn normalise(points: &[Point3<f64>]) -> Result<(Vec<Point3<f64>>, Frame, Axes), Error> {
     const MIN_POINTS: usize = 10;
     if points.len() < MIN_POINTS {
-        return Err(Error::InvalidInput(format!(
-            "{} points; a fit needs at least {MIN_POINTS}",
-            points.len()
-        )));
+        return Err(Error::InvalidInput(format!("{} points; a fit needs at least {MIN_POINTS}", points.len())));
     }
-    if let Some((i, p)) = points
-        .iter()
-        .enumerate()
-        .find(|(_, p)| !p.coords.iter().all(|c| c.is_finite()))
-    {
+    if let Some((i, p)) = points.iter().enumerate().find(|(_, p)| !p.coords.iter().all(|c| c.is_finite())) {
         return Err(Error::InvalidInput(format!("point {i} is not finite: {p}")));
     }
     let n = points.len() as f64;
-    let centre = points
-        .iter()
-        .fold(Vector3::zeros(), |acc, p| acc + p.coords)
-        / n;
+    let centre = points.iter().fold(Vector3::zeros(), |acc, p| acc + p.coords) / n;
     let mut cov = Matrix3::zeros();
     for p in points {
         let d = p.coords - centre;
@@ -136,10 +122,7 @@ fn normalise(points: &[Point3<f64>]) -> Result<(Vec<Point3<f64>>, Frame, Axes), 
     if sorted[1] < 1e-12 * sorted[2] {
         return Err(Error::InvalidInput("the points are collinear".into()));
     }
-    let normalised = points
-        .iter()
-        .map(|p| Point3::from((p.coords - centre) / scale))
-        .collect();
+    let normalised = points.iter().map(|p| Point3::from((p.coords - centre) / scale)).collect();
     Ok((normalised, Frame { centre, scale }, eigen))
 }
 
@@ -157,23 +140,12 @@ fn dense_core(cloud: &[Point3<f64>]) -> Option<(Vector3<f64>, Axes)> {
     let k = std::num::NonZero::new(K).expect("K > 0");
     let radius: Vec<f64> = entries
         .iter()
-        .map(|q| {
-            tree.query(q)
-                .nearest_n::<SquaredEuclidean<f64>>(k)
-                .execute()
-                .last()
-                .map_or(f64::INFINITY, |r| r.distance)
-        })
+        .map(|q| tree.query(q).nearest_n::<SquaredEuclidean<f64>>(k).execute().last().map_or(f64::INFINITY, |r| r.distance))
         .collect();
     let mut sorted = radius.clone();
     sorted.sort_by(f64::total_cmp);
     let median = sorted[sorted.len() / 2];
-    let core: Vec<&Point3<f64>> = cloud
-        .iter()
-        .zip(&radius)
-        .filter(|(_, &r)| r <= median)
-        .map(|(p, _)| p)
-        .collect();
+    let core: Vec<&Point3<f64>> = cloud.iter().zip(&radius).filter(|(_, &r)| r <= median).map(|(p, _)| p).collect();
     let n = core.len() as f64;
     let centre = core.iter().fold(Vector3::zeros(), |acc, p| acc + p.coords) / n;
     let cov = core.iter().fold(Matrix3::zeros(), |acc, p| {
@@ -192,19 +164,11 @@ fn initial_model(eigen: &Axes) -> Model {
     }
     let rotation = Rotation3::from_matrix_unchecked(axes);
     let scale = [0, 1, 2].map(|k| (3.0 * eigen.eigenvalues[k].max(0.0)).sqrt().max(0.05));
-    Model {
-        eps: [1.0, 1.0],
-        scale,
-        rotation,
-        translation: Vector3::zeros(),
-    }
+    Model { eps: [1.0, 1.0], scale, rotation, translation: Vector3::zeros() }
 }
 
 fn bounds(options: &FitOptions) -> Bounds {
-    Bounds {
-        eps: options.eps_bounds,
-        scale: [1e-3, 20.0],
-    }
+    Bounds { eps: options.eps_bounds, scale: [1e-3, 20.0] }
 }
 
 /// Fits one superquadric to `points` (world frame) by `options.method`.
@@ -214,34 +178,21 @@ fn bounds(options: &FitOptions) -> Bounds {
 pub fn fit(points: &[Point3<f64>], options: &FitOptions) -> Result<Fit, Error> {
     let [lo, hi] = options.eps_bounds;
     if !(lo > 0.0 && lo < hi && hi <= crate::solid::MAX_EPS) {
-        return Err(Error::invalid(
-            "eps_bounds",
-            format!("[{lo}, {hi}]"),
-            "need 0 < lower < upper ≤ 4",
-        ));
+        return Err(Error::invalid("eps_bounds", format!("[{lo}, {hi}]"), "need 0 < lower < upper ≤ 4"));
     }
     if let Some(w) = options.outlier_ratio {
         crate::check_range("outlier_ratio", w, 0.0, 0.99, false)?;
     }
     let (cloud, frame, eigen) = normalise(points)?;
     let start = initial_model(&eigen);
-    let dense_start = dense_core(&cloud).map(|(centre, axes)| Model {
-        translation: centre,
-        ..initial_model(&axes)
-    });
+    let dense_start = dense_core(&cloud).map(|(centre, axes)| Model { translation: centre, ..initial_model(&axes) });
     let bounds = bounds(options);
     let (model, posteriors, evaluations) = match options.method {
         FitMethod::Ems => {
             // Outliers inflate the principal extents of the whole cloud: also start smaller, and
             // from the dense core.
-            let shrunk = Model {
-                scale: start.scale.map(|a| 0.6 * a),
-                ..start
-            };
-            let starts: Vec<Model> = [Some(start), Some(shrunk), dense_start]
-                .into_iter()
-                .flatten()
-                .collect();
+            let shrunk = Model { scale: start.scale.map(|a| 0.6 * a), ..start };
+            let starts: Vec<Model> = [Some(start), Some(shrunk), dense_start].into_iter().flatten().collect();
             ems::ems(&cloud, &starts, options.outlier_ratio, &bounds)
         }
         FitMethod::Radial => least_squares(&cloud, start, Model::radial, &bounds),
@@ -260,13 +211,7 @@ pub fn fit(points: &[Point3<f64>], options: &FitOptions) -> Result<Fit, Error> {
     let residual = if inliers.is_empty() {
         0.0
     } else {
-        (inliers
-            .iter()
-            .map(|&i| model.radial_distance(&cloud[i]).powi(2))
-            .sum::<f64>()
-            / inliers.len() as f64)
-            .sqrt()
-            * frame.scale
+        (inliers.iter().map(|&i| model.radial_distance(&cloud[i]).powi(2)).sum::<f64>() / inliers.len() as f64).sqrt() * frame.scale
     };
     Ok(Fit {
         superellipsoid: world,

@@ -51,8 +51,7 @@ impl Model {
     /// The point in the shape frame.
     #[inline]
     pub fn local(&self, p: &Point3<f64>) -> Vector3<f64> {
-        self.rotation
-            .inverse_transform_vector(&(p.coords - self.translation))
+        self.rotation.inverse_transform_vector(&(p.coords - self.translation))
     }
 
     /// ln G, ln F and the shares (w_x, w_y, s_G, s_Z) of their terms, from one exp and one
@@ -62,11 +61,7 @@ impl Model {
     fn log_terms(&self, x: &Vector3<f64>) -> ([f64; 3], f64, f64, [f64; 4]) {
         let [e1, e2] = self.eps;
         let [a1, a2, a3] = self.scale;
-        let logs = [
-            (x.x.abs() / a1).ln(),
-            (x.y.abs() / a2).ln(),
-            (x.z.abs() / a3).ln(),
-        ];
+        let logs = [(x.x.abs() / a1).ln(), (x.y.abs() / a2).ln(), (x.z.abs() / a3).ln()];
         let (u, v) = (2.0 / e2 * logs[0], 2.0 / e2 * logs[1]);
         let (ln_g, wx, wy) = lse_shares(u, v);
         let p = e2 / e1 * ln_g;
@@ -90,25 +85,11 @@ impl Model {
         // s·(log-term) with the convention 0·(−∞) = 0
         let times = |s: f64, l: f64| if s == 0.0 { 0.0 } else { s * l };
         let d_e1 = -(times(sg, p) + times(sz, q)) / e1;
-        let d_e2 = if sg == 0.0 {
-            0.0
-        } else {
-            sg / e1 * (ln_g - times(wx, u) - times(wy, v))
-        };
+        let d_e2 = if sg == 0.0 { 0.0 } else { sg / e1 * (ln_g - times(wx, u) - times(wy, v)) };
         let k = 2.0 / e1;
-        let d_shape = [
-            d_e1,
-            d_e2,
-            -k * sg * wx / a1,
-            -k * sg * wy / a2,
-            -k * sz / a3,
-        ];
+        let d_shape = [d_e1, d_e2, -k * sg * wx / a1, -k * sg * wy / a2, -k * sz / a3];
         let over = |s: f64, c: f64| if c == 0.0 { 0.0 } else { s / c };
-        let d_x = Vector3::new(
-            k * over(sg * wx, x.x),
-            k * over(sg * wy, x.y),
-            k * over(sz, x.z),
-        );
+        let d_x = Vector3::new(k * over(sg * wx, x.x), k * over(sg * wy, x.y), k * over(sz, x.z));
         LogF { ln_f, d_shape, d_x }
     }
 
@@ -117,13 +98,7 @@ impl Model {
     fn row(&self, r: f64, d_shape: [f64; 5], g: Vector3<f64>, x: &Vector3<f64>) -> Row {
         let d_rot = g.cross(x);
         let d_t = -(self.rotation * g);
-        (
-            r,
-            [
-                d_shape[0], d_shape[1], d_shape[2], d_shape[3], d_shape[4], d_rot.x, d_rot.y,
-                d_rot.z, d_t.x, d_t.y, d_t.z,
-            ],
-        )
+        (r, [d_shape[0], d_shape[1], d_shape[2], d_shape[3], d_shape[4], d_rot.x, d_rot.y, d_rot.z, d_t.x, d_t.y, d_t.z])
     }
 
     /// Signed radial distance d = |x|(1 − F^(−ε1/2)) (Gross & Boult 1988), negative inside,
@@ -132,10 +107,7 @@ impl Model {
         let x = self.local(p);
         let n = x.norm();
         if n == 0.0 {
-            return (
-                -self.scale.iter().fold(f64::INFINITY, |m, &a| m.min(a)),
-                [0.0; N_PARAMS],
-            );
+            return (-self.scale.iter().fold(f64::INFINITY, |m, &a| m.min(a)), [0.0; N_PARAMS]);
         }
         let lf = self.log_f(&x);
         let half = 0.5 * self.eps[0];
@@ -164,11 +136,7 @@ impl Model {
         let lf = self.log_f(&x);
         let e1 = self.eps[0];
         let root = (self.scale[0] * self.scale[1] * self.scale[2]).sqrt();
-        let f_e = if lf.ln_f == f64::NEG_INFINITY {
-            0.0
-        } else {
-            (e1 * lf.ln_f).exp()
-        };
+        let f_e = if lf.ln_f == f64::NEG_INFINITY { 0.0 } else { (e1 * lf.ln_f).exp() };
         let r = root * (f_e - 1.0);
         let mut d_shape = lf.d_shape.map(|v| root * f_e * e1 * v);
         if f_e > 0.0 {
@@ -185,17 +153,8 @@ impl Model {
     pub fn stepped(&self, step: &[f64; N_PARAMS], bounds: &Bounds) -> Model {
         let clamp = |v: f64, lo: f64, hi: f64| v.clamp(lo, hi);
         Model {
-            eps: [
-                clamp(self.eps[0] + step[0], bounds.eps[0], bounds.eps[1]),
-                clamp(self.eps[1] + step[1], bounds.eps[0], bounds.eps[1]),
-            ],
-            scale: [0, 1, 2].map(|k| {
-                clamp(
-                    self.scale[k] + step[2 + k],
-                    bounds.scale[0],
-                    bounds.scale[1],
-                )
-            }),
+            eps: [clamp(self.eps[0] + step[0], bounds.eps[0], bounds.eps[1]), clamp(self.eps[1] + step[1], bounds.eps[0], bounds.eps[1])],
+            scale: [0, 1, 2].map(|k| clamp(self.scale[k] + step[2 + k], bounds.scale[0], bounds.scale[1])),
             rotation: self.rotation * Rotation3::new(Vector3::new(step[5], step[6], step[7])),
             translation: self.translation + Vector3::new(step[8], step[9], step[10]),
         }
@@ -224,16 +183,8 @@ mod tests {
 
     fn check_gradient(f: impl Fn(&Model, &Point3<f64>) -> Row) {
         let m = model();
-        let bounds = Bounds {
-            eps: [1e-3, 4.0],
-            scale: [1e-6, 1e6],
-        };
-        for p in [
-            Point3::new(0.9, 0.4, -0.3),
-            Point3::new(-2.0, 1.0, 0.5),
-            Point3::new(0.1, 0.05, 0.02),
-            Point3::new(0.0, 3.0, 0.0),
-        ] {
+        let bounds = Bounds { eps: [1e-3, 4.0], scale: [1e-6, 1e6] };
+        for p in [Point3::new(0.9, 0.4, -0.3), Point3::new(-2.0, 1.0, 0.5), Point3::new(0.1, 0.05, 0.02), Point3::new(0.0, 3.0, 0.0)] {
             let (r, grad) = f(&m, &p);
             for k in 0..N_PARAMS {
                 let h = 1e-6;
@@ -243,11 +194,7 @@ mod tests {
                 step[k] = -h;
                 let minus = f(&m.stepped(&step, &bounds), &p).0;
                 let fd = (plus - minus) / (2.0 * h);
-                assert!(
-                    (fd - grad[k]).abs() < 1e-5 * (1.0 + grad[k].abs()),
-                    "param {k} at {p}: fd {fd} vs {} (r = {r})",
-                    grad[k]
-                );
+                assert!((fd - grad[k]).abs() < 1e-5 * (1.0 + grad[k].abs()), "param {k} at {p}: fd {fd} vs {} (r = {r})", grad[k]);
             }
         }
     }
@@ -267,25 +214,15 @@ mod tests {
         let m = model();
         let s = crate::Superellipsoid::new(m.eps[0], m.eps[1], m.scale)
             .unwrap()
-            .with_pose(crate::Pose::from_parts(
-                m.translation.into(),
-                nalgebra::UnitQuaternion::from_rotation_matrix(&m.rotation),
-            ))
+            .with_pose(crate::Pose::from_parts(m.translation.into(), nalgebra::UnitQuaternion::from_rotation_matrix(&m.rotation)))
             .unwrap();
-        for p in [
-            Point3::new(0.9, 0.4, -0.3),
-            Point3::new(-2.0, 1.0, 0.5),
-            Point3::new(50.0, -20.0, 10.0),
-        ] {
+        for p in [Point3::new(0.9, 0.4, -0.3), Point3::new(-2.0, 1.0, 0.5), Point3::new(50.0, -20.0, 10.0)] {
             let d = m.radial(&p).0;
             assert!((d.abs() - s.radial_distance(&p)).abs() < 1e-12 * (1.0 + d.abs()));
             assert!((m.radial_distance(&p) - d).abs() < 1e-15 * (1.0 + d.abs()));
         }
         // Far outlier with tiny ε: finite residual and gradient.
-        let sharp = Model {
-            eps: [0.01, 0.01],
-            ..m
-        };
+        let sharp = Model { eps: [0.01, 0.01], ..m };
         let (d, g) = sharp.radial(&Point3::new(100.0, 80.0, -60.0));
         assert!(d.is_finite() && g.iter().all(|v| v.is_finite()));
     }

@@ -83,10 +83,7 @@ mod tests {
         assert_eq!(rational_approximation(2.5, 1000, 1e-12), Some((5, 2)));
         assert_eq!(rational_approximation(7.0 / 6.0, 1000, 1e-12), Some((7, 6)));
         assert_eq!(rational_approximation(0.1, 1000, 1e-12), Some((1, 10)));
-        assert_eq!(
-            rational_approximation(std::f64::consts::PI, 1000, 1e-12),
-            None
-        );
+        assert_eq!(rational_approximation(std::f64::consts::PI, 1000, 1e-12), None);
         assert_eq!(lcm(4, 6), 12);
         assert_eq!(gcd(7, 2), 1);
     }

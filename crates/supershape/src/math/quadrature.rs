@@ -32,12 +32,7 @@ pub struct Integral {
 }
 
 impl Integral {
-    const ZERO: Integral = Integral {
-        value: 0.0,
-        l1: 0.0,
-        error: 0.0,
-        evaluations: 0,
-    };
+    const ZERO: Integral = Integral { value: 0.0, l1: 0.0, error: 0.0, evaluations: 0 };
 
     fn add(self, other: Integral) -> Integral {
         Integral {
@@ -100,9 +95,7 @@ where
     F: FnMut(f64, f64, f64) -> f64,
 {
     if !(a.is_finite() && b.is_finite()) {
-        return Err(Error::Quadrature(format!(
-            "interval [{a}, {b}] is not finite"
-        )));
+        return Err(Error::Quadrature(format!("interval [{a}, {b}] is not finite")));
     }
     if a == b {
         return Ok(Integral::ZERO);
@@ -111,10 +104,7 @@ where
     if b < a {
         let mut reversed = |x: f64, da: f64, db: f64| f(x, db, da);
         let r = adaptive(&mut reversed, b, a, b, a, rel_tol, 0, None)?;
-        return Ok(Integral {
-            value: -r.value,
-            ..r
-        });
+        return Ok(Integral { value: -r.value, ..r });
     }
     adaptive(&mut f, a, b, a, b, rel_tol, 0, None)
 }
@@ -123,16 +113,7 @@ where
 /// absolute error budget `rel_tol·∫|f|` (split evenly at each bisection), so that a kink inside
 /// the interval costs a few bisections rather than an endless search.
 #[allow(clippy::too_many_arguments)]
-fn adaptive<F>(
-    f: &mut F,
-    a: f64,
-    b: f64,
-    lo: f64,
-    hi: f64,
-    rel_tol: f64,
-    depth: u32,
-    budget: Option<f64>,
-) -> Result<Integral, Error>
+fn adaptive<F>(f: &mut F, a: f64, b: f64, lo: f64, hi: f64, rel_tol: f64, depth: u32, budget: Option<f64>) -> Result<Integral, Error>
 where
     F: FnMut(f64, f64, f64) -> f64,
 {
@@ -141,9 +122,7 @@ where
         return Ok(r);
     }
     if depth >= MAX_BISECTIONS {
-        return Err(Error::Quadrature(format!(
-            "no convergence to {rel_tol:e} on [{lo}, {hi}] after {MAX_BISECTIONS} bisections"
-        )));
+        return Err(Error::Quadrature(format!("no convergence to {rel_tol:e} on [{lo}, {hi}] after {MAX_BISECTIONS} bisections")));
     }
     let half_budget = 0.5 * budget.unwrap_or(rel_tol * r.l1);
     let mid = 0.5 * (lo + hi);
@@ -154,14 +133,7 @@ where
 
 /// One tanh-sinh pass over [lo, hi] ⊂ [a, b]: the last estimate and whether the levels met
 /// the relative tolerance.
-fn tanh_sinh<F>(
-    f: &mut F,
-    a: f64,
-    b: f64,
-    lo: f64,
-    hi: f64,
-    rel_tol: f64,
-) -> Result<(Integral, bool), Error>
+fn tanh_sinh<F>(f: &mut F, a: f64, b: f64, lo: f64, hi: f64, rel_tol: f64) -> Result<(Integral, bool), Error>
 where
     F: FnMut(f64, f64, f64) -> f64,
 {
@@ -206,12 +178,7 @@ where
         let estimate = half * h * sum;
         let l1 = half * h * abs_sum;
         let diff = (estimate - previous).abs();
-        let result = Integral {
-            value: estimate,
-            l1,
-            error: diff,
-            evaluations,
-        };
+        let result = Integral { value: estimate, l1, error: diff, evaluations };
         if level >= 3 && (diff <= rel_tol * l1 || l1 == 0.0) {
             return Ok((result, true));
         }
@@ -242,24 +209,14 @@ mod tests {
 
     fn check(f: impl Fn(f64) -> f64, a: f64, b: f64, exact: f64, tol: f64) {
         let r = integrate(|x, _, _| f(x), a, b, 1e-13).unwrap();
-        assert!(
-            (r.value - exact).abs() <= tol * exact.abs(),
-            "{} vs {exact}",
-            r.value
-        );
+        assert!((r.value - exact).abs() <= tol * exact.abs(), "{} vs {exact}", r.value);
     }
 
     #[test]
     fn smooth_and_polynomial() {
         check(|x| x * x, 0.0, 3.0, 9.0, 1e-14);
         check(|x| x.sin(), 0.0, std::f64::consts::PI, 2.0, 1e-14);
-        check(
-            |x| (-x * x).exp(),
-            -10.0,
-            10.0,
-            std::f64::consts::PI.sqrt(),
-            1e-14,
-        );
+        check(|x| (-x * x).exp(), -10.0, 10.0, std::f64::consts::PI.sqrt(), 1e-14);
     }
 
     #[test]
@@ -270,11 +227,7 @@ mod tests {
         // ∫₁² ((x−1)(2−x))^(−0.9) dx = B(0.1, 0.1)
         let r = integrate(|_, da, db| (da * db).powf(-0.9), 1.0, 2.0, 1e-12).unwrap();
         let exact = crate::math::special::beta(0.1, 0.1);
-        assert!(
-            (r.value / exact - 1.0).abs() < 1e-10,
-            "{} vs {exact}",
-            r.value
-        );
+        assert!((r.value / exact - 1.0).abs() < 1e-10, "{} vs {exact}", r.value);
         check(|x| x.ln(), 0.0, 1.0, -1.0, 1e-14);
     }
 
@@ -288,13 +241,7 @@ mod tests {
 
     #[test]
     fn non_finite_integrand_is_an_error() {
-        assert!(integrate(
-            |x, _, _| if x > 0.5 { f64::NAN } else { 1.0 },
-            0.0,
-            1.0,
-            1e-10
-        )
-        .is_err());
+        assert!(integrate(|x, _, _| if x > 0.5 { f64::NAN } else { 1.0 }, 0.0, 1.0, 1e-10).is_err());
         assert!(integrate(|x, _, _| x, 0.0, f64::INFINITY, 1e-10).is_err());
         let r = integrate(|x, _, _| x, 1.0, 0.0, 1e-12).unwrap();
         assert!((r.value + 0.5).abs() < 1e-15);

@@ -8,18 +8,11 @@ use crate::Error;
 
 /// A root of `f` in `[a, b]`, where `f(a)` and `f(b)` have opposite signs, to absolute
 /// tolerance `x_tol` in x (Brent 1973, "Algorithms for Minimization without Derivatives", ch. 4).
-pub fn brent_root(
-    mut f: impl FnMut(f64) -> f64,
-    mut a: f64,
-    mut b: f64,
-    x_tol: f64,
-) -> Result<f64, Error> {
+pub fn brent_root(mut f: impl FnMut(f64) -> f64, mut a: f64, mut b: f64, x_tol: f64) -> Result<f64, Error> {
     let mut fa = f(a);
     let mut fb = f(b);
     if !(fa.is_finite() && fb.is_finite()) {
-        return Err(Error::Root(format!(
-            "function not finite at the bracket [{a}, {b}]"
-        )));
+        return Err(Error::Root(format!("function not finite at the bracket [{a}, {b}]")));
     }
     if fa == 0.0 {
         return Ok(a);
@@ -28,9 +21,7 @@ pub fn brent_root(
         return Ok(b);
     }
     if fa.signum() == fb.signum() {
-        return Err(Error::Root(format!(
-            "[{a}, {b}] does not bracket a sign change"
-        )));
+        return Err(Error::Root(format!("[{a}, {b}] does not bracket a sign change")));
     }
     let (mut c, mut fc) = (a, fa);
     let mut d = b - a;

@@ -40,15 +40,7 @@ pub fn digamma(mut x: f64) -> f64 {
     }
     let inv2 = 1.0 / (x * x);
     // B2k/(2k) for k = 1..7
-    const C: [f64; 7] = [
-        1.0 / 12.0,
-        -1.0 / 120.0,
-        1.0 / 252.0,
-        -1.0 / 240.0,
-        1.0 / 132.0,
-        -691.0 / 32760.0,
-        1.0 / 12.0,
-    ];
+    const C: [f64; 7] = [1.0 / 12.0, -1.0 / 120.0, 1.0 / 252.0, -1.0 / 240.0, 1.0 / 132.0, -691.0 / 32760.0, 1.0 / 12.0];
     let mut series = 0.0;
     for c in C.iter().rev() {
         series = (series + c) * inv2;
@@ -68,10 +60,7 @@ mod tests {
         assert!((digamma(0.5) + euler_gamma + 2.0 * 2f64.ln()).abs() < 1e-14);
         assert!((digamma(100.0) - 4.600_161_852_738_087).abs() < 1e-14);
         assert!((beta(0.5, 0.5) - std::f64::consts::PI).abs() < 1e-14);
-        assert!(
-            (beta(200.0, 300.0).ln() - (ln_gamma(200.0) + ln_gamma(300.0) - ln_gamma(500.0))).abs()
-                < 1e-9
-        );
+        assert!((beta(200.0, 300.0).ln() - (ln_gamma(200.0) + ln_gamma(300.0) - ln_gamma(500.0))).abs() < 1e-9);
         assert!((gamma(0.5) - std::f64::consts::PI.sqrt()).abs() < 1e-15);
     }
 }

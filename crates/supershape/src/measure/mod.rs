@@ -12,9 +12,7 @@ mod superformula;
 mod supershape3d;
 mod supertoroid;
 
-pub use superellipse::{
-    compactness, most_compact_supercircle, pi_n, pi_n_derivative, pi_n_equals_pi,
-};
+pub use superellipse::{compactness, most_compact_supercircle, pi_n, pi_n_derivative, pi_n_equals_pi};
 pub use superformula::SuperformulaMoments;
 
 /// Default relative tolerance of quadrature-based measures.

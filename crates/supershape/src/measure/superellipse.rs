@@ -15,10 +15,7 @@ impl Superellipse {
             return 0.0;
         }
         let (alpha, beta) = ((p + 1) as f64 / self.nx(), (q + 1) as f64 / self.ny());
-        4.0 * self.a().powi(p as i32 + 1)
-            * self.b().powi(q as i32 + 1)
-            * super::dirichlet(alpha, beta)
-            / (self.nx() * self.ny())
+        4.0 * self.a().powi(p as i32 + 1) * self.b().powi(q as i32 + 1) * super::dirichlet(alpha, beta) / (self.nx() * self.ny())
     }
 
     /// Area 4ab·Γ(1 + 1/nx)Γ(1 + 1/ny)/Γ(1 + 1/nx + 1/ny) (= 4ab Γ(1+1/n)²/Γ(1+2/n)).
@@ -110,12 +107,7 @@ pub fn pi_n_derivative(n: f64) -> Result<f64, Error> {
 
 /// The exponent n < 2 at which π_n = π (Gielis: ≈ 0.561494), to 1e-14.
 pub fn pi_n_equals_pi() -> Result<f64, Error> {
-    brent_root(
-        |n| pi_n(n).map_or(f64::NAN, |p| p - std::f64::consts::PI),
-        0.4,
-        0.9,
-        1e-15,
-    )
+    brent_root(|n| pi_n(n).map_or(f64::NAN, |p| p - std::f64::consts::PI), 0.4, 0.9, 1e-15)
 }
 
 /// Compactness of the unit supercircle: area / perimeter = 2Γ(1+1/n)²/(Γ(1+2/n)·π_n).
@@ -160,9 +152,7 @@ mod tests {
     fn derivative_matches_differences() {
         for n in [1.5, 2.0, 4.4, 10.0] {
             let h = 1e-4;
-            let fd = (-pi_n(n + 2.0 * h).unwrap() + 8.0 * pi_n(n + h).unwrap()
-                - 8.0 * pi_n(n - h).unwrap()
-                + pi_n(n - 2.0 * h).unwrap())
+            let fd = (-pi_n(n + 2.0 * h).unwrap() + 8.0 * pi_n(n + h).unwrap() - 8.0 * pi_n(n - h).unwrap() + pi_n(n - 2.0 * h).unwrap())
                 / (12.0 * h);
             let an = pi_n_derivative(n).unwrap();
             assert!((fd - an).abs() < 1e-9, "n = {n}: {fd} vs {an}");

@@ -25,16 +25,8 @@ impl Superellipsoid {
         let [a1, a2, a3] = self.scale();
         let (e1, e2) = (self.eps1(), self.eps2());
         let (p, q, r) = (p as f64, q as f64, r as f64);
-        let (x, y, s) = (
-            (p + 1.0) * e2 / 2.0,
-            (q + 1.0) * e2 / 2.0,
-            1.0 + (p + q + 2.0) * e2 / 2.0,
-        );
-        let ring = if s < 150.0 {
-            gamma(x) * gamma(y) / gamma(s)
-        } else {
-            (ln_gamma(x) + ln_gamma(y) - ln_gamma(s)).exp()
-        };
+        let (x, y, s) = ((p + 1.0) * e2 / 2.0, (q + 1.0) * e2 / 2.0, 1.0 + (p + q + 2.0) * e2 / 2.0);
+        let ring = if s < 150.0 { gamma(x) * gamma(y) / gamma(s) } else { (ln_gamma(x) + ln_gamma(y) - ln_gamma(s)).exp() };
         8.0 * a1.powf(p + 1.0)
             * a2.powf(q + 1.0)
             * a3.powf(r + 1.0)
@@ -47,11 +39,7 @@ impl Superellipsoid {
     /// Unit-density inertia tensor about the centroid in the shape frame (diagonal):
     /// I_xx = ∫(y² + z²)dV etc. Multiply by a density for a physical body.
     pub fn inertia_local(&self) -> Matrix3<f64> {
-        let (xx, yy, zz) = (
-            self.moment(2, 0, 0),
-            self.moment(0, 2, 0),
-            self.moment(0, 0, 2),
-        );
+        let (xx, yy, zz) = (self.moment(2, 0, 0), self.moment(0, 2, 0), self.moment(0, 0, 2));
         Matrix3::from_diagonal(&nalgebra::Vector3::new(yy + zz, xx + zz, xx + yy))
     }
 
@@ -83,23 +71,16 @@ impl Superellipsoid {
             let large = (1.0 - w.powf(2.0 / e2)).sqrt();
             let large_pow = large.powf(2.0 * e2 - 4.0);
             if near_x_axis {
-                (
-                    a1 * a1 * a2 * a2 * large_pow,
-                    a3 * a3 * (a2 * a2 + a1 * a1 * large_pow * small_pow),
-                )
+                (a1 * a1 * a2 * a2 * large_pow, a3 * a3 * (a2 * a2 + a1 * a1 * large_pow * small_pow))
             } else {
-                (
-                    a1 * a1 * a2 * a2 * large_pow,
-                    a3 * a3 * (a2 * a2 * large_pow * small_pow + a1 * a1),
-                )
+                (a1 * a1 * a2 * a2 * large_pow, a3 * a3 * (a2 * a2 * large_pow * small_pow + a1 * a1))
             }
         };
         // The η integrand at w = s^ε1 (near the equator) or w = c^ε1 (near the pole).
         let eta_value = |w: f64, near_equator: bool, t1: f64, t2: f64| -> f64 {
             let large = (1.0 - w.powf(2.0 / e1)).sqrt();
             if near_equator {
-                large.powf(e1)
-                    * (w.powf((4.0 - 2.0 * e1) / e1) * large.powf(2.0 * e1 - 4.0) * t1 + t2).sqrt()
+                large.powf(e1) * (w.powf((4.0 - 2.0 * e1) / e1) * large.powf(2.0 * e1 - 4.0) * t1 + t2).sqrt()
             } else {
                 (w * w * t1 + w.powf(4.0 / e1) * large.powf(2.0 * e1 - 4.0) * t2).sqrt()
             }
@@ -113,12 +94,7 @@ impl Superellipsoid {
                 let outer = integrate(
                     |w, _, _| {
                         let (t1, t2) = omega_terms(w, near_x_axis);
-                        match integrate(
-                            |v, _, _| eta_value(v, near_equator, t1, t2),
-                            0.0,
-                            w_eta,
-                            inner_tol,
-                        ) {
+                        match integrate(|v, _, _| eta_value(v, near_equator, t1, t2), 0.0, w_eta, inner_tol) {
                             Ok(r) => r.value,
                             Err(e) => {
                                 failure.set(Some(e));
@@ -169,12 +145,7 @@ mod tests {
 
     #[test]
     fn surface_area_anchors() {
-        let area = |e1, e2, a: [f64; 3]| {
-            Superellipsoid::new(e1, e2, a)
-                .unwrap()
-                .surface_area(1e-12)
-                .unwrap()
-        };
+        let area = |e1, e2, a: [f64; 3]| Superellipsoid::new(e1, e2, a).unwrap().surface_area(1e-12).unwrap();
         assert!((area(1.0, 1.0, [1.0; 3]) - 4.0 * PI).abs() < 1e-11);
         assert!((area(2.0, 2.0, [1.0; 3]) - 4.0 * 3f64.sqrt()).abs() < 1e-11); // octahedron
         assert!((area(1.0, 1.0, [1.0, 2.0, 3.0]) - 48.88214630258206).abs() < 1e-10);

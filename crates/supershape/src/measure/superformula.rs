@@ -62,14 +62,7 @@ impl Superformula {
         let ix = yy - area * centroid.y * centroid.y;
         let iy = xx - area * centroid.x * centroid.x;
         let ixy = xy - area * centroid.x * centroid.y;
-        Ok(SuperformulaMoments {
-            area,
-            centroid,
-            ix,
-            iy,
-            ixy,
-            j: ix + iy,
-        })
+        Ok(SuperformulaMoments { area, centroid, ix, iy, ixy, j: ix + iy })
     }
 }
 
@@ -104,15 +97,9 @@ mod tests {
         for n in [0.5, 1.0, 3.0, 7.5] {
             let s = Superformula::simple(4.0, n, n, n).unwrap();
             let c = Superellipse::supercircle(n).unwrap();
-            assert!(
-                (s.area(1e-13).unwrap() / c.area() - 1.0).abs() < 1e-12,
-                "area n = {n}"
-            );
+            assert!((s.area(1e-13).unwrap() / c.area() - 1.0).abs() < 1e-12, "area n = {n}");
             let p = c.perimeter(1e-13).unwrap();
-            assert!(
-                (s.perimeter(1e-13).unwrap() / p - 1.0).abs() < 1e-11,
-                "perimeter n = {n}"
-            );
+            assert!((s.perimeter(1e-13).unwrap() / p - 1.0).abs() < 1e-11, "perimeter n = {n}");
             let m = s.moments(1e-13).unwrap();
             let (ix, iy, _) = c.second_moments();
             assert!((m.ix / ix - 1.0).abs() < 1e-11 && (m.iy / iy - 1.0).abs() < 1e-11);
@@ -135,13 +122,7 @@ mod tests {
     #[test]
     fn rational_m_area_counts_windings_and_spirals_sweep() {
         // m = 7/6 closes after 6 turns; its area functional is 6× the one-turn integral's mean.
-        let s = Superformula::new(SuperformulaParams::new(
-            Symmetry::parse("7/6").unwrap(),
-            1.0,
-            1.0,
-            1.0,
-        ))
-        .unwrap();
+        let s = Superformula::new(SuperformulaParams::new(Symmetry::parse("7/6").unwrap(), 1.0, 1.0, 1.0)).unwrap();
         assert_eq!(s.turns(), 6.0);
         assert!(s.area(1e-10).unwrap() > 0.0);
         // Archimedean spiral ρ = 1 + φ/2π over one turn: ½∫(1 + φ/2π)² dφ = π(1 + 1 + 1/3).

@@ -19,34 +19,21 @@ impl Supershape3d {
         match self.kind() {
             Supershape3dKind::Spherical => {
                 let cross = r1.integrate(-PI, PI, rel_tol, |q| q.r * q.r)?.value;
-                let profile = r2
-                    .integrate(-FRAC_PI_2, FRAC_PI_2, rel_tol, |q| {
-                        q.r.powi(3) * q.phi.cos()
-                    })?
-                    .value
-                    / 3.0;
+                let profile = r2.integrate(-FRAC_PI_2, FRAC_PI_2, rel_tol, |q| q.r.powi(3) * q.phi.cos())?.value / 3.0;
                 Ok(cross * profile)
             }
             Supershape3dKind::Toroidal { radius } => {
                 let tau = self.twist();
                 let area2 = 0.5 * r2.integrate(-PI, PI, rel_tol, |q| q.r * q.r)?.value;
-                let mx = r2
-                    .integrate(-PI, PI, rel_tol, |q| q.r.powi(3) * q.phi.cos())?
-                    .value
-                    / 3.0;
-                let my = r2
-                    .integrate(-PI, PI, rel_tol, |q| q.r.powi(3) * q.phi.sin())?
-                    .value
-                    / 3.0;
+                let mx = r2.integrate(-PI, PI, rel_tol, |q| q.r.powi(3) * q.phi.cos())?.value / 3.0;
+                let my = r2.integrate(-PI, PI, rel_tol, |q| q.r.powi(3) * q.phi.sin())?.value / 3.0;
                 let plain = r1.integrate(-PI, PI, rel_tol, |q| q.r * q.r)?.value;
                 let (with_cos, with_sin) = if tau == 0.0 {
                     (plain, 0.0)
                 } else {
                     (
-                        r1.integrate(-PI, PI, rel_tol, |q| q.r * q.r * (tau * q.phi).cos())?
-                            .value,
-                        r1.integrate(-PI, PI, rel_tol, |q| q.r * q.r * (tau * q.phi).sin())?
-                            .value,
+                        r1.integrate(-PI, PI, rel_tol, |q| q.r * q.r * (tau * q.phi).cos())?.value,
+                        r1.integrate(-PI, PI, rel_tol, |q| q.r * q.r * (tau * q.phi).sin())?.value,
                     )
                 };
                 Ok(radius * area2 * plain + mx * with_cos - my * with_sin)
@@ -68,17 +55,8 @@ impl Sweep {
             let area = section.area(inner_tol)? * s * s;
             Ok(match self.path() {
                 SweepPath::Line { length } => length * area,
-                SweepPath::Helix {
-                    radius,
-                    turns,
-                    growth,
-                    ..
-                } => {
-                    let mx = section
-                        .integrate(0.0, TAU, inner_tol, |q| q.r.powi(3) * q.phi.cos())?
-                        .value
-                        / 3.0
-                        * s.powi(3);
+                SweepPath::Helix { radius, turns, growth, .. } => {
+                    let mx = section.integrate(0.0, TAU, inner_tol, |q| q.r.powi(3) * q.phi.cos())?.value / 3.0 * s.powi(3);
                     TAU * turns * ((radius + growth * turns * t) * area + mx)
                 }
             })
@@ -123,18 +101,7 @@ mod tests {
         let cone = Sweep::new(c, c, [1.0, 0.5], SweepPath::Line { length: 3.0 }).unwrap();
         // frustum πh(R² + Rr + r²)/3
         assert!((cone.volume(1e-12).unwrap() - PI * 3.0 * (1.0 + 0.5 + 0.25) / 3.0).abs() < 1e-11);
-        let coil = Sweep::new(
-            c,
-            c,
-            [0.2, 0.2],
-            SweepPath::Helix {
-                radius: 1.0,
-                pitch: 0.5,
-                turns: 2.0,
-                growth: 0.0,
-            },
-        )
-        .unwrap();
+        let coil = Sweep::new(c, c, [0.2, 0.2], SweepPath::Helix { radius: 1.0, pitch: 0.5, turns: 2.0, growth: 0.0 }).unwrap();
         // Pappus: 2π R · πr² per turn
         assert!((coil.volume(1e-12).unwrap() - 2.0 * TAU * PI * 0.04).abs() < 1e-11);
     }

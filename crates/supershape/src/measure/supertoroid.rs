@@ -9,14 +9,7 @@ impl Supertoroid {
     pub fn volume(&self) -> f64 {
         let [a1, a2, a3] = self.scale();
         let (e1, e2) = (self.eps1(), self.eps2());
-        2.0 * a1
-            * a2
-            * a3
-            * self.a4()
-            * e1
-            * e2
-            * beta(e1 / 2.0, e1 / 2.0)
-            * beta(e2 / 2.0, e2 / 2.0)
+        2.0 * a1 * a2 * a3 * self.a4() * e1 * e2 * beta(e1 / 2.0, e1 / 2.0) * beta(e2 / 2.0, e2 / 2.0)
     }
 }
 

@@ -118,18 +118,12 @@ impl TriMesh {
             volume += d / 6.0;
             let s = a + b + c;
             first += s * (d / 24.0);
-            second +=
-                (a * a.transpose() + b * b.transpose() + c * c.transpose() + s * s.transpose())
-                    * (d / 120.0);
+            second += (a * a.transpose() + b * b.transpose() + c * c.transpose() + s * s.transpose()) * (d / 120.0);
         }
         let centroid = first / volume;
         let central = second - centroid * centroid.transpose() * volume;
         let inertia = Matrix3::identity() * central.trace() - central;
-        MassProperties {
-            volume,
-            centroid: Point3::from(centroid),
-            inertia,
-        }
+        MassProperties { volume, centroid: Point3::from(centroid), inertia }
     }
 
     /// Counts boundary, non-manifold and misoriented edges and degenerate triangles.
@@ -174,18 +168,13 @@ impl TriMesh {
     /// Euler characteristic V − E + F (2 for a sphere, 0 for a torus) of a closed manifold mesh.
     pub fn euler_characteristic(&self) -> i64 {
         // every edge is shared by two triangles
-        self.positions.len() as i64 - (self.triangles.len() as i64 * 3) / 2
-            + self.triangles.len() as i64
+        self.positions.len() as i64 - (self.triangles.len() as i64 * 3) / 2 + self.triangles.len() as i64
     }
 
     /// Axis-aligned bounds (min, max); `None` for an empty mesh.
     pub fn bounds(&self) -> Option<(Point3<f64>, Point3<f64>)> {
         let first = *self.positions.first()?;
-        Some(
-            self.positions
-                .iter()
-                .fold((first, first), |(lo, hi), p| (lo.inf(p), hi.sup(p))),
-        )
+        Some(self.positions.iter().fold((first, first), |(lo, hi), p| (lo.inf(p), hi.sup(p))))
     }
 
     /// The smallest interior angle over all triangles, radians (a sliver has a tiny one).
@@ -194,8 +183,7 @@ impl TriMesh {
             .iter()
             .map(|t| {
                 let [a, b, c] = self.corners(t);
-                let angle =
-                    |p: Point3<f64>, q: Point3<f64>, r: Point3<f64>| (q - p).angle(&(r - p));
+                let angle = |p: Point3<f64>, q: Point3<f64>, r: Point3<f64>| (q - p).angle(&(r - p));
                 angle(a, b, c).min(angle(b, c, a)).min(angle(c, a, b))
             })
             .fold(f64::INFINITY, f64::min)
@@ -220,26 +208,11 @@ mod tests {
     use super::*;
 
     fn cube() -> TriMesh {
-        let positions: Vec<Point3<f64>> = (0..8)
-            .map(|i| Point3::new((i & 1) as f64, ((i >> 1) & 1) as f64, ((i >> 2) & 1) as f64))
-            .collect();
-        let quads = [
-            [0, 2, 3, 1],
-            [4, 5, 7, 6],
-            [0, 1, 5, 4],
-            [2, 6, 7, 3],
-            [0, 4, 6, 2],
-            [1, 3, 7, 5],
-        ];
-        let triangles = quads
-            .iter()
-            .flat_map(|q| [[q[0], q[1], q[2]], [q[0], q[2], q[3]]])
-            .collect();
-        TriMesh {
-            normals: vec![Vector3::z(); 8],
-            positions,
-            triangles,
-        }
+        let positions: Vec<Point3<f64>> =
+            (0..8).map(|i| Point3::new((i & 1) as f64, ((i >> 1) & 1) as f64, ((i >> 2) & 1) as f64)).collect();
+        let quads = [[0, 2, 3, 1], [4, 5, 7, 6], [0, 1, 5, 4], [2, 6, 7, 3], [0, 4, 6, 2], [1, 3, 7, 5]];
+        let triangles = quads.iter().flat_map(|q| [[q[0], q[1], q[2]], [q[0], q[2], q[3]]]).collect();
+        TriMesh { normals: vec![Vector3::z(); 8], positions, triangles }
     }
 
     #[test]

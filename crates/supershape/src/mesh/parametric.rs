@@ -13,19 +13,14 @@ use super::rings::{ring_mesh, ring_strides, round_resolution, RingLayout, Vertex
 use super::{MeshOptions, TriMesh};
 use crate::curve::{even_parameters, Curve2, CurveSample, Superellipse};
 use crate::math::rational_approximation;
-use crate::solid::{
-    Solid, Superellipsoid, Supershape3d, Supershape3dKind, Supertoroid, Sweep, SweepPath,
-};
+use crate::solid::{Solid, Superellipsoid, Supershape3d, Supershape3dKind, Supertoroid, Sweep, SweepPath};
 use crate::{Error, Pose};
 use nalgebra::{Point2, Point3, Rotation2, Vector3};
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
 
 fn check_options(opts: &MeshOptions) -> Result<usize, Error> {
     if opts.resolution < 8 || opts.resolution > 65_536 {
-        return Err(Error::Mesh(format!(
-            "resolution {} outside [8, 65536]",
-            opts.resolution
-        )));
+        return Err(Error::Mesh(format!("resolution {} outside [8, 65536]", opts.resolution)));
     }
     Ok(round_resolution(opts.resolution))
 }
@@ -42,10 +37,7 @@ fn polyline_length(points: impl Iterator<Item = Point2<f64>>, closed: bool) -> f
 
 fn curve_length(point: impl Fn(f64) -> Point2<f64>, t0: f64, t1: f64, closed: bool) -> f64 {
     let n = 4096;
-    polyline_length(
-        (0..=n).map(|i| point(t0 + (t1 - t0) * i as f64 / n as f64)),
-        closed,
-    )
+    polyline_length((0..=n).map(|i| point(t0 + (t1 - t0) * i as f64 / n as f64)), closed)
 }
 
 /// A sampled spherical/toroidal product, before posing.
@@ -69,66 +61,36 @@ impl Product {
     }
 
     fn normal(&self, u: &CurveSample, m: &nalgebra::Vector2<f64>) -> Option<Vector3<f64>> {
-        self.analytic_normals
-            .then(|| Vector3::new(m.x * u.normal.x, m.x * u.normal.y, m.y))
+        self.analytic_normals.then(|| Vector3::new(m.x * u.normal.x, m.x * u.normal.y, m.y))
     }
 
     fn mesh(&self, pose: &Pose, rotate_cross: impl Fn(usize) -> Option<Rotation2<f64>>) -> TriMesh {
         let n = self.cross.len();
         let cross_length = polyline_length(self.cross.iter().map(|s| s.point), true);
-        let spacing = cross_length
-            * self
-                .profile
-                .iter()
-                .map(|q| self.offset + q.point.x)
-                .fold(0.0, f64::max)
-            / n as f64;
+        let spacing = cross_length * self.profile.iter().map(|q| self.offset + q.point.x).fold(0.0, f64::max) / n as f64;
         let strides = match self.poles {
             Some(_) => {
-                let circumferences: Vec<f64> = self
-                    .profile
-                    .iter()
-                    .map(|q| (self.offset + q.point.x) * cross_length)
-                    .collect();
+                let circumferences: Vec<f64> = self.profile.iter().map(|q| (self.offset + q.point.x) * cross_length).collect();
                 ring_strides(n, &circumferences, spacing)
             }
             None => vec![1; self.profile.len()],
         };
-        let layout = RingLayout {
-            n_master: n,
-            strides,
-            periodic_shift: self.poles.is_none().then_some(0),
-        };
+        let layout = RingLayout { n_master: n, strides, periodic_shift: self.poles.is_none().then_some(0) };
         let pole = |q: &CurveSample| Vertex {
             position: Point3::new(0.0, 0.0, q.point.y),
-            normal: self
-                .analytic_normals
-                .then(|| Vector3::new(0.0, 0.0, q.normal.y)),
+            normal: self.analytic_normals.then(|| Vector3::new(0.0, 0.0, q.normal.y)),
         };
-        let mut mesh = ring_mesh(
-            &layout,
-            self.poles.as_ref().map(|[s, t]| [pole(s), pole(t)]),
-            |j, i| {
-                let q = &self.profile[j];
-                let u = &self.cross[i];
-                match rotate_cross(j) {
-                    None => Vertex {
-                        position: self.position(u, q.point),
-                        normal: self.normal(u, &q.normal),
-                    },
-                    Some(rot) => {
-                        let turned = CurveSample {
-                            point: rot * u.point,
-                            normal: rot * u.normal,
-                        };
-                        Vertex {
-                            position: self.position(&turned, q.point),
-                            normal: None,
-                        }
-                    }
+        let mut mesh = ring_mesh(&layout, self.poles.as_ref().map(|[s, t]| [pole(s), pole(t)]), |j, i| {
+            let q = &self.profile[j];
+            let u = &self.cross[i];
+            match rotate_cross(j) {
+                None => Vertex { position: self.position(u, q.point), normal: self.normal(u, &q.normal) },
+                Some(rot) => {
+                    let turned = CurveSample { point: rot * u.point, normal: rot * u.normal };
+                    Vertex { position: self.position(&turned, q.point), normal: None }
                 }
-            },
-        );
+            }
+        });
         mesh.transform(pose);
         mesh
     }
@@ -152,11 +114,7 @@ impl Superellipsoid {
         let n = check_options(opts)?;
         let [a1, a2, a3] = self.scale();
         let cross_curve = Superellipse::new(a1, a2, 2.0 / self.eps2())?;
-        let cross: Vec<CurveSample> = cross_curve
-            .even_parameters(n)
-            .into_iter()
-            .map(|s| cross_curve.sample(s))
-            .collect();
+        let cross: Vec<CurveSample> = cross_curve.even_parameters(n).into_iter().map(|s| cross_curve.sample(s)).collect();
         // Place rings on the profile as it appears in 3D (radial semi-axis ≈ mean of a1, a2);
         // the sample itself comes from the unit-radial profile at the same parameter.
         let placement = Superellipse::new(0.5 * (a1 + a2), a3, 2.0 / self.eps1())?;
@@ -164,19 +122,10 @@ impl Superellipsoid {
         let cross_length = curve_length(|s| cross_curve.sample(s).point, 0.0, 8.0, true);
         let profile_length = curve_length(|s| placement.sample(s).point, -2.0, 2.0, false);
         let segments = profile_segments(n, cross_length, profile_length, n / 4);
-        let params = even_parameters(
-            |s| placement.sample(s).point,
-            -2.0,
-            2.0,
-            segments + 1,
-            false,
-        );
+        let params = even_parameters(|s| placement.sample(s).point, -2.0, 2.0, segments + 1, false);
         let product = Product {
             cross,
-            profile: params[1..segments]
-                .iter()
-                .map(|&s| unit.sample(s))
-                .collect(),
+            profile: params[1..segments].iter().map(|&s| unit.sample(s)).collect(),
             poles: Some([unit.sample(-2.0), unit.sample(2.0)]),
             offset: 0.0,
             analytic_normals: self.eps1() <= 2.0 && self.eps2() <= 2.0,
@@ -192,24 +141,15 @@ impl Supertoroid {
         let n = check_options(opts)?;
         let [a1, a2, a3] = self.scale();
         let cross_curve = Superellipse::new(a1, a2, 2.0 / self.eps2())?;
-        let cross: Vec<CurveSample> = cross_curve
-            .even_parameters(n)
-            .into_iter()
-            .map(|s| cross_curve.sample(s))
-            .collect();
+        let cross: Vec<CurveSample> = cross_curve.even_parameters(n).into_iter().map(|s| cross_curve.sample(s)).collect();
         let placement = Superellipse::new(0.5 * (a1 + a2), a3, 2.0 / self.eps1())?;
         let unit = Superellipse::new(1.0, a3, 2.0 / self.eps1())?;
-        let cross_length =
-            curve_length(|s| cross_curve.sample(s).point, 0.0, 8.0, true) * self.a4();
+        let cross_length = curve_length(|s| cross_curve.sample(s).point, 0.0, 8.0, true) * self.a4();
         let profile_length = curve_length(|s| placement.sample(s).point, 0.0, 8.0, true);
         let segments = profile_segments(n, cross_length, profile_length, 8);
         let product = Product {
             cross,
-            profile: placement
-                .even_parameters(segments)
-                .into_iter()
-                .map(|s| unit.sample(s))
-                .collect(),
+            profile: placement.even_parameters(segments).into_iter().map(|s| unit.sample(s)).collect(),
             poles: None,
             offset: self.a4(),
             analytic_normals: self.eps1() <= 2.0 && self.eps2() <= 2.0,
@@ -231,16 +171,9 @@ impl Supershape3d {
         let twist = self.twist();
         match self.kind() {
             Supershape3dKind::Spherical => {
-                let profile_length =
-                    curve_length(|t| r2.point_at_angle(t), -FRAC_PI_2, FRAC_PI_2, false);
+                let profile_length = curve_length(|t| r2.point_at_angle(t), -FRAC_PI_2, FRAC_PI_2, false);
                 let segments = profile_segments(n, cross_length, profile_length, n / 4);
-                let phis = even_parameters(
-                    |t| r2.point_at_angle(t),
-                    -FRAC_PI_2,
-                    FRAC_PI_2,
-                    segments + 1,
-                    false,
-                );
+                let phis = even_parameters(|t| r2.point_at_angle(t), -FRAC_PI_2, FRAC_PI_2, segments + 1, false);
                 let product = Product {
                     cross,
                     profile: phis[1..segments].iter().map(|&t| r2.sample(t)).collect(),
@@ -248,9 +181,7 @@ impl Supershape3d {
                     offset: 0.0,
                     analytic_normals: twist == 0.0,
                 };
-                let mut mesh = product.mesh(self.pose(), |j| {
-                    (twist != 0.0).then(|| Rotation2::new(twist * phis[j + 1]))
-                });
+                let mut mesh = product.mesh(self.pose(), |j| (twist != 0.0).then(|| Rotation2::new(twist * phis[j + 1])));
                 // Pole normals from the faces: the pole may be a cone point.
                 let poles = mesh.positions.len() - 2;
                 recompute_pole_normals(&mut mesh, [poles, poles + 1]);
@@ -283,30 +214,20 @@ impl Supershape3d {
     fn twisted_torus_mesh(&self, n: usize, segments: usize, radius: f64) -> Result<TriMesh, Error> {
         let (r1, r2) = (self.r1(), self.r2());
         let twist = self.twist();
-        let (p, q) = rational_approximation(twist, 1000, 1e-12).ok_or_else(|| {
-            Error::Mesh(format!("twist {twist} is not a rational p/q with q ≤ 1000"))
-        })?;
+        let (p, q) = rational_approximation(twist, 1000, 1e-12)
+            .ok_or_else(|| Error::Mesh(format!("twist {twist} is not a rational p/q with q ≤ 1000")))?;
         let q = q as usize;
         let count = segments.div_ceil(4 * q) * 4 * q; // a multiple of 4q
         let shift = (p.rem_euclid(q as i64) as usize) * count / q;
-        let profile: Vec<Point2<f64>> = (0..count)
-            .map(|i| r2.point_at_angle(-PI + TAU * i as f64 / count as f64))
-            .collect();
+        let profile: Vec<Point2<f64>> = (0..count).map(|i| r2.point_at_angle(-PI + TAU * i as f64 / count as f64)).collect();
         let thetas = even_parameters(|t| r1.point_at_angle(t), -PI, PI, n, true);
         let cross: Vec<Point2<f64>> = thetas.iter().map(|&t| r1.point_at_angle(t)).collect();
-        let layout = RingLayout {
-            n_master: count,
-            strides: vec![1; n],
-            periodic_shift: Some(shift),
-        };
+        let layout = RingLayout { n_master: count, strides: vec![1; n], periodic_shift: Some(shift) };
         let mut mesh = ring_mesh(&layout, None, |j, i| {
             let qp = Rotation2::new(twist * thetas[j]) * profile[i];
             let u = cross[j];
             let ring = radius + qp.x;
-            Vertex {
-                position: Point3::new(u.x * ring, u.y * ring, qp.y),
-                normal: None,
-            }
+            Vertex { position: Point3::new(u.x * ring, u.y * ring, qp.y), normal: None }
         });
         mesh.transform(self.pose());
         Ok(mesh)
@@ -341,12 +262,7 @@ impl Sweep {
         let circumference = curve_length(|t| mid.point_at_angle(t), -PI, PI, true) * mid_scale;
         let path_length = match self.path() {
             SweepPath::Line { length } => length,
-            SweepPath::Helix {
-                radius,
-                pitch,
-                turns,
-                growth,
-            } => turns * (TAU * (radius + 0.5 * growth * turns)).hypot(pitch),
+            SweepPath::Helix { radius, pitch, turns, growth } => turns * (TAU * (radius + 0.5 * growth * turns)).hypot(pitch),
         };
         let rings = ((n as f64 * path_length / circumference).round() as usize).max(2) + 1;
         let sections: Vec<(crate::Superformula, f64, f64)> = (0..rings)
@@ -355,21 +271,11 @@ impl Sweep {
                 self.cross_section(t).map(|(s, k)| (s, k, t))
             })
             .collect::<Result<_, _>>()?;
-        let layout = RingLayout {
-            n_master: n,
-            strides: vec![1; rings],
-            periodic_shift: None,
-        };
-        let cap = |t: f64| Vertex {
-            position: self.centre(t),
-            normal: None,
-        };
+        let layout = RingLayout { n_master: n, strides: vec![1; rings], periodic_shift: None };
+        let cap = |t: f64| Vertex { position: self.centre(t), normal: None };
         let mut mesh = ring_mesh(&layout, Some([cap(0.0), cap(1.0)]), |j, i| {
             let (section, scale, t) = &sections[j];
-            Vertex {
-                position: self.place(*t, section.point_at_angle(thetas[i]) * *scale),
-                normal: None,
-            }
+            Vertex { position: self.place(*t, section.point_at_angle(thetas[i]) * *scale), normal: None }
         });
         mesh.transform(self.pose());
         Ok(mesh)

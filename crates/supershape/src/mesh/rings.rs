@@ -48,10 +48,7 @@ pub(crate) fn round_resolution(requested: usize) -> usize {
 /// at least 4 vertices per ring.
 pub(crate) fn ring_strides(n_master: usize, circumferences: &[f64], spacing: f64) -> Vec<usize> {
     let max_stride = 1usize << n_master.trailing_zeros();
-    let max_stride = (1..=max_stride)
-        .rev()
-        .find(|s| s.is_power_of_two() && n_master / s >= 4)
-        .unwrap_or(1);
+    let max_stride = (1..=max_stride).rev().find(|s| s.is_power_of_two() && n_master / s >= 4).unwrap_or(1);
     let mut strides: Vec<usize> = circumferences
         .iter()
         .map(|&c| {
@@ -77,11 +74,7 @@ pub(crate) fn ring_strides(n_master: usize, circumferences: &[f64], spacing: f64
 /// vertices when the layout is not periodic (the first below ring 0, the second above the last).
 /// Triangles wind so that, for rings running counter-clockwise about +z and stacked upwards,
 /// normals point outwards; if the enclosed volume comes out negative the winding is flipped.
-pub(crate) fn ring_mesh(
-    layout: &RingLayout,
-    poles: Option<[Vertex; 2]>,
-    vertex: impl Fn(usize, usize) -> Vertex,
-) -> TriMesh {
+pub(crate) fn ring_mesh(layout: &RingLayout, poles: Option<[Vertex; 2]>, vertex: impl Fn(usize, usize) -> Vertex) -> TriMesh {
     let n = layout.n_master;
     let ring_sizes: Vec<usize> = layout.strides.iter().map(|s| n / s).collect();
     let total: usize = ring_sizes.iter().sum::<usize>() + if poles.is_some() { 2 } else { 0 };
@@ -98,16 +91,7 @@ pub(crate) fn ring_mesh(
     }
     let mut triangles: Vec<[u32; 3]> = Vec::with_capacity(2 * total);
     let rings = ring_sizes.len();
-    let ring_pair = |a: usize, b: usize| {
-        (
-            bases[a],
-            ring_sizes[a],
-            layout.strides[a],
-            bases[b],
-            ring_sizes[b],
-            layout.strides[b],
-        )
-    };
+    let ring_pair = |a: usize, b: usize| (bases[a], ring_sizes[a], layout.strides[a], bases[b], ring_sizes[b], layout.strides[b]);
     for j in 0..rings.saturating_sub(1) {
         let (a0, na, sa, b0, nb, sb) = ring_pair(j, j + 1);
         zip(&mut triangles, &positions, (a0, na, sa), (b0, nb, sb, 0));
@@ -115,12 +99,7 @@ pub(crate) fn ring_mesh(
     match (layout.periodic_shift, poles) {
         (Some(shift), _) => {
             let (a0, na, sa, b0, nb, sb) = ring_pair(rings - 1, 0);
-            zip(
-                &mut triangles,
-                &positions,
-                (a0, na, sa),
-                (b0, nb, sb, (shift % n) / sb),
-            );
+            zip(&mut triangles, &positions, (a0, na, sa), (b0, nb, sb, (shift % n) / sb));
         }
         (None, Some([south, north])) => {
             let s = positions.len() as u32;
@@ -140,11 +119,7 @@ pub(crate) fn ring_mesh(
         }
         (None, None) => {}
     }
-    let mut mesh = TriMesh {
-        positions,
-        normals: Vec::new(),
-        triangles,
-    };
+    let mut mesh = TriMesh { positions, normals: Vec::new(), triangles };
     if mesh.volume() < 0.0 {
         for t in &mut mesh.triangles {
             t.swap(1, 2);
@@ -157,12 +132,7 @@ pub(crate) fn ring_mesh(
 /// Joins ring A (base, size, stride) to ring B (base, size, stride, first index) with
 /// `size_a + size_b` triangles, advancing along whichever ring's next master position comes
 /// first and, on ties, taking the shorter diagonal.
-fn zip(
-    triangles: &mut Vec<[u32; 3]>,
-    positions: &[Point3<f64>],
-    a: (u32, usize, usize),
-    b: (u32, usize, usize, usize),
-) {
+fn zip(triangles: &mut Vec<[u32; 3]>, positions: &[Point3<f64>], a: (u32, usize, usize), b: (u32, usize, usize, usize)) {
     let (a0, na, sa) = a;
     let (b0, nb, sb, b_first) = b;
     let va = |i: usize| a0 + (i % na) as u32;
@@ -179,8 +149,7 @@ fn zip(
                 next_a < next_b
             } else {
                 let p = |v: u32| positions[v as usize];
-                (p(va(ia + 1)) - p(vb(ib))).norm_squared()
-                    < (p(va(ia)) - p(vb(ib + 1))).norm_squared()
+                (p(va(ia + 1)) - p(vb(ib))).norm_squared() < (p(va(ia)) - p(vb(ib + 1))).norm_squared()
             }
         };
         if advance_a {
@@ -198,10 +167,7 @@ fn zip(
 fn fill_normals(mesh: &TriMesh, analytic: Vec<Option<Vector3<f64>>>) -> Vec<Vector3<f64>> {
     let mut normals: Vec<Vector3<f64>> = analytic
         .iter()
-        .map(|n| {
-            n.filter(|v| v.iter().all(|c| c.is_finite()) && v.norm() > 0.0)
-                .map_or(Vector3::zeros(), |v| v.normalize())
-        })
+        .map(|n| n.filter(|v| v.iter().all(|c| c.is_finite()) && v.norm() > 0.0).map_or(Vector3::zeros(), |v| v.normalize()))
         .collect();
     let missing: Vec<bool> = normals.iter().map(|n| *n == Vector3::zeros()).collect();
     if missing.iter().any(|&m| m) {

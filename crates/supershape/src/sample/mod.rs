@@ -24,24 +24,13 @@ pub fn equal_distance_samples(s: &Superellipsoid, spacing: f64) -> Result<Vec<Po
     let [a1, a2, a3] = s.scale();
     let size = a1.max(a2).max(a3);
     if !(spacing.is_finite() && spacing > 0.0 && spacing >= size * 1e-4) {
-        return Err(Error::invalid(
-            "spacing",
-            spacing,
-            format!("must be positive and at least 1e-4 of the largest semi-axis ({size})"),
-        ));
+        return Err(Error::invalid("spacing", spacing, format!("must be positive and at least 1e-4 of the largest semi-axis ({size})")));
     }
     let ring = Superellipse::new(a1, a2, 2.0 / s.eps2())?;
     let placement = Superellipse::new(0.5 * (a1 + a2), a3, 2.0 / s.eps1())?;
     let unit = Superellipse::new(1.0, a3, 2.0 / s.eps1())?;
     let ring_table = ArcLengthTable::new(|t| ring.sample(t).point, 0.0, 8.0, 1 << 15, true, 0.0);
-    let profile_table = ArcLengthTable::new(
-        |t| placement.sample(t).point,
-        -2.0,
-        2.0,
-        1 << 15,
-        false,
-        0.0,
-    );
+    let profile_table = ArcLengthTable::new(|t| placement.sample(t).point, -2.0, 2.0, 1 << 15, false, 0.0);
     let latitudes = ((profile_table.length() / spacing).round() as usize).max(2) + 1;
     let mut points = Vec::new();
     for (j, &t) in profile_table.parameters(latitudes).iter().enumerate() {
@@ -60,11 +49,7 @@ pub fn equal_distance_samples(s: &Superellipsoid, spacing: f64) -> Result<Vec<Po
 }
 
 /// `count` points i.i.d. with density proportional to surface area on a triangle mesh.
-pub fn mesh_surface_samples(
-    mesh: &TriMesh,
-    count: usize,
-    rng: &mut impl Rng,
-) -> Result<Vec<Point3<f64>>, Error> {
+pub fn mesh_surface_samples(mesh: &TriMesh, count: usize, rng: &mut impl Rng) -> Result<Vec<Point3<f64>>, Error> {
     let mut cumulative = Vec::with_capacity(mesh.triangles.len());
     let mut total = 0.0;
     for t in &mesh.triangles {
@@ -78,9 +63,7 @@ pub fn mesh_surface_samples(
     Ok((0..count)
         .map(|_| {
             let target = rng.random::<f64>() * total;
-            let k = cumulative
-                .partition_point(|&c| c < target)
-                .min(mesh.triangles.len() - 1);
+            let k = cumulative.partition_point(|&c| c < target).min(mesh.triangles.len() - 1);
             let [a, b, c] = mesh.triangles[k].map(|i| mesh.positions[i as usize]);
             let (mut u, mut v) = (rng.random::<f64>(), rng.random::<f64>());
             if u + v > 1.0 {
@@ -95,11 +78,7 @@ pub fn mesh_surface_samples(
 /// each moved along its ray from the centre onto F = 1 (p·F^(−ε1/2)), so every point lies on the
 /// surface to rounding and the density differs from area-uniform only by the mesh's chordal
 /// error (~1e-4 at the 256-segment mesh used).
-pub fn random_surface_samples(
-    s: &Superellipsoid,
-    count: usize,
-    rng: &mut impl Rng,
-) -> Result<Vec<Point3<f64>>, Error> {
+pub fn random_surface_samples(s: &Superellipsoid, count: usize, rng: &mut impl Rng) -> Result<Vec<Point3<f64>>, Error> {
     let local = Superellipsoid::new(s.eps1(), s.eps2(), s.scale())?;
     let mesh = local.mesh(&MeshOptions::with_resolution(256))?;
     let points = mesh_surface_samples(&mesh, count, rng)?;
@@ -107,11 +86,7 @@ pub fn random_surface_samples(
         .into_iter()
         .map(|p| {
             let f = local.inside_outside_local(&p);
-            let p = if f > 0.0 && f.is_finite() {
-                Point3::from(p.coords * f.powf(-s.eps1() / 2.0))
-            } else {
-                p
-            };
+            let p = if f > 0.0 && f.is_finite() { Point3::from(p.coords * f.powf(-s.eps1() / 2.0)) } else { p };
             s.pose() * p
         })
         .collect())
@@ -122,12 +97,7 @@ pub fn random_rotation(rng: &mut impl Rng) -> Rotation3<f64> {
     let (u1, u2, u3): (f64, f64, f64) = (rng.random(), rng.random(), rng.random());
     let tau = std::f64::consts::TAU;
     let (a, b) = ((1.0 - u1).sqrt(), u1.sqrt());
-    let q = nalgebra::Quaternion::new(
-        b * (tau * u3).cos(),
-        a * (tau * u2).sin(),
-        a * (tau * u2).cos(),
-        b * (tau * u3).sin(),
-    );
+    let q = nalgebra::Quaternion::new(b * (tau * u3).cos(), a * (tau * u2).sin(), a * (tau * u2).cos(), b * (tau * u3).sin());
     UnitQuaternion::from_quaternion(q).to_rotation_matrix()
 }
 
@@ -138,39 +108,22 @@ mod tests {
 
     #[test]
     fn equal_distance_points_are_on_the_surface_and_evenly_spaced() {
-        for &(e1, e2, scale) in &[
-            (1.0, 1.0, [1.0, 1.0, 1.0]),
-            (0.1, 0.1, [1.0, 2.0, 0.5]),
-            (1.5, 0.5, [2.0, 1.0, 1.0]),
-        ] {
+        for &(e1, e2, scale) in &[(1.0, 1.0, [1.0, 1.0, 1.0]), (0.1, 0.1, [1.0, 2.0, 0.5]), (1.5, 0.5, [2.0, 1.0, 1.0])] {
             let s = Superellipsoid::new(e1, e2, scale).unwrap();
             let d = 0.05;
             let pts = equal_distance_samples(&s, d).unwrap();
             for p in &pts {
-                assert!(
-                    (s.inside_outside(p) - 1.0).abs() < 1e-12,
-                    "{e1} {e2}: F = {}",
-                    s.inside_outside(p)
-                );
+                assert!((s.inside_outside(p) - 1.0).abs() < 1e-12, "{e1} {e2}: F = {}", s.inside_outside(p));
             }
             // median nearest-neighbour distance near d
             let mut nn: Vec<f64> = pts
                 .iter()
                 .enumerate()
-                .map(|(i, p)| {
-                    pts.iter()
-                        .enumerate()
-                        .filter(|(j, _)| *j != i)
-                        .map(|(_, q)| (p - q).norm())
-                        .fold(f64::INFINITY, f64::min)
-                })
+                .map(|(i, p)| pts.iter().enumerate().filter(|(j, _)| *j != i).map(|(_, q)| (p - q).norm()).fold(f64::INFINITY, f64::min))
                 .collect();
             nn.sort_by(f64::total_cmp);
             let median = nn[nn.len() / 2];
-            assert!(
-                (median / d - 1.0).abs() < 0.15,
-                "{e1} {e2}: median spacing {median}"
-            );
+            assert!((median / d - 1.0).abs() < 0.15, "{e1} {e2}: median spacing {median}");
         }
     }
 
@@ -179,9 +132,7 @@ mod tests {
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
         let s = Superellipsoid::new(0.3, 1.2, [1.0, 2.0, 3.0]).unwrap();
         let pts = random_surface_samples(&s, 2000, &mut rng).unwrap();
-        assert!(pts
-            .iter()
-            .all(|p| (s.inside_outside(p) - 1.0).abs() < 1e-12));
+        assert!(pts.iter().all(|p| (s.inside_outside(p) - 1.0).abs() < 1e-12));
         // area-uniform: the share of points with z > 0 is 1/2 ± 4σ
         let up = pts.iter().filter(|p| p.z > 0.0).count() as f64 / 2000.0;
         assert!((up - 0.5).abs() < 4.0 * (0.25f64 / 2000.0).sqrt());

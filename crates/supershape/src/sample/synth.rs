@@ -63,16 +63,7 @@ impl SynthSet {
         SynthSet::ALL
             .into_iter()
             .find(|s| s.name() == name)
-            .ok_or_else(|| {
-                Error::invalid(
-                    "set",
-                    name,
-                    format!(
-                        "expected one of {}",
-                        SynthSet::ALL.map(|s| s.name()).join(", ")
-                    ),
-                )
-            })
+            .ok_or_else(|| Error::invalid("set", name, format!("expected one of {}", SynthSet::ALL.map(|s| s.name()).join(", "))))
     }
 }
 
@@ -89,32 +80,17 @@ pub struct SynthCloud {
 
 /// Draws cloud number `index` of a set from `seed` (deterministic), with `surface_points`
 /// points on the visible surface before outliers are added.
-pub fn synthesize(
-    set: SynthSet,
-    seed: u64,
-    index: u64,
-    surface_points: usize,
-) -> Result<SynthCloud, Error> {
+pub fn synthesize(set: SynthSet, seed: u64, index: u64, surface_points: usize) -> Result<SynthCloud, Error> {
     if surface_points < 10 {
         return Err(Error::invalid("points", surface_points, "need at least 10"));
     }
-    let mut rng = ChaCha8Rng::seed_from_u64(
-        seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) ^ index.wrapping_add(set as u64 * 1_000_003),
-    );
-    let (eps_range, axis_range) = if set == SynthSet::Demo {
-        ((0.004, 2.0), (0.5, 2.5))
-    } else {
-        ((0.1, 1.9), (0.5, 3.0))
-    };
-    let eps = [
-        rng.random_range(eps_range.0..eps_range.1),
-        rng.random_range(eps_range.0..eps_range.1),
-    ];
+    let mut rng = ChaCha8Rng::seed_from_u64(seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) ^ index.wrapping_add(set as u64 * 1_000_003));
+    let (eps_range, axis_range) = if set == SynthSet::Demo { ((0.004, 2.0), (0.5, 2.5)) } else { ((0.1, 1.9), (0.5, 3.0)) };
+    let eps = [rng.random_range(eps_range.0..eps_range.1), rng.random_range(eps_range.0..eps_range.1)];
     let scale = [0; 3].map(|_| rng.random_range(axis_range.0..axis_range.1));
     let rotation = UnitQuaternion::from_rotation_matrix(&random_rotation(&mut rng));
     let t = Vector3::from_fn(|_, _| rng.random_range(-1.0..1.0));
-    let truth = Superellipsoid::new(eps[0], eps[1], scale)?
-        .with_pose(Pose::from_parts(Translation3::from(t), rotation))?;
+    let truth = Superellipsoid::new(eps[0], eps[1], scale)?.with_pose(Pose::from_parts(Translation3::from(t), rotation))?;
     let mean_axis = scale.iter().sum::<f64>() / 3.0;
 
     let patch = match set {
@@ -122,18 +98,12 @@ pub fn synthesize(
         SynthSet::Partial30 => Some(0.3),
         _ => None,
     };
-    let drawn = patch.map_or(surface_points, |share| {
-        (surface_points as f64 / share).round() as usize
-    });
+    let drawn = patch.map_or(surface_points, |share| (surface_points as f64 / share).round() as usize);
     let mut surface = random_surface_samples(&truth, drawn, &mut rng)?;
     if patch.is_some() {
         // The surface_points nearest to a random surface point: a contiguous view.
         let centre = surface[rng.random_range(0..surface.len())];
-        surface.sort_by(|a, b| {
-            (a - centre)
-                .norm_squared()
-                .total_cmp(&(b - centre).norm_squared())
-        });
+        surface.sort_by(|a, b| (a - centre).norm_squared().total_cmp(&(b - centre).norm_squared()));
         surface.truncate(surface_points);
     }
     match set {
@@ -157,40 +127,26 @@ pub fn synthesize(
         SynthSet::Outlier20 | SynthSet::Outlier50 => {
             let share = if set == SynthSet::Outlier20 { 0.2 } else { 0.5 };
             let count = (surface.len() as f64 * share / (1.0 - share)).round() as usize;
-            let (lo, hi) = surface
-                .iter()
-                .fold((surface[0], surface[0]), |(lo, hi), p| {
-                    (lo.inf(p), hi.sup(p))
-                });
+            let (lo, hi) = surface.iter().fold((surface[0], surface[0]), |(lo, hi), p| (lo.inf(p), hi.sup(p)));
             let (centre, half) = (nalgebra::center(&lo, &hi), (hi - lo) * 0.75);
             for _ in 0..count {
-                outliers
-                    .push(centre + Vector3::from_fn(|k, _| rng.random_range(-half[k]..=half[k])));
+                outliers.push(centre + Vector3::from_fn(|k, _| rng.random_range(-half[k]..=half[k])));
             }
         }
         SynthSet::Demo => {
             let normal = Normal::new(0.0, 2f64.sqrt()).expect("σ > 0");
             let count = (surface.len() as f64 * 0.4).round() as usize;
             for _ in 0..count {
-                outliers.push(Point3::from(
-                    t + Vector3::from_fn(|_, _| normal.sample(&mut rng)),
-                ));
+                outliers.push(Point3::from(t + Vector3::from_fn(|_, _| normal.sample(&mut rng))));
             }
         }
         _ => {}
     }
-    let mut tagged: Vec<(Point3<f64>, bool)> = surface
-        .into_iter()
-        .map(|p| (p, false))
-        .chain(outliers.into_iter().map(|p| (p, true)))
-        .collect();
+    let mut tagged: Vec<(Point3<f64>, bool)> =
+        surface.into_iter().map(|p| (p, false)).chain(outliers.into_iter().map(|p| (p, true))).collect();
     // Fisher–Yates with the seeded generator: outliers are not all at the end.
     for i in (1..tagged.len()).rev() {
         tagged.swap(i, rng.random_range(0..=i));
     }
-    Ok(SynthCloud {
-        truth,
-        points: tagged.iter().map(|t| t.0).collect(),
-        is_outlier: tagged.iter().map(|t| t.1).collect(),
-    })
+    Ok(SynthCloud { truth, points: tagged.iter().map(|t| t.0).collect(), is_outlier: tagged.iter().map(|t| t.1).collect() })
 }

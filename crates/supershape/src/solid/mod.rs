@@ -36,12 +36,7 @@ pub(crate) fn check_scale(scale: [f64; 3]) -> Result<[f64; 3], Error> {
 }
 
 pub(crate) fn check_pose(pose: &Pose) -> Result<(), Error> {
-    let ok = pose
-        .translation
-        .vector
-        .iter()
-        .chain(pose.rotation.coords.iter())
-        .all(|v| v.is_finite());
+    let ok = pose.translation.vector.iter().chain(pose.rotation.coords.iter()).all(|v| v.is_finite());
     if ok {
         Ok(())
     } else {

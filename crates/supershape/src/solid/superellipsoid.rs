@@ -78,11 +78,7 @@ impl Superellipsoid {
         let (e1, e2) = (self.eps1, self.eps2);
         let (x, y, z) = (q.x / a1, q.y / a2, q.z / a3);
         let g = x.abs().powf(2.0 / e2) + y.abs().powf(2.0 / e2);
-        let gfac = if g > 0.0 {
-            (2.0 / e1) * g.powf(e2 / e1 - 1.0)
-        } else {
-            0.0
-        };
+        let gfac = if g > 0.0 { (2.0 / e1) * g.powf(e2 / e1 - 1.0) } else { 0.0 };
         let local = Vector3::new(
             gfac * spow(x, 2.0 / e2 - 1.0) / a1,
             gfac * spow(y, 2.0 / e2 - 1.0) / a2,
@@ -106,12 +102,7 @@ impl Superellipsoid {
         let (se, ce) = eta.sin_cos();
         let (so, co) = omega.sin_cos();
         let ring = spow(ce, self.eps1);
-        self.pose
-            * Point3::new(
-                a1 * ring * spow(co, self.eps2),
-                a2 * ring * spow(so, self.eps2),
-                a3 * spow(se, self.eps1),
-            )
+        self.pose * Point3::new(a1 * ring * spow(co, self.eps2), a2 * ring * spow(so, self.eps2), a3 * spow(se, self.eps1))
     }
 
     /// The outward unit normal at (η, ω), world frame:
@@ -121,11 +112,7 @@ impl Superellipsoid {
         let (se, ce) = eta.sin_cos();
         let (so, co) = omega.sin_cos();
         let ring = spow(ce, 2.0 - self.eps1);
-        let n = Vector3::new(
-            ring * spow(co, 2.0 - self.eps2) / a1,
-            ring * spow(so, 2.0 - self.eps2) / a2,
-            spow(se, 2.0 - self.eps1) / a3,
-        );
+        let n = Vector3::new(ring * spow(co, 2.0 - self.eps2) / a1, ring * spow(so, 2.0 - self.eps2) / a2, spow(se, 2.0 - self.eps1) / a3);
         Unit::new_normalize(self.pose.rotation * n)
     }
 }
@@ -136,14 +123,8 @@ mod tests {
     use nalgebra::{Translation3, UnitQuaternion};
 
     fn posed() -> Superellipsoid {
-        let pose = Pose::from_parts(
-            Translation3::new(0.3, -1.0, 2.0),
-            UnitQuaternion::from_euler_angles(0.3, -0.7, 1.1),
-        );
-        Superellipsoid::new(0.4, 1.3, [1.0, 2.0, 0.7])
-            .unwrap()
-            .with_pose(pose)
-            .unwrap()
+        let pose = Pose::from_parts(Translation3::new(0.3, -1.0, 2.0), UnitQuaternion::from_euler_angles(0.3, -0.7, 1.1));
+        Superellipsoid::new(0.4, 1.3, [1.0, 2.0, 0.7]).unwrap().with_pose(pose).unwrap()
     }
 
     #[test]
@@ -194,9 +175,6 @@ mod tests {
         assert!(Superellipsoid::new(1.0, 1.0, [1.0, -1.0, 1.0]).is_err());
         assert!(Superellipsoid::new(f64::NAN, 1.0, [1.0; 3]).is_err());
         let bad = Pose::translation(f64::NAN, 0.0, 0.0);
-        assert!(Superellipsoid::new(1.0, 1.0, [1.0; 3])
-            .unwrap()
-            .with_pose(bad)
-            .is_err());
+        assert!(Superellipsoid::new(1.0, 1.0, [1.0; 3]).unwrap().with_pose(bad).is_err());
     }
 }

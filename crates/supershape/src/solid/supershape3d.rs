@@ -49,10 +49,7 @@ impl Supershape3d {
 
     /// The same shape with twist τ (radians of rotation per radian of φ, resp. θ).
     pub fn with_twist(self, twist: f64) -> Result<Self, Error> {
-        Self::build(self.r1, self.r2, self.kind, twist).map(|s| Supershape3d {
-            pose: self.pose,
-            ..s
-        })
+        Self::build(self.r1, self.r2, self.kind, twist).map(|s| Supershape3d { pose: self.pose, ..s })
     }
 
     /// The same shape placed by `pose`.
@@ -62,30 +59,22 @@ impl Supershape3d {
         Ok(self)
     }
 
-    fn build(
-        r1: Superformula,
-        r2: Superformula,
-        kind: Supershape3dKind,
-        twist: f64,
-    ) -> Result<Self, Error> {
+    fn build(r1: Superformula, r2: Superformula, kind: Supershape3dKind, twist: f64) -> Result<Self, Error> {
         for (name, r) in [("r1", &r1), ("r2", &r2)] {
             if !r.is_single_turn() {
                 return Err(Error::invalid(name, r.params().m1, "a 3D supershape factor must close after one turn (integer m, or m = p/q with q = 1 after symmetry) and have no spiral or rhodonea factor"));
             }
             let (lo, hi) = extent(r);
             if !(lo > 0.0 && hi.is_finite()) {
-                return Err(Error::invalid(
-                    name,
-                    format!("radius in [{lo}, {hi}]"),
-                    "the radius must stay positive and finite",
-                ));
+                return Err(Error::invalid(name, format!("radius in [{lo}, {hi}]"), "the radius must stay positive and finite"));
             }
         }
         let twist = check_range("twist", twist, -1e3, 1e3, false)?;
         if let Supershape3dKind::Toroidal { radius } = kind {
             let (_, r2_max) = extent(&r2);
-            check_range("radius", radius, r2_max, 1e12, true)
-                .map_err(|_| Error::invalid("radius", radius, format!("must exceed the largest r2 ({r2_max:.6}) so the tube does not cross the axis")))?;
+            check_range("radius", radius, r2_max, 1e12, true).map_err(|_| {
+                Error::invalid("radius", radius, format!("must exceed the largest r2 ({r2_max:.6}) so the tube does not cross the axis"))
+            })?;
             if twist != 0.0 {
                 // The cross-section at θ = π must equal the one at θ = −π: r2(φ − 2πτ) = r2(φ).
                 let shift = TAU * twist;
@@ -95,17 +84,15 @@ impl Supershape3d {
                     (a - b).abs() <= 1e-9 * a.abs().max(1.0)
                 });
                 if !closes {
-                    return Err(Error::invalid("twist", twist, "r2 is not symmetric under a rotation by 2π·twist, so the twisted ring would not close"));
+                    return Err(Error::invalid(
+                        "twist",
+                        twist,
+                        "r2 is not symmetric under a rotation by 2π·twist, so the twisted ring would not close",
+                    ));
                 }
             }
         }
-        Ok(Supershape3d {
-            r1,
-            r2,
-            kind,
-            twist,
-            pose: Pose::identity(),
-        })
+        Ok(Supershape3d { r1, r2, kind, twist, pose: Pose::identity() })
     }
 
     /// The cross-section superformula.
@@ -146,28 +133,14 @@ impl Supershape3d {
 
     /// Combines a cross-section point `u` (at angle θ) and a profile point `q` (at angle φ).
     #[inline]
-    pub(crate) fn product(
-        &self,
-        u: Point2<f64>,
-        q: Point2<f64>,
-        theta: f64,
-        phi: f64,
-    ) -> Point3<f64> {
+    pub(crate) fn product(&self, u: Point2<f64>, q: Point2<f64>, theta: f64, phi: f64) -> Point3<f64> {
         match self.kind {
             Supershape3dKind::Spherical => {
-                let u = if self.twist == 0.0 {
-                    u
-                } else {
-                    Rotation2::new(self.twist * phi) * u
-                };
+                let u = if self.twist == 0.0 { u } else { Rotation2::new(self.twist * phi) * u };
                 Point3::new(u.x * q.x, u.y * q.x, q.y)
             }
             Supershape3dKind::Toroidal { radius } => {
-                let q = if self.twist == 0.0 {
-                    q
-                } else {
-                    Rotation2::new(self.twist * theta) * q
-                };
+                let q = if self.twist == 0.0 { q } else { Rotation2::new(self.twist * theta) * q };
                 let ring = radius + q.x;
                 Point3::new(u.x * ring, u.y * ring, q.y)
             }
@@ -178,16 +151,13 @@ impl Supershape3d {
 /// (min, max) of the radius over one turn, sampled at 4096 angles and at the lobe ends.
 pub(crate) fn extent(r: &Superformula) -> (f64, f64) {
     let n = 4096;
-    (0..n).map(|i| r.polar(TAU * i as f64 / n as f64).r).fold(
-        (f64::INFINITY, f64::NEG_INFINITY),
-        |(lo, hi), v| {
-            if v.is_nan() {
-                (f64::NAN, f64::NAN)
-            } else {
-                (lo.min(v), hi.max(v))
-            }
-        },
-    )
+    (0..n).map(|i| r.polar(TAU * i as f64 / n as f64).r).fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+        if v.is_nan() {
+            (f64::NAN, f64::NAN)
+        } else {
+            (lo.min(v), hi.max(v))
+        }
+    })
 }
 
 #[cfg(test)]
@@ -212,13 +182,7 @@ mod tests {
         assert!(Supershape3d::toroidal(c, c, 0.5).is_err());
         // a square cross-section closes under a quarter-turn twist per revolution, not under 0.1
         let square = Superformula::simple(4.0, 10.0, 10.0, 10.0).unwrap();
-        assert!(Supershape3d::toroidal(c, square, 3.0)
-            .unwrap()
-            .with_twist(0.25)
-            .is_ok());
-        assert!(Supershape3d::toroidal(c, square, 3.0)
-            .unwrap()
-            .with_twist(0.1)
-            .is_err());
+        assert!(Supershape3d::toroidal(c, square, 3.0).unwrap().with_twist(0.25).is_ok());
+        assert!(Supershape3d::toroidal(c, square, 3.0).unwrap().with_twist(0.1).is_err());
     }
 }

@@ -64,9 +64,7 @@ impl Supertoroid {
     pub fn inside_outside(&self, p: &Point3<f64>) -> f64 {
         let q = self.pose.inverse_transform_point(p);
         let [a1, a2, a3] = self.scale;
-        let ring = ((q.x / a1).abs().powf(2.0 / self.eps2)
-            + (q.y / a2).abs().powf(2.0 / self.eps2))
-        .powf(self.eps2 / 2.0);
+        let ring = ((q.x / a1).abs().powf(2.0 / self.eps2) + (q.y / a2).abs().powf(2.0 / self.eps2)).powf(self.eps2 / 2.0);
         (ring - self.a4).abs().powf(2.0 / self.eps1) + (q.z / a3).abs().powf(2.0 / self.eps1)
     }
 
@@ -76,12 +74,7 @@ impl Supertoroid {
         let (se, ce) = eta.sin_cos();
         let (so, co) = omega.sin_cos();
         let ring = self.a4 + spow(ce, self.eps1);
-        self.pose
-            * Point3::new(
-                a1 * ring * spow(co, self.eps2),
-                a2 * ring * spow(so, self.eps2),
-                a3 * spow(se, self.eps1),
-            )
+        self.pose * Point3::new(a1 * ring * spow(co, self.eps2), a2 * ring * spow(so, self.eps2), a3 * spow(se, self.eps1))
     }
 }
 
@@ -91,10 +84,7 @@ mod tests {
 
     #[test]
     fn surface_points_have_unit_f() {
-        let t = Supertoroid::new(0.5, 1.4, [1.0, 1.5, 0.8], 2.5)
-            .unwrap()
-            .with_pose(Pose::translation(1.0, 2.0, 3.0))
-            .unwrap();
+        let t = Supertoroid::new(0.5, 1.4, [1.0, 1.5, 0.8], 2.5).unwrap().with_pose(Pose::translation(1.0, 2.0, 3.0)).unwrap();
         for i in 0..25 {
             for j in 0..25 {
                 let p = t.point(-3.1 + 0.25 * i as f64, -3.0 + 0.24 * j as f64);

@@ -48,39 +48,20 @@ impl Sweep {
     /// `scale[1]`) along `path`. Rejected: cross-sections that do not close in one turn or whose
     /// m differ; a helix whose tube crosses the axis (radius ≤ largest x-extent) or whose turns
     /// overlap (pitch ≤ height of the cross-section); both checked on 4096-point samplings.
-    pub fn new(
-        start: Superformula,
-        end: Superformula,
-        scale: [f64; 2],
-        path: SweepPath,
-    ) -> Result<Self, Error> {
+    pub fn new(start: Superformula, end: Superformula, scale: [f64; 2], path: SweepPath) -> Result<Self, Error> {
         for r in [&start, &end] {
             if !r.is_single_turn() {
-                return Err(Error::invalid(
-                    "cross-section",
-                    r.params().m1,
-                    "must close after one turn, without spiral or rhodonea factor",
-                ));
+                return Err(Error::invalid("cross-section", r.params().m1, "must close after one turn, without spiral or rhodonea factor"));
             }
         }
         let (ps, pe) = (start.params(), end.params());
         if ps.m1 != pe.m1 || ps.m2 != pe.m2 {
-            return Err(Error::invalid(
-                "m",
-                format!("{} → {}", ps.m1, pe.m1),
-                "start and end cross-sections must have the same m",
-            ));
+            return Err(Error::invalid("m", format!("{} → {}", ps.m1, pe.m1), "start and end cross-sections must have the same m"));
         }
         for s in scale {
             check_range("scale", s, 0.0, 1e12, true)?;
         }
-        let sweep = Sweep {
-            start,
-            end,
-            scale,
-            path,
-            pose: Pose::identity(),
-        };
+        let sweep = Sweep { start, end, scale, path, pose: Pose::identity() };
         // Extents over 17 cross-sections along the path.
         let (mut max_r, mut min_r) = (0.0f64, f64::INFINITY);
         for k in 0..=16 {
@@ -90,34 +71,24 @@ impl Sweep {
             max_r = max_r.max(hi * s);
         }
         if !(min_r > 0.0 && max_r.is_finite()) {
-            return Err(Error::invalid(
-                "cross-section",
-                min_r,
-                "the radius must stay positive and finite along the path",
-            ));
+            return Err(Error::invalid("cross-section", min_r, "the radius must stay positive and finite along the path"));
         }
         match path {
             SweepPath::Line { length } => {
                 check_range("length", length, 0.0, 1e12, true)?;
             }
-            SweepPath::Helix {
-                radius,
-                pitch,
-                turns,
-                growth,
-            } => {
+            SweepPath::Helix { radius, pitch, turns, growth } => {
                 check_range("turns", turns, 0.0, 1000.0, true)?;
                 check_range("growth", growth, 0.0, 1e12, false)?;
                 check_range("pitch", pitch, 0.0, 1e12, false)?;
-                check_range("radius", radius, max_r, 1e12, true).map_err(|_| {
-                    Error::invalid(
-                        "radius",
-                        radius,
-                        format!("must exceed the cross-section's largest radius {max_r:.6}"),
-                    )
-                })?;
+                check_range("radius", radius, max_r, 1e12, true)
+                    .map_err(|_| Error::invalid("radius", radius, format!("must exceed the cross-section's largest radius {max_r:.6}")))?;
                 if turns > 1.0 && pitch <= 2.0 * max_r {
-                    return Err(Error::invalid("pitch", pitch, format!("successive turns overlap: need pitch > {:.6} (the cross-section's height)", 2.0 * max_r)));
+                    return Err(Error::invalid(
+                        "pitch",
+                        pitch,
+                        format!("successive turns overlap: need pitch > {:.6} (the cross-section's height)", 2.0 * max_r),
+                    ));
                 }
             }
         }
@@ -166,10 +137,7 @@ impl Sweep {
             beta: lerp(ps.beta, pe.beta),
             ..*ps
         };
-        Ok((
-            Superformula::new(params)?,
-            lerp(self.scale[0], self.scale[1]),
-        ))
+        Ok((Superformula::new(params)?, lerp(self.scale[0], self.scale[1])))
     }
 
     /// The centre of the cross-section at path fraction t, shape frame.
@@ -181,12 +149,7 @@ impl Sweep {
     pub(crate) fn place(&self, t: f64, q: Point2<f64>) -> Point3<f64> {
         match self.path {
             SweepPath::Line { length } => Point3::new(q.x, q.y, length * t),
-            SweepPath::Helix {
-                radius,
-                pitch,
-                turns,
-                growth,
-            } => {
+            SweepPath::Helix { radius, pitch, turns, growth } => {
                 let psi = TAU * turns * t;
                 let ring = radius + growth * turns * t + q.x;
                 let (s, c) = psi.sin_cos();
@@ -211,42 +174,9 @@ mod tests {
         let c = Superformula::simple(4.0, 2.0, 2.0, 2.0).unwrap();
         let star = Superformula::simple(5.0, 2.0, 7.0, 7.0).unwrap();
         assert!(Sweep::new(c, star, [1.0, 1.0], SweepPath::Line { length: 2.0 }).is_err()); // m differs
-        assert!(Sweep::new(
-            c,
-            c,
-            [0.3, 0.3],
-            SweepPath::Helix {
-                radius: 0.2,
-                pitch: 1.0,
-                turns: 2.0,
-                growth: 0.0
-            }
-        )
-        .is_err());
-        assert!(Sweep::new(
-            c,
-            c,
-            [0.3, 0.3],
-            SweepPath::Helix {
-                radius: 1.0,
-                pitch: 0.5,
-                turns: 2.0,
-                growth: 0.0
-            }
-        )
-        .is_err());
-        let h = Sweep::new(
-            c,
-            c,
-            [0.3, 0.2],
-            SweepPath::Helix {
-                radius: 1.0,
-                pitch: 1.0,
-                turns: 2.0,
-                growth: 0.0,
-            },
-        )
-        .unwrap();
+        assert!(Sweep::new(c, c, [0.3, 0.3], SweepPath::Helix { radius: 0.2, pitch: 1.0, turns: 2.0, growth: 0.0 }).is_err());
+        assert!(Sweep::new(c, c, [0.3, 0.3], SweepPath::Helix { radius: 1.0, pitch: 0.5, turns: 2.0, growth: 0.0 }).is_err());
+        let h = Sweep::new(c, c, [0.3, 0.2], SweepPath::Helix { radius: 1.0, pitch: 1.0, turns: 2.0, growth: 0.0 }).unwrap();
         let p = h.point(0.5, 0.0).unwrap();
         assert!((p - Point3::new(1.0 + 0.25, 0.0, 1.0)).norm() < 1e-12);
     }
