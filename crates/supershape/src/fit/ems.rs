@@ -185,6 +185,9 @@ fn similar(m: &Model, bounds: &Bounds) -> Vec<Model> {
 /// Points used for the coarse search over starts and switching candidates.
 const COARSE_POINTS: usize = 200;
 const COARSE_EM_ITERATIONS: usize = 8;
+/// Subsample on which a large cloud converges before the polishing rounds on all points.
+const MEDIUM_POINTS: usize = 2000;
+const POLISH_EM_ITERATIONS: usize = 6;
 /// Points and EM rounds of the first screening of all starts.
 const SCREEN_POINTS: usize = 100;
 const SCREEN_EM_ITERATIONS: usize = 4;
@@ -222,7 +225,16 @@ pub(crate) fn ems(cloud: &[Point3<f64>], starts: &[Model], outlier_ratio: Option
         .map(|s| coarse.run(State { nll: f64::INFINITY, ..s }, COARSE_EM_ITERATIONS))
         .min_by(|a, b| a.nll.total_cmp(&b.nll))
         .expect("at least one start");
-    let mut best = fine.run(best_start, MAX_EM_ITERATIONS);
+    // A large cloud converges on a 2000-point subsample first; the full cloud then only polishes.
+    let mut best = if cloud.len() > 2 * MEDIUM_POINTS {
+        let medium_cloud: Vec<Point3<f64>> = cloud.iter().step_by(cloud.len().div_ceil(MEDIUM_POINTS)).copied().collect();
+        let mut medium = Mixture { cloud: &medium_cloud, p0, fixed_w: outlier_ratio, bounds, evaluations: 0 };
+        let converged = medium.run(best_start, MAX_EM_ITERATIONS);
+        fine.evaluations += medium.evaluations.div_ceil(cloud.len().div_ceil(MEDIUM_POINTS));
+        fine.run(State { nll: f64::INFINITY, ..converged }, POLISH_EM_ITERATIONS)
+    } else {
+        fine.run(best_start, MAX_EM_ITERATIONS)
+    };
     for _ in 0..MAX_SWITCHES {
         let current = screen.e_step(&best, &mut Vec::new());
         let candidate = similar(&best.model, bounds)

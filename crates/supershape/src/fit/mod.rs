@@ -135,6 +135,9 @@ fn dense_core(cloud: &[Point3<f64>]) -> Option<(Vector3<f64>, Axes)> {
     if cloud.len() < 4 * K {
         return None;
     }
+    // Density on a regular subsample of at most 3000 points is as telling and bounds the cost.
+    let sample: Vec<Point3<f64>> = cloud.iter().step_by(cloud.len().div_ceil(3000)).copied().collect();
+    let cloud = &sample;
     let entries: Vec<[f64; 3]> = cloud.iter().map(|p| [p.x, p.y, p.z]).collect();
     let tree = ImmutableKdTree::new_from_slice(&entries).ok()?;
     let k = std::num::NonZero::new(K).expect("K > 0");
