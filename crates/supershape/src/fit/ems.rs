@@ -91,14 +91,18 @@ impl Mixture<'_> {
             let (mut nll, mut zsum, mut zd2) = (0.0, 0.0, 0.0);
             z.clear();
             for p in self.cloud {
-                let (d, g) = state.model.radial(p);
-                let d_sq = if d.is_finite() { d * d } else { f64::INFINITY };
-                let (zi, total) = Self::posterior(&state, norm, outlier, d_sq);
+                let mut posterior = (0.0, 0.0);
+                let (d, g) = state.model.radial_lazy(p, |d| {
+                    let d_sq = if d.is_finite() { d * d } else { f64::INFINITY };
+                    posterior = Self::posterior(&state, norm, outlier, d_sq);
+                    posterior.0 > 1e-12
+                });
+                let (zi, total) = posterior;
                 z.push(zi);
                 nll -= total.max(f64::MIN_POSITIVE).ln();
-                if zi > 1e-12 && d.is_finite() && g.iter().all(|v| v.is_finite()) {
+                if let Some(g) = g.filter(|g| d.is_finite() && g.iter().all(|v| v.is_finite())) {
                     zsum += zi;
-                    zd2 += zi * d_sq;
+                    zd2 += zi * d * d;
                     normal.add(zi, d, &g);
                 }
             }

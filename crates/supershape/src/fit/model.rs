@@ -77,9 +77,15 @@ impl Model {
     }
 
     fn log_f(&self, x: &Vector3<f64>) -> LogF {
+        self.log_f_from(x, self.log_terms(x))
+    }
+
+    /// ln F and its derivatives from the terms of [`Model::log_terms`].
+    #[inline]
+    fn log_f_from(&self, x: &Vector3<f64>, terms: ([f64; 3], f64, f64, [f64; 4])) -> LogF {
         let [e1, e2] = self.eps;
         let [a1, a2, a3] = self.scale;
-        let (logs, ln_g, ln_f, [wx, wy, sg, sz]) = self.log_terms(x);
+        let (logs, ln_g, ln_f, [wx, wy, sg, sz]) = terms;
         let (u, v) = (2.0 / e2 * logs[0], 2.0 / e2 * logs[1]);
         let (p, q) = (e2 / e1 * ln_g, 2.0 / e1 * logs[2]);
         // s·(log-term) with the convention 0·(−∞) = 0
@@ -104,20 +110,33 @@ impl Model {
     /// Signed radial distance d = |x|(1 − F^(−ε1/2)) (Gross & Boult 1988), negative inside,
     /// and its gradient.
     pub fn radial(&self, p: &Point3<f64>) -> Row {
+        let (d, g) = self.radial_lazy(p, |_| true);
+        (d, g.unwrap_or([0.0; N_PARAMS]))
+    }
+
+    /// The radial distance, and its gradient only if `want(d)` — EMS skips the gradient of
+    /// points whose posterior makes them outliers.
+    #[inline]
+    pub fn radial_lazy(&self, p: &Point3<f64>, want: impl FnOnce(f64) -> bool) -> (f64, Option<[f64; N_PARAMS]>) {
         let x = self.local(p);
         let n = x.norm();
         if n == 0.0 {
-            return (-self.scale.iter().fold(f64::INFINITY, |m, &a| m.min(a)), [0.0; N_PARAMS]);
+            return (-self.scale.iter().fold(f64::INFINITY, |m, &a| m.min(a)), Some([0.0; N_PARAMS]));
         }
-        let lf = self.log_f(&x);
+        let terms = self.log_terms(&x);
         let half = 0.5 * self.eps[0];
-        let k = (-half * lf.ln_f).exp();
+        let k = (-half * terms.2).exp();
         let d = n * (1.0 - k);
+        if !want(d) {
+            return (d, None);
+        }
+        let lf = self.log_f_from(&x, terms);
         // ∂k/∂θ = −k·(ε1/2)·∂lnF/∂θ, plus −k·lnF/2 for ε1
         let mut d_shape = lf.d_shape.map(|v| n * k * half * v);
         d_shape[0] += n * k * 0.5 * lf.ln_f;
         let g = x * ((1.0 - k) / n) + lf.d_x * (n * k * half);
-        self.row(d, d_shape, g, &x)
+        let (_, row) = self.row(d, d_shape, g, &x);
+        (d, Some(row))
     }
 
     /// Radial distance only (no gradient).
