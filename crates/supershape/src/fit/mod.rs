@@ -126,36 +126,43 @@ fn normalise(points: &[Point3<f64>]) -> Result<(Vec<Point3<f64>>, Frame, Axes), 
     Ok((normalised, Frame { centre, scale }, eigen))
 }
 
-/// Centroid and principal axes of the denser half of the cloud — the points whose 8th nearest
-/// neighbour is closer than the median — which are surface points when outliers are scattered
-/// through the volume (uniform or Gaussian clutter is far sparser than a sampled surface).
-fn dense_core(cloud: &[Point3<f64>]) -> Option<(Vector3<f64>, Axes)> {
-    use kiddo::{ImmutableKdTree, SquaredEuclidean};
-    const K: usize = 9; // the point itself and 8 neighbours
-    if cloud.len() < 4 * K {
+/// The denser half of the cloud — the points whose grid cell holds at least the median count
+/// — which are surface points when outliers are scattered through the volume (uniform or
+/// Gaussian clutter is far sparser than a sampled surface). The cells are three times the
+/// spacing of points spread over a unit sphere's area (the cloud is normalised to unit RMS
+/// radius), so a surface cell holds ~10 points; counting by sorted cell keys keeps this cheap
+/// (a k-d tree's 9-nearest-neighbour queries cost ~15 % of a whole fit).
+fn dense_core(cloud: &[Point3<f64>]) -> Option<Vec<Point3<f64>>> {
+    if cloud.len() < 40 {
         return None;
     }
-    // Density on a regular subsample of at most 3000 points is as telling and bounds the cost.
-    let sample: Vec<Point3<f64>> = cloud.iter().step_by(cloud.len().div_ceil(3000)).copied().collect();
-    let cloud = &sample;
-    let entries: Vec<[f64; 3]> = cloud.iter().map(|p| [p.x, p.y, p.z]).collect();
-    let tree = ImmutableKdTree::new_from_slice(&entries).ok()?;
-    let k = std::num::NonZero::new(K).expect("K > 0");
-    let radius: Vec<f64> = entries
-        .iter()
-        .map(|q| tree.query(q).nearest_n::<SquaredEuclidean<f64>>(k).execute().last().map_or(f64::INFINITY, |r| r.distance))
-        .collect();
-    let mut sorted = radius.clone();
-    sorted.sort_by(f64::total_cmp);
-    let median = sorted[sorted.len() / 2];
-    let core: Vec<&Point3<f64>> = cloud.iter().zip(&radius).filter(|(_, &r)| r <= median).map(|(p, _)| p).collect();
-    let n = core.len() as f64;
-    let centre = core.iter().fold(Vector3::zeros(), |acc, p| acc + p.coords) / n;
-    let cov = core.iter().fold(Matrix3::zeros(), |acc, p| {
+    let cell = 3.0 * (4.0 * std::f64::consts::PI / cloud.len() as f64).sqrt();
+    let key = |p: &Point3<f64>| -> u64 {
+        // 21 bits per axis: the normalised cloud spans far fewer cells.
+        let c = |v: f64| ((v / cell).floor() as i64 + (1 << 20)).clamp(0, (1 << 21) - 1) as u64;
+        (c(p.x) << 42) | (c(p.y) << 21) | c(p.z)
+    };
+    let keys: Vec<u64> = cloud.iter().map(key).collect();
+    let mut sorted = keys.clone();
+    sorted.sort_unstable();
+    let count = |k: u64| sorted.partition_point(|&s| s <= k) - sorted.partition_point(|&s| s < k);
+    let counts: Vec<usize> = keys.iter().map(|&k| count(k)).collect();
+    let mut ranked = counts.clone();
+    ranked.sort_unstable();
+    let median = ranked[ranked.len() / 2];
+    let core: Vec<Point3<f64>> = cloud.iter().zip(&counts).filter(|(_, &c)| c >= median).map(|(p, _)| *p).collect();
+    (core.len() >= 10).then_some(core)
+}
+
+/// Centroid and principal axes of points.
+fn principal_axes(points: &[Point3<f64>]) -> (Vector3<f64>, Axes) {
+    let n = points.len() as f64;
+    let centre = points.iter().fold(Vector3::zeros(), |acc, p| acc + p.coords) / n;
+    let cov = points.iter().fold(Matrix3::zeros(), |acc, p| {
         let d = p.coords - centre;
         acc + d * d.transpose()
     }) / n;
-    Some((centre, SymmetricEigen::new(cov)))
+    (centre, SymmetricEigen::new(cov))
 }
 
 /// Initial model from the principal axes: semi-axis √(3λ) along each eigenvector (the
@@ -188,7 +195,10 @@ pub fn fit(points: &[Point3<f64>], options: &FitOptions) -> Result<Fit, Error> {
     }
     let (cloud, frame, eigen) = normalise(points)?;
     let start = initial_model(&eigen);
-    let dense_start = dense_core(&cloud).map(|(centre, axes)| Model { translation: centre, ..initial_model(&axes) });
+    let dense_start = dense_core(&cloud).map(|core| {
+        let (centre, axes) = principal_axes(&core);
+        Model { translation: centre, ..initial_model(&axes) }
+    });
     let bounds = bounds(options);
     let (model, posteriors, evaluations) = match options.method {
         FitMethod::Ems => {
