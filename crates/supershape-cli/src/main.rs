@@ -155,7 +155,7 @@ enum Command {
     },
     /// Generate random ground-truth superquadric clouds (PLY + truth JSON per cloud).
     #[command(
-        after_help = "Sets: clean, noise, noise5, outlier20, outlier50, partial60, partial30, demo, all.\nExamples:\n  supershape synth --set all --count 20 --out bench/\n  supershape synth --set outlier50 --count 5 --points 2000 --seed 7 --out /tmp/o50"
+        after_help = "Sets: clean, noise, noise5, outlier20, outlier50, noise_outlier20, partial60, partial30, demo, all.\nExamples:\n  supershape synth --set all --count 20 --out bench/\n  supershape synth --set outlier50 --count 5 --points 2000 --seed 7 --out /tmp/o50"
     )]
     Synth {
         /// A set name, a comma-separated list, or `all`.

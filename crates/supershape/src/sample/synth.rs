@@ -22,6 +22,8 @@ pub enum SynthSet {
     Outlier20,
     /// 50 % of the cloud uniform outliers.
     Outlier50,
+    /// Gaussian noise σ = 2 % of the mean semi-axis and 20 % uniform outliers.
+    NoiseOutlier20,
     /// A contiguous patch of 60 % of the surface points (the nearest to a random surface point).
     Partial60,
     /// A contiguous 30 % patch.
@@ -33,12 +35,13 @@ pub enum SynthSet {
 
 impl SynthSet {
     /// Every recipe, in report order.
-    pub const ALL: [SynthSet; 8] = [
+    pub const ALL: [SynthSet; 9] = [
         SynthSet::Clean,
         SynthSet::Noise,
         SynthSet::Noise5,
         SynthSet::Outlier20,
         SynthSet::Outlier50,
+        SynthSet::NoiseOutlier20,
         SynthSet::Partial60,
         SynthSet::Partial30,
         SynthSet::Demo,
@@ -52,6 +55,7 @@ impl SynthSet {
             SynthSet::Noise5 => "noise5",
             SynthSet::Outlier20 => "outlier20",
             SynthSet::Outlier50 => "outlier50",
+            SynthSet::NoiseOutlier20 => "noise_outlier20",
             SynthSet::Partial60 => "partial60",
             SynthSet::Partial30 => "partial30",
             SynthSet::Demo => "demo",
@@ -84,7 +88,20 @@ pub fn synthesize(set: SynthSet, seed: u64, index: u64, surface_points: usize) -
     if surface_points < 10 {
         return Err(Error::invalid("points", surface_points, "need at least 10"));
     }
-    let mut rng = ChaCha8Rng::seed_from_u64(seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) ^ index.wrapping_add(set as u64 * 1_000_003));
+    // Each recipe draws from its own stream, keyed by a fixed number so that adding a recipe never
+    // changes the clouds of the others.
+    let stream = match set {
+        SynthSet::Clean => 0,
+        SynthSet::Noise => 1,
+        SynthSet::Noise5 => 2,
+        SynthSet::Outlier20 => 3,
+        SynthSet::Outlier50 => 4,
+        SynthSet::Partial60 => 5,
+        SynthSet::Partial30 => 6,
+        SynthSet::Demo => 7,
+        SynthSet::NoiseOutlier20 => 8,
+    };
+    let mut rng = ChaCha8Rng::seed_from_u64(seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) ^ index.wrapping_add(stream * 1_000_003));
     let (eps_range, axis_range) = if set == SynthSet::Demo { ((0.004, 2.0), (0.5, 2.5)) } else { ((0.1, 1.9), (0.5, 3.0)) };
     let eps = [rng.random_range(eps_range.0..eps_range.1), rng.random_range(eps_range.0..eps_range.1)];
     let scale = [0; 3].map(|_| rng.random_range(axis_range.0..axis_range.1));
@@ -107,8 +124,8 @@ pub fn synthesize(set: SynthSet, seed: u64, index: u64, surface_points: usize) -
         surface.truncate(surface_points);
     }
     match set {
-        SynthSet::Noise | SynthSet::Noise5 => {
-            let sigma = if set == SynthSet::Noise { 0.02 } else { 0.05 } * mean_axis;
+        SynthSet::Noise | SynthSet::Noise5 | SynthSet::NoiseOutlier20 => {
+            let sigma = if set == SynthSet::Noise5 { 0.05 } else { 0.02 } * mean_axis;
             let normal = Normal::new(0.0, sigma).expect("σ > 0");
             for p in &mut surface {
                 *p += Vector3::from_fn(|_, _| normal.sample(&mut rng));
@@ -124,8 +141,8 @@ pub fn synthesize(set: SynthSet, seed: u64, index: u64, surface_points: usize) -
     }
     let mut outliers = Vec::new();
     match set {
-        SynthSet::Outlier20 | SynthSet::Outlier50 => {
-            let share = if set == SynthSet::Outlier20 { 0.2 } else { 0.5 };
+        SynthSet::Outlier20 | SynthSet::Outlier50 | SynthSet::NoiseOutlier20 => {
+            let share = if set == SynthSet::Outlier50 { 0.5 } else { 0.2 };
             let count = (surface.len() as f64 * share / (1.0 - share)).round() as usize;
             let (lo, hi) = surface.iter().fold((surface[0], surface[0]), |(lo, hi), p| (lo.inf(p), hi.sup(p)));
             let (centre, half) = (nalgebra::center(&lo, &hi), (hi - lo) * 0.75);
