@@ -174,6 +174,7 @@ pub fn run(out: &Path, resolution: usize, json: bool) -> Result<()> {
         recovery["recipe"].as_str().unwrap_or("")
     );
     println!("  {:<14} {:>34} {:>34}", "", "ground truth", "fit");
+    println!("  (a fit may name the axes in another order, with the rotation to match: the same solid; the IoU compares solids)");
     for key in ["eps1", "eps2", "scale", "translation", "euler_zyx_deg"] {
         println!("  {:<14} {:>34} {:>34}", key, compact(&recovery["truth"][key]), compact(&recovery["fit"][key]));
     }

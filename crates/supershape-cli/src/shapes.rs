@@ -175,10 +175,10 @@ impl SuperformulaArgs {
 
 #[derive(Args, Clone, Debug)]
 pub struct SuperellipsoidArgs {
-    /// North–south exponent ε1.
+    /// North–south exponent ε1 (of a supertoroid: the tube's cross-section).
     #[arg(long, default_value_t = 1.0)]
     pub eps1: f64,
-    /// East–west exponent ε2.
+    /// East–west exponent ε2 (of a supertoroid: the ring).
     #[arg(long, default_value_t = 1.0)]
     pub eps2: f64,
     /// Semi-axes a1,a2,a3.
@@ -190,20 +190,11 @@ pub struct SuperellipsoidArgs {
 
 #[derive(Args, Clone, Debug)]
 pub struct SupertoroidArgs {
-    /// Tube exponent ε1.
-    #[arg(long, default_value_t = 1.0)]
-    pub eps1: f64,
-    /// Ring exponent ε2.
-    #[arg(long, default_value_t = 1.0)]
-    pub eps2: f64,
-    /// Semi-axes a1,a2,a3.
-    #[arg(long, value_name = "A1,A2,A3", default_value = "1,1,1")]
-    pub scale: Numbers,
+    #[command(flatten)]
+    pub base: SuperellipsoidArgs,
     /// Ring offset a4 (> 1).
     #[arg(long, default_value_t = 2.0)]
     pub a4: f64,
-    #[command(flatten)]
-    pub pose: PoseArgs,
 }
 
 #[derive(Args, Clone, Debug)]
@@ -268,9 +259,9 @@ impl SolidArgs {
             SolidArgs::Superellipsoid(a) => {
                 Solid::Superellipsoid(Superellipsoid::new(a.eps1, a.eps2, a.scale.exactly::<3>("--scale")?)?.with_pose(a.pose.pose()?)?)
             }
-            SolidArgs::Supertoroid(a) => {
-                Solid::Supertoroid(Supertoroid::new(a.eps1, a.eps2, a.scale.exactly::<3>("--scale")?, a.a4)?.with_pose(a.pose.pose()?)?)
-            }
+            SolidArgs::Supertoroid(a) => Solid::Supertoroid(
+                Supertoroid::new(a.base.eps1, a.base.eps2, a.base.scale.exactly::<3>("--scale")?, a.a4)?.with_pose(a.base.pose.pose()?)?,
+            ),
             SolidArgs::Supershape3d(a) => {
                 let r1 = Superformula::new(a.r1.0).context("--r1")?;
                 let r2 = Superformula::new(a.r2.0).context("--r2")?;
