@@ -87,15 +87,26 @@ impl Superellipse {
     /// Polar radius r(φ): the distance from the centre to the curve in direction φ.
     ///
     /// Closed form `(|cos φ/a|^n + |sin φ/b|^n)^(−1/n)` for equal exponents; with separate
-    /// exponents, the root of |r cos φ/a|^nx + |r sin φ/b|^ny = 1 (Brent, full precision).
+    /// exponents, the root of |r cos φ/a|^nx + |r sin φ/b|^ny = 1 (bisection, full precision).
     pub fn radius(&self, phi: f64) -> f64 {
         let (s, c) = phi.sin_cos();
         if self.nx == self.ny {
             return ((c / self.a).abs().powf(self.nx) + (s / self.b).abs().powf(self.ny)).powf(-1.0 / self.nx);
         }
-        let g = |r: f64| (r * c / self.a).abs().powf(self.nx) + (r * s / self.b).abs().powf(self.ny) - 1.0;
-        let hi = self.a.max(self.b) * 2f64.powf(1.0 / self.nx.min(self.ny)) * 1.01;
-        brent_root(g, 0.0, hi, 1e-15 * hi).unwrap_or(f64::NAN)
+        // g is increasing in r, negative at 0 and positive at 1.01·√(a² + b²), which lies outside
+        // the box [−a, a] × [−b, b] holding the curve; bisection to the last bit cannot fail (the
+        // sum is capped so a huge exponent cannot overflow it).
+        let g = |r: f64| ((r * c / self.a).abs().powf(self.nx) + (r * s / self.b).abs().powf(self.ny)).min(2.0) - 1.0;
+        let (mut lo, mut hi) = (0.0, 1.01 * self.a.hypot(self.b));
+        for _ in 0..64 {
+            let mid = 0.5 * (lo + hi);
+            if g(mid) < 0.0 {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        0.5 * (lo + hi)
     }
 
     /// Barr's parametric point (a·C^(2/nx), b·S^(2/ny)) with C, S the signed powers of cos t,
@@ -225,12 +236,14 @@ mod tests {
 
     #[test]
     fn radius_agrees_with_implicit() {
-        let e = Superellipse::with_exponents(2.0, 1.0, 3.0, 1.5).unwrap();
-        for i in 0..50 {
-            let phi = i as f64 * 0.13;
-            let r = e.radius(phi);
-            let p = Point2::new(r * phi.cos(), r * phi.sin());
-            assert!((e.inside_outside(p) - 1.0).abs() < 1e-12);
+        // includes a thin, large-exponent case whose polar root needs the full box bracket
+        for e in [Superellipse::with_exponents(2.0, 1.0, 3.0, 1.5).unwrap(), Superellipse::with_exponents(1.0, 50.0, 40.0, 3.0).unwrap()] {
+            for i in 0..50 {
+                let phi = i as f64 * 0.13;
+                let r = e.radius(phi);
+                let p = Point2::new(r * phi.cos(), r * phi.sin());
+                assert!((e.inside_outside(p) - 1.0).abs() < 1e-12);
+            }
         }
         let c = Superellipse::new(2.0, 1.0, 2.5).unwrap();
         let p = c.parametric_point(0.7);

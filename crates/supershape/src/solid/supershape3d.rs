@@ -148,7 +148,7 @@ impl Supershape3d {
     }
 }
 
-/// (min, max) of the radius over one turn, sampled at 4096 angles and at the lobe ends.
+/// (min, max) of the radius over one turn, sampled at 4096 angles (NaN if any sample is).
 pub(crate) fn extent(r: &Superformula) -> (f64, f64) {
     let n = 4096;
     (0..n).map(|i| r.polar(TAU * i as f64 / n as f64).r).fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
