@@ -5,8 +5,6 @@
 
 use crate::IoError;
 use nalgebra::Point3;
-use ply_rs_bw::parser::Parser;
-use ply_rs_bw::ply::DefaultElement;
 use std::io::{BufRead, Cursor};
 use std::path::Path;
 use supershape::mesh::TriMesh;
@@ -75,24 +73,12 @@ fn sample(mesh: &TriMesh, count: usize, seed: u64) -> Result<Vec<Point3<f64>>, I
 
 /// PLY vertices (x, y, z of any numeric type) and, if the file has faces, the mesh.
 fn read_ply_cloud(bytes: &[u8]) -> Result<(Vec<Point3<f64>>, Option<TriMesh>), IoError> {
-    let ply = Parser::<DefaultElement>::new().read_ply(&mut Cursor::new(bytes)).map_err(|e| IoError::malformed("PLY", e.to_string()))?;
-    let has_faces = ply.payload.get("face").is_some_and(|f| !f.is_empty());
-    if has_faces {
-        let mesh = crate::read_mesh(&mut Cursor::new(bytes.to_vec()), crate::MeshFormat::PlyBinary)?;
-        return Ok((mesh.positions.clone(), Some(mesh)));
+    let mesh = crate::ply::read(&mut Cursor::new(bytes))?;
+    if mesh.triangles.is_empty() {
+        Ok((mesh.positions, None))
+    } else {
+        Ok((mesh.positions.clone(), Some(mesh)))
     }
-    let vertices = ply.payload.get("vertex").ok_or_else(|| IoError::malformed("PLY", "no vertex element"))?;
-    let points = vertices
-        .iter()
-        .map(|v| {
-            let get = |name: &str| v.get(name).and_then(crate::ply::scalar);
-            match (get("x"), get("y"), get("z")) {
-                (Some(x), Some(y), Some(z)) => Ok(Point3::new(x, y, z)),
-                _ => Err(IoError::malformed("PLY", "vertex without numeric x, y, z")),
-            }
-        })
-        .collect::<Result<_, _>>()?;
-    Ok((points, None))
 }
 
 /// Whitespace- or comma-separated text, x y z in the first three columns; leading lines that do

@@ -52,7 +52,7 @@ pub(crate) fn write<W: Write>(out: &mut W, mesh: &TriMesh, binary: bool) -> Resu
     Ok(())
 }
 
-pub(crate) fn scalar(p: &Property) -> Option<f64> {
+fn scalar(p: &Property) -> Option<f64> {
     Some(match *p {
         Property::Char(v) => v.into(),
         Property::UChar(v) => v.into(),

@@ -259,8 +259,5 @@ pub(crate) fn ems(cloud: &[Point3<f64>], starts: &[Model], outlier_ratio: Option
     }
     let mut z = Vec::new();
     fine.e_step(&best, &mut z);
-    if std::env::var("EMS_DEBUG").is_ok() {
-        eprintln!("screen {} coarse {} fine {}", screen.evaluations, coarse.evaluations, fine.evaluations);
-    }
     (best.model, z, screen.evaluations + coarse.evaluations + fine.evaluations)
 }
