@@ -36,17 +36,7 @@ pub struct FormulaSpec(pub SuperformulaParams);
 impl FromStr for FormulaSpec {
     type Err = String;
     fn from_str(s: &str) -> Result<Self, String> {
-        let parts: Vec<&str> = s.split(',').map(str::trim).collect();
-        if !(parts.len() == 4 || parts.len() == 6) {
-            return Err(format!("expected m,n1,n2,n3[,a,b], got {s:?}"));
-        }
-        let m = Symmetry::parse(parts[0]).map_err(|e| e.to_string())?;
-        let num = |t: &str| t.parse::<f64>().map_err(|_| format!("{t:?} is not a number"));
-        let mut p = SuperformulaParams::new(m, num(parts[1])?, num(parts[2])?, num(parts[3])?);
-        if parts.len() == 6 {
-            p.a = num(parts[4])?;
-            p.b = num(parts[5])?;
-        }
+        let p = SuperformulaParams::parse_list(s).map_err(|e| e.to_string())?;
         Ok(FormulaSpec(p))
     }
 }

@@ -27,15 +27,19 @@
 //! # Ok::<(), supershape::Error>(())
 //! ```
 
+pub mod code;
 pub mod curve;
 pub mod fit;
+pub mod implicit;
 pub mod math;
 pub mod measure;
 pub mod mesh;
 pub mod sample;
+mod shape;
 pub mod solid;
 
 pub use curve::{Curve2, Modulation, Superellipse, Superformula, SuperformulaParams, Symmetry};
+pub use shape::Shape;
 pub use solid::{Pose, Superellipsoid, Supershape3d, Supertoroid, Sweep, SweepPath};
 
 /// Every error the library returns.
@@ -60,6 +64,9 @@ pub enum Error {
     /// Input data (a point cloud) that cannot be used.
     #[error("invalid input: {0}")]
     InvalidInput(String),
+    /// A shape code that cannot be read.
+    #[error("invalid shape code: {0}")]
+    Code(String),
     /// A mesh could not be built as asked.
     #[error("meshing failed: {0}")]
     Mesh(String),

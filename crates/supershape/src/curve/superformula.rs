@@ -203,6 +203,31 @@ impl SuperformulaParams {
     pub fn new(m: Symmetry, n1: f64, n2: f64, n3: f64) -> Self {
         SuperformulaParams { m1: m, m2: m, n1, n2, n3, a: 1.0, b: 1.0, alpha: 0.0, beta: 0.0, modulation: Modulation::None, turns: None }
     }
+
+    /// Parses the DESIGN §2 list form `m,n1,n2,n3[,a,b]` (m may be `p/q`), as in `--r1 6,1,7,8`.
+    pub fn parse_list(text: &str) -> Result<Self, Error> {
+        let parts: Vec<&str> = text.split(',').map(str::trim).collect();
+        if !(parts.len() == 4 || parts.len() == 6) {
+            return Err(Error::invalid("superformula", text, "expected m,n1,n2,n3[,a,b]"));
+        }
+        let m = Symmetry::parse(parts[0])?;
+        let num = |t: &str| t.parse::<f64>().map_err(|_| Error::invalid("superformula", t, "is not a number"));
+        let mut p = SuperformulaParams::new(m, num(parts[1])?, num(parts[2])?, num(parts[3])?);
+        if parts.len() == 6 {
+            p.a = num(parts[4])?;
+            p.b = num(parts[5])?;
+        }
+        Ok(p)
+    }
+
+    /// The list form read by [`SuperformulaParams::parse_list`] (m1 only; a, b when not 1).
+    pub fn to_list(&self) -> String {
+        let mut s = format!("{},{},{},{}", self.m1, self.n1, self.n2, self.n3);
+        if self.a != 1.0 || self.b != 1.0 {
+            s += &format!(",{},{}", self.a, self.b);
+        }
+        s
+    }
 }
 
 /// A validated superformula curve ρ(φ) = f(φ)·r(φ), φ ∈ [0, 2π·turns].

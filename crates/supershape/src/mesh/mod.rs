@@ -1,6 +1,7 @@
 //! Triangle meshes: the mesh type, its mass properties and topology checks, and parametric
 //! meshing of every solid (watertight and manifold by construction).
 
+pub mod isosurface;
 mod parametric;
 mod rings;
 
@@ -201,6 +202,33 @@ impl TriMesh {
             *n = pose.rotation * *n;
         }
     }
+}
+
+/// Unit normals: the analytic ones where given and finite, elsewhere the area-weighted mean of
+/// the adjacent face normals.
+pub(crate) fn fill_normals(mesh: &TriMesh, analytic: Vec<Option<Vector3<f64>>>) -> Vec<Vector3<f64>> {
+    let mut normals: Vec<Vector3<f64>> = analytic
+        .iter()
+        .map(|n| n.filter(|v| v.iter().all(|c| c.is_finite()) && v.norm() > 0.0).map_or(Vector3::zeros(), |v| v.normalize()))
+        .collect();
+    let missing: Vec<bool> = normals.iter().map(|n| *n == Vector3::zeros()).collect();
+    if missing.iter().any(|&m| m) {
+        for t in &mesh.triangles {
+            let [a, b, c] = t.map(|i| mesh.positions[i as usize]);
+            let face = (b - a).cross(&(c - a));
+            for &i in t {
+                if missing[i as usize] {
+                    normals[i as usize] += face;
+                }
+            }
+        }
+        for (n, &m) in normals.iter_mut().zip(&missing) {
+            if m {
+                *n = n.try_normalize(0.0).unwrap_or(Vector3::z());
+            }
+        }
+    }
+    normals
 }
 
 #[cfg(test)]

@@ -8,7 +8,7 @@
 //! ring takes every s-th of the `n_master` positions, s a power of two — so triangles near a
 //! pole are not needles.
 
-use super::TriMesh;
+use super::{fill_normals, TriMesh};
 use nalgebra::{Point3, Vector3};
 
 /// A vertex with its normal, if the shape knows it analytically there.
@@ -160,33 +160,6 @@ fn zip(triangles: &mut Vec<[u32; 3]>, positions: &[Point3<f64>], a: (u32, usize,
             ib += 1;
         }
     }
-}
-
-/// Unit normals: the analytic ones where given and finite, elsewhere the area-weighted mean of
-/// the adjacent face normals.
-fn fill_normals(mesh: &TriMesh, analytic: Vec<Option<Vector3<f64>>>) -> Vec<Vector3<f64>> {
-    let mut normals: Vec<Vector3<f64>> = analytic
-        .iter()
-        .map(|n| n.filter(|v| v.iter().all(|c| c.is_finite()) && v.norm() > 0.0).map_or(Vector3::zeros(), |v| v.normalize()))
-        .collect();
-    let missing: Vec<bool> = normals.iter().map(|n| *n == Vector3::zeros()).collect();
-    if missing.iter().any(|&m| m) {
-        for t in &mesh.triangles {
-            let [a, b, c] = t.map(|i| mesh.positions[i as usize]);
-            let face = (b - a).cross(&(c - a));
-            for &i in t {
-                if missing[i as usize] {
-                    normals[i as usize] += face;
-                }
-            }
-        }
-        for (n, &m) in normals.iter_mut().zip(&missing) {
-            if m {
-                *n = n.try_normalize(0.0).unwrap_or(Vector3::z());
-            }
-        }
-    }
-    normals
 }
 
 #[cfg(test)]

@@ -1,0 +1,169 @@
+//! Shape codes: exact round trips, sizes, and clear errors for every kind of damage.
+
+use proptest::prelude::*;
+use supershape::code::{self, Decoded, Precision};
+use supershape::implicit::{Scene, SceneNode};
+use supershape::solid::Supershape3d;
+use supershape::{Pose, Shape, Superellipse, Superellipsoid, Superformula, SuperformulaParams, Supertoroid, Symmetry};
+
+fn placed(t: [f64; 3], zyx_deg: [f64; 3]) -> Pose {
+    supershape::implicit::Placement { translation: Some(t), euler_zyx_deg: Some(zyx_deg), rotation: None }.pose().unwrap()
+}
+
+fn samples() -> Vec<Shape> {
+    let sf = |m: &str, n: [f64; 3]| Superformula::new(SuperformulaParams::new(Symmetry::parse(m).unwrap(), n[0], n[1], n[2])).unwrap();
+    let mut lopsided = SuperformulaParams::new(Symmetry::parse("7/6").unwrap(), 0.3, 0.3, 0.3);
+    (lopsided.a, lopsided.b, lopsided.alpha) = (1.5, 0.75, 0.25);
+    vec![
+        Shape::Superellipse(Superellipse::new(2.0, 1.0, 4.394).unwrap()),
+        Shape::Superformula(sf("6", [1.0, 7.0, 8.0])),
+        Shape::Superformula(Superformula::new(lopsided).unwrap()),
+        Shape::Superellipsoid(
+            Superellipsoid::new(0.1, 1.5, [1.0, 2.0, 0.25]).unwrap().with_pose(placed([0.5, -1.25, 3.0], [90.0, 0.0, 45.0])).unwrap(),
+        ),
+        Shape::Supertoroid(
+            Supertoroid::new(0.5, 1.0, [1.0, 1.0, 0.5], 3.0).unwrap().with_pose(placed([0.0, 0.0, 1.5], [0.0, 30.0, 0.0])).unwrap(),
+        ),
+        Shape::Supershape3d(Supershape3d::spherical(sf("6", [1.0, 7.0, 8.0]), sf("4", [12.0, 15.0, 15.0])).unwrap()),
+        Shape::Supershape3d(
+            Supershape3d::toroidal(sf("4", [2.0, 2.0, 2.0]), sf("4", [10.0, 10.0, 10.0]), 3.0)
+                .unwrap()
+                .with_twist(0.25)
+                .unwrap()
+                .with_pose(placed([1.0, 2.0, 3.0], [10.0, 20.0, 30.0]))
+                .unwrap(),
+        ),
+    ]
+}
+
+#[test]
+fn typed_values_round_trip_exactly_in_compact_codes() {
+    for shape in samples() {
+        let bytes = code::encode(&shape, Precision::Auto).unwrap();
+        assert_eq!(bytes[0] & 1, 0, "{} should be compact", shape.kind());
+        let limit = if matches!(shape, Shape::Superellipse(_) | Shape::Superformula(_)) { 20 } else { 40 };
+        assert!(bytes.len() <= limit, "{}: {} bytes", shape.kind(), bytes.len());
+        let text = code::to_text(&bytes).unwrap();
+        assert!(text.chars().all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_'), "{text}");
+        let Decoded::Shape(back) = code::decode_text(&text).unwrap() else { panic!("not a shape") };
+        match (&shape, &back) {
+            // rotations are rebuilt from their angles: equal to rounding
+            (Shape::Superellipsoid(a), Shape::Superellipsoid(b)) => {
+                assert_eq!((a.eps1(), a.eps2(), a.scale()), (b.eps1(), b.eps2(), b.scale()));
+                assert!(a.pose().rotation.angle_to(&b.pose().rotation) < 1e-12);
+                assert_eq!(a.pose().translation, b.pose().translation);
+            }
+            (Shape::Supertoroid(_), _) | (Shape::Supershape3d(_), _) => assert_eq!(shape.kind(), back.kind()),
+            _ => assert_eq!(shape, back),
+        }
+        // a decoded code re-encodes to the same bytes
+        assert_eq!(code::encode(&back, Precision::Auto).unwrap(), bytes, "{}", shape.kind());
+    }
+}
+
+#[test]
+fn untypable_values_fall_back_to_f32() {
+    let s = Shape::Superellipsoid(Superellipsoid::new(0.123456789, 1.0, [std::f64::consts::PI, 1.0, 1.0]).unwrap());
+    let bytes = code::encode(&s, Precision::Auto).unwrap();
+    assert_eq!(bytes[0] & 1, 1);
+    let Decoded::Shape(Shape::Superellipsoid(back)) = code::decode(&bytes).unwrap() else { panic!() };
+    assert_eq!(back.eps1(), 0.123456789f32 as f64);
+    assert_eq!(back.scale()[0], std::f64::consts::PI as f32 as f64);
+    // forced compact rounds to 3–4 digits
+    let compact = code::encode(&s, Precision::Compact).unwrap();
+    let Decoded::Shape(Shape::Superellipsoid(c)) = code::decode(&compact).unwrap() else { panic!() };
+    assert_eq!(c.eps1(), 0.123);
+    assert_eq!(c.scale()[0], 3.142);
+}
+
+#[test]
+fn damaged_codes_are_errors() {
+    let bytes = code::encode(&samples()[3], Precision::Auto).unwrap();
+    // every single-byte corruption is caught by the CRC
+    for i in 0..bytes.len() {
+        for flip in [1u8, 0x10, 0x80, 0xFF] {
+            let mut b = bytes.clone();
+            b[i] ^= flip;
+            assert!(code::decode(&b).is_err(), "byte {i} ^ {flip:#x} accepted");
+        }
+    }
+    for n in 0..bytes.len() {
+        assert!(code::decode(&bytes[..n]).is_err(), "truncated to {n} accepted");
+    }
+    let text = code::to_text(&bytes).unwrap();
+    for bad in ["", "sq", "sq-", "xx-AAAA", "st-", "sq-!!!!", &format!("{text}A"), &format!("sf{}", &text[2..]), &text[..text.len() - 2]] {
+        let err = code::decode_text(bad).unwrap_err();
+        assert!(err.to_string().starts_with("invalid shape code"), "{bad:?}: {err}");
+    }
+    // a newer version is refused by name
+    let mut newer = bytes[..bytes.len() - 1].to_vec();
+    newer[0] |= 1 << 5;
+    newer.push(crc8(&newer));
+    assert!(code::decode(&newer).unwrap_err().to_string().contains("version"));
+    // over-long: extra bytes before a valid check byte
+    let mut long = bytes[..bytes.len() - 1].to_vec();
+    long.extend_from_slice(&[0, 0]);
+    long.push(crc8(&long));
+    assert!(code::decode(&long).unwrap_err().to_string().contains("unexpected bytes"));
+    // a valid frame with out-of-range parameters is a typed parameter error, not a panic
+    let mut zero_scale = bytes[..bytes.len() - 1].to_vec();
+    zero_scale[6] = 0;
+    zero_scale[7] = 0;
+    zero_scale.push(crc8(&zero_scale));
+    assert!(matches!(code::decode(&zero_scale), Err(supershape::Error::InvalidParameter { .. })));
+}
+
+fn crc8(bytes: &[u8]) -> u8 {
+    // CRC-8/SMBUS, polynomial 0x07, written out independently of the codec
+    bytes.iter().fold(0u8, |mut c, &b| {
+        c ^= b;
+        for _ in 0..8 {
+            c = if c & 0x80 != 0 { (c << 1) ^ 0x07 } else { c << 1 };
+        }
+        c
+    })
+}
+
+#[test]
+fn scenes_encode_sixteen_shapes_in_under_500_bytes() {
+    let mut children = Vec::new();
+    for i in 0..16 {
+        let x = i as f64 * 0.75;
+        children.push(format!(
+            r#"{{"op":"shape","kind":"superellipsoid","eps1":{},"eps2":{},"scale":[0.5,0.4,{}],"translation":[{x},0,0],"euler_zyx_deg":[{},0,0]}}"#,
+            (i + 1) as f64 / 10.0,
+            1.5,
+            (30 + 5 * i) as f64 / 100.0,
+            15 * i
+        ));
+    }
+    let json = format!(r#"{{"root":{{"op":"union","blend":{{"type":"smooth","radius":0.1}},"children":[{}]}}}}"#, children.join(","));
+    let scene: Scene = serde_json::from_str(&json).unwrap();
+    let bytes = code::encode_scene(&scene.root, Precision::Auto).unwrap();
+    assert!(bytes.len() < 500, "{} bytes", bytes.len());
+    let Decoded::Scene(back) = code::decode_text(&code::to_text(&bytes).unwrap()).unwrap() else { panic!() };
+    assert_eq!(back.leaf_count(), 16);
+    assert_eq!(code::encode_scene(&back, Precision::Auto).unwrap(), bytes);
+    let SceneNode::Union(op) = &back else { panic!() };
+    let SceneNode::Shape(leaf) = &op.children[5] else { panic!() };
+    assert_eq!(leaf.eps1, Some(0.6));
+    assert_eq!(leaf.placement.translation, Some([3.75, 0.0, 0.0]));
+}
+
+proptest! {
+    #[test]
+    fn random_bytes_never_panic(bytes in proptest::collection::vec(any::<u8>(), 0..64)) {
+        let _ = code::decode(&bytes);
+    }
+
+    #[test]
+    fn precise_codes_hold_f32(e1 in 0.01f64..4.0, e2 in 0.01f64..4.0, a in 0.01f64..100.0, z in -50.0f64..50.0) {
+        let s = Shape::Superellipsoid(Superellipsoid::new(e1, e2, [a, 1.0, 2.0]).unwrap().with_pose(Pose::translation(0.0, 0.0, z)).unwrap());
+        let bytes = code::encode(&s, Precision::Precise).unwrap();
+        let Decoded::Shape(Shape::Superellipsoid(b)) = code::decode(&bytes).unwrap() else { panic!() };
+        prop_assert_eq!(b.eps1(), e1 as f32 as f64);
+        prop_assert_eq!(b.scale()[0], a as f32 as f64);
+        prop_assert_eq!(b.pose().translation.z, z as f32 as f64);
+        prop_assert_eq!(code::encode(&Shape::Superellipsoid(b), Precision::Precise).unwrap(), bytes);
+    }
+}
