@@ -133,11 +133,12 @@ pub fn run(out: &Path, resolution: usize, json: bool) -> Result<()> {
         "ellipse_2x1_perimeter": ellipse.perimeter(1e-12)?,
     });
     let recovery = recovery(out)?;
+    let modeling = modeling(out)?;
     if json {
         println!(
             "{}",
             serde_json::to_string_pretty(
-                &json!({"output": out, "solids": rows, "curves": curve_rows, "constants": constants, "recovery": recovery})
+                &json!({"output": out, "solids": rows, "curves": curve_rows, "constants": constants, "recovery": recovery, "modeling": modeling})
             )?
         );
         return Ok(());
@@ -187,7 +188,53 @@ pub fn run(out: &Path, resolution: usize, json: bool) -> Result<()> {
         recovery["milliseconds"].as_f64().unwrap_or(f64::NAN),
         recovery["fitted_mesh"].as_str().unwrap_or("")
     );
+    println!(
+        "\nModeling (R-function CSG): {} — {} primitives: a plate and an upright joined by a smooth blend (r = 0.25) with a rib and a boss, minus four holes",
+        modeling["scene"].as_str().unwrap_or(""),
+        modeling["primitives"]
+    );
+    println!(
+        "  {} triangles, closed manifold: {}, volume {:.5} (Monte Carlo on the field: {:.5} ± {:.5}), meshed in {:.2} s, written to {}",
+        modeling["triangles"],
+        if modeling["closed_manifold"].as_bool() == Some(true) { "yes" } else { "NO" },
+        modeling["mesh_volume"].as_f64().unwrap_or(f64::NAN),
+        modeling["monte_carlo_volume"].as_f64().unwrap_or(f64::NAN),
+        modeling["monte_carlo_sigma"].as_f64().unwrap_or(f64::NAN),
+        modeling["seconds"].as_f64().unwrap_or(f64::NAN),
+        modeling["mesh"].as_str().unwrap_or("")
+    );
+    println!("  the whole model as a {}-byte code: {}", modeling["code_bytes"], modeling["code"].as_str().unwrap_or(""));
     Ok(())
+}
+
+/// The CSG part: the bracket example scene meshed, checked against a Monte-Carlo volume of its
+/// field, exported, and encoded.
+fn modeling(out: &Path) -> Result<serde_json::Value> {
+    use rand::{RngExt, SeedableRng};
+    use supershape::implicit::{Field, Scene};
+    let scene: Scene = serde_json::from_str(include_str!("../../../examples/scenes/bracket.json"))?;
+    let start = std::time::Instant::now();
+    let mesh = crate::model::mesh_scene(&scene, 160, None)?;
+    let seconds = start.elapsed().as_secs_f64();
+    let file = "bracket.glb";
+    supershape_io::save_mesh(&out.join(file), &mesh, false)?;
+    // An estimate of the volume independent of the mesher: the inside test at random points.
+    let csg = scene.to_csg()?;
+    let b = csg.bounds();
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(4);
+    let samples = 200_000;
+    let hits = (0..samples)
+        .filter(|_| csg.contains(&nalgebra::Point3::from(nalgebra::Vector3::from_fn(|i, _| rng.random_range(b.min[i]..b.max[i])))))
+        .count() as f64;
+    let box_volume = (b.max - b.min).product();
+    let fraction = hits / samples as f64;
+    let code = supershape::code::encode_scene(&scene.root, supershape::code::Precision::Auto)?;
+    Ok(json!({
+        "scene": scene.name, "primitives": scene.root.leaf_count(), "mesh": file, "triangles": mesh.triangles.len(),
+        "closed_manifold": mesh.is_closed_manifold(), "mesh_volume": mesh.volume(), "seconds": seconds,
+        "monte_carlo_volume": fraction * box_volume, "monte_carlo_sigma": box_volume * (fraction * (1.0 - fraction) / samples as f64).sqrt(),
+        "code": supershape::code::to_text(&code)?, "code_bytes": code.len(),
+    }))
 }
 
 /// A JSON number or array of numbers, four decimals.

@@ -5,19 +5,20 @@
 
 mod demo;
 mod measure;
+mod model;
 mod recover;
 mod shapes;
 
 use anyhow::{bail, Context, Result};
 use clap::{Parser, Subcommand};
 use serde_json::json;
-use shapes::{CurveArgs, ShapeArgs, SolidArgs};
+use shapes::{CurveArgs, Given, ShapeArgs, SolidArgs};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use supershape::mesh::MeshOptions;
 use supershape::sample::synth::SynthSet;
 use supershape::solid::Solid;
-use supershape::{measure as measures, Curve2};
+use supershape::{measure as measures, Curve2, Shape};
 
 #[derive(Parser)]
 #[command(name = "supershape", version, about = "Superquadrics and Gielis supershapes: shapes, exact measures, watertight meshes.")]
@@ -30,11 +31,14 @@ struct Cli {
 enum Command {
     /// Mesh a 3D shape to OBJ, STL, PLY or GLB (format from the extension).
     #[command(
-        after_help = "Examples:\n  supershape mesh superellipsoid --eps1 0.5 --eps2 1.5 --scale 1,2,3 -o rounded.glb\n  supershape mesh supershape3d --r1 6,1,7,8 --r2 4,12,15,15 --resolution 512 -o flower.stl\n  supershape mesh supertoroid --eps1 0.3 --a4 3 -o ring.ply --ascii\n  supershape mesh sweep --start 5,2,7,7 --helix 1.5,1.5,3 -o spring.obj"
+        after_help = "Examples:\n  supershape mesh superellipsoid --eps1 0.5 --eps2 1.5 --scale 1,2,3 -o rounded.glb\n  supershape mesh supershape3d --r1 6,1,7,8 --r2 4,12,15,15 --resolution 512 -o flower.stl\n  supershape mesh supertoroid --eps1 0.3 --a4 3 -o ring.ply --ascii\n  supershape mesh sweep --start 5,2,7,7 --helix 1.5,1.5,3 -o spring.obj\n  supershape mesh --code sq-SAMgA-gDAAjoAwgHGFs -o from-code.stl"
     )]
     Mesh {
         #[command(subcommand)]
-        shape: SolidArgs,
+        shape: Option<SolidArgs>,
+        /// A shape code (from `supershape code encode`) instead of a kind and parameters.
+        #[arg(long)]
+        code: Option<String>,
         /// Output file: .obj, .stl, .ply or .glb.
         #[arg(short, long, global = true)]
         output: Option<PathBuf>,
@@ -54,7 +58,10 @@ enum Command {
     )]
     Curve {
         #[command(subcommand)]
-        shape: CurveArgs,
+        shape: Option<CurveArgs>,
+        /// A shape code instead of a kind and parameters.
+        #[arg(long)]
+        code: Option<String>,
         /// Output file: .svg or .csv.
         #[arg(short, long, global = true)]
         output: Option<PathBuf>,
@@ -71,7 +78,10 @@ enum Command {
     )]
     Measure {
         #[command(subcommand)]
-        shape: ShapeArgs,
+        shape: Option<ShapeArgs>,
+        /// A shape code instead of a kind and parameters.
+        #[arg(long)]
+        code: Option<String>,
         /// Relative tolerance of the quadratures.
         #[arg(long, global = true, default_value_t = measures::DEFAULT_TOLERANCE)]
         tolerance: f64,
@@ -185,6 +195,39 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Mesh a CSG scene (JSON file or scene code) of supershapes combined by R-functions.
+    #[command(
+        after_help = "Examples:\n  supershape csg examples/scenes/bracket.json -o bracket.glb\n  supershape csg examples/scenes/gear.json --resolution 256 -o gear.stl --json\n  supershape csg --code cs-… -o model.obj"
+    )]
+    Csg {
+        /// A scene file (.json).
+        scene: Option<PathBuf>,
+        /// A scene code instead of a file.
+        #[arg(long, conflicts_with = "scene")]
+        code: Option<String>,
+        /// Output file: .glb, .obj, .stl or .ply.
+        #[arg(short, long)]
+        output: Option<PathBuf>,
+        /// Grid cells along the longest side of the scene's bounds.
+        #[arg(long, default_value_t = 192)]
+        resolution: usize,
+        /// Grid cell size instead of --resolution.
+        #[arg(long)]
+        cell_size: Option<f64>,
+        /// ASCII STL or PLY.
+        #[arg(long)]
+        ascii: bool,
+        #[arg(long)]
+        json: bool,
+    },
+    /// Encode a shape or scene as a compact code, or decode one.
+    #[command(
+        after_help = "Examples:\n  supershape code encode superellipsoid --eps1 0.5 --eps2 1 --scale 1,2,3\n  supershape code encode superformula --m 7/6 --n1 0.3 --n2 0.3 --n3 0.3\n  supershape code encode --scene examples/scenes/bracket.json\n  supershape code decode sq-SAMgA-gDAAjoAwgHGFs --json"
+    )]
+    Code {
+        #[command(subcommand)]
+        action: model::CodeAction,
+    },
     /// Run the main job on built-in examples: a gallery of meshes and curves in ./supershape-demo/
     /// and a table of measures checked against meshes.
     #[command(after_help = "Example:\n  supershape demo --out /tmp/gallery")]
@@ -218,9 +261,9 @@ fn print_json(value: &serde_json::Value) {
 
 fn run(cli: Cli) -> Result<()> {
     match cli.command {
-        Command::Mesh { shape, output, resolution, ascii, json } => {
+        Command::Mesh { shape, code, output, resolution, ascii, json } => {
             let path = required_output(&output)?;
-            let solid = shape.build()?;
+            let solid = Given::resolve(shape.map(ShapeArgs::Solid).as_ref(), code.as_deref())?.into_solid()?;
             let start = std::time::Instant::now();
             let mesh = solid.mesh(&MeshOptions::with_resolution(resolution))?;
             let seconds = start.elapsed().as_secs_f64();
@@ -239,20 +282,18 @@ fn run(cli: Cli) -> Result<()> {
                 );
             }
         }
-        Command::Curve { shape, output, points, json } => {
+        Command::Curve { shape, code, output, points, json } => {
             let path = required_output(&output)?;
             if !(2..=10_000_000).contains(&points) {
                 bail!("--points must be in [2, 10000000]");
             }
-            let (kind, pts, closed) = match &shape {
-                CurveArgs::Superellipse(a) => {
-                    let e = a.build()?;
+            let curve = Given::resolve(shape.map(ShapeArgs::Curve).as_ref(), code.as_deref())?.into_curve()?;
+            let (kind, pts, closed) = match &curve {
+                Shape::Superellipse(e) => {
                     ("superellipse", e.even_parameters(points).into_iter().map(|t| e.point(t)).collect::<Vec<_>>(), true)
                 }
-                CurveArgs::Superformula(a) => {
-                    let s = a.build()?;
-                    ("superformula", s.even_parameters(points).into_iter().map(|t| s.point(t)).collect(), s.closes())
-                }
+                Shape::Superformula(s) => ("superformula", s.even_parameters(points).into_iter().map(|t| s.point(t)).collect(), s.closes()),
+                other => unreachable!("{} is not a curve", other.kind()),
             };
             write_curve(path, &pts, closed)?;
             if json {
@@ -261,11 +302,11 @@ fn run(cli: Cli) -> Result<()> {
                 println!("{kind}: {} points, written to {}", pts.len(), path.display());
             }
         }
-        Command::Measure { shape, tolerance, json } => {
+        Command::Measure { shape, code, tolerance, json } => {
             if !(tolerance > 0.0 && tolerance < 1.0) {
                 bail!("--tolerance must be in (0, 1)");
             }
-            let report = measure::report(&shape, tolerance)?;
+            let report = measure::report(&Given::resolve(shape.as_ref(), code.as_deref())?, tolerance)?;
             if json {
                 print_json(&report.to_json());
             } else {
@@ -296,6 +337,10 @@ fn run(cli: Cli) -> Result<()> {
                 println!("n = {n:.15}  compactness = {c:.15}");
             }
         }
+        Command::Csg { scene, code, output, resolution, cell_size, ascii, json } => {
+            model::run_csg(scene.as_deref(), code.as_deref(), output.as_deref(), resolution, cell_size, ascii, json)?
+        }
+        Command::Code { action } => model::run_code(action)?,
         Command::Demo { out, resolution, json } => demo::run(&out, resolution, json)?,
         Command::Fit { input, method, outlier_ratio, sample, output, json } => {
             recover::run_fit(&input, &recover::options(&method, outlier_ratio)?, sample, output.as_deref(), json)?

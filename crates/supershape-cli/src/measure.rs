@@ -1,12 +1,12 @@
 //! The `measure` reports: a flat list of named values (DESIGN §2 measure JSON keys).
 
-use crate::shapes::{CurveArgs, ShapeArgs};
+use crate::shapes::Given;
 use anyhow::Result;
 use nalgebra::Matrix3;
 use serde_json::{json, Map, Value};
 use supershape::measure;
 use supershape::solid::Solid;
-use supershape::{Superellipse, Superformula};
+use supershape::{Shape, Superellipse, Superformula};
 
 /// Named measures in display order.
 #[derive(Default, Debug)]
@@ -105,10 +105,11 @@ pub fn solid_report(solid: &Solid, tol: f64) -> Result<Report> {
     Ok(r)
 }
 
-pub fn report(shape: &ShapeArgs, tol: f64) -> Result<Report> {
+pub fn report(shape: &Given, tol: f64) -> Result<Report> {
     match shape {
-        ShapeArgs::Curve(CurveArgs::Superellipse(a)) => superellipse_report(&a.build()?, tol),
-        ShapeArgs::Curve(CurveArgs::Superformula(a)) => superformula_report(&a.build()?, tol),
-        ShapeArgs::Solid(s) => solid_report(&s.build()?, tol),
+        Given::Curve(Shape::Superellipse(e)) => superellipse_report(e, tol),
+        Given::Curve(Shape::Superformula(f)) => superformula_report(f, tol),
+        Given::Curve(other) => unreachable!("{} is not a curve", other.kind()),
+        Given::Solid(s) => solid_report(s, tol),
     }
 }

@@ -5,8 +5,9 @@ use anyhow::{bail, Context, Result};
 use clap::{Args, Subcommand};
 use nalgebra::{Rotation3, Translation3, UnitQuaternion};
 use std::str::FromStr;
+use supershape::code::Decoded;
 use supershape::solid::{Solid, Supershape3d, Sweep, SweepPath};
-use supershape::{Modulation, Pose, Superellipse, Superellipsoid, Superformula, SuperformulaParams, Supertoroid, Symmetry};
+use supershape::{Modulation, Pose, Shape, Superellipse, Superellipsoid, Superformula, SuperformulaParams, Supertoroid, Symmetry};
 
 /// A comma-separated list of numbers, e.g. `1,2,3`.
 #[derive(Clone, Debug, PartialEq)]
@@ -301,4 +302,62 @@ pub enum ShapeArgs {
     Curve(CurveArgs),
     #[command(flatten)]
     Solid(SolidArgs),
+}
+
+/// A shape given on the command line, by parameters or by `--code`.
+#[derive(Clone, Debug)]
+pub enum Given {
+    /// A 2D curve (superellipse or superformula).
+    Curve(Shape),
+    /// A 3D solid.
+    Solid(Solid),
+}
+
+impl Given {
+    /// From a shape code's text form.
+    pub fn from_code(code: &str) -> Result<Given> {
+        match supershape::code::decode_text(code)? {
+            Decoded::Shape(shape) => Ok(match shape.solid() {
+                Some(solid) => Given::Solid(solid),
+                None => Given::Curve(shape),
+            }),
+            Decoded::Scene(_) => bail!("{code:.12}… is a scene code: mesh it with `supershape csg --code`"),
+        }
+    }
+
+    /// From parameters or a code (exactly one of them).
+    pub fn resolve(args: Option<&ShapeArgs>, code: Option<&str>) -> Result<Given> {
+        match (args, code) {
+            (Some(_), Some(_)) => bail!("give a shape kind with parameters or --code, not both"),
+            (None, None) => bail!("give a shape kind (e.g. superellipsoid --eps1 0.5) or --code CODE"),
+            (None, Some(code)) => Given::from_code(code),
+            (Some(ShapeArgs::Solid(s)), None) => Ok(Given::Solid(s.build()?)),
+            (Some(ShapeArgs::Curve(CurveArgs::Superellipse(a))), None) => Ok(Given::Curve(Shape::Superellipse(a.build()?))),
+            (Some(ShapeArgs::Curve(CurveArgs::Superformula(a))), None) => Ok(Given::Curve(Shape::Superformula(a.build()?))),
+        }
+    }
+
+    /// The solid, or an error naming the command for curves.
+    pub fn into_solid(self) -> Result<Solid> {
+        match self {
+            Given::Solid(s) => Ok(s),
+            Given::Curve(c) => bail!("a {} is a 2D curve: use `supershape curve`", c.kind()),
+        }
+    }
+
+    /// The curve, or an error naming the command for solids.
+    pub fn into_curve(self) -> Result<Shape> {
+        match self {
+            Given::Curve(c) => Ok(c),
+            Given::Solid(s) => bail!("a {} is a 3D solid: use `supershape mesh`", s.kind()),
+        }
+    }
+
+    /// As a library shape, for codes.
+    pub fn into_shape(self) -> Result<Shape> {
+        match self {
+            Given::Curve(c) => Ok(c),
+            Given::Solid(s) => Ok(Shape::try_from(s)?),
+        }
+    }
 }

@@ -127,7 +127,7 @@ fn bad_input_fails_with_one_readable_line() {
 
 #[test]
 fn every_command_has_help_with_an_example() {
-    for cmd in ["mesh", "curve", "measure", "pi-n", "compactness", "demo", "fit", "sample", "synth", "eval"] {
+    for cmd in ["mesh", "curve", "measure", "pi-n", "compactness", "demo", "fit", "sample", "synth", "eval", "csg", "code"] {
         let o = supershape(&[cmd, "--help"]);
         assert!(o.status.success());
         assert!(stdout(&o).contains("Example"), "{cmd}");
@@ -149,6 +149,98 @@ fn demo_writes_the_gallery() {
         assert!(solids.iter().any(|s| s["kind"] == kind), "{kind}");
     }
     assert!(v["curves"].as_array().unwrap().iter().any(|c| c["file"].as_str().unwrap().contains("rational")));
+    let m = &v["modeling"];
+    assert_eq!(m["closed_manifold"], true);
+    assert!(m["primitives"].as_u64().unwrap() >= 5);
+    // mesher and Monte Carlo on the field agree within 4σ + the meshing error
+    let (mesh, mc, sigma) =
+        (m["mesh_volume"].as_f64().unwrap(), m["monte_carlo_volume"].as_f64().unwrap(), m["monte_carlo_sigma"].as_f64().unwrap());
+    assert!((mesh - mc).abs() < 4.0 * sigma + 0.01 * mesh, "{m}");
+    assert!(dir.join("bracket.glb").exists());
+}
+
+fn scene_path(name: &str) -> String {
+    format!("{}/../../examples/scenes/{name}.json", env!("CARGO_MANIFEST_DIR"))
+}
+
+#[test]
+fn every_example_scene_meshes_to_a_closed_solid() {
+    for name in ["bracket", "gear", "vase", "ten-parts"] {
+        let out = temp(&format!("{name}.glb"));
+        let v = json(&["csg", &scene_path(name), "-o", out.to_str().unwrap(), "--resolution", "96", "--json"]);
+        assert_eq!(v["closed_manifold"], true, "{name}: {v}");
+        assert!(v["volume"].as_f64().unwrap() > 0.0);
+        // the scene's code meshes to the same solid
+        let code = v["code"].as_str().unwrap().to_string();
+        assert!(code.starts_with("cs-"));
+        let again = json(&["csg", "--code", &code, "-o", out.to_str().unwrap(), "--resolution", "96", "--json"]);
+        assert_eq!(again["triangles"], v["triangles"], "{name}");
+        // rotations come back through their Euler angles: equal to rounding
+        assert!((again["volume"].as_f64().unwrap() / v["volume"].as_f64().unwrap() - 1.0).abs() < 1e-12, "{name}");
+    }
+}
+
+#[test]
+fn codes_stand_in_for_parameters() {
+    let code = json(&["code", "encode", "superellipsoid", "--eps1", "0.5", "--eps2", "1.5", "--scale", "1,2,3", "--json"]);
+    assert_eq!(code["precision"], "compact");
+    assert!(code["bytes"].as_u64().unwrap() <= 40);
+    let code = code["code"].as_str().unwrap().to_string();
+    let by_code = json(&["measure", "--code", &code, "--json"]);
+    let by_params = json(&["measure", "superellipsoid", "--eps1", "0.5", "--eps2", "1.5", "--scale", "1,2,3", "--json"]);
+    assert_eq!(by_code["volume"], by_params["volume"]);
+    let decoded = json(&["code", "decode", &code, "--json"]);
+    assert_eq!(decoded["shape"]["eps2"], 1.5);
+    assert_eq!(decoded["shape"]["scale"], serde_json::json!([1.0, 2.0, 3.0]));
+    let out = temp("from-code.stl");
+    assert_eq!(json(&["mesh", "--code", &code, "-o", out.to_str().unwrap(), "--json"])["closed_manifold"], true);
+    let flower = json(&["code", "encode", "superformula", "--m", "7/6", "--n1", "0.3", "--n2", "0.3", "--n3", "0.3", "--json"]);
+    assert!(flower["bytes"].as_u64().unwrap() <= 20);
+    let svg = temp("from-code.svg");
+    assert!(supershape(&["curve", "--code", flower["code"].as_str().unwrap(), "-o", svg.to_str().unwrap()]).status.success());
+    // wrong kind for the command, corrupt codes, both or neither: one line, non-zero
+    let mut corrupt = code.clone();
+    corrupt.replace_range(5..6, if &code[5..6] == "A" { "B" } else { "A" });
+    for args in [
+        vec!["mesh", "--code", flower["code"].as_str().unwrap(), "-o", out.to_str().unwrap()],
+        vec!["mesh", "--code", &corrupt, "-o", out.to_str().unwrap()],
+        vec!["mesh", "--code", "sq-", "-o", out.to_str().unwrap()],
+        vec!["mesh", "-o", out.to_str().unwrap()],
+        vec!["code", "decode", "hello"],
+        vec!["csg", "--code", &code[..code.len() - 3], "-o", out.to_str().unwrap()],
+    ] {
+        let o = supershape(&args);
+        assert!(!o.status.success(), "{args:?}");
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(err.trim().lines().count(), 1, "{args:?}: {err}");
+    }
+}
+
+#[test]
+fn bad_scenes_fail_cleanly() {
+    let out = temp("bad.glb");
+    for (text, expect) in [
+        (r#"{"root": {"op": "unoin", "children": []}}"#, "unknown variant"),
+        (r#"{"root": {"op": "shape", "kind": "superellipsoid", "eps1": 0.5}}"#, "eps2"),
+        (r#"{"root": {"op": "shape", "kind": "superellipsoid", "eps1": 0.5, "eps2": 1, "n1": 3}}"#, "not a parameter"),
+        (r#"{"root": {"op": "shape", "kind": "superformula", "m": 5, "n1": 1, "n2": 1, "n3": 1}}"#, "extrude"),
+        (r#"{"root": {"op": "union", "children": []}}"#, "at least one"),
+        (r#"{"root": {"op": "complement", "children": [{"op": "shape", "kind": "superellipsoid", "eps1": 1, "eps2": 1}]}}"#, "unbounded"),
+        (r#"{"root": {"op": "shape", "kind": "superellipsoid", "eps1": 1, "eps2": 1, "rotation": [[1,0,0],[0,2,0],[0,0,1]]}}"#, "rotation"),
+        (
+            r#"{"root": {"op": "difference", "children": [{"op": "shape", "kind": "superellipsoid", "eps1": 1, "eps2": 1}, {"op": "shape", "kind": "superellipsoid", "eps1": 1, "eps2": 1, "scale": [2, 2, 2]}]}}"#,
+            "empty",
+        ),
+        ("{", "not a valid scene"),
+    ] {
+        let path = temp("bad.json");
+        std::fs::write(&path, text).unwrap();
+        let o = supershape(&["csg", path.to_str().unwrap(), "-o", out.to_str().unwrap()]);
+        assert!(!o.status.success(), "{text}");
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(err.contains(expect), "{text}: {err}");
+        assert_eq!(err.trim().lines().count(), 1, "{err}");
+    }
 }
 
 #[test]

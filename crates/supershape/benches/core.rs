@@ -83,5 +83,22 @@ fn recovery(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, inside_outside, meshing, measures, recovery);
+/// The issue-4 target: a ten-primitive scene with mixed operations on a 256³ grid, both cores.
+fn isosurface(c: &mut Criterion) {
+    use supershape::implicit::{Field, Scene};
+    use supershape::mesh::isosurface::{mesh_field, IsosurfaceOptions};
+    let scene: Scene = serde_json::from_str(include_str!("../../../examples/scenes/ten-parts.json")).unwrap();
+    let csg = scene.to_csg().unwrap();
+    let pts = points(100_000);
+    let mut group = c.benchmark_group("csg");
+    group.throughput(Throughput::Elements(pts.len() as u64));
+    group.bench_function("ten_part_field_100k_points", |b| b.iter(|| pts.iter().map(|p| csg.value(black_box(p))).sum::<f64>()));
+    group.finish();
+    let mut group = c.benchmark_group("isosurface");
+    group.sample_size(10);
+    group.bench_function("ten_part_scene_256_cells", |b| b.iter(|| mesh_field(black_box(&csg), &IsosurfaceOptions::cells(256)).unwrap()));
+    group.finish();
+}
+
+criterion_group!(benches, inside_outside, meshing, measures, recovery, isosurface);
 criterion_main!(benches);

@@ -5,6 +5,9 @@ use crate::solid::{Solid, Superellipsoid, Supershape3d, Supertoroid};
 
 /// One shape of a DESIGN §2 kind: `superellipse`, `superformula`, `superellipsoid`,
 /// `supertoroid` or `supershape3d`.
+// A 3D supershape holds two superformulas; boxing it would cost an allocation per shape to
+// save a few hundred bytes on curves.
+#[allow(clippy::large_enum_variant)]
 #[derive(Clone, Debug, PartialEq)]
 pub enum Shape {
     /// A Lamé curve.

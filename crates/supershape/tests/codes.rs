@@ -63,17 +63,17 @@ fn typed_values_round_trip_exactly_in_compact_codes() {
 
 #[test]
 fn untypable_values_fall_back_to_f32() {
-    let s = Shape::Superellipsoid(Superellipsoid::new(0.123456789, 1.0, [std::f64::consts::PI, 1.0, 1.0]).unwrap());
+    let s = Shape::Superellipsoid(Superellipsoid::new(0.123456789, 1.0, [1.234567, 1.0, 1.0]).unwrap());
     let bytes = code::encode(&s, Precision::Auto).unwrap();
     assert_eq!(bytes[0] & 1, 1);
     let Decoded::Shape(Shape::Superellipsoid(back)) = code::decode(&bytes).unwrap() else { panic!() };
-    assert_eq!(back.eps1(), 0.123456789f32 as f64);
-    assert_eq!(back.scale()[0], std::f64::consts::PI as f32 as f64);
+    assert_eq!(back.eps1(), 0.123456789_f64 as f32 as f64);
+    assert_eq!(back.scale()[0], 1.234567_f64 as f32 as f64);
     // forced compact rounds to 3–4 digits
     let compact = code::encode(&s, Precision::Compact).unwrap();
     let Decoded::Shape(Shape::Superellipsoid(c)) = code::decode(&compact).unwrap() else { panic!() };
     assert_eq!(c.eps1(), 0.123);
-    assert_eq!(c.scale()[0], 3.142);
+    assert_eq!(c.scale()[0], 1.235);
 }
 
 #[test]

@@ -23,7 +23,8 @@ pub enum Blend {
     MinMax,
     /// A rounded union / intersection: the polynomial smooth max/min
     /// max(f1, f2) + h²/(4r), h = max(r − |f1 − f2|, 0), which fills (or rounds) concave
-    /// (convex) creases over about `radius` and is the sharp result where |f1 − f2| ≥ r.
+    /// (convex) creases over about `radius` and is the sharp result where |f1 − f2| ≥ r. With
+    /// more operands it acts on the two largest (smallest) values.
     Smooth {
         /// Blend radius r (> 0, units of length).
         radius: f64,
@@ -39,7 +40,8 @@ impl Blend {
         }
     }
 
-    /// How far the blend can move the zero set from the sharp result, in field units.
+    /// How far the blend can move the zero set from the sharp result, in field units: a smooth
+    /// blend of any number of operands adds at most r/4 (it acts on the two largest only).
     fn reach(self) -> f64 {
         match self {
             Blend::Smooth { radius } => radius / 4.0,
@@ -47,10 +49,10 @@ impl Blend {
         }
     }
 
-    /// The slack children need so that the combination keeps `slack`: two values below −c
-    /// unite to at most −k·c, k = (2 − √(2 − 2α))/(1 + α) ∈ [½, 1] (k = 2 − √2 for R0), and a
-    /// smooth blend adds up to r/4.
-    fn child_slack(self, slack: f64) -> f64 {
+    /// The slack children need so that folding `operands` of them keeps `slack`: two values
+    /// below −c unite to at most −k·c, k = (2 − √(2 − 2α))/(1 + α) ∈ [½, 1] (k = 2 − √2 for
+    /// R0), once per pairwise step, and a smooth blend adds up to r/4 per step.
+    fn child_slack(self, slack: f64, operands: usize) -> f64 {
         if slack <= 0.0 {
             return self.reach();
         }
@@ -59,7 +61,7 @@ impl Blend {
             Blend::Alpha { alpha } => (2.0 - (2.0 - 2.0 * alpha).sqrt()) / (1.0 + alpha),
             Blend::MinMax | Blend::Smooth { .. } => 1.0,
         };
-        slack / k + self.reach()
+        slack / k.powi(operands.saturating_sub(1) as i32) + self.reach()
     }
 
     /// The blended union of two field values.
@@ -122,18 +124,20 @@ impl Csg {
     /// The union of `children` (at least one).
     pub fn union(children: Vec<Csg>, blend: Blend) -> Result<Self, Error> {
         let (mut children, blend) = Csg::operands(children, blend)?;
+        let reach = blend.reach();
         for c in &mut children {
-            c.widen_margins(blend.reach());
+            c.widen_margins(reach);
         }
-        let bounds = children.iter().fold(Aabb::EMPTY, |b, c| b.union(&c.bounds)).expanded(4.0 * blend.reach());
+        let bounds = children.iter().fold(Aabb::EMPTY, |b, c| b.union(&c.bounds)).expanded(4.0 * reach);
         Ok(Csg { node: Node::Union(children, blend), bounds })
     }
 
     /// The intersection of `children` (at least one).
     pub fn intersection(children: Vec<Csg>, blend: Blend) -> Result<Self, Error> {
         let (mut children, blend) = Csg::operands(children, blend)?;
+        let reach = blend.reach();
         for c in &mut children {
-            c.widen_margins(blend.reach());
+            c.widen_margins(reach);
         }
         let bounds = children.iter().fold(Aabb::EVERYWHERE, |b, c| b.intersection(&c.bounds));
         Ok(Csg { node: Node::Intersection(children, blend), bounds })
@@ -200,8 +204,8 @@ impl Field for Csg {
     fn value(&self, p: &Point3<f64>) -> f64 {
         match &self.node {
             Node::Leaf(prim) => prim.value(p),
-            Node::Union(children, blend) => fold(children, p, |a, b| blend.union(a, b)),
-            Node::Intersection(children, blend) => fold(children, p, |a, b| blend.intersection(a, b)),
+            Node::Union(children, blend) => combine(children, p, *blend, 1.0),
+            Node::Intersection(children, blend) => -combine(children, p, *blend, -1.0),
             Node::Complement(child) => -child.value(p),
             Node::Transform { child, pose, scale, min_scale } => {
                 let local = pose.inverse_transform_point(p).coords.component_div(scale);
@@ -218,14 +222,15 @@ impl Field for Csg {
     /// zero set, and a smooth blend moves it by at most r/4, which is added to the children's
     /// slack.
     fn classify(&self, center: &Point3<f64>, radius: f64, slack: f64) -> Region {
-        if self.bounds.is_bounded() && self.bounds.expanded(slack.max(0.0)).distance(center) > radius {
+        // Outside the bounds the value is negative; how negative is not known, so only for slack 0.
+        if slack <= 0.0 && self.bounds.is_bounded() && self.bounds.distance(center) > radius {
             return Region::Outside;
         }
         match &self.node {
             Node::Leaf(prim) => prim.classify(center, radius, slack),
             Node::Union(children, blend) => {
                 // union ≥ max(children); all children < −s' ⇒ union < −slack.
-                let s = blend.child_slack(slack);
+                let s = blend.child_slack(slack, children.len());
                 let mut all_outside = true;
                 for c in children {
                     match c.classify(center, radius, s) {
@@ -241,7 +246,7 @@ impl Field for Csg {
                 }
             }
             Node::Intersection(children, blend) => {
-                let s = blend.child_slack(slack);
+                let s = blend.child_slack(slack, children.len());
                 let mut all_inside = true;
                 for c in children {
                     match c.classify(center, radius, s) {
@@ -265,11 +270,27 @@ impl Field for Csg {
     }
 }
 
+/// The union (`sign` = 1) or, negated, the intersection (`sign` = −1, on negated values) of
+/// the children. R-functions fold pairwise; the smooth blend takes the two largest values, so
+/// that any number of operands moves the surface by at most r/4.
 #[inline]
-fn fold(children: &[Csg], p: &Point3<f64>, op: impl Fn(f64, f64) -> f64) -> f64 {
-    let mut acc = children[0].value(p);
+fn combine(children: &[Csg], p: &Point3<f64>, blend: Blend, sign: f64) -> f64 {
+    let value = |c: &Csg| sign * c.value(p);
+    if let Blend::Smooth { .. } = blend {
+        let (mut first, mut second) = (f64::NEG_INFINITY, f64::NEG_INFINITY);
+        for c in children {
+            let v = value(c);
+            if v > first {
+                (first, second) = (v, first);
+            } else if v > second {
+                second = v;
+            }
+        }
+        return if second == f64::NEG_INFINITY { first } else { blend.union(first, second) };
+    }
+    let mut acc = value(&children[0]);
     for c in &children[1..] {
-        acc = op(acc, c.value(p));
+        acc = blend.union(acc, value(c));
     }
     acc
 }

@@ -160,7 +160,7 @@ pub trait Field: Send + Sync {
     /// answer Inside or Outside wrongly; Boundary is always safe. The default uses the bounds
     /// and [`LIPSCHITZ_BOUND`].
     fn classify(&self, center: &Point3<f64>, radius: f64, slack: f64) -> Region {
-        if self.bounds().expanded(slack.max(0.0)).distance(center) > radius {
+        if slack <= 0.0 && self.bounds().distance(center) > radius {
             return Region::Outside;
         }
         let f = self.value(center);

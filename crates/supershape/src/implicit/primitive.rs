@@ -6,7 +6,7 @@
 //! star-shaped radii, evaluated so that no power can overflow (ε down to 1e-3 gives exponents
 //! of 2000).
 
-use super::{Aabb, Field};
+use super::{Aabb, Field, Region};
 use crate::curve::{Superellipse, Superformula};
 use crate::solid::{Solid, Supershape3dKind};
 use crate::{check_range, Error, Pose};
@@ -32,8 +32,13 @@ pub struct Primitive {
     /// Beyond this distance from the local box the field is replaced by minus that distance:
     /// the sign is kept and no blend reaches that far (the CSG widens it for large blends).
     margin: f64,
+    /// A bound L on |∇G| over all space, if finite: then (1 − G)/L is 1-Lipschitz and a lower
+    /// bound of the distance to the surface, which makes [`Field::classify`] rigorous.
+    gauge_lipschitz: Option<f64>,
 }
 
+// One per leaf, built once: boxing the large variant would only add an indirection per evaluation.
+#[allow(clippy::large_enum_variant)]
 #[derive(Clone, Debug, PartialEq)]
 enum Shape {
     Solid(Solid),
@@ -94,7 +99,23 @@ impl Primitive {
     }
 
     fn build(shape: Shape, pose: Pose, half: Vector3<f64>) -> Self {
-        Primitive { shape, pose, half, margin: 0.25 * half.norm() }
+        let gauge_lipschitz = match &shape {
+            // Nested p-norms with p ≥ 1 (ε ≤ 2): each level's gradient has Euclidean norm ≤ c(p),
+            // so |∇G| ≤ c(2/ε1)·c(2/ε2)/min(a). Pinched shapes (ε > 2) have cusps: no bound.
+            Shape::Solid(Solid::Superellipsoid(s)) => nested_bound(s.eps1(), s.eps2(), s.scale()),
+            Shape::Solid(Solid::Supertoroid(t)) => nested_bound(t.eps1(), t.eps2(), t.scale()),
+            Shape::Solid(Solid::Supershape3d(s)) if s.twist() == 0.0 => {
+                // |∇G|² = H_a²|∇ρ|² + H_b² ≤ |∇H|²·max(|∇ρ|², 1)
+                star_lipschitz(s.r2()).zip(star_lipschitz(s.r1())).map(|(l2, l1)| l2 * l1.max(1.0))
+            }
+            Shape::Solid(_) => None,
+            Shape::Extrusion { profile, .. } | Shape::Revolution { profile } => match profile {
+                Profile::Superellipse(e) if e.nx() == e.ny() && e.nx() >= 1.0 => Some(pnorm_gradient_bound(e.nx()) / e.a().min(e.b())),
+                Profile::Superellipse(_) => None,
+                Profile::Superformula(f) => star_lipschitz(f),
+            },
+        };
+        Primitive { shape, pose, half, margin: 0.05 * half.norm(), gauge_lipschitz }
     }
 
     /// The DESIGN §2 kind of the underlying shape.
@@ -109,62 +130,133 @@ impl Primitive {
     }
 
     pub(crate) fn widen_margin(&mut self, reach: f64) {
-        self.margin = self.margin.max(2.0 * reach);
+        // a blend reaching r/4 acts where operands differ by less than r: stay exact that far
+        self.margin = self.margin.max(4.0 * reach);
     }
 
-    /// The field in the primitive's frame.
+    /// The field in the primitive's frame: the normalised gauge, capped by the distance to
+    /// the box faces inside and by the radial distance outside (both at least the true
+    /// distance, so the caps only remove overshoot far from the surface), and `−distance` to
+    /// the box beyond the margin.
     fn local_value(&self, q: &Point3<f64>) -> f64 {
         let outside = Aabb::centered(self.half).distance(q);
         if outside > self.margin {
             return -outside;
         }
-        let deep = self.half.min();
+        let inner = (self.half - q.coords.abs()).min();
         match &self.shape {
-            Shape::Solid(Solid::Superellipsoid(s)) => {
-                let [a1, a2, a3] = s.scale();
-                let (ring, d_ring) = pnorm2(q.x / a1, q.y / a2, 2.0 / s.eps2());
-                let (g, dg) = pnorm2(ring, q.z / a3, 2.0 / s.eps1());
-                normalised(g, Vector3::new(dg.x * d_ring.x / a1, dg.x * d_ring.y / a2, dg.y / a3), deep)
-            }
-            Shape::Solid(Solid::Supertoroid(t)) => {
-                let [a1, a2, a3] = t.scale();
-                let (ring, d_ring) = pnorm2(q.x / a1, q.y / a2, 2.0 / t.eps2());
-                let (g, dg) = pnorm2(ring - t.a4(), q.z / a3, 2.0 / t.eps1());
-                normalised(g, Vector3::new(dg.x * d_ring.x / a1, dg.x * d_ring.y / a2, dg.y / a3), deep)
-            }
-            Shape::Solid(Solid::Supershape3d(s)) => {
-                // ρ = |(x, y)|/r1(θ) is the distance in the profile plane; r2 is a star gauge there.
-                let (rho, d_rho) = star_gauge(|phi| polar(s.r1(), phi), q.x, q.y);
-                let grad_rho = Vector3::new(d_rho.x, d_rho.y, 0.0);
-                match s.kind() {
-                    Supershape3dKind::Spherical => {
-                        let (g, dg) = star_gauge(|phi| polar(s.r2(), phi), rho, q.z);
-                        normalised(g, grad_rho * dg.x + Vector3::z() * dg.y, deep)
-                    }
-                    Supershape3dKind::Toroidal { radius } => {
-                        // Undo the twist: the profile point was turned by τθ about the tube centre.
-                        let theta = q.y.atan2(q.x);
-                        let (sn, cs) = (s.twist() * theta).sin_cos();
-                        let (u, w) = (rho - radius, q.z);
-                        let (a, b) = (cs * u + sn * w, -sn * u + cs * w);
-                        let (g, dg) = star_gauge(|phi| polar(s.r2(), phi), a, b);
-                        let rr = q.x * q.x + q.y * q.y;
-                        let grad_theta = if rr > 0.0 { Vector3::new(-q.y / rr, q.x / rr, 0.0) } else { Vector3::zeros() };
-                        let tau = s.twist();
-                        let grad_a = grad_rho * cs + Vector3::z() * sn + grad_theta * (tau * b);
-                        let grad_b = -grad_rho * sn + Vector3::z() * cs - grad_theta * (tau * a);
-                        normalised(g, grad_a * dg.x + grad_b * dg.y, deep)
-                    }
-                }
-            }
-            Shape::Solid(Solid::Sweep(_)) => unreachable!("refused by Primitive::solid"),
             Shape::Extrusion { profile, half_height } => {
-                let across = profile_value(profile, q.x, q.y, deep);
-                across.min(half_height - q.z.abs())
+                let (g, grad) = profile_gauge(profile, q.x, q.y);
+                capped(g, grad.norm(), inner, q.xy().coords.norm(), true).min(half_height - q.z.abs())
             }
-            Shape::Revolution { profile } => profile_value(profile, q.x.hypot(q.y), q.z, deep),
+            Shape::Revolution { profile } => {
+                let (g, grad) = profile_gauge(profile, q.x.hypot(q.y), q.z);
+                capped(g, grad.norm(), inner, q.coords.norm(), true)
+            }
+            Shape::Solid(solid) => {
+                let (g, grad) = solid_gauge(solid, q);
+                let star = matches!(solid, Solid::Superellipsoid(_))
+                    || matches!(solid, Solid::Supershape3d(s) if s.kind() == Supershape3dKind::Spherical);
+                capped(g, grad.norm(), inner, q.coords.norm(), star)
+            }
         }
     }
+
+    /// (1 − G)/L in the primitive's frame: a 1-Lipschitz lower bound of the signed distance with
+    /// the sign of the field (|value| ≥ it, since |∇G| ≤ L).
+    fn local_lower_bound(&self, q: &Point3<f64>, lipschitz: f64) -> f64 {
+        match &self.shape {
+            Shape::Extrusion { profile, half_height } => {
+                ((1.0 - profile_gauge(profile, q.x, q.y).0) / lipschitz).min(half_height - q.z.abs())
+            }
+            Shape::Revolution { profile } => (1.0 - profile_gauge(profile, q.x.hypot(q.y), q.z).0) / lipschitz,
+            Shape::Solid(solid) => (1.0 - solid_gauge(solid, q).0) / lipschitz,
+        }
+    }
+}
+
+/// The gauge G (< 1 inside) of a solid and its gradient, in the shape frame.
+fn solid_gauge(solid: &Solid, q: &Point3<f64>) -> (f64, Vector3<f64>) {
+    match solid {
+        Solid::Superellipsoid(s) => {
+            let [a1, a2, a3] = s.scale();
+            let (ring, d_ring) = pnorm2(q.x / a1, q.y / a2, 2.0 / s.eps2());
+            let (g, dg) = pnorm2(ring, q.z / a3, 2.0 / s.eps1());
+            (g, Vector3::new(dg.x * d_ring.x / a1, dg.x * d_ring.y / a2, dg.y / a3))
+        }
+        Solid::Supertoroid(t) => {
+            let [a1, a2, a3] = t.scale();
+            let (ring, d_ring) = pnorm2(q.x / a1, q.y / a2, 2.0 / t.eps2());
+            let (g, dg) = pnorm2(ring - t.a4(), q.z / a3, 2.0 / t.eps1());
+            (g, Vector3::new(dg.x * d_ring.x / a1, dg.x * d_ring.y / a2, dg.y / a3))
+        }
+        Solid::Supershape3d(s) => {
+            // ρ = |(x, y)|/r1(θ) is the distance in the profile plane; r2 is a star gauge there.
+            let (rho, d_rho) = star_gauge(|phi| polar(s.r1(), phi), q.x, q.y);
+            let grad_rho = Vector3::new(d_rho.x, d_rho.y, 0.0);
+            match s.kind() {
+                Supershape3dKind::Spherical => {
+                    let (g, dg) = star_gauge(|phi| polar(s.r2(), phi), rho, q.z);
+                    (g, grad_rho * dg.x + Vector3::z() * dg.y)
+                }
+                Supershape3dKind::Toroidal { radius } => {
+                    // Undo the twist: the profile point was turned by τθ about the tube centre.
+                    let theta = q.y.atan2(q.x);
+                    let tau = s.twist();
+                    let (sn, cs) = (tau * theta).sin_cos();
+                    let (u, w) = (rho - radius, q.z);
+                    let (a, b) = (cs * u + sn * w, -sn * u + cs * w);
+                    let (g, dg) = star_gauge(|phi| polar(s.r2(), phi), a, b);
+                    let rr = q.x * q.x + q.y * q.y;
+                    let grad_theta = if rr > 0.0 { Vector3::new(-q.y / rr, q.x / rr, 0.0) } else { Vector3::zeros() };
+                    let grad_a = grad_rho * cs + Vector3::z() * sn + grad_theta * (tau * b);
+                    let grad_b = -grad_rho * sn + Vector3::z() * cs - grad_theta * (tau * a);
+                    (g, grad_a * dg.x + grad_b * dg.y)
+                }
+            }
+        }
+        Solid::Sweep(_) => unreachable!("refused by Primitive::solid"),
+    }
+}
+
+/// (1 − G)/|∇G|, capped by `inner` (distance to the box faces) inside and, for gauges
+/// homogeneous about the origin, by the radial distance |q|·(1 − 1/G) outside.
+#[inline]
+fn capped(g: f64, grad_norm: f64, inner: f64, radius: f64, star: bool) -> f64 {
+    let taubin = if grad_norm > 0.0 && grad_norm.is_finite() { (1.0 - g) / grad_norm } else { inner.max(0.0) * (1.0 - g) };
+    if g < 1.0 {
+        taubin.min(inner.max(0.0))
+    } else if star && g > 1.0 {
+        taubin.max(-radius * (1.0 - 1.0 / g))
+    } else {
+        taubin
+    }
+}
+
+fn nested_bound(eps1: f64, eps2: f64, scale: [f64; 3]) -> Option<f64> {
+    let min = scale.iter().fold(f64::INFINITY, |m, &a| m.min(a));
+    (eps1 <= 2.0 && eps2 <= 2.0).then(|| pnorm_gradient_bound(2.0 / eps1) * pnorm_gradient_bound(2.0 / eps2) / min)
+}
+
+/// Bound on the Euclidean norm of the gradient of the p-norm, p ≥ 1: the dual q-norm is ≤ 1,
+/// and ‖v‖₂ ≤ 2^(1/2 − 1/q)·‖v‖_q when q > 2.
+fn pnorm_gradient_bound(p: f64) -> f64 {
+    if p >= 2.0 {
+        1.0
+    } else {
+        2f64.powf(1.0 / p - 0.5)
+    }
+}
+
+/// max |∇G| = max √(1/r² + r′²/r⁴) of a star gauge, sampled at 4096 angles with a 10 % margin;
+/// `None` at a cusp (infinite slope).
+fn star_lipschitz(f: &Superformula) -> Option<f64> {
+    let n = 4096;
+    let max = (0..n)
+        .map(|i| f.polar(TAU * (i as f64 + 0.5) / n as f64))
+        .map(|s| (1.0 / (s.r * s.r) + s.dr * s.dr / s.r.powi(4)).sqrt())
+        .fold(0.0, f64::max);
+    (max.is_finite() && max > 0.0).then_some(1.1 * max)
 }
 
 impl Field for Primitive {
@@ -174,6 +266,36 @@ impl Field for Primitive {
 
     fn bounds(&self) -> Aabb {
         Aabb::centered(self.half).transformed(&self.pose, &Vector3::repeat(1.0))
+    }
+
+    /// Uses the 1-Lipschitz lower bound (1 − G)/L where L is known, the box otherwise.
+    fn classify(&self, center: &Point3<f64>, radius: f64, slack: f64) -> Region {
+        let q = self.pose.inverse_transform_point(center);
+        let nearest = Aabb::centered(self.half).distance(&q) - radius;
+        // Wholly beyond the margin the value is −(distance to the box).
+        if nearest > self.margin && nearest > slack {
+            return Region::Outside;
+        }
+        if nearest > 0.0 && slack <= 0.0 {
+            return Region::Outside;
+        }
+        // Part of the ball may be in the culled zone, where the value is only ≤ −margin.
+        if slack > self.margin && nearest + 2.0 * radius > self.margin {
+            return Region::Boundary;
+        }
+        match self.gauge_lipschitz {
+            Some(lipschitz) => {
+                let bound = self.local_lower_bound(&q, lipschitz);
+                if bound - radius > slack {
+                    Region::Inside
+                } else if bound + radius < -slack {
+                    Region::Outside
+                } else {
+                    Region::Boundary
+                }
+            }
+            None => Region::Boundary,
+        }
     }
 }
 
@@ -194,9 +316,9 @@ fn profile_half(profile: &Profile) -> Result<[f64; 2], Error> {
     }
 }
 
-/// The normalised 2D field of a profile at (x, y).
-fn profile_value(profile: &Profile, x: f64, y: f64, deep: f64) -> f64 {
-    let (g, dg) = match profile {
+/// The gauge of a profile at (x, y) and its gradient.
+fn profile_gauge(profile: &Profile, x: f64, y: f64) -> (f64, Vector2<f64>) {
+    match profile {
         Profile::Superellipse(e) if e.nx() == e.ny() => {
             let (g, dg) = pnorm2(x / e.a(), y / e.b(), e.nx());
             (g, Vector2::new(dg.x / e.a(), dg.y / e.b()))
@@ -212,29 +334,12 @@ fn profile_value(profile: &Profile, x: f64, y: f64, deep: f64) -> f64 {
             y,
         ),
         Profile::Superformula(f) => star_gauge(|phi| polar(f, phi), x, y),
-    };
-    let n = dg.norm();
-    if n > 0.0 && n.is_finite() {
-        (1.0 - g) / n
-    } else {
-        deep * (1.0 - g)
     }
 }
 
 fn polar(f: &Superformula, phi: f64) -> (f64, f64) {
     let s = f.polar(phi);
     (s.r, s.dr)
-}
-
-/// (1 − G)/|∇G|, or a depth of `deep` where the gauge has no gradient (its centre).
-#[inline]
-fn normalised(g: f64, grad: Vector3<f64>, deep: f64) -> f64 {
-    let n = grad.norm();
-    if n > 0.0 && n.is_finite() {
-        (1.0 - g) / n
-    } else {
-        deep * (1.0 - g)
-    }
 }
 
 /// The p-norm N = (|u|^p + |v|^p)^(1/p) and its gradient ((|u|/N)^(p−1)·sign u, …), scaled by

@@ -32,6 +32,8 @@ pub struct Scene {
 }
 
 /// A node of a scene tree, tagged by `"op"`.
+// Scene trees are small and built once; boxing leaves would complicate every match for nothing.
+#[allow(clippy::large_enum_variant)]
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "op", rename_all = "snake_case")]
 pub enum SceneNode {

@@ -7,7 +7,7 @@
 //! 2-manifold — watertight, manifold and consistently oriented by construction, with no
 //! ambiguous cases to resolve. The price is about twice the triangles of marching cubes.
 //!
-//! Work is bounded by the field: space is split into blocks of 8³ cells, and an octree over
+//! Work is bounded by the field: space is split into blocks of 4³ cells, and an octree over
 //! the blocks asks [`Field::classify`] whether a block can hold surface; only those blocks are
 //! sampled. Vertices on block faces are shared through a global edge key.
 
@@ -43,7 +43,7 @@ impl IsosurfaceOptions {
     }
 }
 
-const BLOCK: usize = 8;
+const BLOCK: usize = 4;
 
 /// Meshes the zero set of `field` inside its bounds: a closed, consistently oriented
 /// (outward, where f < 0) manifold with vertex normals −∇f/|∇f|. An empty solid gives an
@@ -62,7 +62,7 @@ pub fn mesh_field<F: Field + ?Sized>(field: &F, options: &IsosurfaceOptions) -> 
         Resolution::CellSize(h) if h > 0.0 && h.is_finite() => h,
         r => return Err(Error::Mesh(format!("invalid resolution {r:?}: need at least 2 cells, or a positive cell size"))),
     };
-    if !(h > 0.0) {
+    if h.is_nan() || h <= 0.0 {
         return Err(Error::Mesh("the solid has zero extent".into()));
     }
     // A margin of 1.5 cells keeps the surface off the grid's faces, so the mesh closes.
@@ -85,7 +85,16 @@ pub fn mesh_field<F: Field + ?Sized>(field: &F, options: &IsosurfaceOptions) -> 
     let positions: Vec<Point3<f64>> = vertices.iter().map(|v| v.1).collect();
 
     let mut mesh = TriMesh { positions, normals: Vec::new(), triangles };
-    let gradients: Vec<Option<Vector3<f64>>> = mesh.positions.par_iter().map(|p| Some(-field.gradient(p))).collect();
+    // Forward differences (4 evaluations, error ~1e-6 relative) are plenty for shading normals.
+    let step = 1e-6 * bounds.diagonal();
+    let gradients: Vec<Option<Vector3<f64>>> = mesh
+        .positions
+        .par_iter()
+        .map(|p| {
+            let f = field.value(p);
+            Some(Vector3::from_fn(|i, _| (f - field.value(&(p + Vector3::ith(i, step)))) / step))
+        })
+        .collect();
     mesh.normals = super::fill_normals(&mesh, gradients);
     Ok(mesh)
 }
@@ -147,10 +156,13 @@ struct BlockMesh {
 /// every edge runs from a corner to a superset corner.
 const TETS: [[usize; 4]; 6] = [[0, 1, 3, 7], [0, 1, 5, 7], [0, 2, 3, 7], [0, 2, 6, 7], [0, 4, 5, 7], [0, 4, 6, 7]];
 
+/// Triangles (as tetrahedron edges) per tetrahedron and inside-mask.
+type TriangleTable = [[Vec<[[usize; 2]; 3]>; 16]; 6];
+
 /// For each tetrahedron and inside-mask, the triangles as triples of tetrahedron edges
 /// (pairs of local vertex indices), ordered so the normal points out of the solid.
-fn triangle_table() -> &'static [[Vec<[[usize; 2]; 3]>; 16]; 6] {
-    static TABLE: OnceLock<[[Vec<[[usize; 2]; 3]>; 16]; 6]> = OnceLock::new();
+fn triangle_table() -> &'static TriangleTable {
+    static TABLE: OnceLock<TriangleTable> = OnceLock::new();
     TABLE.get_or_init(|| {
         std::array::from_fn(|t| {
             let corner = |v: usize| {
