@@ -31,7 +31,7 @@ struct Cli {
 enum Command {
     /// Mesh a 3D shape to OBJ, STL, PLY or GLB (format from the extension).
     #[command(
-        after_help = "Examples:\n  supershape mesh superellipsoid --eps1 0.5 --eps2 1.5 --scale 1,2,3 -o rounded.glb\n  supershape mesh supershape3d --r1 6,1,7,8 --r2 4,12,15,15 --resolution 512 -o flower.stl\n  supershape mesh supertoroid --eps1 0.3 --a4 3 -o ring.ply --ascii\n  supershape mesh sweep --start 5,2,7,7 --helix 1.5,1.5,3 -o spring.obj\n  supershape mesh --code sq-SAMgA-gDAAjoAwgHGFs -o from-code.stl"
+        after_help = "Examples:\n  supershape mesh superellipsoid --eps1 0.5 --eps2 1.5 --scale 1,2,3 -o rounded.glb\n  supershape mesh supershape3d --r1 6,1,7,8 --r2 4,12,15,15 --resolution 512 -o flower.stl\n  supershape mesh supertoroid --eps1 0.3 --a4 3 -o ring.ply --ascii\n  supershape mesh sweep --start 5,2,7,7 --helix 1.5,1.5,3 -o spring.obj\n  supershape mesh --code sq-CAD0AdwF6APQB7gLLA -o from-code.stl"
     )]
     Mesh {
         #[command(subcommand)]
@@ -222,7 +222,7 @@ enum Command {
     },
     /// Encode a shape or scene as a compact code, or decode one.
     #[command(
-        after_help = "Examples:\n  supershape code encode superellipsoid --eps1 0.5 --eps2 1 --scale 1,2,3\n  supershape code encode superformula --m 7/6 --n1 0.3 --n2 0.3 --n3 0.3\n  supershape code encode --scene examples/scenes/bracket.json\n  supershape code decode sq-SAMgA-gDAAjoAwgHGFs --json"
+        after_help = "Examples:\n  supershape code encode superellipsoid --eps1 0.5 --eps2 1 --scale 1,2,3\n  supershape code encode superformula --m 7/6 --n1 0.3 --n2 0.3 --n3 0.3\n  supershape code encode --scene examples/scenes/bracket.json\n  supershape code decode sq-CAD0AdwF6APQB7gLLA --json"
     )]
     Code {
         #[command(subcommand)]

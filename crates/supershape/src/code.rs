@@ -27,7 +27,18 @@
 //! parameters out of range is an error.
 //!
 //! The text form is a kind prefix (`se`, `sf`, `sq`, `st`, `s3`, `cs`), a dash and the bytes in
-//! unpadded base64url, e.g. `sq-QAMAZAPoA-gD6DM`.
+//! unpadded base64url. The format is frozen: this example is a test.
+//!
+//! ```
+//! use supershape::code::{self, Decoded, Precision};
+//! use supershape::{Shape, Superellipsoid};
+//!
+//! let shape = Shape::Superellipsoid(Superellipsoid::new(0.5, 1.5, [1.0, 2.0, 3.0])?);
+//! let text = code::encode_text(&shape, Precision::Auto)?;
+//! assert_eq!(text, "sq-CAD0AdwF6APQB7gLLA"); // 13 bytes
+//! assert_eq!(code::decode_text(&text)?, Decoded::Shape(shape));
+//! # Ok::<(), supershape::Error>(())
+//! ```
 
 use crate::curve::{Modulation, Superellipse, Superformula, SuperformulaParams, Symmetry};
 use crate::implicit::{Blend, Placement, SceneNode, SceneOp, SceneShape, Solidify};
