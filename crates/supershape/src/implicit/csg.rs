@@ -228,38 +228,13 @@ impl Field for Csg {
         }
         match &self.node {
             Node::Leaf(prim) => prim.classify(center, radius, slack),
+            // union ≥ max(children): one child Inside decides; all Outside (with the slack the
+            // blend needs) ⇒ Outside. The intersection is the dual.
             Node::Union(children, blend) => {
-                // union ≥ max(children); all children < −s' ⇒ union < −slack.
-                let s = blend.child_slack(slack, children.len());
-                let mut all_outside = true;
-                for c in children {
-                    match c.classify(center, radius, s) {
-                        Region::Inside => return Region::Inside,
-                        Region::Outside => {}
-                        Region::Boundary => all_outside = false,
-                    }
-                }
-                if all_outside {
-                    Region::Outside
-                } else {
-                    Region::Boundary
-                }
+                combine_regions(children, center, radius, blend.child_slack(slack, children.len()), Region::Inside)
             }
             Node::Intersection(children, blend) => {
-                let s = blend.child_slack(slack, children.len());
-                let mut all_inside = true;
-                for c in children {
-                    match c.classify(center, radius, s) {
-                        Region::Outside => return Region::Outside,
-                        Region::Inside => {}
-                        Region::Boundary => all_inside = false,
-                    }
-                }
-                if all_inside {
-                    Region::Inside
-                } else {
-                    Region::Boundary
-                }
+                combine_regions(children, center, radius, blend.child_slack(slack, children.len()), Region::Outside)
             }
             Node::Complement(child) => child.classify(center, radius, slack).complement(),
             Node::Transform { child, pose, scale, min_scale } => {
@@ -267,6 +242,23 @@ impl Field for Csg {
                 child.classify(&local, radius / min_scale, slack / min_scale)
             }
         }
+    }
+}
+
+/// `decisive` if any child is, its opposite if all children are, else Boundary.
+fn combine_regions(children: &[Csg], center: &Point3<f64>, radius: f64, slack: f64, decisive: Region) -> Region {
+    let mut unanimous = true;
+    for c in children {
+        match c.classify(center, radius, slack) {
+            r if r == decisive => return decisive,
+            Region::Boundary => unanimous = false,
+            _ => {}
+        }
+    }
+    if unanimous {
+        decisive.complement()
+    } else {
+        Region::Boundary
     }
 }
 
