@@ -200,7 +200,7 @@ enum Command {
         after_help = "Examples:\n  supershape csg examples/scenes/bracket.json -o bracket.glb\n  supershape csg examples/scenes/gear.json --resolution 256 -o gear.stl --json\n  supershape csg --code cs-… -o model.obj"
     )]
     Csg {
-        /// A scene file (.json).
+        /// A scene file (.json, or .toml with the same structure).
         scene: Option<PathBuf>,
         /// A scene code instead of a file.
         #[arg(long, conflicts_with = "scene")]

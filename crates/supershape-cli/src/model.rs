@@ -42,7 +42,11 @@ pub fn load_scene(path: Option<&Path>, code: Option<&str>) -> Result<Scene> {
     match (path, code) {
         (Some(path), None) => {
             let text = std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
-            serde_json::from_str(&text).with_context(|| format!("{} is not a valid scene", path.display()))
+            let invalid = || format!("{} is not a valid scene", path.display());
+            match path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).as_deref() {
+                Some("toml") => toml::from_str(&text).with_context(invalid),
+                _ => serde_json::from_str(&text).with_context(invalid),
+            }
         }
         (None, Some(code)) => match code::decode_text(code)? {
             Decoded::Scene(root) => Ok(Scene { name: None, root }),

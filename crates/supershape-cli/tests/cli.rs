@@ -181,6 +181,19 @@ fn every_example_scene_meshes_to_a_closed_solid() {
 }
 
 #[test]
+fn toml_scenes_read_like_json() {
+    let text = std::fs::read_to_string(scene_path("bracket")).unwrap();
+    let scene: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let toml_path = temp("bracket.toml");
+    std::fs::write(&toml_path, toml::to_string(&scene).unwrap()).unwrap();
+    let out = temp("bracket-toml.glb");
+    let a = json(&["csg", &scene_path("bracket"), "-o", out.to_str().unwrap(), "--resolution", "64", "--json"]);
+    let b = json(&["csg", toml_path.to_str().unwrap(), "-o", out.to_str().unwrap(), "--resolution", "64", "--json"]);
+    assert_eq!(a["volume"], b["volume"]);
+    assert_eq!(a["code"], b["code"]);
+}
+
+#[test]
 fn codes_stand_in_for_parameters() {
     let code = json(&["code", "encode", "superellipsoid", "--eps1", "0.5", "--eps2", "1.5", "--scale", "1,2,3", "--json"]);
     assert_eq!(code["precision"], "compact");
