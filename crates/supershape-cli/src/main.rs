@@ -165,12 +165,16 @@ enum Command {
     },
     /// Generate random ground-truth superquadric clouds (PLY + truth JSON per cloud).
     #[command(
-        after_help = "Sets: clean, noise, noise5, outlier20, outlier50, noise_outlier20, partial60, partial30, demo, all.\nExamples:\n  supershape synth --set all --count 20 --out bench/\n  supershape synth --set outlier50 --count 5 --points 2000 --seed 7 --out /tmp/o50"
+        after_help = "Sets: clean, noise, noise5, outlier20, outlier50, noise_outlier20, partial60, partial30, demo, all.\nExamples:\n  supershape synth --set all --count 20 --out bench/\n  supershape synth --set outlier50 --count 5 --points 2000 --seed 7 --out /tmp/o50\n  supershape synth --multi --count 20 --points 5000 --out multi/"
     )]
     Synth {
         /// A set name, a comma-separated list, or `all`.
         #[arg(long, default_value = "all")]
         set: String,
+        /// Multi-part objects instead (unions of 2–8 touching superquadrics, some thin, noise σ =
+        /// 0.5 % of the diagonal), ground truth for shape abstraction.
+        #[arg(long, conflicts_with = "set")]
+        multi: bool,
         /// Clouds per set.
         #[arg(long, default_value_t = 20)]
         count: usize,
@@ -353,7 +357,11 @@ fn run(cli: Cli) -> Result<()> {
             let n = recover::run_sample(&s, spacing, random, seed, path, ascii)?;
             println!("{n} points written to {}", path.display());
         }
-        Command::Synth { set, count, points, seed, out } => {
+        Command::Synth { multi: true, count, points, seed, out, .. } => {
+            let n = recover::run_synth_multi(count, points, seed, &out)?;
+            println!("{n} multi-part objects with ground truth written to {}", out.display());
+        }
+        Command::Synth { set, count, points, seed, out, .. } => {
             let sets = if set == "all" {
                 SynthSet::ALL.to_vec()
             } else {

@@ -159,6 +159,26 @@ pub fn run_synth(sets: &[SynthSet], count: usize, points: usize, seed: u64, out:
     Ok(written)
 }
 
+/// Writes `count` multi-part objects (PLY + truth JSON with every part and per-point labels).
+pub fn run_synth_multi(count: usize, points: usize, seed: u64, out: &Path) -> Result<usize> {
+    std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
+    for i in 0..count {
+        let c = supershape::sample::synth::synthesize_multi(seed, i as u64, points, 0.005)?;
+        let stem = format!("multi_{i:03}");
+        write_points(&out.join(format!("{stem}.ply")), &c.points, false)?;
+        let parts: Vec<_> = c
+            .parts
+            .iter()
+            .enumerate()
+            .map(|(k, p)| superquadric_json(p, c.labels.iter().filter(|&&l| l == k).count() as f64 / c.points.len() as f64, 0.0))
+            .collect();
+        let truth = json!({"superquadrics": parts, "method": "ground_truth", "points": c.points.len(), "seconds": 0.0,
+            "set": "multi", "seed": seed, "labels": c.labels});
+        std::fs::write(out.join(format!("{stem}.json")), serde_json::to_string_pretty(&truth)?)?;
+    }
+    Ok(count)
+}
+
 /// One evaluated cloud.
 struct Evaluation {
     set: String,

@@ -340,3 +340,16 @@ fn bad_clouds_fail_cleanly() {
         assert!(!err.contains("panicked"));
     }
 }
+
+#[test]
+fn synth_multi_writes_parts_and_labels() {
+    let dir = temp("multi");
+    let o = supershape(&["synth", "--multi", "--count", "2", "--points", "400", "--out", dir.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let truth: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.join("multi_001.json")).unwrap()).unwrap();
+    let parts = truth["superquadrics"].as_array().unwrap();
+    assert!((2..=8).contains(&parts.len()));
+    assert_eq!(truth["labels"].as_array().unwrap().len(), 400);
+    assert!(dir.join("multi_001.ply").exists());
+    assert!(!supershape(&["synth", "--multi", "--set", "clean", "--out", dir.to_str().unwrap()]).status.success());
+}

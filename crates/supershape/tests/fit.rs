@@ -107,3 +107,30 @@ fn the_pose_convention_matches_design() {
     assert!(metrics::volumetric_iou(&f.superellipsoid, &truth, 40_000, 4) > 0.995);
     assert!(f.residual < 1e-4);
 }
+
+#[test]
+fn multi_part_objects_are_sampled_on_the_union_surface() {
+    use supershape::sample::synth::synthesize_multi;
+    let mut thin = 0;
+    for index in 0..12 {
+        let c = synthesize_multi(5, index, 3000, 0.0).unwrap();
+        assert!((2..=8).contains(&c.parts.len()));
+        assert_eq!(c.points.len(), 3000);
+        assert_eq!(c, synthesize_multi(5, index, 3000, 0.0).unwrap(), "deterministic");
+        for (p, &l) in c.points.iter().zip(&c.labels) {
+            assert!((c.parts[l].inside_outside(p) - 1.0).abs() < 1e-6, "on its own part");
+            for (j, q) in c.parts.iter().enumerate() {
+                assert!(j == l || q.inside_outside(p) >= 1.0, "a point hidden inside part {j}");
+            }
+        }
+        // every part but a wholly swallowed one shows up
+        let seen = (0..c.parts.len()).filter(|i| c.labels.contains(i)).count();
+        assert!(seen + 1 >= c.parts.len());
+        thin += c.parts.iter().filter(|p| p.scale().iter().any(|&a| a <= 0.12)).count();
+    }
+    assert!(thin >= 4, "thin parts are part of the recipe ({thin})");
+    let noisy = synthesize_multi(5, 0, 500, 0.01).unwrap();
+    assert_ne!(noisy.points, synthesize_multi(5, 0, 500, 0.0).unwrap().points);
+    assert!(synthesize_multi(5, 0, 5, 0.0).is_err());
+    assert!(synthesize_multi(5, 0, 500, f64::NAN).is_err());
+}

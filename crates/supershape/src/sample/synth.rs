@@ -167,3 +167,84 @@ pub fn synthesize(set: SynthSet, seed: u64, index: u64, surface_points: usize) -
     }
     Ok(SynthCloud { truth, points: tagged.iter().map(|t| t.0).collect(), is_outlier: tagged.iter().map(|t| t.1).collect() })
 }
+
+/// A synthetic multi-part object: the union of several superquadrics, sampled on its outer
+/// surface — ground truth for shape abstraction.
+#[derive(Clone, Debug, PartialEq)]
+pub struct MultiCloud {
+    /// The parts.
+    pub parts: Vec<Superellipsoid>,
+    /// Points on the union's surface (a part's surface outside every other part), with noise.
+    pub points: Vec<Point3<f64>>,
+    /// Per point, the part it was drawn on.
+    pub labels: Vec<usize>,
+}
+
+/// Draws multi-part object number `index` from `seed`: 2–8 superquadrics (ε ∈ [0.1, 1.9],
+/// semi-axes in [0.3, 1.2], about one in three with a thin axis in [0.05, 0.12]) grown from one
+/// another — each centred on the surface of an earlier part, so parts touch or overlap — then
+/// `points` area-uniform samples of the union's surface with Gaussian noise of σ = `noise` ×
+/// the bounding-box diagonal.
+pub fn synthesize_multi(seed: u64, index: u64, points: usize, noise: f64) -> Result<MultiCloud, Error> {
+    if points < 10 {
+        return Err(Error::invalid("points", points, "need at least 10"));
+    }
+    crate::check_range("noise", noise, 0.0, 0.1, false)?;
+    let mut rng = ChaCha8Rng::seed_from_u64(seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) ^ index.wrapping_add(9 * 1_000_003));
+    let count = rng.random_range(2..=8);
+    let mut parts: Vec<Superellipsoid> = Vec::with_capacity(count);
+    for _ in 0..count {
+        let eps = [rng.random_range(0.1..1.9), rng.random_range(0.1..1.9)];
+        let mut scale = [0; 3].map(|_| rng.random_range(0.3..1.2));
+        if rng.random_range(0.0..1.0) < 0.35 {
+            scale[rng.random_range(0..3)] = rng.random_range(0.05..0.12);
+        }
+        let centre = match parts.len() {
+            0 => Vector3::zeros(),
+            n => random_surface_samples(&parts[rng.random_range(0..n)], 1, &mut rng)?[0].coords,
+        };
+        let rotation = UnitQuaternion::from_rotation_matrix(&random_rotation(&mut rng));
+        parts.push(Superellipsoid::new(eps[0], eps[1], scale)?.with_pose(Pose::from_parts(Translation3::from(centre), rotation))?);
+    }
+    let areas = parts
+        .iter()
+        .map(|p| {
+            Ok(Superellipsoid::new(p.eps1(), p.eps2(), p.scale())?.mesh(&crate::mesh::MeshOptions::with_resolution(64))?.surface_area())
+        })
+        .collect::<Result<Vec<f64>, Error>>()?;
+    let total: f64 = areas.iter().sum();
+    let hidden = |p: &Point3<f64>, own: usize| parts.iter().enumerate().any(|(j, q)| j != own && q.inside_outside(p) < 1.0);
+    let (mut surface, mut labels) = (Vec::with_capacity(points), Vec::with_capacity(points));
+    // Area-proportional batches over all parts, keeping the visible points: the kept points are
+    // area-uniform on the union's surface, and truncation keeps them so.
+    for _ in 0..50 {
+        let mut batch: Vec<(Point3<f64>, usize)> = Vec::new();
+        for (i, part) in parts.iter().enumerate() {
+            let n = (points as f64 * areas[i] / total).ceil() as usize;
+            batch.extend(random_surface_samples(part, n, &mut rng)?.into_iter().filter(|p| !hidden(p, i)).map(|p| (p, i)));
+        }
+        for i in (1..batch.len()).rev() {
+            batch.swap(i, rng.random_range(0..=i));
+        }
+        for (p, i) in batch {
+            if surface.len() < points {
+                surface.push(p);
+                labels.push(i);
+            }
+        }
+        if surface.len() == points {
+            break;
+        }
+    }
+    if surface.len() < points {
+        return Err(Error::InvalidInput("the union hides almost all of its parts' surfaces".into()));
+    }
+    if noise > 0.0 {
+        let (lo, hi) = surface.iter().fold((surface[0], surface[0]), |(lo, hi), p| (lo.inf(p), hi.sup(p)));
+        let normal = Normal::new(0.0, noise * (hi - lo).norm()).expect("σ > 0");
+        for p in &mut surface {
+            *p += Vector3::from_fn(|_, _| normal.sample(&mut rng));
+        }
+    }
+    Ok(MultiCloud { parts, points: surface, labels })
+}
