@@ -81,6 +81,8 @@ pub fn run_csg(
     json: bool,
 ) -> Result<()> {
     let output = required_output(&output.map(Path::to_path_buf))?.to_path_buf();
+    // Refuse an unknown format before the work, not after.
+    supershape_io::MeshFormat::from_path(&output, ascii)?;
     let scene = load_scene(path, code)?;
     let start = std::time::Instant::now();
     let spinner = indicatif::ProgressBar::new_spinner().with_message("meshing");
