@@ -3,7 +3,6 @@
 
 use anyhow::{bail, Context, Result};
 use clap::{Args, Subcommand};
-use nalgebra::{Rotation3, Translation3, UnitQuaternion};
 use std::str::FromStr;
 use supershape::code::Decoded;
 use supershape::solid::{Solid, Supershape3d, Sweep, SweepPath};
@@ -55,18 +54,12 @@ pub struct PoseArgs {
 
 impl PoseArgs {
     pub fn pose(&self) -> Result<Pose> {
-        let t = match &self.translate {
-            Some(n) => n.exactly::<3>("--translate")?,
-            None => [0.0; 3],
+        let placement = supershape::implicit::Placement {
+            translation: self.translate.as_ref().map(|n| n.exactly::<3>("--translate")).transpose()?,
+            euler_zyx_deg: self.euler_zyx.as_ref().map(|n| n.exactly::<3>("--euler-zyx")).transpose()?,
+            rotation: None,
         };
-        let [z, y, x] = match &self.euler_zyx {
-            Some(n) => n.exactly::<3>("--euler-zyx")?.map(f64::to_radians),
-            None => [0.0; 3],
-        };
-        let r = Rotation3::from_axis_angle(&nalgebra::Vector3::z_axis(), z)
-            * Rotation3::from_axis_angle(&nalgebra::Vector3::y_axis(), y)
-            * Rotation3::from_axis_angle(&nalgebra::Vector3::x_axis(), x);
-        Ok(Pose::from_parts(Translation3::new(t[0], t[1], t[2]), UnitQuaternion::from_rotation_matrix(&r)))
+        Ok(placement.pose()?)
     }
 }
 
