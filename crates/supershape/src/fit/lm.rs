@@ -58,14 +58,18 @@ impl Normal {
     }
 }
 
-fn accumulate(model: &Model, points: &[Point3<f64>], weights: Option<&[f64]>, residual: fn(&Model, &Point3<f64>) -> Row) -> Normal {
+/// A residual of the model at point number `i`.
+pub(crate) trait Residual: Fn(&Model, usize, &Point3<f64>) -> Row {}
+impl<F: Fn(&Model, usize, &Point3<f64>) -> Row> Residual for F {}
+
+fn accumulate(model: &Model, points: &[Point3<f64>], weights: Option<&[f64]>, residual: &impl Residual) -> Normal {
     let mut normal = Normal::zero();
     for (i, p) in points.iter().enumerate() {
         let w = weights.map_or(1.0, |w| w[i]);
         if w <= 1e-12 {
             continue;
         }
-        let (r, g) = residual(model, p);
+        let (r, g) = residual(model, i, p);
         if r.is_finite() && g.iter().all(|v| v.is_finite()) {
             normal.add(w, r, &g);
         }
@@ -87,13 +91,13 @@ pub(crate) fn minimise(
     start: Model,
     points: &[Point3<f64>],
     weights: Option<&[f64]>,
-    residual: fn(&Model, &Point3<f64>) -> Row,
+    residual: impl Residual,
     bounds: &Bounds,
     max_iterations: usize,
     rel_tol: f64,
 ) -> Minimum {
     let mut model = start;
-    let mut normal = accumulate(&model, points, weights, residual);
+    let mut normal = accumulate(&model, points, weights, &residual);
     let mut evaluations = 1;
     let mut lambda = 1e-3;
     for _ in 0..max_iterations {
@@ -102,7 +106,7 @@ pub(crate) fn minimise(
             continue;
         };
         let candidate = model.stepped(&step, bounds);
-        let trial = accumulate(&candidate, points, weights, residual);
+        let trial = accumulate(&candidate, points, weights, &residual);
         evaluations += 1;
         if trial.cost.is_finite() && trial.cost < normal.cost {
             let gain = (normal.cost - trial.cost) / normal.cost.max(f64::MIN_POSITIVE);

@@ -9,6 +9,9 @@ mod ems;
 mod lm;
 pub mod metrics;
 mod model;
+mod sdf;
+
+pub use sdf::{fit_sdf, SdfFit};
 
 use crate::solid::Superellipsoid;
 use crate::{Error, Pose};
@@ -186,6 +189,22 @@ fn bounds(options: &FitOptions) -> Bounds {
 /// Errors on fewer than 10 points, non-finite coordinates, identical or collinear points.
 /// Deterministic: the same input gives the same output bits.
 pub fn fit(points: &[Point3<f64>], options: &FitOptions) -> Result<Fit, Error> {
+    fit_with_start(points, options, None)
+}
+
+/// [`fit`] that also starts from `start` (e.g. the previous fit of a cloud that changed a
+/// little), keeping whichever start converges to the likelier model (EMS) or lower cost.
+pub fn fit_from(points: &[Point3<f64>], start: &Superellipsoid, options: &FitOptions) -> Result<Fit, Error> {
+    fit_with_start(points, options, Some(start))
+}
+
+/// The model of a world-frame superellipsoid in the normalised frame.
+fn normalised_model(s: &Superellipsoid, frame: &Frame) -> Model {
+    let m = Model::of(s);
+    Model { scale: m.scale.map(|a| a / frame.scale), translation: (m.translation - frame.centre) / frame.scale, ..m }
+}
+
+fn fit_with_start(points: &[Point3<f64>], options: &FitOptions, warm: Option<&Superellipsoid>) -> Result<Fit, Error> {
     let [lo, hi] = options.eps_bounds;
     if !(lo > 0.0 && lo < hi && hi <= crate::solid::MAX_EPS) {
         return Err(Error::invalid("eps_bounds", format!("[{lo}, {hi}]"), "need 0 < lower < upper ≤ 4"));
@@ -205,21 +224,26 @@ pub fn fit(points: &[Point3<f64>], options: &FitOptions) -> Result<Fit, Error> {
             // Outliers inflate the principal extents of the whole cloud: also start smaller, and
             // from the dense core.
             let shrunk = Model { scale: start.scale.map(|a| 0.6 * a), ..start };
-            let starts: Vec<Model> = [Some(start), Some(shrunk), dense_start].into_iter().flatten().collect();
+            let warm = warm.map(|s| normalised_model(s, &frame));
+            let starts: Vec<Model> = [warm, Some(start), Some(shrunk), dense_start].into_iter().flatten().collect();
             ems::ems(&cloud, &starts, options.outlier_ratio, &bounds)
         }
-        FitMethod::Radial => least_squares(&cloud, start, Model::radial, &bounds),
-        FitMethod::Lsq => least_squares(&cloud, start, Model::implicit, &bounds),
+        FitMethod::Radial | FitMethod::Lsq => {
+            let residual = |m: &Model, _: usize, p: &Point3<f64>| match options.method {
+                FitMethod::Lsq => m.implicit(p),
+                _ => m.radial(p),
+            };
+            let mut best = least_squares(&cloud, start, residual, &bounds);
+            if let Some(warm) = warm {
+                let m = lm::minimise(normalised_model(warm, &frame), &cloud, None, residual, &bounds, 60, 1e-10);
+                if m.cost < best.3 {
+                    best = (m.model, best.1, best.2 + m.evaluations, m.cost);
+                }
+            }
+            (best.0, best.1, best.2)
+        }
     };
-    let world = Superellipsoid::new(
-        model.eps[0].clamp(crate::solid::MIN_EPS, crate::solid::MAX_EPS),
-        model.eps[1].clamp(crate::solid::MIN_EPS, crate::solid::MAX_EPS),
-        model.scale.map(|a| a * frame.scale),
-    )?
-    .with_pose(Pose::from_parts(
-        (model.translation * frame.scale + frame.centre).into(),
-        UnitQuaternion::from_rotation_matrix(&model.rotation),
-    ))?;
+    let world = world_superellipsoid(&model, &frame)?;
     let inliers: Vec<usize> = (0..cloud.len()).filter(|&i| posteriors[i] > 0.5).collect();
     let residual = if inliers.is_empty() {
         0.0
@@ -235,13 +259,26 @@ pub fn fit(points: &[Point3<f64>], options: &FitOptions) -> Result<Fit, Error> {
     })
 }
 
+/// The world-frame superellipsoid of a model fitted in the normalised `frame`.
+fn world_superellipsoid(model: &Model, frame: &Frame) -> Result<Superellipsoid, Error> {
+    Superellipsoid::new(
+        model.eps[0].clamp(crate::solid::MIN_EPS, crate::solid::MAX_EPS),
+        model.eps[1].clamp(crate::solid::MIN_EPS, crate::solid::MAX_EPS),
+        model.scale.map(|a| a * frame.scale),
+    )?
+    .with_pose(Pose::from_parts(
+        (model.translation * frame.scale + frame.centre).into(),
+        UnitQuaternion::from_rotation_matrix(&model.rotation),
+    ))
+}
+
 /// Plain least squares from the start and from its "similar" alternatives; the lowest cost wins.
 fn least_squares(
     cloud: &[Point3<f64>],
     start: Model,
-    residual: fn(&Model, &Point3<f64>) -> model::Row,
+    residual: impl Fn(&Model, usize, &Point3<f64>) -> model::Row + Copy,
     bounds: &Bounds,
-) -> (Model, Vec<f64>, usize) {
+) -> (Model, Vec<f64>, usize, f64) {
     let mut evaluations = 0;
     let mut best: Option<lm::Minimum> = None;
     for candidate in ems::axis_orders(&start) {
@@ -252,7 +289,14 @@ fn least_squares(
         }
     }
     let best = best.expect("at least one candidate");
-    (best.model, vec![1.0; cloud.len()], evaluations)
+    (best.model, vec![1.0; cloud.len()], evaluations, best.cost)
+}
+
+/// The signed radial distance of a world point to `s`: |x|(1 − F(x)^(−ε1/2)) with x in the
+/// shape frame, negative inside — the distance along the ray from the centre, which equals the
+/// Euclidean distance on spheres and overestimates it elsewhere.
+pub fn signed_radial_distance(s: &Superellipsoid, p: &Point3<f64>) -> f64 {
+    Model::of(s).radial_distance(p)
 }
 
 /// The signed radial distance d = |x|(1 − F(x)^(−ε1/2)) of a world point to `s` (x in the
@@ -261,11 +305,5 @@ fn least_squares(
 /// rotation (R·exp([δ]×)) and t the translation: the kernel every fit evaluates, exposed for
 /// custom optimisers.
 pub fn radial_residual(s: &Superellipsoid, p: &Point3<f64>) -> (f64, [f64; 11]) {
-    let model = Model {
-        eps: [s.eps1(), s.eps2()],
-        scale: s.scale(),
-        rotation: s.pose().rotation.to_rotation_matrix(),
-        translation: s.pose().translation.vector,
-    };
-    model.radial(p)
+    Model::of(s).radial(p)
 }

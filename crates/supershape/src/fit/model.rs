@@ -48,6 +48,16 @@ struct LogF {
 }
 
 impl Model {
+    /// The model of a world-frame superellipsoid.
+    pub fn of(s: &crate::Superellipsoid) -> Model {
+        Model {
+            eps: [s.eps1(), s.eps2()],
+            scale: s.scale(),
+            rotation: s.pose().rotation.to_rotation_matrix(),
+            translation: s.pose().translation.vector,
+        }
+    }
+
     /// The point in the shape frame.
     #[inline]
     pub fn local(&self, p: &Point3<f64>) -> Vector3<f64> {
