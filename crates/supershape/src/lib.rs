@@ -73,13 +73,15 @@ pub enum Error {
 }
 
 impl Error {
-    pub(crate) fn invalid(name: &'static str, value: impl std::fmt::Display, reason: impl Into<String>) -> Self {
+    /// An [`Error::InvalidParameter`] (for crates built on this one).
+    pub fn invalid(name: &'static str, value: impl std::fmt::Display, reason: impl Into<String>) -> Self {
         Error::InvalidParameter { name, value: value.to_string(), reason: reason.into() }
     }
 }
 
-/// `Ok(x)` if `x` is finite and `lo < x ≤ hi` (or `lo ≤ x` when `open_low` is false).
-pub(crate) fn check_range(name: &'static str, x: f64, lo: f64, hi: f64, open_low: bool) -> Result<f64, Error> {
+/// `Ok(x)` if `x` is finite and `lo < x ≤ hi` (or `lo ≤ x` when `open_low` is false), else an
+/// [`Error::InvalidParameter`] naming the range.
+pub fn check_range(name: &'static str, x: f64, lo: f64, hi: f64, open_low: bool) -> Result<f64, Error> {
     let above = if open_low { x > lo } else { x >= lo };
     if x.is_finite() && above && x <= hi {
         Ok(x)

@@ -1,0 +1,368 @@
+//! Hierarchical EMS with joint refinement, for point clouds (normalised: bounding-box diagonal 1).
+//!
+//! 1. *Hierarchy* (after the EMS reference's hierarchical mode): fit one superquadric by EMS to
+//!    a cluster; the points it does not explain (farther than τ from its surface) are split into
+//!    Euclidean clusters, and each is fitted in turn, largest first. A fit that explains too few
+//!    points has its cluster cut in two across its principal axis instead.
+//! 2. *Refinement* minimises one cost, C = Σᵢ min(dᵢ, τ)² + δ·Σⱼ min(eⱼ, τ)²·ΔA + λ·K — dᵢ the
+//!    Euclidean distance from point i to its nearest primitive; eⱼ the distance from a sample j
+//!    of a primitive's exposed surface (inside no other primitive) to the nearest point, each
+//!    sample standing for the area ΔA around it and δ the points per unit area, so surface
+//!    that no data supports costs what as many missing points would; K the number of
+//!    primitives, λ = ½·m·τ² the price of a primitive that must explain m points — by moves
+//!    that are each kept only if C falls:
+//!    refit every primitive to the points nearest to it (warm-started EMS); add primitives for
+//!    the clusters of uncovered points (split); replace two adjacent primitives by one fitted
+//!    to both point sets (merge, as the split/merge moves of Wu et al.'s nonparametric
+//!    abstraction); delete primitives whose points others explain (prune: redundant, or mostly
+//!    inside another). Thin parts survive because their points are farther than τ from every
+//!    other primitive.
+
+use crate::cluster::euclidean_clusters;
+use crate::surface::PartSurface;
+use kiddo::{ImmutableKdTree, SquaredEuclidean};
+use nalgebra::{Point3, Vector3};
+use rayon::prelude::*;
+use std::collections::HashMap;
+use std::sync::Mutex;
+use supershape::fit::{fit, fit_from, FitOptions};
+use supershape::Superellipsoid;
+
+/// One primitive with what the cost needs of it.
+pub(crate) struct Part {
+    /// Unique within a run (keys the exposure cache).
+    id: u64,
+    pub surface: PartSurface,
+    /// Distance from every point to this surface, capped at 3τ.
+    pub column: Vec<f64>,
+    /// A subsample of the surface for the exposed-surface term ...
+    probes: Vec<Point3<f64>>,
+    /// ... and the cost of each probe were it exposed: δ·ΔA·min(e, τ)².
+    probe_cost: Vec<f64>,
+}
+
+/// Settings of one run (normalised units).
+pub(crate) struct Cloud<'a> {
+    pub points: &'a [Point3<f64>],
+    /// Inlier distance.
+    pub tau: f64,
+    /// Least number of points a primitive must explain.
+    pub min_points: usize,
+    /// Link radius of the Euclidean clustering.
+    pub link: f64,
+    /// Points per unit area.
+    pub density: f64,
+    /// Most primitives kept.
+    pub max_primitives: usize,
+    pub progress: &'a (dyn Fn(&str) + Sync),
+    tree: ImmutableKdTree<f64, 3>,
+    /// For parts (a, b): which of a's probes lie inside b.
+    inside: Mutex<HashMap<(u64, u64), std::sync::Arc<Vec<bool>>>>,
+    next_id: std::sync::atomic::AtomicU64,
+}
+
+const MAX_ROUNDS: usize = 8;
+const MERGE_TRIES: usize = 6;
+const PROBES: usize = 3000;
+
+impl<'a> Cloud<'a> {
+    pub fn new(points: &'a [Point3<f64>], tau: f64, min_points: usize, link: f64, spacing: f64, max_primitives: usize, progress: &'a (dyn Fn(&str) + Sync)) -> Self {
+        let entries: Vec<[f64; 3]> = points.iter().map(|p| [p.x, p.y, p.z]).collect();
+        let tree = ImmutableKdTree::new_from_slice(&entries).expect("finite points");
+        Cloud {
+            points,
+            tau,
+            min_points,
+            link,
+            // Mean nearest-neighbour distance of a uniform density δ on a surface: 1/(2√δ).
+            density: 1.0 / (4.0 * spacing * spacing).max(1e-12),
+            max_primitives,
+            progress,
+            tree,
+            inside: Mutex::new(HashMap::new()),
+            next_id: std::sync::atomic::AtomicU64::new(0),
+        }
+    }
+
+    fn cap(&self) -> f64 {
+        3.0 * self.tau
+    }
+
+    fn lambda(&self) -> f64 {
+        0.5 * self.min_points as f64 * self.tau * self.tau
+    }
+
+    /// A part for `shape`: its sampled surface, distance column and probes.
+    pub fn part(&self, shape: &Superellipsoid) -> Option<Part> {
+        let id = self.next_id.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        let surface = PartSurface::new(shape, self.tau, id).ok()?;
+        let cap = self.cap();
+        let column = self.points.par_iter().map(|p| surface.distance(p, cap)).collect();
+        let stride = surface.samples.len().div_ceil(PROBES).max(1);
+        let probes: Vec<Point3<f64>> = surface.samples.iter().step_by(stride).copied().collect();
+        let weight = self.density * surface.area / probes.len() as f64;
+        let probe_cost = probes
+            .par_iter()
+            .map(|q| {
+                let d = self.tree.query(&[q.x, q.y, q.z]).nearest_one::<SquaredEuclidean<f64>>().execute().distance.sqrt();
+                weight * d.min(self.tau).powi(2)
+            })
+            .collect();
+        Some(Part { id, surface, column, probes, probe_cost })
+    }
+
+    /// Which of `a`'s probes lie inside `b` (cached).
+    fn inside_mask(&self, a: &Part, b: &Part) -> std::sync::Arc<Vec<bool>> {
+        if let Some(mask) = self.inside.lock().expect("not poisoned").get(&(a.id, b.id)) {
+            return mask.clone();
+        }
+        let mask = std::sync::Arc::new(a.probes.iter().map(|q| b.surface.shape.inside_outside(q) < 1.0).collect::<Vec<bool>>());
+        self.inside.lock().expect("not poisoned").insert((a.id, b.id), mask.clone());
+        mask
+    }
+
+    /// C for a set of parts.
+    fn cost(&self, parts: &[&Part]) -> f64 {
+        let tau = self.tau;
+        let data: f64 = (0..self.points.len()).into_par_iter().map(|i| parts.iter().fold(tau, |m, p| m.min(p.column[i])).powi(2)).sum();
+        let exposed: f64 = parts
+            .par_iter()
+            .map(|a| {
+                let masks: Vec<_> = parts.iter().filter(|b| b.id != a.id).map(|b| self.inside_mask(a, b)).collect();
+                (0..a.probes.len()).filter(|&j| masks.iter().all(|m| !m[j])).map(|j| a.probe_cost[j]).sum::<f64>()
+            })
+            .sum();
+        data + exposed + self.lambda() * parts.len() as f64
+    }
+
+    /// Per point, its nearest part and distance (`usize::MAX` and the cap if none).
+    pub fn nearest(&self, parts: &[Part]) -> Vec<(usize, f64)> {
+        (0..self.points.len())
+            .into_par_iter()
+            .map(|i| parts.iter().enumerate().fold((usize::MAX, self.cap()), |best, (k, p)| if p.column[i] < best.1 { (k, p.column[i]) } else { best }))
+            .collect()
+    }
+
+    /// The EMS fit to `indices` (from `warm` too, if given) as a part.
+    fn fit_part(&self, indices: &[usize], warm: Option<&Superellipsoid>) -> Option<Part> {
+        let points: Vec<Point3<f64>> = indices.iter().map(|&i| self.points[i]).collect();
+        let options = FitOptions::default();
+        let fitted = match warm {
+            Some(w) => fit_from(&points, w, &options),
+            None => fit(&points, &options),
+        }
+        .ok()?;
+        self.part(&fitted.superellipsoid)
+    }
+
+    /// Stage 1: the hierarchy — EMS fits of clusters, each kept if it lowers C; a cluster whose
+    /// fit does not is cut in two.
+    pub fn hierarchy(&self) -> Vec<Part> {
+        let budget = 2 * self.max_primitives;
+        let all: Vec<usize> = (0..self.points.len()).collect();
+        let mut queue: Vec<Vec<usize>> = euclidean_clusters(self.points, &all, self.link);
+        queue.retain(|c| c.len() >= self.min_points);
+        let mut parts: Vec<Part> = Vec::new();
+        let mut cost = self.cost(&[]);
+        let mut attempts = 0;
+        while let Some(cluster) = pop_largest(&mut queue) {
+            if parts.len() >= budget || attempts >= 4 * budget {
+                break;
+            }
+            attempts += 1;
+            (self.progress)(&format!("hierarchical EMS: {} primitives, fitting {} points", parts.len(), cluster.len()));
+            let accepted = self.fit_part(&cluster, None).and_then(|part| {
+                let trial = self.cost(&parts.iter().chain([&part]).collect::<Vec<_>>());
+                (trial < cost).then_some((part, trial))
+            });
+            let Some((part, trial)) = accepted else {
+                queue.extend(self.halves(&cluster));
+                continue;
+            };
+            cost = trial;
+            let rest: Vec<usize> = cluster.iter().copied().filter(|&i| part.column[i] >= self.tau).collect();
+            parts.push(part);
+            queue.extend(euclidean_clusters(self.points, &rest, self.link).into_iter().filter(|c| c.len() >= self.min_points));
+        }
+        parts
+    }
+
+    /// A cluster cut in two at the median of its principal axis (both halves big enough).
+    fn halves(&self, cluster: &[usize]) -> Vec<Vec<usize>> {
+        if cluster.len() < 2 * self.min_points {
+            return Vec::new();
+        }
+        let n = cluster.len() as f64;
+        let centre = cluster.iter().fold(Vector3::zeros(), |a, &i| a + self.points[i].coords) / n;
+        let cov = cluster.iter().fold(nalgebra::Matrix3::zeros(), |a, &i| {
+            let d = self.points[i].coords - centre;
+            a + d * d.transpose()
+        });
+        let eigen = cov.symmetric_eigen();
+        let axis = eigen.eigenvectors.column(eigen.eigenvalues.imax()).into_owned();
+        let mut keyed: Vec<(f64, usize)> = cluster.iter().map(|&i| ((self.points[i].coords - centre).dot(&axis), i)).collect();
+        keyed.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let (a, b) = keyed.split_at(keyed.len() / 2);
+        vec![a.iter().map(|x| x.1).collect(), b.iter().map(|x| x.1).collect()]
+    }
+
+    /// Stage 2: refinement by cost-lowering moves.
+    pub fn refine(&self, mut parts: Vec<Part>) -> Vec<Part> {
+        for round in 0..MAX_ROUNDS {
+            (self.progress)(&format!("refinement round {}: {} primitives", round + 1, parts.len()));
+            let mut changed = self.refit(&mut parts);
+            changed |= self.add_uncovered(&mut parts);
+            changed |= self.merge(&mut parts);
+            changed |= self.prune(&mut parts);
+            if !changed {
+                break;
+            }
+        }
+        while parts.len() > self.max_primitives {
+            let k = self.cheapest_removal(&parts).0;
+            parts.remove(k);
+        }
+        parts
+    }
+
+    fn total(&self, parts: &[Part]) -> f64 {
+        self.cost(&parts.iter().collect::<Vec<_>>())
+    }
+
+    /// Refits each primitive to the points nearest to it; keeps each refit that lowers C.
+    fn refit(&self, parts: &mut [Part]) -> bool {
+        let nearest = self.nearest(parts);
+        let candidates: Vec<Option<Part>> = (0..parts.len())
+            .into_par_iter()
+            .map(|k| {
+                let own: Vec<usize> = (0..self.points.len()).filter(|&i| nearest[i].0 == k && nearest[i].1 < 2.0 * self.tau).collect();
+                if own.len() < self.min_points {
+                    return None;
+                }
+                self.fit_part(&own, Some(&parts[k].surface.shape))
+            })
+            .collect();
+        let mut changed = false;
+        let mut cost = self.total(parts);
+        for (k, candidate) in candidates.into_iter().enumerate() {
+            let Some(candidate) = candidate else { continue };
+            let trial = self.cost(&parts.iter().enumerate().map(|(j, p)| if j == k { &candidate } else { p }).collect::<Vec<_>>());
+            if trial < cost - 1e-12 {
+                cost = trial;
+                parts[k] = candidate;
+                changed = true;
+            }
+        }
+        changed
+    }
+
+    /// Fits new primitives to the clusters of points no primitive explains (halving a cluster
+    /// whose fit does not pay, twice at most).
+    fn add_uncovered(&self, parts: &mut Vec<Part>) -> bool {
+        let nearest = self.nearest(parts);
+        let uncovered: Vec<usize> = (0..self.points.len()).filter(|&i| nearest[i].1 >= self.tau).collect();
+        let mut queue: Vec<(Vec<usize>, usize)> =
+            euclidean_clusters(self.points, &uncovered, self.link).into_iter().filter(|c| c.len() >= self.min_points).map(|c| (c, 0)).collect();
+        let mut changed = false;
+        let mut cost = self.total(parts);
+        while let Some((cluster, depth)) = queue.pop() {
+            if parts.len() >= 2 * self.max_primitives {
+                break;
+            }
+            let accepted = self.fit_part(&cluster, None).and_then(|part| {
+                let trial = self.cost(&parts.iter().chain([&part]).collect::<Vec<_>>());
+                (trial < cost).then_some((part, trial))
+            });
+            match accepted {
+                Some((part, trial)) => {
+                    cost = trial;
+                    parts.push(part);
+                    changed = true;
+                }
+                None if depth < 2 => queue.extend(self.halves(&cluster).into_iter().map(|c| (c, depth + 1))),
+                None => {}
+            }
+        }
+        changed
+    }
+
+    /// Tries replacing adjacent pairs — the most points near both first — by one primitive.
+    fn merge(&self, parts: &mut Vec<Part>) -> bool {
+        let count = parts.len();
+        if count < 2 {
+            return false;
+        }
+        let nearest = self.nearest(parts);
+        let mut adjacency = vec![0usize; count * count];
+        for (i, &(k, _)) in nearest.iter().enumerate() {
+            if k == usize::MAX {
+                continue;
+            }
+            for (l, p) in parts.iter().enumerate() {
+                if l != k && p.column[i] < 2.0 * self.tau {
+                    adjacency[k.min(l) * count + k.max(l)] += 1;
+                }
+            }
+        }
+        let mut pairs: Vec<(usize, usize, usize)> = (0..count)
+            .flat_map(|k| (k + 1..count).map(move |l| (k, l)))
+            .map(|(k, l)| (adjacency[k * count + l], k, l))
+            .filter(|&(a, _, _)| a >= self.min_points / 2)
+            .collect();
+        pairs.sort_by(|a, b| b.0.cmp(&a.0));
+        pairs.truncate(MERGE_TRIES);
+        let trials: Vec<(usize, usize, Part)> = pairs
+            .par_iter()
+            .filter_map(|&(_, k, l)| {
+                let union: Vec<usize> =
+                    (0..self.points.len()).filter(|&i| (nearest[i].0 == k || nearest[i].0 == l) && nearest[i].1 < 2.0 * self.tau).collect();
+                let warm = if parts[k].surface.area >= parts[l].surface.area { &parts[k] } else { &parts[l] };
+                self.fit_part(&union, Some(&warm.surface.shape)).map(|p| (k, l, p))
+            })
+            .collect();
+        let cost = self.total(parts);
+        let best = trials
+            .into_iter()
+            .map(|(k, l, part)| {
+                let set: Vec<&Part> = parts.iter().enumerate().filter(|(j, _)| *j != k && *j != l).map(|(_, p)| p).chain([&part]).collect();
+                (self.cost(&set), k, l, part)
+            })
+            .min_by(|a, b| a.0.total_cmp(&b.0));
+        match best {
+            Some((trial, k, l, part)) if trial < cost => {
+                parts[k] = part;
+                parts.remove(l);
+                true
+            }
+            _ => false,
+        }
+    }
+
+    /// The part whose removal raises C least, and C without it.
+    fn cheapest_removal(&self, parts: &[Part]) -> (usize, f64) {
+        (0..parts.len())
+            .map(|k| (k, self.cost(&parts.iter().enumerate().filter(|(j, _)| *j != k).map(|(_, p)| p).collect::<Vec<_>>())))
+            .min_by(|a, b| a.1.total_cmp(&b.1))
+            .expect("at least one primitive")
+    }
+
+    /// Removes parts, one at a time, while a removal lowers C.
+    fn prune(&self, parts: &mut Vec<Part>) -> bool {
+        let mut changed = false;
+        while parts.len() > 1 {
+            let cost = self.total(parts);
+            let (k, without) = self.cheapest_removal(parts);
+            if without >= cost {
+                break;
+            }
+            parts.remove(k);
+            changed = true;
+        }
+        changed
+    }
+}
+
+fn pop_largest(queue: &mut Vec<Vec<usize>>) -> Option<Vec<usize>> {
+    let k = (0..queue.len()).max_by_key(|&k| queue[k].len())?;
+    Some(queue.swap_remove(k))
+}

@@ -1,0 +1,77 @@
+//! Euclidean clustering: connected components of the graph that links points closer than a
+//! radius (DBSCAN with a minimum of one neighbour), by breadth-first search over k-d tree
+//! range queries.
+
+use kiddo::{ImmutableKdTree, SquaredEuclidean};
+use nalgebra::Point3;
+
+/// Clusters of `points[indices]` linked at `radius`, as lists of indices into `points`,
+/// largest first.
+pub(crate) fn euclidean_clusters(points: &[Point3<f64>], indices: &[usize], radius: f64) -> Vec<Vec<usize>> {
+    if indices.is_empty() {
+        return Vec::new();
+    }
+    let entries: Vec<[f64; 3]> = indices.iter().map(|&i| [points[i].x, points[i].y, points[i].z]).collect();
+    let Ok(tree) = ImmutableKdTree::<f64, 3>::new_from_slice(&entries) else {
+        return vec![indices.to_vec()];
+    };
+    let mut cluster_of = vec![usize::MAX; indices.len()];
+    let mut clusters = Vec::new();
+    for seed in 0..indices.len() {
+        if cluster_of[seed] != usize::MAX {
+            continue;
+        }
+        let id = clusters.len();
+        cluster_of[seed] = id;
+        let mut members = vec![seed];
+        let mut next = 0;
+        while next < members.len() {
+            let q = entries[members[next]];
+            next += 1;
+            for neighbour in tree.query(&q).within::<SquaredEuclidean<f64>>(radius * radius).unsorted().execute() {
+                let j = neighbour.item as usize;
+                if cluster_of[j] == usize::MAX {
+                    cluster_of[j] = id;
+                    members.push(j);
+                }
+            }
+        }
+        clusters.push(members.into_iter().map(|k| indices[k]).collect::<Vec<usize>>());
+    }
+    clusters.sort_by_key(|c| std::cmp::Reverse(c.len()));
+    clusters
+}
+
+/// The median distance from a point to its nearest neighbour (0 for fewer than two points).
+pub(crate) fn median_spacing(points: &[Point3<f64>]) -> f64 {
+    if points.len() < 2 {
+        return 0.0;
+    }
+    let entries: Vec<[f64; 3]> = points.iter().map(|p| [p.x, p.y, p.z]).collect();
+    let Ok(tree) = ImmutableKdTree::<f64, 3>::new_from_slice(&entries) else {
+        return 0.0;
+    };
+    let two = std::num::NonZeroUsize::new(2).expect("2 > 0");
+    let mut d: Vec<f64> = entries
+        .iter()
+        .map(|q| tree.query(q).nearest_n::<SquaredEuclidean<f64>>(two).execute().into_iter().map(|n| n.distance).fold(0.0, f64::max).sqrt())
+        .collect();
+    d.sort_by(f64::total_cmp);
+    d[d.len() / 2]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn separates_two_lines_and_keeps_each_whole() {
+        let mut points: Vec<Point3<f64>> = (0..50).map(|i| Point3::new(i as f64 * 0.1, 0.0, 0.0)).collect();
+        points.extend((0..30).map(|i| Point3::new(i as f64 * 0.1, 1.0, 0.0)));
+        let all: Vec<usize> = (0..points.len()).collect();
+        let clusters = euclidean_clusters(&points, &all, 0.15);
+        assert_eq!(clusters.iter().map(Vec::len).collect::<Vec<_>>(), vec![50, 30]);
+        assert!((median_spacing(&points) - 0.1).abs() < 1e-9);
+        assert_eq!(euclidean_clusters(&points, &all, 2.0).len(), 1);
+    }
+}

@@ -1,0 +1,101 @@
+//! Measures of an abstraction: Chamfer-L1 between the input surface and the primitives' union
+//! surface, volumetric IoU against a solid, coverage.
+
+use crate::surface::PartSurface;
+use crate::Frame;
+use kiddo::{ImmutableKdTree, SquaredEuclidean};
+use nalgebra::{Point3, Vector3};
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use rayon::prelude::*;
+use supershape::mesh::TriMesh;
+use supershape::{Error, Superellipsoid};
+
+/// Area-uniform points on the surface of the union of `parts`: each part's surface samples that
+/// lie inside no other part, `count` in all (before the hidden ones are dropped).
+pub fn union_surface_samples(parts: &[Superellipsoid], count: usize, seed: u64) -> Result<Vec<Point3<f64>>, Error> {
+    if parts.is_empty() {
+        return Err(Error::InvalidInput("no primitives".into()));
+    }
+    let areas = parts.iter().map(|p| p.surface_area(1e-4)).collect::<Result<Vec<f64>, _>>()?;
+    let total: f64 = areas.iter().sum();
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let mut out = Vec::with_capacity(count);
+    for (k, part) in parts.iter().enumerate() {
+        let n = ((count as f64 * areas[k] / total).round() as usize).max(1);
+        let samples = supershape::sample::random_surface_samples_at(part, n, 64, &mut rng)?;
+        out.extend(samples.into_iter().filter(|p| parts.iter().enumerate().all(|(j, q)| j == k || q.inside_outside(p) >= 1.0)));
+    }
+    Ok(out)
+}
+
+fn tree(points: &[Point3<f64>]) -> Result<ImmutableKdTree<f64, 3>, Error> {
+    let entries: Vec<[f64; 3]> = points.iter().map(|p| [p.x, p.y, p.z]).collect();
+    ImmutableKdTree::new_from_slice(&entries).map_err(|e| Error::InvalidInput(format!("k-d tree: {e:?}")))
+}
+
+fn mean_nearest(from: &[Point3<f64>], to: &ImmutableKdTree<f64, 3>) -> f64 {
+    from.par_iter().map(|p| to.query(&[p.x, p.y, p.z]).nearest_one::<SquaredEuclidean<f64>>().execute().distance.sqrt()).sum::<f64>()
+        / from.len() as f64
+}
+
+/// Symmetric Chamfer-L1 between a surface given by points (a cloud, or samples of a mesh) and the
+/// union surface of `parts`, divided by the bounding-box diagonal of `surface`:
+/// ½(mean over the surface points of the distance to the union + mean over union samples of
+/// the distance to the surface points). The union is sampled about 4× as densely as the input,
+/// so the estimate of two identical surfaces is a fraction of the input's point spacing.
+pub fn chamfer_l1(surface: &[Point3<f64>], parts: &[Superellipsoid], seed: u64) -> Result<f64, Error> {
+    let frame = Frame::of(surface)?;
+    let union = union_surface_samples(parts, (4 * surface.len()).clamp(20_000, 200_000), seed)?;
+    if union.is_empty() {
+        return Err(Error::InvalidInput("the primitives have no exposed surface".into()));
+    }
+    let forward = mean_nearest(surface, &tree(&union)?);
+    let backward = mean_nearest(&union, &tree(surface)?);
+    Ok(0.5 * (forward + backward) / frame.scale)
+}
+
+/// Volumetric IoU of the union of `parts` and a solid given by its inside test, by Monte Carlo
+/// over `samples` points uniform in the box around both (standard error ≈ √(IoU(1−IoU)/n_inside)).
+pub fn iou(parts: &[Superellipsoid], inside: impl Fn(&Point3<f64>) -> bool + Sync, solid_box: (Point3<f64>, Point3<f64>), samples: usize, seed: u64) -> f64 {
+    let (mut lo, mut hi) = solid_box;
+    for p in parts {
+        let r = p.pose().rotation.to_rotation_matrix();
+        let a = Vector3::from(p.scale());
+        let half = Vector3::from_fn(|i, _| (0..3).map(|j| r[(i, j)].abs() * a[j]).sum::<f64>());
+        let c = Point3::from(p.pose().translation.vector);
+        lo = lo.inf(&(c - half));
+        hi = hi.sup(&(c + half));
+    }
+    let chunks = 64;
+    let per = samples.div_ceil(chunks);
+    let (both, either) = (0..chunks)
+        .into_par_iter()
+        .map(|c| {
+            let mut rng = ChaCha8Rng::seed_from_u64(seed.wrapping_mul(7919).wrapping_add(c as u64));
+            let (mut both, mut either) = (0usize, 0usize);
+            for _ in 0..per {
+                let p = Point3::from(Vector3::from_fn(|k, _| rng.random_range(lo[k]..=hi[k])));
+                let a = parts.iter().any(|s| s.inside_outside(&p) <= 1.0);
+                let b = inside(&p);
+                both += usize::from(a && b);
+                either += usize::from(a || b);
+            }
+            (both, either)
+        })
+        .reduce(|| (0, 0), |x, y| (x.0 + y.0, x.1 + y.1));
+    if either == 0 {
+        0.0
+    } else {
+        both as f64 / either as f64
+    }
+}
+
+/// Share of `count` area-uniform samples of `mesh` within `tolerance` of a primitive's surface.
+pub fn mesh_coverage(mesh: &TriMesh, parts: &[Superellipsoid], tolerance: f64, count: usize) -> Result<f64, Error> {
+    let mut rng = ChaCha8Rng::seed_from_u64(3);
+    let samples = supershape::sample::mesh_surface_samples(mesh, count, &mut rng)?;
+    let surfaces = parts.iter().enumerate().map(|(k, p)| PartSurface::new(p, tolerance, k as u64)).collect::<Result<Vec<_>, _>>()?;
+    let covered = samples.par_iter().filter(|p| surfaces.iter().any(|s| s.distance(p, 2.0 * tolerance) < tolerance)).count();
+    Ok(covered as f64 / samples.len() as f64)
+}

@@ -1,0 +1,95 @@
+//! Signed distance grids: sampled from a closed triangle mesh or from any field.
+
+use nalgebra::{Point3, Vector3};
+use parry3d_f64::math::Vector as ParryVector;
+use parry3d_f64::query::PointQuery;
+use parry3d_f64::shape::{TriMesh as ParryMesh, TriMeshFlags};
+use rayon::prelude::*;
+use supershape::mesh::TriMesh;
+use supershape::Error;
+
+/// Signed distances (negative inside) at the nodes of a regular grid:
+/// node (i, j, k) is at `origin + cell·(i, j, k)`, its value at `values[i + nx·(j + ny·k)]`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SdfGrid {
+    /// The node (0, 0, 0), world frame.
+    pub origin: Point3<f64>,
+    /// Node spacing, world units.
+    pub cell: f64,
+    /// Nodes along x, y, z.
+    pub dims: [usize; 3],
+    /// The signed distances, x fastest.
+    pub values: Vec<f64>,
+}
+
+/// Nodes of padding around the object: the field must be positive on the grid's border.
+const PADDING: usize = 2;
+
+impl SdfGrid {
+    /// A grid from its parts; errors if `values` has not one finite entry per node or the cell
+    /// is not positive.
+    pub fn new(origin: Point3<f64>, cell: f64, dims: [usize; 3], values: Vec<f64>) -> Result<Self, Error> {
+        supershape::check_range("cell", cell, 0.0, f64::MAX, true)?;
+        if dims.iter().any(|&d| d < 4) || dims.iter().product::<usize>() != values.len() {
+            return Err(Error::InvalidInput(format!("grid of {dims:?} nodes needs at least 4 per axis and {} values", values.len())));
+        }
+        if let Some(i) = values.iter().position(|v| !v.is_finite()) {
+            return Err(Error::InvalidInput(format!("grid value {i} is not finite")));
+        }
+        if !origin.coords.iter().all(|c| c.is_finite()) {
+            return Err(Error::InvalidInput("grid origin is not finite".into()));
+        }
+        Ok(SdfGrid { origin, cell, dims, values })
+    }
+
+    /// Samples `field` (signed distance, negative inside) on a grid over the box `lo`–`hi`
+    /// padded by two cells, `resolution` cells along its longest side.
+    pub fn sample(lo: Point3<f64>, hi: Point3<f64>, resolution: usize, field: impl Fn(&Point3<f64>) -> f64 + Sync) -> Result<Self, Error> {
+        let extent = hi - lo;
+        let longest = extent.max();
+        if !(longest > 0.0 && longest.is_finite()) || resolution < 4 {
+            return Err(Error::InvalidInput(format!("cannot grid the box {lo} – {hi} at {resolution} cells")));
+        }
+        let cell = longest / resolution as f64;
+        let dims = [0, 1, 2].map(|k| (extent[k] / cell).ceil() as usize + 1 + 2 * PADDING);
+        let origin = lo - Vector3::repeat(PADDING as f64 * cell);
+        let grid = SdfGrid { origin, cell, dims, values: Vec::new() };
+        let values = (0..dims.iter().product::<usize>()).into_par_iter().map(|n| field(&grid.node(n))).collect();
+        SdfGrid::new(origin, cell, dims, values)
+    }
+
+    /// The signed distance grid of a closed, consistently oriented triangle mesh: the distance
+    /// to the nearest triangle from parry's BVH point projection, the sign from its
+    /// angle-weighted pseudo-normal test (Bærentzen & Aanæs 2005), which is exact for closed
+    /// oriented meshes.
+    pub fn from_mesh(mesh: &TriMesh, resolution: usize) -> Result<Self, Error> {
+        if !mesh.is_closed_manifold() {
+            return Err(Error::InvalidInput("a signed distance needs a closed, consistently oriented mesh".into()));
+        }
+        let vertices: Vec<ParryVector> = mesh.positions.iter().map(|p| ParryVector::new(p.x, p.y, p.z)).collect();
+        let shape = ParryMesh::with_flags(vertices, mesh.triangles.clone(), TriMeshFlags::ORIENTED)
+            .map_err(|e| Error::InvalidInput(format!("mesh: {e}")))?;
+        let (lo, hi) = mesh.positions.iter().fold((mesh.positions[0], mesh.positions[0]), |(lo, hi), p| (lo.inf(p), hi.sup(p)));
+        // A closed mesh of positive volume must be inward-facing if its signed volume is negative.
+        let flip = if mesh.volume() < 0.0 { -1.0 } else { 1.0 };
+        SdfGrid::sample(lo, hi, resolution, |p| {
+            let q = ParryVector::new(p.x, p.y, p.z);
+            let projection = shape.project_local_point(q, false);
+            let d = (projection.point - q).length();
+            flip * if projection.is_inside { -d } else { d }
+        })
+    }
+
+    /// The position of node number `n`.
+    pub fn node(&self, n: usize) -> Point3<f64> {
+        let [nx, ny, _] = self.dims;
+        let (i, j, k) = (n % nx, (n / nx) % ny, n / (nx * ny));
+        self.origin + Vector3::new(i as f64, j as f64, k as f64) * self.cell
+    }
+
+    /// The box of the nodes.
+    pub fn bounds(&self) -> (Point3<f64>, Point3<f64>) {
+        let far = Vector3::from_fn(|k, _| (self.dims[k] - 1) as f64 * self.cell);
+        (self.origin, self.origin + far)
+    }
+}

@@ -1,0 +1,225 @@
+//! # supershape-abstract
+//!
+//! Shape abstraction: a whole object — a point cloud, a triangle mesh or a signed distance
+//! field — as a handful of superquadrics, for grasping, collision checking and planning.
+//!
+//! Two methods, both working on a copy of the input normalised to its bounding box (centre at
+//! the origin, diagonal 1), so every default means the same at any units and the result of a
+//! scaled or rigidly moved input is the original result scaled or moved likewise:
+//! - [`Method::Hierarchical`] (point clouds; the default for them): hierarchical EMS followed
+//!   by a joint refinement with split, merge and prune moves on one cost (see `cloud.rs`).
+//! - [`Method::Marching`] (closed meshes; the default for them): Marching-Primitives on a signed
+//!   distance grid of the mesh (see `marching.rs`).
+//!
+//! ```
+//! use supershape::sample::synth::synthesize_multi;
+//! use supershape_abstract::{abstract_points, AbstractOptions};
+//!
+//! let object = synthesize_multi(1, 0, 3000, 0.002)?;
+//! let result = abstract_points(&object.points, &AbstractOptions::default(), &|_| {})?;
+//! assert!(!result.primitives.is_empty() && result.primitives.len() <= 20);
+//! # Ok::<(), supershape::Error>(())
+//! ```
+
+mod cloud;
+mod cluster;
+pub mod eval;
+mod grid;
+mod marching;
+mod surface;
+
+pub use grid::SdfGrid;
+
+use nalgebra::{Point3, Vector3};
+use supershape::mesh::TriMesh;
+use supershape::{Error, Pose, Superellipsoid};
+
+/// How to abstract.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Method {
+    /// Hierarchical EMS with split/merge/prune refinement (point clouds).
+    Hierarchical,
+    /// Marching-Primitives on a signed distance grid (closed meshes, SDFs).
+    Marching,
+}
+
+impl Method {
+    /// The name used on the command line and in JSON.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Method::Hierarchical => "hierarchical",
+            Method::Marching => "marching",
+        }
+    }
+}
+
+impl std::str::FromStr for Method {
+    type Err = Error;
+    fn from_str(s: &str) -> Result<Self, Error> {
+        match s {
+            "hierarchical" | "ems" => Ok(Method::Hierarchical),
+            "marching" | "mp" => Ok(Method::Marching),
+            _ => Err(Error::invalid("method", s, "expected hierarchical or marching")),
+        }
+    }
+}
+
+/// Options of the abstraction. Lengths are fractions of the input's bounding-box diagonal.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct AbstractOptions {
+    /// The method; `None` picks by input (hierarchical for clouds and open meshes, marching
+    /// for closed meshes).
+    pub method: Option<Method>,
+    /// Most primitives returned.
+    pub max_primitives: usize,
+    /// Distance within which a primitive explains a point (raised to 3σ of the noise when the
+    /// noise is larger).
+    pub tolerance: f64,
+    /// Least share of the points a primitive must explain (hierarchical).
+    pub min_share: f64,
+    /// Cells of the signed distance grid along the longest side (marching).
+    pub resolution: usize,
+}
+
+impl Default for AbstractOptions {
+    fn default() -> Self {
+        AbstractOptions { method: None, max_primitives: 20, tolerance: 0.01, min_share: 0.005, resolution: 64 }
+    }
+}
+
+impl AbstractOptions {
+    fn check(&self) -> Result<(), Error> {
+        if !(1..=200).contains(&self.max_primitives) {
+            return Err(Error::invalid("max_primitives", self.max_primitives, "expected 1 to 200"));
+        }
+        supershape::check_range("tolerance", self.tolerance, 1e-4, 0.2, false)?;
+        supershape::check_range("min_share", self.min_share, 1e-4, 0.5, false)?;
+        if !(16..=256).contains(&self.resolution) {
+            return Err(Error::invalid("resolution", self.resolution, "expected 16 to 256 cells"));
+        }
+        Ok(())
+    }
+}
+
+/// The result of an abstraction.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Abstraction {
+    /// The primitives, world frame.
+    pub primitives: Vec<Superellipsoid>,
+    /// Per input point (clouds) the primitive that explains it, `None` for points farther than
+    /// twice the tolerance from every primitive (outliers); empty for mesh input.
+    pub labels: Vec<Option<usize>>,
+    /// The method used.
+    pub method: Method,
+    /// Share of the input points (for meshes, of surface samples) within the tolerance.
+    pub coverage: f64,
+    /// The tolerance used, world units.
+    pub tolerance: f64,
+}
+
+/// The normalisation q = (p − centre)/scale, scale the bounding-box diagonal.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Frame {
+    pub centre: Vector3<f64>,
+    pub scale: f64,
+}
+
+impl Frame {
+    pub fn of(points: &[Point3<f64>]) -> Result<Frame, Error> {
+        if let Some(i) = points.iter().position(|p| !p.coords.iter().all(|c| c.is_finite())) {
+            return Err(Error::InvalidInput(format!("point {i} is not finite")));
+        }
+        let Some(first) = points.first() else {
+            return Err(Error::InvalidInput("no points".into()));
+        };
+        let (lo, hi) = points.iter().fold((*first, *first), |(lo, hi), p| (lo.inf(p), hi.sup(p)));
+        let scale = (hi - lo).norm();
+        if !(scale > 1e-300 && scale.is_finite()) {
+            return Err(Error::InvalidInput("all points are identical".into()));
+        }
+        Ok(Frame { centre: (lo.coords + hi.coords) / 2.0, scale })
+    }
+
+    pub fn apply(&self, p: &Point3<f64>) -> Point3<f64> {
+        Point3::from((p.coords - self.centre) / self.scale)
+    }
+
+    pub fn to_world(&self, s: &Superellipsoid) -> Result<Superellipsoid, Error> {
+        let pose = s.pose();
+        Superellipsoid::new(s.eps1(), s.eps2(), s.scale().map(|a| a * self.scale))?
+            .with_pose(Pose::from_parts((pose.translation.vector * self.scale + self.centre).into(), pose.rotation))
+    }
+}
+
+/// Least points of an input.
+const MIN_POINTS: usize = 30;
+
+/// Abstracts a point cloud (world frame) by the hierarchical method. `progress` receives a
+/// line per stage.
+///
+/// Errors on fewer than 30 points, non-finite coordinates, identical points or bad options.
+pub fn abstract_points(points: &[Point3<f64>], options: &AbstractOptions, progress: &(dyn Fn(&str) + Sync)) -> Result<Abstraction, Error> {
+    options.check()?;
+    if options.method == Some(Method::Marching) {
+        return Err(Error::InvalidInput("the marching method needs a closed mesh or a distance grid, not a point cloud".into()));
+    }
+    if points.len() < MIN_POINTS {
+        return Err(Error::InvalidInput(format!("{} points; an abstraction needs at least {MIN_POINTS}", points.len())));
+    }
+    let frame = Frame::of(points)?;
+    let normalised: Vec<Point3<f64>> = points.iter().map(|p| frame.apply(p)).collect();
+    let spacing = cluster::median_spacing(&normalised);
+    let min_points = ((options.min_share * points.len() as f64).ceil() as usize).max(15);
+    let link = (3.0 * spacing).max(0.5 * options.tolerance);
+    let hierarchy = {
+        let run = cloud::Cloud::new(&normalised, options.tolerance, min_points, link, spacing, options.max_primitives, progress);
+        let parts = run.hierarchy();
+        // Noisier than the tolerance: widen it to 3σ (σ from the median absolute distance).
+        let mut distances: Vec<f64> = run.nearest(&parts).iter().map(|n| n.1).filter(|&d| d < run.tau).collect();
+        distances.sort_by(f64::total_cmp);
+        let sigma = distances.get(distances.len() / 2).map_or(0.0, |m| 1.4826 * m);
+        (parts.into_iter().map(|p| p.surface.shape).collect::<Vec<_>>(), sigma)
+    };
+    let (shapes, sigma) = hierarchy;
+    if shapes.is_empty() {
+        return Err(Error::InvalidInput("no superquadric explains enough of the points".into()));
+    }
+    let tau = options.tolerance.max(3.0 * sigma).min(0.05);
+    let run = cloud::Cloud::new(&normalised, tau, min_points, link, spacing, options.max_primitives, progress);
+    let parts = run.refine(shapes.iter().filter_map(|s| run.part(s)).collect());
+    let nearest = run.nearest(&parts);
+    let labels = nearest.iter().map(|&(k, d)| (d < 2.0 * run.tau).then_some(k)).collect();
+    let coverage = nearest.iter().filter(|n| n.1 < run.tau).count() as f64 / points.len() as f64;
+    let primitives = parts.iter().map(|p| frame.to_world(&p.surface.shape)).collect::<Result<Vec<_>, _>>()?;
+    Ok(Abstraction { primitives, labels, method: Method::Hierarchical, coverage, tolerance: run.tau * frame.scale })
+}
+
+/// Abstracts a triangle mesh: Marching-Primitives on its signed distance grid when it is a
+/// closed manifold (or when `options.method` asks for it), otherwise the hierarchical method
+/// on `cloud_points` area-uniform surface samples.
+pub fn abstract_mesh(mesh: &TriMesh, options: &AbstractOptions, progress: &(dyn Fn(&str) + Sync)) -> Result<Abstraction, Error> {
+    options.check()?;
+    let closed = mesh.is_closed_manifold();
+    let method = options.method.unwrap_or(if closed { Method::Marching } else { Method::Hierarchical });
+    match method {
+        Method::Marching => {
+            if !closed {
+                return Err(Error::InvalidInput(
+                    "the marching method needs a closed, consistently oriented mesh (this one has boundary or non-manifold edges)".into(),
+                ));
+            }
+            progress("signed distance grid");
+            let grid = SdfGrid::from_mesh(mesh, options.resolution)?;
+            let mut result = marching::abstract_grid(&grid, options, progress)?;
+            result.coverage = eval::mesh_coverage(mesh, &result.primitives, result.tolerance, 20_000)?;
+            Ok(result)
+        }
+        Method::Hierarchical => {
+            let mut rng = <rand_chacha::ChaCha8Rng as rand::SeedableRng>::seed_from_u64(7);
+            let points = supershape::sample::mesh_surface_samples(mesh, 10_000, &mut rng)?;
+            let mut result = abstract_points(&points, options, progress)?;
+            result.labels.clear();
+            Ok(result)
+        }
+    }
+}

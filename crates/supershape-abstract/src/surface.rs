@@ -1,0 +1,70 @@
+//! Distances from points to superquadric surfaces.
+//!
+//! The radial distance that EMS minimises overestimates the Euclidean distance badly off the
+//! long axes of thin parts (a point 0.01 above a plate of thickness 0.03 can be 0.1 away along
+//! its ray), which would hand the points of a thin part to its neighbours. Assignment and the
+//! abstraction's cost therefore use the distance to a dense area-uniform sample of each surface
+//! (k-d tree), corrected to the tangent plane of the nearest sample when it lies within three
+//! sample spacings — Euclidean to ~1 % of the spacing.
+
+use kiddo::{ImmutableKdTree, SquaredEuclidean};
+use nalgebra::{Point3, Vector3};
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use supershape::{Error, Superellipsoid};
+
+/// One superquadric's sampled surface.
+pub(crate) struct PartSurface {
+    pub shape: Superellipsoid,
+    pub samples: Vec<Point3<f64>>,
+    normals: Vec<Vector3<f64>>,
+    tree: ImmutableKdTree<f64, 3>,
+    lo: Point3<f64>,
+    hi: Point3<f64>,
+    spacing: f64,
+    /// Surface area.
+    pub area: f64,
+}
+
+/// Most samples per part: a part far larger than the spacing gets a coarser sample.
+const MAX_SAMPLES: usize = 40_000;
+
+impl PartSurface {
+    /// Samples `shape` about `spacing` apart.
+    pub fn new(shape: &Superellipsoid, spacing: f64, seed: u64) -> Result<Self, Error> {
+        let area = shape.surface_area(1e-4)?;
+        let count = ((area / (spacing * spacing)).ceil() as usize).clamp(200, MAX_SAMPLES);
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let samples = supershape::sample::random_surface_samples_at(shape, count, 64, &mut rng)?;
+        let normals = samples
+            .iter()
+            .map(|q| {
+                let n = shape.gradient(q);
+                let norm = n.norm();
+                if norm.is_finite() && norm > 0.0 {
+                    n / norm
+                } else {
+                    Vector3::zeros()
+                }
+            })
+            .collect();
+        let entries: Vec<[f64; 3]> = samples.iter().map(|p| [p.x, p.y, p.z]).collect();
+        let tree = ImmutableKdTree::new_from_slice(&entries).map_err(|e| Error::InvalidInput(format!("k-d tree: {e:?}")))?;
+        let (lo, hi) = samples.iter().fold((samples[0], samples[0]), |(lo, hi), p| (lo.inf(p), hi.sup(p)));
+        Ok(PartSurface { shape: *shape, samples, normals, tree, lo, hi, spacing: (area / count as f64).sqrt(), area })
+    }
+
+    /// Unsigned distance from `p` to the surface, or `cap` if it is at least that far.
+    pub fn distance(&self, p: &Point3<f64>, cap: f64) -> f64 {
+        let outside = (self.lo - p).sup(&(p - self.hi)).sup(&Vector3::zeros());
+        if outside.norm() >= cap {
+            return cap;
+        }
+        let k = self.tree.query(&[p.x, p.y, p.z]).nearest_one::<SquaredEuclidean<f64>>().execute().item as usize;
+        let offset = p - self.samples[k];
+        let d = offset.norm();
+        let n = &self.normals[k];
+        let d = if d < 3.0 * self.spacing && n.norm_squared() > 0.0 { offset.dot(n).abs().min(d) } else { d };
+        d.min(cap)
+    }
+}
