@@ -9,10 +9,16 @@ fn main() -> Result<(), supershape::Error> {
     let points: usize = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(5000);
     let noise: f64 = args.get(3).and_then(|s| s.parse().ok()).unwrap_or(0.002);
     let (mut good, mut count_right) = (0, 0);
-    for index in 0..objects {
+    let only: Option<u64> = std::env::var("ONLY").ok().and_then(|s| s.parse().ok());
+    let verbose = |m: &str| {
+        if std::env::var("VERBOSE").is_ok() {
+            eprintln!("{m}")
+        }
+    };
+    for index in (0..objects).filter(|i| only.is_none_or(|o| o == *i)) {
         let object = synthesize_multi(1, index, points, noise)?;
         let start = std::time::Instant::now();
-        let result = abstract_points(&object.points, &AbstractOptions::default(), &|_| {})?;
+        let result = abstract_points(&object.points, &AbstractOptions::default(), &verbose)?;
         let seconds = start.elapsed().as_secs_f64();
         let (lo, hi) = object.points.iter().fold((object.points[0], object.points[0]), |(lo, hi), p| (lo.inf(p), hi.sup(p)));
         let iou = eval::iou(&result.primitives, |p| object.parts.iter().any(|s| s.inside_outside(p) <= 1.0), (lo, hi), 200_000, index);

@@ -155,15 +155,14 @@ impl<'a> Cloud<'a> {
         self.part(&fitted.superellipsoid)
     }
 
-    /// Stage 1: the hierarchy — EMS fits of clusters, each kept if it lowers C; a cluster whose
-    /// fit does not is cut in two.
+    /// Stage 1: the hierarchy — EMS fits of clusters, each kept if it explains m points; a
+    /// cluster whose fit does not is cut in two.
     pub fn hierarchy(&self) -> Vec<Part> {
         let budget = 2 * self.max_primitives;
         let all: Vec<usize> = (0..self.points.len()).collect();
         let mut queue: Vec<Vec<usize>> = euclidean_clusters(self.points, &all, self.link);
         queue.retain(|c| c.len() >= self.min_points);
         let mut parts: Vec<Part> = Vec::new();
-        let mut cost = self.cost(&[]);
         let mut attempts = 0;
         while let Some(cluster) = pop_largest(&mut queue) {
             if parts.len() >= budget || attempts >= 4 * budget {
@@ -171,15 +170,13 @@ impl<'a> Cloud<'a> {
             }
             attempts += 1;
             (self.progress)(&format!("hierarchical EMS: {} primitives, fitting {} points", parts.len(), cluster.len()));
-            let accepted = self.fit_part(&cluster, None).and_then(|part| {
-                let trial = self.cost(&parts.iter().chain([&part]).collect::<Vec<_>>());
-                (trial < cost).then_some((part, trial))
-            });
-            let Some((part, trial)) = accepted else {
+            // No exposure term here: a part's surface hidden inside neighbours not yet fitted
+            // would count as unsupported. Refinement judges with the full cost.
+            let Some(part) = self.fit_part(&cluster, None).filter(|part| cluster.iter().filter(|&&i| part.column[i] < self.tau).count() >= self.min_points)
+            else {
                 queue.extend(self.halves(&cluster));
                 continue;
             };
-            cost = trial;
             let rest: Vec<usize> = cluster.iter().copied().filter(|&i| part.column[i] >= self.tau).collect();
             parts.push(part);
             queue.extend(euclidean_clusters(self.points, &rest, self.link).into_iter().filter(|c| c.len() >= self.min_points));
@@ -271,6 +268,7 @@ impl<'a> Cloud<'a> {
             }
             let accepted = self.fit_part(&cluster, None).and_then(|part| {
                 let trial = self.cost(&parts.iter().chain([&part]).collect::<Vec<_>>());
+                if std::env::var("DEBUG").is_ok() { eprintln!("  fit {:?} inliers {} cost {} -> {}", part.surface.shape, cluster.iter().filter(|&&i| part.column[i] < self.tau).count(), cost, trial); }
                 (trial < cost).then_some((part, trial))
             });
             match accepted {
