@@ -23,6 +23,15 @@ fn main() -> Result<(), supershape::Error> {
         let (lo, hi) = object.points.iter().fold((object.points[0], object.points[0]), |(lo, hi), p| (lo.inf(p), hi.sup(p)));
         let iou = eval::iou(&result.primitives, |p| object.parts.iter().any(|s| s.inside_outside(p) <= 1.0), (lo, hi), 200_000, index);
         let chamfer = eval::chamfer_l1(&object.points, &result.primitives, 1)?;
+        if std::env::var("VERBOSE").is_ok() {
+            for t in &object.parts {
+                eprintln!("truth eps {:.2} {:.2} scale {:.3?} at {:.3}", t.eps1(), t.eps2(), t.scale(), t.pose().translation.vector.transpose());
+            }
+            for (k, t) in result.primitives.iter().enumerate() {
+                let n = result.labels.iter().filter(|l| **l == Some(k)).count();
+                eprintln!("found eps {:.2} {:.2} scale {:.3?} at {:.3} points {n}", t.eps1(), t.eps2(), t.scale(), t.pose().translation.vector.transpose());
+            }
+        }
         good += usize::from(iou >= 0.9);
         count_right += usize::from(result.primitives.len() == object.parts.len());
         println!(

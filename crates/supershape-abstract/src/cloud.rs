@@ -9,10 +9,11 @@
 //!    of a primitive's exposed surface (inside no other primitive) to the nearest point, each
 //!    sample standing for the area ΔA around it and δ the points per unit area, so surface
 //!    that no data supports costs what as many missing points would; K the number of
-//!    primitives, λ = ½·m·τ² the price of a primitive that must explain m points — by moves
+//!    primitives, λ = 2·m·τ² the price of a primitive (m = the least points it must explain) — by moves
 //!    that are each kept only if C falls:
-//!    refit every primitive to the points nearest to it (warm-started EMS); add primitives for
-//!    the clusters of uncovered points (split); replace two adjacent primitives by one fitted
+//!    refit every primitive to the points nearest to it (warm-started EMS); split one in two
+//!    across the principal axis of its points; add primitives for the clusters of uncovered
+//!    points; replace two adjacent primitives by one fitted
 //!    to both point sets (merge, as the split/merge moves of Wu et al.'s nonparametric
 //!    abstraction); delete primitives whose points others explain (prune: redundant, or mostly
 //!    inside another). Thin parts survive because their points are farther than τ from every
@@ -62,6 +63,7 @@ pub(crate) struct Cloud<'a> {
 }
 
 const MAX_ROUNDS: usize = 8;
+const LAMBDA_POINTS: f64 = 2.0;
 const MERGE_TRIES: usize = 6;
 const PROBES: usize = 3000;
 
@@ -89,7 +91,7 @@ impl<'a> Cloud<'a> {
     }
 
     fn lambda(&self) -> f64 {
-        0.5 * self.min_points as f64 * self.tau * self.tau
+        LAMBDA_POINTS * self.min_points as f64 * self.tau * self.tau
     }
 
     /// A part for `shape`: its sampled surface, distance column and probes.
@@ -208,6 +210,7 @@ impl<'a> Cloud<'a> {
         for round in 0..MAX_ROUNDS {
             (self.progress)(&format!("refinement round {}: {} primitives", round + 1, parts.len()));
             let mut changed = self.refit(&mut parts);
+            changed |= self.split(&mut parts);
             changed |= self.add_uncovered(&mut parts);
             changed |= self.merge(&mut parts);
             changed |= self.prune(&mut parts);
@@ -251,6 +254,39 @@ impl<'a> Cloud<'a> {
             }
         }
         changed
+    }
+
+    /// Tries replacing each primitive by two, fitted to the halves of its points across their
+    /// principal axis; applies the best split that lowers C.
+    fn split(&self, parts: &mut Vec<Part>) -> bool {
+        if parts.len() >= 2 * self.max_primitives {
+            return false;
+        }
+        let nearest = self.nearest(parts);
+        let trials: Vec<(usize, Part, Part)> = (0..parts.len())
+            .into_par_iter()
+            .filter_map(|k| {
+                let own: Vec<usize> = (0..self.points.len()).filter(|&i| nearest[i].0 == k && nearest[i].1 < 2.0 * self.tau).collect();
+                let [a, b]: [Vec<usize>; 2] = self.halves(&own).try_into().ok()?;
+                Some((k, self.fit_part(&a, None)?, self.fit_part(&b, None)?))
+            })
+            .collect();
+        let cost = self.total(parts);
+        let best = trials
+            .into_iter()
+            .map(|(k, a, b)| {
+                let set: Vec<&Part> = parts.iter().enumerate().filter(|(j, _)| *j != k).map(|(_, p)| p).chain([&a, &b]).collect();
+                (self.cost(&set), k, a, b)
+            })
+            .min_by(|x, y| x.0.total_cmp(&y.0));
+        match best {
+            Some((trial, k, a, b)) if trial < cost => {
+                parts[k] = a;
+                parts.push(b);
+                true
+            }
+            _ => false,
+        }
     }
 
     /// Fits new primitives to the clusters of points no primitive explains (halving a cluster

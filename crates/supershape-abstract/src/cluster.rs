@@ -60,6 +60,41 @@ pub(crate) fn median_spacing(points: &[Point3<f64>]) -> f64 {
     d[d.len() / 2]
 }
 
+/// The noise of a sampled surface: the median, over up to 1000 evenly chosen points, of the
+/// RMS distance of its 16 nearest neighbours to their least-squares plane (√ of the smallest
+/// covariance eigenvalue). Exact for Gaussian noise on planes; curvature adds r²/(2R)-ish with r
+/// the neighbourhood radius, negligible at the densities abstraction needs.
+pub(crate) fn surface_noise(points: &[Point3<f64>]) -> f64 {
+    const NEIGHBOURS: usize = 16;
+    if points.len() <= NEIGHBOURS {
+        return 0.0;
+    }
+    let entries: Vec<[f64; 3]> = points.iter().map(|p| [p.x, p.y, p.z]).collect();
+    let Ok(tree) = ImmutableKdTree::<f64, 3>::new_from_slice(&entries) else {
+        return 0.0;
+    };
+    let k = std::num::NonZeroUsize::new(NEIGHBOURS).expect("16 > 0");
+    let stride = points.len().div_ceil(1000);
+    let mut sigmas: Vec<f64> = entries
+        .iter()
+        .step_by(stride)
+        .map(|q| {
+            let near: Vec<nalgebra::Vector3<f64>> = tree
+                .query(q)
+                .nearest_n::<SquaredEuclidean<f64>>(k)
+                .execute()
+                .into_iter()
+                .map(|n| points[n.item as usize].coords)
+                .collect();
+            let centre = near.iter().sum::<nalgebra::Vector3<f64>>() / near.len() as f64;
+            let cov = near.iter().fold(nalgebra::Matrix3::zeros(), |a, p| a + (p - centre) * (p - centre).transpose()) / near.len() as f64;
+            cov.symmetric_eigenvalues().min().max(0.0).sqrt()
+        })
+        .collect();
+    sigmas.sort_by(f64::total_cmp);
+    sigmas[sigmas.len() / 2]
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -171,22 +171,14 @@ pub fn abstract_points(points: &[Point3<f64>], options: &AbstractOptions, progre
     let spacing = cluster::median_spacing(&normalised);
     let min_points = ((options.min_share * points.len() as f64).ceil() as usize).max(15);
     let link = (3.0 * spacing).max(0.5 * options.tolerance);
-    let hierarchy = {
-        let run = cloud::Cloud::new(&normalised, options.tolerance, min_points, link, spacing, options.max_primitives, progress);
-        let parts = run.hierarchy();
-        // Noisier than the tolerance: widen it to 3σ (σ from the median absolute distance).
-        let mut distances: Vec<f64> = run.nearest(&parts).iter().map(|n| n.1).filter(|&d| d < run.tau).collect();
-        distances.sort_by(f64::total_cmp);
-        let sigma = distances.get(distances.len() / 2).map_or(0.0, |m| 1.4826 * m);
-        (parts.into_iter().map(|p| p.surface.shape).collect::<Vec<_>>(), sigma)
-    };
-    let (shapes, sigma) = hierarchy;
-    if shapes.is_empty() {
+    // Noisier than the tolerance: widen it to 3σ.
+    let tau = options.tolerance.max(3.0 * cluster::surface_noise(&normalised)).min(0.05);
+    let run = cloud::Cloud::new(&normalised, tau, min_points, link, spacing, options.max_primitives, progress);
+    let hierarchy = run.hierarchy();
+    if hierarchy.is_empty() {
         return Err(Error::InvalidInput("no superquadric explains enough of the points".into()));
     }
-    let tau = options.tolerance.max(3.0 * sigma).min(0.05);
-    let run = cloud::Cloud::new(&normalised, tau, min_points, link, spacing, options.max_primitives, progress);
-    let parts = run.refine(shapes.iter().filter_map(|s| run.part(s)).collect());
+    let parts = run.refine(hierarchy);
     let nearest = run.nearest(&parts);
     let labels = nearest.iter().map(|&(k, d)| (d < 2.0 * run.tau).then_some(k)).collect();
     let coverage = nearest.iter().filter(|n| n.1 < run.tau).count() as f64 / points.len() as f64;
@@ -223,3 +215,4 @@ pub fn abstract_mesh(mesh: &TriMesh, options: &AbstractOptions, progress: &(dyn 
         }
     }
 }
+
