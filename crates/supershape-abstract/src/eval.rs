@@ -9,25 +9,8 @@ use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
 use supershape::mesh::TriMesh;
+use supershape::sample::synth::union_surface_samples;
 use supershape::{Error, Superellipsoid};
-
-/// Area-uniform points on the surface of the union of `parts`: each part's surface samples that
-/// lie inside no other part, `count` in all (before the hidden ones are dropped).
-pub fn union_surface_samples(parts: &[Superellipsoid], count: usize, seed: u64) -> Result<Vec<Point3<f64>>, Error> {
-    if parts.is_empty() {
-        return Err(Error::InvalidInput("no primitives".into()));
-    }
-    let areas = parts.iter().map(|p| p.surface_area(1e-4)).collect::<Result<Vec<f64>, _>>()?;
-    let total: f64 = areas.iter().sum();
-    let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let mut out = Vec::with_capacity(count);
-    for (k, part) in parts.iter().enumerate() {
-        let n = ((count as f64 * areas[k] / total).round() as usize).max(1);
-        let samples = supershape::sample::random_surface_samples_at(part, n, 64, &mut rng)?;
-        out.extend(samples.into_iter().filter(|p| parts.iter().enumerate().all(|(j, q)| j == k || q.inside_outside(p) >= 1.0)));
-    }
-    Ok(out)
-}
 
 fn tree(points: &[Point3<f64>]) -> Result<ImmutableKdTree<f64, 3>, Error> {
     let entries: Vec<[f64; 3]> = points.iter().map(|p| [p.x, p.y, p.z]).collect();
@@ -46,10 +29,11 @@ fn mean_nearest(from: &[Point3<f64>], to: &ImmutableKdTree<f64, 3>) -> f64 {
 /// so the estimate of two identical surfaces is a fraction of the input's point spacing.
 pub fn chamfer_l1(surface: &[Point3<f64>], parts: &[Superellipsoid], seed: u64) -> Result<f64, Error> {
     let frame = Frame::of(surface)?;
-    let union = union_surface_samples(parts, (4 * surface.len()).clamp(20_000, 200_000), seed)?;
-    if union.is_empty() {
-        return Err(Error::InvalidInput("the primitives have no exposed surface".into()));
+    if parts.is_empty() {
+        return Err(Error::InvalidInput("no primitives".into()));
     }
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let (union, _) = union_surface_samples(parts, (4 * surface.len()).clamp(20_000, 200_000), 0.0, &mut rng)?;
     let forward = mean_nearest(surface, &tree(&union)?);
     let backward = mean_nearest(&union, &tree(surface)?);
     Ok(0.5 * (forward + backward) / frame.scale)

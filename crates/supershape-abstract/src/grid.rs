@@ -58,26 +58,12 @@ impl SdfGrid {
         SdfGrid::new(origin, cell, dims, values)
     }
 
-    /// The signed distance grid of a closed, consistently oriented triangle mesh: the distance
-    /// to the nearest triangle from parry's BVH point projection, the sign from its
-    /// angle-weighted pseudo-normal test (Bærentzen & Aanæs 2005), which is exact for closed
-    /// oriented meshes.
+    /// The signed distance grid of a closed, consistently oriented triangle mesh (see
+    /// [`MeshSolid::signed_distance`]).
     pub fn from_mesh(mesh: &TriMesh, resolution: usize) -> Result<Self, Error> {
-        if !mesh.is_closed_manifold() {
-            return Err(Error::InvalidInput("a signed distance needs a closed, consistently oriented mesh".into()));
-        }
-        let vertices: Vec<ParryVector> = mesh.positions.iter().map(|p| ParryVector::new(p.x, p.y, p.z)).collect();
-        let shape = ParryMesh::with_flags(vertices, mesh.triangles.clone(), TriMeshFlags::ORIENTED)
-            .map_err(|e| Error::InvalidInput(format!("mesh: {e}")))?;
+        let solid = MeshSolid::new(mesh)?;
         let (lo, hi) = mesh.positions.iter().fold((mesh.positions[0], mesh.positions[0]), |(lo, hi), p| (lo.inf(p), hi.sup(p)));
-        // A closed mesh of positive volume must be inward-facing if its signed volume is negative.
-        let flip = if mesh.volume() < 0.0 { -1.0 } else { 1.0 };
-        SdfGrid::sample(lo, hi, resolution, |p| {
-            let q = ParryVector::new(p.x, p.y, p.z);
-            let projection = shape.project_local_point(q, false);
-            let d = (projection.point - q).length();
-            flip * if projection.is_inside { -d } else { d }
-        })
+        SdfGrid::sample(lo, hi, resolution, |p| solid.signed_distance(p))
     }
 
     /// The position of node number `n`.
@@ -91,5 +77,36 @@ impl SdfGrid {
     pub fn bounds(&self) -> (Point3<f64>, Point3<f64>) {
         let far = Vector3::from_fn(|k, _| (self.dims[k] - 1) as f64 * self.cell);
         (self.origin, self.origin + far)
+    }
+}
+
+/// A closed, consistently oriented triangle mesh as a solid: signed distance and inside test.
+pub struct MeshSolid {
+    shape: ParryMesh,
+    /// −1 when the mesh's triangles face inward.
+    orientation: f64,
+}
+
+impl MeshSolid {
+    /// Errors unless `mesh` is a closed manifold.
+    pub fn new(mesh: &TriMesh) -> Result<Self, Error> {
+        if !mesh.is_closed_manifold() {
+            return Err(Error::InvalidInput("a signed distance needs a closed, consistently oriented mesh".into()));
+        }
+        let vertices: Vec<ParryVector> = mesh.positions.iter().map(|p| ParryVector::new(p.x, p.y, p.z)).collect();
+        let shape = ParryMesh::with_flags(vertices, mesh.triangles.clone(), TriMeshFlags::ORIENTED)
+            .map_err(|e| Error::InvalidInput(format!("mesh: {e}")))?;
+        // Pseudo-normals assume outward faces; a closed mesh with negative volume faces inward.
+        Ok(MeshSolid { shape, orientation: if mesh.volume() < 0.0 { -1.0 } else { 1.0 } })
+    }
+
+    /// Signed distance (negative inside): the distance to the nearest triangle by parry's BVH
+    /// point projection, the sign from its angle-weighted pseudo-normal test (Bærentzen &
+    /// Aanæs 2005), exact for closed oriented meshes.
+    pub fn signed_distance(&self, p: &Point3<f64>) -> f64 {
+        let q = ParryVector::new(p.x, p.y, p.z);
+        let projection = self.shape.project_local_point(q, false);
+        let d = (projection.point - q).length();
+        self.orientation * if projection.is_inside { -d } else { d }
     }
 }

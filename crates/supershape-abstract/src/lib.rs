@@ -28,7 +28,7 @@ mod grid;
 mod marching;
 mod surface;
 
-pub use grid::SdfGrid;
+pub use grid::{MeshSolid, SdfGrid};
 
 use nalgebra::{Point3, Vector3};
 use supershape::mesh::TriMesh;

@@ -3,6 +3,7 @@
 //! A thin layer: argument parsing and output formatting over the `supershape` and
 //! `supershape-io` libraries.
 
+mod abstraction;
 mod demo;
 mod measure;
 mod model;
@@ -199,6 +200,69 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Abstract an object — a point cloud or a mesh — as a handful of superquadrics.
+    ///
+    /// Point clouds (and open meshes) go through hierarchical EMS with split/merge/prune
+    /// refinement; closed meshes through Marching-Primitives on a signed distance grid.
+    #[command(
+        after_help = "Examples:\n  supershape synth --multi --count 1 --out multi && supershape abstract multi/multi_000.ply -o parts.glb\n  supershape abstract scan.pcd --max-primitives 10 --json --labels > parts.json\n  supershape abstract chair.obj --method marching --resolution 96 -o chair_parts.glb"
+    )]
+    Abstract {
+        /// A point cloud (.ply, .pcd, .xyz, .csv, .txt, .pts) or a mesh (.obj, .stl, .off, .ply with faces).
+        input: PathBuf,
+        /// hierarchical or marching (default: marching for closed meshes, hierarchical otherwise).
+        #[arg(long)]
+        method: Option<String>,
+        /// Most primitives returned.
+        #[arg(long, default_value_t = 20)]
+        max_primitives: usize,
+        /// Distance within which a primitive explains a point, as a fraction of the bounding-box
+        /// diagonal (raised to 3σ of the measured noise).
+        #[arg(long, default_value_t = 0.01)]
+        tolerance: f64,
+        /// Signed-distance grid cells along the longest side (marching).
+        #[arg(long, default_value_t = 64)]
+        resolution: usize,
+        /// Include per-point labels (primitive index or null) in the JSON.
+        #[arg(long)]
+        labels: bool,
+        /// Output mesh: .glb (one coloured node per primitive) or .obj, .stl, .ply (merged).
+        #[arg(short, long)]
+        output: Option<PathBuf>,
+        /// Print the DESIGN §2 fit JSON (one entry per primitive).
+        #[arg(long)]
+        json: bool,
+    },
+    /// Measure an abstraction: Chamfer-L1 to the input surface (over the bounding-box diagonal),
+    /// volumetric IoU for closed meshes or against ground truth, primitive count, time; or run
+    /// the synthetic benchmark.
+    #[command(
+        after_help = "Examples:\n  supershape abstract cat.ply --json > cat_parts.json && supershape eval-abstraction cat.ply cat_parts.json\n  supershape eval-abstraction multi/multi_000.ply parts.json --truth multi/multi_000.json\n  supershape eval-abstraction --synthetic 50 --points 5000 --noise 0.002"
+    )]
+    EvalAbstraction {
+        /// The input the abstraction was made from.
+        #[arg(required_unless_present = "synthetic")]
+        input: Option<PathBuf>,
+        /// The abstraction's fit JSON.
+        #[arg(required_unless_present = "synthetic")]
+        parts: Option<PathBuf>,
+        /// Ground-truth parts (fit JSON, e.g. from synth --multi) for the IoU.
+        #[arg(long)]
+        truth: Option<PathBuf>,
+        /// Instead: abstract this many synthetic multi-part objects and compare with their truth.
+        #[arg(long, conflicts_with_all = ["input", "parts", "truth"])]
+        synthetic: Option<usize>,
+        /// Synthetic: points per object.
+        #[arg(long, default_value_t = 5000)]
+        points: usize,
+        /// Synthetic: noise σ as a fraction of the bounding-box diagonal.
+        #[arg(long, default_value_t = 0.005)]
+        noise: f64,
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        #[arg(long)]
+        json: bool,
+    },
     /// Mesh a CSG scene (JSON file or scene code) of supershapes combined by R-functions.
     #[command(
         after_help = "Examples:\n  supershape csg examples/scenes/bracket.json -o bracket.glb\n  supershape csg examples/scenes/gear.json --resolution 256 -o gear.stl --json\n  supershape csg --code cs-… -o model.obj"
@@ -345,6 +409,17 @@ fn run(cli: Cli) -> Result<()> {
             model::run_csg(scene.as_deref(), code.as_deref(), output.as_deref(), resolution, cell_size, ascii, json)?
         }
         Command::Code { action } => model::run_code(action)?,
+        Command::Abstract { input, method, max_primitives, tolerance, resolution, labels, output, json } => abstraction::run_abstract(
+            &input,
+            &abstraction::AbstractArgs { method: method.as_deref(), max_primitives, tolerance, resolution, labels, output: output.as_deref(), json },
+        )?,
+        Command::EvalAbstraction { synthetic: Some(objects), points, noise, seed, json, .. } => {
+            abstraction::run_synthetic_benchmark(objects, points, noise, seed, json)?
+        }
+        Command::EvalAbstraction { input: Some(input), parts: Some(parts), truth, json, .. } => {
+            abstraction::run_eval_abstraction(&input, &parts, truth.as_deref(), json)?
+        }
+        Command::EvalAbstraction { .. } => bail!("give INPUT and PARTS, or --synthetic N"),
         Command::Demo { out, resolution, json } => demo::run(&out, resolution, json)?,
         Command::Fit { input, method, outlier_ratio, sample, output, json } => {
             recover::run_fit(&input, &recover::options(&method, outlier_ratio)?, sample, output.as_deref(), json)?

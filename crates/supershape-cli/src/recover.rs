@@ -39,7 +39,7 @@ fn clouds_in(dir: &Path) -> Result<Vec<PathBuf>> {
     Ok(files)
 }
 
-fn progress(len: usize) -> ProgressBar {
+pub fn progress(len: usize) -> ProgressBar {
     let bar = ProgressBar::new(len as u64);
     bar.set_style(ProgressStyle::with_template("{bar:40} {pos}/{len} {msg} ({eta})").expect("static template"));
     bar

@@ -9,6 +9,42 @@ use std::io::{BufRead, Cursor};
 use std::path::Path;
 use supershape::mesh::TriMesh;
 
+/// What a point-cloud or mesh file holds.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Surface {
+    /// A point cloud (finite points only).
+    Points(Vec<Point3<f64>>),
+    /// A triangle mesh (OBJ, STL, OFF, or PLY with faces).
+    Mesh(TriMesh),
+}
+
+/// Reads `path` as a mesh if its format has faces and it has triangles, else as a point cloud
+/// (see [`read_points`]).
+pub fn read_surface(path: &Path) -> Result<Surface, IoError> {
+    let ext = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).unwrap_or_default();
+    let mesh = match ext.as_str() {
+        "ply" => {
+            let bytes = std::fs::read(path).map_err(|e| IoError::Io(std::io::Error::new(e.kind(), format!("{}: {e}", path.display()))))?;
+            read_ply_cloud(&bytes)?.1
+        }
+        "off" => Some(read_off(&std::fs::read(path)?)?),
+        "obj" | "stl" => {
+            let format = crate::MeshFormat::from_path(path, false)?;
+            Some(crate::read_mesh(&mut std::io::BufReader::new(std::fs::File::open(path)?), format)?)
+        }
+        _ => None,
+    };
+    match mesh {
+        Some(mesh) if !mesh.triangles.is_empty() => {
+            if let Some(i) = mesh.positions.iter().position(|p| !p.coords.iter().all(|c| c.is_finite())) {
+                return Err(IoError::malformed("mesh", format!("{}: vertex {i} is not finite", path.display())));
+            }
+            Ok(Surface::Mesh(mesh))
+        }
+        _ => Ok(Surface::Points(read_points(path, MeshPoints::Vertices)?)),
+    }
+}
+
 /// How to turn a mesh file into points.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum MeshPoints {

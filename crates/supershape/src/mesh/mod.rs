@@ -127,6 +127,14 @@ impl TriMesh {
         MassProperties { volume, centroid: Point3::from(centroid), inertia }
     }
 
+    /// Appends `other`'s vertices and triangles (a disjoint union: nothing is welded).
+    pub fn append(&mut self, other: &TriMesh) {
+        let offset = self.positions.len() as u32;
+        self.positions.extend_from_slice(&other.positions);
+        self.normals.extend_from_slice(&other.normals);
+        self.triangles.extend(other.triangles.iter().map(|t| t.map(|i| i + offset)));
+    }
+
     /// Counts boundary, non-manifold and misoriented edges and degenerate triangles.
     pub fn manifold_report(&self) -> ManifoldReport {
         let mut report = ManifoldReport::default();

@@ -5,7 +5,7 @@ use super::{random_rotation, random_surface_samples};
 use crate::solid::Superellipsoid;
 use crate::{Error, Pose};
 use nalgebra::{Point3, Translation3, UnitQuaternion, Vector3};
-use rand::{RngExt, SeedableRng};
+use rand::{Rng, RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};
 
@@ -206,6 +206,18 @@ pub fn synthesize_multi(seed: u64, index: u64, points: usize, noise: f64) -> Res
         let rotation = UnitQuaternion::from_rotation_matrix(&random_rotation(&mut rng));
         parts.push(Superellipsoid::new(eps[0], eps[1], scale)?.with_pose(Pose::from_parts(Translation3::from(centre), rotation))?);
     }
+    let (points, labels) = union_surface_samples(&parts, points, noise, &mut rng)?;
+    Ok(MultiCloud { parts, points, labels })
+}
+
+/// `points` area-uniform samples of the surface of the union of `parts` (each part's surface
+/// where it is inside no other part), with Gaussian noise of σ = `noise` × the bounding-box
+/// diagonal, and per point the part it was drawn on.
+pub fn union_surface_samples(parts: &[Superellipsoid], points: usize, noise: f64, rng: &mut impl Rng) -> Result<(Vec<Point3<f64>>, Vec<usize>), Error> {
+    if parts.is_empty() || points == 0 {
+        return Err(Error::InvalidInput("need at least one part and one point".into()));
+    }
+    crate::check_range("noise", noise, 0.0, 0.1, false)?;
     let areas = parts
         .iter()
         .map(|p| {
@@ -221,7 +233,7 @@ pub fn synthesize_multi(seed: u64, index: u64, points: usize, noise: f64) -> Res
         let mut batch: Vec<(Point3<f64>, usize)> = Vec::new();
         for (i, part) in parts.iter().enumerate() {
             let n = (points as f64 * areas[i] / total).ceil() as usize;
-            batch.extend(random_surface_samples(part, n, &mut rng)?.into_iter().filter(|p| !hidden(p, i)).map(|p| (p, i)));
+            batch.extend(random_surface_samples(part, n, rng)?.into_iter().filter(|p| !hidden(p, i)).map(|p| (p, i)));
         }
         for i in (1..batch.len()).rev() {
             batch.swap(i, rng.random_range(0..=i));
@@ -243,8 +255,8 @@ pub fn synthesize_multi(seed: u64, index: u64, points: usize, noise: f64) -> Res
         let (lo, hi) = surface.iter().fold((surface[0], surface[0]), |(lo, hi), p| (lo.inf(p), hi.sup(p)));
         let normal = Normal::new(0.0, noise * (hi - lo).norm()).expect("σ > 0");
         for p in &mut surface {
-            *p += Vector3::from_fn(|_, _| normal.sample(&mut rng));
+            *p += Vector3::from_fn(|_, _| normal.sample(rng));
         }
     }
-    Ok(MultiCloud { parts, points: surface, labels })
+    Ok((surface, labels))
 }

@@ -1,0 +1,262 @@
+//! `abstract` and `eval-abstraction`: many superquadrics from one object.
+
+use anyhow::{bail, Context, Result};
+use indicatif::ProgressBar;
+use nalgebra::Point3;
+use serde_json::{json, Value};
+use std::path::Path;
+use std::time::Instant;
+use supershape::mesh::{MeshOptions, TriMesh};
+use supershape::Superellipsoid;
+use supershape_abstract::{abstract_mesh, abstract_points, eval, AbstractOptions, Abstraction, MeshSolid};
+use supershape_io::{read_surface, superquadric_json, superquadrics_from_json, GlbNode, Surface};
+
+/// Distinct colours for the parts of an abstraction (golden-angle hues).
+fn part_colour(k: usize) -> [f32; 4] {
+    let h = (k as f32 * 0.381_966) % 1.0;
+    let f = |n: f32| {
+        let k = (n + h * 6.0) % 6.0;
+        0.75 - 0.55 * (k.min(4.0 - k).clamp(0.0, 1.0))
+    };
+    [f(5.0), f(3.0), f(1.0), 1.0]
+}
+
+/// Writes the primitives: one coloured node per primitive (.glb) or one merged mesh.
+pub fn write_parts(path: &Path, parts: &[Superellipsoid]) -> Result<()> {
+    let meshes = parts.iter().map(|p| p.mesh(&MeshOptions::with_resolution(64))).collect::<Result<Vec<TriMesh>, _>>()?;
+    let is_glb = path.extension().and_then(|e| e.to_str()).is_some_and(|e| e.eq_ignore_ascii_case("glb"));
+    if is_glb {
+        let names: Vec<String> = (0..meshes.len()).map(|k| format!("primitive_{k}")).collect();
+        let nodes: Vec<GlbNode> = meshes.iter().enumerate().map(|(k, mesh)| GlbNode { name: &names[k], mesh, color: part_colour(k) }).collect();
+        let mut out = std::io::BufWriter::new(std::fs::File::create(path).with_context(|| format!("creating {}", path.display()))?);
+        supershape_io::write_glb(&mut out, &nodes)?;
+        std::io::Write::flush(&mut out)?;
+    } else {
+        let mut merged = TriMesh::default();
+        for mesh in &meshes {
+            merged.append(mesh);
+        }
+        supershape_io::save_mesh(path, &merged, false).with_context(|| format!("writing {}", path.display()))?;
+    }
+    Ok(())
+}
+
+/// The fit JSON (DESIGN §2) of an abstraction: one entry per primitive, its inlier ratio the
+/// share of the points it explains and its residual their RMS distance.
+pub fn abstraction_document(result: &Abstraction, points: &[Point3<f64>], seconds: f64, with_labels: bool) -> Value {
+    let entries: Vec<Value> = result
+        .primitives
+        .iter()
+        .enumerate()
+        .map(|(k, s)| {
+            let own: Vec<f64> = points
+                .iter()
+                .zip(&result.labels)
+                .filter(|(_, l)| **l == Some(k))
+                .map(|(p, _)| supershape::fit::signed_radial_distance(s, p).powi(2))
+                .collect();
+            let ratio = if points.is_empty() { 0.0 } else { own.len() as f64 / points.len() as f64 };
+            let rms = if own.is_empty() { 0.0 } else { (own.iter().sum::<f64>() / own.len() as f64).sqrt() };
+            superquadric_json(s, ratio, rms)
+        })
+        .collect();
+    let mut doc = json!({"superquadrics": entries, "method": result.method.name(), "points": points.len(), "seconds": seconds,
+                         "coverage": result.coverage, "tolerance": result.tolerance});
+    if with_labels {
+        doc["labels"] = json!(result.labels);
+    }
+    doc
+}
+
+/// Options of `supershape abstract`.
+pub struct AbstractArgs<'a> {
+    pub method: Option<&'a str>,
+    pub max_primitives: usize,
+    pub tolerance: f64,
+    pub resolution: usize,
+    pub labels: bool,
+    pub output: Option<&'a Path>,
+    pub json: bool,
+}
+
+pub fn run_abstract(input: &Path, args: &AbstractArgs) -> Result<()> {
+    if let Some(out) = args.output {
+        supershape_io::MeshFormat::from_path(out, false)?;
+    }
+    let options = AbstractOptions {
+        method: args.method.map(str::parse).transpose()?,
+        max_primitives: args.max_primitives,
+        tolerance: args.tolerance,
+        resolution: args.resolution,
+        ..AbstractOptions::default()
+    };
+    let surface = read_surface(input).with_context(|| format!("reading {}", input.display()))?;
+    let spinner = ProgressBar::new_spinner();
+    spinner.enable_steady_tick(std::time::Duration::from_millis(100));
+    let progress = |m: &str| spinner.set_message(m.to_string());
+    let start = Instant::now();
+    let (result, points) = match &surface {
+        Surface::Points(points) => (abstract_points(points, &options, &progress), points.clone()),
+        Surface::Mesh(mesh) => (abstract_mesh(mesh, &options, &progress), Vec::new()),
+    };
+    spinner.finish_and_clear();
+    let result = result?;
+    let seconds = start.elapsed().as_secs_f64();
+    if let Some(out) = args.output {
+        write_parts(out, &result.primitives)?;
+    }
+    let mut doc = abstraction_document(&result, &points, seconds, args.labels);
+    doc["input"] = json!(input);
+    if let Surface::Mesh(mesh) = &surface {
+        doc["points"] = json!(mesh.positions.len());
+        doc["input_kind"] = json!("mesh");
+    }
+    if args.json {
+        crate::print_json(&doc);
+    } else {
+        println!(
+            "{}: {} primitives by {} in {:.2} s; {:.1} % of the surface within {:.4} of a primitive{}",
+            input.display(),
+            result.primitives.len(),
+            result.method.name(),
+            seconds,
+            100.0 * result.coverage,
+            result.tolerance,
+            args.output.map_or(String::new(), |o| format!("; written to {}", o.display()))
+        );
+        for (k, s) in result.primitives.iter().enumerate() {
+            let t = s.pose().translation.vector;
+            println!(
+                "  {k:2}: eps = ({:.3}, {:.3}), scale = ({:.4}, {:.4}, {:.4}), centre = ({:.4}, {:.4}, {:.4})",
+                s.eps1(),
+                s.eps2(),
+                s.scale()[0],
+                s.scale()[1],
+                s.scale()[2],
+                t.x,
+                t.y,
+                t.z
+            );
+        }
+    }
+    Ok(())
+}
+
+/// Measures of primitives against an input surface (and a solid, when there is one).
+pub struct Measures {
+    pub chamfer: f64,
+    pub iou: Option<f64>,
+}
+
+/// Chamfer-L1 against the input's points (a cloud, or 20 000 samples of a mesh) and, for a
+/// closed mesh or given ground-truth parts, volumetric IoU.
+pub fn measure(surface: &Surface, parts: &[Superellipsoid], truth: Option<&[Superellipsoid]>) -> Result<Measures> {
+    let points = match surface {
+        Surface::Points(p) => p.clone(),
+        Surface::Mesh(mesh) => {
+            let mut rng = <rand_chacha::ChaCha8Rng as rand::SeedableRng>::seed_from_u64(11);
+            supershape::sample::mesh_surface_samples(mesh, 20_000, &mut rng)?
+        }
+    };
+    let chamfer = eval::chamfer_l1(&points, parts, 5)?;
+    let (lo, hi) = points.iter().fold((points[0], points[0]), |(lo, hi), p| (lo.inf(p), hi.sup(p)));
+    let iou = match (truth, surface) {
+        (Some(truth), _) => Some(eval::iou(parts, |p| truth.iter().any(|s| s.inside_outside(p) <= 1.0), (lo, hi), 400_000, 3)),
+        (None, Surface::Mesh(mesh)) if mesh.is_closed_manifold() => {
+            let solid = MeshSolid::new(mesh)?;
+            Some(eval::iou(parts, |p| solid.signed_distance(p) < 0.0, (lo, hi), 200_000, 3))
+        }
+        _ => None,
+    };
+    Ok(Measures { chamfer, iou })
+}
+
+fn read_parts(path: &Path) -> Result<(Vec<Superellipsoid>, Value)> {
+    let text = std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
+    let doc: Value = serde_json::from_str(&text).with_context(|| format!("{}: not JSON", path.display()))?;
+    Ok((superquadrics_from_json(&doc).with_context(|| path.display().to_string())?, doc))
+}
+
+pub fn run_eval_abstraction(input: &Path, parts_path: &Path, truth: Option<&Path>, json: bool) -> Result<()> {
+    let surface = read_surface(input).with_context(|| format!("reading {}", input.display()))?;
+    let (parts, doc) = read_parts(parts_path)?;
+    if parts.is_empty() {
+        bail!("{}: no superquadrics", parts_path.display());
+    }
+    let truth = truth.map(read_parts).transpose()?.map(|t| t.0);
+    let m = measure(&surface, &parts, truth.as_deref())?;
+    let report = json!({"input": input, "parts": parts_path, "primitives": parts.len(), "chamfer_l1_over_diagonal": m.chamfer,
+        "iou": m.iou, "seconds": doc["seconds"], "truth_primitives": truth.as_ref().map(Vec::len)});
+    if json {
+        crate::print_json(&report);
+    } else {
+        println!(
+            "{}: {} primitives, Chamfer-L1 {:.3} % of the diagonal{}{}",
+            input.display(),
+            parts.len(),
+            100.0 * m.chamfer,
+            m.iou.map_or(String::new(), |v| format!(", IoU {v:.3}")),
+            doc["seconds"].as_f64().map_or(String::new(), |s| format!(", abstracted in {s:.2} s"))
+        );
+    }
+    Ok(())
+}
+
+/// `eval-abstraction --synthetic N`: abstracts N synthetic multi-part objects and compares with
+/// their ground truth.
+pub fn run_synthetic_benchmark(objects: usize, points: usize, noise: f64, seed: u64, json: bool) -> Result<()> {
+    let bar = crate::recover::progress(objects);
+    let mut rows = Vec::new();
+    for index in 0..objects as u64 {
+        let object = supershape::sample::synth::synthesize_multi(seed, index, points, noise)?;
+        let start = Instant::now();
+        let result = abstract_points(&object.points, &AbstractOptions::default(), &|_| {})?;
+        let seconds = start.elapsed().as_secs_f64();
+        let m = measure(&Surface::Points(object.points.clone()), &result.primitives, Some(&object.parts))?;
+        rows.push(json!({"index": index, "truth_primitives": object.parts.len(), "primitives": result.primitives.len(),
+            "iou": m.iou, "chamfer_l1_over_diagonal": m.chamfer, "seconds": seconds}));
+        bar.inc(1);
+    }
+    bar.finish_and_clear();
+    let n = rows.len().max(1) as f64;
+    let share = |f: &dyn Fn(&Value) -> bool| rows.iter().filter(|r| f(r)).count() as f64 / n;
+    let iou_share = share(&|r| r["iou"].as_f64().unwrap_or(0.0) >= 0.9);
+    let count_share = share(&|r| r["primitives"] == r["truth_primitives"]);
+    let within_one = share(&|r| (r["primitives"].as_i64().unwrap_or(0) - r["truth_primitives"].as_i64().unwrap_or(0)).abs() <= 1);
+    let median = |key: &str| {
+        let mut v: Vec<f64> = rows.iter().filter_map(|r| r[key].as_f64()).collect();
+        v.sort_by(f64::total_cmp);
+        v.get(v.len() / 2).copied().unwrap_or(f64::NAN)
+    };
+    let summary = json!({"objects": objects, "points": points, "noise": noise, "seed": seed,
+        "iou_at_least_0_9": iou_share, "count_right": count_share, "count_within_one": within_one,
+        "median_iou": median("iou"), "median_chamfer_l1_over_diagonal": median("chamfer_l1_over_diagonal"),
+        "median_seconds": median("seconds"), "max_seconds": rows.iter().filter_map(|r| r["seconds"].as_f64()).fold(0.0, f64::max),
+        "objects_detail": rows});
+    if json {
+        crate::print_json(&summary);
+    } else {
+        println!("{:>6} {:>6} {:>6} {:>7} {:>9} {:>7}", "object", "truth", "found", "IoU", "Chamfer%", "s");
+        for r in &rows {
+            println!(
+                "{:>6} {:>6} {:>6} {:>7.3} {:>9.3} {:>7.2}",
+                r["index"],
+                r["truth_primitives"],
+                r["primitives"],
+                r["iou"].as_f64().unwrap_or(f64::NAN),
+                100.0 * r["chamfer_l1_over_diagonal"].as_f64().unwrap_or(f64::NAN),
+                r["seconds"].as_f64().unwrap_or(f64::NAN)
+            );
+        }
+        println!(
+            "{objects} objects of {points} points, noise {noise}: IoU ≥ 0.9 on {:.0} %, count right {:.0} % (±1: {:.0} %), median IoU {:.3}, median Chamfer-L1 {:.3} %, median {:.2} s",
+            100.0 * iou_share,
+            100.0 * count_share,
+            100.0 * within_one,
+            median("iou"),
+            100.0 * median("chamfer_l1_over_diagonal"),
+            median("seconds")
+        );
+    }
+    Ok(())
+}
