@@ -9,7 +9,7 @@
 //!    of a primitive's exposed surface (inside no other primitive) to the nearest point, each
 //!    sample standing for the area ΔA around it and δ the points per unit area, so surface
 //!    that no data supports costs what as many missing points would; K the number of
-//!    primitives, λ = 2·m·τ² the price of a primitive (m = the least points it must explain) — by moves
+//!    primitives, λ = 4·m·τ² the price of a primitive (m = the least points it must explain) — by moves
 //!    that are each kept only if C falls:
 //!    refit every primitive to the points nearest to it (warm-started EMS); split one in two
 //!    across the principal axis of its points; add primitives for the clusters of uncovered
@@ -63,12 +63,12 @@ pub(crate) struct Cloud<'a> {
 }
 
 const MAX_ROUNDS: usize = 8;
-const LAMBDA_POINTS: f64 = 2.0;
+const LAMBDA_POINTS: f64 = 4.0;
 const MERGE_TRIES: usize = 6;
 const PROBES: usize = 3000;
 
 impl<'a> Cloud<'a> {
-    pub fn new(points: &'a [Point3<f64>], tau: f64, min_points: usize, link: f64, spacing: f64, max_primitives: usize, progress: &'a (dyn Fn(&str) + Sync)) -> Self {
+    pub fn new(points: &'a [Point3<f64>], tau: f64, min_points: usize, link: f64, density: f64, max_primitives: usize, progress: &'a (dyn Fn(&str) + Sync)) -> Self {
         let entries: Vec<[f64; 3]> = points.iter().map(|p| [p.x, p.y, p.z]).collect();
         let tree = ImmutableKdTree::new_from_slice(&entries).expect("finite points");
         Cloud {
@@ -76,8 +76,7 @@ impl<'a> Cloud<'a> {
             tau,
             min_points,
             link,
-            // Mean nearest-neighbour distance of a uniform density δ on a surface: 1/(2√δ).
-            density: 1.0 / (4.0 * spacing * spacing).max(1e-12),
+            density,
             max_primitives,
             progress,
             tree,
@@ -97,7 +96,12 @@ impl<'a> Cloud<'a> {
     /// A part for `shape`: its sampled surface, distance column and probes.
     pub fn part(&self, shape: &Superellipsoid) -> Option<Part> {
         let id = self.next_id.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-        let surface = PartSurface::new(shape, self.tau, id).ok()?;
+        // Seeded by the shape, not by `id`, whose order depends on thread scheduling: the same
+        // input must give the same abstraction.
+        let seed = [shape.eps1(), shape.eps2()].iter().chain(&shape.scale()).chain(shape.pose().translation.vector.iter()).fold(0u64, |h, v| {
+            (h ^ v.to_bits()).wrapping_mul(0x100_0000_01b3)
+        });
+        let surface = PartSurface::new(shape, self.tau, seed).ok()?;
         let cap = self.cap();
         let column = self.points.par_iter().map(|p| surface.distance(p, cap)).collect();
         let stride = surface.samples.len().div_ceil(PROBES).max(1);
@@ -126,14 +130,17 @@ impl<'a> Cloud<'a> {
     /// C for a set of parts.
     fn cost(&self, parts: &[&Part]) -> f64 {
         let tau = self.tau;
-        let data: f64 = (0..self.points.len()).into_par_iter().map(|i| parts.iter().fold(tau, |m, p| m.min(p.column[i])).powi(2)).sum();
-        let exposed: f64 = parts
+        // Terms are collected in order and summed serially: a parallel reduction's order, and so
+        // its rounding, varies from run to run, and a cost comparison may flip on it.
+        let data: Vec<f64> = (0..self.points.len()).into_par_iter().map(|i| parts.iter().fold(tau, |m, p| m.min(p.column[i])).powi(2)).collect();
+        let exposed: Vec<f64> = parts
             .par_iter()
             .map(|a| {
                 let masks: Vec<_> = parts.iter().filter(|b| b.id != a.id).map(|b| self.inside_mask(a, b)).collect();
                 (0..a.probes.len()).filter(|&j| masks.iter().all(|m| !m[j])).map(|j| a.probe_cost[j]).sum::<f64>()
             })
-            .sum();
+            .collect();
+        let (data, exposed): (f64, f64) = (data.iter().sum(), exposed.iter().sum());
         data + exposed + self.lambda() * parts.len() as f64
     }
 

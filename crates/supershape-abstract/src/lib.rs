@@ -153,9 +153,12 @@ impl Frame {
 
 /// Least points of an input.
 const MIN_POINTS: usize = 30;
+/// Most points the hierarchical method works on.
+const WORKING_POINTS: usize = 20_000;
 
 /// Abstracts a point cloud (world frame) by the hierarchical method. `progress` receives a
-/// line per stage.
+/// line per stage. Clouds of more than 20 000 points are abstracted from an even subsample of
+/// 20 000 and then labelled in full.
 ///
 /// Errors on fewer than 30 points, non-finite coordinates, identical points or bad options.
 pub fn abstract_points(points: &[Point3<f64>], options: &AbstractOptions, progress: &(dyn Fn(&str) + Sync)) -> Result<Abstraction, Error> {
@@ -167,18 +170,29 @@ pub fn abstract_points(points: &[Point3<f64>], options: &AbstractOptions, progre
         return Err(Error::InvalidInput(format!("{} points; an abstraction needs at least {MIN_POINTS}", points.len())));
     }
     let frame = Frame::of(points)?;
-    let normalised: Vec<Point3<f64>> = points.iter().map(|p| frame.apply(p)).collect();
+    let all: Vec<Point3<f64>> = points.iter().map(|p| frame.apply(p)).collect();
+    // Beyond WORKING_POINTS the surface is oversampled for the parts abstraction resolves: work
+    // on an even subsample, label every point at the end.
+    let normalised: Vec<Point3<f64>> = all.iter().step_by(all.len().div_ceil(WORKING_POINTS)).copied().collect();
     let spacing = cluster::median_spacing(&normalised);
-    let min_points = ((options.min_share * points.len() as f64).ceil() as usize).max(15);
+    let min_points = ((options.min_share * normalised.len() as f64).ceil() as usize).max(15);
     let link = (3.0 * spacing).max(0.5 * options.tolerance);
+    // The mean nearest-neighbour distance of points of density δ on a surface is 1/(2√δ).
+    let density = 1.0 / (4.0 * spacing * spacing).max(1e-12);
     // Noisier than the tolerance: widen it to 3σ.
     let tau = options.tolerance.max(3.0 * cluster::surface_noise(&normalised)).min(0.05);
-    let run = cloud::Cloud::new(&normalised, tau, min_points, link, spacing, options.max_primitives, progress);
+    let mut run = cloud::Cloud::new(&normalised, tau, min_points, link, density, options.max_primitives, progress);
     let hierarchy = run.hierarchy();
     if hierarchy.is_empty() {
         return Err(Error::InvalidInput("no superquadric explains enough of the points".into()));
     }
-    let parts = run.refine(hierarchy);
+    let mut parts = run.refine(hierarchy);
+    if normalised.len() < all.len() {
+        progress("labelling every point");
+        let shapes: Vec<Superellipsoid> = parts.iter().map(|p| p.surface.shape).collect();
+        run = cloud::Cloud::new(&all, run.tau, min_points, link, density, options.max_primitives, progress);
+        parts = shapes.iter().filter_map(|s| run.part(s)).collect();
+    }
     let nearest = run.nearest(&parts);
     let labels = nearest.iter().map(|&(k, d)| (d < 2.0 * run.tau).then_some(k)).collect();
     let coverage = nearest.iter().filter(|n| n.1 < run.tau).count() as f64 / points.len() as f64;

@@ -409,10 +409,10 @@ fn run(cli: Cli) -> Result<()> {
             model::run_csg(scene.as_deref(), code.as_deref(), output.as_deref(), resolution, cell_size, ascii, json)?
         }
         Command::Code { action } => model::run_code(action)?,
-        Command::Abstract { input, method, max_primitives, tolerance, resolution, labels, output, json } => abstraction::run_abstract(
-            &input,
-            &abstraction::AbstractArgs { method: method.as_deref(), max_primitives, tolerance, resolution, labels, output: output.as_deref(), json },
-        )?,
+        Command::Abstract { input, method, max_primitives, tolerance, resolution, labels, output, json } => {
+            let args = abstraction::AbstractArgs { method: method.as_deref(), max_primitives, tolerance, resolution, labels, output: output.as_deref(), json };
+            abstraction::run_abstract(&input, &args)?
+        }
         Command::EvalAbstraction { synthetic: Some(objects), points, noise, seed, json, .. } => {
             abstraction::run_synthetic_benchmark(objects, points, noise, seed, json)?
         }
