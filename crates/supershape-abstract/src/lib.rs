@@ -83,7 +83,7 @@ pub struct AbstractOptions {
 
 impl Default for AbstractOptions {
     fn default() -> Self {
-        AbstractOptions { method: None, max_primitives: 20, tolerance: 0.01, min_share: 0.005, resolution: 64 }
+        AbstractOptions { method: None, max_primitives: 20, tolerance: 0.01, min_share: 0.005, resolution: 100 }
     }
 }
 

@@ -5,8 +5,8 @@
 //! each component is the core of one part. A superquadric starts from the component's principal
 //! axes (semi-axes √(3λ) + L: the core is the part eroded by L), and is fitted by
 //! [`supershape::fit::fit_sdf`] to the truncated field on the nodes of the component's box
-//! dilated by L + 2t — Gaussian–uniform weighting, so nodes of neighbouring parts count as
-//! outliers. The nodes inside the fitted primitive are consumed; the components at the same level
+//! dilated by L + 2t, plus a sparse sample of all nodes farther than t outside the object —
+//! Gaussian–uniform weighting, so nodes of neighbouring parts count as outliers. The nodes inside the fitted primitive are consumed; the components at the same level
 //! are searched again, and when none is left the level falls (×0.7) until it reaches half a
 //! cell. Last, primitives that cover almost no interior node that no other primitive covers
 //! are pruned, and the K that cover the most are kept.
@@ -20,6 +20,8 @@ use supershape::{Error, Pose, Superellipsoid};
 /// Most field samples per fit (a regular subsample of the dilated box).
 const MAX_SAMPLES: usize = 6000;
 const LEVEL_FACTOR: f64 = 0.7;
+/// Far-outside nodes added to every fit.
+const FAR_SAMPLES: usize = 2000;
 
 /// Marching-Primitives on `grid` (world frame).
 pub(crate) fn abstract_grid(grid: &SdfGrid, options: &AbstractOptions, progress: &(dyn Fn(&str) + Sync)) -> Result<Abstraction, Error> {
@@ -35,6 +37,10 @@ pub(crate) fn abstract_grid(grid: &SdfGrid, options: &AbstractOptions, progress:
     let truncation = 3.0 * h;
     let min_voxels = 8;
     let deepest = -sdf.iter().cloned().fold(f64::INFINITY, f64::min);
+    // Nodes well outside the object, from the whole grid: with every fit, so that no primitive
+    // grows into empty space beyond its component's box, where it would be unconstrained.
+    let outside: Vec<usize> = (0..sdf.len()).filter(|&n| sdf[n] >= truncation).collect();
+    let far_outside: Vec<usize> = outside.iter().step_by(outside.len().div_ceil(FAR_SAMPLES).max(1)).copied().collect();
     let mut consumed = vec![false; sdf.len()];
     let mut primitives: Vec<Superellipsoid> = Vec::new();
     let budget = 2 * options.max_primitives;
@@ -48,7 +54,7 @@ pub(crate) fn abstract_grid(grid: &SdfGrid, options: &AbstractOptions, progress:
         }
         progress(&format!("marching primitives: level {:.4}, {} primitives, {} new cores", level, primitives.len(), components.len()));
         let fitted: Vec<Option<Superellipsoid>> =
-            components.par_iter().map(|c| fit_component(grid, &nodes, &sdf, c, level, truncation)).collect();
+            components.par_iter().map(|c| fit_component(grid, &nodes, &sdf, &far_outside, c, level, truncation)).collect();
         for (component, fit) in components.iter().zip(fitted) {
             let mut any = false;
             if let Some(s) = fit {
@@ -142,7 +148,15 @@ fn nodes_in_box(grid: &SdfGrid, frame: &Frame, lo: Point3<f64>, hi: Point3<f64>)
 }
 
 /// Fits one primitive to the field around a core component.
-fn fit_component(grid: &SdfGrid, nodes: &[Point3<f64>], sdf: &[f64], component: &[usize], level: f64, truncation: f64) -> Option<Superellipsoid> {
+fn fit_component(
+    grid: &SdfGrid,
+    nodes: &[Point3<f64>],
+    sdf: &[f64],
+    far_outside: &[usize],
+    component: &[usize],
+    level: f64,
+    truncation: f64,
+) -> Option<Superellipsoid> {
     let n = component.len() as f64;
     let centre = component.iter().fold(Vector3::zeros(), |a, &m| a + nodes[m].coords) / n;
     let cov = component.iter().fold(Matrix3::zeros(), |a, &m| {
@@ -167,7 +181,7 @@ fn fit_component(grid: &SdfGrid, nodes: &[Point3<f64>], sdf: &[f64], component: 
     let frame = Frame::of(&[grid.origin, grid.bounds().1]).ok()?;
     let candidates = nodes_in_box(grid, &frame, lo, hi);
     let stride = candidates.len().div_ceil(MAX_SAMPLES).max(1);
-    let chosen: Vec<usize> = candidates.into_iter().step_by(stride).collect();
+    let chosen: Vec<usize> = candidates.into_iter().step_by(stride).chain(far_outside.iter().copied()).collect();
     let points: Vec<Point3<f64>> = chosen.iter().map(|&m| nodes[m]).collect();
     let values: Vec<f64> = chosen.iter().map(|&m| sdf[m].clamp(-truncation, truncation)).collect();
     fit_sdf(&points, &values, truncation, &start, &FitOptions::default()).ok().map(|f| f.superellipsoid)
@@ -177,17 +191,21 @@ fn fit_component(grid: &SdfGrid, nodes: &[Point3<f64>], sdf: &[f64], component: 
 /// (redundant), then keeps the `max` covering the most interior nodes.
 fn prune(nodes: &[Point3<f64>], sdf: &[f64], mut primitives: Vec<Superellipsoid>, min_voxels: usize, max: usize) -> Vec<Superellipsoid> {
     let interior: Vec<usize> = (0..sdf.len()).filter(|&n| sdf[n] < 0.0).collect();
-    loop {
-        let inside: Vec<Vec<bool>> =
-            primitives.par_iter().map(|s| interior.iter().map(|&n| s.inside_outside(&nodes[n]) < 1.0).collect()).collect();
-        let unique: Vec<usize> = (0..primitives.len())
-            .map(|k| (0..interior.len()).filter(|&m| inside[k][m] && (0..primitives.len()).all(|j| j == k || !inside[j][m])).count())
-            .collect();
-        let Some(k) = (0..primitives.len()).min_by_key(|&k| unique[k]) else { break };
+    let mut inside: Vec<Vec<bool>> =
+        primitives.par_iter().map(|s| interior.iter().map(|&n| s.inside_outside(&nodes[n]) < 1.0).collect()).collect();
+    // How many primitives cover each interior node.
+    let mut cover: Vec<u32> = (0..interior.len()).map(|m| inside.iter().filter(|row| row[m]).count() as u32).collect();
+    while !primitives.is_empty() {
+        let unique: Vec<usize> = inside.iter().map(|row| (0..interior.len()).filter(|&m| row[m] && cover[m] == 1).count()).collect();
+        let k = (0..primitives.len()).min_by_key(|&k| unique[k]).expect("not empty");
         if unique[k] >= min_voxels && primitives.len() <= max {
             break;
         }
+        for (c, &hit) in cover.iter_mut().zip(&inside[k]) {
+            *c -= u32::from(hit);
+        }
         primitives.remove(k);
+        inside.remove(k);
     }
     primitives
 }

@@ -221,7 +221,7 @@ enum Command {
         #[arg(long, default_value_t = 0.01)]
         tolerance: f64,
         /// Signed-distance grid cells along the longest side (marching).
-        #[arg(long, default_value_t = 64)]
+        #[arg(long, default_value_t = 100)]
         resolution: usize,
         /// Include per-point labels (primitive index or null) in the JSON.
         #[arg(long)]
