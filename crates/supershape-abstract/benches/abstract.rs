@@ -1,1 +1,37 @@
-fn main() {}
+//! Abstraction hot paths: hierarchical EMS on a 10k-point multi-part cloud and on the table;
+//! Marching-Primitives on the table's closed mesh at a 100-cell grid; the mesh SDF grid alone.
+use criterion::{criterion_group, criterion_main, Criterion};
+use rand::SeedableRng;
+use std::hint::black_box;
+use supershape::implicit::{Blend, Csg, Primitive};
+use supershape::mesh::isosurface::{mesh_field, IsosurfaceOptions};
+use supershape::sample::synth::{synthesize_multi, table_parts, union_surface_samples};
+use supershape::solid::Solid;
+use supershape_abstract::{abstract_mesh, abstract_points, AbstractOptions, SdfGrid};
+
+fn benches(c: &mut Criterion) {
+    let mut group = c.benchmark_group("abstract");
+    group.sample_size(10);
+    let object = synthesize_multi(1, 4, 10_000, 0.002).expect("synthetic object");
+    group.bench_function("hierarchical_10k_points_6_parts", |b| {
+        b.iter(|| abstract_points(black_box(&object.points), &AbstractOptions::default(), &|_| {}).expect("abstraction"))
+    });
+    let table = union_surface_samples(&table_parts(), 10_000, 0.002, &mut rand_chacha::ChaCha8Rng::seed_from_u64(1)).expect("samples").0;
+    group.bench_function("hierarchical_10k_points_table", |b| {
+        b.iter(|| abstract_points(black_box(&table), &AbstractOptions::default(), &|_| {}).expect("abstraction"))
+    });
+    let csg = Csg::union(
+        table_parts().iter().map(|s| Csg::primitive(Primitive::solid(Solid::Superellipsoid(*s)).expect("primitive"))).collect(),
+        Blend::R0,
+    )
+    .expect("union");
+    let mesh = mesh_field(&csg, &IsosurfaceOptions::cells(128)).expect("mesh");
+    group.bench_function("sdf_grid_100_cells_table_mesh", |b| b.iter(|| SdfGrid::from_mesh(black_box(&mesh), 100).expect("grid")));
+    group.bench_function("marching_100_cells_table_mesh", |b| {
+        b.iter(|| abstract_mesh(black_box(&mesh), &AbstractOptions::default(), &|_| {}).expect("abstraction"))
+    });
+    group.finish();
+}
+
+criterion_group!(abstraction, benches);
+criterion_main!(abstraction);

@@ -6,7 +6,8 @@
 //!    points has its cluster cut in two across its principal axis instead.
 //! 2. *Refinement* minimises one cost, C = Σᵢ min(dᵢ, τ)² + δ·Σⱼ min(eⱼ, τ)²·ΔA + λ·K — dᵢ the
 //!    Euclidean distance from point i to its nearest primitive; eⱼ the distance from a sample j
-//!    of a primitive's exposed surface (inside no other primitive) to the nearest point, each
+//!    of a primitive's exposed surface (inside no other primitive) to the nearest point, less
+//!    1.5× the typical gap between samples of the data (0 if negative), each
 //!    sample standing for the area ΔA around it and δ the points per unit area, so surface
 //!    that no data supports costs what as many missing points would; K the number of
 //!    primitives, λ = 4·m·τ² the price of a primitive (m = the least points it must explain) — by moves
@@ -28,6 +29,9 @@ use std::collections::HashMap;
 use std::sync::Mutex;
 use supershape::fit::{fit, fit_from, FitOptions};
 use supershape::Superellipsoid;
+
+/// Which probes of one part lie inside another.
+type Mask = std::sync::Arc<Vec<bool>>;
 
 /// One primitive with what the cost needs of it.
 pub(crate) struct Part {
@@ -58,7 +62,7 @@ pub(crate) struct Cloud<'a> {
     pub progress: &'a (dyn Fn(&str) + Sync),
     tree: ImmutableKdTree<f64, 3>,
     /// For parts (a, b): which of a's probes lie inside b.
-    inside: Mutex<HashMap<(u64, u64), std::sync::Arc<Vec<bool>>>>,
+    inside: Mutex<HashMap<(u64, u64), Mask>>,
     next_id: std::sync::atomic::AtomicU64,
 }
 
@@ -68,7 +72,15 @@ const MERGE_TRIES: usize = 6;
 const PROBES: usize = 3000;
 
 impl<'a> Cloud<'a> {
-    pub fn new(points: &'a [Point3<f64>], tau: f64, min_points: usize, link: f64, density: f64, max_primitives: usize, progress: &'a (dyn Fn(&str) + Sync)) -> Self {
+    pub fn new(
+        points: &'a [Point3<f64>],
+        tau: f64,
+        min_points: usize,
+        link: f64,
+        density: f64,
+        max_primitives: usize,
+        progress: &'a (dyn Fn(&str) + Sync),
+    ) -> Self {
         let entries: Vec<[f64; 3]> = points.iter().map(|p| [p.x, p.y, p.z]).collect();
         let tree = ImmutableKdTree::new_from_slice(&entries).expect("finite points");
         Cloud {
@@ -98,27 +110,32 @@ impl<'a> Cloud<'a> {
         let id = self.next_id.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
         // Seeded by the shape, not by `id`, whose order depends on thread scheduling: the same
         // input must give the same abstraction.
-        let seed = [shape.eps1(), shape.eps2()].iter().chain(&shape.scale()).chain(shape.pose().translation.vector.iter()).fold(0u64, |h, v| {
-            (h ^ v.to_bits()).wrapping_mul(0x100_0000_01b3)
-        });
+        let seed = [shape.eps1(), shape.eps2()]
+            .iter()
+            .chain(&shape.scale())
+            .chain(shape.pose().translation.vector.iter())
+            .fold(0u64, |h, v| (h ^ v.to_bits()).wrapping_mul(0x100_0000_01b3));
         let surface = PartSurface::new(shape, self.tau, seed).ok()?;
         let cap = self.cap();
         let column = self.points.par_iter().map(|p| surface.distance(p, cap)).collect();
         let stride = surface.samples.len().div_ceil(PROBES).max(1);
         let probes: Vec<Point3<f64>> = surface.samples.iter().step_by(stride).copied().collect();
         let weight = self.density * surface.area / probes.len() as f64;
+        // A point of a perfectly sampled surface is typically 1/(2√δ) from the nearest sample:
+        // only distance beyond 1.5 of that is unsupported surface.
+        let gap = 0.75 / self.density.sqrt();
         let probe_cost = probes
             .par_iter()
             .map(|q| {
                 let d = self.tree.query(&[q.x, q.y, q.z]).nearest_one::<SquaredEuclidean<f64>>().execute().distance.sqrt();
-                weight * d.min(self.tau).powi(2)
+                weight * (d - gap).clamp(0.0, self.tau).powi(2)
             })
             .collect();
         Some(Part { id, surface, column, probes, probe_cost })
     }
 
     /// Which of `a`'s probes lie inside `b` (cached).
-    fn inside_mask(&self, a: &Part, b: &Part) -> std::sync::Arc<Vec<bool>> {
+    fn inside_mask(&self, a: &Part, b: &Part) -> Mask {
         if let Some(mask) = self.inside.lock().expect("not poisoned").get(&(a.id, b.id)) {
             return mask.clone();
         }
@@ -132,7 +149,8 @@ impl<'a> Cloud<'a> {
         let tau = self.tau;
         // Terms are collected in order and summed serially: a parallel reduction's order, and so
         // its rounding, varies from run to run, and a cost comparison may flip on it.
-        let data: Vec<f64> = (0..self.points.len()).into_par_iter().map(|i| parts.iter().fold(tau, |m, p| m.min(p.column[i])).powi(2)).collect();
+        let data: Vec<f64> =
+            (0..self.points.len()).into_par_iter().map(|i| parts.iter().fold(tau, |m, p| m.min(p.column[i])).powi(2)).collect();
         let exposed: Vec<f64> = parts
             .par_iter()
             .map(|a| {
@@ -148,7 +166,12 @@ impl<'a> Cloud<'a> {
     pub fn nearest(&self, parts: &[Part]) -> Vec<(usize, f64)> {
         (0..self.points.len())
             .into_par_iter()
-            .map(|i| parts.iter().enumerate().fold((usize::MAX, self.cap()), |best, (k, p)| if p.column[i] < best.1 { (k, p.column[i]) } else { best }))
+            .map(|i| {
+                parts
+                    .iter()
+                    .enumerate()
+                    .fold((usize::MAX, self.cap()), |best, (k, p)| if p.column[i] < best.1 { (k, p.column[i]) } else { best })
+            })
             .collect()
     }
 
@@ -181,7 +204,9 @@ impl<'a> Cloud<'a> {
             (self.progress)(&format!("hierarchical EMS: {} primitives, fitting {} points", parts.len(), cluster.len()));
             // No exposure term here: a part's surface hidden inside neighbours not yet fitted
             // would count as unsupported. Refinement judges with the full cost.
-            let Some(part) = self.fit_part(&cluster, None).filter(|part| cluster.iter().filter(|&&i| part.column[i] < self.tau).count() >= self.min_points)
+            let Some(part) = self
+                .fit_part(&cluster, None)
+                .filter(|part| cluster.iter().filter(|&&i| part.column[i] < self.tau).count() >= self.min_points)
             else {
                 queue.extend(self.halves(&cluster));
                 continue;
@@ -301,8 +326,11 @@ impl<'a> Cloud<'a> {
     fn add_uncovered(&self, parts: &mut Vec<Part>) -> bool {
         let nearest = self.nearest(parts);
         let uncovered: Vec<usize> = (0..self.points.len()).filter(|&i| nearest[i].1 >= self.tau).collect();
-        let mut queue: Vec<(Vec<usize>, usize)> =
-            euclidean_clusters(self.points, &uncovered, self.link).into_iter().filter(|c| c.len() >= self.min_points).map(|c| (c, 0)).collect();
+        let mut queue: Vec<(Vec<usize>, usize)> = euclidean_clusters(self.points, &uncovered, self.link)
+            .into_iter()
+            .filter(|c| c.len() >= self.min_points)
+            .map(|c| (c, 0))
+            .collect();
         let mut changed = false;
         let mut cost = self.total(parts);
         while let Some((cluster, depth)) = queue.pop() {
@@ -311,7 +339,15 @@ impl<'a> Cloud<'a> {
             }
             let accepted = self.fit_part(&cluster, None).and_then(|part| {
                 let trial = self.cost(&parts.iter().chain([&part]).collect::<Vec<_>>());
-                if std::env::var("DEBUG").is_ok() { eprintln!("  fit {:?} inliers {} cost {} -> {}", part.surface.shape, cluster.iter().filter(|&&i| part.column[i] < self.tau).count(), cost, trial); }
+                if std::env::var("DEBUG").is_ok() {
+                    eprintln!(
+                        "  fit {:?} inliers {} cost {} -> {}",
+                        part.surface.shape,
+                        cluster.iter().filter(|&&i| part.column[i] < self.tau).count(),
+                        cost,
+                        trial
+                    );
+                }
                 (trial < cost).then_some((part, trial))
             });
             match accepted {
@@ -350,7 +386,7 @@ impl<'a> Cloud<'a> {
             .map(|(k, l)| (adjacency[k * count + l], k, l))
             .filter(|&(a, _, _)| a >= self.min_points / 2)
             .collect();
-        pairs.sort_by(|a, b| b.0.cmp(&a.0));
+        pairs.sort_by_key(|p| std::cmp::Reverse(p.0));
         pairs.truncate(MERGE_TRIES);
         let trials: Vec<(usize, usize, Part)> = pairs
             .par_iter()

@@ -79,13 +79,8 @@ pub(crate) fn surface_noise(points: &[Point3<f64>]) -> f64 {
         .iter()
         .step_by(stride)
         .map(|q| {
-            let near: Vec<nalgebra::Vector3<f64>> = tree
-                .query(q)
-                .nearest_n::<SquaredEuclidean<f64>>(k)
-                .execute()
-                .into_iter()
-                .map(|n| points[n.item as usize].coords)
-                .collect();
+            let near: Vec<nalgebra::Vector3<f64>> =
+                tree.query(q).nearest_n::<SquaredEuclidean<f64>>(k).execute().into_iter().map(|n| points[n.item as usize].coords).collect();
             let centre = near.iter().sum::<nalgebra::Vector3<f64>>() / near.len() as f64;
             let cov = near.iter().fold(nalgebra::Matrix3::zeros(), |a, p| a + (p - centre) * (p - centre).transpose()) / near.len() as f64;
             cov.symmetric_eigenvalues().min().max(0.0).sqrt()

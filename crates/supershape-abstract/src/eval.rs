@@ -41,7 +41,13 @@ pub fn chamfer_l1(surface: &[Point3<f64>], parts: &[Superellipsoid], seed: u64) 
 
 /// Volumetric IoU of the union of `parts` and a solid given by its inside test, by Monte Carlo
 /// over `samples` points uniform in the box around both (standard error ≈ √(IoU(1−IoU)/n_inside)).
-pub fn iou(parts: &[Superellipsoid], inside: impl Fn(&Point3<f64>) -> bool + Sync, solid_box: (Point3<f64>, Point3<f64>), samples: usize, seed: u64) -> f64 {
+pub fn iou(
+    parts: &[Superellipsoid],
+    inside: impl Fn(&Point3<f64>) -> bool + Sync,
+    solid_box: (Point3<f64>, Point3<f64>),
+    samples: usize,
+    seed: u64,
+) -> f64 {
     let (mut lo, mut hi) = solid_box;
     for p in parts {
         let r = p.pose().rotation.to_rotation_matrix();

@@ -64,7 +64,9 @@ impl std::str::FromStr for Method {
     }
 }
 
-/// Options of the abstraction. Lengths are fractions of the input's bounding-box diagonal.
+/// Options of the abstraction. Lengths are fractions of the diagonal of the input's bounding
+/// box along its principal axes (rotation-invariant; the axis-aligned box's for boxy objects
+/// aligned with the axes).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct AbstractOptions {
     /// The method; `None` picks by input (hierarchical for clouds and open meshes, marching
@@ -117,7 +119,8 @@ pub struct Abstraction {
     pub tolerance: f64,
 }
 
-/// The normalisation q = (p − centre)/scale, scale the bounding-box diagonal.
+/// The normalisation q = (p − centre)/scale: centre and diagonal of the bounding box along the
+/// principal axes.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct Frame {
     pub centre: Vector3<f64>,
@@ -132,19 +135,30 @@ impl Frame {
         let Some(first) = points.first() else {
             return Err(Error::InvalidInput("no points".into()));
         };
-        let (lo, hi) = points.iter().fold((*first, *first), |(lo, hi), p| (lo.inf(p), hi.sup(p)));
+        // The box along the principal axes: its diagonal, unlike an axis-aligned box's, does not
+        // change when the object turns.
+        let n = points.len() as f64;
+        let mean = points.iter().fold(Vector3::zeros(), |a, p| a + p.coords) / n;
+        let cov = points.iter().fold(nalgebra::Matrix3::zeros(), |a, p| a + (p.coords - mean) * (p.coords - mean).transpose()) / n;
+        let axes = cov.symmetric_eigen().eigenvectors;
+        let local = |p: &Point3<f64>| axes.transpose() * (p.coords - mean);
+        let start = local(first);
+        let (lo, hi) = points.iter().fold((start, start), |(lo, hi), p| {
+            let q = local(p);
+            (lo.inf(&q), hi.sup(&q))
+        });
         let scale = (hi - lo).norm();
         if !(scale > 1e-300 && scale.is_finite()) {
             return Err(Error::InvalidInput("all points are identical".into()));
         }
-        Ok(Frame { centre: (lo.coords + hi.coords) / 2.0, scale })
+        Ok(Frame { centre: mean + axes * (lo + hi) / 2.0, scale })
     }
 
     pub fn apply(&self, p: &Point3<f64>) -> Point3<f64> {
         Point3::from((p.coords - self.centre) / self.scale)
     }
 
-    pub fn to_world(&self, s: &Superellipsoid) -> Result<Superellipsoid, Error> {
+    pub fn world(&self, s: &Superellipsoid) -> Result<Superellipsoid, Error> {
         let pose = s.pose();
         Superellipsoid::new(s.eps1(), s.eps2(), s.scale().map(|a| a * self.scale))?
             .with_pose(Pose::from_parts((pose.translation.vector * self.scale + self.centre).into(), pose.rotation))
@@ -196,7 +210,7 @@ pub fn abstract_points(points: &[Point3<f64>], options: &AbstractOptions, progre
     let nearest = run.nearest(&parts);
     let labels = nearest.iter().map(|&(k, d)| (d < 2.0 * run.tau).then_some(k)).collect();
     let coverage = nearest.iter().filter(|n| n.1 < run.tau).count() as f64 / points.len() as f64;
-    let primitives = parts.iter().map(|p| frame.to_world(&p.surface.shape)).collect::<Result<Vec<_>, _>>()?;
+    let primitives = parts.iter().map(|p| frame.world(&p.surface.shape)).collect::<Result<Vec<_>, _>>()?;
     Ok(Abstraction { primitives, labels, method: Method::Hierarchical, coverage, tolerance: run.tau * frame.scale })
 }
 
@@ -229,4 +243,3 @@ pub fn abstract_mesh(mesh: &TriMesh, options: &AbstractOptions, progress: &(dyn 
         }
     }
 }
-

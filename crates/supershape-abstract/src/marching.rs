@@ -79,8 +79,14 @@ pub(crate) fn abstract_grid(grid: &SdfGrid, options: &AbstractOptions, progress:
     if primitives.is_empty() {
         return Err(Error::InvalidInput("no primitive could be fitted to the distance field".into()));
     }
-    let primitives = primitives.iter().map(|s| frame.to_world(s)).collect::<Result<Vec<_>, _>>()?;
-    Ok(Abstraction { primitives, labels: Vec::new(), method: Method::Marching, coverage: f64::NAN, tolerance: options.tolerance * frame.scale })
+    let primitives = primitives.iter().map(|s| frame.world(s)).collect::<Result<Vec<_>, _>>()?;
+    Ok(Abstraction {
+        primitives,
+        labels: Vec::new(),
+        method: Method::Marching,
+        coverage: f64::NAN,
+        tolerance: options.tolerance * frame.scale,
+    })
 }
 
 /// Connected components (6-neighbour) of the nodes where `inside`, each sorted.

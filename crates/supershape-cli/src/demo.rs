@@ -134,12 +134,12 @@ pub fn run(out: &Path, resolution: usize, json: bool) -> Result<()> {
     });
     let recovery = recovery(out)?;
     let modeling = modeling(out)?;
+    let abstraction = abstraction(out)?;
     if json {
         println!(
             "{}",
-            serde_json::to_string_pretty(
-                &json!({"output": out, "solids": rows, "curves": curve_rows, "constants": constants, "recovery": recovery, "modeling": modeling})
-            )?
+            serde_json::to_string_pretty(&json!({"output": out, "solids": rows, "curves": curve_rows, "constants": constants,
+                "recovery": recovery, "modeling": modeling, "abstraction": abstraction}))?
         );
         return Ok(());
     }
@@ -204,7 +204,54 @@ pub fn run(out: &Path, resolution: usize, json: bool) -> Result<()> {
         modeling["mesh"].as_str().unwrap_or("")
     );
     println!("  the whole model as a {}-byte code: {}", modeling["code_bytes"], modeling["code"].as_str().unwrap_or(""));
+    println!(
+        "\nAbstraction (hierarchical EMS + split/merge/prune) of {} — {} points on a table of 5 superquadrics (legs 3.6 % of the diagonal thick), noise σ = 0.2 % of the diagonal",
+        abstraction["cloud"].as_str().unwrap_or(""),
+        abstraction["points"]
+    );
+    println!("  {:<10} {:>6} {:>6} {:>36} {:>24}", "", "eps1", "eps2", "scale", "centre");
+    for (who, list) in [("truth", &abstraction["truth"]), ("found", &abstraction["found"])] {
+        for s in list.as_array().into_iter().flatten() {
+            println!(
+                "  {:<10} {:>6.3} {:>6.3} {:>36} {:>24}",
+                who,
+                s["eps1"].as_f64().unwrap_or(f64::NAN),
+                s["eps2"].as_f64().unwrap_or(f64::NAN),
+                compact(&s["scale"]),
+                compact(&s["translation"])
+            );
+        }
+    }
+    println!(
+        "  {} primitives for {} parts, volumetric IoU {:.4}, Chamfer-L1 {:.3} % of the diagonal, {:.2} s; parts written to {}",
+        abstraction["found"].as_array().map_or(0, Vec::len),
+        abstraction["truth"].as_array().map_or(0, Vec::len),
+        abstraction["iou"].as_f64().unwrap_or(f64::NAN),
+        100.0 * abstraction["chamfer_l1_over_diagonal"].as_f64().unwrap_or(f64::NAN),
+        abstraction["seconds"].as_f64().unwrap_or(f64::NAN),
+        abstraction["parts"].as_str().unwrap_or("")
+    );
     Ok(())
+}
+
+/// The abstraction part: a table of five superquadrics sampled with noise, abstracted, compared
+/// with the truth, and its parts exported one coloured node each.
+fn abstraction(out: &Path) -> Result<serde_json::Value> {
+    use rand::SeedableRng;
+    use supershape::sample::synth::{table_parts, union_surface_samples};
+    let truth = table_parts();
+    let (points, _) = union_surface_samples(&truth, 5000, 0.002, &mut rand_chacha::ChaCha8Rng::seed_from_u64(2026))?;
+    let cloud_path = out.join("table_cloud.ply");
+    supershape_io::write_points(&cloud_path, &points, false)?;
+    let start = std::time::Instant::now();
+    let result = supershape_abstract::abstract_points(&points, &supershape_abstract::AbstractOptions::default(), &|_| {})?;
+    let seconds = start.elapsed().as_secs_f64();
+    let parts_path = out.join("table_parts.glb");
+    crate::abstraction::write_parts(&parts_path, &result.primitives)?;
+    let m = crate::abstraction::measure(&supershape_io::Surface::Points(points.clone()), &result.primitives, Some(&truth))?;
+    let list = |parts: &[Superellipsoid]| parts.iter().map(|s| supershape_io::superquadric_json(s, 0.0, 0.0)).collect::<Vec<_>>();
+    Ok(json!({"cloud": cloud_path, "parts": parts_path, "points": points.len(), "truth": list(&truth), "found": list(&result.primitives),
+        "iou": m.iou, "chamfer_l1_over_diagonal": m.chamfer, "seconds": seconds}))
 }
 
 /// The CSG part: the bracket example scene meshed, checked against a Monte-Carlo volume of its

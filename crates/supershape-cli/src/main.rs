@@ -410,7 +410,15 @@ fn run(cli: Cli) -> Result<()> {
         }
         Command::Code { action } => model::run_code(action)?,
         Command::Abstract { input, method, max_primitives, tolerance, resolution, labels, output, json } => {
-            let args = abstraction::AbstractArgs { method: method.as_deref(), max_primitives, tolerance, resolution, labels, output: output.as_deref(), json };
+            let args = abstraction::AbstractArgs {
+                method: method.as_deref(),
+                max_primitives,
+                tolerance,
+                resolution,
+                labels,
+                output: output.as_deref(),
+                json,
+            };
             abstraction::run_abstract(&input, &args)?
         }
         Command::EvalAbstraction { synthetic: Some(objects), points, noise, seed, json, .. } => {

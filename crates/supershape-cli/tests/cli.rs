@@ -127,7 +127,22 @@ fn bad_input_fails_with_one_readable_line() {
 
 #[test]
 fn every_command_has_help_with_an_example() {
-    for cmd in ["mesh", "curve", "measure", "pi-n", "compactness", "demo", "fit", "sample", "synth", "eval", "csg", "code"] {
+    for cmd in [
+        "mesh",
+        "curve",
+        "measure",
+        "pi-n",
+        "compactness",
+        "demo",
+        "fit",
+        "sample",
+        "synth",
+        "eval",
+        "csg",
+        "code",
+        "abstract",
+        "eval-abstraction",
+    ] {
         let o = supershape(&[cmd, "--help"]);
         assert!(o.status.success());
         assert!(stdout(&o).contains("Example"), "{cmd}");
@@ -157,6 +172,10 @@ fn demo_writes_the_gallery() {
         (m["mesh_volume"].as_f64().unwrap(), m["monte_carlo_volume"].as_f64().unwrap(), m["monte_carlo_sigma"].as_f64().unwrap());
     assert!((mesh - mc).abs() < 4.0 * sigma + 0.01 * mesh, "{m}");
     assert!(dir.join("bracket.glb").exists());
+    let a = &v["abstraction"];
+    assert!(a["iou"].as_f64().unwrap() > 0.85, "{a}");
+    assert_eq!(a["truth"].as_array().unwrap().len(), 5);
+    assert!(dir.join("table_parts.glb").exists() && dir.join("table_cloud.ply").exists());
 }
 
 fn scene_path(name: &str) -> String {
@@ -352,4 +371,47 @@ fn synth_multi_writes_parts_and_labels() {
     assert_eq!(truth["labels"].as_array().unwrap().len(), 400);
     assert!(dir.join("multi_001.ply").exists());
     assert!(!supershape(&["synth", "--multi", "--set", "clean", "--out", dir.to_str().unwrap()]).status.success());
+}
+
+#[test]
+fn abstract_writes_parts_and_eval_measures_them() {
+    let dir = temp("abstract");
+    let o = supershape(&["synth", "--multi", "--count", "3", "--points", "2000", "--out", dir.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let cloud = dir.join("multi_002.ply");
+    let glb = dir.join("parts.glb");
+    let doc = json(&["abstract", cloud.to_str().unwrap(), "--json", "--labels", "-o", glb.to_str().unwrap()]);
+    let parts = doc["superquadrics"].as_array().unwrap();
+    assert!(!parts.is_empty() && parts.len() <= 20);
+    for key in ["eps1", "eps2", "scale", "rotation", "translation", "inlier_ratio", "residual"] {
+        assert!(parts[0].get(key).is_some(), "{key}");
+    }
+    assert_eq!(doc["labels"].as_array().unwrap().len(), 2000);
+    assert_eq!(doc["method"], "hierarchical");
+    let glb_bytes = std::fs::read(&glb).unwrap();
+    assert_eq!(&glb_bytes[..4], b"glTF");
+    let parts_path = dir.join("parts.json");
+    std::fs::write(&parts_path, serde_json::to_string(&doc).unwrap()).unwrap();
+    let truth = dir.join("multi_002.json");
+    let eval =
+        json(&["eval-abstraction", cloud.to_str().unwrap(), parts_path.to_str().unwrap(), "--truth", truth.to_str().unwrap(), "--json"]);
+    assert!(eval["chamfer_l1_over_diagonal"].as_f64().unwrap() < 0.03, "{eval}");
+    assert!(eval["iou"].as_f64().unwrap() > 0.7, "{eval}");
+    // A merged STL of the parts, and a closed mesh abstracted by marching primitives.
+    let stl = dir.join("parts.stl");
+    assert!(supershape(&["abstract", cloud.to_str().unwrap(), "-o", stl.to_str().unwrap()]).status.success());
+    let marched = json(&["abstract", stl.to_str().unwrap(), "--method", "hierarchical", "--max-primitives", "4", "--json"]);
+    assert!(marched["superquadrics"].as_array().unwrap().len() <= 4);
+    // Bad input: one readable line, non-zero exit.
+    for args in [
+        vec!["abstract", "/nonexistent.ply"],
+        vec!["abstract", cloud.to_str().unwrap(), "--max-primitives", "0"],
+        vec!["abstract", cloud.to_str().unwrap(), "--method", "marching"],
+        vec!["eval-abstraction", cloud.to_str().unwrap(), truth.to_str().unwrap(), "--truth", "/nonexistent.json"],
+    ] {
+        let o = supershape(&args);
+        assert!(!o.status.success(), "{args:?}");
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(err.starts_with("error: ") && err.trim_end().lines().count() == 1, "{args:?}: {err}");
+    }
 }

@@ -84,7 +84,12 @@ pub fn random_surface_samples(s: &Superellipsoid, count: usize, rng: &mut impl R
 
 /// [`random_surface_samples`] drawn from a mesh of `resolution` segments: 64 is ~16× faster
 /// than the default 256, with a density off area-uniform by ~2e-3 (every point still on F = 1).
-pub fn random_surface_samples_at(s: &Superellipsoid, count: usize, resolution: usize, rng: &mut impl Rng) -> Result<Vec<Point3<f64>>, Error> {
+pub fn random_surface_samples_at(
+    s: &Superellipsoid,
+    count: usize,
+    resolution: usize,
+    rng: &mut impl Rng,
+) -> Result<Vec<Point3<f64>>, Error> {
     let local = Superellipsoid::new(s.eps1(), s.eps2(), s.scale())?;
     let mesh = local.mesh(&MeshOptions::with_resolution(resolution))?;
     let points = mesh_surface_samples(&mesh, count, rng)?;

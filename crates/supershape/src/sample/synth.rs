@@ -210,10 +210,31 @@ pub fn synthesize_multi(seed: u64, index: u64, points: usize, noise: f64) -> Res
     Ok(MultiCloud { parts, points, labels })
 }
 
+/// A table as five superquadrics (world units, z up): a rounded top 2.4 × 1.4 × 0.12 on four
+/// legs 0.1 thick — about 3.6 % of the bounding-box diagonal, the thin parts abstraction must
+/// keep. The same object as `examples/scenes/table.json`.
+pub fn table_parts() -> Vec<Superellipsoid> {
+    let part = |eps: [f64; 2], scale: [f64; 3], t: [f64; 3]| {
+        Superellipsoid::new(eps[0], eps[1], scale)
+            .and_then(|s| s.with_pose(Pose::from_parts(Translation3::new(t[0], t[1], t[2]), UnitQuaternion::identity())))
+            .expect("valid constant parameters")
+    };
+    let mut parts = vec![part([0.2, 0.3], [1.2, 0.7, 0.06], [0.0, 0.0, 1.0])];
+    for (x, y) in [(1.0, 0.5), (-1.0, 0.5), (1.0, -0.5), (-1.0, -0.5)] {
+        parts.push(part([0.3, 1.0], [0.05, 0.05, 0.5], [x, y, 0.48]));
+    }
+    parts
+}
+
 /// `points` area-uniform samples of the surface of the union of `parts` (each part's surface
 /// where it is inside no other part), with Gaussian noise of σ = `noise` × the bounding-box
 /// diagonal, and per point the part it was drawn on.
-pub fn union_surface_samples(parts: &[Superellipsoid], points: usize, noise: f64, rng: &mut impl Rng) -> Result<(Vec<Point3<f64>>, Vec<usize>), Error> {
+pub fn union_surface_samples(
+    parts: &[Superellipsoid],
+    points: usize,
+    noise: f64,
+    rng: &mut impl Rng,
+) -> Result<(Vec<Point3<f64>>, Vec<usize>), Error> {
     if parts.is_empty() || points == 0 {
         return Err(Error::InvalidInput("need at least one part and one point".into()));
     }

@@ -1,0 +1,163 @@
+//! Shape abstraction against ground truth: synthetic multi-part objects, a table with thin legs,
+//! invariance to scale and pose, Marching-Primitives on a closed mesh, and bad input.
+
+use nalgebra::{Point3, Translation3, UnitQuaternion, Vector3};
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use supershape::implicit::{Csg, Primitive};
+use supershape::mesh::isosurface::{mesh_field, IsosurfaceOptions};
+use supershape::sample::synth::{synthesize_multi, table_parts, union_surface_samples};
+use supershape::solid::Solid;
+use supershape::{Pose, Superellipsoid};
+use supershape_abstract::{abstract_mesh, abstract_points, eval, AbstractOptions, MeshSolid, Method, SdfGrid};
+
+fn quiet(_: &str) {}
+
+fn box_of(points: &[Point3<f64>]) -> (Point3<f64>, Point3<f64>) {
+    points.iter().fold((points[0], points[0]), |(lo, hi), p| (lo.inf(p), hi.sup(p)))
+}
+
+fn union_iou(a: &[Superellipsoid], b: &[Superellipsoid], around: &[Point3<f64>]) -> f64 {
+    eval::iou(a, |p| b.iter().any(|s| s.inside_outside(p) <= 1.0), box_of(around), 200_000, 9)
+}
+
+fn table_cloud(points: usize, noise: f64) -> Vec<Point3<f64>> {
+    union_surface_samples(&table_parts(), points, noise, &mut ChaCha8Rng::seed_from_u64(4)).unwrap().0
+}
+
+#[test]
+fn synthetic_multi_part_objects_are_recovered() {
+    // Objects 2, 10 and 13 of seed 1: 3, 3 and 2 parts, one of them thin.
+    for index in [2, 10, 13] {
+        let object = synthesize_multi(1, index, 3000, 0.002).unwrap();
+        let result = abstract_points(&object.points, &AbstractOptions::default(), &quiet).unwrap();
+        let iou = union_iou(&result.primitives, &object.parts, &object.points);
+        let chamfer = eval::chamfer_l1(&object.points, &result.primitives, 1).unwrap();
+        assert!(iou > 0.9, "object {index}: IoU {iou}");
+        assert!(chamfer < 0.01, "object {index}: Chamfer-L1 {chamfer}");
+        assert!(result.primitives.len() <= object.parts.len() + 2, "object {index}: {} primitives", result.primitives.len());
+        assert_eq!(result.labels.len(), object.points.len());
+        assert!(result.coverage > 0.95, "object {index}: coverage {}", result.coverage);
+    }
+}
+
+#[test]
+fn thin_table_legs_each_get_a_primitive() {
+    let cloud = table_cloud(5000, 0.002);
+    let result = abstract_points(&cloud, &AbstractOptions::default(), &quiet).unwrap();
+    let truth = table_parts();
+    for (k, leg) in truth.iter().enumerate().skip(1) {
+        let best = result.primitives.iter().map(|p| supershape::fit::metrics::volumetric_iou(p, leg, 20_000, 1)).fold(0.0, f64::max);
+        assert!(best > 0.5, "leg {k}: best IoU of one primitive with it {best}; found {:?}", result.primitives);
+    }
+    let iou = union_iou(&result.primitives, &truth, &cloud);
+    assert!(iou > 0.85, "table IoU {iou}");
+}
+
+#[test]
+fn abstraction_is_invariant_to_scale_and_pose() {
+    let object = synthesize_multi(1, 2, 2000, 0.002).unwrap();
+    let reference = abstract_points(&object.points, &AbstractOptions::default(), &quiet).unwrap();
+    let motion = Pose::from_parts(Translation3::new(30.0, -7.0, 2.5), UnitQuaternion::from_euler_angles(0.4, -1.1, 2.0));
+    for scale in [0.01, 100.0] {
+        let moved: Vec<Point3<f64>> = object.points.iter().map(|p| motion * Point3::from(p.coords * scale)).collect();
+        let result = abstract_points(&moved, &AbstractOptions::default(), &quiet).unwrap();
+        assert_eq!(result.primitives.len(), reference.primitives.len(), "scale {scale}");
+        // Map the primitives back and compare the solids.
+        let inverse = motion.inverse();
+        let back: Vec<Superellipsoid> = result
+            .primitives
+            .iter()
+            .map(|s| {
+                let pose = inverse * *s.pose();
+                let pose = Pose::from_parts(Translation3::from(pose.translation.vector / scale), pose.rotation);
+                Superellipsoid::new(s.eps1(), s.eps2(), s.scale().map(|a| a / scale)).unwrap().with_pose(pose).unwrap()
+            })
+            .collect();
+        let iou = union_iou(&back, &reference.primitives, &object.points);
+        assert!(iou > 0.97, "scale {scale}: IoU with the unscaled result {iou}");
+        assert!((result.tolerance / scale - reference.tolerance).abs() < 1e-6 * reference.tolerance);
+    }
+}
+
+#[test]
+fn marching_primitives_abstracts_a_closed_mesh() {
+    let csg = Csg::union(
+        table_parts().iter().map(|s| Csg::primitive(Primitive::solid(Solid::Superellipsoid(*s)).unwrap())).collect(),
+        supershape::implicit::Blend::R0,
+    )
+    .unwrap();
+    let mesh = mesh_field(&csg, &IsosurfaceOptions::cells(96)).unwrap();
+    assert!(mesh.is_closed_manifold());
+    let options = AbstractOptions { resolution: 80, ..AbstractOptions::default() };
+    let result = abstract_mesh(&mesh, &options, &quiet).unwrap();
+    assert_eq!(result.method, Method::Marching);
+    let solid = MeshSolid::new(&mesh).unwrap();
+    let iou = eval::iou(&result.primitives, |p| solid.signed_distance(p) < 0.0, box_of(&mesh.positions), 200_000, 2);
+    assert!(iou > 0.8, "IoU {iou} with {} primitives", result.primitives.len());
+    assert!((5..=10).contains(&result.primitives.len()), "{} primitives", result.primitives.len());
+    assert!(result.coverage > 0.9, "coverage {}", result.coverage);
+    // The hierarchical method on the same mesh's surface samples works too.
+    let hierarchical = abstract_mesh(&mesh, &AbstractOptions { method: Some(Method::Hierarchical), ..options }, &quiet).unwrap();
+    assert!(!hierarchical.primitives.is_empty() && hierarchical.labels.is_empty());
+}
+
+#[test]
+fn mesh_sdf_grid_is_the_signed_distance() {
+    let sphere = Superellipsoid::new(1.0, 1.0, [1.0; 3]).unwrap();
+    let mesh = sphere.mesh(&supershape::mesh::MeshOptions::with_resolution(128)).unwrap();
+    let grid = SdfGrid::from_mesh(&mesh, 24).unwrap();
+    for (n, v) in grid.values.iter().enumerate() {
+        let exact = grid.node(n).coords.norm() - 1.0;
+        assert!((v - exact).abs() < 2e-3, "node {n}: {v} vs {exact}");
+    }
+    // An inward-facing copy gives the same field.
+    let mut flipped = mesh.clone();
+    flipped.triangles.iter_mut().for_each(|t| t.swap(1, 2));
+    let other = SdfGrid::from_mesh(&flipped, 24).unwrap();
+    assert!(grid.values.iter().zip(&other.values).all(|(a, b)| (a - b).abs() < 1e-12));
+}
+
+#[test]
+fn union_chamfer_of_exact_samples_is_small() {
+    let parts = table_parts();
+    let (points, _) = union_surface_samples(&parts, 20_000, 0.0, &mut ChaCha8Rng::seed_from_u64(1)).unwrap();
+    let chamfer = eval::chamfer_l1(&points, &parts, 3).unwrap();
+    // The estimate of identical surfaces is the sampling gap of 20 000 points.
+    assert!(chamfer < 4e-3, "{chamfer}");
+    let shifted: Vec<Superellipsoid> = parts
+        .iter()
+        .map(|s| {
+            s.with_pose(Pose::from_parts(Translation3::from(s.pose().translation.vector + Vector3::new(0.15, 0.0, 0.0)), s.pose().rotation))
+                .unwrap()
+        })
+        .collect();
+    assert!(eval::chamfer_l1(&points, &shifted, 3).unwrap() > 3.0 * chamfer);
+}
+
+#[test]
+fn bad_input_is_a_clear_error() {
+    let options = AbstractOptions::default();
+    assert!(abstract_points(&[], &options, &quiet).is_err());
+    let few: Vec<Point3<f64>> = (0..10).map(|i| Point3::new(i as f64, 0.0, 1.0)).collect();
+    assert!(abstract_points(&few, &options, &quiet).is_err());
+    let mut cloud = table_cloud(500, 0.0);
+    assert!(abstract_points(&vec![Point3::new(1.0, 2.0, 3.0); 100], &options, &quiet).is_err());
+    for bad in [
+        AbstractOptions { max_primitives: 0, ..options },
+        AbstractOptions { tolerance: f64::NAN, ..options },
+        AbstractOptions { resolution: 4, ..options },
+        AbstractOptions { method: Some(Method::Marching), ..options },
+    ] {
+        assert!(abstract_points(&cloud, &bad, &quiet).is_err(), "{bad:?}");
+    }
+    cloud[7].y = f64::NAN;
+    let err = abstract_points(&cloud, &options, &quiet).unwrap_err().to_string();
+    assert!(err.contains("point 7"), "{err}");
+    // An open mesh cannot be marched.
+    let mut open = Superellipsoid::new(1.0, 1.0, [1.0; 3]).unwrap().mesh(&supershape::mesh::MeshOptions::with_resolution(16)).unwrap();
+    open.triangles.truncate(open.triangles.len() / 2);
+    assert!(abstract_mesh(&open, &AbstractOptions { method: Some(Method::Marching), ..options }, &quiet).is_err());
+    assert!(SdfGrid::new(Point3::origin(), 1.0, [4, 4, 4], vec![0.0; 63]).is_err());
+    assert!("nonsense".parse::<Method>().is_err());
+}
