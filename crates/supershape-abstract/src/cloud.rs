@@ -339,15 +339,6 @@ impl<'a> Cloud<'a> {
             }
             let accepted = self.fit_part(&cluster, None).and_then(|part| {
                 let trial = self.cost(&parts.iter().chain([&part]).collect::<Vec<_>>());
-                if std::env::var("DEBUG").is_ok() {
-                    eprintln!(
-                        "  fit {:?} inliers {} cost {} -> {}",
-                        part.surface.shape,
-                        cluster.iter().filter(|&&i| part.column[i] < self.tau).count(),
-                        cost,
-                        trial
-                    );
-                }
                 (trial < cost).then_some((part, trial))
             });
             match accepted {

@@ -216,7 +216,7 @@ pub fn abstract_points(points: &[Point3<f64>], options: &AbstractOptions, progre
 
 /// Abstracts a triangle mesh: Marching-Primitives on its signed distance grid when it is a
 /// closed manifold (or when `options.method` asks for it), otherwise the hierarchical method
-/// on `cloud_points` area-uniform surface samples.
+/// on 10 000 area-uniform surface samples (labels are then left empty).
 pub fn abstract_mesh(mesh: &TriMesh, options: &AbstractOptions, progress: &(dyn Fn(&str) + Sync)) -> Result<Abstraction, Error> {
     options.check()?;
     let closed = mesh.is_closed_manifold();
