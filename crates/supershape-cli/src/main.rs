@@ -376,9 +376,9 @@ fn run(cli: Cli) -> Result<()> {
             }
             let report = measure::report(&Given::resolve(shape.as_ref(), code.as_deref())?, tolerance)?;
             if json {
-                print_json(&report.to_json());
+                print_json(&serde_json::to_value(&report)?);
             } else {
-                print!("{}", report.to_table());
+                print!("{}", measure::to_table(&report));
             }
         }
         Command::PiN { n, solve, json } => {

@@ -63,33 +63,35 @@ pub enum MeshPoints {
 /// from the extension. Points with a non-finite coordinate are dropped (organised PCD clouds mark
 /// missing pixels with NaN); a file with no finite point is an error.
 pub fn read_points(path: &Path, mesh_points: MeshPoints) -> Result<Vec<Point3<f64>>, IoError> {
-    let ext = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).unwrap_or_default();
+    let ext = path.extension().and_then(|e| e.to_str()).unwrap_or_default();
     let bytes = std::fs::read(path).map_err(|e| IoError::Io(std::io::Error::new(e.kind(), format!("{}: {e}", path.display()))))?;
-    let points = match ext.as_str() {
-        "pcd" => read_pcd(&bytes)?,
-        "xyz" | "csv" | "txt" | "pts" => read_xyz(&bytes)?,
+    read_points_from(&bytes, ext, &path.display().to_string(), mesh_points)
+}
+
+/// [`read_points`] of a file's bytes (an upload, say): `extension` names the format (`ply`,
+/// `pcd`, `xyz`, `csv`, `txt`, `pts`, `obj`, `stl`, `off`), `name` is used in error messages.
+pub fn read_points_from(bytes: &[u8], extension: &str, name: &str, mesh_points: MeshPoints) -> Result<Vec<Point3<f64>>, IoError> {
+    let extension = extension.to_ascii_lowercase();
+    let points = match extension.as_str() {
+        "pcd" => read_pcd(bytes)?,
+        "xyz" | "csv" | "txt" | "pts" => read_xyz(bytes)?,
         "ply" => {
-            let (points, mesh) = read_ply_cloud(&bytes)?;
+            let (points, mesh) = read_ply_cloud(bytes)?;
             match (mesh, mesh_points) {
                 (Some(mesh), MeshPoints::Sample { count, seed }) => sample(&mesh, count, seed)?,
                 _ => points,
             }
         }
-        "off" => mesh_to_points(read_off(&bytes)?, mesh_points)?,
+        "off" => mesh_to_points(read_off(bytes)?, mesh_points)?,
         "obj" | "stl" => {
-            let format = crate::MeshFormat::from_path(path, false)?;
+            let format = if extension == "obj" { crate::MeshFormat::Obj } else { crate::MeshFormat::StlBinary };
             mesh_to_points(crate::read_mesh(&mut Cursor::new(bytes), format)?, mesh_points)?
         }
-        _ => {
-            return Err(IoError::Unsupported(format!(
-                "{}: expected .ply, .pcd, .xyz, .csv, .txt, .pts, .obj, .stl or .off",
-                path.display()
-            )))
-        }
+        _ => return Err(IoError::Unsupported(format!("{name}: expected .ply, .pcd, .xyz, .csv, .txt, .pts, .obj, .stl or .off"))),
     };
     let finite: Vec<Point3<f64>> = points.into_iter().filter(|p| p.coords.iter().all(|c| c.is_finite())).collect();
     if finite.is_empty() {
-        return Err(IoError::malformed("point cloud", format!("{}: no finite points", path.display())));
+        return Err(IoError::malformed("point cloud", format!("{name}: no finite points")));
     }
     Ok(finite)
 }

@@ -15,7 +15,7 @@ mod obj;
 mod ply;
 mod stl;
 
-pub use cloud::{read_points, read_surface, write_points, MeshPoints, Surface};
+pub use cloud::{read_points, read_points_from, read_surface, write_points, MeshPoints, Surface};
 pub use curve::{write_csv, write_svg};
 pub use gltf::{read_glb, write_glb, GlbNode};
 pub use json::{superquadric_json, superquadrics_from_json};

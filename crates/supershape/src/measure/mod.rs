@@ -6,6 +6,7 @@
 //! volumes, simply the relative error of the result); [`DEFAULT_TOLERANCE`] is 1e-10. They
 //! return an error rather than a wrong number when the tolerance cannot be met.
 
+mod report;
 mod superellipse;
 mod superellipsoid;
 mod superformula;
@@ -14,6 +15,7 @@ mod supertoroid;
 
 pub use superellipse::{compactness, most_compact_supercircle, pi_n, pi_n_derivative, pi_n_equals_pi};
 pub use superformula::SuperformulaMoments;
+pub use report::{report, solid_report, superellipse_report, superformula_report, MeasureReport, MeasureValue};
 
 /// Default relative tolerance of quadrature-based measures.
 pub const DEFAULT_TOLERANCE: f64 = 1e-10;
