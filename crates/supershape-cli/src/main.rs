@@ -296,6 +296,25 @@ enum Command {
         #[command(subcommand)]
         action: model::CodeAction,
     },
+    /// Open the Shape Explorer: a local web app to edit shapes live, browse variations, keep a
+    /// gallery of codes, export files and fit dropped point clouds.
+    #[command(
+        after_help = "Examples:\n  supershape explore --open\n  supershape explore --port 9000\n  supershape explore --host 0.0.0.0 --port 8080   # reachable from other machines: no authentication!"
+    )]
+    Explore {
+        /// TCP port (0: any free port).
+        #[arg(long, default_value_t = 8080)]
+        port: u16,
+        /// Address to listen on; loopback by default, so only this machine can connect.
+        #[arg(long, default_value = "127.0.0.1")]
+        host: std::net::IpAddr,
+        /// Open the page in the default browser.
+        #[arg(long)]
+        open: bool,
+        /// Print the address as JSON ({"url": …}) when listening.
+        #[arg(long)]
+        json: bool,
+    },
     /// Run the main job on built-in examples: a gallery of meshes and curves in ./supershape-demo/
     /// and a table of measures checked against meshes.
     #[command(after_help = "Example:\n  supershape demo --out /tmp/gallery")]
@@ -429,6 +448,7 @@ fn run(cli: Cli) -> Result<()> {
         }
         Command::EvalAbstraction { .. } => bail!("give INPUT and PARTS, or --synthetic N"),
         Command::Demo { out, resolution, json } => demo::run(&out, resolution, json)?,
+        Command::Explore { port, host, open, json } => explore(host, port, open, json)?,
         Command::Fit { input, method, outlier_ratio, sample, output, json } => {
             recover::run_fit(&input, &recover::options(&method, outlier_ratio)?, sample, output.as_deref(), json)?
         }
@@ -482,4 +502,25 @@ fn main() -> ExitCode {
             ExitCode::FAILURE
         }
     }
+}
+
+fn explore(host: std::net::IpAddr, port: u16, open: bool, json: bool) -> Result<()> {
+    supershape_explorer::run((host, port).into(), |address| {
+        let url = format!("http://{address}/");
+        if json {
+            println!("{}", json!({ "url": url }));
+        } else {
+            println!("Shape Explorer at {url}  (Ctrl-C to stop)");
+            if !host.is_loopback() {
+                println!("warning: listening on {host}, reachable from other machines, without authentication");
+            }
+        }
+        if open {
+            let opener = if cfg!(target_os = "macos") { "open" } else if cfg!(windows) { "explorer" } else { "xdg-open" };
+            if std::process::Command::new(opener).arg(&url).spawn().is_err() {
+                eprintln!("could not start {opener}: open {url} by hand");
+            }
+        }
+    })
+    .with_context(|| format!("cannot serve on {host}:{port}"))
 }

@@ -1,0 +1,581 @@
+// The Shape Explorer page: controls built from the server's schema, a three.js view of solids,
+// an SVG view of curves, nine variations at a click, history, a gallery, exports and fitting
+// a dropped point cloud. The server does all the geometry; this file only draws and asks.
+import * as THREE from 'three';
+
+const $ = (id) => document.getElementById(id);
+const BACKGROUND = 0xf4f1ec;
+const THUMB_RESOLUTION = 40;
+
+const state = {
+  schema: [],        // [{kind, dimension, params}]
+  spec: null,        // the current shape (flat JSON, DESIGN §2 names)
+  code: null,        // its code, when it has one
+  history: [],       // specs, oldest first
+  at: -1,            // index of the current spec in history
+  seed: 1,           // variation seed, advanced at every click
+  cloud: null,       // THREE.Points of a fitted cloud
+  renders: 0,        // completed main-view updates (the browser test waits on it)
+};
+
+// ---------------------------------------------------------------- server calls
+
+async function api(path, body, binary = false) {
+  const response = await fetch(path, { method: 'POST', headers: { 'content-type': 'application/json' }, body: JSON.stringify(body) });
+  if (!response.ok) {
+    let message = `${response.status} ${response.statusText}`;
+    try { message = (await response.json()).error || message; } catch { /* not JSON */ }
+    throw new Error(message);
+  }
+  return binary ? response : response.json();
+}
+
+/// A BufferGeometry from the server's binary mesh (see `mesh_bytes` in api.rs).
+function geometryFrom(buffer) {
+  const magic = String.fromCharCode(...new Uint8Array(buffer, 0, 4));
+  if (magic !== 'SSM1') throw new Error('not a supershape mesh');
+  const view = new DataView(buffer);
+  const v = view.getUint32(4, true), t = view.getUint32(8, true);
+  const geometry = new THREE.BufferGeometry();
+  geometry.setAttribute('position', new THREE.BufferAttribute(new Float32Array(buffer, 12, 3 * v), 3));
+  geometry.setAttribute('normal', new THREE.BufferAttribute(new Float32Array(buffer, 12 + 12 * v, 3 * v), 3));
+  geometry.setIndex(new THREE.BufferAttribute(new Uint32Array(buffer, 12 + 24 * v, 3 * t), 1));
+  geometry.computeBoundingSphere();
+  return geometry;
+}
+
+async function fetchMesh(spec, resolution) {
+  const started = performance.now();
+  const response = await api('/api/mesh', { shape: spec, resolution }, true);
+  const geometry = geometryFrom(await response.arrayBuffer());
+  return {
+    geometry,
+    code: response.headers.get('x-shape-code'),
+    serverMs: Number(response.headers.get('x-server-ms')),
+    triangles: Number(response.headers.get('x-triangles')),
+    totalMs: performance.now() - started,
+  };
+}
+
+const schemaOf = (kind) => state.schema.find((k) => k.kind === kind);
+const isCurve = (spec) => schemaOf(spec.kind).dimension === 2;
+
+// ---------------------------------------------------------------- 3D view
+
+const canvas = $('view');
+const renderer = new THREE.WebGLRenderer({ canvas, antialias: true, preserveDrawingBuffer: true });
+renderer.setPixelRatio(Math.min(window.devicePixelRatio, 2));
+const scene = new THREE.Scene();
+scene.background = new THREE.Color(BACKGROUND);
+const camera = new THREE.PerspectiveCamera(35, 1, 0.01, 1000);
+camera.up.set(0, 0, 1); // the library's z is up
+camera.position.set(4, -6, 3.5);
+const controls = new THREE.OrbitControls(camera, canvas);
+controls.enableDamping = false;
+controls.addEventListener('change', draw);
+scene.add(new THREE.HemisphereLight(0xffffff, 0x8a7a6a, 1.6));
+const keyLight = new THREE.DirectionalLight(0xffffff, 1.8);
+camera.add(keyLight);
+keyLight.position.set(1, 2, 1);
+scene.add(camera);
+const material = new THREE.MeshStandardMaterial({ color: 0xc8874a, roughness: 0.55, metalness: 0.05, side: THREE.DoubleSide });
+const mesh = new THREE.Mesh(new THREE.BufferGeometry(), material);
+scene.add(mesh);
+
+function draw() { renderer.render(scene, camera); }
+
+function resize() {
+  const { clientWidth: w, clientHeight: h } = canvas.parentElement;
+  renderer.setSize(w, h, false);
+  camera.aspect = w / Math.max(h, 1);
+  camera.updateProjectionMatrix();
+  draw();
+}
+new ResizeObserver(resize).observe(canvas.parentElement);
+
+/// Points the camera at a bounding sphere, keeping its direction.
+function frame(sphere, cam = camera, target = controls.target) {
+  const distance = (sphere.radius / Math.sin((cam.fov * Math.PI) / 360)) * 1.15;
+  const direction = cam.position.clone().sub(target).normalize();
+  target.copy(sphere.center);
+  cam.position.copy(sphere.center).add(direction.multiplyScalar(distance || 1));
+  cam.near = distance / 100; cam.far = distance * 100;
+  cam.updateProjectionMatrix();
+  if (cam === camera) controls.update();
+}
+
+// ---------------------------------------------------------------- 2D view
+
+const SVG = 'http://www.w3.org/2000/svg';
+
+/// Draws a flat [x0, y0, x1, …] polyline into an SVG element, y up, fitted with a margin.
+function drawCurve(svg, points, closed) {
+  let [x0, y0, x1, y1] = [Infinity, Infinity, -Infinity, -Infinity];
+  for (let i = 0; i < points.length; i += 2) {
+    x0 = Math.min(x0, points[i]); x1 = Math.max(x1, points[i]);
+    y0 = Math.min(y0, points[i + 1]); y1 = Math.max(y1, points[i + 1]);
+  }
+  const extent = Math.max(x1 - x0, y1 - y0, 1e-9), m = 0.08 * extent;
+  svg.setAttribute('viewBox', `${x0 - m} ${-y1 - m} ${x1 - x0 + 2 * m} ${y1 - y0 + 2 * m}`);
+  svg.setAttribute('preserveAspectRatio', 'xMidYMid meet');
+  let d = '';
+  for (let i = 0; i < points.length; i += 2) d += `${i ? 'L' : 'M'}${points[i].toFixed(5)} ${(-points[i + 1]).toFixed(5)}`;
+  if (closed) d += 'Z';
+  const axes = `<path d="M${x0 - m} 0H${x1 + m}M0 ${-y1 - m}V${-y0 + m}" stroke="#ddd" stroke-width="${extent / 400}"/>`;
+  svg.innerHTML = `${axes}<path d="${d}" fill="${closed ? '#f2c9a0' : 'none'}" fill-rule="evenodd" stroke="#8a4b14" stroke-width="${extent / 250}" stroke-linejoin="round"/>`;
+}
+
+// ---------------------------------------------------------------- controls
+
+/// Slider position (0…1000) ↔ value, linear or logarithmic over [min, max].
+const toSlider = (p, x) => (p.log ? Math.log(Math.max(x, p.min) / p.min) / Math.log(p.max / p.min) : (x - p.min) / (p.max - p.min)) * 1000;
+const fromSlider = (p, s) => { const t = s / 1000; return p.log ? p.min * Math.pow(p.max / p.min, t) : p.min + t * (p.max - p.min); };
+const tidy = (x) => Number(x.toPrecision(4));
+
+/// Reads and writes a value inside the spec by path, e.g. ['r1', 'n2'] or ['scale', 0].
+const getPath = (spec, path) => path.reduce((v, k) => v[k], spec);
+function setPath(spec, path, value) {
+  const last = path[path.length - 1];
+  path.slice(0, -1).reduce((v, k) => v[k], spec)[last] = value;
+}
+
+function numberControl(param, path, label) {
+  const row = document.createElement('div');
+  row.className = 'param';
+  const id = 'param-' + path.join('-');
+  row.innerHTML = `<span class="name" title="${param.help}">${label}</span><input type="range" id="${id}-range" min="0" max="1000" step="1"><input type="number" id="${id}" step="any">`;
+  const [, range, number] = row.children;
+  let toggle = null;
+  if (param.optional) {
+    toggle = document.createElement('input');
+    toggle.type = 'checkbox';
+    toggle.id = id + '-on';
+    toggle.title = 'set';
+    row.children[0].prepend(toggle);
+  }
+  const show = () => {
+    const value = getPath(state.spec, path);
+    row.classList.toggle('off', value === null);
+    if (toggle) toggle.checked = value !== null;
+    const shown = value ?? param.min;
+    if (document.activeElement !== number) number.value = shown;
+    range.value = toSlider(param, shown);
+  };
+  range.addEventListener('input', () => { setPath(state.spec, path, tidy(fromSlider(param, Number(range.value)))); show(); changed(false); });
+  range.addEventListener('change', () => changed(true));
+  number.addEventListener('change', () => {
+    const x = Number(number.value);
+    if (number.value.trim() !== '' && Number.isFinite(x)) { setPath(state.spec, path, x); show(); changed(true); }
+  });
+  toggle?.addEventListener('change', () => {
+    setPath(state.spec, path, toggle.checked ? (param.log ? Math.sqrt(param.min * param.max) : (param.min + param.max) / 2) : null);
+    show(); changed(true);
+  });
+  row.show = show;
+  return row;
+}
+
+function symmetryControl(param, path, label) {
+  const row = document.createElement('div');
+  row.className = 'param';
+  const id = 'param-' + path.join('-');
+  row.innerHTML = `<span class="name" title="${param.help}">${label}</span><input type="range" id="${id}-range" min="0" max="24" step="1"><input type="text" id="${id}" title="an integer, p/q or a decimal">`;
+  const [, range, text] = row.children;
+  let toggle = null;
+  if (param.optional) {
+    toggle = document.createElement('input');
+    toggle.type = 'checkbox';
+    toggle.id = id + '-on';
+    row.children[0].prepend(toggle);
+  }
+  const show = () => {
+    const value = getPath(state.spec, path);
+    row.classList.toggle('off', value === null);
+    if (toggle) toggle.checked = value !== null;
+    if (document.activeElement !== text) text.value = value ?? '';
+    const [p, q] = String(value ?? '0').split('/').map(Number);
+    range.value = Math.round(p / (q || 1));
+  };
+  range.addEventListener('input', () => { setPath(state.spec, path, String(range.value)); show(); changed(false); });
+  range.addEventListener('change', () => changed(true));
+  text.addEventListener('change', () => { setPath(state.spec, path, text.value.trim() || null); show(); changed(true); });
+  toggle?.addEventListener('change', () => { setPath(state.spec, path, toggle.checked ? getPath(state.spec, ['m']) : null); show(); changed(true); });
+  row.show = show;
+  return row;
+}
+
+function choiceControl(param, path) {
+  const row = document.createElement('div');
+  row.className = 'param';
+  row.innerHTML = `<span class="name" title="${param.help}">${param.name}</span><select id="param-${path.join('-')}">${param.choices.map((c) => `<option>${c}</option>`).join('')}</select>`;
+  const select = row.children[1];
+  select.addEventListener('change', () => { setPath(state.spec, path, select.value); changed(true); });
+  row.show = () => { select.value = getPath(state.spec, path); };
+  return row;
+}
+
+const VECTOR_LABELS = { scale: ['a1', 'a2', 'a3'], translation: ['x', 'y', 'z'], euler_zyx_deg: ['z°', 'y°', 'x°'] };
+
+/// The controls of every parameter of the current kind.
+function buildControls() {
+  const form = $('params');
+  form.innerHTML = '';
+  const rows = [];
+  const add = (parent, row) => { parent.append(row); rows.push(row); };
+  const control = (parent, p, path, label) => {
+    if (p.type === 'number') add(parent, numberControl(p, path, label));
+    else if (p.type === 'symmetry') add(parent, symmetryControl(p, path, label));
+    else if (p.type === 'choice') add(parent, choiceControl(p, path));
+  };
+  for (const p of schemaOf(state.spec.kind).params) {
+    if (p.type === 'vec3' || p.type === 'factor') {
+      const set = document.createElement('fieldset');
+      set.innerHTML = `<legend title="${p.help}">${p.name}</legend>`;
+      form.append(set);
+      if (p.type === 'vec3') {
+        const labels = VECTOR_LABELS[p.name] || ['0', '1', '2'];
+        [0, 1, 2].forEach((i) => control(set, { ...p, type: 'number' }, [p.name, i], labels[i]));
+      } else {
+        for (const part of state.factorParams) control(set, part, [p.name, part.name], part.name);
+      }
+    } else {
+      control(form, p, [p.name], p.name);
+    }
+  }
+  state.rows = rows;
+  showControls();
+}
+
+function showControls() { state.rows.forEach((row) => row.show()); }
+
+// ---------------------------------------------------------------- updating the view
+
+let inFlight = false, pending = false, measureTimer = 0;
+
+/// The spec changed: redraw (latest wins while a request is in flight), and on `commit`
+/// (a released slider, a typed value) record it in the history.
+function changed(commit) {
+  if (commit) record();
+  update();
+}
+
+async function update({ reframe = false } = {}) {
+  if (inFlight) { pending = true; return; }
+  inFlight = true;
+  const spec = structuredClone(state.spec);
+  try {
+    if (isCurve(spec)) await updateCurve(spec);
+    else await updateSolid(spec, reframe);
+    showError(null);
+    clearTimeout(measureTimer);
+    measureTimer = setTimeout(() => updateMeasures(spec), 200);
+  } catch (error) {
+    showError(error.message);
+  } finally {
+    inFlight = false;
+    state.renders += 1;
+    document.body.dataset.renders = state.renders;
+    if (pending) { pending = false; update(); }
+  }
+}
+
+async function updateSolid(spec, reframe) {
+  const result = await fetchMesh(spec, Number($('resolution').value));
+  mesh.geometry.dispose();
+  mesh.geometry = result.geometry;
+  canvas.hidden = false; $('view2d').hidden = true;
+  if (reframe) frame(state.cloud ? new THREE.Box3().setFromObject(state.cloud).getBoundingSphere(new THREE.Sphere()) : result.geometry.boundingSphere);
+  draw();
+  setCode(result.code, spec);
+  $('status').textContent = `${result.triangles.toLocaleString('en')} triangles · ${result.serverMs} ms server · ${Math.round(result.totalMs)} ms total`;
+}
+
+async function updateCurve(spec) {
+  const started = performance.now();
+  const result = await api('/api/curve', { shape: spec, points: 2000 });
+  canvas.hidden = true; $('view2d').hidden = false;
+  drawCurve($('view2d'), result.points, result.closed);
+  setCode(result.code, spec);
+  $('status').textContent = `${result.points.length / 2} points${result.closed ? '' : ' · open'} · ${Math.round(performance.now() - started)} ms`;
+}
+
+async function updateMeasures(spec) {
+  try {
+    const report = await api('/api/measures', { shape: spec });
+    if (JSON.stringify(spec) !== JSON.stringify(state.spec)) return; // stale
+    $('measures').innerHTML = Object.entries(report)
+      .filter(([k]) => k !== 'kind' && k !== 'tolerance')
+      .map(([k, v]) => `<tr><td>${k}</td><td>${formatValue(v)}</td></tr>`).join('');
+  } catch (error) {
+    $('measures').innerHTML = `<tr><td colspan="2">${error.message}</td></tr>`;
+  }
+}
+
+function formatValue(v) {
+  if (typeof v === 'number') return Number(v.toPrecision(10)).toString();
+  if (Array.isArray(v)) return v.map((row) => (Array.isArray(row) ? row.map(formatValue).join('  ') : formatValue(row))).join('<br>');
+  return String(v);
+}
+
+async function setCode(code, spec) {
+  if (!code) {
+    try { await api('/api/encode', { shape: spec }); } catch (error) { $('code-note').textContent = `no code: ${error.message}`; }
+    $('code').value = '';
+    return;
+  }
+  state.code = code;
+  $('code').value = code;
+  $('code-note').textContent = `${Math.ceil((code.length - 3) * 3 / 4)} bytes`;
+  const url = new URL(location.href);
+  url.searchParams.set('code', code);
+  history.replaceState(null, '', url);
+}
+
+function showError(message) {
+  $('error').hidden = !message;
+  $('error').textContent = message || '';
+}
+
+// ---------------------------------------------------------------- history
+
+function record() {
+  const entry = structuredClone(state.spec);
+  if (state.at >= 0 && JSON.stringify(state.history[state.at]) === JSON.stringify(entry)) return;
+  state.history.splice(state.at + 1);
+  state.history.push(entry);
+  state.at = state.history.length - 1;
+  showHistory();
+}
+
+function showHistory() {
+  $('back').disabled = state.at <= 0;
+  $('forward').disabled = state.at >= state.history.length - 1;
+}
+
+function go(step) {
+  state.at = Math.min(Math.max(state.at + step, 0), state.history.length - 1);
+  setSpec(structuredClone(state.history[state.at]), { record: false });
+  showHistory();
+}
+
+/// Makes `spec` current: controls (rebuilt for a new kind), view, history.
+function setSpec(spec, { record: keep = true, reframe = true } = {}) {
+  const kindChanged = !state.spec || state.spec.kind !== spec.kind;
+  state.spec = spec;
+  $('kind').value = spec.kind;
+  if (kindChanged) buildControls(); else showControls();
+  showExports();
+  if (keep) record();
+  update({ reframe });
+}
+
+// ---------------------------------------------------------------- variations
+
+async function showVariations() {
+  const button = $('variations');
+  button.disabled = true;
+  try {
+    const { variations } = await api('/api/variations', { shape: state.spec, seed: state.seed++, strength: Number($('strength').value) });
+    const grid = $('variations-grid');
+    grid.innerHTML = '';
+    $('variations-section').hidden = false;
+    const cells = variations.map((v, i) => {
+      const cell = document.createElement('div');
+      cell.className = 'cell';
+      cell.dataset.index = i;
+      cell.dataset.code = v.code || '';
+      cell.title = `${v.code || ''}\nchanged: ${v.changed.join(', ')}`;
+      cell.innerHTML = `<canvas width="160" height="160"></canvas><div class="changed">${v.changed.join(' ')}</div>`;
+      cell.addEventListener('click', () => { setSpec(structuredClone(v.shape)); showVariations(); });
+      grid.append(cell);
+      return [cell, v];
+    });
+    await Promise.all(cells.map(([cell, v]) => drawThumbnail(cell.querySelector('canvas'), v.shape).then(() => { cell.dataset.ready = '1'; })));
+    grid.dataset.seed = state.seed - 1;
+  } catch (error) {
+    showError(error.message);
+  } finally {
+    button.disabled = false;
+  }
+}
+
+let thumbRenderer = null, thumbScene = null, thumbCamera = null, thumbMesh = null;
+
+/// Renders `spec` into a 2D canvas: solids through one shared offscreen WebGL renderer,
+/// curves as a polyline.
+async function drawThumbnail(target, spec) {
+  const ctx = target.getContext('2d');
+  if (isCurve(spec)) {
+    const { points, closed } = await api('/api/curve', { shape: spec, points: 600 });
+    const svg = document.createElementNS(SVG, 'svg');
+    drawCurve(svg, points, closed);
+    const [x, y, w, h] = svg.getAttribute('viewBox').split(' ').map(Number);
+    const s = Math.min(target.width / w, target.height / h);
+    ctx.fillStyle = '#fff'; ctx.fillRect(0, 0, target.width, target.height);
+    ctx.setTransform(s, 0, 0, s, (target.width - s * w) / 2 - s * x, (target.height - s * h) / 2 - s * y);
+    ctx.beginPath();
+    for (let i = 0; i < points.length; i += 2) ctx[i ? 'lineTo' : 'moveTo'](points[i], -points[i + 1]);
+    if (closed) { ctx.closePath(); ctx.fillStyle = '#f2c9a0'; ctx.fill('evenodd'); }
+    ctx.lineWidth = 1.5 / s; ctx.strokeStyle = '#8a4b14'; ctx.stroke();
+    ctx.setTransform(1, 0, 0, 1, 0, 0);
+    return;
+  }
+  const { geometry } = await fetchMesh(spec, THUMB_RESOLUTION);
+  if (!thumbRenderer) {
+    thumbRenderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
+    thumbRenderer.setSize(target.width, target.height, false);
+    thumbScene = new THREE.Scene();
+    thumbScene.background = new THREE.Color(0xffffff);
+    thumbCamera = new THREE.PerspectiveCamera(35, 1, 0.01, 1000);
+    thumbCamera.up.set(0, 0, 1);
+    thumbScene.add(new THREE.HemisphereLight(0xffffff, 0x8a7a6a, 1.6));
+    const light = new THREE.DirectionalLight(0xffffff, 1.8);
+    light.position.set(1, 2, 1);
+    thumbCamera.add(light);
+    thumbScene.add(thumbCamera);
+    thumbMesh = new THREE.Mesh(geometry, material);
+    thumbScene.add(thumbMesh);
+  }
+  thumbMesh.geometry.dispose();
+  thumbMesh.geometry = geometry;
+  thumbCamera.position.copy(camera.position).sub(controls.target);
+  frame(geometry.boundingSphere, thumbCamera, new THREE.Vector3());
+  thumbCamera.lookAt(geometry.boundingSphere.center);
+  thumbRenderer.render(thumbScene, thumbCamera);
+  ctx.drawImage(thumbRenderer.domElement, 0, 0, target.width, target.height);
+}
+
+// ---------------------------------------------------------------- exports and gallery
+
+function showExports() {
+  const formats = isCurve(state.spec) ? ['svg'] : ['glb', 'stl', 'obj', 'ply'];
+  $('exports').innerHTML = formats.map((f) => `<button type="button" data-format="${f}" id="export-${f}">${f.toUpperCase()}</button>`).join(' ');
+  $('exports').querySelectorAll('button').forEach((b) => b.addEventListener('click', () => download(b.dataset.format)));
+}
+
+async function download(format) {
+  try {
+    const response = await api('/api/export', { shape: state.spec, format, resolution: Math.max(256, Number($('resolution').value)) }, true);
+    const name = /filename="([^"]+)"/.exec(response.headers.get('content-disposition') || '')?.[1] || `shape.${format}`;
+    const link = document.createElement('a');
+    link.href = URL.createObjectURL(await response.blob());
+    link.download = name;
+    link.click();
+    setTimeout(() => URL.revokeObjectURL(link.href), 10_000);
+  } catch (error) {
+    showError(error.message);
+  }
+}
+
+const GALLERY_KEY = 'supershape.gallery';
+const loadGallery = () => { try { return JSON.parse(localStorage.getItem(GALLERY_KEY)) || []; } catch { return []; } };
+
+async function saveToGallery() {
+  if (!state.code) { showError('this shape has no code to save'); return; }
+  const thumb = document.createElement('canvas');
+  thumb.width = thumb.height = 128;
+  await drawThumbnail(thumb, state.spec);
+  const gallery = loadGallery().filter((g) => g.code !== state.code);
+  gallery.unshift({ code: state.code, kind: state.spec.kind, thumb: thumb.toDataURL('image/png'), saved: new Date().toISOString() });
+  localStorage.setItem(GALLERY_KEY, JSON.stringify(gallery.slice(0, 200)));
+  showGallery();
+}
+
+function showGallery() {
+  const root = $('gallery');
+  root.innerHTML = '';
+  for (const item of loadGallery()) {
+    const cell = document.createElement('div');
+    cell.className = 'cell';
+    cell.dataset.code = item.code;
+    cell.title = `${item.code}\n${item.saved}`;
+    cell.innerHTML = `<img alt="${item.kind}" src="${item.thumb}"><div class="label">${item.code}</div><button class="remove" title="remove">×</button>`;
+    cell.addEventListener('click', (e) => {
+      if (e.target.classList.contains('remove')) {
+        localStorage.setItem(GALLERY_KEY, JSON.stringify(loadGallery().filter((g) => g.code !== item.code)));
+        showGallery();
+      } else {
+        openCode(item.code);
+      }
+    });
+    root.append(cell);
+  }
+}
+
+async function openCode(code) {
+  try {
+    const { shape } = await api('/api/decode', { code });
+    setSpec(shape);
+  } catch (error) {
+    showError(`code ${code}: ${error.message}`);
+  }
+}
+
+// ---------------------------------------------------------------- fitting a cloud
+
+async function fitCloud(file) {
+  $('status').textContent = `fitting ${file.name}…`;
+  try {
+    const response = await fetch(`/api/fit?name=${encodeURIComponent(file.name)}`, { method: 'POST', body: file });
+    const result = await response.json();
+    if (!response.ok) throw new Error(result.error || response.statusText);
+    clearCloud();
+    const geometry = new THREE.BufferGeometry();
+    geometry.setAttribute('position', new THREE.BufferAttribute(new Float32Array(result.points), 3));
+    state.cloud = new THREE.Points(geometry, new THREE.PointsMaterial({ color: 0x1f4e8c, size: 2, sizeAttenuation: false }));
+    scene.add(state.cloud);
+    material.transparent = true; material.opacity = 0.55;
+    const f = result.fit;
+    const rows = [['points', f.points], ['eps1', f.eps1], ['eps2', f.eps2], ['scale', f.scale], ['translation', f.translation],
+      ['rotation', f.rotation], ['inlier_ratio', f.inlier_ratio], ['residual', f.residual], ['seconds', f.seconds]];
+    $('fit').innerHTML = rows.map(([k, v]) => `<tr><td>${k}</td><td>${formatValue(v)}</td></tr>`).join('');
+    $('fit-section').hidden = false;
+    setSpec(result.shape);
+  } catch (error) {
+    showError(`${file.name}: ${error.message}`);
+  }
+}
+
+function clearCloud() {
+  if (state.cloud) { scene.remove(state.cloud); state.cloud.geometry.dispose(); state.cloud = null; }
+  material.transparent = false; material.opacity = 1;
+  $('fit-section').hidden = true;
+  draw();
+}
+
+// ---------------------------------------------------------------- start
+
+async function start() {
+  const { kinds: schema, factor } = await (await fetch('/api/schema')).json();
+  state.schema = schema;
+  state.factorParams = factor;
+  $('kind').innerHTML = schema.map((k) => `<option>${k.kind}</option>`).join('');
+  $('kind').addEventListener('change', () => {
+    const defaults = Object.fromEntries(schemaOf($('kind').value).params.map((p) => [p.name, p.default]));
+    setSpec({ kind: $('kind').value, ...defaults });
+  });
+  $('variations').addEventListener('click', showVariations);
+  $('back').addEventListener('click', () => go(-1));
+  $('forward').addEventListener('click', () => go(1));
+  $('save').addEventListener('click', saveToGallery);
+  $('wireframe').addEventListener('change', () => { material.wireframe = $('wireframe').checked; draw(); });
+  $('resolution').addEventListener('change', () => update());
+  $('code').addEventListener('keydown', (e) => { if (e.key === 'Enter') openCode($('code').value.trim()); });
+  $('cloud-file').addEventListener('change', () => { const f = $('cloud-file').files[0]; if (f) fitCloud(f); });
+  $('clear-cloud').addEventListener('click', clearCloud);
+  const stage = $('stage');
+  stage.addEventListener('dragover', (e) => { e.preventDefault(); $('drop-hint').hidden = false; });
+  stage.addEventListener('dragleave', () => { $('drop-hint').hidden = true; });
+  stage.addEventListener('drop', (e) => {
+    e.preventDefault();
+    $('drop-hint').hidden = true;
+    const file = e.dataTransfer.files[0];
+    if (file) fitCloud(file);
+  });
+  showGallery();
+  const code = new URL(location.href).searchParams.get('code');
+  if (code) await openCode(code);
+  if (!state.spec) setSpec({ kind: 'supershape3d', ...Object.fromEntries(schemaOf('supershape3d').params.map((p) => [p.name, p.default])) });
+}
+
+start().catch((error) => showError(error.message));

@@ -1,0 +1,290 @@
+//! The JSON/binary API (see the crate docs for the routes).
+
+use crate::spec::{factor_params, schema, Spec};
+use crate::variation::variations;
+use crate::{AppState, ExplorerError, MAX_CURVE_POINTS, MAX_JSON_BODY, MAX_RESOLUTION, MAX_UPLOAD};
+use axum::body::Bytes;
+use axum::extract::{DefaultBodyLimit, Query, State};
+use axum::http::{header, HeaderName, HeaderValue};
+use axum::response::{IntoResponse, Response};
+use axum::routing::{get, post};
+use axum::{Json, Router};
+use serde::de::DeserializeOwned;
+use serde::Deserialize;
+use serde_json::{json, Value};
+use std::time::Instant;
+use supershape::code::{self, Decoded, Precision};
+use supershape::fit::{self, FitOptions};
+use supershape::mesh::{MeshOptions, TriMesh};
+use supershape::{measure, Curve2, Shape};
+use supershape_io::{MeshFormat, MeshPoints};
+
+/// First four bytes of a binary mesh.
+pub const MESH_MAGIC: &[u8; 4] = b"SSM1";
+
+/// Points of an uploaded cloud that are fitted (an even subsample beyond this).
+const FIT_POINTS: usize = 20_000;
+/// Points of an uploaded cloud sent back to be drawn.
+const SHOWN_POINTS: usize = 5_000;
+
+pub(crate) fn routes(state: AppState) -> Router {
+    let json_routes = Router::new()
+        .route("/api/mesh", post(mesh))
+        .route("/api/curve", post(curve))
+        .route("/api/measures", post(measures))
+        .route("/api/export", post(export))
+        .route("/api/encode", post(encode))
+        .route("/api/decode", post(decode))
+        .route("/api/variations", post(vary))
+        .layer(DefaultBodyLimit::max(MAX_JSON_BODY));
+    let upload = Router::new().route("/api/fit", post(fit_cloud)).layer(DefaultBodyLimit::max(MAX_UPLOAD));
+    Router::new()
+        .route("/api/schema", get(|| async { Json(json!({ "kinds": schema(), "factor": factor_params() })) })).merge(json_routes).merge(upload).with_state(state)
+}
+
+/// The binary mesh the page draws, little-endian: `SSM1`, vertex count V (u32), triangle count
+/// T (u32), then V·3 f32 positions, V·3 f32 unit normals, T·3 u32 vertex indices (counter-
+/// clockwise seen from outside). Every array starts 4-byte aligned, so the page views the
+/// buffer as `Float32Array`/`Uint32Array` without copying.
+pub fn mesh_bytes(mesh: &TriMesh) -> Vec<u8> {
+    let (v, t) = (mesh.positions.len(), mesh.triangles.len());
+    let mut out = Vec::with_capacity(12 + 24 * v + 12 * t);
+    out.extend_from_slice(MESH_MAGIC);
+    out.extend_from_slice(&(v as u32).to_le_bytes());
+    out.extend_from_slice(&(t as u32).to_le_bytes());
+    for p in &mesh.positions {
+        p.coords.iter().for_each(|&c| out.extend_from_slice(&(c as f32).to_le_bytes()));
+    }
+    for n in &mesh.normals {
+        n.iter().for_each(|&c| out.extend_from_slice(&(c as f32).to_le_bytes()));
+    }
+    for tri in &mesh.triangles {
+        tri.iter().for_each(|&i| out.extend_from_slice(&i.to_le_bytes()));
+    }
+    out
+}
+
+fn parse<T: DeserializeOwned>(body: &Bytes) -> Result<T, ExplorerError> {
+    serde_json::from_slice(body).map_err(|e| ExplorerError::bad(format!("invalid request: {e}")))
+}
+
+fn code_of(shape: &Shape) -> Result<String, ExplorerError> {
+    Ok(code::encode_text(shape, Precision::Auto)?)
+}
+
+fn solid_of(shape: &Shape) -> Result<supershape::solid::Solid, ExplorerError> {
+    shape.solid().ok_or_else(|| ExplorerError::bad(format!("a {} is a 2D curve, not a solid", shape.kind())))
+}
+
+fn check_resolution(resolution: usize) -> Result<usize, ExplorerError> {
+    if (8..=MAX_RESOLUTION).contains(&resolution) {
+        Ok(resolution)
+    } else {
+        Err(ExplorerError::bad(format!("resolution {resolution} is out of range: give 8 to {MAX_RESOLUTION}")))
+    }
+}
+
+fn default_resolution() -> usize {
+    128
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ShapeRequest {
+    shape: Value,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct MeshRequest {
+    shape: Value,
+    #[serde(default = "default_resolution")]
+    resolution: usize,
+}
+
+async fn mesh(State(state): State<AppState>, body: Bytes) -> Result<Response, ExplorerError> {
+    let request: MeshRequest = parse(&body)?;
+    let spec = Spec::parse(&request.shape)?;
+    let resolution = check_resolution(request.resolution)?;
+    let (bytes, code, triangles, ms) = state
+        .compute(move || {
+            let start = Instant::now();
+            let shape = spec.to_shape()?;
+            let mesh = solid_of(&shape)?.mesh(&MeshOptions::with_resolution(resolution))?;
+            let bytes = mesh_bytes(&mesh);
+            Ok((bytes, code_of(&shape).ok(), mesh.triangles.len(), start.elapsed().as_secs_f64() * 1e3))
+        })
+        .await?;
+    let mut response = ([(header::CONTENT_TYPE, "application/octet-stream")], bytes).into_response();
+    let headers = response.headers_mut();
+    headers.insert(HeaderName::from_static("x-server-ms"), HeaderValue::from(ms.round() as u64));
+    headers.insert(HeaderName::from_static("x-triangles"), HeaderValue::from(triangles as u64));
+    // A shape without a code (say p/q beyond 255) still meshes; /api/encode says why.
+    if let Some(value) = code.and_then(|c| HeaderValue::from_str(&c).ok()) {
+        headers.insert(HeaderName::from_static("x-shape-code"), value);
+    }
+    Ok(response)
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct CurveRequest {
+    shape: Value,
+    #[serde(default = "default_curve_points")]
+    points: usize,
+}
+
+fn default_curve_points() -> usize {
+    1500
+}
+
+/// Points of a curve spread evenly by arc length, and whether it closes.
+fn curve_points(shape: &Shape, count: usize) -> Result<(Vec<nalgebra::Point2<f64>>, bool), ExplorerError> {
+    match shape {
+        Shape::Superellipse(e) => Ok((e.even_parameters(count).into_iter().map(|t| e.point(t)).collect(), true)),
+        Shape::Superformula(f) => Ok((f.even_parameters(count).into_iter().map(|t| f.point(t)).collect(), f.closes())),
+        other => Err(ExplorerError::bad(format!("a {} is a solid, not a 2D curve", other.kind()))),
+    }
+}
+
+async fn curve(State(state): State<AppState>, body: Bytes) -> Result<Json<Value>, ExplorerError> {
+    let request: CurveRequest = parse(&body)?;
+    let spec = Spec::parse(&request.shape)?;
+    if !(2..=MAX_CURVE_POINTS).contains(&request.points) {
+        return Err(ExplorerError::bad(format!("points {} is out of range: give 2 to {MAX_CURVE_POINTS}", request.points)));
+    }
+    state
+        .compute(move || {
+            let shape = spec.to_shape()?;
+            let (points, closed) = curve_points(&shape, request.points)?;
+            let flat: Vec<f64> = points.iter().flat_map(|p| [p.x, p.y]).collect();
+            Ok(Json(json!({ "code": code_of(&shape).ok(), "closed": closed, "points": flat })))
+        })
+        .await
+}
+
+async fn measures(State(state): State<AppState>, body: Bytes) -> Result<Json<Value>, ExplorerError> {
+    let spec = Spec::parse(&parse::<ShapeRequest>(&body)?.shape)?;
+    state
+        .compute(move || {
+            let report = measure::report(&spec.to_shape()?, 1e-9)?;
+            serde_json::to_value(report).map(Json).map_err(|e| ExplorerError::Internal(e.to_string()))
+        })
+        .await
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ExportRequest {
+    shape: Value,
+    format: String,
+    #[serde(default = "default_export_resolution")]
+    resolution: usize,
+}
+
+fn default_export_resolution() -> usize {
+    256
+}
+
+async fn export(State(state): State<AppState>, body: Bytes) -> Result<Response, ExplorerError> {
+    let request: ExportRequest = parse(&body)?;
+    let spec = Spec::parse(&request.shape)?;
+    let resolution = check_resolution(request.resolution)?;
+    let (mime, format) = match request.format.as_str() {
+        "glb" => ("model/gltf-binary", Some(MeshFormat::Glb)),
+        "stl" => ("model/stl", Some(MeshFormat::StlBinary)),
+        "obj" => ("model/obj", Some(MeshFormat::Obj)),
+        "ply" => ("application/octet-stream", Some(MeshFormat::PlyBinary)),
+        "svg" => ("image/svg+xml", None),
+        other => return Err(ExplorerError::bad(format!("format {other:?}: expected glb, stl, obj, ply or svg"))),
+    };
+    let extension = request.format;
+    let (bytes, name) = state
+        .compute(move || {
+            let shape = spec.to_shape()?;
+            let mut out = Vec::new();
+            match format {
+                Some(format) => {
+                    let mesh = solid_of(&shape)?.mesh(&MeshOptions::with_resolution(resolution))?;
+                    supershape_io::write_mesh(&mut out, &mesh, format)?;
+                }
+                None => {
+                    let (points, closed) = curve_points(&shape, 4000)?;
+                    supershape_io::write_svg(&mut out, &points, closed)?;
+                }
+            }
+            Ok((out, code_of(&shape).unwrap_or_else(|_| shape.kind().to_string())))
+        })
+        .await?;
+    let disposition = format!("attachment; filename=\"{name}.{extension}\"");
+    Ok(([(header::CONTENT_TYPE, mime.to_string()), (header::CONTENT_DISPOSITION, disposition)], bytes).into_response())
+}
+
+async fn encode(body: Bytes) -> Result<Json<Value>, ExplorerError> {
+    let spec = Spec::parse(&parse::<ShapeRequest>(&body)?.shape)?;
+    let shape = spec.to_shape()?;
+    Ok(Json(json!({ "code": code_of(&shape)? })))
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct DecodeRequest {
+    code: String,
+}
+
+async fn decode(body: Bytes) -> Result<Json<Value>, ExplorerError> {
+    let request: DecodeRequest = parse(&body)?;
+    match code::decode_text(&request.code)? {
+        Decoded::Shape(shape) => Ok(Json(json!({ "shape": Spec::from_shape(&shape)?, "code": code_of(&shape)? }))),
+        Decoded::Scene(_) => Err(ExplorerError::bad("this is a CSG scene code: mesh it with `supershape csg --code`")),
+    }
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct VariationRequest {
+    shape: Value,
+    #[serde(default)]
+    seed: u64,
+    #[serde(default = "default_strength")]
+    strength: f64,
+}
+
+fn default_strength() -> f64 {
+    1.0
+}
+
+async fn vary(State(state): State<AppState>, body: Bytes) -> Result<Json<Value>, ExplorerError> {
+    let request: VariationRequest = parse(&body)?;
+    let spec = Spec::parse(&request.shape)?;
+    state.compute(move || Ok(Json(json!({ "variations": variations(&spec, request.seed, request.strength, 9)? })))).await
+}
+
+#[derive(Deserialize)]
+struct FitQuery {
+    name: String,
+}
+
+async fn fit_cloud(State(state): State<AppState>, Query(query): Query<FitQuery>, body: Bytes) -> Result<Json<Value>, ExplorerError> {
+    let extension = query.name.rsplit_once('.').map(|(_, e)| e.to_string()).unwrap_or_default();
+    state
+        .compute(move || {
+            let start = Instant::now();
+            let points = supershape_io::read_points_from(&body, &extension, &query.name, MeshPoints::Sample { count: FIT_POINTS, seed: 1 })?;
+            let fitted = fit::fit(&every_kth(&points, FIT_POINTS), &FitOptions::default())?;
+            let shape = Shape::Superellipsoid(fitted.superellipsoid);
+            let mut fit_json = supershape_io::superquadric_json(&fitted.superellipsoid, fitted.inlier_ratio, fitted.residual);
+            fit_json["method"] = json!("ems");
+            fit_json["points"] = json!(points.len());
+            fit_json["seconds"] = json!(start.elapsed().as_secs_f64());
+            let shown: Vec<f64> = every_kth(&points, SHOWN_POINTS).iter().flat_map(|p| [p.x, p.y, p.z]).collect();
+            Ok(Json(json!({ "points": shown, "fit": fit_json, "shape": Spec::from_shape(&shape)?, "code": code_of(&shape).ok() })))
+        })
+        .await
+}
+
+/// At most `limit` of `points`, evenly spread over the input order.
+fn every_kth(points: &[nalgebra::Point3<f64>], limit: usize) -> Vec<nalgebra::Point3<f64>> {
+    let step = points.len().div_ceil(limit).max(1);
+    points.iter().step_by(step).copied().collect()
+}

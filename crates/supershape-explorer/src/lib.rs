@@ -1,0 +1,152 @@
+//! The supershape **Shape Explorer**: a local web app over the `supershape` library. A designer
+//! sets parameters and sees the shape at once, asks for nine variations near it, picks one, and
+//! so on; every shape is kept as its code (in the page's URL and gallery).
+//!
+//! [`router`] is the whole app: the page's assets, compiled into the binary (nothing on disk is
+//! ever served), and a JSON/binary API (all `POST` with a JSON body unless noted):
+//!
+//! | route | body | answer |
+//! |---|---|---|
+//! | `GET /api/schema` | | `{kinds, factor}`: every kind's parameters ([`spec::schema`], [`spec::factor_params`]) |
+//! | `/api/mesh` | `{shape, resolution}` | binary mesh ([`mesh_bytes`]); headers `x-shape-code`, `x-server-ms` |
+//! | `/api/curve` | `{shape, points}` | `{code, closed, points: [x0, y0, x1, …]}` |
+//! | `/api/measures` | `{shape}` | the library's measure report (DESIGN §2 keys) |
+//! | `/api/export` | `{shape, format, resolution}` | a GLB, STL, OBJ, PLY or SVG file |
+//! | `/api/encode` | `{shape}` | `{code}` |
+//! | `/api/decode` | `{code}` | `{shape, code}` |
+//! | `/api/variations` | `{shape, seed, strength}` | nine `{shape, code, changed}` near it |
+//! | `/api/fit?name=F.ply` | the file's bytes | `{points, fit, shape, code}`: EMS on the cloud |
+//!
+//! A `shape` is a [`Spec`]. Bounded: resolution ≤ [`MAX_RESOLUTION`], curve points ≤
+//! [`MAX_CURVE_POINTS`], JSON bodies ≤ [`MAX_JSON_BODY`], uploads ≤ [`MAX_UPLOAD`], and at most
+//! one computation per core at a time (others wait up to [`QUEUE_WAIT`], then get 503). Bad
+//! input is a 400 with `{"error": "<one readable line>"}`.
+
+mod api;
+mod assets;
+pub mod spec;
+pub mod variation;
+
+pub use api::{mesh_bytes, MESH_MAGIC};
+pub use spec::Spec;
+
+use axum::http::StatusCode;
+use axum::response::{IntoResponse, Response};
+use std::sync::Arc;
+use std::time::Duration;
+use tokio::sync::Semaphore;
+
+/// Largest mesh resolution (segments around the longest ring): ≤ ≈ 260 k triangles.
+pub const MAX_RESOLUTION: usize = 512;
+/// Largest number of points of a curve.
+pub const MAX_CURVE_POINTS: usize = 100_000;
+/// Largest JSON request body, bytes.
+pub const MAX_JSON_BODY: usize = 64 * 1024;
+/// Largest point-cloud upload, bytes.
+pub const MAX_UPLOAD: usize = 64 * 1024 * 1024;
+/// How long a request waits for a free core before a 503.
+pub const QUEUE_WAIT: Duration = Duration::from_secs(20);
+
+/// Why a request failed; each maps to an HTTP status and a one-line message.
+#[derive(Debug, thiserror::Error)]
+pub enum ExplorerError {
+    /// The request is malformed or asks for something out of range (400).
+    #[error("{0}")]
+    BadRequest(String),
+    /// The library rejected a parameter or could not compute (400: it is the input's fault).
+    #[error(transparent)]
+    Shape(#[from] supershape::Error),
+    /// An uploaded file could not be read (400).
+    #[error(transparent)]
+    File(#[from] supershape_io::IoError),
+    /// Every core stayed busy for [`QUEUE_WAIT`] (503).
+    #[error("the server is busy; try again")]
+    Busy,
+    /// A computation panicked or was cancelled (500) — a bug.
+    #[error("internal error: {0}")]
+    Internal(String),
+}
+
+impl ExplorerError {
+    /// A [`ExplorerError::BadRequest`].
+    pub fn bad(message: impl Into<String>) -> Self {
+        ExplorerError::BadRequest(message.into())
+    }
+
+    /// The HTTP status.
+    pub fn status(&self) -> StatusCode {
+        match self {
+            ExplorerError::BadRequest(_) | ExplorerError::Shape(_) | ExplorerError::File(_) => StatusCode::BAD_REQUEST,
+            ExplorerError::Busy => StatusCode::SERVICE_UNAVAILABLE,
+            ExplorerError::Internal(_) => StatusCode::INTERNAL_SERVER_ERROR,
+        }
+    }
+}
+
+impl IntoResponse for ExplorerError {
+    fn into_response(self) -> Response {
+        (self.status(), axum::Json(serde_json::json!({ "error": self.to_string() }))).into_response()
+    }
+}
+
+/// Shared by every request: the permits for CPU work.
+#[derive(Clone)]
+pub struct AppState {
+    work: Arc<Semaphore>,
+}
+
+impl AppState {
+    /// At most `workers` computations at once (≥ 1).
+    pub fn new(workers: usize) -> Self {
+        AppState { work: Arc::new(Semaphore::new(workers.max(1))) }
+    }
+
+    /// Runs `job` on the blocking pool once a permit is free.
+    async fn compute<T: Send + 'static>(&self, job: impl FnOnce() -> Result<T, ExplorerError> + Send + 'static) -> Result<T, ExplorerError> {
+        let permit = tokio::time::timeout(QUEUE_WAIT, self.work.clone().acquire_owned())
+            .await
+            .map_err(|_| ExplorerError::Busy)?
+            .map_err(|e| ExplorerError::Internal(e.to_string()))?;
+        tokio::task::spawn_blocking(move || {
+            let _permit = permit;
+            job()
+        })
+        .await
+        .map_err(|e| ExplorerError::Internal(e.to_string()))?
+    }
+}
+
+impl Default for AppState {
+    /// One worker per core.
+    fn default() -> Self {
+        AppState::new(std::thread::available_parallelism().map_or(2, usize::from))
+    }
+}
+
+/// The app: page assets and API.
+pub fn router(state: AppState) -> axum::Router {
+    api::routes(state).merge(assets::routes())
+}
+
+/// Serves the app on `listener` until Ctrl-C.
+pub async fn serve(listener: tokio::net::TcpListener, state: AppState) -> std::io::Result<()> {
+    axum::serve(listener, router(state))
+        .with_graceful_shutdown(async {
+            // If the signal cannot be installed, serve until killed.
+            if tokio::signal::ctrl_c().await.is_err() {
+                std::future::pending::<()>().await;
+            }
+        })
+        .await
+}
+
+/// Binds `address` (port 0: any free port), calls `on_ready` with the bound address, then
+/// serves on a runtime of its own until Ctrl-C. For callers that are not async (the CLI).
+pub fn run(address: std::net::SocketAddr, on_ready: impl FnOnce(std::net::SocketAddr)) -> std::io::Result<()> {
+    let runtime = tokio::runtime::Builder::new_multi_thread().enable_all().build()?;
+    runtime.block_on(async {
+        let listener = tokio::net::TcpListener::bind(address).await?;
+        on_ready(listener.local_addr()?);
+        serve(listener, AppState::default()).await
+    })
+}
