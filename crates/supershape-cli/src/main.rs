@@ -516,7 +516,13 @@ fn explore(host: std::net::IpAddr, port: u16, open: bool, json: bool) -> Result<
             }
         }
         if open {
-            let opener = if cfg!(target_os = "macos") { "open" } else if cfg!(windows) { "explorer" } else { "xdg-open" };
+            let opener = if cfg!(target_os = "macos") {
+                "open"
+            } else if cfg!(windows) {
+                "explorer"
+            } else {
+                "xdg-open"
+            };
             if std::process::Command::new(opener).arg(&url).spawn().is_err() {
                 eprintln!("could not start {opener}: open {url} by hand");
             }

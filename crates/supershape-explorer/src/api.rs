@@ -39,7 +39,10 @@ pub(crate) fn routes(state: AppState) -> Router {
         .layer(DefaultBodyLimit::max(MAX_JSON_BODY));
     let upload = Router::new().route("/api/fit", post(fit_cloud)).layer(DefaultBodyLimit::max(MAX_UPLOAD));
     Router::new()
-        .route("/api/schema", get(|| async { Json(json!({ "kinds": schema(), "factor": factor_params() })) })).merge(json_routes).merge(upload).with_state(state)
+        .route("/api/schema", get(|| async { Json(json!({ "kinds": schema(), "factor": factor_params() })) }))
+        .merge(json_routes)
+        .merge(upload)
+        .with_state(state)
 }
 
 /// The binary mesh the page draws, little-endian: `SSM1`, vertex count V (u32), triangle count
@@ -270,7 +273,8 @@ async fn fit_cloud(State(state): State<AppState>, Query(query): Query<FitQuery>,
     state
         .compute(move || {
             let start = Instant::now();
-            let points = supershape_io::read_points_from(&body, &extension, &query.name, MeshPoints::Sample { count: FIT_POINTS, seed: 1 })?;
+            let points =
+                supershape_io::read_points_from(&body, &extension, &query.name, MeshPoints::Sample { count: FIT_POINTS, seed: 1 })?;
             let fitted = fit::fit(&every_kth(&points, FIT_POINTS), &FitOptions::default())?;
             let shape = Shape::Superellipsoid(fitted.superellipsoid);
             let mut fit_json = supershape_io::superquadric_json(&fitted.superellipsoid, fitted.inlier_ratio, fitted.residual);

@@ -102,7 +102,10 @@ impl AppState {
     }
 
     /// Runs `job` on the blocking pool once a permit is free.
-    async fn compute<T: Send + 'static>(&self, job: impl FnOnce() -> Result<T, ExplorerError> + Send + 'static) -> Result<T, ExplorerError> {
+    async fn compute<T: Send + 'static>(
+        &self,
+        job: impl FnOnce() -> Result<T, ExplorerError> + Send + 'static,
+    ) -> Result<T, ExplorerError> {
         let permit = tokio::time::timeout(QUEUE_WAIT, self.work.clone().acquire_owned())
             .await
             .map_err(|_| ExplorerError::Busy)?
@@ -149,4 +152,22 @@ pub fn run(address: std::net::SocketAddr, on_ready: impl FnOnce(std::net::Socket
         on_ready(listener.local_addr()?);
         serve(listener, AppState::default()).await
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[tokio::test]
+    async fn work_beyond_the_cores_waits_then_gets_busy() {
+        let state = AppState::new(1);
+        let held = state.work.clone().acquire_owned().await.unwrap();
+        let started = std::time::Instant::now();
+        let waited = tokio::time::timeout(Duration::from_millis(200), state.compute(|| Ok(()))).await;
+        assert!(waited.is_err(), "a second job must wait while the only permit is held");
+        drop(held);
+        state.compute(|| Ok(())).await.expect("runs once the permit is free");
+        assert!(started.elapsed() >= Duration::from_millis(200));
+        assert_eq!(ExplorerError::Busy.status(), StatusCode::SERVICE_UNAVAILABLE);
+    }
 }

@@ -167,8 +167,18 @@ pub fn schema() -> &'static [KindSchema] {
         };
         let mut supershape3d = vec![
             param("r1", "cross-section superformula (longitude θ)", ParamType::Factor, factor_default(&json!({}))),
-            param("r2", "profile superformula (latitude φ)", ParamType::Factor, factor_default(&json!({"m": "4", "n1": 12, "n2": 15, "n3": 15}))),
-            optional(param("torus", "toroidal product with this major radius", ParamType::Number { min: 0.5, max: 5.0, log: true }, Value::Null)),
+            param(
+                "r2",
+                "profile superformula (latitude φ)",
+                ParamType::Factor,
+                factor_default(&json!({"m": "4", "n1": 12, "n2": 15, "n3": 15})),
+            ),
+            optional(param(
+                "torus",
+                "toroidal product with this major radius",
+                ParamType::Number { min: 0.5, max: 5.0, log: true },
+                Value::Null,
+            )),
             param("twist", "cross-section rotation per radian", ParamType::Number { min: -2.0, max: 2.0, log: false }, json!(0)),
         ];
         supershape3d.extend(pose_params());
@@ -188,7 +198,12 @@ pub fn schema() -> &'static [KindSchema] {
             KindSchema {
                 kind: "supertoroid",
                 dimension: 3,
-                params: superellipsoid(Some(param("a4", "ring offset a4 (> 1)", ParamType::Number { min: 1.05, max: 6.0, log: true }, json!(2)))),
+                params: superellipsoid(Some(param(
+                    "a4",
+                    "ring offset a4 (> 1)",
+                    ParamType::Number { min: 1.05, max: 6.0, log: true },
+                    json!(2),
+                ))),
             },
             KindSchema { kind: "supershape3d", dimension: 3, params: supershape3d },
         ]
@@ -206,7 +221,9 @@ fn factor_default(over: &Value) -> Value {
 /// The schema of `kind`.
 pub fn kind_schema(kind: &str) -> Result<&'static KindSchema, ExplorerError> {
     schema().iter().find(|k| k.kind == kind).ok_or_else(|| {
-        ExplorerError::bad(format!("unknown kind {kind:?}: expected superellipse, superformula, superellipsoid, supertoroid or supershape3d"))
+        ExplorerError::bad(format!(
+            "unknown kind {kind:?}: expected superellipse, superformula, superellipsoid, supertoroid or supershape3d"
+        ))
     })
 }
 
@@ -288,14 +305,20 @@ impl Spec {
         Ok(match self.schema.kind {
             "superellipse" => {
                 let n = self.number("n");
-                Shape::Superellipse(Superellipse::with_exponents(self.number("a"), self.number("b"), n, self.optional_number("ny").unwrap_or(n))?)
+                Shape::Superellipse(Superellipse::with_exponents(
+                    self.number("a"),
+                    self.number("b"),
+                    n,
+                    self.optional_number("ny").unwrap_or(n),
+                )?)
             }
             "superformula" => Shape::Superformula(Superformula::new(self.superformula_params()?)?),
             "superellipsoid" => Shape::Superellipsoid(
                 Superellipsoid::new(self.number("eps1"), self.number("eps2"), self.vec3("scale"))?.with_pose(self.pose())?,
             ),
             "supertoroid" => Shape::Supertoroid(
-                Supertoroid::new(self.number("eps1"), self.number("eps2"), self.vec3("scale"), self.number("a4"))?.with_pose(self.pose())?,
+                Supertoroid::new(self.number("eps1"), self.number("eps2"), self.vec3("scale"), self.number("a4"))?
+                    .with_pose(self.pose())?,
             ),
             _ => {
                 let factor = |name: &str| -> Result<Superformula, ExplorerError> {
@@ -363,7 +386,9 @@ impl Spec {
                         put("modulation", json!(word));
                         put("growth", json!(growth));
                     }
-                    Modulation::Constant { .. } => return Err(ExplorerError::bad("a superformula with a constant modulation has no explorer form")),
+                    Modulation::Constant { .. } => {
+                        return Err(ExplorerError::bad("a superformula with a constant modulation has no explorer form"))
+                    }
                 }
                 put("turns", json!(p.turns));
             }
@@ -384,7 +409,9 @@ impl Spec {
                 for (name, f) in [("r1", s.r1()), ("r2", s.r2())] {
                     let p = f.params();
                     if p.m1 != p.m2 || p.alpha != 0.0 || p.beta != 0.0 || p.modulation != Modulation::None || p.turns.is_some() {
-                        return Err(ExplorerError::bad(format!("{name}: a factor with m1 ≠ m2, phases or modulation has no explorer form")));
+                        return Err(ExplorerError::bad(format!(
+                            "{name}: a factor with m1 ≠ m2, phases or modulation has no explorer form"
+                        )));
                     }
                     put(name, json!({"m": p.m1.to_string(), "n1": p.n1, "n2": p.n2, "n3": p.n3, "a": p.a, "b": p.b}));
                 }
@@ -447,10 +474,10 @@ fn check_value(p: &Param, value: Value) -> Result<Value, String> {
     if value.is_null() {
         return if p.optional { Ok(Value::Null) } else { Err("must be given (it is not optional)".into()) };
     }
-    let finite = |v: &Value| v.as_f64().filter(|x| x.is_finite()).is_some();
+    // Reals are kept as f64 so that `2` and `2.0` are the same spec.
+    let real = |v: &Value| v.as_f64().filter(|x| x.is_finite()).map(|x| json!(x));
     match p.ty {
-        ParamType::Number { .. } if finite(&value) => Ok(value),
-        ParamType::Number { .. } => Err(format!("expected a finite number, got {value}")),
+        ParamType::Number { .. } => real(&value).ok_or_else(|| format!("expected a finite number, got {value}")),
         ParamType::Symmetry => {
             let text = match &value {
                 Value::String(s) => s.trim().to_string(),
@@ -464,8 +491,8 @@ fn check_value(p: &Param, value: Value) -> Result<Value, String> {
             Some(word) if choices.contains(&word) => Ok(value),
             _ => Err(format!("expected one of {}, got {value}", choices.join(", "))),
         },
-        ParamType::Vec3 { .. } => match value.as_array() {
-            Some(a) if a.len() == 3 && a.iter().all(finite) => Ok(value),
+        ParamType::Vec3 { .. } => match value.as_array().map(|a| a.iter().map(real).collect::<Option<Vec<Value>>>()) {
+            Some(Some(a)) if a.len() == 3 => Ok(Value::Array(a)),
             _ => Err(format!("expected three finite numbers [x, y, z], got {value}")),
         },
         ParamType::Factor => match value.as_object() {

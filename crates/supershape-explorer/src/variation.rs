@@ -4,10 +4,11 @@
 //! A real moves by a factor e^N(0, (0.35·s)²) when its scale is multiplicative (exponents,
 //! sizes), otherwise by N(0, (0.1·s·range)²), s the strength; it stays within the slider range
 //! widened to include its current value. A symmetry number steps to a nearby integer (±1…3) or,
-//! one time in three, to a nearby ratio p/q with q ≤ 6, so rational symmetries turn up as the
-//! seed says they should. Changed reals are rounded to the decimals a compact code stores
-//! exactly (three below 8.191, two below 81.91, …), so every variation's code is short and
-//! decodes to exactly the shape shown. Seeded: the same shape, seed and strength give the same
+//! one time in three (not in a 3D supershape's factors, which must close after one turn), to a
+//! nearby ratio p/q with q ≤ 6, so rational symmetries turn up as the seed says they should.
+//! Changed reals are rounded to the decimals a compact code stores exactly (three below 8.191,
+//! two below 81.91, …), so every variation's code is short and decodes to exactly the shape
+//! shown. Seeded: the same shape, seed and strength give the same
 //! nine shapes.
 
 use crate::spec::{factor_params, Param, ParamType, Spec};
@@ -121,11 +122,11 @@ fn vary_real(x: f64, ty: ParamType, strength: f64, rng: &mut impl Rng) -> f64 {
     round_for_code(moved.clamp(lo, hi))
 }
 
-fn vary_symmetry(text: &str, strength: f64, rng: &mut impl Rng) -> Result<String, ExplorerError> {
+fn vary_symmetry(text: &str, rational: bool, strength: f64, rng: &mut impl Rng) -> Result<String, ExplorerError> {
     let m = supershape::curve::Symmetry::parse(text)?.value();
     let reach = (3.0 * strength).round().max(1.0) as i64;
     let step = rng.random_range(1..=reach) * if rng.random_bool(0.5) { 1 } else { -1 };
-    Ok(if rng.random_bool(1.0 / 3.0) {
+    Ok(if rational && rng.random_bool(1.0 / 3.0) {
         let q = rng.random_range(2..=6_i64);
         let p = ((m * q as f64).round() as i64 + step).max(1);
         format!("{p}/{q}")
@@ -137,7 +138,8 @@ fn vary_symmetry(text: &str, strength: f64, rng: &mut impl Rng) -> Result<String
 fn vary_knob(spec: &mut Spec, knob: Knob, strength: f64, rng: &mut impl Rng) -> Result<(), ExplorerError> {
     let current = knob.read(spec);
     let moved = match knob.leaf().ty {
-        ParamType::Symmetry => json!(vary_symmetry(current.as_str().unwrap_or("1"), strength, rng)?),
+        // A 3D supershape's factors must close after one turn: integers only.
+        ParamType::Symmetry => json!(vary_symmetry(current.as_str().unwrap_or("1"), knob.part.is_none(), strength, rng)?),
         ty => json!(vary_real(current.as_f64().unwrap_or(1.0), ty, strength, rng)),
     };
     knob.write(spec, moved)

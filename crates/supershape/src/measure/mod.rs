@@ -13,9 +13,9 @@ mod superformula;
 mod supershape3d;
 mod supertoroid;
 
+pub use report::{report, solid_report, superellipse_report, superformula_report, MeasureReport, MeasureValue};
 pub use superellipse::{compactness, most_compact_supercircle, pi_n, pi_n_derivative, pi_n_equals_pi};
 pub use superformula::SuperformulaMoments;
-pub use report::{report, solid_report, superellipse_report, superformula_report, MeasureReport, MeasureValue};
 
 /// Default relative tolerance of quadrature-based measures.
 pub const DEFAULT_TOLERANCE: f64 = 1e-10;

@@ -1,0 +1,361 @@
+//! The explorer's HTTP API, called in-process: status codes, limits, the binary mesh layout,
+//! round trips through codes, variations, exports, measures and fitting an uploaded cloud.
+
+use axum::body::Body;
+use axum::http::{header, HeaderMap, Request, StatusCode};
+use http_body_util::BodyExt;
+use proptest::prelude::*;
+use rand::SeedableRng;
+use serde_json::{json, Value};
+use supershape::code::{self, Decoded, Precision};
+use supershape::implicit::{SceneNode, SceneShape};
+use supershape::mesh::MeshOptions;
+use supershape::{Pose, Shape, Superellipsoid};
+use supershape_explorer::spec::{schema, Spec};
+use supershape_explorer::{router, AppState, MAX_JSON_BODY, MAX_RESOLUTION, MESH_MAGIC};
+
+struct Answer {
+    status: StatusCode,
+    headers: HeaderMap,
+    body: Vec<u8>,
+}
+
+impl Answer {
+    fn json(&self) -> Value {
+        serde_json::from_slice(&self.body).unwrap_or_else(|e| panic!("not JSON ({e}): {}", String::from_utf8_lossy(&self.body)))
+    }
+
+    /// The one-line message of an error answer.
+    fn error(&self) -> String {
+        self.json()["error"].as_str().expect("an error message").to_string()
+    }
+}
+
+fn runtime() -> tokio::runtime::Runtime {
+    tokio::runtime::Builder::new_current_thread().enable_all().build().expect("a runtime")
+}
+
+fn request(method: &str, uri: &str, body: Vec<u8>) -> Answer {
+    use tower::ServiceExt;
+    runtime().block_on(async {
+        let request =
+            Request::builder().method(method).uri(uri).header(header::CONTENT_TYPE, "application/json").body(Body::from(body)).unwrap();
+        let response = router(AppState::new(2)).oneshot(request).await.expect("the router never fails");
+        let (parts, body) = response.into_parts();
+        Answer { status: parts.status, headers: parts.headers, body: body.collect().await.expect("a body").to_bytes().to_vec() }
+    })
+}
+
+fn post(uri: &str, body: Value) -> Answer {
+    request("POST", uri, body.to_string().into_bytes())
+}
+
+fn get(uri: &str) -> Answer {
+    request("GET", uri, Vec::new())
+}
+
+fn u32_at(bytes: &[u8], offset: usize) -> u32 {
+    u32::from_le_bytes(bytes[offset..offset + 4].try_into().unwrap())
+}
+
+fn f32_at(bytes: &[u8], offset: usize) -> f32 {
+    f32::from_le_bytes(bytes[offset..offset + 4].try_into().unwrap())
+}
+
+#[test]
+fn serves_the_page_and_nothing_else() {
+    let page = get("/");
+    assert_eq!(page.status, StatusCode::OK);
+    assert!(page.headers[header::CONTENT_TYPE].to_str().unwrap().starts_with("text/html"));
+    assert!(String::from_utf8_lossy(&page.body).contains("Shape Explorer"));
+    for asset in ["/app.js", "/style.css", "/vendor/three.js", "/vendor/three-LICENSE.txt"] {
+        let answer = get(asset);
+        assert_eq!(answer.status, StatusCode::OK, "{asset}");
+        assert!(!answer.body.is_empty());
+    }
+    assert!(String::from_utf8_lossy(&get("/vendor/three-LICENSE.txt").body).contains("MIT"));
+    for outside in
+        ["/Cargo.toml", "/../Cargo.toml", "/%2e%2e/Cargo.toml", "/vendor/../../Cargo.toml", "/etc/passwd", "/src/lib.rs", "/assets/app.js"]
+    {
+        assert_eq!(get(outside).status, StatusCode::NOT_FOUND, "{outside}");
+    }
+}
+
+#[test]
+fn the_schema_covers_the_five_kinds_and_every_default_draws() {
+    let answer = get("/api/schema");
+    assert_eq!(answer.status, StatusCode::OK);
+    let kinds: Vec<String> = answer.json()["kinds"].as_array().unwrap().iter().map(|k| k["kind"].as_str().unwrap().to_string()).collect();
+    assert_eq!(kinds, ["superellipse", "superformula", "superellipsoid", "supertoroid", "supershape3d"]);
+    for k in schema() {
+        let route = if k.dimension == 2 { "/api/curve" } else { "/api/mesh" };
+        let answer = post(route, json!({ "shape": { "kind": k.kind } }));
+        assert_eq!(answer.status, StatusCode::OK, "{}: {}", k.kind, String::from_utf8_lossy(&answer.body));
+    }
+}
+
+#[test]
+fn binary_mesh_layout_matches_the_library_mesh() {
+    let spec = json!({"kind": "superellipsoid", "eps1": 0.5, "eps2": 1.5, "scale": [1, 2, 3], "euler_zyx_deg": [30, 0, 0]});
+    let answer = post("/api/mesh", json!({ "shape": spec, "resolution": 48 }));
+    assert_eq!(answer.status, StatusCode::OK);
+    assert_eq!(answer.headers[header::CONTENT_TYPE], "application/octet-stream");
+    let bytes = &answer.body;
+    assert_eq!(&bytes[0..4], MESH_MAGIC);
+    let (v, t) = (u32_at(bytes, 4) as usize, u32_at(bytes, 8) as usize);
+    assert_eq!(bytes.len(), 12 + 24 * v + 12 * t);
+    assert_eq!(answer.headers["x-triangles"].to_str().unwrap(), t.to_string());
+
+    let shape = Spec::parse(&spec).unwrap().to_shape().unwrap();
+    let mesh = shape.solid().unwrap().mesh(&MeshOptions::with_resolution(48)).unwrap();
+    assert_eq!((v, t), (mesh.positions.len(), mesh.triangles.len()));
+    for (i, p) in mesh.positions.iter().enumerate() {
+        for k in 0..3 {
+            assert_eq!(f32_at(bytes, 12 + 12 * i + 4 * k), p[k] as f32);
+            assert_eq!(f32_at(bytes, 12 + 12 * v + 12 * i + 4 * k), mesh.normals[i][k] as f32);
+        }
+    }
+    for (j, tri) in mesh.triangles.iter().enumerate() {
+        for k in 0..3 {
+            let index = u32_at(bytes, 12 + 24 * v + 12 * j + 4 * k);
+            assert_eq!(index, tri[k]);
+            assert!((index as usize) < v);
+        }
+    }
+    // The code in the header is this shape.
+    let code = answer.headers["x-shape-code"].to_str().unwrap();
+    assert_eq!(code::decode_text(code).unwrap(), Decoded::Shape(shape));
+}
+
+#[test]
+fn bad_requests_get_400_with_a_readable_message() {
+    let cases = [
+        ("/api/mesh", json!({"shape": {"kind": "superellipsoid", "eps1": -1}}), "eps1"),
+        ("/api/mesh", json!({"shape": {"kind": "teapot"}}), "unknown kind"),
+        ("/api/mesh", json!({"shape": {"kind": "superellipsoid", "epsilon": 1}}), "\"epsilon\" is not a parameter"),
+        ("/api/mesh", json!({"shape": {"kind": "superellipsoid", "scale": [1, 2]}}), "three finite numbers"),
+        ("/api/mesh", json!({"shape": {"kind": "superellipsoid", "eps1": "big"}}), "expected a finite number"),
+        ("/api/mesh", json!({"shape": {"kind": "superformula", "m": "7/0"}}), "m"),
+        ("/api/mesh", json!({"shape": {"kind": "superellipsoid"}, "resolution": MAX_RESOLUTION + 1}), "resolution"),
+        ("/api/mesh", json!({"shape": {"kind": "superellipsoid"}, "resolution": 2}), "resolution"),
+        ("/api/mesh", json!({"shape": {"kind": "superellipse"}}), "2D curve"),
+        ("/api/mesh", json!({"shape": {"kind": "superellipsoid"}, "colour": "red"}), "unknown field"),
+        ("/api/mesh", json!({"shape": {"kind": "supershape3d", "r1": {"m": "6", "n1": 0}}}), "r1"),
+        ("/api/curve", json!({"shape": {"kind": "supertoroid"}}), "not a 2D curve"),
+        ("/api/curve", json!({"shape": {"kind": "superformula"}, "points": 1}), "points"),
+        ("/api/curve", json!({"shape": {"kind": "superformula", "m": "3.14159"}}), "turns"),
+        ("/api/export", json!({"shape": {"kind": "superellipsoid"}, "format": "exe"}), "format"),
+        ("/api/export", json!({"shape": {"kind": "superellipsoid"}, "format": "svg"}), "not a 2D curve"),
+        ("/api/export", json!({"shape": {"kind": "superformula"}, "format": "stl"}), "2D curve"),
+        ("/api/decode", json!({"code": "sq-not-a-code"}), "code"),
+        ("/api/decode", json!({"code": "sq-CAD0AdxF6APQB7gLLA"}), "check byte"),
+        ("/api/variations", json!({"shape": {"kind": "superellipsoid"}, "strength": 0}), "strength"),
+        ("/api/measures", json!({"shape": []}), "JSON object"),
+    ];
+    for (route, body, needle) in cases {
+        let answer = post(route, body.clone());
+        assert_eq!(answer.status, StatusCode::BAD_REQUEST, "{route} {body}");
+        let message = answer.error();
+        assert!(message.contains(needle), "{route} {body}: {message:?} lacks {needle:?}");
+        assert!(!message.contains('\n'), "one line: {message:?}");
+    }
+    let garbage = request("POST", "/api/mesh", b"{not json".to_vec());
+    assert_eq!(garbage.status, StatusCode::BAD_REQUEST);
+    assert!(garbage.error().contains("invalid request"));
+}
+
+#[test]
+fn a_scene_code_is_refused_politely() {
+    let leaf = SceneShape { kind: "superellipsoid".into(), eps1: Some(1.0), eps2: Some(1.0), ..SceneShape::default() };
+    let scene = code::to_text(&code::encode_scene(&SceneNode::Shape(leaf), Precision::Auto).unwrap()).unwrap();
+    let answer = post("/api/decode", json!({ "code": scene }));
+    assert_eq!(answer.status, StatusCode::BAD_REQUEST);
+    assert!(answer.error().contains("scene"), "{}", answer.error());
+}
+
+#[test]
+fn bodies_beyond_the_limit_are_refused() {
+    let padding = "x".repeat(MAX_JSON_BODY + 1);
+    let answer = post("/api/mesh", json!({ "shape": { "kind": "superellipsoid" }, "pad": padding }));
+    assert_eq!(answer.status, StatusCode::PAYLOAD_TOO_LARGE);
+}
+
+#[test]
+fn codes_round_trip_through_the_api() {
+    let shapes = [
+        json!({"kind": "superellipse", "a": 2, "b": 1, "n": 4.394}),
+        json!({"kind": "superellipse", "a": 1, "b": 1, "n": 0.5, "ny": 3}),
+        json!({"kind": "superformula", "m": "7/6", "n1": 0.3, "n2": 0.3, "n3": 0.3}),
+        json!({"kind": "superformula", "m": 5, "m2": "3", "n1": 2, "n2": 7, "n3": 7, "alpha": 0.25, "modulation": "archimedean", "growth": 0.5, "turns": 4}),
+        json!({"kind": "superformula", "m": "4", "modulation": "rhodonea", "k": "3/2"}),
+        json!({"kind": "superellipsoid", "eps1": 0.1, "eps2": 1.9, "scale": [1, 2, 3], "translation": [1, -2, 0.5], "euler_zyx_deg": [90, 0, 45]}),
+        json!({"kind": "supertoroid", "eps1": 0.3, "eps2": 1, "a4": 3}),
+        json!({"kind": "supershape3d", "r1": {"m": "5", "n1": 0.2, "n2": 1.7, "n3": 1.7}, "torus": 2, "twist": 0.5}),
+    ];
+    for shape in shapes {
+        let code = post("/api/encode", json!({ "shape": shape }));
+        assert_eq!(code.status, StatusCode::OK, "{shape}: {}", String::from_utf8_lossy(&code.body));
+        let code = code.json()["code"].as_str().unwrap().to_string();
+        let decoded = post("/api/decode", json!({ "code": code }));
+        assert_eq!(decoded.status, StatusCode::OK);
+        let decoded = decoded.json();
+        assert_eq!(decoded["code"], code.as_str());
+        assert_eq!(Spec::parse(&decoded["shape"]).unwrap(), Spec::parse(&shape).unwrap(), "{code}");
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(200))]
+
+    /// Designer-typed values (three decimals) survive spec → shape → code → shape → spec exactly.
+    #[test]
+    fn superellipsoid_specs_survive_codes(
+        eps in (1u32..=2000, 1u32..=2000),
+        scale in prop::array::uniform3(10u32..=5000),
+        angles in prop::array::uniform3(-179i32..=180), // ±180° are one angle: decoding gives +180
+        t in prop::array::uniform3(-2000i32..=2000),
+    ) {
+        let milli = |x: i64| x as f64 / 1000.0;
+        let spec = Spec::parse(&json!({
+            "kind": "superellipsoid", "eps1": milli(eps.0.into()), "eps2": milli(eps.1.into()),
+            "scale": scale.map(|s| milli(s.into())), "translation": t.map(|x| milli(x.into())),
+            "euler_zyx_deg": [angles[0], angles[1].clamp(-89, 89), angles[2]],
+        })).unwrap();
+        let shape = spec.to_shape().unwrap();
+        let text = code::encode_text(&shape, Precision::Auto).unwrap();
+        let Decoded::Shape(back) = code::decode_text(&text).unwrap() else { panic!("a shape") };
+        prop_assert_eq!(Spec::from_shape(&back).unwrap(), spec);
+    }
+
+    /// Any spec the parser accepts either builds a shape or is refused with a typed error: never a panic.
+    #[test]
+    fn arbitrary_superformula_values_never_panic(m in -5.0f64..50.0, n1 in -3.0f64..50.0, n2 in -1.0f64..50.0, a in -1.0f64..5.0) {
+        if let Ok(spec) = Spec::parse(&json!({"kind": "superformula", "m": m, "n1": n1, "n2": n2, "a": a})) {
+            let _ = spec.to_shape();
+        }
+    }
+}
+
+#[test]
+fn variations_are_nine_distinct_valid_neighbours() {
+    let base = json!({"kind": "superformula", "m": "6", "n1": 1, "n2": 7, "n3": 8});
+    let answer = post("/api/variations", json!({ "shape": base, "seed": 7 }));
+    assert_eq!(answer.status, StatusCode::OK);
+    let variations = answer.json()["variations"].as_array().unwrap().clone();
+    assert_eq!(variations.len(), 9);
+    let original = Spec::parse(&base).unwrap();
+    let mut seen = Vec::new();
+    for v in &variations {
+        let spec = Spec::parse(&v["shape"]).unwrap();
+        assert_ne!(spec, original);
+        assert!(!seen.contains(&spec), "repeated variation");
+        seen.push(spec.clone());
+        // Only the parameters it names changed.
+        let changed: Vec<&str> = v["changed"].as_array().unwrap().iter().map(|c| c.as_str().unwrap()).collect();
+        assert!((1..=3).contains(&changed.len()));
+        for p in &original.schema().params {
+            if !changed.contains(&p.name) {
+                assert_eq!(spec.get(p.name), original.get(p.name), "{} changed but is not listed in {changed:?}", p.name);
+            }
+        }
+        // Its code is compact and decodes to exactly it.
+        let code = v["code"].as_str().unwrap();
+        let Decoded::Shape(shape) = code::decode_text(code).unwrap() else { panic!("a shape") };
+        assert_eq!(Spec::from_shape(&shape).unwrap(), spec);
+        assert!(code.len() <= 3 + 24, "{code} is not compact");
+    }
+    // Seeded: the same request gives the same nine, another seed others.
+    assert_eq!(post("/api/variations", json!({ "shape": base, "seed": 7 })).json()["variations"], Value::Array(variations.clone()));
+    assert_ne!(post("/api/variations", json!({ "shape": base, "seed": 8 })).json()["variations"], Value::Array(variations));
+}
+
+#[test]
+fn variations_reach_integer_and_rational_symmetries() {
+    let base = Spec::parse(&json!({"kind": "superformula", "m": "5"})).unwrap();
+    let (mut integer, mut rational) = (false, false);
+    for seed in 0..20 {
+        for v in supershape_explorer::variation::variations(&base, seed, 1.0, 9).unwrap() {
+            if v.changed.iter().any(|c| c == "m") {
+                let m = v.shape.get("m").as_str().unwrap().to_string();
+                rational |= m.contains('/');
+                integer |= !m.contains('/') && m != "5";
+            }
+        }
+    }
+    assert!(integer && rational, "integer m seen: {integer}, rational m seen: {rational}");
+}
+
+#[test]
+fn variations_of_a_supershape_change_its_factors_not_its_pose() {
+    let base = Spec::default_of("supershape3d").unwrap();
+    for v in supershape_explorer::variation::variations(&base, 3, 1.5, 9).unwrap() {
+        assert_eq!(v.shape.get("translation"), base.get("translation"));
+        assert_eq!(v.shape.get("euler_zyx_deg"), base.get("euler_zyx_deg"));
+        v.shape.to_shape().unwrap();
+    }
+}
+
+#[test]
+fn exports_are_files_of_their_format() {
+    let solid = json!({"kind": "supertoroid", "eps1": 0.5, "eps2": 1});
+    let glb = post("/api/export", json!({ "shape": solid, "format": "glb", "resolution": 32 }));
+    assert_eq!(glb.status, StatusCode::OK);
+    assert_eq!(&glb.body[0..4], b"glTF");
+    assert_eq!(glb.headers[header::CONTENT_TYPE], "model/gltf-binary");
+    let disposition = glb.headers[header::CONTENT_DISPOSITION].to_str().unwrap();
+    assert!(disposition.starts_with("attachment; filename=\"st-") && disposition.ends_with(".glb\""), "{disposition}");
+    let mesh = supershape_io::read_glb(&glb.body).unwrap();
+
+    let stl = post("/api/export", json!({ "shape": solid, "format": "stl", "resolution": 32 }));
+    assert_eq!(stl.body.len(), 84 + 50 * mesh.triangles.len());
+    let obj = post("/api/export", json!({ "shape": solid, "format": "obj", "resolution": 32 }));
+    assert_eq!(String::from_utf8_lossy(&obj.body).lines().filter(|l| l.starts_with("f ")).count(), mesh.triangles.len());
+    let ply = post("/api/export", json!({ "shape": solid, "format": "ply", "resolution": 32 }));
+    assert!(ply.body.starts_with(b"ply\n"));
+
+    let svg =
+        post("/api/export", json!({ "shape": {"kind": "superformula", "m": "7/6", "n1": 0.3, "n2": 0.3, "n3": 0.3}, "format": "svg" }));
+    assert_eq!(svg.status, StatusCode::OK);
+    assert_eq!(svg.headers[header::CONTENT_TYPE], "image/svg+xml");
+    let text = String::from_utf8(svg.body).unwrap();
+    assert!(text.contains("<svg") && text.trim_end().ends_with("</svg>"));
+}
+
+#[test]
+fn measures_are_the_library_report() {
+    let sphere = post("/api/measures", json!({"shape": {"kind": "superellipsoid"}})).json();
+    assert!((sphere["volume"].as_f64().unwrap() - 4.0 / 3.0 * std::f64::consts::PI).abs() < 1e-12);
+    assert!((sphere["surface_area"].as_f64().unwrap() - 4.0 * std::f64::consts::PI).abs() < 1e-7);
+    assert_eq!(sphere["inertia"][0][0].as_f64().unwrap(), sphere["inertia"][2][2].as_f64().unwrap());
+    let ellipse =
+        post("/api/measures", json!({"shape": {"kind": "superformula", "m": "4", "n1": 2, "n2": 2, "n3": 2, "a": 2, "b": 1}})).json();
+    assert!((ellipse["area"].as_f64().unwrap() - 2.0 * std::f64::consts::PI).abs() < 1e-9);
+    assert!((ellipse["perimeter"].as_f64().unwrap() - 9.688448220547676).abs() < 1e-8);
+    let square_ish = post("/api/measures", json!({"shape": {"kind": "superellipse", "n": 1}})).json();
+    assert!((square_ish["pi_n"].as_f64().unwrap() - 2.0 * 2f64.sqrt()).abs() < 1e-9);
+}
+
+#[test]
+fn an_uploaded_cloud_is_fitted() {
+    let truth = Superellipsoid::new(0.4, 1.2, [0.5, 1.0, 1.5]).unwrap().with_pose(Pose::translation(0.3, -0.2, 0.1)).unwrap();
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+    let points = supershape::sample::random_surface_samples(&truth, 3000, &mut rng).unwrap();
+    let text: String = points.iter().map(|p| format!("{} {} {}\n", p.x, p.y, p.z)).collect();
+    let answer = request("POST", "/api/fit?name=scan.xyz", text.into_bytes());
+    assert_eq!(answer.status, StatusCode::OK, "{}", String::from_utf8_lossy(&answer.body));
+    let result = answer.json();
+    assert_eq!(result["fit"]["points"], 3000);
+    assert_eq!(result["points"].as_array().unwrap().len(), 3 * 3000);
+    let Shape::Superellipsoid(fitted) = Spec::parse(&result["shape"]).unwrap().to_shape().unwrap() else { panic!("a superellipsoid") };
+    let iou = supershape::fit::metrics::volumetric_iou(&truth, &fitted, 20_000, 1);
+    assert!(iou > 0.95, "IoU {iou}");
+
+    let bad = request("POST", "/api/fit?name=scan.xyz", b"1 2\nnot numbers\n".to_vec());
+    assert_eq!(bad.status, StatusCode::BAD_REQUEST);
+    assert!(bad.error().contains("scan.xyz") || bad.error().contains("xyz"), "{}", bad.error());
+    let unknown = request("POST", "/api/fit?name=scan.docx", b"hello".to_vec());
+    assert_eq!(unknown.status, StatusCode::BAD_REQUEST);
+    assert!(unknown.error().contains("expected .ply"), "{}", unknown.error());
+    let nameless = request("POST", "/api/fit", b"1 2 3".to_vec());
+    assert_eq!(nameless.status, StatusCode::BAD_REQUEST);
+}
