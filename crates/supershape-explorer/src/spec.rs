@@ -84,6 +84,7 @@ pub struct KindSchema {
 
 const POSITIVE: ParamType = ParamType::Number { min: 0.05, max: 5.0, log: true };
 const EXPONENT: ParamType = ParamType::Number { min: 0.05, max: 40.0, log: true };
+const PHASE: ParamType = ParamType::Number { min: -std::f64::consts::PI, max: std::f64::consts::PI, log: false };
 const EPS: ParamType = ParamType::Number { min: 0.02, max: 4.0, log: true };
 
 fn param(name: &'static str, help: &'static str, ty: ParamType, default: Value) -> Param {
@@ -138,8 +139,8 @@ pub fn schema() -> &'static [KindSchema] {
         ];
         superformula.extend(factor_params()[1..].iter().cloned());
         superformula.extend([
-            param("alpha", "phase of the cosine term, radians", ParamType::Number { min: -3.1416, max: 3.1416, log: false }, json!(0)),
-            param("beta", "phase of the sine term, radians", ParamType::Number { min: -3.1416, max: 3.1416, log: false }, json!(0)),
+            param("alpha", "phase of the cosine term, radians", PHASE, json!(0)),
+            param("beta", "phase of the sine term, radians", PHASE, json!(0)),
             fixed(param(
                 "modulation",
                 "factor on r: rhodonea cos(kφ), Archimedean 1 + g·φ/2π, logarithmic exp(g·φ/2π)",
