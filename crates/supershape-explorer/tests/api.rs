@@ -116,9 +116,9 @@ fn binary_mesh_layout_matches_the_library_mesh() {
         }
     }
     for (j, tri) in mesh.triangles.iter().enumerate() {
-        for k in 0..3 {
+        for (k, &expected) in tri.iter().enumerate() {
             let index = u32_at(bytes, 12 + 24 * v + 12 * j + 4 * k);
-            assert_eq!(index, tri[k]);
+            assert_eq!(index, expected);
             assert!((index as usize) < v);
         }
     }
