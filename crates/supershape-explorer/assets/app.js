@@ -106,6 +106,12 @@ function frame(sphere, cam = camera, target = controls.target) {
 
 // ---------------------------------------------------------------- 2D view
 
+/// Shows the flat view (curves) or the 3D one; `hidden` is an attribute on SVG elements.
+function showView(flat) {
+  canvas.toggleAttribute('hidden', flat);
+  $('view2d').toggleAttribute('hidden', !flat);
+}
+
 const SVG = 'http://www.w3.org/2000/svg';
 
 /// Draws a flat [x0, y0, x1, …] polyline into an SVG element, y up, fitted with a margin.
@@ -139,6 +145,13 @@ function setPath(spec, path, value) {
   path.slice(0, -1).reduce((v, k) => v[k], spec)[last] = value;
 }
 
+/// Listens on a control of `row` — for the kind it was built for only: a focused control that
+/// is removed as the kind changes still fires `change`, and must not edit the new kind's spec.
+function on(row, element, event, handler) {
+  const kind = state.spec.kind;
+  element.addEventListener(event, (e) => { if (row.isConnected && state.spec.kind === kind) handler(e); });
+}
+
 function numberControl(param, path, label) {
   const row = document.createElement('div');
   row.className = 'param';
@@ -158,16 +171,16 @@ function numberControl(param, path, label) {
     row.classList.toggle('off', value === null);
     if (toggle) toggle.checked = value !== null;
     const shown = value ?? param.min;
-    if (document.activeElement !== number) number.value = shown;
+    if (document.activeElement !== number) number.value = Math.abs(shown) < 1e-12 ? 0 : Number(shown.toPrecision(7));
     range.value = toSlider(param, shown);
   };
-  range.addEventListener('input', () => { setPath(state.spec, path, tidy(fromSlider(param, Number(range.value)))); show(); changed(false); });
-  range.addEventListener('change', () => changed(true));
-  number.addEventListener('change', () => {
+  on(row, range, 'input', () => { setPath(state.spec, path, tidy(fromSlider(param, Number(range.value)))); show(); changed(false); });
+  on(row, range, 'change', () => changed(true));
+  on(row, number, 'change', () => {
     const x = Number(number.value);
     if (number.value.trim() !== '' && Number.isFinite(x)) { setPath(state.spec, path, x); show(); changed(true); }
   });
-  toggle?.addEventListener('change', () => {
+  toggle && on(row, toggle, 'change', () => {
     setPath(state.spec, path, toggle.checked ? (param.log ? Math.sqrt(param.min * param.max) : (param.min + param.max) / 2) : null);
     show(); changed(true);
   });
@@ -196,10 +209,10 @@ function symmetryControl(param, path, label) {
     const [p, q] = String(value ?? '0').split('/').map(Number);
     range.value = Math.round(p / (q || 1));
   };
-  range.addEventListener('input', () => { setPath(state.spec, path, String(range.value)); show(); changed(false); });
-  range.addEventListener('change', () => changed(true));
-  text.addEventListener('change', () => { setPath(state.spec, path, text.value.trim() || null); show(); changed(true); });
-  toggle?.addEventListener('change', () => { setPath(state.spec, path, toggle.checked ? getPath(state.spec, ['m']) : null); show(); changed(true); });
+  on(row, range, 'input', () => { setPath(state.spec, path, String(range.value)); show(); changed(false); });
+  on(row, range, 'change', () => changed(true));
+  on(row, text, 'change', () => { setPath(state.spec, path, text.value.trim() || null); show(); changed(true); });
+  toggle && on(row, toggle, 'change', () => { setPath(state.spec, path, toggle.checked ? getPath(state.spec, ['m']) : null); show(); changed(true); });
   row.show = show;
   return row;
 }
@@ -209,7 +222,7 @@ function choiceControl(param, path) {
   row.className = 'param';
   row.innerHTML = `<span class="name" title="${param.help}">${param.name}</span><select id="param-${path.join('-')}">${param.choices.map((c) => `<option>${c}</option>`).join('')}</select>`;
   const select = row.children[1];
-  select.addEventListener('change', () => { setPath(state.spec, path, select.value); changed(true); });
+  on(row, select, 'change', () => { setPath(state.spec, path, select.value); changed(true); });
   row.show = () => { select.value = getPath(state.spec, path); };
   return row;
 }
@@ -262,6 +275,7 @@ function changed(commit) {
 async function update({ reframe = false } = {}) {
   if (inFlight) { pending = true; return; }
   inFlight = true;
+  document.body.dataset.busy = '1';
   const spec = structuredClone(state.spec);
   try {
     if (isCurve(spec)) await updateCurve(spec);
@@ -275,7 +289,7 @@ async function update({ reframe = false } = {}) {
     inFlight = false;
     state.renders += 1;
     document.body.dataset.renders = state.renders;
-    if (pending) { pending = false; update(); }
+    if (pending) { pending = false; update(); } else delete document.body.dataset.busy;
   }
 }
 
@@ -283,7 +297,7 @@ async function updateSolid(spec, reframe) {
   const result = await fetchMesh(spec, Number($('resolution').value));
   mesh.geometry.dispose();
   mesh.geometry = result.geometry;
-  canvas.hidden = false; $('view2d').hidden = true;
+  showView(false);
   if (reframe) frame(state.cloud ? new THREE.Box3().setFromObject(state.cloud).getBoundingSphere(new THREE.Sphere()) : result.geometry.boundingSphere);
   draw();
   setCode(result.code, spec);
@@ -293,7 +307,7 @@ async function updateSolid(spec, reframe) {
 async function updateCurve(spec) {
   const started = performance.now();
   const result = await api('/api/curve', { shape: spec, points: 2000 });
-  canvas.hidden = true; $('view2d').hidden = false;
+  showView(true);
   drawCurve($('view2d'), result.points, result.closed);
   setCode(result.code, spec);
   $('status').textContent = `${result.points.length / 2} points${result.closed ? '' : ' · open'} · ${Math.round(performance.now() - started)} ms`;
@@ -312,7 +326,7 @@ async function updateMeasures(spec) {
 }
 
 function formatValue(v) {
-  if (typeof v === 'number') return Number(v.toPrecision(10)).toString();
+  if (typeof v === 'number') return Math.abs(v) < 1e-12 ? '0' : Number(v.toPrecision(10)).toString();
   if (Array.isArray(v)) return v.map((row) => (Array.isArray(row) ? row.map(formatValue).join('  ') : formatValue(row))).join('<br>');
   return String(v);
 }
@@ -554,6 +568,7 @@ async function start() {
     const defaults = Object.fromEntries(schemaOf($('kind').value).params.map((p) => [p.name, p.default]));
     setSpec({ kind: $('kind').value, ...defaults });
   });
+  $('params').addEventListener('submit', (e) => e.preventDefault());
   $('variations').addEventListener('click', showVariations);
   $('back').addEventListener('click', () => go(-1));
   $('forward').addEventListener('click', () => go(1));

@@ -1,0 +1,213 @@
+// The explorer in a real browser: starts `supershape explore`, drives Debian's Chromium
+// (headless, software WebGL) through the page, and checks what a designer would see.
+//
+//   node browser-test.mjs [path/to/supershape] [output folder]
+//
+// Every step waits for a condition (a render counter, the URL, an element), never a fixed
+// time. Screenshots go to the output folder (default ../../target/explorer-test).
+import { spawn } from 'node:child_process';
+import { mkdirSync, writeFileSync, readFileSync } from 'node:fs';
+import { createInterface } from 'node:readline';
+import { chromium } from 'playwright-core';
+import { PNG } from 'pngjs';
+
+const binary = process.argv[2] || '../../target/debug/supershape';
+const out = process.argv[3] || '../../target/explorer-test';
+const TIMEOUT = 60_000;
+mkdirSync(out, { recursive: true });
+
+function check(condition, message) {
+  if (!condition) throw new Error(message);
+  console.log(`ok - ${message}`);
+}
+
+/// Starts the server on a free port and resolves with its URL.
+function startServer() {
+  const server = spawn(binary, ['explore', '--port', '0', '--json'], { stdio: ['ignore', 'pipe', 'inherit'] });
+  return new Promise((resolve, reject) => {
+    server.on('error', reject);
+    server.on('exit', (code) => reject(new Error(`the server exited (${code}) before listening`)));
+    createInterface({ input: server.stdout }).once('line', (line) => resolve({ server, url: JSON.parse(line).url }));
+  });
+}
+
+/// Share of pixels of a PNG that differ from `background` (RGB) by more than 24 in some channel.
+function foreground(png, background) {
+  const { data } = PNG.sync.read(png);
+  let count = 0;
+  for (let i = 0; i < data.length; i += 4) {
+    if (Math.abs(data[i] - background[0]) > 24 || Math.abs(data[i + 1] - background[1]) > 24 || Math.abs(data[i + 2] - background[2]) > 24) count++;
+  }
+  return count / (data.length / 4);
+}
+
+/// Share of pixels that differ between two same-sized PNGs.
+function difference(a, b) {
+  const [x, y] = [PNG.sync.read(a), PNG.sync.read(b)];
+  if (x.width !== y.width || x.height !== y.height) return 1;
+  let count = 0;
+  for (let i = 0; i < x.data.length; i += 4) {
+    if (Math.abs(x.data[i] - y.data[i]) + Math.abs(x.data[i + 1] - y.data[i + 1]) + Math.abs(x.data[i + 2] - y.data[i + 2]) > 30) count++;
+  }
+  return count / (x.data.length / 4);
+}
+
+/// Points on a superellipsoid (ε1 = 0.5, ε2 = 1, semi-axes 1, 0.7, 0.4), as an .xyz file.
+function cloudFile() {
+  const spow = (c, e) => Math.sign(c) * Math.pow(Math.abs(c), e);
+  let text = '';
+  for (let i = 0; i < 40; i++) {
+    for (let j = 0; j < 60; j++) {
+      const eta = -Math.PI / 2 + (Math.PI * (i + 0.5)) / 40, omega = -Math.PI + (2 * Math.PI * j) / 60;
+      const x = 1.0 * spow(Math.cos(eta), 0.5) * Math.cos(omega), y = 0.7 * spow(Math.cos(eta), 0.5) * Math.sin(omega), z = 0.4 * spow(Math.sin(eta), 0.5);
+      text += `${x + 0.5} ${y} ${z}\n`;
+    }
+  }
+  return Buffer.from(text);
+}
+
+const { server, url } = await startServer();
+const browser = await chromium.launch({
+  executablePath: process.env.CHROMIUM || '/usr/bin/chromium',
+  // Software WebGL (no GPU on CI); no background connections (the network is closed).
+  args: ['--no-sandbox', '--use-angle=swiftshader', '--enable-unsafe-swiftshader', '--disable-background-networking',
+    '--disable-component-update', '--disable-sync', '--no-first-run', '--disable-quic'],
+});
+const page = await browser.newPage({ viewport: { width: 1400, height: 860 }, acceptDownloads: true });
+const pageErrors = [];
+page.on('pageerror', (e) => pageErrors.push(e.message));
+page.setDefaultTimeout(TIMEOUT);
+
+const renders = () => page.evaluate(() => Number(document.body.dataset.renders || 0));
+const codeInUrl = () => page.evaluate(() => new URL(location.href).searchParams.get('code'));
+const waitRendersAbove = (n) => page.waitForFunction((k) => Number(document.body.dataset.renders || 0) > k, n);
+const shot = (selector) => page.locator(selector).screenshot();
+const BACKGROUND = [0xf4, 0xf1, 0xec];
+
+try {
+  // 1. The page loads and draws the default 3D supershape.
+  await page.goto(url);
+  await waitRendersAbove(0);
+  await page.waitForFunction(() => new URL(location.href).searchParams.get('code'));
+  const first = await codeInUrl();
+  check(first.startsWith('s3-'), `the default shape is a 3D supershape with its code in the URL (${first})`);
+  const a = await shot('#view');
+  check(foreground(a, BACKGROUND) > 0.03, `the 3D view is not blank (${(100 * foreground(a, BACKGROUND)).toFixed(1)} % shape)`);
+  check(await page.locator('#error').isHidden(), 'no error is shown');
+  await page.waitForFunction(() => document.querySelector('#measures td'));
+  check((await page.locator('#measures').textContent()).includes('volume'), 'the measures panel shows the volume');
+
+  // 2. Changing a parameter redraws the shape and changes the code.
+  let before = await renders();
+  await page.locator('#param-r1-n1').fill('0.3');
+  await page.locator('#param-r1-n1').dispatchEvent('change');
+  await waitRendersAbove(before);
+  await page.waitForFunction((c) => new URL(location.href).searchParams.get('code') !== c, first);
+  const second = await codeInUrl();
+  const b = await shot('#view');
+  check(second !== first, `the code follows the parameter (${first} → ${second})`);
+  check(difference(a, b) > 0.01, `the rendering changed (${(100 * difference(a, b)).toFixed(1)} % of pixels)`);
+
+  // A slider moved with the keyboard updates live.
+  before = await renders();
+  await page.locator('#param-twist-range').focus();
+  for (let i = 0; i < 5; i++) await page.keyboard.press('ArrowRight');
+  await waitRendersAbove(before);
+  await page.waitForFunction(() => !document.body.dataset.busy);
+  const third = await codeInUrl();
+  check(third !== second, `dragging the twist slider updates the shape (${third})`);
+
+  // 3. Nine variations, each drawn.
+  await page.click('#variations');
+  await page.waitForFunction(() => document.querySelectorAll('#variations-grid .cell[data-ready]').length === 9);
+  const thumbnails = await page.evaluate(() => [...document.querySelectorAll('#variations-grid canvas')].map((c) => {
+    const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
+    let ink = 0;
+    for (let i = 0; i < d.length; i += 4) if (d[i] < 230 || d[i + 1] < 230 || d[i + 2] < 230) ink++;
+    return ink / (d.length / 4);
+  }));
+  check(thumbnails.every((f) => f > 0.01), `all nine thumbnails show a shape (${thumbnails.map((f) => (100 * f).toFixed(0)).join(' ')} %)`);
+  const codes = await page.locator('#variations-grid .cell').evaluateAll((cells) => cells.map((c) => c.dataset.code));
+  check(new Set(codes).size === 9 && !codes.includes(third), 'the nine variations are distinct and differ from the current shape');
+
+  // 4. Picking one makes it current and offers nine new ones.
+  const picked = codes[4];
+  before = await renders();
+  await page.locator('#variations-grid .cell').nth(4).click();
+  await page.waitForFunction((c) => new URL(location.href).searchParams.get('code') === c, picked);
+  await waitRendersAbove(before);
+  const c = await shot('#view');
+  check(difference(b, c) > 0.005, `the picked variation is drawn (${(100 * difference(b, c)).toFixed(1)} % of pixels changed)`);
+  await page.waitForFunction((old) => {
+    const cells = [...document.querySelectorAll('#variations-grid .cell[data-ready]')];
+    return cells.length === 9 && cells.every((cell) => !old.includes(cell.dataset.code));
+  }, codes);
+  check(true, 'nine new variations of the picked shape are shown');
+  check(await page.inputValue('#code') === picked, 'the code field shows the picked code');
+
+  // 5. History: back to the shape before, forward again.
+  await page.click('#back');
+  await page.waitForFunction((c) => new URL(location.href).searchParams.get('code') === c, third);
+  check(true, 'Back returns to the previous shape');
+  await page.click('#forward');
+  await page.waitForFunction((c) => new URL(location.href).searchParams.get('code') === c, picked);
+  check(true, 'Forward returns to the picked variation');
+
+  // 6. Save to the gallery; a reload restores the shape from the URL and keeps the gallery.
+  await page.click('#save');
+  await page.waitForFunction((c) => document.querySelector(`#gallery .cell[data-code="${c}"]`), picked);
+  check(true, 'the shape is saved in the gallery');
+  await page.screenshot({ path: `${out}/explorer.png` });
+  await page.reload();
+  await waitRendersAbove(0);
+  await page.waitForFunction((c) => document.getElementById('code').value === c, picked);
+  check(await codeInUrl() === picked, 'a reload restores the shape from the URL');
+  check(await page.locator(`#gallery .cell[data-code="${picked}"]`).count() === 1, 'the gallery survives a reload');
+
+  // 7. Export a GLB.
+  const [download] = await Promise.all([page.waitForEvent('download'), page.click('#export-glb')]);
+  const glb = readFileSync(await download.path());
+  check(glb.subarray(0, 4).toString() === 'glTF' && download.suggestedFilename().endsWith('.glb'), `GLB export (${download.suggestedFilename()}, ${glb.length} bytes)`);
+
+  // 8. A 2D kind: the flat view with an SVG path.
+  before = await renders();
+  await page.selectOption('#kind', 'superformula');
+  await waitRendersAbove(before);
+  await page.waitForFunction(() => (new URL(location.href).searchParams.get('code') || '').startsWith('sf-'));
+  check(await page.locator('#view2d path').count() >= 2 && await page.locator('#view').isHidden(), 'a superformula is drawn in the 2D view');
+  const flat = await shot('#view2d');
+  check(foreground(flat, [255, 255, 255]) > 0.03, `the 2D view is not blank (${(100 * foreground(flat, [255, 255, 255])).toFixed(1)} %)`);
+  before = await renders();
+  await page.locator('#param-m').fill('7/6');
+  await page.locator('#param-m').dispatchEvent('change');
+  await waitRendersAbove(before);
+  check((await page.inputValue('#param-m')) === '7/6' && await page.locator('#error').isHidden(), 'a rational symmetry m = 7/6 draws');
+
+  // 9. A bad value shows a readable error, not a broken page.
+  before = await renders();
+  await page.locator('#param-n1').fill('0');
+  await page.locator('#param-n1').dispatchEvent('change');
+  await waitRendersAbove(before);
+  const message = await page.locator('#error').textContent();
+  check(await page.locator('#error').isVisible() && message.includes('n1'), `n1 = 0 is reported: "${message}"`);
+
+  // 10. Fit a point cloud given as a file.
+  await page.setInputFiles('#cloud-file', { name: 'scan.xyz', mimeType: 'text/plain', buffer: cloudFile() });
+  await page.waitForFunction(() => !document.getElementById('fit-section').hidden);
+  await page.waitForFunction(() => (new URL(location.href).searchParams.get('code') || '').startsWith('sq-'));
+  const fitText = await page.locator('#fit').textContent();
+  check(fitText.includes('eps1') && fitText.includes('2400'), 'a dropped cloud is fitted and its parameters shown');
+  const eps1 = Number(await page.inputValue('#param-eps1'));
+  check(Math.abs(eps1 - 0.5) < 0.05, `the fitted ε1 is ${eps1} (truth 0.5)`);
+  check(await page.locator('#error').isHidden(), 'no error after the fit');
+
+  check(pageErrors.length === 0, `no script errors${pageErrors.length ? `: ${pageErrors.join('; ')}` : ''}`);
+  console.log(`all checks passed; screenshot: ${out}/explorer.png`);
+} catch (error) {
+  await page.screenshot({ path: `${out}/failure.png` }).catch(() => {});
+  console.error(`not ok - ${error.message}\n(page errors: ${pageErrors.join('; ') || 'none'}; screenshot ${out}/failure.png)`);
+  process.exitCode = 1;
+} finally {
+  await browser.close();
+  server.kill();
+}
