@@ -108,6 +108,12 @@ try {
   check(second !== first, `the code follows the parameter (${first} → ${second})`);
   check(difference(a, b) > 0.01, `the rendering changed (${(100 * difference(a, b)).toFixed(1)} % of pixels)`);
 
+  // The wireframe toggle redraws without asking the server.
+  await page.check('#wireframe');
+  const wire = await shot('#view');
+  check(difference(b, wire) > 0.01, `wireframe changes the rendering (${(100 * difference(b, wire)).toFixed(1)} %)`);
+  await page.uncheck('#wireframe');
+
   // A slider moved with the keyboard updates live.
   before = await renders();
   await page.locator('#param-twist-range').focus();
@@ -166,7 +172,8 @@ try {
 
   // 7. Export a GLB.
   const [download] = await Promise.all([page.waitForEvent('download'), page.click('#export-glb')]);
-  const glb = readFileSync(await download.path());
+  await download.saveAs(`${out}/exported.glb`); // .ci/run passes it through the glTF validator
+  const glb = readFileSync(`${out}/exported.glb`);
   check(glb.subarray(0, 4).toString() === 'glTF' && download.suggestedFilename().endsWith('.glb'), `GLB export (${download.suggestedFilename()}, ${glb.length} bytes)`);
 
   // 8. A 2D kind: the flat view with an SVG path.
@@ -191,8 +198,13 @@ try {
   const message = await page.locator('#error').textContent();
   check(await page.locator('#error').isVisible() && message.includes('n1'), `n1 = 0 is reported: "${message}"`);
 
-  // 10. Fit a point cloud given as a file.
-  await page.setInputFiles('#cloud-file', { name: 'scan.xyz', mimeType: 'text/plain', buffer: cloudFile() });
+  // 10. Fit a point cloud dropped on the view.
+  const dataTransfer = await page.evaluateHandle((text) => {
+    const transfer = new DataTransfer();
+    transfer.items.add(new File([text], 'scan.xyz', { type: 'text/plain' }));
+    return transfer;
+  }, cloudFile().toString());
+  await page.dispatchEvent('#stage', 'drop', { dataTransfer });
   await page.waitForFunction(() => !document.getElementById('fit-section').hidden);
   await page.waitForFunction(() => (new URL(location.href).searchParams.get('code') || '').startsWith('sq-'));
   const fitText = await page.locator('#fit').textContent();

@@ -73,12 +73,12 @@ camera.position.set(4, -6, 3.5);
 const controls = new THREE.OrbitControls(camera, canvas);
 controls.enableDamping = false;
 controls.addEventListener('change', draw);
-scene.add(new THREE.HemisphereLight(0xffffff, 0x8a7a6a, 1.6));
-const keyLight = new THREE.DirectionalLight(0xffffff, 1.8);
+scene.add(new THREE.HemisphereLight(0xffffff, 0x8a7a6a, 2.0));
+const keyLight = new THREE.DirectionalLight(0xffffff, 2.2);
 camera.add(keyLight);
 keyLight.position.set(1, 2, 1);
 scene.add(camera);
-const material = new THREE.MeshStandardMaterial({ color: 0xc8874a, roughness: 0.55, metalness: 0.05, side: THREE.DoubleSide });
+const material = new THREE.MeshStandardMaterial({ color: 0xd4945a, roughness: 0.5, metalness: 0.05, side: THREE.DoubleSide });
 const mesh = new THREE.Mesh(new THREE.BufferGeometry(), material);
 scene.add(mesh);
 
