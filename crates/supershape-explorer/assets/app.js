@@ -152,68 +152,62 @@ function on(row, element, event, handler) {
   element.addEventListener(event, (e) => { if (row.isConnected && state.spec.kind === kind) handler(e); });
 }
 
-function numberControl(param, path, label) {
+/// A control row: the name, then `inputs` (HTML, ids from `id`), then for an optional
+/// parameter a check box that sets or clears it to `whenSet()`. `display(value)` shows a value;
+/// the row's `show()` re-reads the spec.
+function paramRow(param, path, label, inputs, whenSet, display) {
   const row = document.createElement('div');
   row.className = 'param';
   const id = 'param-' + path.join('-');
-  row.innerHTML = `<span class="name" title="${param.help}">${label}</span><input type="range" id="${id}-range" min="0" max="1000" step="1"><input type="number" id="${id}" step="any">`;
-  const [, range, number] = row.children;
-  let toggle = null;
-  if (param.optional) {
-    toggle = document.createElement('input');
-    toggle.type = 'checkbox';
-    toggle.id = id + '-on';
-    toggle.title = 'set';
+  row.innerHTML = `<span class="name" title="${param.help}">${label}</span>${inputs(id)}`;
+  const toggle = param.optional ? Object.assign(document.createElement('input'), { type: 'checkbox', id: `${id}-on`, title: 'set' }) : null;
+  if (toggle) {
     row.children[0].prepend(toggle);
+    on(row, toggle, 'change', () => { setPath(state.spec, path, toggle.checked ? whenSet() : null); row.show(); changed(true); });
   }
-  const show = () => {
+  row.show = () => {
     const value = getPath(state.spec, path);
     row.classList.toggle('off', value === null);
     if (toggle) toggle.checked = value !== null;
-    const shown = value ?? param.min;
-    if (document.activeElement !== number) number.value = Math.abs(shown) < 1e-12 ? 0 : Number(shown.toPrecision(7));
-    range.value = toSlider(param, shown);
+    display(value);
   };
-  on(row, range, 'input', () => { setPath(state.spec, path, tidy(fromSlider(param, Number(range.value)))); show(); changed(false); });
+  return row;
+}
+
+function numberControl(param, path, label) {
+  let range, number;
+  const row = paramRow(param, path, label,
+    (id) => `<input type="range" id="${id}-range" min="0" max="1000" step="1"><input type="number" id="${id}" step="any">`,
+    () => (param.log ? Math.sqrt(param.min * param.max) : (param.min + param.max) / 2),
+    (value) => {
+      const shown = value ?? param.min;
+      if (document.activeElement !== number) number.value = Math.abs(shown) < 1e-12 ? 0 : Number(shown.toPrecision(7));
+      range.value = toSlider(param, shown);
+    });
+  [, range, number] = row.children;
+  on(row, range, 'input', () => { setPath(state.spec, path, tidy(fromSlider(param, Number(range.value)))); row.show(); changed(false); });
   on(row, range, 'change', () => changed(true));
   on(row, number, 'change', () => {
     const x = Number(number.value);
-    if (number.value.trim() !== '' && Number.isFinite(x)) { setPath(state.spec, path, x); show(); changed(true); }
+    if (number.value.trim() !== '' && Number.isFinite(x)) { setPath(state.spec, path, x); row.show(); changed(true); }
   });
-  toggle && on(row, toggle, 'change', () => {
-    setPath(state.spec, path, toggle.checked ? (param.log ? Math.sqrt(param.min * param.max) : (param.min + param.max) / 2) : null);
-    show(); changed(true);
-  });
-  row.show = show;
   return row;
 }
 
 function symmetryControl(param, path, label) {
-  const row = document.createElement('div');
-  row.className = 'param';
-  const id = 'param-' + path.join('-');
-  row.innerHTML = `<span class="name" title="${param.help}">${label}</span><input type="range" id="${id}-range" min="0" max="24" step="1"><input type="text" id="${id}" title="an integer, p/q or a decimal">`;
-  const [, range, text] = row.children;
-  let toggle = null;
-  if (param.optional) {
-    toggle = document.createElement('input');
-    toggle.type = 'checkbox';
-    toggle.id = id + '-on';
-    row.children[0].prepend(toggle);
-  }
-  const show = () => {
-    const value = getPath(state.spec, path);
-    row.classList.toggle('off', value === null);
-    if (toggle) toggle.checked = value !== null;
-    if (document.activeElement !== text) text.value = value ?? '';
-    const [p, q] = String(value ?? '0').split('/').map(Number);
-    range.value = Math.round(p / (q || 1));
-  };
-  on(row, range, 'input', () => { setPath(state.spec, path, String(range.value)); show(); changed(false); });
+  let range, text;
+  const row = paramRow(param, path, label,
+    (id) => `<input type="range" id="${id}-range" min="0" max="24" step="1"><input type="text" id="${id}" title="an integer, p/q or a decimal">`,
+    () => getPath(state.spec, ['m']),
+    (value) => {
+      if (document.activeElement !== text) text.value = value ?? '';
+      const [p, q] = String(value ?? '0').split('/').map(Number);
+      range.value = Math.round(p / (q || 1));
+    });
+  [, range, text] = row.children;
+  on(row, range, 'input', () => { setPath(state.spec, path, String(range.value)); row.show(); changed(false); });
   on(row, range, 'change', () => changed(true));
-  on(row, text, 'change', () => { setPath(state.spec, path, text.value.trim() || null); show(); changed(true); });
-  toggle && on(row, toggle, 'change', () => { setPath(state.spec, path, toggle.checked ? getPath(state.spec, ['m']) : null); show(); changed(true); });
-  row.show = show;
+  on(row, text, 'change', () => { setPath(state.spec, path, text.value.trim() || null); row.show(); changed(true); });
   return row;
 }
 
