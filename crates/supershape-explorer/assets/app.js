@@ -313,7 +313,7 @@ async function updateMeasures(spec) {
     if (JSON.stringify(spec) !== JSON.stringify(state.spec)) return; // stale
     $('measures').innerHTML = Object.entries(report)
       .filter(([k]) => k !== 'kind' && k !== 'tolerance')
-      .map(([k, v]) => `<tr><td>${k}</td><td>${formatValue(v)}</td></tr>`).join('');
+      .map(([k, v]) => `<tr><td${k.startsWith('mesh_') ? ' title="of the mesh: an estimate"' : ''}>${k.replace(/^mesh_(.*)/, '$1 ≈')}</td><td>${formatValue(v)}</td></tr>`).join('');
   } catch (error) {
     $('measures').innerHTML = `<tr><td colspan="2">${error.message}</td></tr>`;
   }

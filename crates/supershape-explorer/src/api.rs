@@ -166,12 +166,29 @@ async fn curve(State(state): State<AppState>, body: Bytes) -> Result<Json<Value>
         .await
 }
 
+/// Resolution of the mesh that estimates what the library has no quadrature for.
+const MEASURE_MESH_RESOLUTION: usize = 384;
+
+/// The library's report (quadratures to 1e-9); for solids without a surface-area quadrature or
+/// an inertia closed form (supertoroids, 3D supershapes), also `mesh_surface_area`,
+/// `mesh_centroid` and `mesh_inertia` of a fine mesh, exact for that polyhedron — estimates,
+/// named so, never passed off as the exact measures.
 async fn measures(State(state): State<AppState>, body: Bytes) -> Result<Json<Value>, ExplorerError> {
     let spec = Spec::parse(&parse::<ShapeRequest>(&body)?.shape)?;
     state
         .compute(move || {
-            let report = measure::report(&spec.to_shape()?, 1e-9)?;
-            serde_json::to_value(report).map(Json).map_err(|e| ExplorerError::Internal(e.to_string()))
+            let shape = spec.to_shape()?;
+            let report = measure::report(&shape, 1e-9)?;
+            let mut json = serde_json::to_value(&report).map_err(|e| ExplorerError::Internal(e.to_string()))?;
+            if let (Some(solid), None) = (shape.solid(), report.get("inertia")) {
+                let mesh = solid.mesh(&MeshOptions::with_resolution(MEASURE_MESH_RESOLUTION))?;
+                let mass = mesh.mass_properties();
+                json["mesh_surface_area"] = json!(mesh.surface_area());
+                json["mesh_centroid"] = json!(mass.centroid.coords.as_slice());
+                json["mesh_inertia"] = json!((0..3).map(|i| (0..3).map(|j| mass.inertia[(i, j)]).collect::<Vec<_>>()).collect::<Vec<_>>());
+                json["mesh_triangles"] = json!(mesh.triangles.len());
+            }
+            Ok(Json(json))
         })
         .await
 }

@@ -331,6 +331,14 @@ fn measures_are_the_library_report() {
         post("/api/measures", json!({"shape": {"kind": "superformula", "m": "4", "n1": 2, "n2": 2, "n3": 2, "a": 2, "b": 1}})).json();
     assert!((ellipse["area"].as_f64().unwrap() - 2.0 * std::f64::consts::PI).abs() < 1e-9);
     assert!((ellipse["perimeter"].as_f64().unwrap() - 9.688448220547676).abs() < 1e-8);
+    // A supertoroid: exact volume, mesh estimates of the rest, close to the exact ones.
+    let torus = post("/api/measures", json!({"shape": {"kind": "supertoroid", "a4": 3}})).json();
+    let (volume, area) = (torus["volume"].as_f64().unwrap(), torus["mesh_surface_area"].as_f64().unwrap());
+    let pi2 = std::f64::consts::PI.powi(2);
+    assert!((volume - 2.0 * pi2 * 3.0).abs() < 1e-9, "torus volume {volume}");
+    assert!((area / (4.0 * pi2 * 3.0) - 1.0).abs() < 1e-3, "torus area {area}");
+    assert!(torus["mesh_inertia"][2][2].as_f64().unwrap() > torus["mesh_inertia"][0][0].as_f64().unwrap());
+    assert!(sphere.get("mesh_surface_area").is_none(), "the superellipsoid has exact measures only");
     let square_ish = post("/api/measures", json!({"shape": {"kind": "superellipse", "n": 1}})).json();
     assert!((square_ish["pi_n"].as_f64().unwrap() - 2.0 * 2f64.sqrt()).abs() < 1e-9);
 }
