@@ -41,18 +41,20 @@ fn exchange(address: &str, request: &str) -> String {
 fn serves_the_page_and_the_api_on_loopback() {
     let (_server, address) = start();
     assert!(address.starts_with("127.0.0.1:"), "{address}");
-    let page = exchange(&address, "GET / HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n");
+    let page = exchange(&address, "GET / HTTP/1.1\r\nHost: localhost\r\nConnection: close\r\n\r\n");
     assert!(page.starts_with("HTTP/1.1 200"), "{page:.200}");
     assert!(page.contains("Shape Explorer"));
     let body = r#"{"shape":{"kind":"superellipsoid","eps1":0.5}}"#;
     let request = format!(
-        "POST /api/encode HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\nContent-Length: {}\r\nConnection: close\r\n\r\n{body}",
+        "POST /api/encode HTTP/1.1\r\nHost: localhost\r\nContent-Type: application/json\r\nContent-Length: {}\r\nConnection: close\r\n\r\n{body}",
         body.len()
     );
     let encoded = exchange(&address, &request);
     assert!(encoded.starts_with("HTTP/1.1 200") && encoded.contains(r#""code":"sq-"#), "{encoded}");
-    let missing = exchange(&address, "GET /../Cargo.toml HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n");
+    let missing = exchange(&address, "GET /../Cargo.toml HTTP/1.1\r\nHost: localhost\r\nConnection: close\r\n\r\n");
     assert!(missing.starts_with("HTTP/1.1 404"), "{missing:.200}");
+    let rebound = exchange(&address, "GET / HTTP/1.1\r\nHost: rebound.example\r\nConnection: close\r\n\r\n");
+    assert!(rebound.starts_with("HTTP/1.1 403"), "{rebound:.200}");
 }
 
 #[test]

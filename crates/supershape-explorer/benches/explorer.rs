@@ -40,6 +40,15 @@ fn bench(c: &mut Criterion) {
     group.bench_function("nine variations of a superformula", |b| b.iter(|| variation::variations(&superformula, 1, 1.0, 9).unwrap()));
     let supershape = Spec::parse(&spec).unwrap();
     group.bench_function("nine variations of a 3D supershape", |b| b.iter(|| variation::variations(&supershape, 1, 1.0, 9).unwrap()));
+    let spiral = json!({"shape": {"kind": "superformula", "m": "5", "n1": 2, "n2": 7, "n3": 7, "modulation": "archimedean", "growth": 0.5, "turns": 4}, "points": 2000}).to_string();
+    group.bench_function("curve of 2000 points (4-turn spiral) through HTTP", |b| {
+        b.iter(|| {
+            runtime.block_on(async {
+                let request = Request::post("/api/curve").body(Body::from(spiral.clone())).unwrap();
+                app.clone().oneshot(request).await.unwrap().into_body().collect().await.unwrap().to_bytes().len()
+            })
+        })
+    });
     group.finish();
 }
 

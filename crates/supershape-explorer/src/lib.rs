@@ -20,7 +20,8 @@
 //! A `shape` is a [`Spec`]. Bounded: resolution ≤ [`MAX_RESOLUTION`], curve points ≤
 //! [`MAX_CURVE_POINTS`], JSON bodies ≤ [`MAX_JSON_BODY`], uploads ≤ [`MAX_UPLOAD`], and at most
 //! one computation per core at a time (others wait up to [`QUEUE_WAIT`], then get 503). Bad
-//! input is a 400 with `{"error": "<one readable line>"}`.
+//! input is a 400 with `{"error": "<one readable line>"}`. Bound to loopback, it answers only
+//! requests that name this machine in `Host` (403 otherwise: no DNS rebinding).
 
 mod api;
 mod assets;
@@ -89,16 +90,26 @@ impl IntoResponse for ExplorerError {
     }
 }
 
-/// Shared by every request: the permits for CPU work.
+/// Shared by every request: the permits for CPU work, and whether only this machine's names
+/// are accepted as the `Host`.
 #[derive(Clone)]
 pub struct AppState {
     work: Arc<Semaphore>,
+    loopback_only: bool,
 }
 
 impl AppState {
-    /// At most `workers` computations at once (≥ 1).
+    /// At most `workers` computations at once (≥ 1); loopback `Host` names only.
     pub fn new(workers: usize) -> Self {
-        AppState { work: Arc::new(Semaphore::new(workers.max(1))) }
+        AppState { work: Arc::new(Semaphore::new(workers.max(1))), loopback_only: true }
+    }
+
+    /// Whether requests must name this machine in `Host` (`localhost`, `127.0.0.1`, `[::1]`):
+    /// on for a server bound to loopback, so that a web page elsewhere whose domain is made to
+    /// resolve to 127.0.0.1 (DNS rebinding) cannot use the API. Requests without `Host` pass.
+    pub fn with_loopback_only(mut self, on: bool) -> Self {
+        self.loopback_only = on;
+        self
     }
 
     /// Runs `job` on the blocking pool once a permit is free.
@@ -128,7 +139,31 @@ impl Default for AppState {
 
 /// The app: page assets and API.
 pub fn router(state: AppState) -> axum::Router {
-    api::routes(state).merge(assets::routes())
+    let app = api::routes(state.clone()).merge(assets::routes());
+    if state.loopback_only {
+        app.layer(axum::middleware::from_fn(refuse_other_hosts))
+    } else {
+        app
+    }
+}
+
+async fn refuse_other_hosts(request: axum::extract::Request, next: axum::middleware::Next) -> Response {
+    match request.headers().get(axum::http::header::HOST).map(|h| h.to_str().map(names_this_machine)) {
+        Some(Ok(true)) | None => next.run(request).await,
+        _ => {
+            let message = "this explorer serves localhost only (start it with --host to serve other names)";
+            (StatusCode::FORBIDDEN, axum::Json(serde_json::json!({ "error": message }))).into_response()
+        }
+    }
+}
+
+/// `localhost`, or a loopback address, with or without a port (`[::1]:8080`, `127.0.0.1`).
+fn names_this_machine(host: &str) -> bool {
+    let name = match host.strip_prefix('[') {
+        Some(v6) => v6.split(']').next().unwrap_or(""),
+        None => host.split(':').next().unwrap_or(""),
+    };
+    name.eq_ignore_ascii_case("localhost") || name.parse::<std::net::IpAddr>().is_ok_and(|ip| ip.is_loopback())
 }
 
 /// Serves the app on `listener` until Ctrl-C.
@@ -150,13 +185,23 @@ pub fn run(address: std::net::SocketAddr, on_ready: impl FnOnce(std::net::Socket
     runtime.block_on(async {
         let listener = tokio::net::TcpListener::bind(address).await?;
         on_ready(listener.local_addr()?);
-        serve(listener, AppState::default()).await
+        serve(listener, AppState::default().with_loopback_only(address.ip().is_loopback())).await
     })
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn host_names_of_this_machine() {
+        for host in ["localhost", "localhost:8080", "LOCALHOST:1", "127.0.0.1", "127.0.0.1:8080", "127.8.0.1:80", "[::1]", "[::1]:8080"] {
+            assert!(names_this_machine(host), "{host}");
+        }
+        for host in ["evil.example", "evil.example:8080", "localhost.evil.example", "10.0.0.1:8080", "[fe80::1]:80", "", ":8080"] {
+            assert!(!names_this_machine(host), "{host}");
+        }
+    }
 
     #[tokio::test]
     async fn work_beyond_the_cores_waits_then_gets_busy() {

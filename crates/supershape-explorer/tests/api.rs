@@ -82,6 +82,20 @@ fn serves_the_page_and_nothing_else() {
 }
 
 #[test]
+fn other_host_names_are_refused_unless_allowed() {
+    use tower::ServiceExt;
+    let answer = |state: AppState, host: &str| {
+        runtime().block_on(async {
+            let request = Request::get("/api/schema").header(header::HOST, host).body(Body::empty()).unwrap();
+            router(state).oneshot(request).await.unwrap().status()
+        })
+    };
+    assert_eq!(answer(AppState::new(1), "localhost:8080"), StatusCode::OK);
+    assert_eq!(answer(AppState::new(1), "rebound.example:8080"), StatusCode::FORBIDDEN);
+    assert_eq!(answer(AppState::new(1).with_loopback_only(false), "rebound.example:8080"), StatusCode::OK);
+}
+
+#[test]
 fn the_schema_covers_the_five_kinds_and_every_default_draws() {
     let answer = get("/api/schema");
     assert_eq!(answer.status, StatusCode::OK);
