@@ -151,10 +151,11 @@ try {
   check(true, 'nine new variations of the picked shape are shown');
   check(await page.inputValue('#code') === picked, 'the code field shows the picked code');
 
-  // 5. History: back to the shape before, forward again.
-  await page.click('#back');
+  // 5. History: back to the shape before (by the ← key), forward again.
+  await page.locator('#view').click({ position: { x: 5, y: 5 } }); // focus out of any control
+  await page.keyboard.press('ArrowLeft');
   await page.waitForFunction((c) => new URL(location.href).searchParams.get('code') === c, third);
-  check(true, 'Back returns to the previous shape');
+  check(true, 'Back (key ←) returns to the previous shape');
   await page.click('#forward');
   await page.waitForFunction((c) => new URL(location.href).searchParams.get('code') === c, picked);
   check(true, 'Forward returns to the picked variation');

@@ -110,6 +110,7 @@ function frame(sphere, cam = camera, target = controls.target) {
 function showView(flat) {
   canvas.toggleAttribute('hidden', flat);
   $('view2d').toggleAttribute('hidden', !flat);
+  document.querySelectorAll('.solid-only').forEach((e) => e.toggleAttribute('hidden', flat));
 }
 
 const SVG = 'http://www.w3.org/2000/svg';
@@ -563,6 +564,18 @@ async function start() {
     setSpec({ kind: $('kind').value, ...defaults });
   });
   $('params').addEventListener('submit', (e) => e.preventDefault());
+  // Keys for fast exploring: v variations, 1–9 pick one, ← → history, s save (not while typing).
+  document.addEventListener('keydown', (e) => {
+    if (e.ctrlKey || e.metaKey || e.altKey || /^(INPUT|SELECT|TEXTAREA)$/.test(e.target.tagName)) return;
+    const cell = /^[1-9]$/.test(e.key) && document.querySelector(`#variations-grid .cell[data-index="${Number(e.key) - 1}"]`);
+    if (e.key === 'v') showVariations();
+    else if (cell) cell.click();
+    else if (e.key === 'ArrowLeft' && !$('back').disabled) go(-1);
+    else if (e.key === 'ArrowRight' && !$('forward').disabled) go(1);
+    else if (e.key === 's') saveToGallery();
+    else return;
+    e.preventDefault();
+  });
   $('variations').addEventListener('click', showVariations);
   $('back').addEventListener('click', () => go(-1));
   $('forward').addEventListener('click', () => go(1));

@@ -23,6 +23,8 @@
 //! input is a 400 with `{"error": "<one readable line>"}`. Bound to loopback, it answers only
 //! requests that name this machine in `Host` (403 otherwise: no DNS rebinding).
 
+#![warn(missing_docs)]
+
 mod api;
 mod assets;
 pub mod spec;
