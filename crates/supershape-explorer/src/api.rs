@@ -282,16 +282,17 @@ async fn vary(State(state): State<AppState>, body: Bytes) -> Result<Json<Value>,
 
 #[derive(Deserialize)]
 struct FitQuery {
-    name: String,
+    name: Option<String>,
 }
 
 async fn fit_cloud(State(state): State<AppState>, Query(query): Query<FitQuery>, body: Bytes) -> Result<Json<Value>, ExplorerError> {
-    let extension = query.name.rsplit_once('.').map(|(_, e)| e.to_string()).unwrap_or_default();
+    let name =
+        query.name.ok_or_else(|| ExplorerError::bad("give the file's name: /api/fit?name=scan.ply (its extension names the format)"))?;
+    let extension = name.rsplit_once('.').map(|(_, e)| e.to_string()).unwrap_or_default();
     state
         .compute(move || {
             let start = Instant::now();
-            let points =
-                supershape_io::read_points_from(&body, &extension, &query.name, MeshPoints::Sample { count: FIT_POINTS, seed: 1 })?;
+            let points = supershape_io::read_points_from(&body, &extension, &name, MeshPoints::Sample { count: FIT_POINTS, seed: 1 })?;
             let fitted = fit::fit(&every_kth(&points, FIT_POINTS), &FitOptions::default())?;
             let shape = Shape::Superellipsoid(fitted.superellipsoid);
             let mut fit_json = supershape_io::superquadric_json(&fitted.superellipsoid, fitted.inlier_ratio, fitted.residual);

@@ -380,4 +380,7 @@ fn an_uploaded_cloud_is_fitted() {
     assert!(unknown.error().contains("expected .ply"), "{}", unknown.error());
     let nameless = request("POST", "/api/fit", b"1 2 3".to_vec());
     assert_eq!(nameless.status, StatusCode::BAD_REQUEST);
+    assert!(nameless.error().contains("name"), "{}", nameless.error());
+    let empty = request("POST", "/api/fit?name=scan.ply", Vec::new());
+    assert_eq!(empty.status, StatusCode::BAD_REQUEST);
 }
