@@ -434,8 +434,13 @@ impl Spec {
 fn put_pose(put: &mut impl FnMut(&str, Value), pose: &Pose) {
     put("translation", json!(pose.translation.vector.as_slice()));
     let (x, y, z) = pose.rotation.euler_angles();
-    // Nine decimals undo the round trip through a quaternion (90° stays 90, not 89.99999999999999).
-    put("euler_zyx_deg", json!([z, y, x].map(|a| (a.to_degrees() * 1e9).round() / 1e9 + 0.0)));
+    // Nine decimals undo the round trip through a quaternion (90° stays 90, not 89.99999999999999),
+    // and angles are kept in (−180°, 180°] so that a half turn reads the same whatever its sign.
+    let degrees = |a: f64| match (a.to_degrees() * 1e9).round() / 1e9 + 0.0 {
+        d if d <= -180.0 => d + 360.0,
+        d => d,
+    };
+    put("euler_zyx_deg", json!([z, y, x].map(degrees)));
 }
 
 fn number_in(values: &Map<String, Value>, name: &str) -> f64 {

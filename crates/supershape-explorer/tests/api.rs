@@ -204,6 +204,8 @@ fn codes_round_trip_through_the_api() {
         json!({"kind": "superformula", "m": "4", "modulation": "rhodonea", "k": "3/2"}),
         json!({"kind": "superellipsoid", "eps1": 0.1, "eps2": 1.9, "scale": [1, 2, 3], "translation": [1, -2, 0.5], "euler_zyx_deg": [90, 0, 45]}),
         json!({"kind": "supertoroid", "eps1": 0.3, "eps2": 1, "a4": 3}),
+        json!({"kind": "supertoroid", "eps1": 1, "eps2": 1, "euler_zyx_deg": [180, 85, 59]}),
+        json!({"kind": "superellipsoid", "euler_zyx_deg": [-179.5, -89, 180]}),
         json!({"kind": "supershape3d", "r1": {"m": "5", "n1": 0.2, "n2": 1.7, "n3": 1.7}, "torus": 2, "twist": 0.5}),
     ];
     for shape in shapes {
