@@ -52,18 +52,29 @@ function difference(a, b) {
   return count / (x.data.length / 4);
 }
 
-/// Points on a superellipsoid (ε1 = 0.5, ε2 = 1, semi-axes 1, 0.7, 0.4), as an .xyz file.
-function cloudFile() {
+/// Points on a superellipsoid with ε1 = 0.5, ε2 = 1, semi-axes `a`, centred at x = `dx`, as
+/// .xyz lines (a grid of η, ω: 2400 points).
+function superellipsoidPoints(a, dx) {
   const spow = (c, e) => Math.sign(c) * Math.pow(Math.abs(c), e);
   let text = '';
   for (let i = 0; i < 40; i++) {
     for (let j = 0; j < 60; j++) {
       const eta = -Math.PI / 2 + (Math.PI * (i + 0.5)) / 40, omega = -Math.PI + (2 * Math.PI * j) / 60;
-      const x = 1.0 * spow(Math.cos(eta), 0.5) * Math.cos(omega), y = 0.7 * spow(Math.cos(eta), 0.5) * Math.sin(omega), z = 0.4 * spow(Math.sin(eta), 0.5);
-      text += `${x + 0.5} ${y} ${z}\n`;
+      const c = spow(Math.cos(eta), 0.5);
+      text += `${a[0] * c * Math.cos(omega) + dx} ${a[1] * c * Math.sin(omega)} ${a[2] * spow(Math.sin(eta), 0.5)}\n`;
     }
   }
-  return Buffer.from(text);
+  return text;
+}
+
+/// Drops a file of `text` named `name` on the view.
+async function drop(page, name, text) {
+  const dataTransfer = await page.evaluateHandle(([n, t]) => {
+    const transfer = new DataTransfer();
+    transfer.items.add(new File([t], n, { type: 'text/plain' }));
+    return transfer;
+  }, [name, text]);
+  await page.dispatchEvent('#stage', 'drop', { dataTransfer });
 }
 
 const { server, url } = await startServer();
@@ -200,12 +211,7 @@ try {
   check(await page.locator('#error').isVisible() && message.includes('n1'), `n1 = 0 is reported: "${message}"`);
 
   // 10. Fit a point cloud dropped on the view.
-  const dataTransfer = await page.evaluateHandle((text) => {
-    const transfer = new DataTransfer();
-    transfer.items.add(new File([text], 'scan.xyz', { type: 'text/plain' }));
-    return transfer;
-  }, cloudFile().toString());
-  await page.dispatchEvent('#stage', 'drop', { dataTransfer });
+  await drop(page, 'scan.xyz', superellipsoidPoints([1, 0.7, 0.4], 0.5));
   await page.waitForFunction(() => !document.getElementById('fit-section').hidden);
   await page.waitForFunction(() => (new URL(location.href).searchParams.get('code') || '').startsWith('sq-'));
   const fitText = await page.locator('#fit').textContent();
@@ -213,6 +219,18 @@ try {
   const eps1 = Number(await page.inputValue('#param-eps1'));
   check(Math.abs(eps1 - 0.5) < 0.05, `the fitted ε1 is ${eps1} (truth 0.5)`);
   check(await page.locator('#error').isHidden(), 'no error after the fit');
+
+  // 11. A cloud of two parts, abstracted: two parts listed, each can be made current.
+  await page.selectOption('#fit-parts', 'many');
+  await drop(page, 'two.xyz', superellipsoidPoints([0.6, 0.6, 0.3], 0) + superellipsoidPoints([0.3, 0.3, 0.8], 2.5));
+  await page.waitForFunction(() => document.querySelectorAll('#fit tr.part').length >= 2);
+  const partCount = await page.locator('#fit tr.part').count();
+  check(partCount === 2, `a two-part cloud is abstracted into ${partCount} parts`);
+  const beforePart = await codeInUrl();
+  await page.locator('#fit tr.part').nth(1).click();
+  await page.waitForFunction((c) => new URL(location.href).searchParams.get('code') !== c, beforePart);
+  check((await codeInUrl()).startsWith('sq-'), 'clicking the second part makes it the current shape');
+  await page.screenshot({ path: `${out}/abstraction.png` });
 
   check(pageErrors.length === 0, `no script errors${pageErrors.length ? `: ${pageErrors.join('; ')}` : ''}`);
   console.log(`all checks passed; screenshot: ${out}/explorer.png`);

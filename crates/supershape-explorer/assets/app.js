@@ -15,6 +15,7 @@ const state = {
   at: -1,            // index of the current spec in history
   seed: 1,           // variation seed, advanced at every click
   cloud: null,       // THREE.Points of a fitted cloud
+  parts: [],         // THREE.Mesh of each part of an abstracted cloud
   renders: 0,        // completed main-view updates (the browser test waits on it)
 };
 
@@ -523,9 +524,10 @@ async function openCode(code) {
 // ---------------------------------------------------------------- fitting a cloud
 
 async function fitCloud(file) {
-  $('status').textContent = `fitting ${file.name}…`;
+  const parts = $('fit-parts').value;
+  $('status').textContent = `${parts === 'many' ? 'abstracting' : 'fitting'} ${file.name}…`;
   try {
-    const response = await fetch(`/api/fit?name=${encodeURIComponent(file.name)}`, { method: 'POST', body: file });
+    const response = await fetch(`/api/fit?name=${encodeURIComponent(file.name)}&parts=${parts}`, { method: 'POST', body: file });
     const result = await response.json();
     if (!response.ok) throw new Error(result.error || response.statusText);
     clearCloud();
@@ -535,18 +537,38 @@ async function fitCloud(file) {
     scene.add(state.cloud);
     material.transparent = true; material.opacity = 0.55;
     const f = result.fit;
-    const rows = [['points', f.points], ['eps1', f.eps1], ['eps2', f.eps2], ['scale', f.scale], ['translation', f.translation],
-      ['rotation', f.rotation], ['inlier_ratio', f.inlier_ratio], ['residual', f.residual], ['seconds', f.seconds]];
-    $('fit').innerHTML = rows.map(([k, v]) => `<tr><td>${k}</td><td>${formatValue(v)}</td></tr>`).join('');
+    const rows = parts === 'many'
+      ? [['points', f.points], ['primitives', f.primitives], ['coverage', f.coverage], ['tolerance', f.tolerance], ['seconds', f.seconds]]
+      : [['points', f.points], ['eps1', f.eps1], ['eps2', f.eps2], ['scale', f.scale], ['translation', f.translation],
+        ['rotation', f.rotation], ['inlier_ratio', f.inlier_ratio], ['residual', f.residual], ['seconds', f.seconds]];
+    const partRows = result.parts.length > 1
+      ? result.parts.map((p, i) => `<tr class="part" data-index="${i}" title="make it the current shape"><td>part ${i + 1}</td><td>${(100 * p.share).toFixed(1)} % · ${p.code || ''}</td></tr>`)
+      : [];
+    $('fit').innerHTML = rows.map(([k, v]) => `<tr><td>${k}</td><td>${formatValue(v)}</td></tr>`).join('') + partRows.join('');
+    $('fit').querySelectorAll('tr.part').forEach((row) => row.addEventListener('click', () => setSpec(structuredClone(result.parts[row.dataset.index].shape), { reframe: false })));
     $('fit-section').hidden = false;
-    setSpec(result.shape);
+    if (result.parts.length > 1) await showParts(result.parts);
+    setSpec(result.parts[0].shape);
   } catch (error) {
     showError(`${file.name}: ${error.message}`);
   }
 }
 
+/// Every part of an abstraction, each in its own translucent colour, around the current shape.
+async function showParts(parts) {
+  const meshes = await Promise.all(parts.map((p) => fetchMesh(p.shape, 64)));
+  meshes.forEach(({ geometry }, i) => {
+    const color = new THREE.Color().setHSL((i * 0.618) % 1, 0.55, 0.55);
+    const part = new THREE.Mesh(geometry, new THREE.MeshStandardMaterial({ color, transparent: true, opacity: 0.4, depthWrite: false, side: THREE.DoubleSide }));
+    state.parts.push(part);
+    scene.add(part);
+  });
+}
+
 function clearCloud() {
   if (state.cloud) { scene.remove(state.cloud); state.cloud.geometry.dispose(); state.cloud = null; }
+  for (const part of state.parts) { scene.remove(part); part.geometry.dispose(); part.material.dispose(); }
+  state.parts = [];
   material.transparent = false; material.opacity = 1;
   $('fit-section').hidden = true;
   draw();

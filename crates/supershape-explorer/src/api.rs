@@ -17,6 +17,7 @@ use supershape::code::{self, Decoded, Precision};
 use supershape::fit::{self, FitOptions};
 use supershape::mesh::{MeshOptions, TriMesh};
 use supershape::{measure, Curve2, Shape};
+use supershape_abstract::AbstractOptions;
 use supershape_io::{MeshFormat, MeshPoints};
 
 /// First four bytes of a binary mesh.
@@ -283,6 +284,17 @@ async fn vary(State(state): State<AppState>, body: Bytes) -> Result<Json<Value>,
 #[derive(Deserialize)]
 struct FitQuery {
     name: Option<String>,
+    #[serde(default)]
+    parts: Parts,
+}
+
+/// One superquadric for the cloud, or the whole object as several (shape abstraction).
+#[derive(Deserialize, Default, Clone, Copy)]
+#[serde(rename_all = "lowercase")]
+enum Parts {
+    #[default]
+    One,
+    Many,
 }
 
 async fn fit_cloud(State(state): State<AppState>, Query(query): Query<FitQuery>, body: Bytes) -> Result<Json<Value>, ExplorerError> {
@@ -293,14 +305,36 @@ async fn fit_cloud(State(state): State<AppState>, Query(query): Query<FitQuery>,
         .compute(move || {
             let start = Instant::now();
             let points = supershape_io::read_points_from(&body, &extension, &name, MeshPoints::Sample { count: FIT_POINTS, seed: 1 })?;
-            let fitted = fit::fit(&every_kth(&points, FIT_POINTS), &FitOptions::default())?;
-            let shape = Shape::Superellipsoid(fitted.superellipsoid);
-            let mut fit_json = supershape_io::superquadric_json(&fitted.superellipsoid, fitted.inlier_ratio, fitted.residual);
-            fit_json["method"] = json!("ems");
-            fit_json["points"] = json!(points.len());
-            fit_json["seconds"] = json!(start.elapsed().as_secs_f64());
             let shown: Vec<f64> = every_kth(&points, SHOWN_POINTS).iter().flat_map(|p| [p.x, p.y, p.z]).collect();
-            Ok(Json(json!({ "points": shown, "fit": fit_json, "shape": Spec::from_shape(&shape)?, "code": code_of(&shape).ok() })))
+            let part = |s: &supershape::Superellipsoid, share: f64| -> Result<Value, ExplorerError> {
+                let shape = Shape::Superellipsoid(*s);
+                Ok(json!({ "shape": Spec::from_shape(&shape)?, "code": code_of(&shape).ok(), "share": share }))
+            };
+            match query.parts {
+                Parts::One => {
+                    let fitted = fit::fit(&every_kth(&points, FIT_POINTS), &FitOptions::default())?;
+                    let mut fit_json = supershape_io::superquadric_json(&fitted.superellipsoid, fitted.inlier_ratio, fitted.residual);
+                    fit_json["method"] = json!("ems");
+                    fit_json["points"] = json!(points.len());
+                    fit_json["seconds"] = json!(start.elapsed().as_secs_f64());
+                    Ok(Json(json!({ "points": shown, "fit": fit_json, "parts": [part(&fitted.superellipsoid, fitted.inlier_ratio)?] })))
+                }
+                Parts::Many => {
+                    // The abstraction subsamples large clouds itself and labels every point.
+                    let abstraction = supershape_abstract::abstract_points(&points, &AbstractOptions::default(), &|_| {})?;
+                    let mut counts = vec![0usize; abstraction.primitives.len()];
+                    abstraction.labels.iter().flatten().for_each(|&i| counts[i] += 1);
+                    let mut parts: Vec<(f64, &supershape::Superellipsoid)> =
+                        abstraction.primitives.iter().zip(&counts).map(|(s, &c)| (c as f64 / points.len() as f64, s)).collect();
+                    parts.sort_by(|a, b| b.0.total_cmp(&a.0));
+                    let fit_json = json!({
+                        "method": "abstraction (hierarchical EMS)", "points": points.len(), "primitives": parts.len(),
+                        "coverage": abstraction.coverage, "tolerance": abstraction.tolerance, "seconds": start.elapsed().as_secs_f64(),
+                    });
+                    let parts = parts.iter().map(|(share, s)| part(s, *share)).collect::<Result<Vec<_>, _>>()?;
+                    Ok(Json(json!({ "points": shown, "fit": fit_json, "parts": parts })))
+                }
+            }
         })
         .await
 }

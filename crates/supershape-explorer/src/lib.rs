@@ -15,7 +15,7 @@
 //! | `/api/encode` | `{shape}` | `{code}` |
 //! | `/api/decode` | `{code}` | `{shape, code}` |
 //! | `/api/variations` | `{shape, seed, strength}` | nine `{shape, code, changed}` near it |
-//! | `/api/fit?name=F.ply` | the file's bytes | `{points, fit, shape, code}`: EMS on the cloud |
+//! | `/api/fit?name=F.ply[&parts=many]` | the file's bytes | `{points, fit, parts: [{shape, code, share}]}`: EMS on the cloud, or its abstraction into several superquadrics |
 //!
 //! A `shape` is a [`Spec`]. Bounded: resolution ≤ [`MAX_RESOLUTION`], curve points ≤
 //! [`MAX_CURVE_POINTS`], JSON bodies ≤ [`MAX_JSON_BODY`], uploads ≤ [`MAX_UPLOAD`], and at most

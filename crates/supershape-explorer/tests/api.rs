@@ -360,6 +360,38 @@ fn measures_are_the_library_report() {
 }
 
 #[test]
+fn an_uploaded_cloud_of_two_parts_is_abstracted_into_two() {
+    let truth = [
+        Superellipsoid::new(0.3, 1.0, [0.6, 0.6, 0.3]).unwrap(),
+        Superellipsoid::new(1.0, 0.3, [0.3, 0.3, 0.8]).unwrap().with_pose(Pose::translation(2.0, 0.0, 0.0)).unwrap(),
+    ];
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(9);
+    let text: String = truth
+        .iter()
+        .flat_map(|s| supershape::sample::random_surface_samples(s, 2500, &mut rng).unwrap())
+        .map(|p| format!("{} {} {}\n", p.x, p.y, p.z))
+        .collect();
+    let answer = request("POST", "/api/fit?name=two.xyz&parts=many", text.into_bytes());
+    assert_eq!(answer.status, StatusCode::OK, "{}", String::from_utf8_lossy(&answer.body));
+    let result = answer.json();
+    let parts = result["parts"].as_array().unwrap();
+    assert_eq!(parts.len(), 2, "{}", result["fit"]);
+    assert!(result["fit"]["coverage"].as_f64().unwrap() > 0.95);
+    for t in &truth {
+        let best = parts
+            .iter()
+            .map(|p| {
+                let Shape::Superellipsoid(s) = Spec::parse(&p["shape"]).unwrap().to_shape().unwrap() else { panic!("a superellipsoid") };
+                supershape::fit::metrics::volumetric_iou(t, &s, 20_000, 2)
+            })
+            .fold(0.0, f64::max);
+        assert!(best > 0.9, "IoU {best}");
+    }
+    let shares: f64 = parts.iter().map(|p| p["share"].as_f64().unwrap()).sum();
+    assert!(shares > 0.95 && shares <= 1.0, "{shares}");
+}
+
+#[test]
 fn an_uploaded_cloud_is_fitted() {
     let truth = Superellipsoid::new(0.4, 1.2, [0.5, 1.0, 1.5]).unwrap().with_pose(Pose::translation(0.3, -0.2, 0.1)).unwrap();
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
@@ -370,7 +402,10 @@ fn an_uploaded_cloud_is_fitted() {
     let result = answer.json();
     assert_eq!(result["fit"]["points"], 3000);
     assert_eq!(result["points"].as_array().unwrap().len(), 3 * 3000);
-    let Shape::Superellipsoid(fitted) = Spec::parse(&result["shape"]).unwrap().to_shape().unwrap() else { panic!("a superellipsoid") };
+    assert_eq!(result["parts"].as_array().unwrap().len(), 1);
+    let Shape::Superellipsoid(fitted) = Spec::parse(&result["parts"][0]["shape"]).unwrap().to_shape().unwrap() else {
+        panic!("a superellipsoid")
+    };
     let iou = supershape::fit::metrics::volumetric_iou(&truth, &fitted, 20_000, 1);
     assert!(iou > 0.95, "IoU {iou}");
 
