@@ -44,6 +44,23 @@ pub(crate) fn routes(state: AppState) -> Router {
         .merge(json_routes)
         .merge(upload)
         .with_state(state)
+        .layer(axum::middleware::from_fn(json_rejections))
+}
+
+/// axum's own refusals (a body over the limit, a wrong method, a malformed query) are plain
+/// text; the page and scripts read every API error as `{"error": "…"}`, so they are rewrapped.
+async fn json_rejections(request: axum::extract::Request, next: axum::middleware::Next) -> Response {
+    let response = next.run(request).await;
+    let json =
+        response.headers().get(header::CONTENT_TYPE).and_then(|v| v.to_str().ok()).is_some_and(|v| v.starts_with("application/json"));
+    if !response.status().is_client_error() || json {
+        return response;
+    }
+    let status = response.status();
+    let text = axum::body::to_bytes(response.into_body(), 4096).await.unwrap_or_default();
+    let message = String::from_utf8_lossy(&text).trim().replace('\n', " ");
+    let message = if message.is_empty() { status.canonical_reason().unwrap_or("refused").to_string() } else { message };
+    (status, Json(json!({ "error": message }))).into_response()
 }
 
 /// The binary mesh the page draws, little-endian: `SSM1`, vertex count V (u32), triangle count

@@ -192,6 +192,14 @@ fn bodies_beyond_the_limit_are_refused() {
     let padding = "x".repeat(MAX_JSON_BODY + 1);
     let answer = post("/api/mesh", json!({ "shape": { "kind": "superellipsoid" }, "pad": padding }));
     assert_eq!(answer.status, StatusCode::PAYLOAD_TOO_LARGE);
+    assert!(answer.error().contains("limit"), "{}", answer.error());
+    // Other refusals of the framework are JSON too.
+    let wrong_method = get("/api/mesh");
+    assert_eq!(wrong_method.status, StatusCode::METHOD_NOT_ALLOWED);
+    assert!(!wrong_method.error().is_empty());
+    let bad_query = request("POST", "/api/fit?name=a.xyz&parts=all", b"0 0 0".to_vec());
+    assert_eq!(bad_query.status, StatusCode::BAD_REQUEST);
+    assert!(bad_query.error().contains("parts"), "{}", bad_query.error());
 }
 
 #[test]
