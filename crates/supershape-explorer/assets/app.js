@@ -59,6 +59,7 @@ async function fetchMesh(spec, resolution) {
 }
 
 const schemaOf = (kind) => state.schema.find((k) => k.kind === kind);
+const defaultSpec = (kind) => ({ kind, ...Object.fromEntries(schemaOf(kind).params.map((p) => [p.name, structuredClone(p.default)])) });
 const isCurve = (spec) => schemaOf(spec.kind).dimension === 2;
 
 // ---------------------------------------------------------------- 3D view
@@ -581,10 +582,7 @@ async function start() {
   state.schema = schema;
   state.factorParams = factor;
   $('kind').innerHTML = schema.map((k) => `<option>${k.kind}</option>`).join('');
-  $('kind').addEventListener('change', () => {
-    const defaults = Object.fromEntries(schemaOf($('kind').value).params.map((p) => [p.name, p.default]));
-    setSpec({ kind: $('kind').value, ...defaults });
-  });
+  $('kind').addEventListener('change', () => setSpec(defaultSpec($('kind').value)));
   $('params').addEventListener('submit', (e) => e.preventDefault());
   // Keys for fast exploring: v variations, 1–9 pick one, ← → history, s save (not while typing).
   document.addEventListener('keydown', (e) => {
@@ -619,7 +617,7 @@ async function start() {
   showGallery();
   const code = new URL(location.href).searchParams.get('code');
   if (code) await openCode(code);
-  if (!state.spec) setSpec({ kind: 'supershape3d', ...Object.fromEntries(schemaOf('supershape3d').params.map((p) => [p.name, p.default])) });
+  if (!state.spec) setSpec(defaultSpec('supershape3d'));
 }
 
 start().catch((error) => showError(error.message));
