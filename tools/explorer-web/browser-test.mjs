@@ -232,6 +232,20 @@ try {
   check((await codeInUrl()).startsWith('sq-'), 'clicking the second part makes it the current shape');
   await page.screenshot({ path: `${out}/abstraction.png` });
 
+  // 12. A new kind starts from its defaults, whatever was edited before.
+  const startKind = async (kind, prefix) => {
+    await page.selectOption('#kind', kind);
+    await page.waitForFunction((p) => (new URL(location.href).searchParams.get('code') || '').startsWith(p), prefix);
+  };
+  await startKind('supertoroid', 'st-');
+  before = await renders();
+  await page.locator('#param-scale-0').fill('2.5');
+  await page.locator('#param-scale-0').dispatchEvent('change');
+  await waitRendersAbove(before);
+  await startKind('superellipsoid', 'sq-');
+  await startKind('supertoroid', 'st-');
+  check(await page.inputValue('#param-scale-0') === '1', 'a kind chosen again starts from its defaults');
+
   check(pageErrors.length === 0, `no script errors${pageErrors.length ? `: ${pageErrors.join('; ')}` : ''}`);
   console.log(`all checks passed; screenshot: ${out}/explorer.png`);
 } catch (error) {
