@@ -91,7 +91,12 @@ page.setDefaultTimeout(TIMEOUT);
 
 const renders = () => page.evaluate(() => Number(document.body.dataset.renders || 0));
 const codeInUrl = () => page.evaluate(() => new URL(location.href).searchParams.get('code'));
-const waitRendersAbove = (n) => page.waitForFunction((k) => Number(document.body.dataset.renders || 0) > k, n);
+/// Waits until the view was redrawn since `n` renders and no request is in flight or pending
+/// (a control losing focus may fire a second `change`: the last redraw is the one to check).
+const waitRendersAbove = async (n) => {
+  await page.waitForFunction((k) => Number(document.body.dataset.renders || 0) > k, n);
+  await page.waitForFunction(() => !document.body.dataset.busy);
+};
 const shot = (selector) => page.locator(selector).screenshot();
 const BACKGROUND = [0xf4, 0xf1, 0xec];
 
@@ -130,7 +135,6 @@ try {
   await page.locator('#param-twist-range').focus();
   for (let i = 0; i < 5; i++) await page.keyboard.press('ArrowRight');
   await waitRendersAbove(before);
-  await page.waitForFunction(() => !document.body.dataset.busy);
   const third = await codeInUrl();
   check(third !== second, `dragging the twist slider updates the shape (${third})`);
 
