@@ -115,22 +115,27 @@ function showView(flat) {
   document.querySelectorAll('.solid-only').forEach((e) => e.toggleAttribute('hidden', flat));
 }
 
-const SVG = 'http://www.w3.org/2000/svg';
-
-/// Draws a flat [x0, y0, x1, …] polyline into an SVG element, y up, fitted with a margin.
-function drawCurve(svg, points, closed) {
+/// The box, in the y-down frame of SVG and canvases, that shows a flat [x0, y0, x1, …] polyline
+/// with a margin; `extent` is its larger side before the margin.
+function curveFrame(points) {
   let [x0, y0, x1, y1] = [Infinity, Infinity, -Infinity, -Infinity];
   for (let i = 0; i < points.length; i += 2) {
     x0 = Math.min(x0, points[i]); x1 = Math.max(x1, points[i]);
     y0 = Math.min(y0, points[i + 1]); y1 = Math.max(y1, points[i + 1]);
   }
   const extent = Math.max(x1 - x0, y1 - y0, 1e-9), m = 0.08 * extent;
-  svg.setAttribute('viewBox', `${x0 - m} ${-y1 - m} ${x1 - x0 + 2 * m} ${y1 - y0 + 2 * m}`);
+  return { x: x0 - m, y: -y1 - m, w: x1 - x0 + 2 * m, h: y1 - y0 + 2 * m, extent };
+}
+
+/// Draws a flat polyline into an SVG element, y up, fitted with a margin, over faint axes.
+function drawCurve(svg, points, closed) {
+  const { x, y, w, h, extent } = curveFrame(points);
+  svg.setAttribute('viewBox', `${x} ${y} ${w} ${h}`);
   svg.setAttribute('preserveAspectRatio', 'xMidYMid meet');
   let d = '';
   for (let i = 0; i < points.length; i += 2) d += `${i ? 'L' : 'M'}${points[i].toFixed(5)} ${(-points[i + 1]).toFixed(5)}`;
   if (closed) d += 'Z';
-  const axes = `<path d="M${x0 - m} 0H${x1 + m}M0 ${-y1 - m}V${-y0 + m}" stroke="#ddd" stroke-width="${extent / 400}"/>`;
+  const axes = `<path d="M${x} 0H${x + w}M0 ${y}V${y + h}" stroke="#ddd" stroke-width="${extent / 400}"/>`;
   svg.innerHTML = `${axes}<path d="${d}" fill="${closed ? '#f2c9a0' : 'none'}" fill-rule="evenodd" stroke="#8a4b14" stroke-width="${extent / 250}" stroke-linejoin="round"/>`;
 }
 
@@ -418,9 +423,7 @@ async function drawThumbnail(target, spec) {
   const ctx = target.getContext('2d');
   if (isCurve(spec)) {
     const { points, closed } = await api('/api/curve', { shape: spec, points: 600 });
-    const svg = document.createElementNS(SVG, 'svg');
-    drawCurve(svg, points, closed);
-    const [x, y, w, h] = svg.getAttribute('viewBox').split(' ').map(Number);
+    const { x, y, w, h } = curveFrame(points);
     const s = Math.min(target.width / w, target.height / h);
     ctx.fillStyle = '#fff'; ctx.fillRect(0, 0, target.width, target.height);
     ctx.setTransform(s, 0, 0, s, (target.width - s * w) / 2 - s * x, (target.height - s * h) / 2 - s * y);
