@@ -13,7 +13,7 @@
 //!   8.191) otherwise;
 //! - **precise** (bit 0 = 1): an IEEE f32 (7 significant digits).
 //!
-//! Then a flags byte (which optional parameters follow), the parameters in DESIGN §2 order,
+//! Then a flags byte (which optional parameters follow), the parameters in [`crate::spec::params`] order,
 //! and a CRC-8 check byte over everything before it, which catches any single corrupted byte
 //! and all but 1/256 of random corruption. Rotations are stored as ZYX Euler angles in degrees
 //! (so 90° stays exact); symmetry numbers m = p/q as two bytes p, q. Compact codes take 12–17
@@ -41,15 +41,17 @@
 //! ```
 
 use crate::curve::{Modulation, Superellipse, Superformula, SuperformulaParams, Symmetry};
-use crate::implicit::{Blend, Placement, SceneNode, SceneOp, SceneShape, Solidify};
+use crate::implicit::{Blend, SceneNode, SceneOp, SceneShape, Solidify};
 use crate::shape::Shape;
 use crate::solid::{Superellipsoid, Supershape3d, Supershape3dKind, Supertoroid};
+use crate::spec::{euler_zyx_deg, rotation_from_euler_zyx_deg, Placement, ShapeKind};
 use crate::{Error, Pose};
 use base64::Engine;
 
 /// The format version written by this library.
 pub const VERSION: u8 = 0;
 
+/// Text prefixes by kind number: the five [`ShapeKind::ALL`] in order, then scenes.
 const PREFIXES: [&str; 6] = ["se", "sf", "sq", "st", "s3", "cs"];
 const SCENE: u8 = 5;
 const CRC: crc::Crc<u8> = crc::Crc::<u8>::new(&crc::CRC_8_SMBUS);
@@ -67,6 +69,8 @@ pub enum Precision {
 }
 
 /// What a code holds.
+// Made once per decode; boxing the shape would only add an allocation.
+#[allow(clippy::large_enum_variant)]
 #[derive(Clone, Debug, PartialEq)]
 pub enum Decoded {
     /// One shape.
@@ -86,6 +90,12 @@ pub fn encode_scene(root: &SceneNode, precision: Precision) -> Result<Vec<u8>, E
         w.header(SCENE);
         w.node(root)
     })
+}
+
+/// How the reals of a code are stored (`None` for an empty code): [`Precision::Compact`] or
+/// [`Precision::Precise`], read from the header.
+pub fn precision_of(code: &[u8]) -> Option<Precision> {
+    code.first().map(|h| if h & 1 == 1 { Precision::Precise } else { Precision::Compact })
 }
 
 /// The text form: kind prefix, `-`, base64url.
@@ -257,22 +267,11 @@ impl Writer {
             self.reals(&[t.x, t.y, t.z])?;
         }
         if pose.rotation.angle() != 0.0 {
-            let (x, y, z) = pose.rotation.euler_angles();
-            // atan2 gives ±180° for the same half-turn depending on the sign of a zero; one
-            // spelling keeps re-encoding idempotent.
-            let degrees = [z, y, x].map(|a| {
-                let d = a.to_degrees();
-                if d <= -180.0 + 1e-9 {
-                    d + 360.0
-                } else {
-                    d + 0.0
-                }
-            });
+            let degrees = euler_zyx_deg(&pose.rotation);
             if self.mode == Mode::Exact {
                 // Exact when the rounded angles rebuild the same rotation.
                 let rounded = degrees.map(|d| decimal16_encode(d, false).map(decimal16_decode).unwrap_or(f64::NAN));
-                let rebuilt = Placement { euler_zyx_deg: Some(rounded), ..Placement::default() }.pose();
-                if !rebuilt.is_ok_and(|r| r.rotation.angle_to(&pose.rotation) < 1e-12) {
+                if !(rounded.iter().all(|d| d.is_finite()) && rotation_from_euler_zyx_deg(rounded).angle_to(&pose.rotation) < 1e-12) {
                     return Err(bad(INEXACT));
                 }
                 let mode = std::mem::replace(&mut self.mode, Mode::Rounded);
@@ -286,7 +285,7 @@ impl Writer {
     }
 
     fn shape(&mut self, shape: &Shape, leaf: Option<(Solidify, &Pose)>) -> Result<(), Error> {
-        let kind = PREFIXES.iter().position(|p| *p == prefix_of(shape)).expect("every kind has a prefix") as u8;
+        let kind = ShapeKind::ALL.iter().position(|k| *k == shape.kind()).expect("every kind is in ALL") as u8;
         self.header(kind);
         let pose_flags = |p: &Pose| u8::from(p.translation.vector != nalgebra::Vector3::zeros()) | u8::from(p.rotation.angle() != 0.0) << 1;
         match shape {
@@ -441,16 +440,6 @@ fn leaf_flags(leaf: Option<(Solidify, &Pose)>, pose_flags: impl Fn(&Pose) -> u8)
     match leaf {
         Some((solidify, pose)) => (pose_flags(pose) | u8::from(matches!(solidify, Solidify::Revolve)) << 2 | 1 << 3, Some(pose)),
         None => (0, None),
-    }
-}
-
-fn prefix_of(shape: &Shape) -> &'static str {
-    match shape {
-        Shape::Superellipse(_) => "se",
-        Shape::Superformula(_) => "sf",
-        Shape::Superellipsoid(_) => "sq",
-        Shape::Supertoroid(_) => "st",
-        Shape::Supershape3d(_) => "s3",
     }
 }
 

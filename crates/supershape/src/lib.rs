@@ -11,7 +11,7 @@
 //! - [`mesh`]: a triangle mesh type, parametric meshing that is watertight and manifold by
 //!   construction, and mesh mass properties.
 //!
-//! Conventions (`DESIGN.md` §2): f64 throughout; the superellipsoid inside-outside function is
+//! Conventions (`docs/ARCHITECTURE.md` in the repository): f64 throughout; the superellipsoid inside-outside function is
 //! `F = (|x/a1|^(2/ε2) + |y/a2|^(2/ε2))^(ε2/ε1) + |z/a3|^(2/ε1)`; poses map shape to world,
 //! `p_world = R·p_shape + t`.
 //!
@@ -37,6 +37,7 @@ pub mod mesh;
 pub mod sample;
 mod shape;
 pub mod solid;
+pub mod spec;
 
 pub use curve::{Curve2, Modulation, Superellipse, Superformula, SuperformulaParams, Symmetry};
 pub use shape::Shape;
@@ -48,7 +49,7 @@ pub enum Error {
     /// A shape parameter is out of its valid range.
     #[error("invalid parameter {name} = {value}: {reason}")]
     InvalidParameter {
-        /// The parameter's name, as in DESIGN §2 (`eps1`, `n1`, …).
+        /// The parameter's name, as in [`spec::params`] (`eps1`, `n1`, …).
         name: &'static str,
         /// The offending value, formatted.
         value: String,
@@ -70,12 +71,52 @@ pub enum Error {
     /// A mesh could not be built as asked.
     #[error("meshing failed: {0}")]
     Mesh(String),
+    /// A shape description ([`spec::ShapeSpec`]) that does not describe a shape.
+    #[error("invalid shape description: {0}")]
+    Spec(String),
 }
 
 impl Error {
     /// An [`Error::InvalidParameter`] (for crates built on this one).
+    /// The value is echoed in short form ([`short_text`]).
     pub fn invalid(name: &'static str, value: impl std::fmt::Display, reason: impl Into<String>) -> Self {
-        Error::InvalidParameter { name, value: value.to_string(), reason: reason.into() }
+        Error::InvalidParameter { name, value: short_text(&value.to_string()), reason: reason.into() }
+    }
+
+    /// The same error, said of the part `what` of a larger whole (a 3D supershape's `r1`).
+    pub fn within(self, what: &str) -> Self {
+        match self {
+            Error::InvalidParameter { name, value, reason } => Error::InvalidParameter { name, value, reason: format!("{reason} (in {what})") },
+            Error::Spec(why) => Error::Spec(format!("{what}: {why}")),
+            other => other,
+        }
+    }
+}
+
+/// Longest echo of an input in an error message, in characters.
+const ECHO_LIMIT: usize = 40;
+
+/// `text` cut to 40 characters (with `…`), so an error that echoes its input stays one short
+/// line whatever the input was.
+pub fn short_text(text: &str) -> String {
+    match text.char_indices().nth(ECHO_LIMIT) {
+        Some((cut, _)) => format!("{}…", &text[..cut]),
+        None => text.to_string(),
+    }
+}
+
+/// A number for a message: Rust's shortest round-trip form when it is short, else scientific
+/// (`1e308`, not 309 digits; `1e-300`, not 300 zeros).
+pub fn short_number(x: f64) -> String {
+    let plain = format!("{x}");
+    if plain.len() <= 20 {
+        return plain;
+    }
+    let scientific = format!("{x:e}");
+    if scientific.len() <= 20 {
+        scientific
+    } else {
+        format!("{x:.9e}")
     }
 }
 
@@ -87,6 +128,6 @@ pub fn check_range(name: &'static str, x: f64, lo: f64, hi: f64, open_low: bool)
         Ok(x)
     } else {
         let bracket = if open_low { "(" } else { "[" };
-        Err(Error::invalid(name, x, format!("must be a finite number in {bracket}{lo}, {hi}]")))
+        Err(Error::invalid(name, short_number(x), format!("must be a finite number in {bracket}{}, {}]", short_number(lo), short_number(hi))))
     }
 }

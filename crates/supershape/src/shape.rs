@@ -1,10 +1,11 @@
-//! [`Shape`]: any one of the five DESIGN §2 shape kinds, as codes, scenes and the CLI handle them.
+//! [`Shape`]: any one of the five shape kinds ([`ShapeKind`]), as codes, scenes and the CLI
+//! handle them.
 
-use crate::curve::{Superellipse, Superformula};
+use crate::curve::{Curve2, Superellipse, Superformula};
 use crate::solid::{Solid, Superellipsoid, Supershape3d, Supertoroid};
+use crate::spec::ShapeKind;
 
-/// One shape of a DESIGN §2 kind: `superellipse`, `superformula`, `superellipsoid`,
-/// `supertoroid` or `supershape3d`.
+/// One shape of one of the five kinds.
 // A 3D supershape holds two superformulas; boxing it would cost an allocation per shape to
 // save a few hundred bytes on curves.
 #[allow(clippy::large_enum_variant)]
@@ -23,14 +24,14 @@ pub enum Shape {
 }
 
 impl Shape {
-    /// The DESIGN §2 kind name.
-    pub fn kind(&self) -> &'static str {
+    /// The kind.
+    pub fn kind(&self) -> ShapeKind {
         match self {
-            Shape::Superellipse(_) => "superellipse",
-            Shape::Superformula(_) => "superformula",
-            Shape::Superellipsoid(_) => "superellipsoid",
-            Shape::Supertoroid(_) => "supertoroid",
-            Shape::Supershape3d(_) => "supershape3d",
+            Shape::Superellipse(_) => ShapeKind::Superellipse,
+            Shape::Superformula(_) => ShapeKind::Superformula,
+            Shape::Superellipsoid(_) => ShapeKind::Superellipsoid,
+            Shape::Supertoroid(_) => ShapeKind::Supertoroid,
+            Shape::Supershape3d(_) => ShapeKind::Supershape3d,
         }
     }
 
@@ -41,6 +42,16 @@ impl Shape {
             Shape::Supertoroid(s) => Some(Solid::Supertoroid(*s)),
             Shape::Supershape3d(s) => Some(Solid::Supershape3d(s.clone())),
             Shape::Superellipse(_) | Shape::Superformula(_) => None,
+        }
+    }
+
+    /// The planar curve, for the 2D kinds: sample it with [`Curve2::even_parameters`] and
+    /// [`Curve2::point`]; [`Curve2::is_closed`] tells whether it closes.
+    pub fn curve(&self) -> Option<&dyn Curve2> {
+        match self {
+            Shape::Superellipse(e) => Some(e),
+            Shape::Superformula(f) => Some(f),
+            _ => None,
         }
     }
 }

@@ -3,11 +3,12 @@
 use proptest::prelude::*;
 use supershape::code::{self, Decoded, Precision};
 use supershape::implicit::{Scene, SceneNode};
+use supershape::spec::ParamValue;
 use supershape::solid::Supershape3d;
 use supershape::{Pose, Shape, Superellipse, Superellipsoid, Superformula, SuperformulaParams, Supertoroid, Symmetry};
 
 fn placed(t: [f64; 3], zyx_deg: [f64; 3]) -> Pose {
-    supershape::implicit::Placement { translation: Some(t), euler_zyx_deg: Some(zyx_deg), rotation: None }.pose().unwrap()
+    supershape::spec::Placement { translation: Some(t), euler_zyx_deg: Some(zyx_deg), rotation: None }.pose().unwrap()
 }
 
 fn samples() -> Vec<Shape> {
@@ -146,8 +147,8 @@ fn scenes_encode_sixteen_shapes_in_under_500_bytes() {
     assert_eq!(code::encode_scene(&back, Precision::Auto).unwrap(), bytes);
     let SceneNode::Union(op) = &back else { panic!() };
     let SceneNode::Shape(leaf) = &op.children[5] else { panic!() };
-    assert_eq!(leaf.eps1, Some(0.6));
-    assert_eq!(leaf.placement.translation, Some([3.75, 0.0, 0.0]));
+    assert_eq!(leaf.spec.get("eps1"), Some(&ParamValue::Number(0.6)));
+    assert_eq!(leaf.spec.get("translation"), Some(&ParamValue::Vec3([3.75, 0.0, 0.0])));
 }
 
 proptest! {

@@ -65,6 +65,19 @@ impl Symmetry {
         Symmetry::from_f64(text.parse().map_err(|_| bad())?)
     }
 
+    /// The same number in its one canonical form: a ratio in lowest terms, and a real that
+    /// [`Symmetry::from_f64`] recognises as a ratio turned into one, so that writing m as text
+    /// and reading it back always gives the same m. `name` is the parameter it is, for errors.
+    pub fn canonical(self, name: &'static str) -> Result<Self, Error> {
+        match self {
+            Symmetry::Rational { p, q } => Symmetry::rational(p, q).map_err(|_| Error::invalid(name, self, "needs 0 ≤ p ≤ 1e6 and 1 ≤ q ≤ 1e6")),
+            Symmetry::Real(m) => {
+                check_range(name, m, 0.0, 1e6, false)?;
+                Symmetry::from_f64(m)
+            }
+        }
+    }
+
     /// The value of m.
     pub fn value(&self) -> f64 {
         match *self {
@@ -260,8 +273,13 @@ struct BreakKind {
 
 impl Superformula {
     /// Validates `params` (every exponent finite, n1 ≠ 0, a, b > 0, a closing period or
-    /// `turns` ≤ 10⁴).
-    pub fn new(params: SuperformulaParams) -> Result<Self, Error> {
+    /// `turns` ≤ 10⁴); symmetry numbers are kept in their [`Symmetry::canonical`] form.
+    pub fn new(mut params: SuperformulaParams) -> Result<Self, Error> {
+        params.m1 = params.m1.canonical("m1")?;
+        params.m2 = params.m2.canonical("m2")?;
+        if let Modulation::Rhodonea { k } = params.modulation {
+            params.modulation = Modulation::Rhodonea { k: k.canonical("k")? };
+        }
         let p = &params;
         let n1 = check_range("n1", p.n1, -1000.0, 1000.0, false)?;
         if n1.abs() < 1e-3 {

@@ -19,7 +19,7 @@ mod scene;
 
 pub use csg::{Blend, Csg};
 pub use primitive::{Primitive, Profile};
-pub use scene::{primitive, Placement, Scene, SceneNode, SceneOp, SceneShape, Solidify, SymmetryText};
+pub use scene::{primitive, Scene, SceneNode, SceneOp, SceneShape, Solidify};
 
 use nalgebra::{Point3, Vector3};
 

@@ -14,6 +14,7 @@ pub use supershape3d::{Supershape3d, Supershape3dKind};
 pub use supertoroid::Supertoroid;
 pub use sweep::{Sweep, SweepPath};
 
+use crate::spec::ShapeKind;
 use crate::{check_range, Error};
 
 /// A rigid transform world-from-shape: `p_world = R·p_shape + t`.
@@ -59,12 +60,12 @@ pub enum Solid {
 }
 
 impl Solid {
-    /// The DESIGN §2 kind name.
+    /// The kind's name ([`crate::spec::ShapeKind`]'s, or `sweep`).
     pub fn kind(&self) -> &'static str {
         match self {
-            Solid::Superellipsoid(_) => "superellipsoid",
-            Solid::Supertoroid(_) => "supertoroid",
-            Solid::Supershape3d(_) => "supershape3d",
+            Solid::Superellipsoid(_) => ShapeKind::Superellipsoid.name(),
+            Solid::Supertoroid(_) => ShapeKind::Supertoroid.name(),
+            Solid::Supershape3d(_) => ShapeKind::Supershape3d.name(),
             Solid::Sweep(_) => "sweep",
         }
     }

@@ -1,0 +1,525 @@
+//! [`ShapeSpec`]: the one description of a shape — its [`ShapeKind`] and its named parameters —
+//! that scenes, decoded codes, the explorer and the CLI all read and write
+//! (`docs/ARCHITECTURE.md`, "The shape description").
+//!
+//! ```json
+//! {"kind": "superformula", "m": "7/6", "n1": 0.3, "n2": 0.3, "n3": 0.3}
+//! {"kind": "superellipsoid", "eps1": 0.5, "eps2": 1.5, "scale": [1, 2, 3], "euler_zyx_deg": [90, 0, 0]}
+//! {"kind": "supershape3d", "r1": {"m": "6", "n1": 1, "n2": 7, "n3": 8}, "r2": "4,12,15,15", "torus": 3}
+//! ```
+//!
+//! Every parameter of every kind is in [`params`]; a description names only those it sets, and
+//! one left out takes its default. [`ShapeSpec::from_shape`] is canonical (defaults left out,
+//! symmetry numbers as text, rotations as [`euler_zyx_deg`]) and lossless:
+//! `ShapeSpec::from_shape(&s).to_shape() == s` for every parameter, the rotation to rounding
+//! (≤ 1e-15 rad).
+//!
+//! ```
+//! use supershape::spec::{ShapeKind, ShapeSpec};
+//!
+//! let spec: ShapeSpec = serde_json::from_str(r#"{"kind": "superformula", "m": 5, "m2": 3, "n1": 1, "n2": 0.3, "n3": 0.3, "alpha": 0.5}"#).unwrap();
+//! assert_eq!(spec.kind(), ShapeKind::Superformula);
+//! let shape = spec.to_shape()?;
+//! assert_eq!(ShapeSpec::from_shape(&shape), spec);
+//! assert_eq!(serde_json::to_string(&spec).unwrap(), r#"{"kind":"superformula","m":"5","m2":"3","n1":1.0,"n2":0.3,"n3":0.3,"alpha":0.5}"#);
+//! # Ok::<(), supershape::Error>(())
+//! ```
+
+mod params;
+mod placement;
+
+pub use params::{params, Param, ParamType, Typical, MODULATIONS};
+pub use placement::{euler_zyx_deg, rotation_from_euler_zyx_deg, rotation_rows, Placement};
+
+use crate::curve::{Modulation, Superellipse, Superformula, SuperformulaParams, Symmetry};
+use crate::shape::Shape;
+use crate::solid::{Superellipsoid, Supershape3d, Supershape3dKind, Supertoroid};
+use crate::{short_text, Error, Pose};
+use serde::{Deserialize, Serialize};
+use serde_json::{Map, Value};
+use std::collections::BTreeMap;
+
+/// The kinds of shape: the only place their names are spelled.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum ShapeKind {
+    /// A Lamé curve.
+    Superellipse,
+    /// A Gielis curve.
+    Superformula,
+    /// A Barr superellipsoid.
+    Superellipsoid,
+    /// A Barr supertoroid.
+    Supertoroid,
+    /// A Gielis 3D supershape.
+    Supershape3d,
+}
+
+impl ShapeKind {
+    /// Every kind, in the order of the code format's kind numbers.
+    pub const ALL: [ShapeKind; 5] =
+        [ShapeKind::Superellipse, ShapeKind::Superformula, ShapeKind::Superellipsoid, ShapeKind::Supertoroid, ShapeKind::Supershape3d];
+
+    /// The name: `superellipse`, `superformula`, `superellipsoid`, `supertoroid`, `supershape3d`.
+    pub fn name(self) -> &'static str {
+        match self {
+            ShapeKind::Superellipse => "superellipse",
+            ShapeKind::Superformula => "superformula",
+            ShapeKind::Superellipsoid => "superellipsoid",
+            ShapeKind::Supertoroid => "supertoroid",
+            ShapeKind::Supershape3d => "supershape3d",
+        }
+    }
+
+    /// 2 for curves, 3 for solids.
+    pub fn dimension(self) -> u8 {
+        match self {
+            ShapeKind::Superellipse | ShapeKind::Superformula => 2,
+            _ => 3,
+        }
+    }
+
+    /// Its parameters.
+    pub fn params(self) -> &'static [Param] {
+        params(self)
+    }
+
+    /// The parameter called `name`.
+    pub fn param(self, name: &str) -> Option<&'static Param> {
+        self.params().iter().find(|p| p.name == name)
+    }
+}
+
+impl std::fmt::Display for ShapeKind {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl std::str::FromStr for ShapeKind {
+    type Err = Error;
+    fn from_str(text: &str) -> Result<Self, Error> {
+        ShapeKind::ALL.into_iter().find(|k| k.name() == text).ok_or_else(|| {
+            let names: Vec<&str> = ShapeKind::ALL.iter().map(|k| k.name()).collect();
+            Error::Spec(format!("unknown kind {:?}: expected {}", short_text(text), names.join(", ")))
+        })
+    }
+}
+
+impl Serialize for ShapeKind {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        serializer.serialize_str(self.name())
+    }
+}
+
+impl<'de> Deserialize<'de> for ShapeKind {
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        String::deserialize(deserializer)?.parse().map_err(serde::de::Error::custom)
+    }
+}
+
+/// The value of one parameter.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ParamValue {
+    /// A real.
+    Number(f64),
+    /// A symmetry number.
+    Symmetry(Symmetry),
+    /// A word of the parameter's choices.
+    Word(&'static str),
+    /// Three reals.
+    Vec3([f64; 3]),
+    /// A 3×3 matrix by rows.
+    Rows([[f64; 3]; 3]),
+    /// A superformula description (its kind is implied).
+    Formula(Box<ShapeSpec>),
+}
+
+impl ParamValue {
+    /// As JSON: numbers, symmetry numbers as text, words, arrays, a superformula as an object.
+    pub fn to_json(&self) -> Value {
+        match self {
+            ParamValue::Number(x) => serde_json::json!(x),
+            ParamValue::Symmetry(m) => Value::String(m.to_string()),
+            ParamValue::Word(w) => Value::String((*w).to_string()),
+            ParamValue::Vec3(v) => serde_json::json!(v),
+            ParamValue::Rows(r) => serde_json::json!(r),
+            ParamValue::Formula(f) => Value::Object(f.to_json_map(false)),
+        }
+    }
+
+    /// Reads a value of `param`'s type (see [`ParamType`]).
+    pub fn from_json(param: &'static Param, value: &Value) -> Result<ParamValue, Error> {
+        let wrong = |expected: &str| Error::Spec(format!("{}: expected {expected}, got {}", param.name, short_text(&value.to_string())));
+        let real = |v: &Value| v.as_f64();
+        let reals = |v: &Value| -> Option<[f64; 3]> {
+            let a = v.as_array().filter(|a| a.len() == 3)?;
+            Some([real(&a[0])?, real(&a[1])?, real(&a[2])?])
+        };
+        Ok(match param.ty {
+            ParamType::Number => ParamValue::Number(real(value).ok_or_else(|| wrong("a number"))?),
+            ParamType::Symmetry => ParamValue::Symmetry(match value {
+                Value::Number(n) => Symmetry::from_f64(n.as_f64().ok_or_else(|| wrong("a number"))?)?,
+                Value::String(text) => Symmetry::parse(text)?,
+                _ => return Err(wrong("a number or \"p/q\"")),
+            }),
+            ParamType::Choice => {
+                let word = value.as_str().and_then(|w| param.choices.iter().find(|c| **c == w));
+                ParamValue::Word(word.ok_or_else(|| wrong(&format!("one of {}", param.choices.join(", "))))?)
+            }
+            ParamType::Vec3 => ParamValue::Vec3(reals(value).ok_or_else(|| wrong("three numbers [x, y, z]"))?),
+            ParamType::Rows => {
+                let rows = value.as_array().filter(|a| a.len() == 3).and_then(|a| Some([reals(&a[0])?, reals(&a[1])?, reals(&a[2])?]));
+                ParamValue::Rows(rows.ok_or_else(|| wrong("three rows of three numbers"))?)
+            }
+            ParamType::Formula => ParamValue::Formula(Box::new(match value {
+                Value::String(list) => ShapeSpec::from_params(&SuperformulaParams::parse_list(list)?),
+                Value::Object(map) => ShapeSpec::from_json_map(ShapeKind::Superformula, map).map_err(|e| e.within(param.name))?,
+                _ => return Err(wrong("a superformula {m, n1, n2, n3, …} or \"m,n1,n2,n3[,a,b]\"")),
+            })),
+        })
+    }
+}
+
+impl Serialize for ParamValue {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        self.to_json().serialize(serializer)
+    }
+}
+
+/// A shape as named parameters: the interchange form of every layer. Build one from a shape
+/// ([`ShapeSpec::from_shape`]), from JSON (serde), or parameter by parameter
+/// ([`ShapeSpec::new`], [`ShapeSpec::set`]); [`ShapeSpec::to_shape`] validates it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ShapeSpec {
+    kind: ShapeKind,
+    values: BTreeMap<&'static str, ParamValue>,
+}
+
+impl ShapeSpec {
+    /// A description of `kind` with no parameter set.
+    pub fn new(kind: ShapeKind) -> ShapeSpec {
+        ShapeSpec { kind, values: BTreeMap::new() }
+    }
+
+    /// The kind's starting shape: every required parameter at its starting value.
+    pub fn default_of(kind: ShapeKind) -> ShapeSpec {
+        let values = kind.params().iter().filter(|p| p.required && p.when.is_none()).filter_map(|p| Some((p.name, p.default.clone()?))).collect();
+        ShapeSpec { kind, values }
+    }
+
+    /// The kind.
+    pub fn kind(&self) -> ShapeKind {
+        self.kind
+    }
+
+    /// The value set for `name` (not its default).
+    pub fn get(&self, name: &str) -> Option<&ParamValue> {
+        self.values.get(name)
+    }
+
+    /// The parameters set, in the kind's order.
+    pub fn iter(&self) -> impl Iterator<Item = (&'static Param, &ParamValue)> {
+        self.kind.params().iter().filter_map(|p| Some((p, self.values.get(p.name)?)))
+    }
+
+    /// Sets parameter `name` (`None` clears it); an unknown name or a value of the wrong type
+    /// is an error. The shape's own rules are checked by [`ShapeSpec::to_shape`].
+    pub fn set(&mut self, name: &str, value: Option<ParamValue>) -> Result<(), Error> {
+        let param = self.param(name)?;
+        match value {
+            None => {
+                self.values.remove(param.name);
+            }
+            Some(v) => {
+                let fits = matches!(
+                    (&v, param.ty),
+                    (ParamValue::Number(_), ParamType::Number)
+                        | (ParamValue::Symmetry(_), ParamType::Symmetry)
+                        | (ParamValue::Vec3(_), ParamType::Vec3)
+                        | (ParamValue::Rows(_), ParamType::Rows)
+                        | (ParamValue::Formula(_), ParamType::Formula)
+                ) || matches!(v, ParamValue::Word(w) if param.choices.contains(&w));
+                if !fits {
+                    return Err(Error::Spec(format!("{name}: a {:?} value does not fit a {:?} parameter", v, param.ty)));
+                }
+                self.values.insert(param.name, v);
+            }
+        }
+        Ok(())
+    }
+
+    /// Whether `param` applies, given the choices made (a rhodonea's `k` only with a rhodonea).
+    pub fn applies(&self, param: &Param) -> bool {
+        match param.when {
+            None => true,
+            Some((name, words)) => match self.value(name) {
+                Some(ParamValue::Word(w)) => words.contains(&w),
+                _ => false,
+            },
+        }
+    }
+
+    /// The value of `name`: as set, else its default (`None` for an absent optional one).
+    pub fn value(&self, name: &str) -> Option<ParamValue> {
+        self.values.get(name).cloned().or_else(|| self.kind.param(name).and_then(|p| p.default.clone()).filter(|_| !self.is_required(name)))
+    }
+
+    fn is_required(&self, name: &str) -> bool {
+        self.kind.param(name).is_some_and(|p| p.required)
+    }
+
+    fn param(&self, name: &str) -> Result<&'static Param, Error> {
+        self.kind.param(name).ok_or_else(|| {
+            let names: Vec<&str> = self.kind.params().iter().map(|p| p.name).collect();
+            Error::Spec(format!("{:?} is not a parameter of a {} (expected one of {})", short_text(name), self.kind, names.join(", ")))
+        })
+    }
+
+    /// A required parameter's value, or an error naming it.
+    fn need(&self, name: &'static str) -> Result<ParamValue, Error> {
+        self.value(name).ok_or_else(|| Error::Spec(format!("a {} needs {name}", self.kind)))
+    }
+
+    fn number(&self, name: &'static str) -> Result<f64, Error> {
+        match self.need(name)? {
+            ParamValue::Number(x) => Ok(x),
+            _ => unreachable!("{name} is a number (checked by set)"),
+        }
+    }
+
+    fn optional_number(&self, name: &'static str) -> Option<f64> {
+        self.value(name).and_then(|v| if let ParamValue::Number(x) = v { Some(x) } else { None })
+    }
+
+    fn symmetry(&self, name: &'static str) -> Result<Symmetry, Error> {
+        match self.need(name)? {
+            ParamValue::Symmetry(m) => Ok(m),
+            _ => unreachable!("{name} is a symmetry number (checked by set)"),
+        }
+    }
+
+    fn vec3(&self, name: &'static str) -> Result<[f64; 3], Error> {
+        match self.need(name)? {
+            ParamValue::Vec3(v) => Ok(v),
+            _ => unreachable!("{name} is a vector (checked by set)"),
+        }
+    }
+
+    fn pose(&self) -> Result<Pose, Error> {
+        let rows = match self.values.get("rotation") {
+            Some(ParamValue::Rows(r)) => Some(*r),
+            _ => None,
+        };
+        let euler = match self.values.get("euler_zyx_deg") {
+            Some(ParamValue::Vec3(v)) => Some(*v),
+            _ => None,
+        };
+        Placement { translation: Some(self.vec3("translation")?), rotation: rows, euler_zyx_deg: euler }.pose()
+    }
+
+    /// The shape (every parameter validated by its constructor). A parameter set where it does
+    /// not apply (`k` without a rhodonea) is an error rather than silently ignored.
+    pub fn to_shape(&self) -> Result<Shape, Error> {
+        if let Some((p, _)) = self.iter().find(|(p, _)| !self.applies(p)) {
+            let (on, words) = p.when.expect("only conditional parameters can fail to apply");
+            return Err(Error::Spec(format!("{} is used only with {on} = {}", p.name, words.join(" or "))));
+        }
+        Ok(match self.kind {
+            ShapeKind::Superellipse => {
+                let n = self.number("n")?;
+                Shape::Superellipse(Superellipse::with_exponents(self.number("a")?, self.number("b")?, n, self.optional_number("ny").unwrap_or(n))?)
+            }
+            ShapeKind::Superformula => Shape::Superformula(Superformula::new(self.superformula_params()?)?),
+            ShapeKind::Superellipsoid => Shape::Superellipsoid(
+                Superellipsoid::new(self.number("eps1")?, self.number("eps2")?, self.vec3("scale")?)?.with_pose(self.pose()?)?,
+            ),
+            ShapeKind::Supertoroid => Shape::Supertoroid(
+                Supertoroid::new(self.number("eps1")?, self.number("eps2")?, self.vec3("scale")?, self.number("a4")?)?.with_pose(self.pose()?)?,
+            ),
+            ShapeKind::Supershape3d => {
+                let factor = |name: &'static str| -> Result<Superformula, Error> {
+                    match self.need(name)? {
+                        ParamValue::Formula(f) => Superformula::new(f.superformula_params()?).map_err(|e| e.within(name)),
+                        _ => unreachable!("{name} is a superformula (checked by set)"),
+                    }
+                };
+                let (r1, r2) = (factor("r1")?, factor("r2")?);
+                let s = match self.optional_number("torus") {
+                    Some(radius) => Supershape3d::toroidal(r1, r2, radius)?,
+                    None => Supershape3d::spherical(r1, r2)?,
+                };
+                Shape::Supershape3d(s.with_twist(self.number("twist")?)?.with_pose(self.pose()?)?)
+            }
+        })
+    }
+
+    fn superformula_params(&self) -> Result<SuperformulaParams, Error> {
+        let m1 = self.symmetry("m")?;
+        let mut p = SuperformulaParams::new(m1, self.number("n1")?, self.number("n2")?, self.number("n3")?);
+        p.m2 = match self.value("m2") {
+            Some(ParamValue::Symmetry(m2)) => m2,
+            _ => m1,
+        };
+        (p.a, p.b, p.alpha, p.beta) = (self.number("a")?, self.number("b")?, self.number("alpha")?, self.number("beta")?);
+        p.modulation = match self.value("modulation") {
+            Some(ParamValue::Word("constant")) => Modulation::Constant { scale: self.number("factor")? },
+            Some(ParamValue::Word("rhodonea")) => Modulation::Rhodonea { k: self.symmetry("k")? },
+            Some(ParamValue::Word("archimedean")) => Modulation::Archimedean { growth: self.number("growth")? },
+            Some(ParamValue::Word("logarithmic")) => Modulation::Logarithmic { growth: self.number("growth")? },
+            _ => Modulation::None,
+        };
+        p.turns = self.optional_number("turns");
+        Ok(p)
+    }
+
+    /// The canonical description of a shape: every required parameter, the others only where
+    /// they differ from their defaults.
+    pub fn from_shape(shape: &Shape) -> ShapeSpec {
+        let mut spec = ShapeSpec::new(shape.kind());
+        let n = ParamValue::Number;
+        match shape {
+            Shape::Superellipse(e) => {
+                spec.put("a", n(e.a()));
+                spec.put("b", n(e.b()));
+                spec.put("n", n(e.nx()));
+                if e.ny() != e.nx() {
+                    spec.put("ny", n(e.ny()));
+                }
+            }
+            Shape::Superformula(f) => return ShapeSpec::from_params(f.params()),
+            Shape::Superellipsoid(s) => {
+                spec.put("eps1", n(s.eps1()));
+                spec.put("eps2", n(s.eps2()));
+                spec.put("scale", ParamValue::Vec3(s.scale()));
+                spec.put_pose(s.pose());
+            }
+            Shape::Supertoroid(s) => {
+                spec.put("eps1", n(s.eps1()));
+                spec.put("eps2", n(s.eps2()));
+                spec.put("scale", ParamValue::Vec3(s.scale()));
+                spec.put("a4", n(s.a4()));
+                spec.put_pose(s.pose());
+            }
+            Shape::Supershape3d(s) => {
+                spec.put("r1", ParamValue::Formula(Box::new(ShapeSpec::from_params(s.r1().params()))));
+                spec.put("r2", ParamValue::Formula(Box::new(ShapeSpec::from_params(s.r2().params()))));
+                if let Supershape3dKind::Toroidal { radius } = s.kind() {
+                    spec.put("torus", n(radius));
+                }
+                spec.put("twist", n(s.twist()));
+                spec.put_pose(s.pose());
+            }
+        }
+        spec
+    }
+
+    /// The canonical description of a superformula's parameters.
+    pub fn from_params(p: &SuperformulaParams) -> ShapeSpec {
+        let mut spec = ShapeSpec::new(ShapeKind::Superformula);
+        let n = ParamValue::Number;
+        spec.put("m", ParamValue::Symmetry(p.m1));
+        if p.m2 != p.m1 {
+            spec.put("m2", ParamValue::Symmetry(p.m2));
+        }
+        for (name, x) in [("n1", p.n1), ("n2", p.n2), ("n3", p.n3), ("a", p.a), ("b", p.b), ("alpha", p.alpha), ("beta", p.beta)] {
+            spec.put(name, n(x));
+        }
+        let (word, value) = match p.modulation {
+            Modulation::None => ("none", None),
+            Modulation::Constant { scale } => ("constant", Some(("factor", n(scale)))),
+            Modulation::Rhodonea { k } => ("rhodonea", Some(("k", ParamValue::Symmetry(k)))),
+            Modulation::Archimedean { growth } => ("archimedean", Some(("growth", n(growth)))),
+            Modulation::Logarithmic { growth } => ("logarithmic", Some(("growth", n(growth)))),
+        };
+        spec.put("modulation", ParamValue::Word(word));
+        if let Some((name, v)) = value {
+            spec.put(name, v);
+        }
+        if let Some(t) = p.turns {
+            spec.put("turns", n(t));
+        }
+        spec
+    }
+
+    /// Sets a parameter the canonical way: an optional one at its default is left out.
+    fn put(&mut self, name: &'static str, value: ParamValue) {
+        let param = self.kind.param(name).expect("a parameter of the kind");
+        if param.required || param.default.as_ref() != Some(&value) {
+            self.values.insert(param.name, value);
+        }
+    }
+
+    fn put_pose(&mut self, pose: &Pose) {
+        let placement = Placement::from_pose(pose);
+        if let Some(t) = placement.translation {
+            self.put("translation", ParamValue::Vec3(t));
+        }
+        if let Some(zyx) = placement.euler_zyx_deg {
+            self.put("euler_zyx_deg", ParamValue::Vec3(zyx));
+        }
+    }
+
+    /// Reads a description of `kind` from the keys of a JSON object (`kind` excluded); a `null`
+    /// value is the same as leaving the key out.
+    pub fn from_json_map(kind: ShapeKind, map: &Map<String, Value>) -> Result<ShapeSpec, Error> {
+        let mut spec = ShapeSpec::new(kind);
+        for (key, value) in map {
+            let param = spec.param(key)?;
+            if !value.is_null() {
+                spec.values.insert(param.name, ParamValue::from_json(param, value)?);
+            }
+        }
+        Ok(spec)
+    }
+
+    /// The parameters set, as JSON object entries (with `"kind"` when `with_kind`).
+    pub fn to_json_map(&self, with_kind: bool) -> Map<String, Value> {
+        let mut map = Map::new();
+        if with_kind {
+            map.insert("kind".into(), Value::String(self.kind.name().into()));
+        }
+        map.extend(self.iter().map(|(p, v)| (p.name.to_string(), v.to_json())));
+        map
+    }
+
+    /// Reads a description from a JSON object with a `"kind"`.
+    pub fn from_json(value: &Value) -> Result<ShapeSpec, Error> {
+        let map = value.as_object().ok_or_else(|| Error::Spec("a shape must be a JSON object with a \"kind\"".into()))?;
+        let kind: ShapeKind = map.get("kind").and_then(Value::as_str).ok_or_else(|| Error::Spec("the shape has no \"kind\" (text)".into()))?.parse()?;
+        let mut rest = map.clone();
+        rest.remove("kind");
+        ShapeSpec::from_json_map(kind, &rest)
+    }
+}
+
+impl Serialize for ShapeSpec {
+    /// `kind` first, then the parameters set in the kind's order.
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeMap;
+        let mut map = serializer.serialize_map(Some(self.values.len() + 1))?;
+        map.serialize_entry("kind", self.kind.name())?;
+        for (p, v) in self.iter() {
+            map.serialize_entry(p.name, v)?;
+        }
+        map.end()
+    }
+}
+
+impl<'de> Deserialize<'de> for ShapeSpec {
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        ShapeSpec::from_json(&Value::deserialize(deserializer)?).map_err(serde::de::Error::custom)
+    }
+}
+
+impl From<&Shape> for ShapeSpec {
+    fn from(shape: &Shape) -> ShapeSpec {
+        ShapeSpec::from_shape(shape)
+    }
+}
+
+impl TryFrom<&ShapeSpec> for Shape {
+    type Error = Error;
+    fn try_from(spec: &ShapeSpec) -> Result<Shape, Error> {
+        spec.to_shape()
+    }
+}
