@@ -3,13 +3,14 @@
 use anyhow::{bail, Context, Result};
 use indicatif::ProgressBar;
 use nalgebra::Point3;
-use serde_json::{json, Value};
+use serde_json::json;
 use std::path::Path;
 use std::time::Instant;
 use supershape::mesh::{MeshOptions, TriMesh};
 use supershape::Superellipsoid;
 use supershape_abstract::{abstract_mesh, abstract_points, eval, AbstractOptions, Abstraction, MeshSolid};
-use supershape_io::{read_surface, superquadric_json, superquadrics_from_json, GlbNode, Surface};
+use supershape::fit::metrics;
+use supershape_io::{read_surface, FitDocument, GlbNode, SuperquadricEntry, Surface};
 
 /// Distinct colours for the parts of an abstraction (golden-angle hues).
 fn part_colour(k: usize) -> [f32; 4] {
@@ -42,10 +43,10 @@ pub fn write_parts(path: &Path, parts: &[Superellipsoid]) -> Result<()> {
     Ok(())
 }
 
-/// The fit JSON (DESIGN §2) of an abstraction: one entry per primitive, its inlier ratio the
-/// share of the points it explains and its residual their RMS distance.
-pub fn abstraction_document(result: &Abstraction, points: &[Point3<f64>], seconds: f64, with_labels: bool) -> Value {
-    let entries: Vec<Value> = result
+/// The fit document of an abstraction: one entry per primitive, its inlier ratio the share of
+/// the points it explains and its residual their RMS distance.
+pub fn abstraction_document(result: &Abstraction, points: &[Point3<f64>], seconds: f64, with_labels: bool) -> FitDocument {
+    let entries: Vec<SuperquadricEntry> = result
         .primitives
         .iter()
         .enumerate()
@@ -58,15 +59,15 @@ pub fn abstraction_document(result: &Abstraction, points: &[Point3<f64>], second
                 .collect();
             let ratio = if points.is_empty() { 0.0 } else { own.len() as f64 / points.len() as f64 };
             let rms = if own.is_empty() { 0.0 } else { (own.iter().sum::<f64>() / own.len() as f64).sqrt() };
-            superquadric_json(s, ratio, rms)
+            SuperquadricEntry::new(s, ratio, rms)
         })
         .collect();
-    let mut doc = json!({"superquadrics": entries, "method": result.method.name(), "points": points.len(), "seconds": seconds,
-                         "coverage": result.coverage, "tolerance": result.tolerance});
-    if with_labels {
-        doc["labels"] = json!(result.labels);
+    FitDocument {
+        coverage: Some(result.coverage),
+        tolerance: Some(result.tolerance),
+        labels: with_labels.then(|| result.labels.clone()),
+        ..FitDocument::new(entries, result.method.name(), points.len(), seconds)
     }
-    doc
 }
 
 /// Options of `supershape abstract`.
@@ -107,13 +108,13 @@ pub fn run_abstract(input: &Path, args: &AbstractArgs) -> Result<()> {
         write_parts(out, &result.primitives)?;
     }
     let mut doc = abstraction_document(&result, &points, seconds, args.labels);
-    doc["input"] = json!(input);
+    doc.input = Some(input.to_path_buf());
     if let Surface::Mesh(mesh) = &surface {
-        doc["points"] = json!(mesh.positions.len());
-        doc["input_kind"] = json!("mesh");
+        doc.points = mesh.positions.len();
+        doc.input_kind = Some("mesh".into());
     }
     if args.json {
-        crate::print_json(&doc);
+        println!("{}", serde_json::to_string_pretty(&doc)?);
     } else {
         println!(
             "{}: {} primitives by {} in {:.2} s; {:.1} % of the surface within {:.4} of a primitive{}",
@@ -172,10 +173,10 @@ pub fn measure(surface: &Surface, parts: &[Superellipsoid], truth: Option<&[Supe
     Ok(Measures { chamfer, iou })
 }
 
-fn read_parts(path: &Path) -> Result<(Vec<Superellipsoid>, Value)> {
+fn read_parts(path: &Path) -> Result<(Vec<Superellipsoid>, FitDocument)> {
     let text = std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
-    let doc: Value = serde_json::from_str(&text).with_context(|| format!("{}: not JSON", path.display()))?;
-    Ok((superquadrics_from_json(&doc).with_context(|| path.display().to_string())?, doc))
+    let doc = FitDocument::from_json(&text).with_context(|| path.display().to_string())?;
+    Ok((doc.superellipsoids().with_context(|| path.display().to_string())?, doc))
 }
 
 pub fn run_eval_abstraction(input: &Path, parts_path: &Path, truth: Option<&Path>, json: bool) -> Result<()> {
@@ -187,7 +188,7 @@ pub fn run_eval_abstraction(input: &Path, parts_path: &Path, truth: Option<&Path
     let truth = truth.map(read_parts).transpose()?.map(|t| t.0);
     let m = measure(&surface, &parts, truth.as_deref())?;
     let report = json!({"input": input, "parts": parts_path, "primitives": parts.len(), "chamfer_l1_over_diagonal": m.chamfer,
-        "iou": m.iou, "seconds": doc["seconds"], "truth_primitives": truth.as_ref().map(Vec::len)});
+        "iou": m.iou, "seconds": doc.seconds, "truth_primitives": truth.as_ref().map(Vec::len)});
     if json {
         crate::print_json(&report);
     } else {
@@ -197,10 +198,21 @@ pub fn run_eval_abstraction(input: &Path, parts_path: &Path, truth: Option<&Path
             parts.len(),
             100.0 * m.chamfer,
             m.iou.map_or(String::new(), |v| format!(", IoU {v:.3}")),
-            doc["seconds"].as_f64().map_or(String::new(), |s| format!(", abstracted in {s:.2} s"))
+            if doc.seconds > 0.0 { format!(", abstracted in {:.2} s", doc.seconds) } else { String::new() }
         );
     }
     Ok(())
+}
+
+/// One object of the synthetic abstraction benchmark.
+#[derive(serde::Serialize)]
+struct BenchmarkRow {
+    index: u64,
+    truth_primitives: usize,
+    primitives: usize,
+    iou: f64,
+    chamfer_l1_over_diagonal: f64,
+    seconds: f64,
 }
 
 /// `eval-abstraction --synthetic N`: abstracts N synthetic multi-part objects and compares with
@@ -214,25 +226,28 @@ pub fn run_synthetic_benchmark(objects: usize, points: usize, noise: f64, seed: 
         let result = abstract_points(&object.points, &AbstractOptions::default(), &|_| {})?;
         let seconds = start.elapsed().as_secs_f64();
         let m = measure(&Surface::Points(object.points.clone()), &result.primitives, Some(&object.parts))?;
-        rows.push(json!({"index": index, "truth_primitives": object.parts.len(), "primitives": result.primitives.len(),
-            "iou": m.iou, "chamfer_l1_over_diagonal": m.chamfer, "seconds": seconds}));
+        rows.push(BenchmarkRow {
+            index,
+            truth_primitives: object.parts.len(),
+            primitives: result.primitives.len(),
+            iou: m.iou.unwrap_or(f64::NAN),
+            chamfer_l1_over_diagonal: m.chamfer,
+            seconds,
+        });
         bar.inc(1);
     }
     bar.finish_and_clear();
     let n = rows.len().max(1) as f64;
-    let share = |f: &dyn Fn(&Value) -> bool| rows.iter().filter(|r| f(r)).count() as f64 / n;
-    let iou_share = share(&|r| r["iou"].as_f64().unwrap_or(0.0) >= 0.9);
-    let count_share = share(&|r| r["primitives"] == r["truth_primitives"]);
-    let within_one = share(&|r| (r["primitives"].as_i64().unwrap_or(0) - r["truth_primitives"].as_i64().unwrap_or(0)).abs() <= 1);
-    let median = |key: &str| {
-        let mut v: Vec<f64> = rows.iter().filter_map(|r| r[key].as_f64()).collect();
-        v.sort_by(f64::total_cmp);
-        v.get(v.len() / 2).copied().unwrap_or(f64::NAN)
-    };
+    let share = |f: &dyn Fn(&BenchmarkRow) -> bool| rows.iter().filter(|r| f(r)).count() as f64 / n;
+    let iou_share = share(&|r| r.iou >= 0.9);
+    let count_share = share(&|r| r.primitives == r.truth_primitives);
+    let within_one = share(&|r| r.primitives.abs_diff(r.truth_primitives) <= 1);
+    let median = |f: fn(&BenchmarkRow) -> f64| metrics::median(rows.iter().map(f)).unwrap_or(f64::NAN);
+    let (median_iou, median_chamfer, median_seconds) = (median(|r| r.iou), median(|r| r.chamfer_l1_over_diagonal), median(|r| r.seconds));
     let summary = json!({"objects": objects, "points": points, "noise": noise, "seed": seed,
         "iou_at_least_0_9": iou_share, "count_right": count_share, "count_within_one": within_one,
-        "median_iou": median("iou"), "median_chamfer_l1_over_diagonal": median("chamfer_l1_over_diagonal"),
-        "median_seconds": median("seconds"), "max_seconds": rows.iter().filter_map(|r| r["seconds"].as_f64()).fold(0.0, f64::max),
+        "median_iou": median_iou, "median_chamfer_l1_over_diagonal": median_chamfer,
+        "median_seconds": median_seconds, "max_seconds": rows.iter().map(|r| r.seconds).fold(0.0, f64::max),
         "objects_detail": rows});
     if json {
         crate::print_json(&summary);
@@ -241,12 +256,12 @@ pub fn run_synthetic_benchmark(objects: usize, points: usize, noise: f64, seed: 
         for r in &rows {
             println!(
                 "{:>6} {:>6} {:>6} {:>7.3} {:>9.3} {:>7.2}",
-                r["index"],
-                r["truth_primitives"],
-                r["primitives"],
-                r["iou"].as_f64().unwrap_or(f64::NAN),
-                100.0 * r["chamfer_l1_over_diagonal"].as_f64().unwrap_or(f64::NAN),
-                r["seconds"].as_f64().unwrap_or(f64::NAN)
+                r.index,
+                r.truth_primitives,
+                r.primitives,
+                r.iou,
+                100.0 * r.chamfer_l1_over_diagonal,
+                r.seconds
             );
         }
         println!(
@@ -254,9 +269,9 @@ pub fn run_synthetic_benchmark(objects: usize, points: usize, noise: f64, seed: 
             100.0 * iou_share,
             100.0 * count_share,
             100.0 * within_one,
-            median("iou"),
-            100.0 * median("chamfer_l1_over_diagonal"),
-            median("seconds")
+            median_iou,
+            100.0 * median_chamfer,
+            median_seconds
         );
     }
     Ok(())

@@ -249,7 +249,7 @@ fn abstraction(out: &Path) -> Result<serde_json::Value> {
     let parts_path = out.join("table_parts.glb");
     crate::abstraction::write_parts(&parts_path, &result.primitives)?;
     let m = crate::abstraction::measure(&supershape_io::Surface::Points(points.clone()), &result.primitives, Some(&truth))?;
-    let list = |parts: &[Superellipsoid]| parts.iter().map(|s| supershape_io::superquadric_json(s, 0.0, 0.0)).collect::<Vec<_>>();
+    let list = |parts: &[Superellipsoid]| parts.iter().map(|s| supershape_io::SuperquadricEntry::new(s, 0.0, 0.0)).collect::<Vec<_>>();
     Ok(json!({"cloud": cloud_path, "parts": parts_path, "points": points.len(), "truth": list(&truth), "found": list(&result.primitives),
         "iou": m.iou, "chamfer_l1_over_diagonal": m.chamfer, "seconds": seconds}))
 }
@@ -309,14 +309,12 @@ fn recovery(out: &Path) -> Result<serde_json::Value> {
     let mesh_path = out.join("noisy_partial_cloud_fit.glb");
     supershape_io::save_mesh(&mesh_path, &f.superellipsoid.mesh(&MeshOptions::with_resolution(128))?, false)?;
     let describe = |s: &Superellipsoid| {
-        let (roll, pitch, yaw) = s.pose().rotation.euler_angles();
         let t = s.pose().translation.vector;
         json!({"eps1": s.eps1(), "eps2": s.eps2(), "scale": s.scale(), "translation": [t.x, t.y, t.z],
-               "euler_zyx_deg": [yaw.to_degrees(), pitch.to_degrees(), roll.to_degrees()]})
+               "euler_zyx_deg": supershape::spec::euler_zyx_deg(&s.pose().rotation)})
     };
     let flagged: Vec<bool> = f.inlier_posteriors.iter().map(|&z| z < 0.5).collect();
-    let true_outliers = cloud.is_outlier.iter().filter(|&&o| o).count() as f64;
-    let hits = flagged.iter().zip(&cloud.is_outlier).filter(|(a, b)| **a && **b).count() as f64;
+    let outliers = metrics::outlier_score(&flagged, &cloud.is_outlier);
     let mean_axis = cloud.truth.scale().iter().sum::<f64>() / 3.0;
     Ok(json!({
         "cloud": cloud_path, "fitted_mesh": mesh_path, "points": cloud.points.len(),
@@ -324,7 +322,7 @@ fn recovery(out: &Path) -> Result<serde_json::Value> {
         "truth": describe(&cloud.truth), "fit": describe(&f.superellipsoid),
         "iou": metrics::volumetric_iou(&f.superellipsoid, &cloud.truth, 100_000, 1),
         "chamfer_over_mean_axis": metrics::chamfer_distance(&f.superellipsoid, &cloud.truth, 2000, 2)? / mean_axis,
-        "outlier_recall": hits / true_outliers, "outlier_precision": hits / flagged.iter().filter(|&&o| o).count().max(1) as f64,
+        "outlier_recall": outliers.recall, "outlier_precision": outliers.precision,
         "milliseconds": milliseconds,
     }))
 }

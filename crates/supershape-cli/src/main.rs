@@ -18,8 +18,7 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use supershape::mesh::MeshOptions;
 use supershape::sample::synth::SynthSet;
-use supershape::solid::Solid;
-use supershape::{measure as measures, Curve2, Shape};
+use supershape::{measure as measures, Shape};
 
 #[derive(Parser)]
 #[command(name = "supershape", version, about = "Superquadrics and Gielis supershapes: shapes, exact measures, watertight meshes.")]
@@ -333,9 +332,8 @@ enum Command {
 /// Shapes `sample` accepts.
 #[derive(Subcommand)]
 enum SampleShape {
-    /// Barr superellipsoid.
-    #[command(allow_negative_numbers = true)]
-    Superellipsoid(shapes::SuperellipsoidArgs),
+    #[command(flatten)]
+    Superellipsoid(shapes::SpecArgs<{ shapes::SUPERELLIPSOID }>),
 }
 
 fn required_output(output: &Option<PathBuf>) -> Result<&Path> {
@@ -350,7 +348,11 @@ fn run(cli: Cli) -> Result<()> {
     match cli.command {
         Command::Mesh { shape, code, output, resolution, ascii, json } => {
             let path = required_output(&output)?;
-            let solid = Given::resolve(shape.map(ShapeArgs::Solid).as_ref(), code.as_deref())?.into_solid()?;
+            let shape = shape.map(|s| match s {
+                SolidArgs::Shape(s) => ShapeArgs::Shape(s.widen()),
+                SolidArgs::Sweep(a) => ShapeArgs::Sweep(a),
+            });
+            let solid = Given::resolve(shape.as_ref(), code.as_deref())?.into_solid()?;
             let start = std::time::Instant::now();
             let mesh = solid.mesh(&MeshOptions::with_resolution(resolution))?;
             let seconds = start.elapsed().as_secs_f64();
@@ -374,14 +376,10 @@ fn run(cli: Cli) -> Result<()> {
             if !(2..=10_000_000).contains(&points) {
                 bail!("--points must be in [2, 10000000]");
             }
-            let curve = Given::resolve(shape.map(ShapeArgs::Curve).as_ref(), code.as_deref())?.into_curve()?;
-            let (kind, pts, closed) = match &curve {
-                Shape::Superellipse(e) => {
-                    ("superellipse", e.even_parameters(points).into_iter().map(|t| e.point(t)).collect::<Vec<_>>(), true)
-                }
-                Shape::Superformula(s) => ("superformula", s.even_parameters(points).into_iter().map(|t| s.point(t)).collect(), s.closes()),
-                other => unreachable!("{} is not a curve", other.kind()),
-            };
+            let curve = Given::resolve(shape.map(|s| ShapeArgs::Shape(s.widen())).as_ref(), code.as_deref())?.into_curve()?;
+            let kind = curve.kind();
+            let line = curve.curve().expect("a 2D kind");
+            let (pts, closed): (Vec<_>, bool) = (line.even_parameters(points).into_iter().map(|t| line.point(t)).collect(), line.is_closed());
             write_curve(path, &pts, closed)?;
             if json {
                 print_json(&json!({"kind": kind, "output": path, "points": pts.len(), "closed": closed}));
@@ -454,9 +452,7 @@ fn run(cli: Cli) -> Result<()> {
         }
         Command::Sample { shape: SampleShape::Superellipsoid(args), spacing, random, seed, output, ascii } => {
             let path = required_output(&output)?;
-            let Solid::Superellipsoid(s) = SolidArgs::Superellipsoid(args).build()? else {
-                unreachable!("built from superellipsoid arguments")
-            };
+            let Shape::Superellipsoid(s) = args.build()? else { unreachable!("built from superellipsoid arguments") };
             let n = recover::run_sample(&s, spacing, random, seed, path, ascii)?;
             println!("{n} points written to {}", path.display());
         }

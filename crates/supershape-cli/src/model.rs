@@ -10,6 +10,7 @@ use supershape::code::{self, Decoded, Precision};
 use supershape::implicit::{Scene, SceneShape, Solidify};
 use supershape::mesh::isosurface::{mesh_field, IsosurfaceOptions, Resolution};
 use supershape::mesh::TriMesh;
+use supershape::spec::ShapeSpec;
 use supershape::Pose;
 
 // Parsed once per run.
@@ -29,7 +30,7 @@ pub enum CodeAction {
         #[arg(long, global = true)]
         json: bool,
     },
-    /// Print what a code holds, with DESIGN §2 parameter names.
+    /// Print what a code holds: its shape description (or scene).
     Decode {
         code: String,
         #[arg(long)]
@@ -140,29 +141,42 @@ pub fn run_code(action: CodeAction) -> Result<()> {
             };
             let text = code::to_text(&bytes)?;
             if json {
-                print_json(
-                    &json!({"code": text, "bytes": bytes.len(), "precision": if bytes[0] & 1 == 1 { "precise" } else { "compact" }}),
-                );
+                let precise = code::precision_of(&bytes) == Some(Precision::Precise);
+                print_json(&json!({"code": text, "bytes": bytes.len(), "precision": if precise { "precise" } else { "compact" }}));
             } else {
                 println!("{text}");
             }
         }
         CodeAction::Decode { code: text, json } => {
+            /// What `code decode --json` prints: the kind, the code's size and what it holds.
+            #[derive(serde::Serialize)]
+            struct DecodedCode {
+                kind: &'static str,
+                bytes: usize,
+                #[serde(skip_serializing_if = "Option::is_none")]
+                shape: Option<ShapeSpec>,
+                #[serde(skip_serializing_if = "Option::is_none")]
+                primitives: Option<usize>,
+                #[serde(skip_serializing_if = "Option::is_none")]
+                scene: Option<Scene>,
+            }
             let bytes = code::from_text(&text)?;
-            let value = match code::decode(&bytes)? {
+            let decoded = match code::decode(&bytes)? {
                 Decoded::Shape(shape) => {
-                    let leaf = SceneShape::from_shape(&shape, Solidify::Solid, &Pose::identity());
-                    json!({"kind": shape.kind(), "bytes": bytes.len(), "shape": leaf})
+                    DecodedCode { kind: shape.kind().name(), bytes: bytes.len(), shape: Some(ShapeSpec::from_shape(&shape)), primitives: None, scene: None }
                 }
                 Decoded::Scene(root) => {
-                    json!({"kind": "scene", "bytes": bytes.len(), "primitives": root.leaf_count(), "scene": Scene { name: None, root }})
+                    DecodedCode { kind: "scene", bytes: bytes.len(), shape: None, primitives: Some(root.leaf_count()), scene: Some(Scene { name: None, root }) }
                 }
             };
             if json {
-                print_json(&value);
+                println!("{}", serde_json::to_string_pretty(&decoded)?);
             } else {
-                let body = value.get("shape").or_else(|| value.get("scene")).expect("one of them");
-                println!("{} ({} bytes): {}", value["kind"].as_str().unwrap_or("?"), bytes.len(), body);
+                let inner = match (&decoded.shape, &decoded.scene) {
+                    (Some(shape), _) => serde_json::to_string(shape)?,
+                    (None, scene) => serde_json::to_string(scene)?,
+                };
+                println!("{} ({} bytes): {inner}", decoded.kind, decoded.bytes);
             }
         }
     }

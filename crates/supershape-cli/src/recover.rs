@@ -4,14 +4,15 @@ use anyhow::{bail, Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
 use nalgebra::Point3;
 use rayon::prelude::*;
-use serde_json::{json, Value};
+use serde_json::json;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 use supershape::fit::{fit, metrics, Fit, FitMethod, FitOptions};
 use supershape::mesh::MeshOptions;
 use supershape::sample::synth::{synthesize, SynthSet};
+use supershape::spec::euler_zyx_deg;
 use supershape::Superellipsoid;
-use supershape_io::{read_points, superquadric_json, superquadrics_from_json, write_points, MeshPoints};
+use supershape_io::{read_points, write_points, BatchEntry, FitDocument, MeshPoints, SuperquadricEntry};
 
 /// Extensions `fit DIR` and `eval DIR` pick up.
 const CLOUD_EXTENSIONS: [&str; 9] = ["ply", "pcd", "xyz", "csv", "txt", "pts", "obj", "stl", "off"];
@@ -20,9 +21,9 @@ pub fn options(method: &str, outlier_ratio: Option<f64>) -> Result<FitOptions> {
     Ok(FitOptions { method: method.parse()?, outlier_ratio, ..FitOptions::default() })
 }
 
-/// The DESIGN §2 fit document of one fit.
-pub fn fit_document(f: &Fit, method: FitMethod, points: usize, seconds: f64) -> Value {
-    json!({"superquadrics": [superquadric_json(&f.superellipsoid, f.inlier_ratio, f.residual)], "method": method.name(), "points": points, "seconds": seconds})
+/// The fit document of one fit.
+pub fn fit_document(f: &Fit, method: FitMethod, points: usize, seconds: f64) -> FitDocument {
+    FitDocument::new(vec![SuperquadricEntry::new(&f.superellipsoid, f.inlier_ratio, f.residual)], method.name(), points, seconds)
 }
 
 fn mesh_points(sample: Option<usize>) -> MeshPoints {
@@ -53,17 +54,14 @@ pub fn run_fit(input: &Path, opts: &FitOptions, sample: Option<usize>, output: O
             bail!("{}: no point cloud files", input.display());
         }
         let bar = progress(files.len());
-        let results: Vec<Value> = files
+        let results: Vec<BatchEntry> = files
             .par_iter()
             .map(|path| {
                 let r = fit_file(path, opts, sample).map(|(doc, _)| doc);
                 bar.inc(1);
                 match r {
-                    Ok(mut doc) => {
-                        doc["file"] = json!(path);
-                        doc
-                    }
-                    Err(e) => json!({"file": path, "error": format!("{e:#}")}),
+                    Ok(doc) => BatchEntry { file: path.clone(), fit: Some(doc), error: None },
+                    Err(e) => BatchEntry { file: path.clone(), fit: None, error: Some(format!("{e:#}")) },
                 }
             })
             .collect();
@@ -72,19 +70,17 @@ pub fn run_fit(input: &Path, opts: &FitOptions, sample: Option<usize>, output: O
             println!("{}", serde_json::to_string_pretty(&json!({"fits": results}))?);
         } else {
             for r in &results {
-                match (&r["error"], r["superquadrics"].get(0)) {
-                    (Value::String(e), _) => {
-                        println!("{}: error: {e}", r["file"].as_str().unwrap_or(""))
-                    }
-                    (_, Some(s)) => println!(
-                        "{}: eps = ({:.4}, {:.4}), scale = {}, inliers {:.1} %",
-                        r["file"].as_str().unwrap_or(""),
-                        s["eps1"].as_f64().unwrap_or(f64::NAN),
-                        s["eps2"].as_f64().unwrap_or(f64::NAN),
-                        s["scale"],
-                        100.0 * s["inlier_ratio"].as_f64().unwrap_or(0.0)
+                match (&r.error, r.fit.as_ref().and_then(|f| f.superquadrics.first())) {
+                    (Some(e), _) => println!("{}: error: {e}", r.file.display()),
+                    (None, Some(s)) => println!(
+                        "{}: eps = ({:.4}, {:.4}), scale = {:?}, inliers {:.1} %",
+                        r.file.display(),
+                        s.eps1,
+                        s.eps2,
+                        s.scale,
+                        100.0 * s.inlier_ratio
                     ),
-                    _ => {}
+                    (None, None) => {}
                 }
             }
         }
@@ -104,23 +100,18 @@ pub fn run_fit(input: &Path, opts: &FitOptions, sample: Option<usize>, output: O
             "method {}  points {}  {:.2} ms",
             opts.method.name(),
             f.inlier_posteriors.len(),
-            doc["seconds"].as_f64().unwrap_or(0.0) * 1e3
+            doc.seconds * 1e3
         );
         println!("eps1 {:.6}  eps2 {:.6}", s.eps1(), s.eps2());
         println!("scale {:.6} {:.6} {:.6}", s.scale()[0], s.scale()[1], s.scale()[2]);
         println!("translation {:.6} {:.6} {:.6}", t.x, t.y, t.z);
-        println!("rotation (ZYX Euler, degrees) {:?}", euler_zyx_degrees(s));
+        println!("rotation (ZYX Euler, degrees) {:?}", euler_zyx_deg(&s.pose().rotation).map(|a| (a * 1e4).round() / 1e4 + 0.0));
         println!("inlier ratio {:.4}  residual {:.6}", f.inlier_ratio, f.residual);
     }
     Ok(())
 }
 
-fn euler_zyx_degrees(s: &Superellipsoid) -> [f64; 3] {
-    let (roll, pitch, yaw) = s.pose().rotation.euler_angles();
-    [yaw, pitch, roll].map(|a| (a.to_degrees() * 1e4).round() / 1e4)
-}
-
-fn fit_file(path: &Path, opts: &FitOptions, sample: Option<usize>) -> Result<(Value, Fit)> {
+fn fit_file(path: &Path, opts: &FitOptions, sample: Option<usize>) -> Result<(FitDocument, Fit)> {
     let points = read_points(path, mesh_points(sample))?;
     let start = Instant::now();
     let f = fit(&points, opts).with_context(|| path.display().to_string())?;
@@ -140,6 +131,9 @@ pub fn run_sample(s: &Superellipsoid, spacing: Option<f64>, random: Option<usize
     Ok(points.len())
 }
 
+/// The method name of ground-truth documents.
+const GROUND_TRUTH: &str = "ground_truth";
+
 /// `supershape synth`: ground-truth clouds of the named sets, with their truth as fit JSON.
 pub fn run_synth(sets: &[SynthSet], count: usize, points: usize, seed: u64, out: &Path) -> Result<usize> {
     std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
@@ -150,8 +144,13 @@ pub fn run_synth(sets: &[SynthSet], count: usize, points: usize, seed: u64, out:
             let stem = format!("{}_{i:03}", set.name());
             write_points(&out.join(format!("{stem}.ply")), &c.points, false)?;
             let outliers: Vec<usize> = c.is_outlier.iter().enumerate().filter(|(_, &o)| o).map(|(k, _)| k).collect();
-            let truth = json!({"superquadrics": [superquadric_json(&c.truth, 1.0 - outliers.len() as f64 / c.points.len() as f64, 0.0)],
-                "method": "ground_truth", "points": c.points.len(), "seconds": 0.0, "set": set.name(), "seed": seed, "outlier_indices": outliers});
+            let entry = SuperquadricEntry::new(&c.truth, 1.0 - outliers.len() as f64 / c.points.len() as f64, 0.0);
+            let truth = FitDocument {
+                set: Some(set.name().to_string()),
+                seed: Some(seed),
+                outlier_indices: Some(outliers),
+                ..FitDocument::new(vec![entry], GROUND_TRUTH, c.points.len(), 0.0)
+            };
             std::fs::write(out.join(format!("{stem}.json")), serde_json::to_string_pretty(&truth)?)?;
             written += 1;
         }
@@ -170,10 +169,14 @@ pub fn run_synth_multi(count: usize, points: usize, seed: u64, out: &Path) -> Re
             .parts
             .iter()
             .enumerate()
-            .map(|(k, p)| superquadric_json(p, c.labels.iter().filter(|&&l| l == k).count() as f64 / c.points.len() as f64, 0.0))
+            .map(|(k, p)| SuperquadricEntry::new(p, c.labels.iter().filter(|&&l| l == k).count() as f64 / c.points.len() as f64, 0.0))
             .collect();
-        let truth = json!({"superquadrics": parts, "method": "ground_truth", "points": c.points.len(), "seconds": 0.0,
-            "set": "multi", "seed": seed, "labels": c.labels});
+        let truth = FitDocument {
+            set: Some("multi".into()),
+            seed: Some(seed),
+            labels: Some(c.labels.iter().map(|&l| Some(l)).collect()),
+            ..FitDocument::new(parts, GROUND_TRUTH, c.points.len(), 0.0)
+        };
         std::fs::write(out.join(format!("{stem}.json")), serde_json::to_string_pretty(&truth)?)?;
     }
     Ok(count)
@@ -186,22 +189,23 @@ struct Evaluation {
     seconds: f64,
     iou: f64,
     chamfer_rel: f64,
-    outlier_precision_recall: Option<(f64, f64)>,
+    outliers: Option<metrics::OutlierScore>,
 }
 
-/// Median of the non-NaN values (NaN if there are none).
-fn median(v: Vec<f64>) -> f64 {
-    let mut v: Vec<f64> = v.into_iter().filter(|x| !x.is_nan()).collect();
-    if v.is_empty() {
-        return f64::NAN;
-    }
-    v.sort_by(f64::total_cmp);
-    let n = v.len();
-    if n % 2 == 1 {
-        v[n / 2]
-    } else {
-        0.5 * (v[n / 2 - 1] + v[n / 2])
-    }
+/// One row of `eval`'s table.
+#[derive(serde::Serialize)]
+struct SetSummary {
+    set: String,
+    clouds: usize,
+    median_points: Option<f64>,
+    median_ms: Option<f64>,
+    median_ms_per_1k_points: Option<f64>,
+    median_iou: Option<f64>,
+    #[serde(rename = "iou_above_0.9")]
+    iou_above_0_9: usize,
+    median_chamfer_over_mean_axis: Option<f64>,
+    outlier_precision: Option<f64>,
+    outlier_recall: Option<f64>,
 }
 
 /// `supershape eval DIR`: fits each cloud that has a ground-truth JSON beside it (one thread per
@@ -217,8 +221,8 @@ pub fn run_eval(dir: &Path, opts: &FitOptions, json_out: bool) -> Result<()> {
     let mut evaluations = Vec::new();
     for (cloud, truth_path) in &files {
         bar.set_message(cloud.file_name().and_then(|n| n.to_str()).unwrap_or("").to_string());
-        let doc: Value = serde_json::from_str(&std::fs::read_to_string(truth_path)?).with_context(|| truth_path.display().to_string())?;
-        let truth = superquadrics_from_json(&doc)?.into_iter().next().context("ground truth has no superquadric")?;
+        let doc = FitDocument::from_json(&std::fs::read_to_string(truth_path)?).with_context(|| truth_path.display().to_string())?;
+        let truth = doc.superellipsoids()?.into_iter().next().context("ground truth has no superquadric")?;
         let points: Vec<Point3<f64>> = read_points(cloud, MeshPoints::Vertices)?;
         let start = Instant::now();
         let f = fit(&points, opts).with_context(|| cloud.display().to_string())?;
@@ -226,21 +230,16 @@ pub fn run_eval(dir: &Path, opts: &FitOptions, json_out: bool) -> Result<()> {
         let iou = metrics::volumetric_iou(&f.superellipsoid, &truth, 40_000, 11);
         let mean_axis = truth.scale().iter().sum::<f64>() / 3.0;
         let chamfer_rel = metrics::chamfer_distance(&f.superellipsoid, &truth, 2000, 13)? / mean_axis;
-        let outlier_precision_recall = doc["outlier_indices"].as_array().filter(|a| !a.is_empty()).map(|a| {
-            let truth: std::collections::HashSet<usize> = a.iter().filter_map(|v| v.as_u64().map(|v| v as usize)).collect();
-            let predicted: Vec<usize> = (0..points.len()).filter(|&i| f.inlier_posteriors[i] < 0.5).collect();
-            let hits = predicted.iter().filter(|i| truth.contains(i)).count() as f64;
-            let precision = if predicted.is_empty() {
-                f64::NAN // undefined when nothing is flagged
-            } else {
-                hits / predicted.len() as f64
-            };
-            (precision, hits / truth.len() as f64)
+        let outliers = doc.outlier_indices.as_ref().filter(|a| !a.is_empty()).map(|indices| {
+            let mut is_outlier = vec![false; points.len()];
+            indices.iter().filter(|&&i| i < points.len()).for_each(|&i| is_outlier[i] = true);
+            let flagged: Vec<bool> = f.inlier_posteriors.iter().map(|&z| z < 0.5).collect();
+            metrics::outlier_score(&flagged, &is_outlier)
         });
-        let set = doc["set"].as_str().map(str::to_string).unwrap_or_else(|| {
+        let set = doc.set.clone().unwrap_or_else(|| {
             cloud.file_stem().and_then(|s| s.to_str()).and_then(|s| s.rsplit_once('_')).map_or("all".into(), |(a, _)| a.to_string())
         });
-        evaluations.push(Evaluation { set, points: points.len(), seconds, iou, chamfer_rel, outlier_precision_recall });
+        evaluations.push(Evaluation { set, points: points.len(), seconds, iou, chamfer_rel, outliers });
         bar.inc(1);
     }
     bar.finish_and_clear();
@@ -248,19 +247,24 @@ pub fn run_eval(dir: &Path, opts: &FitOptions, json_out: bool) -> Result<()> {
     sets.dedup();
     sets.sort_by_key(|s| SynthSet::ALL.iter().position(|k| k.name() == s).unwrap_or(usize::MAX));
     sets.dedup();
-    let rows: Vec<Value> = sets
+    let rows: Vec<SetSummary> = sets
         .iter()
         .map(|set| {
             let e: Vec<&Evaluation> = evaluations.iter().filter(|e| &e.set == set).collect();
-            let pr: Vec<(f64, f64)> = e.iter().filter_map(|e| e.outlier_precision_recall).collect();
-            json!({"set": set, "clouds": e.len(), "median_points": median(e.iter().map(|e| e.points as f64).collect()),
-                "median_ms": median(e.iter().map(|e| e.seconds * 1e3).collect()),
-                "median_ms_per_1k_points": median(e.iter().map(|e| e.seconds * 1e6 / e.points as f64).collect()),
-                "median_iou": median(e.iter().map(|e| e.iou).collect()),
-                "iou_above_0.9": e.iter().filter(|e| e.iou > 0.9).count(),
-                "median_chamfer_over_mean_axis": median(e.iter().map(|e| e.chamfer_rel).collect()),
-                "outlier_precision": if pr.is_empty() { Value::Null } else { json!(median(pr.iter().map(|p| p.0).collect())) },
-                "outlier_recall": if pr.is_empty() { Value::Null } else { json!(median(pr.iter().map(|p| p.1).collect())) }})
+            let median_of = |f: &dyn Fn(&Evaluation) -> f64| metrics::median(e.iter().map(|e| f(e)));
+            let scores: Vec<metrics::OutlierScore> = e.iter().filter_map(|e| e.outliers).collect();
+            SetSummary {
+                set: set.clone(),
+                clouds: e.len(),
+                median_points: median_of(&|e| e.points as f64),
+                median_ms: median_of(&|e| e.seconds * 1e3),
+                median_ms_per_1k_points: median_of(&|e| e.seconds * 1e6 / e.points as f64),
+                median_iou: median_of(&|e| e.iou),
+                iou_above_0_9: e.iter().filter(|e| e.iou > 0.9).count(),
+                median_chamfer_over_mean_axis: median_of(&|e| e.chamfer_rel),
+                outlier_precision: metrics::median(scores.iter().filter_map(|s| s.precision)),
+                outlier_recall: metrics::median(scores.iter().filter_map(|s| s.recall)),
+            }
         })
         .collect();
     if json_out {
@@ -280,20 +284,20 @@ pub fn run_eval(dir: &Path, opts: &FitOptions, json_out: bool) -> Result<()> {
         "out.prec",
         "out.rec"
     );
+    let cell = |v: Option<f64>| v.map_or("-".to_string(), |v| format!("{v:.4}"));
     for r in &rows {
-        let f = |k: &str| r[k].as_f64().map_or("-".to_string(), |v| format!("{v:.4}"));
         println!(
             "{:<10} {:>6} {:>9.2} {:>10.2} {:>10.4} {:>7}/{:<2} {:>11.5} {:>9} {:>9}",
-            r["set"].as_str().unwrap_or(""),
-            r["clouds"],
-            r["median_ms"].as_f64().unwrap_or(f64::NAN),
-            r["median_ms_per_1k_points"].as_f64().unwrap_or(f64::NAN),
-            r["median_iou"].as_f64().unwrap_or(f64::NAN),
-            r["iou_above_0.9"],
-            r["clouds"],
-            r["median_chamfer_over_mean_axis"].as_f64().unwrap_or(f64::NAN),
-            f("outlier_precision"),
-            f("outlier_recall")
+            r.set,
+            r.clouds,
+            r.median_ms.unwrap_or(f64::NAN),
+            r.median_ms_per_1k_points.unwrap_or(f64::NAN),
+            r.median_iou.unwrap_or(f64::NAN),
+            r.iou_above_0_9,
+            r.clouds,
+            r.median_chamfer_over_mean_axis.unwrap_or(f64::NAN),
+            cell(r.outlier_precision),
+            cell(r.outlier_recall)
         );
     }
     Ok(())

@@ -1,12 +1,13 @@
-//! Command-line parameters of each shape kind (DESIGN §2 names) and their conversion into
-//! library shapes.
+//! Command-line options of each shape kind, read from the library's parameter table (the
+//! options are the description's parameter names), and the sweep, which has no description.
 
 use anyhow::{bail, Context, Result};
 use clap::{Args, Subcommand};
 use std::str::FromStr;
 use supershape::code::Decoded;
-use supershape::solid::{Solid, Supershape3d, Sweep, SweepPath};
-use supershape::{Modulation, Pose, Shape, Superellipse, Superellipsoid, Superformula, SuperformulaParams, Supertoroid, Symmetry};
+use supershape::solid::{Solid, Sweep, SweepPath};
+use supershape::spec::{Param, ParamType, ParamValue, Placement, ShapeKind, ShapeSpec};
+use supershape::{Pose, Shape, Superformula, SuperformulaParams};
 
 /// A comma-separated list of numbers, e.g. `1,2,3`.
 #[derive(Clone, Debug, PartialEq)]
@@ -45,16 +46,16 @@ impl FromStr for FormulaSpec {
 #[derive(Args, Clone, Debug, Default)]
 pub struct PoseArgs {
     /// Translation t as x,y,z.
-    #[arg(long, value_name = "X,Y,Z", allow_hyphen_values = true)]
+    #[arg(long, value_name = "X,Y,Z", allow_hyphen_values = true, alias = "translation")]
     pub translate: Option<Numbers>,
     /// Rotation as ZYX intrinsic Euler angles in degrees (R = Rz·Ry·Rx), as z,y,x.
-    #[arg(long, value_name = "Z,Y,X", allow_hyphen_values = true)]
+    #[arg(long, value_name = "Z,Y,X", allow_hyphen_values = true, alias = "euler-zyx-deg")]
     pub euler_zyx: Option<Numbers>,
 }
 
 impl PoseArgs {
     pub fn pose(&self) -> Result<Pose> {
-        let placement = supershape::implicit::Placement {
+        let placement = Placement {
             translation: self.translate.as_ref().map(|n| n.exactly::<3>("--translate")).transpose()?,
             euler_zyx_deg: self.euler_zyx.as_ref().map(|n| n.exactly::<3>("--euler-zyx")).transpose()?,
             rotation: None,
@@ -63,140 +64,167 @@ impl PoseArgs {
     }
 }
 
-#[derive(Args, Clone, Debug)]
-pub struct SuperellipseArgs {
-    /// Semi-axis along x.
-    #[arg(long, default_value_t = 1.0)]
-    pub a: f64,
-    /// Semi-axis along y.
-    #[arg(long, default_value_t = 1.0)]
-    pub b: f64,
-    /// Exponent n (|x/a|^n + |y/b|^n = 1).
-    #[arg(long, default_value_t = 2.0)]
-    pub n: f64,
-    /// Separate exponent of the x term (overrides n).
-    #[arg(long)]
-    pub nx: Option<f64>,
-    /// Separate exponent of the y term (overrides n).
-    #[arg(long)]
-    pub ny: Option<f64>,
+/// Older or shorter spellings of parameter options, kept working.
+const ALIASES: [(&str, &str); 4] = [("translation", "translate"), ("euler_zyx_deg", "euler-zyx"), ("n", "nx"), ("m", "m1")];
+
+/// Superformula shortcuts: `--rhodonea K` is `--modulation rhodonea --k K`, and so on.
+const MODULATION_SHORTCUTS: [(&str, &str, &str); 3] = [("rhodonea", "rhodonea", "k"), ("archimedean", "archimedean", "growth"), ("log-spiral", "logarithmic", "growth")];
+
+/// A shape kind among those in the bit set `KINDS` (bit i: [`ShapeKind::ALL`]`[i]`) with its
+/// parameters as options, one per parameter of [`supershape::spec::params`]: `--name VALUE`,
+/// `_` spelled `-`; vectors and factors as comma lists (`--scale 1,2,3`, `--r1 6,1,7,8`).
+/// Parameters left out take their defaults.
+#[derive(Clone, Debug)]
+pub struct SpecArgs<const KINDS: u8> {
+    kind: ShapeKind,
+    given: Vec<(&'static str, String)>,
 }
 
-impl SuperellipseArgs {
-    pub fn build(&self) -> Result<Superellipse> {
-        Ok(Superellipse::with_exponents(self.a, self.b, self.nx.unwrap_or(self.n), self.ny.unwrap_or(self.n))?)
+pub const CURVE_KINDS: u8 = 0b00011;
+pub const SOLID_KINDS: u8 = 0b11100;
+pub const ALL_KINDS: u8 = 0b11111;
+pub const SUPERELLIPSOID: u8 = 0b00100;
+
+fn kinds(set: u8) -> impl Iterator<Item = ShapeKind> {
+    ShapeKind::ALL.into_iter().enumerate().filter(move |(i, _)| set >> i & 1 == 1).map(|(_, k)| k)
+}
+
+fn option_name(param: &str) -> String {
+    param.replace('_', "-")
+}
+
+fn kind_command(kind: ShapeKind) -> clap::Command {
+    let mut command = clap::Command::new(kind.name()).about(kind.about()).allow_negative_numbers(true);
+    for p in kind.params() {
+        let value_name = match p.ty {
+            ParamType::Vec3 if p.name.starts_with("euler_zyx") => "Z,Y,X",
+            ParamType::Vec3 => "X,Y,Z",
+            ParamType::Rows => "R11,…,R33",
+            ParamType::Formula => "M,N1,N2,N3[,A,B]",
+            ParamType::Symmetry => "M",
+            _ => "VALUE",
+        };
+        let default = match &p.default {
+            Some(v) => format!(" [default: {}]", cli_text(v)),
+            None => String::new(),
+        };
+        let mut arg =
+            clap::Arg::new(p.name).long(option_name(p.name)).value_name(value_name).allow_hyphen_values(true).help(format!("{}{default}", p.help));
+        if p.ty == ParamType::Choice {
+            arg = arg.value_parser(clap::builder::PossibleValuesParser::new(p.choices.iter().copied()));
+        }
+        if let Some((_, alias)) = ALIASES.iter().find(|(name, _)| *name == p.name) {
+            arg = arg.visible_alias(*alias);
+        }
+        command = command.arg(arg);
+    }
+    if kind == ShapeKind::Superformula {
+        for (flag, word, value) in MODULATION_SHORTCUTS {
+            let others: Vec<&str> = MODULATION_SHORTCUTS.iter().map(|s| s.0).filter(|f| *f != flag).chain(["modulation", value]).collect();
+            command = command.arg(
+                clap::Arg::new(flag).long(flag).value_name(value.to_uppercase()).allow_hyphen_values(true).conflicts_with_all(others).help(format!("the same as --modulation {word} --{value} {}", value.to_uppercase())),
+            );
+        }
+    }
+    command
+}
+
+/// A value as it is typed on the command line.
+fn cli_text(value: &ParamValue) -> String {
+    match value {
+        ParamValue::Vec3(v) => v.map(|x| x.to_string()).join(","),
+        ParamValue::Formula(f) => f.to_shape().ok().and_then(|s| if let Shape::Superformula(f) = s { Some(f.params().to_list()) } else { None }).unwrap_or_default(),
+        other => match other.to_json() {
+            serde_json::Value::String(s) => s,
+            v => v.to_string(),
+        },
     }
 }
 
-#[derive(Args, Clone, Debug)]
-pub struct SuperformulaArgs {
-    /// Symmetry m (integer, p/q, or a decimal); sets m1 and m2.
-    #[arg(long, default_value = "6")]
-    pub m: String,
-    /// Symmetry of the cosine term (overrides m).
-    #[arg(long)]
-    pub m1: Option<String>,
-    /// Symmetry of the sine term (overrides m).
-    #[arg(long)]
-    pub m2: Option<String>,
-    #[arg(long, default_value_t = 1.0, allow_hyphen_values = true)]
-    pub n1: f64,
-    #[arg(long, default_value_t = 7.0)]
-    pub n2: f64,
-    #[arg(long, default_value_t = 8.0)]
-    pub n3: f64,
-    #[arg(long, default_value_t = 1.0)]
-    pub a: f64,
-    #[arg(long, default_value_t = 1.0)]
-    pub b: f64,
-    /// Phase of the cosine term, radians.
-    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
-    pub alpha: f64,
-    /// Phase of the sine term, radians.
-    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
-    pub beta: f64,
-    /// Number of turns (default: the closing period; required for irrational m or spirals).
-    #[arg(long)]
-    pub turns: Option<f64>,
-    /// Multiply r by cos(k·φ) (a rhodonea; k may be p/q).
-    #[arg(long, value_name = "K", conflicts_with_all = ["archimedean", "log_spiral"])]
-    pub rhodonea: Option<String>,
-    /// Multiply r by 1 + g·φ/2π (Archimedean spiral, growth g per turn).
-    #[arg(long, value_name = "G", conflicts_with = "log_spiral")]
-    pub archimedean: Option<f64>,
-    /// Multiply r by exp(g·φ/2π) (logarithmic spiral).
-    #[arg(long, value_name = "G", allow_hyphen_values = true)]
-    pub log_spiral: Option<f64>,
+/// A typed option as a description value.
+fn cli_value(param: &'static Param, text: &str) -> Result<ParamValue> {
+    let numbers = |count: usize| -> Result<Vec<f64>> {
+        let v = Numbers::from_str(text).map_err(anyhow::Error::msg)?.0;
+        if v.len() != count {
+            bail!("--{} needs {count} comma-separated numbers, got {}", option_name(param.name), v.len());
+        }
+        Ok(v)
+    };
+    let json = match param.ty {
+        ParamType::Number => serde_json::json!(text.trim().parse::<f64>().map_err(|_| anyhow::anyhow!("--{}: {:?} is not a number", option_name(param.name), supershape::short_text(text)))?),
+        ParamType::Vec3 => serde_json::json!(numbers(3)?),
+        ParamType::Rows => serde_json::json!(numbers(9)?.chunks(3).collect::<Vec<_>>()),
+        ParamType::Symmetry | ParamType::Choice | ParamType::Formula => serde_json::json!(text),
+    };
+    Ok(ParamValue::from_json(param, &json)?)
 }
 
-impl SuperformulaArgs {
-    pub fn build(&self) -> Result<Superformula> {
-        let m = Symmetry::parse(&self.m)?;
-        let m1 = self.m1.as_deref().map(Symmetry::parse).transpose()?.unwrap_or(m);
-        let m2 = self.m2.as_deref().map(Symmetry::parse).transpose()?.unwrap_or(m);
-        let modulation = match (&self.rhodonea, self.archimedean, self.log_spiral) {
-            (Some(k), _, _) => Modulation::Rhodonea { k: Symmetry::parse(k)? },
-            (_, Some(growth), _) => Modulation::Archimedean { growth },
-            (_, _, Some(growth)) => Modulation::Logarithmic { growth },
-            _ => Modulation::None,
-        };
-        let params = SuperformulaParams {
-            m1,
-            m2,
-            n1: self.n1,
-            n2: self.n2,
-            n3: self.n3,
-            a: self.a,
-            b: self.b,
-            alpha: self.alpha,
-            beta: self.beta,
-            modulation,
-            turns: self.turns,
-        };
-        Ok(Superformula::new(params)?)
+impl<const KINDS: u8> SpecArgs<KINDS> {
+    /// The description: the options given, then defaults for every required parameter left
+    /// out (`--k` of a rhodonea too).
+    pub fn spec(&self) -> Result<ShapeSpec> {
+        let mut spec = ShapeSpec::new(self.kind);
+        for (name, text) in &self.given {
+            match MODULATION_SHORTCUTS.iter().find(|s| s.0 == *name) {
+                Some((_, word, value)) => {
+                    spec.set("modulation", Some(ParamValue::Word(word)))?;
+                    spec.set(value, Some(cli_value(self.kind.param(value).expect("a superformula parameter"), text)?))?;
+                }
+                None => spec.set(name, Some(cli_value(self.kind.param(name).expect("options are parameters"), text)?))?,
+            }
+        }
+        for p in self.kind.params() {
+            if p.required && spec.get(p.name).is_none() && spec.applies(p) {
+                spec.set(p.name, p.default.clone())?;
+            }
+        }
+        Ok(spec)
+    }
+
+    /// The shape.
+    pub fn build(&self) -> Result<Shape> {
+        Ok(self.spec()?.to_shape()?)
+    }
+
+    /// The same options, as arguments of any kind.
+    pub fn widen(self) -> SpecArgs<ALL_KINDS> {
+        SpecArgs { kind: self.kind, given: self.given }
     }
 }
 
-#[derive(Args, Clone, Debug)]
-pub struct SuperellipsoidArgs {
-    /// North–south exponent ε1 (of a supertoroid: the tube's cross-section).
-    #[arg(long, default_value_t = 1.0)]
-    pub eps1: f64,
-    /// East–west exponent ε2 (of a supertoroid: the ring).
-    #[arg(long, default_value_t = 1.0)]
-    pub eps2: f64,
-    /// Semi-axes a1,a2,a3.
-    #[arg(long, value_name = "A1,A2,A3", default_value = "1,1,1")]
-    pub scale: Numbers,
-    #[command(flatten)]
-    pub pose: PoseArgs,
+impl<const KINDS: u8> clap::FromArgMatches for SpecArgs<KINDS> {
+    fn from_arg_matches(matches: &clap::ArgMatches) -> Result<Self, clap::Error> {
+        let (name, sub) = matches.subcommand().ok_or_else(|| clap::Error::new(clap::error::ErrorKind::MissingSubcommand))?;
+        let kind: ShapeKind = name.parse().map_err(|_| clap::Error::new(clap::error::ErrorKind::InvalidSubcommand))?;
+        let shortcuts = if kind == ShapeKind::Superformula { &MODULATION_SHORTCUTS[..] } else { &[] };
+        let given = kind
+            .params()
+            .iter()
+            .map(|p| p.name)
+            .chain(shortcuts.iter().map(|s| s.0))
+            .filter_map(|name| Some((name, sub.get_one::<String>(name)?.clone())))
+            .collect();
+        Ok(SpecArgs { kind, given })
+    }
+
+    fn update_from_arg_matches(&mut self, matches: &clap::ArgMatches) -> Result<(), clap::Error> {
+        *self = Self::from_arg_matches(matches)?;
+        Ok(())
+    }
 }
 
-#[derive(Args, Clone, Debug)]
-pub struct SupertoroidArgs {
-    #[command(flatten)]
-    pub base: SuperellipsoidArgs,
-    /// Ring offset a4 (> 1).
-    #[arg(long, default_value_t = 2.0)]
-    pub a4: f64,
-}
+impl<const KINDS: u8> clap::Subcommand for SpecArgs<KINDS> {
+    fn augment_subcommands(command: clap::Command) -> clap::Command {
+        command.subcommands(kinds(KINDS).map(kind_command))
+    }
 
-#[derive(Args, Clone, Debug)]
-pub struct Supershape3dArgs {
-    /// Cross-section superformula m,n1,n2,n3[,a,b].
-    #[arg(long, default_value = "6,1,7,8")]
-    pub r1: FormulaSpec,
-    /// Profile superformula m,n1,n2,n3[,a,b].
-    #[arg(long, default_value = "4,12,15,15")]
-    pub r2: FormulaSpec,
-    /// Toroidal product with this major radius.
-    #[arg(long, value_name = "R")]
-    pub torus: Option<f64>,
-    /// Twist τ: radians of cross-section rotation per radian of φ (spherical) or θ (toroidal).
-    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
-    pub twist: f64,
-    #[command(flatten)]
-    pub pose: PoseArgs,
+    fn augment_subcommands_for_update(command: clap::Command) -> clap::Command {
+        Self::augment_subcommands(command)
+    }
+
+    fn has_subcommand(name: &str) -> bool {
+        kinds(KINDS).any(|k| k.name() == name)
+    }
 }
 
 #[derive(Args, Clone, Debug)]
@@ -220,81 +248,48 @@ pub struct SweepArgs {
     pub pose: PoseArgs,
 }
 
+impl SweepArgs {
+    pub fn build(&self) -> Result<Solid> {
+        let start = Superformula::new(self.start.0).context("--start")?;
+        let end = match &self.end {
+            Some(e) => Superformula::new(e.0).context("--end")?,
+            None => start,
+        };
+        let path = match self.line {
+            Some(length) => SweepPath::Line { length },
+            None => {
+                let h = &self.helix.0;
+                if !(h.len() == 3 || h.len() == 4) {
+                    bail!("--helix needs radius,pitch,turns[,growth]");
+                }
+                SweepPath::Helix { radius: h[0], pitch: h[1], turns: h[2], growth: h.get(3).copied().unwrap_or(0.0) }
+            }
+        };
+        Ok(Solid::Sweep(Sweep::new(start, end, self.size.exactly::<2>("--size")?, path)?.with_pose(self.pose.pose()?)?))
+    }
+}
+
 /// A 3D shape kind and its parameters.
 #[derive(Subcommand, Clone, Debug)]
 pub enum SolidArgs {
-    /// Barr superellipsoid (eps1, eps2, scale).
-    #[command(allow_negative_numbers = true)]
-    Superellipsoid(SuperellipsoidArgs),
-    /// Barr supertoroid (eps1, eps2, scale, a4).
-    #[command(allow_negative_numbers = true)]
-    Supertoroid(SupertoroidArgs),
-    /// Gielis 3D supershape: spherical or toroidal product of two superformulas.
-    #[command(allow_negative_numbers = true)]
-    Supershape3d(Supershape3dArgs),
+    #[command(flatten)]
+    Shape(SpecArgs<SOLID_KINDS>),
     /// A superformula cross-section swept along a line or helix.
     #[command(allow_negative_numbers = true)]
     Sweep(SweepArgs),
 }
 
-impl SolidArgs {
-    pub fn build(&self) -> Result<Solid> {
-        Ok(match self {
-            SolidArgs::Superellipsoid(a) => {
-                Solid::Superellipsoid(Superellipsoid::new(a.eps1, a.eps2, a.scale.exactly::<3>("--scale")?)?.with_pose(a.pose.pose()?)?)
-            }
-            SolidArgs::Supertoroid(a) => Solid::Supertoroid(
-                Supertoroid::new(a.base.eps1, a.base.eps2, a.base.scale.exactly::<3>("--scale")?, a.a4)?.with_pose(a.base.pose.pose()?)?,
-            ),
-            SolidArgs::Supershape3d(a) => {
-                let r1 = Superformula::new(a.r1.0).context("--r1")?;
-                let r2 = Superformula::new(a.r2.0).context("--r2")?;
-                let s = match a.torus {
-                    Some(radius) => Supershape3d::toroidal(r1, r2, radius)?,
-                    None => Supershape3d::spherical(r1, r2)?,
-                };
-                Solid::Supershape3d(s.with_twist(a.twist)?.with_pose(a.pose.pose()?)?)
-            }
-            SolidArgs::Sweep(a) => {
-                let start = Superformula::new(a.start.0).context("--start")?;
-                let end = match &a.end {
-                    Some(e) => Superformula::new(e.0).context("--end")?,
-                    None => start,
-                };
-                let path = match a.line {
-                    Some(length) => SweepPath::Line { length },
-                    None => {
-                        let h = &a.helix.0;
-                        if !(h.len() == 3 || h.len() == 4) {
-                            bail!("--helix needs radius,pitch,turns[,growth]");
-                        }
-                        SweepPath::Helix { radius: h[0], pitch: h[1], turns: h[2], growth: h.get(3).copied().unwrap_or(0.0) }
-                    }
-                };
-                Solid::Sweep(Sweep::new(start, end, a.size.exactly::<2>("--size")?, path)?.with_pose(a.pose.pose()?)?)
-            }
-        })
-    }
-}
-
 /// A 2D curve kind and its parameters.
-#[derive(Subcommand, Clone, Debug)]
-pub enum CurveArgs {
-    /// Lamé curve |x/a|^n + |y/b|^n = 1.
-    #[command(allow_negative_numbers = true)]
-    Superellipse(SuperellipseArgs),
-    /// Gielis superformula.
-    #[command(allow_negative_numbers = true)]
-    Superformula(SuperformulaArgs),
-}
+pub type CurveArgs = SpecArgs<CURVE_KINDS>;
 
 /// Any shape kind, for `measure`.
 #[derive(Subcommand, Clone, Debug)]
 pub enum ShapeArgs {
     #[command(flatten)]
-    Curve(CurveArgs),
-    #[command(flatten)]
-    Solid(SolidArgs),
+    Shape(SpecArgs<ALL_KINDS>),
+    /// A superformula cross-section swept along a line or helix.
+    #[command(allow_negative_numbers = true)]
+    Sweep(SweepArgs),
 }
 
 /// A shape given on the command line, by parameters or by `--code`.
@@ -307,13 +302,17 @@ pub enum Given {
 }
 
 impl Given {
+    fn from_shape(shape: Shape) -> Given {
+        match shape.solid() {
+            Some(solid) => Given::Solid(solid),
+            None => Given::Curve(shape),
+        }
+    }
+
     /// From a shape code's text form.
     pub fn from_code(code: &str) -> Result<Given> {
         match supershape::code::decode_text(code)? {
-            Decoded::Shape(shape) => Ok(match shape.solid() {
-                Some(solid) => Given::Solid(solid),
-                None => Given::Curve(shape),
-            }),
+            Decoded::Shape(shape) => Ok(Given::from_shape(shape)),
             Decoded::Scene(_) => bail!("{code:.12}… is a scene code: mesh it with `supershape csg --code`"),
         }
     }
@@ -324,9 +323,8 @@ impl Given {
             (Some(_), Some(_)) => bail!("give a shape kind with parameters or --code, not both"),
             (None, None) => bail!("give a shape kind (e.g. superellipsoid --eps1 0.5) or --code CODE"),
             (None, Some(code)) => Given::from_code(code),
-            (Some(ShapeArgs::Solid(s)), None) => Ok(Given::Solid(s.build()?)),
-            (Some(ShapeArgs::Curve(CurveArgs::Superellipse(a))), None) => Ok(Given::Curve(Shape::Superellipse(a.build()?))),
-            (Some(ShapeArgs::Curve(CurveArgs::Superformula(a))), None) => Ok(Given::Curve(Shape::Superformula(a.build()?))),
+            (Some(ShapeArgs::Sweep(a)), None) => Ok(Given::Solid(a.build()?)),
+            (Some(ShapeArgs::Shape(s)), None) => Ok(Given::from_shape(s.build()?)),
         }
     }
 

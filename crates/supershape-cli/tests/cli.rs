@@ -295,8 +295,8 @@ fn synth_fit_and_eval_round_trip() {
     assert!(glb.exists());
     // the ground truth parses as a fit document too, and the fit is close to it
     let truth: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.join("outlier20_000.json")).unwrap()).unwrap();
-    let t = supershape_io::superquadrics_from_json(&truth).unwrap();
-    let f = supershape_io::superquadrics_from_json(&v).unwrap();
+    let t = serde_json::from_value::<supershape_io::FitDocument>(truth.clone()).unwrap().superellipsoids().unwrap();
+    let f = serde_json::from_value::<supershape_io::FitDocument>(v.clone()).unwrap().superellipsoids().unwrap();
     assert!(supershape::fit::metrics::volumetric_iou(&t[0], &f[0], 20_000, 1) > 0.95);
     // a folder, in parallel
     let all = json(&["fit", dir.to_str().unwrap(), "--json"]);

@@ -16,9 +16,9 @@ use std::time::Instant;
 use supershape::code::{self, Decoded, Precision};
 use supershape::fit::{self, FitOptions};
 use supershape::mesh::{MeshOptions, TriMesh};
-use supershape::{measure, Curve2, Shape};
+use supershape::{measure, Shape};
 use supershape_abstract::AbstractOptions;
-use supershape_io::{MeshFormat, MeshPoints};
+use supershape_io::{FitDocument, MeshFormat, MeshPoints, SuperquadricEntry};
 
 /// First four bytes of a binary mesh.
 pub const MESH_MAGIC: &[u8; 4] = b"SSM1";
@@ -161,11 +161,8 @@ fn default_curve_points() -> usize {
 
 /// Points of a curve spread evenly by arc length, and whether it closes.
 fn curve_points(shape: &Shape, count: usize) -> Result<(Vec<nalgebra::Point2<f64>>, bool), ExplorerError> {
-    match shape {
-        Shape::Superellipse(e) => Ok((e.even_parameters(count).into_iter().map(|t| e.point(t)).collect(), true)),
-        Shape::Superformula(f) => Ok((f.even_parameters(count).into_iter().map(|t| f.point(t)).collect(), f.closes())),
-        other => Err(ExplorerError::bad(format!("a {} is a solid, not a 2D curve", other.kind()))),
-    }
+    let curve = shape.curve().ok_or_else(|| ExplorerError::bad(format!("a {} is a solid, not a 2D curve", shape.kind())))?;
+    Ok((curve.even_parameters(count).into_iter().map(|t| curve.point(t)).collect(), curve.is_closed()))
 }
 
 async fn curve(State(state): State<AppState>, body: Bytes) -> Result<Json<Value>, ExplorerError> {
@@ -273,7 +270,7 @@ struct DecodeRequest {
 async fn decode(body: Bytes) -> Result<Json<Value>, ExplorerError> {
     let request: DecodeRequest = parse(&body)?;
     match code::decode_text(&request.code)? {
-        Decoded::Shape(shape) => Ok(Json(json!({ "shape": Spec::from_shape(&shape)?, "code": code_of(&shape)? }))),
+        Decoded::Shape(shape) => Ok(Json(json!({ "shape": Spec::from_shape(&shape), "code": code_of(&shape)? }))),
         Decoded::Scene(_) => Err(ExplorerError::bad("this is a CSG scene code: mesh it with `supershape csg --code`")),
     }
 }
@@ -323,18 +320,17 @@ async fn fit_cloud(State(state): State<AppState>, Query(query): Query<FitQuery>,
             let start = Instant::now();
             let points = supershape_io::read_points_from(&body, &extension, &name, MeshPoints::Sample { count: FIT_POINTS, seed: 1 })?;
             let shown: Vec<f64> = every_kth(&points, SHOWN_POINTS).iter().flat_map(|p| [p.x, p.y, p.z]).collect();
-            let part = |s: &supershape::Superellipsoid, share: f64| -> Result<Value, ExplorerError> {
+            let part = |s: &supershape::Superellipsoid, share: f64| -> Value {
                 let shape = Shape::Superellipsoid(*s);
-                Ok(json!({ "shape": Spec::from_shape(&shape)?, "code": code_of(&shape).ok(), "share": share }))
+                json!({ "shape": Spec::from_shape(&shape), "code": code_of(&shape).ok(), "share": share })
             };
+            let options = FitOptions::default();
             match query.parts {
                 Parts::One => {
-                    let fitted = fit::fit(&every_kth(&points, FIT_POINTS), &FitOptions::default())?;
-                    let mut fit_json = supershape_io::superquadric_json(&fitted.superellipsoid, fitted.inlier_ratio, fitted.residual);
-                    fit_json["method"] = json!("ems");
-                    fit_json["points"] = json!(points.len());
-                    fit_json["seconds"] = json!(start.elapsed().as_secs_f64());
-                    Ok(Json(json!({ "points": shown, "fit": fit_json, "parts": [part(&fitted.superellipsoid, fitted.inlier_ratio)?] })))
+                    let fitted = fit::fit(&every_kth(&points, FIT_POINTS), &options)?;
+                    let entry = SuperquadricEntry::new(&fitted.superellipsoid, fitted.inlier_ratio, fitted.residual);
+                    let document = FitDocument::new(vec![entry], options.method.name(), points.len(), start.elapsed().as_secs_f64());
+                    Ok(Json(json!({ "points": shown, "fit": document, "parts": [part(&fitted.superellipsoid, fitted.inlier_ratio)] })))
                 }
                 Parts::Many => {
                     // The abstraction subsamples large clouds itself and labels every point.
@@ -344,11 +340,13 @@ async fn fit_cloud(State(state): State<AppState>, Query(query): Query<FitQuery>,
                     let mut parts: Vec<(f64, &supershape::Superellipsoid)> =
                         abstraction.primitives.iter().zip(&counts).map(|(s, &c)| (c as f64 / points.len() as f64, s)).collect();
                     parts.sort_by(|a, b| b.0.total_cmp(&a.0));
-                    let fit_json = json!({
-                        "method": "abstraction (hierarchical EMS)", "points": points.len(), "primitives": parts.len(),
-                        "coverage": abstraction.coverage, "tolerance": abstraction.tolerance, "seconds": start.elapsed().as_secs_f64(),
-                    });
-                    let parts = parts.iter().map(|(share, s)| part(s, *share)).collect::<Result<Vec<_>, _>>()?;
+                    let entries = parts.iter().map(|(share, s)| SuperquadricEntry::new(s, *share, 0.0)).collect();
+                    let fit_json = FitDocument {
+                        coverage: Some(abstraction.coverage),
+                        tolerance: Some(abstraction.tolerance),
+                        ..FitDocument::new(entries, abstraction.method.name(), points.len(), start.elapsed().as_secs_f64())
+                    };
+                    let parts: Vec<Value> = parts.iter().map(|(share, s)| part(s, *share)).collect();
                     Ok(Json(json!({ "points": shown, "fit": fit_json, "parts": parts })))
                 }
             }

@@ -74,20 +74,25 @@ impl Knob {
     }
 }
 
-/// The knobs of `spec`: every `vary` parameter that is set and matters (a rhodonea's `k` only
-/// with a rhodonea, spiral growth only with a spiral).
+/// Whether `param` is set and applies in `values` (a rhodonea's `k` only with a rhodonea,
+/// spiral growth only with a spiral).
+fn matters(param: &Param, values: &Value) -> bool {
+    let applies = match param.library.when {
+        None => true,
+        Some((name, words)) => values[name].as_str().is_some_and(|w| words.contains(&w)),
+    };
+    param.vary && applies && !values[param.name].is_null()
+}
+
+/// The knobs of `spec`: every `vary` parameter that is set and matters.
 fn knobs(spec: &Spec) -> Vec<Knob> {
-    let modulation = spec.schema().params.iter().any(|p| p.name == "modulation").then(|| spec.get("modulation").as_str().unwrap_or("none"));
+    let values = serde_json::to_value(spec).expect("a spec serialises");
     let mut out = Vec::new();
-    for param in spec.schema().params.iter().filter(|p| p.vary && !spec.get(p.name).is_null()) {
-        let relevant = match param.name {
-            "k" => modulation == Some("rhodonea"),
-            "growth" => matches!(modulation, Some("archimedean" | "logarithmic")),
-            _ => true,
-        };
+    for param in spec.schema().params.iter().filter(|p| matters(p, &values)) {
         match param.ty {
-            _ if !relevant => {}
-            ParamType::Factor => out.extend(factor_params().iter().map(|part| Knob { param, part: Some(part), index: None })),
+            ParamType::Factor => out.extend(
+                factor_params().iter().filter(|part| matters(part, &values[param.name])).map(|part| Knob { param, part: Some(part), index: None }),
+            ),
             ParamType::Vec3 { .. } => out.extend((0..3).map(|i| Knob { param, part: None, index: Some(i) })),
             ParamType::Choice { .. } => {}
             _ => out.push(Knob { param, part: None, index: None }),

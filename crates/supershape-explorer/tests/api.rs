@@ -9,6 +9,7 @@ use rand::SeedableRng;
 use serde_json::{json, Value};
 use supershape::code::{self, Decoded, Precision};
 use supershape::implicit::{SceneNode, SceneShape};
+use supershape::spec::ShapeKind;
 use supershape::mesh::MeshOptions;
 use supershape::{Pose, Shape, Superellipsoid};
 use supershape_explorer::spec::{schema, Spec};
@@ -147,8 +148,8 @@ fn bad_requests_get_400_with_a_readable_message() {
         ("/api/mesh", json!({"shape": {"kind": "superellipsoid", "eps1": -1}}), "eps1"),
         ("/api/mesh", json!({"shape": {"kind": "teapot"}}), "unknown kind"),
         ("/api/mesh", json!({"shape": {"kind": "superellipsoid", "epsilon": 1}}), "\"epsilon\" is not a parameter"),
-        ("/api/mesh", json!({"shape": {"kind": "superellipsoid", "scale": [1, 2]}}), "three finite numbers"),
-        ("/api/mesh", json!({"shape": {"kind": "superellipsoid", "eps1": "big"}}), "expected a finite number"),
+        ("/api/mesh", json!({"shape": {"kind": "superellipsoid", "scale": [1, 2]}}), "three numbers"),
+        ("/api/mesh", json!({"shape": {"kind": "superellipsoid", "eps1": "big"}}), "expected a number"),
         ("/api/mesh", json!({"shape": {"kind": "superformula", "m": "7/0"}}), "m"),
         ("/api/mesh", json!({"shape": {"kind": "superellipsoid"}, "resolution": MAX_RESOLUTION + 1}), "resolution"),
         ("/api/mesh", json!({"shape": {"kind": "superellipsoid"}, "resolution": 2}), "resolution"),
@@ -180,7 +181,7 @@ fn bad_requests_get_400_with_a_readable_message() {
 
 #[test]
 fn a_scene_code_is_refused_politely() {
-    let leaf = SceneShape { kind: "superellipsoid".into(), eps1: Some(1.0), eps2: Some(1.0), ..SceneShape::default() };
+    let leaf: SceneShape = serde_json::from_value(json!({"kind": "superellipsoid", "eps1": 1, "eps2": 1})).unwrap();
     let scene = code::to_text(&code::encode_scene(&SceneNode::Shape(leaf), Precision::Auto).unwrap()).unwrap();
     let answer = post("/api/decode", json!({ "code": scene }));
     assert_eq!(answer.status, StatusCode::BAD_REQUEST);
@@ -248,7 +249,7 @@ proptest! {
         let shape = spec.to_shape().unwrap();
         let text = code::encode_text(&shape, Precision::Auto).unwrap();
         let Decoded::Shape(back) = code::decode_text(&text).unwrap() else { panic!("a shape") };
-        prop_assert_eq!(Spec::from_shape(&back).unwrap(), spec);
+        prop_assert_eq!(Spec::from_shape(&back), spec);
     }
 
     /// Any spec the parser accepts either builds a shape or is refused with a typed error: never a panic.
@@ -285,7 +286,7 @@ fn variations_are_nine_distinct_valid_neighbours() {
         // Its code is compact and decodes to exactly it.
         let code = v["code"].as_str().unwrap();
         let Decoded::Shape(shape) = code::decode_text(code).unwrap() else { panic!("a shape") };
-        assert_eq!(Spec::from_shape(&shape).unwrap(), spec);
+        assert_eq!(Spec::from_shape(&shape), spec);
         assert!(code.len() <= 3 + 24, "{code} is not compact");
     }
     // Seeded: the same request gives the same nine, another seed others.
@@ -311,7 +312,7 @@ fn variations_reach_integer_and_rational_symmetries() {
 
 #[test]
 fn variations_of_a_supershape_change_its_factors_not_its_pose() {
-    let base = Spec::default_of("supershape3d").unwrap();
+    let base = Spec::default_of(ShapeKind::Supershape3d);
     for v in supershape_explorer::variation::variations(&base, 3, 1.5, 9).unwrap() {
         assert_eq!(v.shape.get("translation"), base.get("translation"));
         assert_eq!(v.shape.get("euler_zyx_deg"), base.get("euler_zyx_deg"));

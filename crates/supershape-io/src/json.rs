@@ -1,43 +1,134 @@
-//! The fit JSON of DESIGN §2 (a contract): superquadrics with eps1, eps2, scale, rotation (3×3
-//! rows), translation, inlier_ratio, residual.
+//! The fit document (`docs/ARCHITECTURE.md`, "Fit documents"): what `fit`, `abstract`, `synth`
+//! and the explorer write, and what `eval`, `eval-abstraction` and the queries read.
+//!
+//! ```json
+//! {"superquadrics": [{"eps1": 0.5, "eps2": 1.0, "scale": [1, 2, 3], "rotation": [[1, 0, 0], [0, 1, 0], [0, 0, 1]],
+//!                     "translation": [0, 0, 0], "inlier_ratio": 0.98, "residual": 0.004}],
+//!  "method": "ems", "points": 1000, "seconds": 0.002}
+//! ```
 
 use crate::IoError;
-use nalgebra::{Matrix3, Rotation3, Translation3, UnitQuaternion};
-use serde_json::{json, Value};
-use supershape::{Pose, Superellipsoid};
+use serde::{Deserialize, Serialize};
+use std::path::PathBuf;
+use supershape::spec::{rotation_rows, Placement};
+use supershape::Superellipsoid;
 
-/// One entry of `"superquadrics"`.
-pub fn superquadric_json(s: &Superellipsoid, inlier_ratio: f64, residual: f64) -> Value {
-    let r = s.pose().rotation.to_rotation_matrix();
-    let rows: Vec<[f64; 3]> = (0..3).map(|i| [r[(i, 0)], r[(i, 1)], r[(i, 2)]]).collect();
-    let t = s.pose().translation.vector;
-    json!({"eps1": s.eps1(), "eps2": s.eps2(), "scale": s.scale(), "rotation": rows, "translation": [t.x, t.y, t.z],
-           "inlier_ratio": inlier_ratio, "residual": residual})
+/// One superquadric of a fit document: ε1, ε2, semi-axes, pose (rotation as matrix rows,
+/// `p_world = R·p + t`), the share of the points it explains and their RMS distance to it.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SuperquadricEntry {
+    /// ε1.
+    pub eps1: f64,
+    /// ε2.
+    pub eps2: f64,
+    /// [a1, a2, a3].
+    pub scale: [f64; 3],
+    /// R by rows.
+    pub rotation: [[f64; 3]; 3],
+    /// t.
+    pub translation: [f64; 3],
+    /// Share of the input points this superquadric explains (1 for ground truth).
+    #[serde(default)]
+    pub inlier_ratio: f64,
+    /// RMS radial distance of those points (0 for ground truth).
+    #[serde(default)]
+    pub residual: f64,
 }
 
-/// The superquadrics of a fit JSON document. The rotation is re-orthonormalised (a JSON
-/// round trip through decimal text can leave it 1e-16 off).
-pub fn superquadrics_from_json(doc: &Value) -> Result<Vec<Superellipsoid>, IoError> {
-    let bad = |r: String| IoError::malformed("fit JSON", r);
-    let list = doc["superquadrics"].as_array().ok_or_else(|| bad("no \"superquadrics\" array".into()))?;
-    list.iter()
-        .enumerate()
-        .map(|(i, e)| {
-            let num = |v: &Value, what: &str| v.as_f64().ok_or_else(|| bad(format!("superquadric {i}: {what} is not a number")));
-            let triple = |v: &Value, what: &str| -> Result<[f64; 3], IoError> {
-                let a = v.as_array().filter(|a| a.len() == 3).ok_or_else(|| bad(format!("superquadric {i}: {what} needs 3 numbers")))?;
-                Ok([num(&a[0], what)?, num(&a[1], what)?, num(&a[2], what)?])
-            };
-            let rows =
-                e["rotation"].as_array().filter(|a| a.len() == 3).ok_or_else(|| bad(format!("superquadric {i}: rotation needs 3 rows")))?;
-            let r: Vec<[f64; 3]> = rows.iter().map(|row| triple(row, "rotation row")).collect::<Result<_, _>>()?;
-            let m = Matrix3::from_fn(|a, b| r[a][b]);
-            let rotation = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix(&m));
-            let t = triple(&e["translation"], "translation")?;
-            let s = Superellipsoid::new(num(&e["eps1"], "eps1")?, num(&e["eps2"], "eps2")?, triple(&e["scale"], "scale")?)
-                .and_then(|s| s.with_pose(Pose::from_parts(Translation3::new(t[0], t[1], t[2]), rotation)))
-                .map_err(|err| bad(format!("superquadric {i}: {err}")))?;
-            Ok(s)
-        })
-        .collect()
+impl SuperquadricEntry {
+    /// The entry of `s`.
+    pub fn new(s: &Superellipsoid, inlier_ratio: f64, residual: f64) -> SuperquadricEntry {
+        let t = s.pose().translation.vector;
+        SuperquadricEntry {
+            eps1: s.eps1(),
+            eps2: s.eps2(),
+            scale: s.scale(),
+            rotation: rotation_rows(&s.pose().rotation),
+            translation: [t.x, t.y, t.z],
+            inlier_ratio,
+            residual,
+        }
+    }
+
+    /// The superellipsoid (the rotation re-orthonormalised: rows read back from decimal text
+    /// can be 1e-16 off).
+    pub fn superellipsoid(&self) -> Result<Superellipsoid, supershape::Error> {
+        let placement = Placement { translation: Some(self.translation), rotation: Some(self.rotation), euler_zyx_deg: None };
+        Superellipsoid::new(self.eps1, self.eps2, self.scale)?.with_pose(placement.pose()?)
+    }
+}
+
+/// A fit document: the superquadrics found (or given as truth), how, on how many points, in
+/// how long; abstraction, ground truth and batch runs add the optional fields.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct FitDocument {
+    /// The superquadrics.
+    pub superquadrics: Vec<SuperquadricEntry>,
+    /// The method's name (`ems`, `radial`, `lsq`, an abstraction method, `ground_truth`).
+    #[serde(default)]
+    pub method: String,
+    /// Points (or mesh vertices) in the input.
+    #[serde(default)]
+    pub points: usize,
+    /// Wall time of the fit.
+    #[serde(default)]
+    pub seconds: f64,
+    /// Abstraction: share of the input surface within the tolerance of a primitive.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub coverage: Option<f64>,
+    /// Abstraction: the distance tolerance used.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tolerance: Option<f64>,
+    /// Per input point, the index of the superquadric it belongs to (`null`: none).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub labels: Option<Vec<Option<usize>>>,
+    /// The input file.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub input: Option<PathBuf>,
+    /// `mesh` when the input was a mesh rather than a cloud.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub input_kind: Option<String>,
+    /// Ground truth: the synthetic set.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub set: Option<String>,
+    /// Ground truth: the seed.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub seed: Option<u64>,
+    /// Ground truth: the indices of the outlier points.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub outlier_indices: Option<Vec<usize>>,
+}
+
+impl FitDocument {
+    /// A document of `entries` found by `method`.
+    pub fn new(superquadrics: Vec<SuperquadricEntry>, method: &str, points: usize, seconds: f64) -> FitDocument {
+        FitDocument { superquadrics, method: method.to_string(), points, seconds, ..FitDocument::default() }
+    }
+
+    /// Reads a document (any extra keys are ignored, so a parts file with more in it still reads).
+    pub fn from_json(text: &str) -> Result<FitDocument, IoError> {
+        serde_json::from_str(text).map_err(|e| IoError::malformed("fit JSON", supershape::short_text(&e.to_string())))
+    }
+
+    /// The superquadrics as shapes; an invalid entry is an error naming its index.
+    pub fn superellipsoids(&self) -> Result<Vec<Superellipsoid>, IoError> {
+        self.superquadrics
+            .iter()
+            .enumerate()
+            .map(|(i, e)| e.superellipsoid().map_err(|err| IoError::malformed("fit JSON", format!("superquadric {i}: {err}"))))
+            .collect()
+    }
+}
+
+/// One input of a batch fit (`fit DIR --json`): its file and its document, or why it failed.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct BatchEntry {
+    /// The input file.
+    pub file: PathBuf,
+    /// The fit, when it succeeded.
+    #[serde(flatten, default, skip_serializing_if = "Option::is_none")]
+    pub fit: Option<FitDocument>,
+    /// The error, when it failed.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub error: Option<String>,
 }

@@ -18,7 +18,7 @@ mod stl;
 pub use cloud::{read_points, read_points_from, read_surface, write_points, MeshPoints, Surface};
 pub use curve::{write_csv, write_svg};
 pub use gltf::{read_glb, write_glb, GlbNode};
-pub use json::{superquadric_json, superquadrics_from_json};
+pub use json::{BatchEntry, FitDocument, SuperquadricEntry};
 
 use std::io::{BufRead, Read, Seek, Write};
 use std::path::Path;

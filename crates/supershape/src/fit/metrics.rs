@@ -74,3 +74,48 @@ pub fn chamfer_distance(a: &Superellipsoid, b: &Superellipsoid, samples: usize, 
     };
     Ok(0.5 * (one_way(a, b, &mut rng)? + one_way(b, a, &mut rng)?))
 }
+
+/// The median of the values that are not NaN (`None` if there are none).
+pub fn median(values: impl IntoIterator<Item = f64>) -> Option<f64> {
+    let mut v: Vec<f64> = values.into_iter().filter(|x| !x.is_nan()).collect();
+    if v.is_empty() {
+        return None;
+    }
+    v.sort_by(f64::total_cmp);
+    let n = v.len();
+    Some(if n % 2 == 1 { v[n / 2] } else { 0.5 * (v[n / 2 - 1] + v[n / 2]) })
+}
+
+/// How well a fit's outlier flags match the truth.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct OutlierScore {
+    /// Share of the flagged points that are outliers; `None` when nothing is flagged.
+    pub precision: Option<f64>,
+    /// Share of the outliers that are flagged; `None` when there are no outliers.
+    pub recall: Option<f64>,
+}
+
+/// Precision and recall of `flagged` (a fit's outliers, e.g. inlier posterior < 0.5) against
+/// `is_outlier` (the truth), point by point; the shorter slice bounds the comparison.
+pub fn outlier_score(flagged: &[bool], is_outlier: &[bool]) -> OutlierScore {
+    let pairs = || flagged.iter().zip(is_outlier);
+    let hits = pairs().filter(|(f, o)| **f && **o).count() as f64;
+    let share = |count: usize| (count > 0).then(|| hits / count as f64);
+    OutlierScore { precision: share(pairs().filter(|(f, _)| **f).count()), recall: share(pairs().filter(|(_, o)| **o).count()) }
+}
+
+#[cfg(test)]
+mod scoring_tests {
+    use super::*;
+
+    #[test]
+    fn median_and_outlier_scores() {
+        assert_eq!(median([3.0, f64::NAN, 1.0, 2.0]), Some(2.0));
+        assert_eq!(median([4.0, 1.0]), Some(2.5));
+        assert_eq!(median([f64::NAN]), None);
+        let s = outlier_score(&[true, true, false, false], &[true, false, true, false]);
+        assert_eq!((s.precision, s.recall), (Some(0.5), Some(0.5)));
+        let none = outlier_score(&[false, false], &[false, false]);
+        assert_eq!((none.precision, none.recall), (None, None));
+    }
+}

@@ -70,6 +70,17 @@ impl ShapeKind {
         }
     }
 
+    /// What it is, in one line.
+    pub fn about(self) -> &'static str {
+        match self {
+            ShapeKind::Superellipse => "Lamé curve |x/a|^n + |y/b|^ny = 1",
+            ShapeKind::Superformula => "Gielis superformula r(φ) = (|cos(m1·φ/4 + α)/a|^n2 + |sin(m2·φ/4 + β)/b|^n3)^(−1/n1)",
+            ShapeKind::Superellipsoid => "Barr superellipsoid (eps1, eps2, scale, pose)",
+            ShapeKind::Supertoroid => "Barr supertoroid (eps1, eps2, scale, a4, pose)",
+            ShapeKind::Supershape3d => "Gielis 3D supershape: spherical or toroidal product of two superformulas",
+        }
+    }
+
     /// 2 for curves, 3 for solids.
     pub fn dimension(self) -> u8 {
         match self {
