@@ -206,7 +206,7 @@ function symmetryControl(param, path, label) {
   let range, text;
   const row = paramRow(param, path, label,
     (id) => `<input type="range" id="${id}-range" min="0" max="24" step="1"><input type="text" id="${id}" title="an integer, p/q or a decimal">`,
-    () => getPath(state.spec, ['m']),
+    () => getPath(state.spec, [...path.slice(0, -1), 'm']),
     (value) => {
       if (document.activeElement !== text) text.value = value ?? '';
       const [p, q] = String(value ?? '0').split('/').map(Number);
@@ -542,9 +542,9 @@ async function fitCloud(file) {
     material.transparent = true; material.opacity = 0.55;
     const f = result.fit;
     const rows = parts === 'many'
-      ? [['points', f.points], ['primitives', f.primitives], ['coverage', f.coverage], ['tolerance', f.tolerance], ['seconds', f.seconds]]
-      : [['points', f.points], ['eps1', f.eps1], ['eps2', f.eps2], ['scale', f.scale], ['translation', f.translation],
-        ['rotation', f.rotation], ['inlier_ratio', f.inlier_ratio], ['residual', f.residual], ['seconds', f.seconds]];
+      ? [['method', f.method], ['points', f.points], ['primitives', f.superquadrics.length], ['coverage', f.coverage], ['tolerance', f.tolerance], ['seconds', f.seconds]]
+      : [['method', f.method], ['points', f.points], ...['eps1', 'eps2', 'scale', 'translation', 'rotation', 'inlier_ratio', 'residual'].map((k) => [k, f.superquadrics[0][k]]),
+        ['seconds', f.seconds]];
     const partRows = result.parts.length > 1
       ? result.parts.map((p, i) => `<tr class="part" data-index="${i}" title="make it the current shape"><td>part ${i + 1}</td><td>${(100 * p.share).toFixed(1)} % · ${p.code || ''}</td></tr>`)
       : [];

@@ -19,7 +19,9 @@
 //! (so 90° stays exact); symmetry numbers m = p/q as two bytes p, q. Compact codes take 12–17
 //! bytes for a superformula curve, ≤ 27 for a superellipsoid or supertoroid with a pose, and
 //! ≤ 40 for a 3D supershape except the fully general case (posed, toroidal, twisted, a, b ≠ 1
-//! in both factors: 43).
+//! in both factors: 43). A 3D supershape whose factors have m1 ≠ m2, phases, a constant factor
+//! or explicit turns sets bit 6 of its flags and writes each factor as a superformula's body
+//! (its own flags byte, then its parameters), so every parameter of every kind has a code.
 //!
 //! [`Precision::Auto`] picks compact when every value is exactly representable, so
 //! `decode(encode(s)) == s`; otherwise precise (f32). A decoded code re-encodes to the same
@@ -299,45 +301,8 @@ impl Writer {
                 self.leaf_tail(leaf, pose)?;
             }
             Shape::Superformula(f) => {
-                let p = f.params();
                 let (flags, pose) = leaf_flags(leaf, pose_flags);
-                self.bytes.push(
-                    flags
-                        | u8::from(p.m1 != p.m2) << 4
-                        | u8::from(p.a != 1.0 || p.b != 1.0) << 5
-                        | u8::from(p.alpha != 0.0 || p.beta != 0.0) << 6
-                        | u8::from(p.modulation != Modulation::None || p.turns.is_some()) << 7,
-                );
-                self.symmetry(p.m1)?;
-                if p.m1 != p.m2 {
-                    self.symmetry(p.m2)?;
-                }
-                self.reals(&[p.n1, p.n2, p.n3])?;
-                if p.a != 1.0 || p.b != 1.0 {
-                    self.reals(&[p.a, p.b])?;
-                }
-                if p.alpha != 0.0 || p.beta != 0.0 {
-                    self.reals(&[p.alpha, p.beta])?;
-                }
-                if p.modulation != Modulation::None || p.turns.is_some() {
-                    let (tag, value) = match p.modulation {
-                        Modulation::None => (0, None),
-                        Modulation::Constant { scale } => (1, Some(scale)),
-                        Modulation::Rhodonea { .. } => (2, None),
-                        Modulation::Archimedean { growth } => (3, Some(growth)),
-                        Modulation::Logarithmic { growth } => (4, Some(growth)),
-                    };
-                    self.bytes.push(tag | u8::from(p.turns.is_some()) << 7);
-                    if let Modulation::Rhodonea { k } = p.modulation {
-                        self.symmetry(k)?;
-                    }
-                    if let Some(v) = value {
-                        self.real(v)?;
-                    }
-                    if let Some(t) = p.turns {
-                        self.real(t)?;
-                    }
-                }
+                self.formula(f.params(), flags)?;
                 self.leaf_tail(leaf, pose)?;
             }
             Shape::Superellipsoid(s) => {
@@ -356,17 +321,26 @@ impl Writer {
             Shape::Supershape3d(s) => {
                 let ab = |f: &Superformula| f.params().a != 1.0 || f.params().b != 1.0;
                 let toroidal = matches!(s.kind(), Supershape3dKind::Toroidal { .. });
+                // Factors with m1 ≠ m2, phases, a constant factor or explicit turns are written
+                // in full, as a superformula's body (bit 6); others in the short form.
+                let full = [s.r1(), s.r2()].iter().any(|f| {
+                    let p = f.params();
+                    p.m1 != p.m2 || p.alpha != 0.0 || p.beta != 0.0 || p.modulation != Modulation::None || p.turns.is_some()
+                });
+                let short_ab = |f: &Superformula| !full && ab(f);
                 self.bytes.push(
                     pose_flags(s.pose())
                         | u8::from(toroidal) << 2
                         | u8::from(s.twist() != 0.0) << 3
-                        | u8::from(ab(s.r1())) << 4
-                        | u8::from(ab(s.r2())) << 5,
+                        | u8::from(short_ab(s.r1())) << 4
+                        | u8::from(short_ab(s.r2())) << 5
+                        | u8::from(full) << 6,
                 );
                 for f in [s.r1(), s.r2()] {
                     let p = f.params();
-                    if p.m1 != p.m2 || p.alpha != 0.0 || p.beta != 0.0 || p.modulation != Modulation::None || p.turns.is_some() {
-                        return Err(bad("a 3D supershape factor with m1 ≠ m2, phases or modulation has no code in version 0"));
+                    if full {
+                        self.formula(p, 0)?;
+                        continue;
                     }
                     self.symmetry(p.m1)?;
                     self.reals(&[p.n1, p.n2, p.n3])?;
@@ -381,6 +355,48 @@ impl Writer {
                     self.real(s.twist())?;
                 }
                 self.pose(s.pose())?;
+            }
+        }
+        Ok(())
+    }
+
+    /// A superformula's body: its flags byte (`low` in bits 0–3, which optional parts follow
+    /// in bits 4–7), m1 [m2], n1 n2 n3 [a b] [α β] [modulation tag, k or value, turns].
+    fn formula(&mut self, p: &SuperformulaParams, low: u8) -> Result<(), Error> {
+        self.bytes.push(
+            low | u8::from(p.m1 != p.m2) << 4
+                | u8::from(p.a != 1.0 || p.b != 1.0) << 5
+                | u8::from(p.alpha != 0.0 || p.beta != 0.0) << 6
+                | u8::from(p.modulation != Modulation::None || p.turns.is_some()) << 7,
+        );
+        self.symmetry(p.m1)?;
+        if p.m1 != p.m2 {
+            self.symmetry(p.m2)?;
+        }
+        self.reals(&[p.n1, p.n2, p.n3])?;
+        if p.a != 1.0 || p.b != 1.0 {
+            self.reals(&[p.a, p.b])?;
+        }
+        if p.alpha != 0.0 || p.beta != 0.0 {
+            self.reals(&[p.alpha, p.beta])?;
+        }
+        if p.modulation != Modulation::None || p.turns.is_some() {
+            let (tag, value) = match p.modulation {
+                Modulation::None => (0, None),
+                Modulation::Constant { scale } => (1, Some(scale)),
+                Modulation::Rhodonea { .. } => (2, None),
+                Modulation::Archimedean { growth } => (3, Some(growth)),
+                Modulation::Logarithmic { growth } => (4, Some(growth)),
+            };
+            self.bytes.push(tag | u8::from(p.turns.is_some()) << 7);
+            if let Modulation::Rhodonea { k } = p.modulation {
+                self.symmetry(k)?;
+            }
+            if let Some(v) = value {
+                self.real(v)?;
+            }
+            if let Some(t) = p.turns {
+                self.real(t)?;
             }
         }
         Ok(())
@@ -494,6 +510,36 @@ impl Reader<'_> {
         placement.pose()
     }
 
+    /// A superformula's body after its flags byte (see `Writer::formula`).
+    fn formula(&mut self, flags: u8) -> Result<SuperformulaParams, Error> {
+        let m1 = self.symmetry()?;
+        let m2 = if flags & 16 != 0 { self.symmetry()? } else { m1 };
+        let [n1, n2, n3] = self.reals()?;
+        let mut p = SuperformulaParams::new(m1, n1, n2, n3);
+        p.m2 = m2;
+        if flags & 32 != 0 {
+            [p.a, p.b] = self.reals()?;
+        }
+        if flags & 64 != 0 {
+            [p.alpha, p.beta] = self.reals()?;
+        }
+        if flags & 128 != 0 {
+            let tag = self.byte()?;
+            p.modulation = match tag & 0x7F {
+                0 => Modulation::None,
+                1 => Modulation::Constant { scale: self.real()? },
+                2 => Modulation::Rhodonea { k: self.symmetry()? },
+                3 => Modulation::Archimedean { growth: self.real()? },
+                4 => Modulation::Logarithmic { growth: self.real()? },
+                t => return Err(bad(&format!("unknown modulation {t}"))),
+            };
+            if tag & 0x80 != 0 {
+                p.turns = Some(self.real()?);
+            }
+        }
+        Ok(p)
+    }
+
     /// A shape, and for a scene's 2D leaf how it is made solid and placed.
     fn shape(&mut self) -> Result<(Shape, Option<(Solidify, Pose)>), Error> {
         let header = self.byte()?;
@@ -507,34 +553,7 @@ impl Reader<'_> {
                 let ny = if flags & 16 != 0 { self.real()? } else { nx };
                 Shape::Superellipse(Superellipse::with_exponents(a, b, nx, ny)?)
             }
-            1 => {
-                let m1 = self.symmetry()?;
-                let m2 = if flags & 16 != 0 { self.symmetry()? } else { m1 };
-                let [n1, n2, n3] = self.reals()?;
-                let mut p = SuperformulaParams::new(m1, n1, n2, n3);
-                p.m2 = m2;
-                if flags & 32 != 0 {
-                    [p.a, p.b] = self.reals()?;
-                }
-                if flags & 64 != 0 {
-                    [p.alpha, p.beta] = self.reals()?;
-                }
-                if flags & 128 != 0 {
-                    let tag = self.byte()?;
-                    p.modulation = match tag & 0x7F {
-                        0 => Modulation::None,
-                        1 => Modulation::Constant { scale: self.real()? },
-                        2 => Modulation::Rhodonea { k: self.symmetry()? },
-                        3 => Modulation::Archimedean { growth: self.real()? },
-                        4 => Modulation::Logarithmic { growth: self.real()? },
-                        t => return Err(bad(&format!("unknown modulation {t}"))),
-                    };
-                    if tag & 0x80 != 0 {
-                        p.turns = Some(self.real()?);
-                    }
-                }
-                Shape::Superformula(Superformula::new(p)?)
-            }
+            1 => Shape::Superformula(Superformula::new(self.formula(flags)?)?),
             2 => {
                 let [e1, e2, a1, a2, a3] = self.reals()?;
                 Shape::Superellipsoid(Superellipsoid::new(e1, e2, [a1, a2, a3])?.with_pose(self.pose(flags)?)?)
@@ -545,6 +564,13 @@ impl Reader<'_> {
             }
             4 => {
                 let mut factor = |ab: bool| -> Result<Superformula, Error> {
+                    if flags & 64 != 0 {
+                        let own = self.byte()?;
+                        if own & 15 != 0 {
+                            return Err(bad("a 3D supershape factor with placement flags"));
+                        }
+                        return Superformula::new(self.formula(own)?);
+                    }
                     let m = self.symmetry()?;
                     let [n1, n2, n3] = self.reals()?;
                     let mut p = SuperformulaParams::new(m, n1, n2, n3);

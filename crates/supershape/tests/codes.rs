@@ -168,3 +168,19 @@ proptest! {
         prop_assert_eq!(code::encode(&Shape::Superellipsoid(b), Precision::Precise).unwrap(), bytes);
     }
 }
+
+#[test]
+fn a_supershape_with_general_factors_has_a_lossless_code() {
+    use supershape::curve::{Modulation, Symmetry};
+    use supershape::{Superformula, SuperformulaParams, Supershape3d};
+    let mut p1 = SuperformulaParams::new(Symmetry::integer(6), 1.0, 7.0, 8.0);
+    (p1.m2, p1.alpha, p1.beta) = (Symmetry::integer(4), 0.25, -0.5);
+    let mut p2 = SuperformulaParams::new(Symmetry::integer(4), 12.0, 15.0, 15.0);
+    (p2.modulation, p2.turns) = (Modulation::Constant { scale: 1.5 }, Some(1.0));
+    let s = Supershape3d::spherical(Superformula::new(p1).unwrap(), Superformula::new(p2).unwrap()).unwrap().with_twist(0.25).unwrap();
+    let shape = Shape::Supershape3d(s);
+    let bytes = code::encode(&shape, Precision::Auto).unwrap();
+    assert_eq!(code::precision_of(&bytes), Some(Precision::Compact));
+    assert!(bytes.len() <= 40, "{} bytes", bytes.len());
+    assert_eq!(code::decode(&bytes).unwrap(), Decoded::Shape(shape));
+}
