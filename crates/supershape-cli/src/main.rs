@@ -494,7 +494,7 @@ fn main() -> ExitCode {
     match run(Cli::parse()) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("error: {}", format!("{e:#}").replace('\n', " "));
+            eprintln!("error: {}", supershape::one_line(&format!("{e:#}")));
             ExitCode::FAILURE
         }
     }

@@ -58,7 +58,7 @@ async fn json_rejections(request: axum::extract::Request, next: axum::middleware
     }
     let status = response.status();
     let text = axum::body::to_bytes(response.into_body(), 4096).await.unwrap_or_default();
-    let message = String::from_utf8_lossy(&text).trim().replace('\n', " ");
+    let message = supershape::one_line(&String::from_utf8_lossy(&text));
     let message = if message.is_empty() { status.canonical_reason().unwrap_or("refused").to_string() } else { message };
     (status, Json(json!({ "error": message }))).into_response()
 }

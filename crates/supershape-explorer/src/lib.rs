@@ -88,7 +88,7 @@ impl ExplorerError {
 
 impl IntoResponse for ExplorerError {
     fn into_response(self) -> Response {
-        (self.status(), axum::Json(serde_json::json!({ "error": self.to_string() }))).into_response()
+        (self.status(), axum::Json(serde_json::json!({ "error": supershape::one_line(&self.to_string()) }))).into_response()
     }
 }
 

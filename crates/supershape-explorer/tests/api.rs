@@ -179,6 +179,26 @@ fn bad_requests_get_400_with_a_readable_message() {
     assert!(garbage.error().contains("invalid request"));
 }
 
+/// Errors echo their input in short form: one line of at most 200 characters.
+#[test]
+fn error_messages_stay_short() {
+    let long = "9".repeat(5000);
+    let cases = [
+        json!({"shape": {"kind": "superformula", "m": long}}),
+        json!({"shape": {"kind": long}}),
+        json!({"shape": {"kind": "superellipse", "n": 1e-300}}),
+        json!({"shape": {"kind": "superellipse", "n": 1e300}}),
+        json!({"shape": {"kind": "superellipsoid", long.clone(): 1}}),
+        json!({"shape": {"kind": "supershape3d", "r1": long}}),
+    ];
+    for body in cases {
+        let answer = post("/api/curve", body.clone());
+        assert_eq!(answer.status, StatusCode::BAD_REQUEST);
+        let message = answer.error();
+        assert!(message.chars().count() <= 200 && !message.contains('\n'), "{} characters: {message:.300}", message.chars().count());
+    }
+}
+
 #[test]
 fn a_scene_code_is_refused_politely() {
     let leaf: SceneShape = serde_json::from_value(json!({"kind": "superellipsoid", "eps1": 1, "eps2": 1})).unwrap();

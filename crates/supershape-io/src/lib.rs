@@ -44,8 +44,9 @@ pub enum IoError {
 }
 
 impl IoError {
+    /// The reason is kept to one line of at most 160 characters (a reader may quote the input).
     pub(crate) fn malformed(format: &'static str, reason: impl Into<String>) -> Self {
-        IoError::Malformed { format, reason: reason.into() }
+        IoError::Malformed { format, reason: supershape::shorten(&supershape::one_line(&reason.into()), 160) }
     }
 }
 
@@ -136,12 +137,12 @@ fn vertex_normals_from_faces(mesh: &mut TriMesh) {
 /// Checks what a reader produced (finite coordinates, indices in range) and fills in vertex
 /// normals from the faces when the file had none.
 pub(crate) fn validated(mut mesh: TriMesh, format: &'static str) -> Result<TriMesh, IoError> {
-    if let Some(p) = mesh.positions.iter().find(|p| !p.coords.iter().all(|c| c.is_finite())) {
-        return Err(IoError::malformed(format, format!("non-finite vertex {p}")));
+    if let Some(i) = mesh.positions.iter().position(|p| !p.coords.iter().all(|c| c.is_finite())) {
+        return Err(IoError::malformed(format, format!("vertex {i} is not finite")));
     }
     let n = mesh.positions.len() as u64;
-    if let Some(t) = mesh.triangles.iter().find(|t| t.iter().any(|&i| u64::from(i) >= n)) {
-        return Err(IoError::malformed(format, format!("face {t:?} refers past the {n} vertices")));
+    if let Some(i) = mesh.triangles.iter().position(|t| t.iter().any(|&i| u64::from(i) >= n)) {
+        return Err(IoError::malformed(format, format!("face {i} refers past the {n} vertices")));
     }
     if mesh.normals.len() != mesh.positions.len() {
         vertex_normals_from_faces(&mut mesh);

@@ -84,10 +84,10 @@ pub(crate) fn read<R: BufRead>(input: &mut R) -> Result<TriMesh, IoError> {
     let vertices = ply.payload.get("vertex").ok_or_else(|| IoError::malformed("PLY", "no vertex element"))?;
     let mut mesh = TriMesh::default();
     let mut have_normals = true;
-    for v in vertices {
+    for (i, v) in vertices.iter().enumerate() {
         let get = |name: &str| v.get(name).and_then(scalar);
         let (Some(x), Some(y), Some(z)) = (get("x"), get("y"), get("z")) else {
-            return Err(IoError::malformed("PLY", "vertex without numeric x, y, z"));
+            return Err(IoError::malformed("PLY", format!("vertex {i} without numeric x, y, z")));
         };
         mesh.positions.push(Point3::new(x, y, z));
         match (get("nx"), get("ny"), get("nz")) {
@@ -95,14 +95,14 @@ pub(crate) fn read<R: BufRead>(input: &mut R) -> Result<TriMesh, IoError> {
             _ => have_normals = false,
         }
     }
-    for f in ply.payload.get("face").into_iter().flatten() {
+    for (i, f) in ply.payload.get("face").into_iter().flatten().enumerate() {
         let list = f
             .get("vertex_indices")
             .or_else(|| f.get("vertex_index"))
             .and_then(indices)
-            .ok_or_else(|| IoError::malformed("PLY", "face without a vertex_indices list"))?;
+            .ok_or_else(|| IoError::malformed("PLY", format!("face {i} without a vertex_indices list")))?;
         if list.len() < 3 {
-            return Err(IoError::malformed("PLY", "face with fewer than 3 vertices"));
+            return Err(IoError::malformed("PLY", format!("face {i} with fewer than 3 vertices")));
         }
         // fan-triangulate polygons
         for k in 1..list.len() - 1 {

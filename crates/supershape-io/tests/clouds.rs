@@ -3,7 +3,7 @@
 
 use nalgebra::Point3;
 use std::path::PathBuf;
-use supershape_io::{read_points, write_points, MeshPoints};
+use supershape_io::{read_points, read_points_from, write_points, MeshPoints};
 
 fn dir() -> PathBuf {
     let d = std::env::temp_dir().join(format!("supershape-io-clouds-{}", std::process::id()));
@@ -118,4 +118,39 @@ fn text_clouds_and_meshes() {
     assert!(read_points(&write("x.las", b"LASF"), MeshPoints::Vertices).is_err());
     assert!(read_points(&dir().join("missing.ply"), MeshPoints::Vertices).is_err());
     assert!(read_points(&write("empty.xyz", b""), MeshPoints::Vertices).is_err());
+}
+
+/// Every reader's error is one line of at most 200 characters, whatever the file holds: long
+/// numbers, long garbage tokens and binary noise are quoted in short form or not at all.
+#[test]
+fn reader_errors_are_one_short_line() {
+    use rand::{RngExt, SeedableRng};
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+    let huge = format!("1{}", "0".repeat(400));
+    let tiny = format!("0.{}1", "0".repeat(300));
+    let samples: Vec<(&str, String)> = vec![
+        ("ply", format!("ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\nproperty float z\nend_header\n0 0 {huge}\n1 1 1\n")),
+        ("ply", format!("ply\nformat ascii 1.0\nelement vertex 1\nproperty double x\nproperty double y\nproperty double z\nend_header\n{tiny} {} 0\n", "z".repeat(5000))),
+        ("xyz", format!("0 0 0\n1 2 {}\n", "x".repeat(5000))),
+        ("off", format!("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 {huge}\n")),
+        ("pcd", format!("# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH {huge}\nHEIGHT 1\nPOINTS 1\nDATA ascii\n0 0 0\n")),
+    ];
+    let mut checked = 0;
+    for (ext, text) in &samples {
+        for round in 0..200 {
+            let mut bytes = text.clone().into_bytes();
+            if round > 0 {
+                for _ in 0..rng.random_range(1..8) {
+                    let i = rng.random_range(0..bytes.len());
+                    bytes[i] = rng.random();
+                }
+            }
+            if let Err(e) = read_points_from(&bytes, ext, "mutated", MeshPoints::Vertices) {
+                let message = e.to_string();
+                assert!(message.chars().count() <= 200 && !message.contains('\n'), "{ext}: {} characters: {message:.300}", message.chars().count());
+                checked += 1;
+            }
+        }
+    }
+    assert!(checked > 500, "only {checked} errors seen");
 }

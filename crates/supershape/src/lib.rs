@@ -96,12 +96,43 @@ impl Error {
 /// Longest echo of an input in an error message, in characters.
 const ECHO_LIMIT: usize = 40;
 
+/// Longest error message any layer prints (CLI, readers, explorer API), in characters.
+pub const MESSAGE_LIMIT: usize = 200;
+
+/// `text` cut to `limit` characters, the last of them `…` when anything was cut.
+pub fn shorten(text: &str, limit: usize) -> String {
+    match text.char_indices().nth(limit.saturating_sub(1)) {
+        Some((cut, _)) if text[cut..].chars().count() > 1 => format!("{}…", &text[..cut]),
+        _ => text.to_string(),
+    }
+}
+
 /// `text` cut to 40 characters (with `…`), so an error that echoes its input stays one short
 /// line whatever the input was.
 pub fn short_text(text: &str) -> String {
-    match text.char_indices().nth(ECHO_LIMIT) {
-        Some((cut, _)) => format!("{}…", &text[..cut]),
-        None => text.to_string(),
+    shorten(text, ECHO_LIMIT)
+}
+
+/// A message as one line of at most [`MESSAGE_LIMIT`] characters: line breaks become spaces.
+pub fn one_line(message: &str) -> String {
+    shorten(&message.split_whitespace().collect::<Vec<_>>().join(" "), MESSAGE_LIMIT)
+}
+
+#[cfg(test)]
+mod message_tests {
+    use super::*;
+
+    #[test]
+    fn messages_stay_short() {
+        assert_eq!(short_number(1e308), "1e308");
+        assert_eq!(short_number(1e-300), "1e-300");
+        assert_eq!(short_number(0.25), "0.25");
+        assert_eq!(shorten("abcdef", 4), "abc…");
+        assert_eq!(shorten("abcd", 4), "abcd");
+        assert_eq!(one_line(&format!("a\nb {}", "x".repeat(500))).chars().count(), MESSAGE_LIMIT);
+        let e = check_range("n", 1e-300, 0.001, 1000.0, false).unwrap_err().to_string();
+        assert!(e.len() < 80, "{e}");
+        assert!(Error::invalid("m", "9".repeat(5000), "bad").to_string().len() < 80);
     }
 }
 
