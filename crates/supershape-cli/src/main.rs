@@ -85,7 +85,7 @@ enum Command {
         /// Relative tolerance of the quadratures.
         #[arg(long, global = true, default_value_t = measures::DEFAULT_TOLERANCE)]
         tolerance: f64,
-        /// Print JSON (DESIGN §2 measure keys) instead of a table.
+        /// Print JSON (the measure keys of ARCHITECTURE.md §5) instead of a table.
         #[arg(long, global = true)]
         json: bool,
     },
@@ -137,7 +137,7 @@ enum Command {
         /// Write the fitted superquadric as a mesh (.glb, .obj, .stl, .ply).
         #[arg(short, long)]
         output: Option<PathBuf>,
-        /// Print the DESIGN §2 fit JSON.
+        /// Print the fit document (ARCHITECTURE.md §5).
         #[arg(long)]
         json: bool,
     },
@@ -228,7 +228,7 @@ enum Command {
         /// Output mesh: .glb (one coloured node per primitive) or .obj, .stl, .ply (merged).
         #[arg(short, long)]
         output: Option<PathBuf>,
-        /// Print the DESIGN §2 fit JSON (one entry per primitive).
+        /// Print the fit document (one entry per primitive).
         #[arg(long)]
         json: bool,
     },

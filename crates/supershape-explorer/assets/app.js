@@ -9,7 +9,7 @@ const THUMB_RESOLUTION = 40;
 
 const state = {
   schema: [],        // [{kind, dimension, params}]
-  spec: null,        // the current shape (flat JSON, DESIGN §2 names)
+  spec: null,        // the current shape (flat JSON: the library's shape description, filled)
   code: null,        // its code, when it has one
   history: [],       // specs, oldest first
   at: -1,            // index of the current spec in history

@@ -10,7 +10,7 @@
 //! | `GET /api/schema` | | `{kinds, factor}`: every kind's parameters ([`spec::schema`], [`spec::factor_params`]) |
 //! | `/api/mesh` | `{shape, resolution}` | binary mesh ([`mesh_bytes`]); headers `x-shape-code`, `x-server-ms` |
 //! | `/api/curve` | `{shape, points}` | `{code, closed, points: [x0, y0, x1, …]}` |
-//! | `/api/measures` | `{shape}` | the library's measure report (DESIGN §2 keys) |
+//! | `/api/measures` | `{shape}` | the library's measure report (ARCHITECTURE.md §5 keys) |
 //! | `/api/export` | `{shape, format, resolution}` | a GLB, STL, OBJ, PLY or SVG file |
 //! | `/api/encode` | `{shape}` | `{code}` |
 //! | `/api/decode` | `{code}` | `{shape, code}` |

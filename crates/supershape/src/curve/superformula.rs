@@ -87,7 +87,7 @@ impl Symmetry {
     }
 
     /// Turns after which |cos(mφ/4 + α)| and |sin(mφ/4 + β)| repeat: 2q/gcd(p, 2) for
-    /// m = p/q (DESIGN §3), `None` if m is irrational.
+    /// m = p/q (ARCHITECTURE.md §3), `None` if m is irrational.
     pub fn closing_turns(&self) -> Option<u64> {
         match *self {
             Symmetry::Rational { p: 0, .. } => Some(1),
@@ -183,7 +183,7 @@ impl Modulation {
     }
 }
 
-/// The parameters of a superformula (DESIGN §2 names). Build a [`Superformula`] from them with
+/// The parameters of a superformula (the names of [`crate::spec::params`]). Build a [`Superformula`] from them with
 /// [`Superformula::new`], which validates them.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct SuperformulaParams {
@@ -217,7 +217,7 @@ impl SuperformulaParams {
         SuperformulaParams { m1: m, m2: m, n1, n2, n3, a: 1.0, b: 1.0, alpha: 0.0, beta: 0.0, modulation: Modulation::None, turns: None }
     }
 
-    /// Parses the DESIGN §2 list form `m,n1,n2,n3[,a,b]` (m may be `p/q`), as in `--r1 6,1,7,8`.
+    /// Parses the list form `m,n1,n2,n3[,a,b]` (m may be `p/q`), as in `--r1 6,1,7,8`.
     pub fn parse_list(text: &str) -> Result<Self, Error> {
         let parts: Vec<&str> = text.split(',').map(str::trim).collect();
         if !(parts.len() == 4 || parts.len() == 6) {

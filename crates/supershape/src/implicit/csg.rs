@@ -5,7 +5,7 @@ use crate::{check_range, Error, Pose};
 use nalgebra::{Point3, Vector3};
 use serde::{Deserialize, Serialize};
 
-/// How a union or intersection combines two fields f1, f2 (Rvachev's R-functions, DESIGN §3).
+/// How a union or intersection combines two fields f1, f2 (Rvachev's R-functions, ARCHITECTURE.md §3).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, Default)]
 #[serde(tag = "type", rename_all = "snake_case")]
 pub enum Blend {

@@ -1,5 +1,5 @@
 //! Implicit fields: every solid as a function `f(p)` that is positive inside, zero on the
-//! surface and negative outside, and R-function CSG over them (DESIGN §3, Rvachev).
+//! surface and negative outside, and R-function CSG over them (Rvachev; ARCHITECTURE.md §3).
 //!
 //! The fields are *length-like*: near its surface a primitive's `f` approximates the signed
 //! Euclidean distance (first-order normalisation `(1 − G)/|∇G|` of a homogeneous gauge `G`,

@@ -9,6 +9,7 @@
 use super::{Aabb, Field, Region};
 use crate::curve::{Superellipse, Superformula};
 use crate::solid::{Solid, Supershape3dKind};
+use crate::spec::ShapeKind;
 use crate::{check_range, Error, Pose};
 use nalgebra::{Point3, Vector2, Vector3};
 use std::f64::consts::TAU;
@@ -25,7 +26,7 @@ pub enum Profile {
 /// One leaf of a CSG tree: a solid, or a 2D profile made solid.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Primitive {
-    shape: Shape,
+    shape: Body,
     pose: Pose,
     /// Half-extents of the local box holding the solid.
     half: Vector3<f64>,
@@ -40,7 +41,8 @@ pub struct Primitive {
 // One per leaf, built once: boxing the large variant would only add an indirection per evaluation.
 #[allow(clippy::large_enum_variant)]
 #[derive(Clone, Debug, PartialEq)]
-enum Shape {
+/// What a primitive's field is made of: a solid, or a 2D profile extruded or revolved.
+enum Body {
     Solid(Solid),
     Extrusion { profile: Profile, half_height: f64 },
     Revolution { profile: Profile },
@@ -81,35 +83,35 @@ impl Primitive {
             Solid::Supershape3d(s) => *s.pose(),
             Solid::Sweep(s) => *s.pose(),
         };
-        Ok(Primitive::build(Shape::Solid(solid), pose, half))
+        Ok(Primitive::build(Body::Solid(solid), pose, half))
     }
 
     /// A profile in the xy plane extruded over z ∈ [−height/2, height/2], then placed by `pose`.
     pub fn extrusion(profile: Profile, height: f64, pose: Pose) -> Result<Self, Error> {
         let height = check_range("height", height, 0.0, 1e12, true)?;
         let [hx, hy] = profile_half(&profile)?;
-        Ok(Primitive::build(Shape::Extrusion { profile, half_height: height / 2.0 }, pose, Vector3::new(hx, hy, height / 2.0)))
+        Ok(Primitive::build(Body::Extrusion { profile, half_height: height / 2.0 }, pose, Vector3::new(hx, hy, height / 2.0)))
     }
 
     /// A profile revolved about the z axis: the profile's x becomes the distance from the axis
     /// and its y becomes z (the half x ≥ 0 of the profile sweeps the solid), placed by `pose`.
     pub fn revolution(profile: Profile, pose: Pose) -> Result<Self, Error> {
         let [hx, hy] = profile_half(&profile)?;
-        Ok(Primitive::build(Shape::Revolution { profile }, pose, Vector3::new(hx, hx, hy)))
+        Ok(Primitive::build(Body::Revolution { profile }, pose, Vector3::new(hx, hx, hy)))
     }
 
-    fn build(shape: Shape, pose: Pose, half: Vector3<f64>) -> Self {
+    fn build(shape: Body, pose: Pose, half: Vector3<f64>) -> Self {
         let gauge_lipschitz = match &shape {
             // Nested p-norms with p ≥ 1 (ε ≤ 2): each level's gradient has Euclidean norm ≤ c(p),
             // so |∇G| ≤ c(2/ε1)·c(2/ε2)/min(a). Pinched shapes (ε > 2) have cusps: no bound.
-            Shape::Solid(Solid::Superellipsoid(s)) => nested_bound(s.eps1(), s.eps2(), s.scale()),
-            Shape::Solid(Solid::Supertoroid(t)) => nested_bound(t.eps1(), t.eps2(), t.scale()),
-            Shape::Solid(Solid::Supershape3d(s)) if s.twist() == 0.0 => {
+            Body::Solid(Solid::Superellipsoid(s)) => nested_bound(s.eps1(), s.eps2(), s.scale()),
+            Body::Solid(Solid::Supertoroid(t)) => nested_bound(t.eps1(), t.eps2(), t.scale()),
+            Body::Solid(Solid::Supershape3d(s)) if s.twist() == 0.0 => {
                 // |∇G|² = H_a²|∇ρ|² + H_b² ≤ |∇H|²·max(|∇ρ|², 1)
                 star_lipschitz(s.r2()).zip(star_lipschitz(s.r1())).map(|(l2, l1)| l2 * l1.max(1.0))
             }
-            Shape::Solid(_) => None,
-            Shape::Extrusion { profile, .. } | Shape::Revolution { profile } => match profile {
+            Body::Solid(_) => None,
+            Body::Extrusion { profile, .. } | Body::Revolution { profile } => match profile {
                 Profile::Superellipse(e) if e.nx() == e.ny() && e.nx() >= 1.0 => Some(pnorm_gradient_bound(e.nx()) / e.a().min(e.b())),
                 Profile::Superellipse(_) => None,
                 Profile::Superformula(f) => star_lipschitz(f),
@@ -118,13 +120,13 @@ impl Primitive {
         Primitive { shape, pose, half, margin: 0.05 * half.norm(), gauge_lipschitz }
     }
 
-    /// The DESIGN §2 kind of the underlying shape.
+    /// The kind name of the underlying shape ([`crate::spec::ShapeKind`], or `sweep`).
     pub fn kind(&self) -> &'static str {
         match &self.shape {
-            Shape::Solid(s) => s.kind(),
-            Shape::Extrusion { profile, .. } | Shape::Revolution { profile } => match profile {
-                Profile::Superellipse(_) => "superellipse",
-                Profile::Superformula(_) => "superformula",
+            Body::Solid(s) => s.kind(),
+            Body::Extrusion { profile, .. } | Body::Revolution { profile } => match profile {
+                Profile::Superellipse(_) => ShapeKind::Superellipse.name(),
+                Profile::Superformula(_) => ShapeKind::Superformula.name(),
             },
         }
     }
@@ -145,15 +147,15 @@ impl Primitive {
         }
         let inner = (self.half - q.coords.abs()).min();
         match &self.shape {
-            Shape::Extrusion { profile, half_height } => {
+            Body::Extrusion { profile, half_height } => {
                 let (g, grad) = profile_gauge(profile, q.x, q.y);
                 capped(g, grad.norm(), inner, q.xy().coords.norm(), true).min(half_height - q.z.abs())
             }
-            Shape::Revolution { profile } => {
+            Body::Revolution { profile } => {
                 let (g, grad) = profile_gauge(profile, q.x.hypot(q.y), q.z);
                 capped(g, grad.norm(), inner, q.coords.norm(), true)
             }
-            Shape::Solid(solid) => {
+            Body::Solid(solid) => {
                 let (g, grad) = solid_gauge(solid, q);
                 let star = matches!(solid, Solid::Superellipsoid(_))
                     || matches!(solid, Solid::Supershape3d(s) if s.kind() == Supershape3dKind::Spherical);
@@ -166,11 +168,11 @@ impl Primitive {
     /// the sign of the field (|value| ≥ it, since |∇G| ≤ L).
     fn local_lower_bound(&self, q: &Point3<f64>, lipschitz: f64) -> f64 {
         match &self.shape {
-            Shape::Extrusion { profile, half_height } => {
+            Body::Extrusion { profile, half_height } => {
                 ((1.0 - profile_gauge(profile, q.x, q.y).0) / lipschitz).min(half_height - q.z.abs())
             }
-            Shape::Revolution { profile } => (1.0 - profile_gauge(profile, q.x.hypot(q.y), q.z).0) / lipschitz,
-            Shape::Solid(solid) => (1.0 - solid_gauge(solid, q).0) / lipschitz,
+            Body::Revolution { profile } => (1.0 - profile_gauge(profile, q.x.hypot(q.y), q.z).0) / lipschitz,
+            Body::Solid(solid) => (1.0 - solid_gauge(solid, q).0) / lipschitz,
         }
     }
 }

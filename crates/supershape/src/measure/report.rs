@@ -1,9 +1,10 @@
 //! [`report`]: every measure of one shape as a list of named values, in display order, under the
-//! DESIGN §2 measure-JSON keys (`area`, `perimeter`, `volume`, `surface_area`, `inertia`, `Ix`,
+//! The measure-JSON keys of ARCHITECTURE.md §5 (`area`, `perimeter`, `volume`, `surface_area`, `inertia`, `Ix`,
 //! `Iy`, `J`, `pi_n`, `compactness`, …). The CLI's `measure` and the explorer both print it.
 
 use crate::curve::{Superellipse, Superformula};
 use crate::solid::Solid;
+use crate::spec::ShapeKind;
 use crate::{Error, Shape};
 use nalgebra::Matrix3;
 use serde::ser::{Serialize, SerializeMap, Serializer};
@@ -62,7 +63,7 @@ fn rows(m: &Matrix3<f64>) -> [[f64; 3]; 3] {
 /// quadrature.
 pub fn superellipse_report(e: &Superellipse, rel_tol: f64) -> Result<MeasureReport, Error> {
     let mut r = MeasureReport::default();
-    r.push("kind", MeasureValue::Text("superellipse"));
+    r.push("kind", MeasureValue::Text(ShapeKind::Superellipse.name()));
     let perimeter = e.perimeter(rel_tol)?;
     let (ix, iy, j) = e.second_moments();
     r.number("area", e.area());
@@ -81,7 +82,7 @@ pub fn superellipse_report(e: &Superellipse, rel_tol: f64) -> Result<MeasureRepo
 /// of a superformula curve (quadratures to `rel_tol`).
 pub fn superformula_report(s: &Superformula, rel_tol: f64) -> Result<MeasureReport, Error> {
     let mut r = MeasureReport::default();
-    r.push("kind", MeasureValue::Text("superformula"));
+    r.push("kind", MeasureValue::Text(ShapeKind::Superformula.name()));
     let m = s.moments(rel_tol)?;
     let perimeter = s.perimeter(rel_tol)?;
     r.number("turns", s.turns());

@@ -9,7 +9,7 @@ use crate::Error;
 impl Superellipse {
     /// ∫∫ x^p y^q dA over the region |x/a|^nx + |y/b|^ny ≤ 1, in closed form:
     /// 4 a^(p+1) b^(q+1) Γ((p+1)/nx) Γ((q+1)/ny) / (nx·ny·Γ(1 + (p+1)/nx + (q+1)/ny)) for even
-    /// p, q (DESIGN §3, the Dirichlet integral after u = Xⁿˣ, v = Yⁿʸ), 0 if either is odd.
+    /// p, q (ARCHITECTURE.md §3, the Dirichlet integral after u = Xⁿˣ, v = Yⁿʸ), 0 if either is odd.
     pub fn moment(&self, p: u32, q: u32) -> f64 {
         if p % 2 == 1 || q % 2 == 1 {
             return 0.0;

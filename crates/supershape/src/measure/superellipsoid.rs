@@ -17,7 +17,7 @@ impl Superellipsoid {
 
     /// ∫ xᵖ y^q zʳ dV in the shape frame (0 unless p, q, r are all even):
     /// 8 a1^(p+1) a2^(q+1) a3^(r+1) · (ε2²/4) Γ((p+1)ε2/2) Γ((q+1)ε2/2) / Γ(1 + (p+q+2)ε2/2)
-    /// · (ε1/2) B((r+1)ε1/2, (p+q+2)ε1/2 + 1) (DESIGN §3; Jaklič & Solina 2003).
+    /// · (ε1/2) B((r+1)ε1/2, (p+q+2)ε1/2 + 1) (Jaklič & Solina 2003).
     pub fn moment(&self, p: u32, q: u32, r: u32) -> f64 {
         if p % 2 == 1 || q % 2 == 1 || r % 2 == 1 {
             return 0.0;

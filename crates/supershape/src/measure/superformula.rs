@@ -80,7 +80,7 @@ mod tests {
 
     #[test]
     fn ellipse_anchor() {
-        // DESIGN §3: m = 4, n = 2, a = 2, b = 1 is the ellipse with semi-axes 2 and 1.
+        // ARCHITECTURE.md §3: m = 4, n = 2, a = 2, b = 1 is the ellipse with semi-axes 2 and 1.
         let e = ellipse();
         assert!((e.area(1e-12).unwrap() - 2.0 * PI).abs() < 1e-12);
         assert!((e.perimeter(1e-12).unwrap() - 9.688448220547676).abs() < 1e-12);

@@ -6,7 +6,7 @@ use crate::Error;
 use nalgebra::{Point3, Unit, Vector3};
 
 /// A superellipsoid with shape exponents `eps1` (north–south, along z) and `eps2` (east–west),
-/// semi-axes `scale = [a1, a2, a3]` and a pose (DESIGN §2):
+/// semi-axes `scale = [a1, a2, a3]` and a pose (ARCHITECTURE.md §3):
 ///
 /// F(x, y, z) = (|x/a1|^(2/ε2) + |y/a2|^(2/ε2))^(ε2/ε1) + |z/a3|^(2/ε1),
 ///

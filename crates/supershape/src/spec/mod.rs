@@ -534,3 +534,53 @@ impl TryFrom<&ShapeSpec> for Shape {
         spec.to_shape()
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_architecture_document_names_every_parameter() {
+        let doc = include_str!("../../../../docs/ARCHITECTURE.md");
+        for kind in ShapeKind::ALL {
+            assert!(doc.contains(&format!("| {} |", kind.name())), "{kind} missing from ARCHITECTURE.md §3");
+            for p in kind.params() {
+                assert!(doc.contains(&format!("`{}`", p.name)), "{kind}.{} missing from ARCHITECTURE.md §3", p.name);
+            }
+        }
+    }
+
+    #[test]
+    fn every_kind_has_a_valid_starting_shape_and_round_trips() {
+        for kind in ShapeKind::ALL {
+            let spec = ShapeSpec::default_of(kind);
+            let shape = spec.to_shape().unwrap();
+            assert_eq!(shape.kind(), kind);
+            assert_eq!(ShapeSpec::from_shape(&shape).to_shape().unwrap(), shape);
+            assert_eq!(kind.name().parse::<ShapeKind>().unwrap(), kind);
+        }
+        assert!("cube".parse::<ShapeKind>().is_err());
+    }
+
+    #[test]
+    fn descriptions_refuse_what_they_cannot_mean() {
+        let bad = [
+            (r#"{"kind": "superellipsoid", "eps1": 1, "eps2": 1, "epsilon": 2}"#, "not a parameter"),
+            (r#"{"kind": "superellipsoid", "eps2": 1}"#, "needs eps1"),
+            (r#"{"kind": "superformula", "m": 5, "n1": 1, "n2": 1, "n3": 1, "k": 3}"#, "only with modulation"),
+            (r#"{"kind": "superformula", "m": 5, "n1": 1, "n2": 1, "n3": 1, "modulation": "wobble"}"#, "one of"),
+            (r#"{"kind": "superellipsoid", "eps1": 1, "eps2": 1, "scale": [1, 2]}"#, "three numbers"),
+            (r#"{"kind": "superellipsoid", "eps1": 1, "eps2": 1, "rotation": [[1, 0, 0], [0, 1, 0], [0, 0, 1]], "euler_zyx_deg": [0, 0, 0]}"#, "not both"),
+            (r#"{"kind": "supershape3d", "r1": "6,1,7", "r2": "4,1,1,1"}"#, "m,n1,n2,n3"),
+        ];
+        for (text, needle) in bad {
+            let error = serde_json::from_str::<ShapeSpec>(text).map_err(|e| e.to_string()).and_then(|s| s.to_shape().map_err(|e| e.to_string()));
+            let message = error.expect_err(text);
+            assert!(message.contains(needle), "{text}: {message}");
+        }
+        // The rhodonea's k applies with a rhodonea, and defaults are filled where they apply.
+        let rose: ShapeSpec = serde_json::from_str(r#"{"kind": "superformula", "m": 6, "n1": 1, "n2": 7, "n3": 8, "modulation": "rhodonea", "k": "3/2"}"#).unwrap();
+        let Shape::Superformula(f) = rose.to_shape().unwrap() else { panic!("a superformula") };
+        assert_eq!(f.params().modulation, Modulation::Rhodonea { k: Symmetry::rational(3, 2).unwrap() });
+    }
+}
