@@ -6,10 +6,10 @@ use nalgebra::Point3;
 use serde_json::json;
 use std::path::Path;
 use std::time::Instant;
+use supershape::fit::metrics;
 use supershape::mesh::{MeshOptions, TriMesh};
 use supershape::Superellipsoid;
 use supershape_abstract::{abstract_mesh, abstract_points, eval, AbstractOptions, Abstraction, MeshSolid};
-use supershape::fit::metrics;
 use supershape_io::{read_surface, FitDocument, GlbNode, SuperquadricEntry, Surface};
 
 /// Distinct colours for the parts of an abstraction (golden-angle hues).

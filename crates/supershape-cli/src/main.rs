@@ -379,7 +379,8 @@ fn run(cli: Cli) -> Result<()> {
             let curve = Given::resolve(shape.map(|s| ShapeArgs::Shape(s.widen())).as_ref(), code.as_deref())?.into_curve()?;
             let kind = curve.kind();
             let line = curve.curve().expect("a 2D kind");
-            let (pts, closed): (Vec<_>, bool) = (line.even_parameters(points).into_iter().map(|t| line.point(t)).collect(), line.is_closed());
+            let (pts, closed): (Vec<_>, bool) =
+                (line.even_parameters(points).into_iter().map(|t| line.point(t)).collect(), line.is_closed());
             write_curve(path, &pts, closed)?;
             if json {
                 print_json(&json!({"kind": kind, "output": path, "points": pts.len(), "closed": closed}));

@@ -162,12 +162,20 @@ pub fn run_code(action: CodeAction) -> Result<()> {
             }
             let bytes = code::from_text(&text)?;
             let decoded = match code::decode(&bytes)? {
-                Decoded::Shape(shape) => {
-                    DecodedCode { kind: shape.kind().name(), bytes: bytes.len(), shape: Some(ShapeSpec::from_shape(&shape)), primitives: None, scene: None }
-                }
-                Decoded::Scene(root) => {
-                    DecodedCode { kind: "scene", bytes: bytes.len(), shape: None, primitives: Some(root.leaf_count()), scene: Some(Scene { name: None, root }) }
-                }
+                Decoded::Shape(shape) => DecodedCode {
+                    kind: shape.kind().name(),
+                    bytes: bytes.len(),
+                    shape: Some(ShapeSpec::from_shape(&shape)),
+                    primitives: None,
+                    scene: None,
+                },
+                Decoded::Scene(root) => DecodedCode {
+                    kind: "scene",
+                    bytes: bytes.len(),
+                    shape: None,
+                    primitives: Some(root.leaf_count()),
+                    scene: Some(Scene { name: None, root }),
+                },
             };
             if json {
                 println!("{}", serde_json::to_string_pretty(&decoded)?);

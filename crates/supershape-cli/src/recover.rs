@@ -96,12 +96,7 @@ pub fn run_fit(input: &Path, opts: &FitOptions, sample: Option<usize>, output: O
     } else {
         let s = &f.superellipsoid;
         let t = s.pose().translation.vector;
-        println!(
-            "method {}  points {}  {:.2} ms",
-            opts.method.name(),
-            f.inlier_posteriors.len(),
-            doc.seconds * 1e3
-        );
+        println!("method {}  points {}  {:.2} ms", opts.method.name(), f.inlier_posteriors.len(), doc.seconds * 1e3);
         println!("eps1 {:.6}  eps2 {:.6}", s.eps1(), s.eps2());
         println!("scale {:.6} {:.6} {:.6}", s.scale()[0], s.scale()[1], s.scale()[2]);
         println!("translation {:.6} {:.6} {:.6}", t.x, t.y, t.z);

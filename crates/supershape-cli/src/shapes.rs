@@ -68,7 +68,8 @@ impl PoseArgs {
 const ALIASES: [(&str, &str); 4] = [("translation", "translate"), ("euler_zyx_deg", "euler-zyx"), ("n", "nx"), ("m", "m1")];
 
 /// Superformula shortcuts: `--rhodonea K` is `--modulation rhodonea --k K`, and so on.
-const MODULATION_SHORTCUTS: [(&str, &str, &str); 3] = [("rhodonea", "rhodonea", "k"), ("archimedean", "archimedean", "growth"), ("log-spiral", "logarithmic", "growth")];
+const MODULATION_SHORTCUTS: [(&str, &str, &str); 3] =
+    [("rhodonea", "rhodonea", "k"), ("archimedean", "archimedean", "growth"), ("log-spiral", "logarithmic", "growth")];
 
 /// A shape kind among those in the bit set `KINDS` (bit i: [`ShapeKind::ALL`]`[i]`) with its
 /// parameters as options, one per parameter of [`supershape::spec::params`]: `--name VALUE`,
@@ -108,8 +109,11 @@ fn kind_command(kind: ShapeKind) -> clap::Command {
             Some(v) => format!(" [default: {}]", cli_text(v)),
             None => String::new(),
         };
-        let mut arg =
-            clap::Arg::new(p.name).long(option_name(p.name)).value_name(value_name).allow_hyphen_values(true).help(format!("{}{default}", p.help));
+        let mut arg = clap::Arg::new(p.name)
+            .long(option_name(p.name))
+            .value_name(value_name)
+            .allow_hyphen_values(true)
+            .help(format!("{}{default}", p.help));
         if p.ty == ParamType::Choice {
             arg = arg.value_parser(clap::builder::PossibleValuesParser::new(p.choices.iter().copied()));
         }
@@ -122,7 +126,12 @@ fn kind_command(kind: ShapeKind) -> clap::Command {
         for (flag, word, value) in MODULATION_SHORTCUTS {
             let others: Vec<&str> = MODULATION_SHORTCUTS.iter().map(|s| s.0).filter(|f| *f != flag).chain(["modulation", value]).collect();
             command = command.arg(
-                clap::Arg::new(flag).long(flag).value_name(value.to_uppercase()).allow_hyphen_values(true).conflicts_with_all(others).help(format!("the same as --modulation {word} --{value} {}", value.to_uppercase())),
+                clap::Arg::new(flag)
+                    .long(flag)
+                    .value_name(value.to_uppercase())
+                    .allow_hyphen_values(true)
+                    .conflicts_with_all(others)
+                    .help(format!("the same as --modulation {word} --{value} {}", value.to_uppercase())),
             );
         }
     }
@@ -133,7 +142,11 @@ fn kind_command(kind: ShapeKind) -> clap::Command {
 fn cli_text(value: &ParamValue) -> String {
     match value {
         ParamValue::Vec3(v) => v.map(|x| x.to_string()).join(","),
-        ParamValue::Formula(f) => f.to_shape().ok().and_then(|s| if let Shape::Superformula(f) = s { Some(f.params().to_list()) } else { None }).unwrap_or_default(),
+        ParamValue::Formula(f) => f
+            .to_shape()
+            .ok()
+            .and_then(|s| if let Shape::Superformula(f) = s { Some(f.params().to_list()) } else { None })
+            .unwrap_or_default(),
         other => match other.to_json() {
             serde_json::Value::String(s) => s,
             v => v.to_string(),
@@ -151,7 +164,11 @@ fn cli_value(param: &'static Param, text: &str) -> Result<ParamValue> {
         Ok(v)
     };
     let json = match param.ty {
-        ParamType::Number => serde_json::json!(text.trim().parse::<f64>().map_err(|_| anyhow::anyhow!("--{}: {:?} is not a number", option_name(param.name), supershape::short_text(text)))?),
+        ParamType::Number => serde_json::json!(text.trim().parse::<f64>().map_err(|_| anyhow::anyhow!(
+            "--{}: {:?} is not a number",
+            option_name(param.name),
+            supershape::short_text(text)
+        ))?),
         ParamType::Vec3 => serde_json::json!(numbers(3)?),
         ParamType::Rows => serde_json::json!(numbers(9)?.chunks(3).collect::<Vec<_>>()),
         ParamType::Symmetry | ParamType::Choice | ParamType::Formula => serde_json::json!(text),
@@ -270,6 +287,8 @@ impl SweepArgs {
 }
 
 /// A 3D shape kind and its parameters.
+// Parsed once per run.
+#[allow(clippy::large_enum_variant)]
 #[derive(Subcommand, Clone, Debug)]
 pub enum SolidArgs {
     #[command(flatten)]
@@ -283,6 +302,8 @@ pub enum SolidArgs {
 pub type CurveArgs = SpecArgs<CURVE_KINDS>;
 
 /// Any shape kind, for `measure`.
+// Parsed once per run.
+#[allow(clippy::large_enum_variant)]
 #[derive(Subcommand, Clone, Debug)]
 pub enum ShapeArgs {
     #[command(flatten)]

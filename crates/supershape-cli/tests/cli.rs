@@ -426,7 +426,10 @@ fn options_of(shape: &serde_json::Value) -> Vec<String> {
             serde_json::Value::String(s) => s.clone(),
             serde_json::Value::Array(_) => list(value),
             serde_json::Value::Object(f) => {
-                assert!(f.keys().all(|k| ["m", "n1", "n2", "n3", "a", "b"].contains(&k.as_str())), "a factor beyond the list form: {value}");
+                assert!(
+                    f.keys().all(|k| ["m", "n1", "n2", "n3", "a", "b"].contains(&k.as_str())),
+                    "a factor beyond the list form: {value}"
+                );
                 let get = |k: &str, or: &str| f.get(k).map_or(or.to_string(), |v| v.as_str().map_or(v.to_string(), str::to_string));
                 format!("{},{},{},{},{},{}", get("m", "?"), get("n1", "?"), get("n2", "?"), get("n3", "?"), get("a", "1"), get("b", "1"))
             }
@@ -442,7 +445,23 @@ fn code_decode_round_trips_every_kind() {
         &["superellipse", "--a", "2", "--n", "3.5", "--ny", "1.25"],
         &["superformula", "--m", "5", "--m2", "3", "--n1", "1", "--n2", "0.3", "--n3", "0.3", "--alpha", "0.5", "--beta", "-0.25"],
         &["superformula", "--m", "7/6", "--n1", "0.3", "--n2", "0.3", "--n3", "0.3", "--rhodonea", "3/2", "--turns", "12"],
-        &["superformula", "--m", "5", "--n1", "2", "--n2", "7", "--n3", "7", "--modulation", "logarithmic", "--growth", "-0.3", "--turns", "3"],
+        &[
+            "superformula",
+            "--m",
+            "5",
+            "--n1",
+            "2",
+            "--n2",
+            "7",
+            "--n3",
+            "7",
+            "--modulation",
+            "logarithmic",
+            "--growth",
+            "-0.3",
+            "--turns",
+            "3",
+        ],
         &["superellipsoid", "--eps1", "0.1", "--eps2", "1.9", "--scale", "1,2,3", "--translate", "1,-2,0.5", "--euler-zyx", "90,0,45"],
         &["supertoroid", "--eps1", "0.5", "--eps2", "1", "--a4", "3", "--euler-zyx-deg", "30,20,10"],
         &["supershape3d", "--r1", "6,1,7,8,1.5,1", "--r2", "4,12,15,15", "--torus", "3", "--translation", "0,0,2"],
@@ -453,7 +472,8 @@ fn code_decode_round_trips_every_kind() {
         let shape = &decoded["shape"];
         assert_eq!(shape["kind"], args[0], "{code}");
         // The description's names are the command's options: encoding them again gives the same code.
-        let again: Vec<String> = ["code", "encode"].iter().map(|s| s.to_string()).chain(options_of(shape)).chain(["--json".to_string()]).collect();
+        let again: Vec<String> =
+            ["code", "encode"].iter().map(|s| s.to_string()).chain(options_of(shape)).chain(["--json".to_string()]).collect();
         let again: Vec<&str> = again.iter().map(String::as_str).collect();
         assert_eq!(json(&again)["code"], code.as_str(), "{args:?} → {shape} → {again:?}");
     }

@@ -122,7 +122,9 @@ pub fn factor_params() -> &'static [Param] {
 /// to the CLI).
 pub fn schema() -> &'static [KindSchema] {
     static SCHEMA: OnceLock<Vec<KindSchema>> = OnceLock::new();
-    SCHEMA.get_or_init(|| ShapeKind::ALL.iter().map(|&kind| KindSchema { kind, dimension: kind.dimension(), params: page_params(kind) }).collect())
+    SCHEMA.get_or_init(|| {
+        ShapeKind::ALL.iter().map(|&kind| KindSchema { kind, dimension: kind.dimension(), params: page_params(kind) }).collect()
+    })
 }
 
 /// The schema of `kind`.
@@ -133,7 +135,8 @@ pub fn kind_schema(kind: &str) -> Result<&'static KindSchema, ExplorerError> {
 
 /// A description with every page parameter present: the set values, the defaults, `null`s.
 fn filled(spec: &ShapeSpec) -> Map<String, Value> {
-    let schema = if spec.kind() == ShapeKind::Superformula { factor_params() } else { &kind_schema(spec.kind().name()).expect("a kind").params };
+    let schema =
+        if spec.kind() == ShapeKind::Superformula { factor_params() } else { &kind_schema(spec.kind().name()).expect("a kind").params };
     schema
         .iter()
         .map(|p| {
@@ -266,7 +269,13 @@ fn check_value(p: &Param, value: Value) -> Result<Value, String> {
                 ParamValue::Formula(f) => f.to_json_map(false),
                 _ => unreachable!("a factor reads as a formula"),
             },
-            other => return Err(format!("{}: expected an object {{m, n1, n2, n3, …}}, got {}", p.name, supershape::short_text(&other.to_string()))),
+            other => {
+                return Err(format!(
+                    "{}: expected an object {{m, n1, n2, n3, …}}, got {}",
+                    p.name,
+                    supershape::short_text(&other.to_string())
+                ))
+            }
         };
         return check_object(&object, factor_params(), p.name, &[]).map(Value::Object).map_err(|e| e.to_string());
     }

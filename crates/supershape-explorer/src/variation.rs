@@ -90,9 +90,11 @@ fn knobs(spec: &Spec) -> Vec<Knob> {
     let mut out = Vec::new();
     for param in spec.schema().params.iter().filter(|p| matters(p, &values)) {
         match param.ty {
-            ParamType::Factor => out.extend(
-                factor_params().iter().filter(|part| matters(part, &values[param.name])).map(|part| Knob { param, part: Some(part), index: None }),
-            ),
+            ParamType::Factor => out.extend(factor_params().iter().filter(|part| matters(part, &values[param.name])).map(|part| Knob {
+                param,
+                part: Some(part),
+                index: None,
+            })),
             ParamType::Vec3 { .. } => out.extend((0..3).map(|i| Knob { param, part: None, index: Some(i) })),
             ParamType::Choice { .. } => {}
             _ => out.push(Knob { param, part: None, index: None }),

@@ -62,11 +62,23 @@ fn superformula_params(single_turn: bool) -> impl Strategy<Value = SuperformulaP
                 // plain m1 = m2 without phases (the code's short form for factors).
                 let even = |m: Symmetry| Symmetry::integer(2 * (m.value() / 2.0).round() as u64);
                 let plain = turns.is_none();
-                (p.m1, p.m2) = if plain { (Symmetry::integer(p.m1.value().round() as u64), Symmetry::integer(p.m1.value().round() as u64)) } else { (even(p.m1), even(p.m2)) };
+                (p.m1, p.m2) = if plain {
+                    (Symmetry::integer(p.m1.value().round() as u64), Symmetry::integer(p.m1.value().round() as u64))
+                } else {
+                    (even(p.m1), even(p.m2))
+                };
                 if plain {
                     (p.alpha, p.beta) = (0.0, 0.0);
                 }
-                p.modulation = if let Modulation::Constant { .. } = modulation { if plain { Modulation::None } else { modulation } } else { Modulation::None };
+                p.modulation = if let Modulation::Constant { .. } = modulation {
+                    if plain {
+                        Modulation::None
+                    } else {
+                        modulation
+                    }
+                } else {
+                    Modulation::None
+                };
                 p.turns = None;
             } else {
                 (p.modulation, p.turns) = (modulation, turns);
@@ -182,7 +194,9 @@ fn close(a: &serde_json::Value, b: &serde_json::Value) -> bool {
         }
         (Value::Array(x), Value::Array(y)) => x.len() == y.len() && x.iter().zip(y).all(|(x, y)| close(x, y)),
         (Value::Object(x), Value::Object(y)) => x.len() == y.len() && x.iter().all(|(k, v)| y.get(k).is_some_and(|w| close(v, w))),
-        (Value::String(x), Value::String(y)) => x == y || x.parse::<f64>().ok().zip(y.parse::<f64>().ok()).is_some_and(|(x, y)| (x - y).abs() < 1e-5 * x.abs().max(1.0)),
+        (Value::String(x), Value::String(y)) => {
+            x == y || x.parse::<f64>().ok().zip(y.parse::<f64>().ok()).is_some_and(|(x, y)| (x - y).abs() < 1e-5 * x.abs().max(1.0))
+        }
         _ => a == b,
     }
 }

@@ -147,7 +147,11 @@ fn reader_errors_are_one_short_line() {
             }
             if let Err(e) = read_points_from(&bytes, ext, "mutated", MeshPoints::Vertices) {
                 let message = e.to_string();
-                assert!(message.chars().count() <= 200 && !message.contains('\n'), "{ext}: {} characters: {message:.300}", message.chars().count());
+                assert!(
+                    message.chars().count() <= 200 && !message.contains('\n'),
+                    "{ext}: {} characters: {message:.300}",
+                    message.chars().count()
+                );
                 checked += 1;
             }
         }

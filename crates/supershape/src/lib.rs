@@ -86,7 +86,9 @@ impl Error {
     /// The same error, said of the part `what` of a larger whole (a 3D supershape's `r1`).
     pub fn within(self, what: &str) -> Self {
         match self {
-            Error::InvalidParameter { name, value, reason } => Error::InvalidParameter { name, value, reason: format!("{reason} (in {what})") },
+            Error::InvalidParameter { name, value, reason } => {
+                Error::InvalidParameter { name, value, reason: format!("{reason} (in {what})") }
+            }
             Error::Spec(why) => Error::Spec(format!("{what}: {why}")),
             other => other,
         }
@@ -118,24 +120,6 @@ pub fn one_line(message: &str) -> String {
     shorten(&message.split_whitespace().collect::<Vec<_>>().join(" "), MESSAGE_LIMIT)
 }
 
-#[cfg(test)]
-mod message_tests {
-    use super::*;
-
-    #[test]
-    fn messages_stay_short() {
-        assert_eq!(short_number(1e308), "1e308");
-        assert_eq!(short_number(1e-300), "1e-300");
-        assert_eq!(short_number(0.25), "0.25");
-        assert_eq!(shorten("abcdef", 4), "abc…");
-        assert_eq!(shorten("abcd", 4), "abcd");
-        assert_eq!(one_line(&format!("a\nb {}", "x".repeat(500))).chars().count(), MESSAGE_LIMIT);
-        let e = check_range("n", 1e-300, 0.001, 1000.0, false).unwrap_err().to_string();
-        assert!(e.len() < 80, "{e}");
-        assert!(Error::invalid("m", "9".repeat(5000), "bad").to_string().len() < 80);
-    }
-}
-
 /// A number for a message: Rust's shortest round-trip form when it is short, else scientific
 /// (`1e308`, not 309 digits; `1e-300`, not 300 zeros).
 pub fn short_number(x: f64) -> String {
@@ -159,6 +143,28 @@ pub fn check_range(name: &'static str, x: f64, lo: f64, hi: f64, open_low: bool)
         Ok(x)
     } else {
         let bracket = if open_low { "(" } else { "[" };
-        Err(Error::invalid(name, short_number(x), format!("must be a finite number in {bracket}{}, {}]", short_number(lo), short_number(hi))))
+        Err(Error::invalid(
+            name,
+            short_number(x),
+            format!("must be a finite number in {bracket}{}, {}]", short_number(lo), short_number(hi)),
+        ))
+    }
+}
+
+#[cfg(test)]
+mod message_tests {
+    use super::*;
+
+    #[test]
+    fn messages_stay_short() {
+        assert_eq!(short_number(1e308), "1e308");
+        assert_eq!(short_number(1e-300), "1e-300");
+        assert_eq!(short_number(0.25), "0.25");
+        assert_eq!(shorten("abcdef", 4), "abc…");
+        assert_eq!(shorten("abcd", 4), "abcd");
+        assert_eq!(one_line(&format!("a\nb {}", "x".repeat(500))).chars().count(), MESSAGE_LIMIT);
+        let e = check_range("n", 1e-300, 0.001, 1000.0, false).unwrap_err().to_string();
+        assert!(e.len() < 80, "{e}");
+        assert!(Error::invalid("m", "9".repeat(5000), "bad").to_string().len() < 80);
     }
 }

@@ -3,8 +3,8 @@
 use proptest::prelude::*;
 use supershape::code::{self, Decoded, Precision};
 use supershape::implicit::{Scene, SceneNode};
-use supershape::spec::ParamValue;
 use supershape::solid::Supershape3d;
+use supershape::spec::ParamValue;
 use supershape::{Pose, Shape, Superellipse, Superellipsoid, Superformula, SuperformulaParams, Supertoroid, Symmetry};
 
 fn placed(t: [f64; 3], zyx_deg: [f64; 3]) -> Pose {

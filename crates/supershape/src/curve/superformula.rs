@@ -70,7 +70,9 @@ impl Symmetry {
     /// and reading it back always gives the same m. `name` is the parameter it is, for errors.
     pub fn canonical(self, name: &'static str) -> Result<Self, Error> {
         match self {
-            Symmetry::Rational { p, q } => Symmetry::rational(p, q).map_err(|_| Error::invalid(name, self, "needs 0 ≤ p ≤ 1e6 and 1 ≤ q ≤ 1e6")),
+            Symmetry::Rational { p, q } => {
+                Symmetry::rational(p, q).map_err(|_| Error::invalid(name, self, "needs 0 ≤ p ≤ 1e6 and 1 ≤ q ≤ 1e6"))
+            }
             Symmetry::Real(m) => {
                 check_range(name, m, 0.0, 1e6, false)?;
                 Symmetry::from_f64(m)

@@ -96,7 +96,11 @@ impl SceneShape {
     pub fn to_shape(&self) -> Result<(Shape, Solidify), Error> {
         let shape = self.spec.to_shape()?;
         if shape.solid().is_none() && self.solidify == Solidify::Solid {
-            return Err(Error::invalid("extrude", "missing", format!("a {} in a scene needs extrude (a height) or revolve: true", shape.kind())));
+            return Err(Error::invalid(
+                "extrude",
+                "missing",
+                format!("a {} in a scene needs extrude (a height) or revolve: true", shape.kind()),
+            ));
         }
         Ok((shape, self.solidify))
     }
@@ -121,26 +125,32 @@ impl SceneShape {
         let serde_json::Value::Object(mut map) = value else {
             return Err(Error::Spec("a scene leaf must be an object with a \"kind\"".into()));
         };
-        let kind: ShapeKind =
-            map.remove("kind").as_ref().and_then(|k| k.as_str()).ok_or_else(|| Error::Spec("a scene leaf has no \"kind\" (text)".into()))?.parse()?;
+        let kind: ShapeKind = map
+            .remove("kind")
+            .as_ref()
+            .and_then(|k| k.as_str())
+            .ok_or_else(|| Error::Spec("a scene leaf has no \"kind\" (text)".into()))?
+            .parse()?;
         let mut leaf = SceneShape { spec: ShapeSpec::new(kind), solidify: Solidify::Solid, placement: Placement::default() };
         if kind.dimension() == 2 {
             let extrude = map.remove("extrude").filter(|v| !v.is_null());
             let revolve = map.remove("revolve").filter(|v| !v.is_null());
             leaf.solidify = match (extrude, revolve) {
-                (Some(_), Some(serde_json::Value::Bool(true))) => return Err(Error::invalid("extrude", "extrude and revolve", "give one, not both")),
+                (Some(_), Some(serde_json::Value::Bool(true))) => {
+                    return Err(Error::invalid("extrude", "extrude and revolve", "give one, not both"))
+                }
                 (Some(h), _) => Solidify::Extrude(h.as_f64().ok_or_else(|| Error::Spec("extrude: expected a height (a number)".into()))?),
                 (None, Some(serde_json::Value::Bool(true))) => Solidify::Revolve,
                 (None, Some(serde_json::Value::Bool(false)) | None) => Solidify::Solid,
                 (None, Some(_)) => return Err(Error::Spec("revolve: expected true or false".into())),
             };
             let placement: serde_json::Map<_, _> = PLACEMENT_KEYS.iter().filter_map(|k| Some((k.to_string(), map.remove(*k)?))).collect();
-            leaf.placement = serde_json::from_value(serde_json::Value::Object(placement)).map_err(|e| Error::Spec(format!("placement: {e}")))?;
+            leaf.placement =
+                serde_json::from_value(serde_json::Value::Object(placement)).map_err(|e| Error::Spec(format!("placement: {e}")))?;
         }
         leaf.spec = ShapeSpec::from_json_map(kind, &map)?;
         Ok(leaf)
     }
-
 }
 
 impl Serialize for SceneShape {

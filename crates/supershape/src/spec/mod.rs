@@ -214,7 +214,8 @@ impl ShapeSpec {
 
     /// The kind's starting shape: every required parameter at its starting value.
     pub fn default_of(kind: ShapeKind) -> ShapeSpec {
-        let values = kind.params().iter().filter(|p| p.required && p.when.is_none()).filter_map(|p| Some((p.name, p.default.clone()?))).collect();
+        let values =
+            kind.params().iter().filter(|p| p.required && p.when.is_none()).filter_map(|p| Some((p.name, p.default.clone()?))).collect();
         ShapeSpec { kind, values }
     }
 
@@ -338,14 +339,20 @@ impl ShapeSpec {
         Ok(match self.kind {
             ShapeKind::Superellipse => {
                 let n = self.number("n")?;
-                Shape::Superellipse(Superellipse::with_exponents(self.number("a")?, self.number("b")?, n, self.optional_number("ny").unwrap_or(n))?)
+                Shape::Superellipse(Superellipse::with_exponents(
+                    self.number("a")?,
+                    self.number("b")?,
+                    n,
+                    self.optional_number("ny").unwrap_or(n),
+                )?)
             }
             ShapeKind::Superformula => Shape::Superformula(Superformula::new(self.superformula_params()?)?),
             ShapeKind::Superellipsoid => Shape::Superellipsoid(
                 Superellipsoid::new(self.number("eps1")?, self.number("eps2")?, self.vec3("scale")?)?.with_pose(self.pose()?)?,
             ),
             ShapeKind::Supertoroid => Shape::Supertoroid(
-                Supertoroid::new(self.number("eps1")?, self.number("eps2")?, self.vec3("scale")?, self.number("a4")?)?.with_pose(self.pose()?)?,
+                Supertoroid::new(self.number("eps1")?, self.number("eps2")?, self.vec3("scale")?, self.number("a4")?)?
+                    .with_pose(self.pose()?)?,
             ),
             ShapeKind::Supershape3d => {
                 let factor = |name: &'static str| -> Result<Superformula, Error> {
@@ -496,7 +503,8 @@ impl ShapeSpec {
     /// Reads a description from a JSON object with a `"kind"`.
     pub fn from_json(value: &Value) -> Result<ShapeSpec, Error> {
         let map = value.as_object().ok_or_else(|| Error::Spec("a shape must be a JSON object with a \"kind\"".into()))?;
-        let kind: ShapeKind = map.get("kind").and_then(Value::as_str).ok_or_else(|| Error::Spec("the shape has no \"kind\" (text)".into()))?.parse()?;
+        let kind: ShapeKind =
+            map.get("kind").and_then(Value::as_str).ok_or_else(|| Error::Spec("the shape has no \"kind\" (text)".into()))?.parse()?;
         let mut rest = map.clone();
         rest.remove("kind");
         ShapeSpec::from_json_map(kind, &rest)
@@ -570,16 +578,22 @@ mod tests {
             (r#"{"kind": "superformula", "m": 5, "n1": 1, "n2": 1, "n3": 1, "k": 3}"#, "only with modulation"),
             (r#"{"kind": "superformula", "m": 5, "n1": 1, "n2": 1, "n3": 1, "modulation": "wobble"}"#, "one of"),
             (r#"{"kind": "superellipsoid", "eps1": 1, "eps2": 1, "scale": [1, 2]}"#, "three numbers"),
-            (r#"{"kind": "superellipsoid", "eps1": 1, "eps2": 1, "rotation": [[1, 0, 0], [0, 1, 0], [0, 0, 1]], "euler_zyx_deg": [0, 0, 0]}"#, "not both"),
+            (
+                r#"{"kind": "superellipsoid", "eps1": 1, "eps2": 1, "rotation": [[1, 0, 0], [0, 1, 0], [0, 0, 1]], "euler_zyx_deg": [0, 0, 0]}"#,
+                "not both",
+            ),
             (r#"{"kind": "supershape3d", "r1": "6,1,7", "r2": "4,1,1,1"}"#, "m,n1,n2,n3"),
         ];
         for (text, needle) in bad {
-            let error = serde_json::from_str::<ShapeSpec>(text).map_err(|e| e.to_string()).and_then(|s| s.to_shape().map_err(|e| e.to_string()));
+            let error =
+                serde_json::from_str::<ShapeSpec>(text).map_err(|e| e.to_string()).and_then(|s| s.to_shape().map_err(|e| e.to_string()));
             let message = error.expect_err(text);
             assert!(message.contains(needle), "{text}: {message}");
         }
         // The rhodonea's k applies with a rhodonea, and defaults are filled where they apply.
-        let rose: ShapeSpec = serde_json::from_str(r#"{"kind": "superformula", "m": 6, "n1": 1, "n2": 7, "n3": 8, "modulation": "rhodonea", "k": "3/2"}"#).unwrap();
+        let rose: ShapeSpec =
+            serde_json::from_str(r#"{"kind": "superformula", "m": 6, "n1": 1, "n2": 7, "n3": 8, "modulation": "rhodonea", "k": "3/2"}"#)
+                .unwrap();
         let Shape::Superformula(f) = rose.to_shape().unwrap() else { panic!("a superformula") };
         assert_eq!(f.params().modulation, Modulation::Rhodonea { k: Symmetry::rational(3, 2).unwrap() });
     }

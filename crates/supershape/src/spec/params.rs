@@ -129,12 +129,22 @@ fn superformula() -> Vec<Param> {
         number("b", "scale b of the sine term (> 0)").default(num(1.0)).typical(0.05, 5.0, true),
         number("alpha", "phase α of the cosine term, radians").default(num(0.0)).typical(-PI, PI, false),
         number("beta", "phase β of the sine term, radians").default(num(0.0)).typical(-PI, PI, false),
-        Param { choices: MODULATIONS, ..Param::new("modulation", "factor f(φ) on r: constant c, rhodonea cos(kφ), Archimedean 1 + g·φ/2π, logarithmic exp(g·φ/2π)", ParamType::Choice) }
-            .default(ParamValue::Word("none"))
-            .fixed(),
+        Param {
+            choices: MODULATIONS,
+            ..Param::new(
+                "modulation",
+                "factor f(φ) on r: constant c, rhodonea cos(kφ), Archimedean 1 + g·φ/2π, logarithmic exp(g·φ/2π)",
+                ParamType::Choice,
+            )
+        }
+        .default(ParamValue::Word("none"))
+        .fixed(),
         number("factor", "the constant factor c (> 0)").required(num(1.0)).typical(0.05, 5.0, true).when("modulation", &["constant"]),
         symmetry("k", "rhodonea petal number k: integer, p/q or decimal").required(int(2)).when("modulation", &["rhodonea"]),
-        number("growth", "spiral growth g per turn").required(num(0.5)).typical(-2.0, 2.0, false).when("modulation", &["archimedean", "logarithmic"]),
+        number("growth", "spiral growth g per turn")
+            .required(num(0.5))
+            .typical(-2.0, 2.0, false)
+            .when("modulation", &["archimedean", "logarithmic"]),
         number("turns", "turns of φ (default: the closing period; needed for irrational m and spirals)").typical(0.5, 50.0, true).fixed(),
     ]
 }
@@ -178,7 +188,9 @@ pub fn params(kind: ShapeKind) -> &'static [Param] {
             factor("r1", "cross-section superformula r1(θ), longitude", 6, [1.0, 7.0, 8.0]),
             factor("r2", "profile superformula r2(φ), latitude", 4, [12.0, 15.0, 15.0]),
             number("torus", "toroidal product with this major radius R (absent: spherical)").typical(0.5, 5.0, true),
-            number("twist", "cross-section rotation τ, radians per radian of φ (toroidal: of θ)").default(num(0.0)).typical(-2.0, 2.0, false),
+            number("twist", "cross-section rotation τ, radians per radian of φ (toroidal: of θ)")
+                .default(num(0.0))
+                .typical(-2.0, 2.0, false),
         ];
         supershape3d.extend(pose());
         [

@@ -116,7 +116,8 @@ mod tests {
     fn bad_rotations_are_errors() {
         let skew = Placement { rotation: Some([[1.0, 0.1, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]), ..Placement::default() };
         assert!(skew.pose().is_err());
-        let both = Placement { rotation: Some(rotation_rows(&UnitQuaternion::identity())), euler_zyx_deg: Some([0.0; 3]), ..Placement::default() };
+        let both =
+            Placement { rotation: Some(rotation_rows(&UnitQuaternion::identity())), euler_zyx_deg: Some([0.0; 3]), ..Placement::default() };
         assert!(both.pose().is_err());
         let nan = Placement { euler_zyx_deg: Some([f64::NAN, 0.0, 0.0]), ..Placement::default() };
         assert!(nan.pose().is_err());
