@@ -224,7 +224,7 @@ function choiceControl(param, path) {
   row.className = 'param';
   row.innerHTML = `<span class="name" title="${param.help}">${param.name}</span><select id="param-${path.join('-')}">${param.choices.map((c) => `<option>${c}</option>`).join('')}</select>`;
   const select = row.children[1];
-  on(row, select, 'change', () => { setPath(state.spec, path, select.value); changed(true); });
+  on(row, select, 'change', () => { setPath(state.spec, path, select.value); showControls(); changed(true); });
   row.show = () => { select.value = getPath(state.spec, path); };
   return row;
 }
@@ -238,9 +238,17 @@ function buildControls() {
   const rows = [];
   const add = (parent, row) => { parent.append(row); rows.push(row); };
   const control = (parent, p, path, label) => {
-    if (p.type === 'number') add(parent, numberControl(p, path, label));
-    else if (p.type === 'symmetry') add(parent, symmetryControl(p, path, label));
-    else if (p.type === 'choice') add(parent, choiceControl(p, path));
+    const row = p.type === 'number' ? numberControl(p, path, label)
+      : p.type === 'symmetry' ? symmetryControl(p, path, label)
+      : p.type === 'choice' ? choiceControl(p, path) : null;
+    if (!row) return;
+    if (p.when) {
+      // Shown only while the choice it depends on (a modulation) has one of its words.
+      const [on, words] = p.when;
+      const show = row.show;
+      row.show = () => { show(); row.hidden = !words.includes(getPath(state.spec, [...path.slice(0, -1), on])); };
+    }
+    add(parent, row);
   };
   for (const p of schemaOf(state.spec.kind).params) {
     if (p.type === 'vec3' || p.type === 'factor') {

@@ -72,6 +72,9 @@ pub struct Param {
     pub optional: bool,
     /// Variations may change it (not the pose or a choice: a moved copy is not a new shape).
     pub vary: bool,
+    /// Shown and used only while the named choice holds one of these words.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub when: Option<(&'static str, &'static [&'static str])>,
     /// The library's parameter.
     #[serde(skip)]
     pub library: &'static description::Param,
@@ -107,7 +110,7 @@ fn page_params(kind: ShapeKind) -> Vec<Param> {
                 Some(v) => v.to_json(),
                 None => Value::Null,
             };
-            Some(Param { name: p.name, help: p.help, ty, default, optional: p.default.is_none(), vary: p.form, library: p })
+            Some(Param { name: p.name, help: p.help, ty, default, optional: p.default.is_none(), vary: p.form, when: p.when, library: p })
         })
         .collect()
 }

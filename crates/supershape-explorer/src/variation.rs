@@ -6,6 +6,9 @@
 //! widened to include its current value. A symmetry number steps to a nearby integer (±1…3) or,
 //! one time in three (not in a 3D supershape's factors, which must close after one turn), to a
 //! nearby ratio p/q with q ≤ 6, so rational symmetries turn up as the seed says they should.
+//! Inside a factor only its symmetry, exponents and scales vary ([`FACTOR_KNOBS`]): a phase or
+//! a second symmetry turns a profile off its axis, which reads as a broken shape rather than a
+//! neighbour; they stay as the designer set them.
 //! Changed reals are rounded to the decimals a compact code stores exactly (three below 8.191,
 //! two below 81.91, …), so every variation's code is short and decodes to exactly the shape
 //! shown. Seeded: the same shape, seed and strength give the same
@@ -74,10 +77,13 @@ impl Knob {
     }
 }
 
+/// The parts of a 3D supershape factor that variations move.
+pub const FACTOR_KNOBS: [&str; 6] = ["m", "n1", "n2", "n3", "a", "b"];
+
 /// Whether `param` is set and applies in `values` (a rhodonea's `k` only with a rhodonea,
 /// spiral growth only with a spiral).
 fn matters(param: &Param, values: &Value) -> bool {
-    let applies = match param.library.when {
+    let applies = match param.when {
         None => true,
         Some((name, words)) => values[name].as_str().is_some_and(|w| words.contains(&w)),
     };
@@ -90,11 +96,12 @@ fn knobs(spec: &Spec) -> Vec<Knob> {
     let mut out = Vec::new();
     for param in spec.schema().params.iter().filter(|p| matters(p, &values)) {
         match param.ty {
-            ParamType::Factor => out.extend(factor_params().iter().filter(|part| matters(part, &values[param.name])).map(|part| Knob {
-                param,
-                part: Some(part),
-                index: None,
-            })),
+            ParamType::Factor => out.extend(
+                factor_params()
+                    .iter()
+                    .filter(|part| FACTOR_KNOBS.contains(&part.name) && matters(part, &values[param.name]))
+                    .map(|part| Knob { param, part: Some(part), index: None }),
+            ),
             ParamType::Vec3 { .. } => out.extend((0..3).map(|i| Knob { param, part: None, index: Some(i) })),
             ParamType::Choice { .. } => {}
             _ => out.push(Knob { param, part: None, index: None }),
