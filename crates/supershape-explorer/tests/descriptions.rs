@@ -195,7 +195,9 @@ fn close(a: &serde_json::Value, b: &serde_json::Value) -> bool {
         (Value::Array(x), Value::Array(y)) => x.len() == y.len() && x.iter().zip(y).all(|(x, y)| close(x, y)),
         (Value::Object(x), Value::Object(y)) => x.len() == y.len() && x.iter().all(|(k, v)| y.get(k).is_some_and(|w| close(v, w))),
         (Value::String(x), Value::String(y)) => {
-            x == y || x.parse::<f64>().ok().zip(y.parse::<f64>().ok()).is_some_and(|(x, y)| (x - y).abs() < 1e-5 * x.abs().max(1.0))
+            // symmetry numbers: an f32-stored real may read back as the ratio it rounds to
+            let value = |t: &str| Symmetry::parse(t).map(|m| m.value()).ok();
+            x == y || value(x).zip(value(y)).is_some_and(|(x, y)| (x - y).abs() < 1e-5 * x.abs().max(1.0))
         }
         _ => a == b,
     }

@@ -241,8 +241,25 @@ impl Writer {
         vs.iter().try_for_each(|&v| self.real(v))
     }
 
-    /// p, q bytes; q = 0 escapes to an f32 (irrational m) or to u16 p, u16 q (large ratios).
+    /// p, q bytes; q = 0 escapes to an f32 (irrational m, or a ratio beyond u16 terms that an
+    /// f32 holds exactly) or to u16 p, u16 q (large ratios). A real is written as the number a
+    /// reader will see: an f32 that is a ratio ([`Symmetry::canonical`]) is written as that
+    /// ratio, so a decoded code re-encodes to the same bytes.
     fn symmetry(&mut self, m: Symmetry) -> Result<(), Error> {
+        let m = match m {
+            Symmetry::Real(v) => {
+                if self.mode == Mode::Exact && f64::from(v as f32) != v {
+                    return Err(bad(INEXACT));
+                }
+                let stored = f64::from(v as f32);
+                Symmetry::Real(stored).canonical("m").unwrap_or(Symmetry::Real(stored))
+            }
+            ratio => ratio,
+        };
+        let f32_escape = |w: &mut Writer, v: f64| {
+            w.bytes.extend_from_slice(&[0, 0]);
+            w.bytes.extend_from_slice(&(v as f32).to_le_bytes());
+        };
         match m {
             Symmetry::Rational { p, q } if p <= 255 && q <= 255 => self.bytes.extend_from_slice(&[p as u8, q as u8]),
             Symmetry::Rational { p, q } if p <= 65535 && q <= 65535 => {
@@ -250,14 +267,14 @@ impl Writer {
                 self.bytes.extend_from_slice(&(p as u16).to_le_bytes());
                 self.bytes.extend_from_slice(&(q as u16).to_le_bytes());
             }
-            Symmetry::Rational { p, q } => return Err(bad(&format!("m = {p}/{q} has terms beyond 65535"))),
-            Symmetry::Real(v) => {
-                if self.mode == Mode::Exact && f64::from(v as f32) != v {
-                    return Err(bad(INEXACT));
+            Symmetry::Rational { p, q } => {
+                let v = p as f64 / q as f64;
+                if f64::from(v as f32) != v || Symmetry::from_f64(v) != Ok(m) {
+                    return Err(bad(&format!("m = {p}/{q} has terms beyond 65535")));
                 }
-                self.bytes.extend_from_slice(&[0, 0]);
-                self.bytes.extend_from_slice(&(v as f32).to_le_bytes());
+                f32_escape(self, v);
             }
+            Symmetry::Real(v) => f32_escape(self, v),
         }
         Ok(())
     }
