@@ -7,6 +7,7 @@ mod abstraction;
 mod demo;
 mod measure;
 mod model;
+mod query;
 mod recover;
 mod shapes;
 
@@ -297,6 +298,23 @@ enum Command {
     },
     /// Open the Shape Explorer: a local web app to edit shapes live, browse variations, keep a
     /// gallery of codes, export files and fit dropped point clouds.
+    /// Distance, intersection or contact between two convex superellipsoids (ε1, ε2 ≤ 2).
+    #[command(
+        after_help = "Each shape is a shape code, a shape description JSON file ({\"kind\": \"superellipsoid\", …}) or a fit document with one superquadric (`fit --json`).\n\nExamples:\n  supershape query distance sq-CAD0AdwF6APQB7gLLA sq-CAHoA-gD6APoA-gDoA8AAAAAFA\n  supershape query contact gripper.json fitted.json --json\n  supershape query intersect a.json b.json"
+    )]
+    Query {
+        /// distance, intersect or contact.
+        #[arg(value_enum)]
+        kind: query::QueryKind,
+        /// The first shape.
+        a: String,
+        /// The second shape.
+        b: String,
+        /// Print JSON: distance (signed: minus the penetration depth when they overlap),
+        /// intersecting, penetration_depth, point_a, point_b, normal, certificate, seconds.
+        #[arg(long)]
+        json: bool,
+    },
     #[command(
         after_help = "Examples:\n  supershape explore --open\n  supershape explore --port 9000\n  supershape explore --host 0.0.0.0 --port 8080   # reachable from other machines: no authentication!"
     )]
@@ -448,6 +466,7 @@ fn run(cli: Cli) -> Result<()> {
         Command::EvalAbstraction { .. } => bail!("give INPUT and PARTS, or --synthetic N"),
         Command::Demo { out, resolution, json } => demo::run(&out, resolution, json)?,
         Command::Explore { port, host, open, json } => explore(host, port, open, json)?,
+        Command::Query { kind, a, b, json } => query::run_query(kind, &a, &b, json)?,
         Command::Fit { input, method, outlier_ratio, sample, output, json } => {
             recover::run_fit(&input, &recover::options(&method, outlier_ratio)?, sample, output.as_deref(), json)?
         }

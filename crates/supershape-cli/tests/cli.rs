@@ -482,3 +482,31 @@ fn code_decode_round_trips_every_kind() {
     assert_eq!(decoded["shape"]["m2"], "3");
     assert_eq!(decoded["shape"]["alpha"], 0.5);
 }
+
+#[test]
+fn query_measures_distance_and_contact_from_codes_and_files() {
+    // A superellipsoid and a unit sphere 4 along x: the gap is 4 − 1 − 1 = 2.
+    let a = "sq-CAD0AdwF6APQB7gLLA";
+    let b = "sq-CAHoA-gD6APoA-gDoA8AAAAAFA";
+    let v = json(&["query", "distance", a, b, "--json"]);
+    assert!((v["distance"].as_f64().unwrap() - 2.0).abs() < 1e-12, "{v}");
+    assert_eq!(v["intersecting"], false);
+    // The same sphere from a fit document and from a shape description, overlapping A.
+    let doc = temp("sphere_fit.json");
+    std::fs::write(&doc, r#"{"superquadrics": [{"eps1": 1, "eps2": 1, "scale": [1, 1, 1], "rotation": [[1, 0, 0], [0, 1, 0], [0, 0, 1]], "translation": [1.5, 0, 0]}]}"#).unwrap();
+    let spec = temp("sphere_spec.json");
+    std::fs::write(&spec, r#"{"kind": "superellipsoid", "eps1": 1, "eps2": 1, "translation": [1.5, 0, 0]}"#).unwrap();
+    for file in [&doc, &spec] {
+        let v = json(&["query", "contact", a, file.to_str().unwrap(), "--json"]);
+        assert_eq!(v["intersecting"], true, "{v}");
+        assert!((v["penetration_depth"].as_f64().unwrap() - 0.5).abs() < 1e-9, "{v}");
+    }
+    assert_eq!(json(&["query", "intersect", a, doc.to_str().unwrap(), "--json"])["intersecting"], true);
+    // Bad input: one line, non-zero exit.
+    let pinched = stdout(&supershape(&["code", "encode", "superellipsoid", "--eps1", "3"])).trim().to_string();
+    for args in [vec!["query", "distance", a, &pinched], vec!["query", "distance", a, "nonsense"]] {
+        let o = supershape(&args);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(!o.status.success() && err.lines().count() == 1, "{args:?}: {err}");
+    }
+}

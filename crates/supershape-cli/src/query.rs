@@ -1,0 +1,88 @@
+//! `query`: distance, intersection and contact between two superquadrics.
+
+use anyhow::{bail, Context, Result};
+use std::path::Path;
+use supershape::code::Decoded;
+use supershape::spec::ShapeSpec;
+use supershape::{Shape, Superellipsoid};
+use supershape_io::FitDocument;
+
+/// What `query` computes.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum QueryKind {
+    /// Signed distance, closest points and normal.
+    Distance,
+    /// Whether they share a point.
+    Intersect,
+    /// Penetration depth and contact normal (signed distance, closest or deepest points).
+    Contact,
+}
+
+/// One superellipsoid from a shape code, a shape description or scene leaf JSON file
+/// (`{"kind": "superellipsoid", …}`), or a fit document with exactly one superquadric.
+pub fn read_superellipsoid(input: &str) -> Result<Superellipsoid> {
+    let shape = if Path::new(input).is_file() {
+        let text = std::fs::read_to_string(input).with_context(|| format!("reading {input}"))?;
+        let value: serde_json::Value = serde_json::from_str(&text).with_context(|| format!("{input}: not JSON"))?;
+        if value.get("superquadrics").is_some() {
+            let doc: FitDocument = serde_json::from_value(value).with_context(|| format!("{input}: not a fit document"))?;
+            let mut shapes = doc.superellipsoids().with_context(|| input.to_string())?;
+            match shapes.len() {
+                1 => return Ok(shapes.remove(0)),
+                n => bail!("{input} holds {n} superquadrics: a query takes one per input (unions of parts are not supported yet)"),
+            }
+        }
+        let mut map = value.as_object().cloned().with_context(|| format!("{input}: expected a JSON object"))?;
+        map.remove("op");
+        ShapeSpec::from_json(&serde_json::Value::Object(map)).with_context(|| input.to_string())?.to_shape()?
+    } else {
+        match supershape::code::decode_text(input).with_context(|| format!("{input:.40} is neither a file nor a shape code"))? {
+            Decoded::Shape(shape) => shape,
+            Decoded::Scene(_) => bail!("{input:.20}… is a scene code: a query takes one superellipsoid per input"),
+        }
+    };
+    match shape {
+        Shape::Superellipsoid(s) => Ok(s),
+        other => bail!("{input:.40} is a {}: queries take superellipsoids", other.kind()),
+    }
+}
+
+/// `supershape query KIND A B`.
+pub fn run_query(kind: QueryKind, a: &str, b: &str, json: bool) -> Result<()> {
+    let (a, b) = (read_superellipsoid(a)?, read_superellipsoid(b)?);
+    let start = std::time::Instant::now();
+    if kind == QueryKind::Intersect {
+        let intersecting = supershape_query::intersects(&a, &b)?;
+        let seconds = start.elapsed().as_secs_f64();
+        if json {
+            crate::print_json(&serde_json::json!({"intersecting": intersecting, "seconds": seconds}));
+        } else {
+            println!("{}", if intersecting { "intersecting" } else { "apart" });
+        }
+        return Ok(());
+    }
+    let p = supershape_query::proximity(&a, &b)?;
+    let seconds = start.elapsed().as_secs_f64();
+    let depth = (-p.distance).max(0.0);
+    if json {
+        crate::print_json(&serde_json::json!({
+            "distance": p.distance, "intersecting": p.intersecting, "penetration_depth": depth,
+            "point_a": p.point_a.coords.as_slice(), "point_b": p.point_b.coords.as_slice(), "normal": p.normal.as_slice(),
+            "certificate": p.certificate, "seconds": seconds,
+        }));
+    } else {
+        let v = |x: &[f64]| format!("({:.9}, {:.9}, {:.9})", x[0], x[1], x[2]);
+        if p.intersecting {
+            println!("intersecting: penetration depth {depth:.12} (±{:.1e})", p.certificate);
+        } else {
+            println!("apart: distance {:.12} (±{:.1e})", p.distance, p.certificate);
+        }
+        println!(
+            "point on A {}  point on B {}  normal A→B {}",
+            v(p.point_a.coords.as_slice()),
+            v(p.point_b.coords.as_slice()),
+            v(p.normal.as_slice())
+        );
+    }
+    Ok(())
+}

@@ -1,0 +1,259 @@
+//! # supershape-query
+//!
+//! Queries between posed convex superellipsoids — distance and closest points, intersection,
+//! penetration depth and contact normal, time of impact — kept apart from the shapes, as parry
+//! keeps its queries.
+//!
+//! - [`support`]: the support function h(u) and support point of a convex superellipsoid in
+//!   closed form (a nested ℓq norm, the dual of its gauge).
+//! - [`ConvexSuperellipsoid`]: the same as a parry [`Shape`](parry3d_f64::shape::Shape)
+//!   (support map, exact point projection, AABB, bounding sphere, closed-form mass properties),
+//!   so every parry query, compound shapes and the broad phase take superquadrics.
+//! - [`proximity`], [`intersects`], [`time_of_impact`]: the queries. GJK/EPA (parry) find the
+//!   neighbourhood of the answer; a Newton refinement of its dual form — dist(A, B) =
+//!   max over unit u of −h_A(u) − h_B(−u), depth = min over u of h_A(u) + h_B(−u) — makes it exact,
+//!   and the primal gap |x_B − x_A| certifies it ([`Proximity::certificate`]).
+//!
+//! ```
+//! use supershape::{Pose, Superellipsoid};
+//! use supershape_query::proximity;
+//!
+//! let a = Superellipsoid::new(0.5, 1.0, [1.0, 1.0, 1.0])?;
+//! let b = a.with_pose(Pose::translation(3.0, 0.0, 0.0))?;
+//! let p = proximity(&a, &b).unwrap();
+//! assert!((p.distance - 1.0).abs() < 1e-12 && !p.intersecting);
+//! # Ok::<(), supershape::Error>(())
+//! ```
+
+mod shape;
+mod sphere;
+pub mod support;
+
+pub use shape::{parry_pose, ConvexSuperellipsoid};
+
+use nalgebra::{Point3, Vector3};
+use parry3d_f64::query::{self, ShapeCastOptions};
+use shape::{from_parry, to_parry};
+use supershape::Superellipsoid;
+use support::Support;
+
+/// Why a query cannot be answered.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum QueryError {
+    /// A query for convex shapes was given a non-convex superellipsoid.
+    #[error("the superellipsoid with eps1 = {eps1}, eps2 = {eps2} is not convex (a convex query needs eps1, eps2 ≤ 2)")]
+    NotConvex {
+        /// ε1.
+        eps1: f64,
+        /// ε2.
+        eps2: f64,
+    },
+    /// Input that cannot be used (a non-finite velocity, an empty list).
+    #[error("invalid query input: {0}")]
+    InvalidInput(String),
+    /// A shape error from the library.
+    #[error(transparent)]
+    Shape(supershape::Error),
+    /// Parry could not answer (it should not happen for convex shapes).
+    #[error("the query failed: {0}")]
+    Failed(String),
+}
+
+/// How two convex shapes lie relative to each other.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Proximity {
+    /// Signed distance: the gap when apart, minus the penetration depth when they overlap.
+    pub distance: f64,
+    /// Whether they share a point (distance ≤ 0).
+    pub intersecting: bool,
+    /// The closest point of A (apart), or A's deepest point inside B (overlapping).
+    pub point_a: Point3<f64>,
+    /// The closest point of B, or B's deepest point inside A.
+    pub point_b: Point3<f64>,
+    /// Unit contact normal, from A towards B: moving B by −distance·normal (a positive
+    /// distance brings them into contact, a negative one separates them) makes them touch.
+    pub normal: Vector3<f64>,
+    /// How well the answer is known: the points lie within this (in total) of their surfaces
+    /// and of the reported distance apart. For separated shapes the exact distance lies in
+    /// [distance, distance + certificate] (the dual value is a proven lower bound).
+    pub certificate: f64,
+}
+
+struct Posed {
+    parry: ConvexSuperellipsoid,
+    pose: parry3d_f64::math::Pose,
+    support: Support,
+}
+
+fn posed(s: &Superellipsoid) -> Result<Posed, QueryError> {
+    let support = Support::new(s).ok_or(QueryError::NotConvex { eps1: s.eps1(), eps2: s.eps2() })?;
+    Ok(Posed { parry: ConvexSuperellipsoid::new(s)?, pose: parry_pose(s.pose()), support })
+}
+
+/// The support of the Minkowski difference A − B in direction u, and its two points.
+fn difference_support(a: &Support, b: &Support, u: &Vector3<f64>) -> (f64, Point3<f64>, Point3<f64>) {
+    let (ha, xa) = a.support(u);
+    let (hb, xb) = b.support(&-u);
+    (ha + hb, xa, xb)
+}
+
+/// Signed distance, closest (or deepest) points and normal of two posed convex
+/// superellipsoids, exact to rounding (see [`Proximity::certificate`]).
+pub fn proximity(a: &Superellipsoid, b: &Superellipsoid) -> Result<Proximity, QueryError> {
+    let (pa, pb) = (posed(a)?, posed(b)?);
+    let separated =
+        !query::intersection_test(&pa.pose, &pa.parry, &pb.pose, &pb.parry).map_err(|e| QueryError::Failed(e.to_string()))?.intersecting;
+    let mut gjk_points = None;
+    let start = if separated {
+        match query::closest_points(&pa.pose, &pa.parry, &pb.pose, &pb.parry, f64::MAX).map_err(|e| QueryError::Failed(e.to_string()))? {
+            query::ClosestPoints::WithinMargin(p1, p2) if (p2 - p1).length() > 0.0 => {
+                gjk_points = Some((Point3::from(from_parry(p1)), Point3::from(from_parry(p2))));
+                from_parry(p2 - p1)
+            }
+            _ => centre_direction(a, b),
+        }
+    } else {
+        match query::contact(&pa.pose, &pa.parry, &pb.pose, &pb.parry, 0.0).map_err(|e| QueryError::Failed(e.to_string()))? {
+            Some(c) if c.normal1.length() > 0.0 => from_parry(c.normal1),
+            _ => centre_direction(a, b),
+        }
+    };
+    // The dual value −h_{A−B}(u): a lower bound on the distance for every u when apart (concave
+    // on the ball: one optimum); minus an upper bound on the depth when overlapping. GJK's or
+    // EPA's direction starts Newton next to the global optimum, which is what makes the
+    // overlapping answer the penetration depth rather than a local one.
+    let objective = |u: &Vector3<f64>| {
+        let (h, xa, xb) = difference_support(&pa.support, &pb.support, u);
+        (-h, xb.coords - xa.coords)
+    };
+    let size = Vector3::from(a.scale()).norm().max(Vector3::from(b.scale()).norm());
+    let (mut u, mut value, _) = sphere::maximize(&objective, start, 100);
+    // Where the support is not smooth (an exponent of exactly 2: flat faces and edges) Newton
+    // may stop short of GJK/EPA: keep whichever direction is better.
+    if objective(&start.normalize()).0 > value {
+        (u, value) = (start.normalize(), objective(&start.normalize()).0);
+    }
+    // Touching or barely overlapping, EPA's normal is unreliable (the Minkowski difference has
+    // the origin on its boundary): start again from the axes of both shapes and the line of
+    // centres, and keep the best.
+    if value <= 0.0 && -value < 1e-6 * size {
+        let mut starts = vec![centre_direction(a, b)];
+        for s in [a, b] {
+            for i in 0..3 {
+                starts.extend([1.0, -1.0].map(|sign| s.pose().rotation * Vector3::ith(i, sign)));
+            }
+        }
+        for start in starts {
+            let (v, w, _) = sphere::maximize(&objective, start, 100);
+            if w > value {
+                (u, value) = (v, w);
+            }
+        }
+    }
+    // The points. At the optimum x_B − x_A = value·u; where a face is (nearly) flat the support
+    // point in direction u is ill-determined (any point of the face), so each side's support
+    // point is paired with the point value·u from it, and GJK's pair is a third candidate; the
+    // pair whose points lie best on their own surfaces wins, and how far off they lie (plus any
+    // excess of their distance over the value) is the certificate: a feasible pair at distance
+    // value + certificate exists, and no pair is closer than value (weak duality).
+    let (_, xa, xb) = difference_support(&pa.support, &pb.support, &u);
+    let mut pairs = vec![(xa, xa + u * value), (xb - u * value, xb)];
+    pairs.extend(gjk_points);
+    let score =
+        |(qa, qb): &(Point3<f64>, Point3<f64>)| a.radial_distance(qa) + b.radial_distance(qb) + ((qb - qa).norm() - value.abs()).abs();
+    let (mut point_a, mut point_b) = pairs.into_iter().min_by(|p, q| score(p).total_cmp(&score(q))).expect("two candidates");
+    // Still loose (a near-flat face or a near-edge on both sides): alternate exact point
+    // projections, B's point onto A moved by −value·u and back, which converge to a closest pair.
+    let project = |shape: &Superellipsoid, parry: &ConvexSuperellipsoid, x: Point3<f64>| {
+        shape.pose() * parry.project_to_surface(&shape.pose().inverse_transform_point(&x)).0
+    };
+    for _ in 0..4 {
+        if score(&(point_a, point_b)) <= 1e-13 * size {
+            break;
+        }
+        let qb = project(b, &pb.parry, point_a + u * value);
+        let qa = project(a, &pa.parry, qb - u * value);
+        if score(&(qa, qb)) >= score(&(point_a, point_b)) {
+            break;
+        }
+        (point_a, point_b) = (qa, qb);
+    }
+    // Plus the rounding of the support functions themselves (a few ulps of the size).
+    let certificate = score(&(point_a, point_b)) + 8.0 * f64::EPSILON * size;
+    Ok(Proximity { distance: value, intersecting: value <= 0.0, point_a, point_b, normal: u, certificate })
+}
+
+fn centre_direction(a: &Superellipsoid, b: &Superellipsoid) -> Vector3<f64> {
+    let d = b.pose().translation.vector - a.pose().translation.vector;
+    if d.norm() > 0.0 {
+        d
+    } else {
+        Vector3::x()
+    }
+}
+
+/// Whether two posed convex superellipsoids share a point (GJK on the closed-form support
+/// maps; a touching pair counts as intersecting).
+pub fn intersects(a: &Superellipsoid, b: &Superellipsoid) -> Result<bool, QueryError> {
+    let (pa, pb) = (posed(a)?, posed(b)?);
+    Ok(query::intersection_test(&pa.pose, &pa.parry, &pb.pose, &pb.parry).map_err(|e| QueryError::Failed(e.to_string()))?.intersecting)
+}
+
+/// The first time t ∈ [0, `max_time`] at which A moving with velocity `velocity_a` and B with
+/// `velocity_b` (no rotation) touch, or `None` if they do not; `Some(0)` if they already
+/// overlap. Parry's conservative advancement brackets it; the exact signed distance
+/// ([`proximity`]) refines it by the secant method to 1e-12 of the size.
+pub fn time_of_impact(
+    a: &Superellipsoid,
+    velocity_a: Vector3<f64>,
+    b: &Superellipsoid,
+    velocity_b: Vector3<f64>,
+    max_time: f64,
+) -> Result<Option<f64>, QueryError> {
+    if !(velocity_a.iter().chain(velocity_b.iter()).all(|v| v.is_finite()) && max_time.is_finite() && max_time >= 0.0) {
+        return Err(QueryError::InvalidInput("velocities and the time limit must be finite (the limit ≥ 0)".into()));
+    }
+    let (pa, pb) = (posed(a)?, posed(b)?);
+    let options = ShapeCastOptions { max_time_of_impact: max_time, stop_at_penetration: true, ..ShapeCastOptions::default() };
+    let hit = query::cast_shapes(&pa.pose, to_parry(&velocity_a), &pa.parry, &pb.pose, to_parry(&velocity_b), &pb.parry, options)
+        .map_err(|e| QueryError::Failed(e.to_string()))?;
+    let Some(hit) = hit else { return Ok(None) };
+    if hit.time_of_impact <= 0.0 {
+        return Ok(Some(0.0));
+    }
+    let moved = |t: f64| -> Result<f64, QueryError> {
+        let shift = |s: &Superellipsoid, v: &Vector3<f64>| {
+            let mut pose = *s.pose();
+            pose.translation.vector += v * t;
+            s.with_pose(pose).map_err(QueryError::Shape)
+        };
+        Ok(proximity(&shift(a, &velocity_a)?, &shift(b, &velocity_b)?)?.distance)
+    };
+    let size = Vector3::from(a.scale()).norm().max(Vector3::from(b.scale()).norm());
+    let speed = (velocity_b - velocity_a).norm().max(f64::MIN_POSITIVE);
+    // Secant on d(t) from a bracket around parry's estimate.
+    let mut lo = (hit.time_of_impact - 1e-6 * size / speed).max(0.0);
+    let mut hi = (hit.time_of_impact + 1e-6 * size / speed).min(max_time);
+    let (mut d_lo, mut d_hi) = (moved(lo)?, moved(hi)?);
+    while d_lo < 0.0 && lo > 0.0 {
+        lo = (lo - 1e-3 * size / speed).max(0.0);
+        d_lo = moved(lo)?;
+    }
+    if d_hi > 0.0 {
+        return Ok(Some(hit.time_of_impact));
+    }
+    for _ in 0..60 {
+        let t = if d_lo > d_hi { lo + (hi - lo) * d_lo / (d_lo - d_hi) } else { 0.5 * (lo + hi) };
+        let t = t.clamp(lo + 0.01 * (hi - lo), hi - 0.01 * (hi - lo));
+        let d = moved(t)?;
+        if d > 0.0 {
+            (lo, d_lo) = (t, d);
+        } else {
+            (hi, d_hi) = (t, d);
+        }
+        if (hi - lo) * speed <= 1e-12 * size || d.abs() <= 1e-13 * size {
+            break;
+        }
+    }
+    Ok(Some(if d_lo.abs() < d_hi.abs() { lo } else { hi }))
+}

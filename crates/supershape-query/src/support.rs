@@ -1,0 +1,179 @@
+//! The support function of a convex superellipsoid in closed form.
+//!
+//! In its own frame a superellipsoid is the unit ball of the gauge
+//! G(x) = ‖( ‖(x/a1, y/a2)‖_p , z/a3 )‖_r with p = 2/ε2, r = 2/ε1 — a nested ℓp norm, convex
+//! for ε1, ε2 ≤ 2 (p, r ≥ 1). Its support function h(u) = max_{G(x) ≤ 1} u·x is the dual norm:
+//! h(u) = ‖( ‖(a1·u1, a2·u2)‖_q , a3·u3 )‖_s with the conjugate exponents q = 2/(2 − ε2),
+//! s = 2/(2 − ε1), and the support point — the maximiser — is its gradient ∇h(u). No iteration.
+//!
+//! Each ℓq pair is evaluated on components divided by their largest (no overflow for q → ∞
+//! as ε → 2), and its gradient as sign(uᵢ)·wᵢ^(1 − 1/q) with wᵢ = |uᵢ|^q / Σ|uⱼ|^q, which stays
+//! a valid subgradient in both limits: ε → 0 (q → 1, boxes: the gradient tends to sign(u), a
+//! vertex) and ε = 2 (q = ∞, octahedra: the weight is shared among tied components, a point of
+//! the edge or face between them). A zero direction has the centre as its support point.
+
+use nalgebra::{Point3, Vector3};
+use supershape::Superellipsoid;
+
+/// The norm ‖(u, v)‖_q and its gradient, for q ∈ [1, ∞].
+#[inline]
+fn pair_norm(u: f64, v: f64, q: f64) -> (f64, f64, f64) {
+    let m = u.abs().max(v.abs());
+    if m == 0.0 {
+        return (0.0, 0.0, 0.0);
+    }
+    // powf(1, ∞) = 1 and powf(t < 1, ∞) = 0: the ℓ∞ limit comes out of the same expressions.
+    let (pu, pv) = ((u.abs() / m).powf(q), (v.abs() / m).powf(q));
+    let sum = pu + pv;
+    let exponent = 1.0 - 1.0 / q;
+    let sign = |x: f64| {
+        if x > 0.0 {
+            1.0
+        } else if x < 0.0 {
+            -1.0
+        } else {
+            0.0
+        }
+    };
+    (m * sum.powf(1.0 / q), sign(u) * (pu / sum).powf(exponent), sign(v) * (pv / sum).powf(exponent))
+}
+
+/// The support function of a convex superellipsoid in its own frame, ready for repeated queries.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LocalSupport {
+    /// Conjugate exponent of the east–west (xy) norm: 2/(2 − ε2), ∞ at ε2 = 2.
+    q: f64,
+    /// Conjugate exponent of the north–south norm: 2/(2 − ε1).
+    s: f64,
+    scale: Vector3<f64>,
+}
+
+impl LocalSupport {
+    /// The support function of `shape` ignoring its pose; `None` when it is not convex
+    /// (ε1 or ε2 > 2).
+    pub fn new(shape: &Superellipsoid) -> Option<LocalSupport> {
+        let conjugate = |eps: f64| if eps == 2.0 { f64::INFINITY } else { 2.0 / (2.0 - eps) };
+        (shape.eps1() <= 2.0 && shape.eps2() <= 2.0).then(|| LocalSupport {
+            q: conjugate(shape.eps2()),
+            s: conjugate(shape.eps1()),
+            scale: Vector3::from(shape.scale()),
+        })
+    }
+
+    /// h(u) and the support point ∇h(u), both in the shape's frame.
+    #[inline]
+    pub fn support(&self, u: &Vector3<f64>) -> (f64, Point3<f64>) {
+        let w = u.component_mul(&self.scale);
+        let (inner, g1, g2) = pair_norm(w.x, w.y, self.q);
+        let (h, g_inner, g3) = pair_norm(inner, w.z, self.s);
+        (h, Point3::new(self.scale.x * g_inner * g1, self.scale.y * g_inner * g2, self.scale.z * g3))
+    }
+
+    /// The semi-axes.
+    pub fn scale(&self) -> Vector3<f64> {
+        self.scale
+    }
+}
+
+/// The support function of a posed convex superellipsoid, in world coordinates.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Support {
+    local: LocalSupport,
+    pose: supershape::Pose,
+}
+
+impl Support {
+    /// `None` when `shape` is not convex (ε1 or ε2 > 2).
+    pub fn new(shape: &Superellipsoid) -> Option<Support> {
+        Some(Support { local: LocalSupport::new(shape)?, pose: *shape.pose() })
+    }
+
+    /// h(u) = max over the solid of u·x, and the point where it is reached (on the surface;
+    /// for a flat face or an edge, one of its points). `u` need not be a unit vector.
+    #[inline]
+    pub fn support(&self, u: &Vector3<f64>) -> (f64, Point3<f64>) {
+        let local_u = self.pose.rotation.inverse_transform_vector(u);
+        let (h, x) = self.local.support(&local_u);
+        (h + u.dot(&self.pose.translation.vector), self.pose * x)
+    }
+
+    /// The shape's own frame.
+    pub fn local(&self) -> &LocalSupport {
+        &self.local
+    }
+
+    /// Its pose.
+    pub fn pose(&self) -> &supershape::Pose {
+        &self.pose
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{RngExt, SeedableRng};
+    use std::f64::consts::{FRAC_PI_2, PI};
+
+    fn unit(rng: &mut impl rand::Rng) -> Vector3<f64> {
+        loop {
+            let v = Vector3::from_fn(|_, _| rng.random_range(-1.0..1.0));
+            if v.norm() > 0.1 && v.norm() <= 1.0 {
+                return v.normalize();
+            }
+        }
+    }
+
+    #[test]
+    fn support_points_are_on_the_surface_and_maximal() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+        for &(e1, e2) in &[(1.0, 1.0), (0.1, 0.1), (0.001, 0.001), (2.0, 2.0), (1.999, 0.3), (0.5, 2.0), (1.3, 0.7)] {
+            let s = Superellipsoid::new(e1, e2, [1.0, 2.5, 0.4]).unwrap();
+            let support = LocalSupport::new(&s).unwrap();
+            let surface: Vec<Point3<f64>> =
+                (0..2000).map(|_| s.point(rng.random_range(-FRAC_PI_2..FRAC_PI_2), rng.random_range(-PI..PI))).collect();
+            for _ in 0..500 {
+                let u = unit(&mut rng);
+                let (h, x) = support.support(&u);
+                assert!(h.is_finite() && x.coords.iter().all(|c| c.is_finite()), "ε = ({e1}, {e2}), u = {u}");
+                assert!((u.dot(&x.coords) - h).abs() <= 1e-12 * h.abs().max(1.0), "h = u·x at ε = ({e1}, {e2})");
+                // On the surface: F(x) = 1 (or inside, on a flat face of an exact limit).
+                let f = s.inside_outside_local(&x);
+                assert!(f <= 1.0 + 1e-9, "support point outside: F = {f} at ε = ({e1}, {e2})");
+                if e1 > 0.01 && e2 > 0.01 {
+                    assert!((f - 1.0).abs() < 1e-9, "F = {f} at ε = ({e1}, {e2}), u = {u}");
+                }
+                // Maximal: no surface point goes further along u.
+                let best = surface.iter().map(|p| u.dot(&p.coords)).fold(f64::MIN, f64::max);
+                assert!(best <= h + 1e-9, "a surface point beats the support: {best} > {h}");
+            }
+        }
+    }
+
+    #[test]
+    fn limits_and_zero_direction() {
+        let cube = LocalSupport::new(&Superellipsoid::new(0.001, 0.001, [1.0, 2.0, 3.0]).unwrap()).unwrap();
+        let (h, x) = cube.support(&Vector3::new(1.0, 1.0, 1.0));
+        assert!((h - 6.0).abs() < 0.03 && (x - Point3::new(1.0, 2.0, 3.0)).norm() < 0.03, "{h} {x}");
+        let octahedron = LocalSupport::new(&Superellipsoid::new(2.0, 2.0, [1.0, 1.0, 1.0]).unwrap()).unwrap();
+        let (h, x) = octahedron.support(&Vector3::new(1.0, 1.0, 1.0));
+        assert!((h - 1.0).abs() < 1e-15 && (x.coords.sum() - 1.0).abs() < 1e-15, "a point of the face: {h} {x}");
+        let (h, x) = octahedron.support(&Vector3::new(1.0, 0.5, 0.0));
+        assert_eq!((h, x), (1.0, Point3::new(1.0, 0.0, 0.0)));
+        assert_eq!(cube.support(&Vector3::zeros()), (0.0, Point3::origin()));
+        assert!(LocalSupport::new(&Superellipsoid::new(2.5, 1.0, [1.0; 3]).unwrap()).is_none());
+    }
+
+    #[test]
+    fn a_posed_support_is_the_moved_local_one() {
+        let pose = supershape::Pose::from_parts(
+            nalgebra::Translation3::new(1.0, -2.0, 3.0),
+            supershape::spec::rotation_from_euler_zyx_deg([30.0, -20.0, 75.0]),
+        );
+        let s = Superellipsoid::new(0.6, 1.4, [1.0, 2.0, 0.5]).unwrap().with_pose(pose).unwrap();
+        let support = Support::new(&s).unwrap();
+        let u = Vector3::new(0.3, -0.8, 0.5);
+        let (h, x) = support.support(&u);
+        assert!((u.dot(&x.coords) - h).abs() < 1e-12);
+        assert!((s.inside_outside(&x) - 1.0).abs() < 1e-10);
+    }
+}

@@ -1,0 +1,321 @@
+//! Queries against independent references: the dual formulation maximised by a derivative-free
+//! pattern search from many random starts, the optimality conditions of the closest points on
+//! the implicit surfaces (their gradients, not the support function), dense surface sampling,
+//! and parry's own GJK on the same support maps.
+
+use nalgebra::{Point3, Translation3, Vector3};
+use parry3d_f64::query::PointQuery;
+use rand::{Rng, RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use supershape::spec::rotation_from_euler_zyx_deg;
+use supershape::{Pose, Superellipsoid};
+use supershape_query::support::Support;
+use supershape_query::{intersects, parry_pose, proximity, time_of_impact, ConvexSuperellipsoid, QueryError};
+
+/// A posed convex superellipsoid with ε ∈ [0.2, 1.8] (a smooth support function without
+/// near-creases) and aspect ratios up to 20.
+fn random_shape(rng: &mut impl Rng, centre: Vector3<f64>) -> Superellipsoid {
+    random_shape_with(rng, centre, &[0.2, 1.8])
+}
+
+/// The same, one exponent in five drawn from `limits` (2: flat faces and edges).
+fn random_shape_with(rng: &mut impl Rng, centre: Vector3<f64>, limits: &[f64]) -> Superellipsoid {
+    let eps =
+        |rng: &mut dyn rand::Rng| if rng.random_bool(0.2) { limits[rng.random_range(0..limits.len())] } else { rng.random_range(0.2..1.8) };
+    // Aspect ratios up to 20.
+    let scale = [rng.random_range(0.1..2.0), rng.random_range(0.1..2.0), rng.random_range(0.1..2.0)];
+    let zyx = [rng.random_range(-180.0..180.0), rng.random_range(-89.0..89.0), rng.random_range(-180.0..180.0)];
+    Superellipsoid::new(eps(rng), eps(rng), scale)
+        .unwrap()
+        .with_pose(Pose::from_parts(Translation3::from(centre), rotation_from_euler_zyx_deg(zyx)))
+        .unwrap()
+}
+
+fn unit(rng: &mut impl Rng) -> Vector3<f64> {
+    loop {
+        let v = Vector3::from_fn(|_, _| rng.random_range(-1.0..1.0));
+        if v.norm() > 0.1 && v.norm() <= 1.0 {
+            return v.normalize();
+        }
+    }
+}
+
+/// max over unit u of f(u), derivative-free: the best of 4000 random directions, then a (1+1)
+/// evolution strategy (a random tangent step of size σ, σ × 1.5 on success, × 0.9 on failure)
+/// until σ < 1e-13 rad.
+fn pattern_search(f: impl Fn(&Vector3<f64>) -> f64, rng: &mut impl Rng) -> f64 {
+    let (mut u, mut best) = (0..4000).map(|_| unit(rng)).map(|u| (u, f(&u))).max_by(|a, b| a.1.total_cmp(&b.1)).unwrap();
+    let mut sigma: f64 = 0.05;
+    for _ in 0..400_000 {
+        if sigma < 1e-13 {
+            break;
+        }
+        let candidate = (u + unit(rng) * sigma).normalize();
+        let value = f(&candidate);
+        if value > best {
+            (u, best) = (candidate, value);
+            sigma = (sigma * 1.5).min(0.5);
+        } else {
+            sigma *= 0.9;
+        }
+    }
+    best
+}
+
+/// The dual value −h_A(u) − h_B(−u).
+fn dual(a: &Superellipsoid, b: &Superellipsoid) -> impl Fn(&Vector3<f64>) -> f64 {
+    let (sa, sb) = (Support::new(a).unwrap(), Support::new(b).unwrap());
+    move |u: &Vector3<f64>| -sa.support(u).0 - sb.support(&-u).0
+}
+
+/// Surface points on a grid of `n` + 1 latitudes by 2`n` longitudes.
+fn surface_grid(s: &Superellipsoid, n: usize) -> Vec<Point3<f64>> {
+    use std::f64::consts::{FRAC_PI_2, PI};
+    let step = PI / n as f64;
+    (0..=n).flat_map(|i| (0..2 * n).map(move |j| s.point(-FRAC_PI_2 + step * i as f64, -PI + step * j as f64))).collect()
+}
+
+/// A shape at the origin and one whose centre is `distance` away in a random direction.
+fn pair_at(rng: &mut impl Rng, distance: f64) -> (Superellipsoid, Superellipsoid) {
+    let a = random_shape(rng, Vector3::zeros());
+    let centre = unit(rng) * distance;
+    (a, random_shape(rng, centre))
+}
+
+fn size(a: &Superellipsoid, b: &Superellipsoid) -> f64 {
+    Vector3::from(a.scale()).norm().max(Vector3::from(b.scale()).norm())
+}
+
+#[test]
+fn separated_distances_match_the_dual_reference_and_the_optimality_conditions() {
+    let mut rng = ChaCha8Rng::seed_from_u64(2026);
+    let (mut worst, mut exact): (f64, usize) = (0.0, 0);
+    for case in 0..60 {
+        let a = random_shape(&mut rng, Vector3::zeros());
+        let centre = unit(&mut rng) * rng.random_range(4.5..8.0);
+        let b = random_shape(&mut rng, centre);
+        let p = proximity(&a, &b).unwrap();
+        assert!(!p.intersecting && p.distance > 0.0, "case {case}");
+        // Weak duality: every dual value, the reference's too, is at most the distance, which
+        // is at most the certified primal bound.
+        let reference = pattern_search(dual(&a, &b), &mut rng);
+        assert!(p.certificate <= 1e-8 * size(&a, &b), "case {case}: certificate {}", p.certificate);
+        assert!(
+            reference <= p.distance + p.certificate + 1e-15,
+            "case {case}: reference {reference} above {} + {}",
+            p.distance,
+            p.certificate
+        );
+        worst = worst.max(p.certificate / p.distance);
+        exact += usize::from(p.certificate <= 1e-12 * p.distance);
+        // Closest points on both surfaces (the implicit function, not the support code), the
+        // segment along both normals where the surface is not nearly creased.
+        for (s, x, toward) in [(&a, p.point_a, p.normal), (&b, p.point_b, -p.normal)] {
+            assert!(s.radial_distance(&x) < 1e-9 * size(&a, &b), "case {case}: off the surface by {}", s.radial_distance(&x));
+            let n = s.gradient(&x).normalize();
+            if (0.5..1.5).contains(&s.eps1()) && (0.5..1.5).contains(&s.eps2()) {
+                assert!(n.dot(&toward) > 1.0 - 1e-8, "case {case}: normal {n} vs {toward}");
+            }
+        }
+        assert!(((p.point_b - p.point_a).norm() - p.distance).abs() <= p.certificate + 1e-15);
+    }
+    eprintln!("certified to 1e-12 relative: {exact} of 60; largest certified relative error {worst:e}");
+    assert!(exact >= 50, "only {exact} of 60 pairs certified to 1e-12");
+}
+
+/// Exponents near the limits — 0.05 and 0.1 (near-boxes: nearly flat faces, tight edges), 1.95
+/// and exactly 2 (octahedral edges; at 2 a non-smooth support function) — leave the optimum on
+/// a near-crease: the distance lies between the derivative-free dual reference and GJK's primal
+/// bound, and the certificate, which bounds the error, stays below 1e-6 of the size.
+#[test]
+fn flat_faces_and_edges_are_bracketed() {
+    let mut rng = ChaCha8Rng::seed_from_u64(17);
+    let mut worst: f64 = 0.0;
+    for case in 0..40 {
+        let a = random_shape_with(&mut rng, Vector3::zeros(), &[2.0, 0.05, 0.1, 1.95]);
+        let centre = unit(&mut rng) * rng.random_range(4.5..8.0);
+        let b = random_shape_with(&mut rng, centre, &[2.0, 0.05, 0.1, 1.95]);
+        let p = proximity(&a, &b).unwrap();
+        let (ga, gb) = (ConvexSuperellipsoid::new(&a).unwrap(), ConvexSuperellipsoid::new(&b).unwrap());
+        let gjk = parry3d_f64::query::distance(&parry_pose(a.pose()), &ga, &parry_pose(b.pose()), &gb).unwrap().distance;
+        let lower = pattern_search(dual(&a, &b), &mut rng);
+        // Both the reference and ours are dual values (lower bounds); GJK's is a primal one.
+        assert!(
+            lower <= p.distance + p.certificate && p.distance <= gjk + 1e-12,
+            "case {case}: [{}, +{}] vs [{lower}, {gjk}]",
+            p.distance,
+            p.certificate
+        );
+        assert!(p.certificate <= 1e-6 * size(&a, &b), "case {case}: certificate {}", p.certificate);
+        assert!((p.point_b - p.point_a).norm() <= p.distance + p.certificate + 1e-15);
+        worst = worst.max(p.certificate / p.distance);
+    }
+    eprintln!("near the limits: largest certified relative error {worst:e}");
+}
+
+#[test]
+fn dense_sampling_never_finds_a_closer_pair() {
+    let mut rng = ChaCha8Rng::seed_from_u64(7);
+    for _ in 0..10 {
+        let (a, b) = pair_at(&mut rng, 5.0);
+        let p = proximity(&a, &b).unwrap();
+        let (sa, sb) = (surface_grid(&a, 120), surface_grid(&b, 120));
+        let near_b: Vec<&Point3<f64>> = sb.iter().filter(|x| (*x - p.point_b).norm() < 1.0).collect();
+        let sampled = sa
+            .iter()
+            .filter(|x| (*x - p.point_a).norm() < 1.0)
+            .flat_map(|x| near_b.iter().map(move |y| (*y - x).norm()))
+            .fold(f64::MAX, f64::min);
+        assert!(sampled >= p.distance - 1e-12, "sampling found {sampled} < {}", p.distance);
+        assert!(sampled - p.distance < 0.05, "sampling {sampled} is far above {}", p.distance);
+    }
+}
+
+#[test]
+fn near_touching_pairs_keep_their_tiny_gap() {
+    let mut rng = ChaCha8Rng::seed_from_u64(11);
+    for case in 0..30 {
+        let (a, b0) = pair_at(&mut rng, 5.0);
+        let p0 = proximity(&a, &b0).unwrap();
+        // Slide B along the normal until the gap is 1e-6 of the size.
+        let target = 1e-6 * size(&a, &b0);
+        let mut pose = *b0.pose();
+        pose.translation.vector -= p0.normal * (p0.distance - target);
+        let b = b0.with_pose(pose).unwrap();
+        let p = proximity(&a, &b).unwrap();
+        // (The slide used the first pair's normal, so the gap is near the target, not on it.)
+        assert!(p.distance > 0.5 * target && p.distance < 2.0 * target, "case {case}: {} vs {target}", p.distance);
+        let reference = pattern_search(dual(&a, &b), &mut rng);
+        assert!(reference <= p.distance + p.certificate + 1e-15, "case {case}: reference {reference} above {}", p.distance);
+        // 1e-14 of the size for curved contacts; a near-box face (ε = 0.1) against a curved side
+        // leaves the points known to 1e-9 of the size.
+        assert!(p.certificate <= 1e-9 * size(&a, &b), "case {case}: certificate {}", p.certificate);
+        assert!(!intersects(&a, &b).unwrap() || p.distance < 1e-9, "case {case}: GJK sees an overlap at gap {}", p.distance);
+    }
+}
+
+#[test]
+fn penetration_depth_is_the_smallest_separating_motion() {
+    let mut rng = ChaCha8Rng::seed_from_u64(5);
+    for case in 0..40 {
+        let a = random_shape(&mut rng, Vector3::zeros());
+        let centre = unit(&mut rng) * rng.random_range(0.0..0.6);
+        let b = random_shape(&mut rng, centre);
+        let p = proximity(&a, &b).unwrap();
+        assert!(p.intersecting && p.distance < 0.0, "case {case}: {}", p.distance);
+        // The reference: min over u of h_A(u) + h_B(−u) from many starts; every u bounds the
+        // depth from above, so ours must be at least as small.
+        let reference = -pattern_search(dual(&a, &b), &mut rng);
+        assert!(-p.distance <= reference + 1e-12 * size(&a, &b), "case {case}: depth {} vs reference {reference}", -p.distance);
+        assert!(p.certificate <= 1e-9 * size(&a, &b), "case {case}: certificate {}", p.certificate);
+        // Moving B by the depth along the normal leaves them touching.
+        let mut pose = *b.pose();
+        pose.translation.vector += p.normal * (-p.distance);
+        let moved = proximity(&a, &b.with_pose(pose).unwrap()).unwrap();
+        assert!(moved.distance.abs() < 1e-8 * size(&a, &b), "case {case}: after separation {}", moved.distance);
+        assert!(intersects(&a, &b).unwrap());
+    }
+}
+
+#[test]
+fn parry_queries_take_superellipsoids() {
+    let mut rng = ChaCha8Rng::seed_from_u64(3);
+    for _ in 0..20 {
+        let (a, b) = pair_at(&mut rng, 5.0);
+        let (ga, gb) = (ConvexSuperellipsoid::new(&a).unwrap(), ConvexSuperellipsoid::new(&b).unwrap());
+        let parry = parry3d_f64::query::distance(&parry_pose(a.pose()), &ga, &parry_pose(b.pose()), &gb).unwrap().distance;
+        let ours = proximity(&a, &b).unwrap().distance;
+        // GJK stops at a relative gap of ~5e-8 in its own measure: its distance is an upper
+        // bound, within 1e-5 of the exact one.
+        assert!((parry - ours).abs() < 1e-5 * ours, "parry {parry} vs {ours}");
+        assert!(parry >= ours - 1e-12, "GJK's distance is an upper bound: {parry} < {ours}");
+    }
+    // A ball against a superellipsoid goes through the point projection.
+    let s = Superellipsoid::new(0.3, 1.2, [1.0, 2.0, 0.5]).unwrap();
+    let ball_shape = Superellipsoid::new(1.0, 1.0, [0.25; 3]).unwrap().with_pose(Pose::translation(1.2, 2.1, 0.9)).unwrap();
+    let parry = parry3d_f64::query::distance(
+        &parry_pose(s.pose()),
+        &ConvexSuperellipsoid::new(&s).unwrap(),
+        &parry_pose(ball_shape.pose()),
+        &parry3d_f64::shape::Ball::new(0.25),
+    )
+    .unwrap()
+    .distance;
+    let ours = proximity(&s, &ball_shape).unwrap().distance;
+    assert!((parry - ours).abs() < 1e-12, "ball: parry {parry} vs {ours}");
+}
+
+#[test]
+fn point_projection_is_exact_inside_and_out() {
+    let mut rng = ChaCha8Rng::seed_from_u64(13);
+    for _ in 0..30 {
+        let s = random_shape(&mut rng, Vector3::zeros()).with_pose(Pose::identity()).unwrap();
+        let shape = ConvexSuperellipsoid::new(&s).unwrap();
+        for scale in [0.3, 0.9, 1.05, 3.0] {
+            let p = Point3::from(unit(&mut rng).component_mul(&Vector3::from(s.scale())) * scale);
+            let (x, inside, distance) = shape.project_to_surface(&p);
+            assert_eq!(inside, s.inside_outside(&p) <= 1.0);
+            assert!((s.inside_outside(&x) - 1.0).abs() < 1e-8, "off the surface: F = {}", s.inside_outside(&x));
+            assert!(((p - x).norm() - distance).abs() < 1e-12 * (1.0 + distance));
+            // p − x along the normal at x (outside: outward, inside: inward) where the surface
+            // is not nearly creased.
+            let n = s.gradient(&x).normalize();
+            if distance > 1e-9 && (0.5..1.5).contains(&s.eps1()) && (0.5..1.5).contains(&s.eps2()) {
+                let d = (p - x) / distance * if inside { -1.0 } else { 1.0 };
+                assert!(d.dot(&n) > 1.0 - 1e-7, "not along the normal: {} at scale {scale}", d.dot(&n));
+            }
+            // Dense sampling finds no nearer surface point.
+            let nearest = surface_grid(&s, 90).iter().map(|x| (x - p).norm()).fold(f64::MAX, f64::min);
+            assert!(nearest >= distance - 1e-9, "sampling found {nearest} < {distance} (inside {inside}, ε = {}, {})", s.eps1(), s.eps2());
+            let projection = shape.project_local_point(parry3d_f64::math::Vector::new(p.x, p.y, p.z), true);
+            assert_eq!(projection.is_inside, inside);
+        }
+    }
+}
+
+#[test]
+fn time_of_impact_is_the_first_contact() {
+    let a = Superellipsoid::new(0.2, 0.2, [1.0, 1.0, 0.3]).unwrap();
+    let b = Superellipsoid::new(1.0, 1.0, [0.5; 3]).unwrap().with_pose(Pose::translation(4.0, 0.2, 0.1)).unwrap();
+    let t = time_of_impact(&a, Vector3::zeros(), &b, Vector3::new(-1.0, 0.0, 0.0), 10.0).unwrap().expect("they meet");
+    let at = |t: f64| proximity(&a, &b.with_pose(Pose::translation(4.0 - t, 0.2, 0.1)).unwrap()).unwrap().distance;
+    assert!(at(t).abs() < 1e-10, "d(t) = {}", at(t));
+    assert!(at(t - 1e-6) > 0.0);
+    assert_eq!(time_of_impact(&a, Vector3::zeros(), &b, Vector3::new(1.0, 0.0, 0.0), 10.0).unwrap(), None, "moving apart");
+    assert_eq!(time_of_impact(&a, Vector3::zeros(), &b, Vector3::new(-1.0, 0.0, 0.0), 1.0).unwrap(), None, "too short a time");
+}
+
+#[test]
+fn bad_input_is_a_clear_error() {
+    let convex = Superellipsoid::new(1.0, 1.0, [1.0; 3]).unwrap();
+    let pinched = Superellipsoid::new(2.5, 1.0, [1.0; 3]).unwrap();
+    let e = proximity(&convex, &pinched).unwrap_err();
+    assert!(matches!(e, QueryError::NotConvex { .. }) && e.to_string().contains("not convex"), "{e}");
+    assert!(intersects(&pinched, &convex).is_err());
+    let e = time_of_impact(&convex, Vector3::new(f64::NAN, 0.0, 0.0), &convex, Vector3::zeros(), 1.0).unwrap_err();
+    assert!(matches!(e, QueryError::InvalidInput(_)), "{e}");
+}
+
+/// A convex polyhedron of 1 000 hull vertices is off by its facets; the closed-form support
+/// map is not.
+#[test]
+fn polyhedra_are_off_by_their_facet_error() {
+    use supershape::mesh::MeshOptions;
+    let a = Superellipsoid::new(0.4, 0.8, [1.0, 0.6, 0.9]).unwrap();
+    let b = Superellipsoid::new(1.2, 0.5, [0.7, 0.5, 1.1]).unwrap().with_pose(Pose::translation(2.5, 0.3, -0.2)).unwrap();
+    let hull = |s: &Superellipsoid| {
+        let mesh = s.with_pose(Pose::identity()).unwrap().mesh(&MeshOptions::with_resolution(45)).unwrap();
+        let points: Vec<parry3d_f64::math::Vector> = mesh.positions.iter().map(|p| parry3d_f64::math::Vector::new(p.x, p.y, p.z)).collect();
+        parry3d_f64::shape::ConvexPolyhedron::from_convex_hull(&points).unwrap()
+    };
+    let (ha, hb) = (hull(&a), hull(&b));
+    assert!((800..1400).contains(&ha.points().len()), "{} vertices", ha.points().len());
+    let polyhedral = parry3d_f64::query::distance(&parry_pose(a.pose()), &ha, &parry_pose(b.pose()), &hb).unwrap().distance;
+    let exact = proximity(&a, &b).unwrap();
+    let error = (polyhedral - exact.distance).abs() / exact.distance;
+    eprintln!(
+        "1000-vertex polyhedra: distance {polyhedral} vs exact {} ({error:.1e} relative), certificate {:.1e}",
+        exact.distance, exact.certificate
+    );
+    assert!(error > 1e-5 && exact.certificate < 1e-12, "{error}");
+}
