@@ -97,41 +97,87 @@ fn difference_support(a: &Support, b: &Support, u: &Vector3<f64>) -> (f64, Point
     (ha + hb, xa, xb)
 }
 
+/// −h_{A−B}(u), its gradient x_B − x_A and its Hessian −H_A(u) − H_B(−u).
+fn dual_objective(a: &Support, b: &Support, u: &Vector3<f64>) -> (f64, Vector3<f64>, nalgebra::Matrix3<f64>) {
+    let (ha, xa, hess_a) = a.support_with_hessian(u);
+    let (hb, xb, hess_b) = b.support_with_hessian(&-u);
+    (-(ha + hb), xb.coords - xa.coords, -(hess_a + hess_b))
+}
+
 /// Signed distance, closest (or deepest) points and normal of two posed convex
 /// superellipsoids, exact to rounding (see [`Proximity::certificate`]).
+///
+/// Apart, the dual problem is concave on the ball (one optimum): Newton starts from the line of
+/// centres, and only when that leaves a loose certificate (near-flat faces, creases) does GJK
+/// (parry) supply another start and a primal pair. Overlapping, the best of 53 screened
+/// directions start it next to the global optimum, which makes the answer the penetration depth
+/// rather than a local one.
 pub fn proximity(a: &Superellipsoid, b: &Superellipsoid) -> Result<Proximity, QueryError> {
     let (pa, pb) = (posed(a)?, posed(b)?);
-    let separated =
-        !query::intersection_test(&pa.pose, &pa.parry, &pb.pose, &pb.parry).map_err(|e| QueryError::Failed(e.to_string()))?.intersecting;
-    let mut gjk_points = None;
-    let start = if separated {
-        match query::closest_points(&pa.pose, &pa.parry, &pb.pose, &pb.parry, f64::MAX).map_err(|e| QueryError::Failed(e.to_string()))? {
-            query::ClosestPoints::WithinMargin(p1, p2) if (p2 - p1).length() > 0.0 => {
-                gjk_points = Some((Point3::from(from_parry(p1)), Point3::from(from_parry(p2))));
-                from_parry(p2 - p1)
-            }
-            _ => centre_direction(a, b),
-        }
-    } else {
-        match query::contact(&pa.pose, &pa.parry, &pb.pose, &pb.parry, 0.0).map_err(|e| QueryError::Failed(e.to_string()))? {
-            Some(c) if c.normal1.length() > 0.0 => from_parry(c.normal1),
-            _ => centre_direction(a, b),
-        }
-    };
-    // The dual value −h_{A−B}(u): a lower bound on the distance for every u when apart (concave
-    // on the ball: one optimum); minus an upper bound on the depth when overlapping. GJK's or
-    // EPA's direction starts Newton next to the global optimum, which is what makes the
-    // overlapping answer the penetration depth rather than a local one.
-    let objective = |u: &Vector3<f64>| {
-        let (h, xa, xb) = difference_support(&pa.support, &pb.support, u);
-        (-h, xb.coords - xa.coords)
-    };
     let size = Vector3::from(a.scale()).norm().max(Vector3::from(b.scale()).norm());
+    let failed = |e: parry3d_f64::query::Unsupported| QueryError::Failed(e.to_string());
+    // A positive dual value proves separation: try that first, it is the common case.
+    let fast = refine(a, b, &pa, &pb, centre_direction(a, b), None, size);
+    if fast.distance > 0.0 && fast.certificate <= 1e-12 * size {
+        return Ok(fast);
+    }
+    let separated = !query::intersection_test(&pa.pose, &pa.parry, &pb.pose, &pb.parry).map_err(failed)?.intersecting;
+    if separated {
+        let (start, pair) = match query::closest_points(&pa.pose, &pa.parry, &pb.pose, &pb.parry, f64::MAX).map_err(failed)? {
+            query::ClosestPoints::WithinMargin(p1, p2) if (p2 - p1).length() > 0.0 => {
+                (from_parry(p2 - p1), Some((Point3::from(from_parry(p1)), Point3::from(from_parry(p2)))))
+            }
+            _ => return Ok(fast),
+        };
+        let slow = refine(a, b, &pa, &pb, start, pair, size);
+        // Both values are proven lower bounds: keep the higher, the tighter certificate on a tie.
+        return Ok(if (slow.distance, -slow.certificate) > (fast.distance, -fast.certificate) { slow } else { fast });
+    }
+    // Overlapping: the depth min_u h_{A−B}(u) has a local optimum per "face" of the Minkowski
+    // difference. Screen 53 directions — the 26 of a cube's faces, edges and corners in each
+    // shape's frame and the line of centres — by the support values alone, and refine the best
+    // three (cheaper and, in the tests, as reliable as parry's EPA on smooth shapes).
+    let mut screened: Vec<(f64, Vector3<f64>)> = vec![centre_direction(a, b), fast.normal]
+        .into_iter()
+        .chain([a, b].into_iter().flat_map(|s| {
+            let rotation = s.pose().rotation;
+            (0..27)
+                .filter(|&k| k != 13)
+                .map(move |k| rotation * Vector3::new((k % 3) as f64 - 1.0, (k / 3 % 3) as f64 - 1.0, (k / 9) as f64 - 1.0).normalize())
+        }))
+        .map(|u| (-difference_support(&pa.support, &pb.support, &u).0, u))
+        .collect();
+    screened.sort_by(|x, y| y.0.total_cmp(&x.0));
+    let best = screened
+        .iter()
+        .take(3)
+        .map(|&(_, u)| refine(a, b, &pa, &pb, u, None, size))
+        .chain([fast])
+        .max_by(|x, y| (x.distance, -x.certificate).partial_cmp(&(y.distance, -y.certificate)).unwrap_or(std::cmp::Ordering::Equal))
+        .expect("candidates");
+    Ok(best)
+}
+
+/// Newton on the dual problem from `start`, then the points and their certificate; `pair` is a
+/// primal candidate (GJK's closest points).
+fn refine(
+    a: &Superellipsoid,
+    b: &Superellipsoid,
+    pa: &Posed,
+    pb: &Posed,
+    start: Vector3<f64>,
+    pair: Option<(Point3<f64>, Point3<f64>)>,
+    size: f64,
+) -> Proximity {
+    // The dual value −h_{A−B}(u): a lower bound on the distance for every u when apart; minus an
+    // upper bound on the depth when overlapping.
+    let objective = |u: &Vector3<f64>| dual_objective(&pa.support, &pb.support, u);
     let (mut u, mut value, _) = sphere::maximize(&objective, start, 100);
     // Where the support is not smooth (an exponent of exactly 2: flat faces and edges) Newton
-    // may stop short of GJK/EPA: keep whichever direction is better.
-    if objective(&start.normalize()).0 > value {
-        (u, value) = (start.normalize(), objective(&start.normalize()).0);
+    // may stop short of its start (GJK's or EPA's direction): keep whichever is better.
+    let start = start.normalize();
+    if objective(&start).0 > value {
+        (u, value) = (start, objective(&start).0);
     }
     // Touching or barely overlapping, EPA's normal is unreliable (the Minkowski difference has
     // the origin on its boundary): start again from the axes of both shapes and the line of
@@ -157,8 +203,8 @@ pub fn proximity(a: &Superellipsoid, b: &Superellipsoid) -> Result<Proximity, Qu
     // excess of their distance over the value) is the certificate: a feasible pair at distance
     // value + certificate exists, and no pair is closer than value (weak duality).
     let (_, xa, xb) = difference_support(&pa.support, &pb.support, &u);
-    let mut pairs = vec![(xa, xa + u * value), (xb - u * value, xb)];
-    pairs.extend(gjk_points);
+    let mut pairs = vec![(xa, xb), (xa, xa + u * value), (xb - u * value, xb)];
+    pairs.extend(pair);
     let score =
         |(qa, qb): &(Point3<f64>, Point3<f64>)| a.radial_distance(qa) + b.radial_distance(qb) + ((qb - qa).norm() - value.abs()).abs();
     let (mut point_a, mut point_b) = pairs.into_iter().min_by(|p, q| score(p).total_cmp(&score(q))).expect("two candidates");
@@ -168,7 +214,7 @@ pub fn proximity(a: &Superellipsoid, b: &Superellipsoid) -> Result<Proximity, Qu
         shape.pose() * parry.project_to_surface(&shape.pose().inverse_transform_point(&x)).0
     };
     for _ in 0..4 {
-        if score(&(point_a, point_b)) <= 1e-13 * size {
+        if score(&(point_a, point_b)) <= 1e-12 * size {
             break;
         }
         let qb = project(b, &pb.parry, point_a + u * value);
@@ -180,7 +226,7 @@ pub fn proximity(a: &Superellipsoid, b: &Superellipsoid) -> Result<Proximity, Qu
     }
     // Plus the rounding of the support functions themselves (a few ulps of the size).
     let certificate = score(&(point_a, point_b)) + 8.0 * f64::EPSILON * size;
-    Ok(Proximity { distance: value, intersecting: value <= 0.0, point_a, point_b, normal: u, certificate })
+    Proximity { distance: value, intersecting: value <= 0.0, point_a, point_b, normal: u, certificate }
 }
 
 fn centre_direction(a: &Superellipsoid, b: &Superellipsoid) -> Vector3<f64> {

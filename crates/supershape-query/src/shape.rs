@@ -68,8 +68,8 @@ impl ConvexSuperellipsoid {
         // u·p − h(u): the signed distance of p beyond the supporting plane of normal u; its
         // maximum is the distance outside, minus the depth inside.
         let objective = |u: &Vector3<f64>| {
-            let (h, x) = self.support.support(u);
-            (u.dot(&p.coords) - h, p.coords - x.coords)
+            let (h, x, hessian) = self.support.support_with_hessian(u);
+            (u.dot(&p.coords) - h, p.coords - x.coords, -hessian)
         };
         let scale = self.support.scale();
         let radial = p.coords.component_div(&scale);

@@ -2,13 +2,14 @@
 //!
 //! Distance, penetration depth and point projection of convex superellipsoids are extrema over
 //! unit vectors u of functions built from support functions — dist(A, B) = max_u −h_A(u) −
-//! h_B(−u) — whose gradients are differences of support points, known in closed form. Newton's
-//! method on the sphere (the Hessian by central differences of that exact gradient, a
-//! backtracking line search, gradient steps where the Hessian is not negative definite) reaches
-//! a stationary point to rounding; callers certify the result with a primal bound. Parry's GJK
-//! stops at a relative gap of about 5e-8, so this is what makes the answers exact.
+//! h_B(−u) — whose gradients (differences of support points) and Hessians are known in closed
+//! form. Newton's method on the sphere (the Riemannian Hessian Eᵀ∇²φE − (∇φ·u)I in a tangent
+//! basis E, a backtracking line search, fixed-point steps where the Hessian is not negative
+//! definite) reaches a stationary point to rounding; callers certify the result with a primal
+//! bound. Parry's GJK stops at a relative gap of about 5e-8, so this is what makes the answers
+//! exact.
 
-use nalgebra::{Matrix2, Vector2, Vector3};
+use nalgebra::{Matrix2, Matrix3, Vector2, Vector3};
 
 /// Two unit vectors completing `u` to an orthonormal basis.
 fn tangent_basis(u: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {
@@ -22,56 +23,47 @@ fn tangent_norm(grad: &Vector3<f64>, u: &Vector3<f64>) -> f64 {
     (grad - u * grad.dot(u)).norm()
 }
 
-/// The value and full gradient of an objective at a unit vector.
-pub(crate) type Objective<'a> = dyn Fn(&Vector3<f64>) -> (f64, Vector3<f64>) + 'a;
-
-/// The tangent gradient (along `e1`, `e2`) of φ∘normalize at u + `step`.
-fn tangent_gradient(objective: &Objective, u: &Vector3<f64>, step: &Vector3<f64>, e1: &Vector3<f64>, e2: &Vector3<f64>) -> Vector2<f64> {
-    let w = u + step;
-    let v = w / w.norm();
-    let (_, grad) = objective(&v);
-    let along = |e: &Vector3<f64>| grad.dot(&(e - v * e.dot(&v))) / w.norm();
-    Vector2::new(along(e1), along(e2))
-}
+/// The value, full gradient and full Hessian of an objective at a unit vector.
+pub(crate) type Objective<'a> = dyn Fn(&Vector3<f64>) -> (f64, Vector3<f64>, Matrix3<f64>) + 'a;
 
 /// A local maximum of `objective` over unit vectors, from `start`: (u, value, iterations).
 /// Stops when a step no longer raises the value, or after `max_iterations`.
 pub(crate) fn maximize(objective: &Objective, start: Vector3<f64>, max_iterations: usize) -> (Vector3<f64>, f64, usize) {
     let mut u = start.normalize();
-    let (mut value, mut grad) = objective(&u);
+    let (mut value, mut grad, mut full_hessian) = objective(&u);
     for iteration in 0..max_iterations {
         let (e1, e2) = tangent_basis(&u);
         let g = Vector2::new(grad.dot(&e1), grad.dot(&e2));
         if g.norm() <= 1e-15 * grad.norm().max(f64::MIN_POSITIVE) {
             return (u, value, iteration);
         }
-        let eta = 1e-6;
-        let mut hessian = Matrix2::zeros();
-        for (i, ei) in [e1, e2].iter().enumerate() {
-            let row = (tangent_gradient(objective, &u, &(ei * eta), &e1, &e2) - tangent_gradient(objective, &u, &(ei * -eta), &e1, &e2))
-                / (2.0 * eta);
-            hessian.set_row(i, &row.transpose());
-        }
-        hessian = 0.5 * (hessian + hessian.transpose());
+        let basis = nalgebra::Matrix3x2::from_columns(&[e1, e2]);
+        let hessian: Matrix2<f64> = basis.transpose() * full_hessian * basis - Matrix2::identity() * grad.dot(&u);
         // Newton where the model is concave; else, and wherever Newton does not climb, the
         // fixed-point direction ±∇φ/|∇φ| (at an optimum ∇φ = φ·u, φ being positively homogeneous;
         // the sign of φ there is not known from afar, so both): large steps where near-flat or
         // near-sharp supports make the Hessian useless.
         let newton = (hessian.determinant() > 0.0 && hessian.trace() < 0.0).then(|| hessian.lu().solve(&-g)).flatten();
+        // Converged when Newton's model promises no more than rounding can resolve.
+        if let Some(step) = newton {
+            if 0.5 * g.dot(&step) <= 2.0 * f64::EPSILON * value.abs().max(f64::MIN_POSITIVE) {
+                return (u, value, iteration);
+            }
+        }
         let toward = |target: Vector3<f64>| Vector2::new(target.dot(&e1), target.dot(&e2)) / target.dot(&u).max(0.05);
         let fixed_points = [toward(grad.normalize() * value.signum()), toward(grad.normalize() * -value.signum())];
         let mut improved = false;
         for step in newton.into_iter().chain(fixed_points) {
             let mut t = 1.0;
-            for _ in 0..40 {
+            for _ in 0..20 {
                 let candidate = (u + (e1 * step.x + e2 * step.y) * t).normalize();
-                let (v, gr) = objective(&candidate);
+                let (v, gr, hess) = objective(&candidate);
                 // Near the optimum the value is flat to rounding while the support points still
                 // move: a step that keeps the value and shrinks the tangent gradient also counts,
                 // so the points converge as well as the value.
                 let flat = v >= value - 4.0 * f64::EPSILON * value.abs() && tangent_norm(&gr, &candidate) < 0.5 * g.norm();
                 if v > value || flat {
-                    (u, value, grad) = (candidate, v, gr);
+                    (u, value, grad, full_hessian) = (candidate, v, gr, hess);
                     improved = true;
                     break;
                 }
@@ -96,7 +88,7 @@ mod tests {
     fn finds_the_direction_of_a_linear_function() {
         // max over unit u of u·c is |c| at c/|c|.
         let c = Vector3::new(0.3, -2.0, 1.1);
-        let (u, value, iterations) = maximize(&|u: &Vector3<f64>| (u.dot(&c), c), Vector3::new(1.0, 1.0, 1.0), 100);
+        let (u, value, iterations) = maximize(&|u: &Vector3<f64>| (u.dot(&c), c, Matrix3::zeros()), Vector3::new(1.0, 1.0, 1.0), 100);
         assert!((value - c.norm()).abs() < 1e-14, "{value} vs {}", c.norm());
         assert!((u - c.normalize()).norm() < 1e-7 && iterations < 20, "{u} after {iterations}");
     }

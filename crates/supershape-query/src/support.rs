@@ -12,30 +12,67 @@
 //! vertex) and ε = 2 (q = ∞, octahedra: the weight is shared among tied components, a point of
 //! the edge or face between them). A zero direction has the centre as its support point.
 
-use nalgebra::{Point3, Vector3};
+use nalgebra::{Matrix2, Matrix3, Point3, Vector3};
 use supershape::Superellipsoid;
 
-/// The norm ‖(u, v)‖_q and its gradient, for q ∈ [1, ∞].
-#[inline]
-fn pair_norm(u: f64, v: f64, q: f64) -> (f64, f64, f64) {
-    let m = u.abs().max(v.abs());
-    if m == 0.0 {
-        return (0.0, 0.0, 0.0);
-    }
-    // powf(1, ∞) = 1 and powf(t < 1, ∞) = 0: the ℓ∞ limit comes out of the same expressions.
-    let (pu, pv) = ((u.abs() / m).powf(q), (v.abs() / m).powf(q));
-    let sum = pu + pv;
-    let exponent = 1.0 - 1.0 / q;
-    let sign = |x: f64| {
-        if x > 0.0 {
-            1.0
-        } else if x < 0.0 {
-            -1.0
-        } else {
-            0.0
+/// ‖(u, v)‖_q with what its derivatives are made of: the norm n, the weights wᵢ = (|uᵢ|/n)^q
+/// (Σwᵢ = 1; for q = ∞ shared among the largest components) and the ratios rᵢ = |uᵢ|/n.
+/// Three powers per pair: the gradient is sᵢ·wᵢ/rᵢ = sᵢ·rᵢ^(q−1), the Hessian follows.
+#[derive(Clone, Copy)]
+struct PairNorm {
+    norm: f64,
+    weight: [f64; 2],
+    ratio: [f64; 2],
+    sign: [f64; 2],
+}
+
+impl PairNorm {
+    #[inline]
+    fn new(u: f64, v: f64, q: f64) -> PairNorm {
+        let sign = |x: f64| {
+            if x > 0.0 {
+                1.0
+            } else if x < 0.0 {
+                -1.0
+            } else {
+                0.0
+            }
+        };
+        let m = u.abs().max(v.abs());
+        if m == 0.0 {
+            return PairNorm { norm: 0.0, weight: [0.0; 2], ratio: [0.0; 2], sign: [0.0; 2] };
         }
-    };
-    (m * sum.powf(1.0 / q), sign(u) * (pu / sum).powf(exponent), sign(v) * (pv / sum).powf(exponent))
+        // powf(1, ∞) = 1 and powf(t < 1, ∞) = 0: the ℓ∞ limit comes out of the same expressions.
+        let (pu, pv) = ((u.abs() / m).powf(q), (v.abs() / m).powf(q));
+        let sum = pu + pv;
+        let norm = m * sum.powf(1.0 / q);
+        PairNorm { norm, weight: [pu / sum, pv / sum], ratio: [u.abs() / norm, v.abs() / norm], sign: [sign(u), sign(v)] }
+    }
+
+    /// ∂n/∂uᵢ = sᵢ·rᵢ^(q−1) = sᵢ·wᵢ/rᵢ (0 where the weight is 0).
+    #[inline]
+    fn gradient(&self, i: usize) -> f64 {
+        if self.weight[i] == 0.0 {
+            0.0
+        } else {
+            self.sign[i] * self.weight[i] / self.ratio[i]
+        }
+    }
+
+    /// ∂²n/∂uᵢ² = (q − 1)/n·wᵢ(1 − wᵢ)/rᵢ², ∂²n/∂u∂v = −(q − 1)/n·sᵤsᵥ·wᵤwᵥ/(rᵤrᵥ): it annihilates
+    /// (u, v) (the norm is homogeneous). Zero for q = ∞ (a polyhedral norm); ratios are kept
+    /// ≥ 1e-12, where for q < 2 the curvature is unbounded (a near-flat face).
+    #[inline]
+    fn hessian(&self, q: f64) -> Matrix2<f64> {
+        if self.norm == 0.0 || q.is_infinite() {
+            return Matrix2::zeros();
+        }
+        let c = (q - 1.0) / self.norm;
+        let [ru, rv] = self.ratio.map(|r| r.max(1e-12));
+        let [wu, wv] = self.weight;
+        let off = -c * self.sign[0] * self.sign[1] * wu * wv / (ru * rv);
+        Matrix2::new(c * wu * (1.0 - wu) / (ru * ru), off, off, c * wv * (1.0 - wv) / (rv * rv))
+    }
 }
 
 /// The support function of a convex superellipsoid in its own frame, ready for repeated queries.
@@ -63,10 +100,45 @@ impl LocalSupport {
     /// h(u) and the support point ∇h(u), both in the shape's frame.
     #[inline]
     pub fn support(&self, u: &Vector3<f64>) -> (f64, Point3<f64>) {
+        let (h, x, _, _) = self.nested(u);
+        (h, x)
+    }
+
+    /// The two pair norms of h at u: the inner (xy) and the outer.
+    #[inline]
+    fn nested(&self, u: &Vector3<f64>) -> (f64, Point3<f64>, PairNorm, PairNorm) {
         let w = u.component_mul(&self.scale);
-        let (inner, g1, g2) = pair_norm(w.x, w.y, self.q);
-        let (h, g_inner, g3) = pair_norm(inner, w.z, self.s);
-        (h, Point3::new(self.scale.x * g_inner * g1, self.scale.y * g_inner * g2, self.scale.z * g3))
+        let inner = PairNorm::new(w.x, w.y, self.q);
+        let outer = PairNorm::new(inner.norm, w.z, self.s);
+        let g_inner = outer.gradient(0);
+        let x = Point3::new(
+            self.scale.x * g_inner * inner.gradient(0),
+            self.scale.y * g_inner * inner.gradient(1),
+            self.scale.z * outer.gradient(1),
+        );
+        (outer.norm, x, inner, outer)
+    }
+
+    /// h(u), the support point ∇h(u) and the Hessian ∇²h(u) (how fast the support point moves
+    /// as u turns), in the shape's frame.
+    #[inline]
+    pub fn support_with_hessian(&self, u: &Vector3<f64>) -> (f64, Point3<f64>, Matrix3<f64>) {
+        let (h, x, inner, outer) = self.nested(u);
+        let (hq, hs) = (inner.hessian(self.q), outer.hessian(self.s));
+        // Chain rule through the nested norm: N(w) = P_s(P_q(w1, w2), w3).
+        let g = [inner.gradient(0), inner.gradient(1)];
+        let g_inner = outer.gradient(0);
+        let mut hn = Matrix3::zeros();
+        for i in 0..2 {
+            for j in 0..2 {
+                hn[(i, j)] = hs[(0, 0)] * g[i] * g[j] + g_inner * hq[(i, j)];
+            }
+            hn[(i, 2)] = hs[(0, 1)] * g[i];
+            hn[(2, i)] = hn[(i, 2)];
+        }
+        hn[(2, 2)] = hs[(1, 1)];
+        let a = Matrix3::from_diagonal(&self.scale);
+        (h, x, a * hn * a)
     }
 
     /// The semi-axes.
@@ -95,6 +167,15 @@ impl Support {
         let local_u = self.pose.rotation.inverse_transform_vector(u);
         let (h, x) = self.local.support(&local_u);
         (h + u.dot(&self.pose.translation.vector), self.pose * x)
+    }
+
+    /// [`Support::support`] and the Hessian ∇²h(u) in world coordinates.
+    #[inline]
+    pub fn support_with_hessian(&self, u: &Vector3<f64>) -> (f64, Point3<f64>, Matrix3<f64>) {
+        let local_u = self.pose.rotation.inverse_transform_vector(u);
+        let (h, x, hessian) = self.local.support_with_hessian(&local_u);
+        let r = self.pose.rotation.to_rotation_matrix();
+        (h + u.dot(&self.pose.translation.vector), self.pose * x, r.matrix() * hessian * r.matrix().transpose())
     }
 
     /// The shape's own frame.
@@ -145,6 +226,30 @@ mod tests {
                 // Maximal: no surface point goes further along u.
                 let best = surface.iter().map(|p| u.dot(&p.coords)).fold(f64::MIN, f64::max);
                 assert!(best <= h + 1e-9, "a surface point beats the support: {best} > {h}");
+            }
+        }
+    }
+
+    #[test]
+    fn the_hessian_is_the_derivative_of_the_support_point() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(9);
+        for &(e1, e2) in &[(1.0, 1.0), (0.3, 0.6), (1.5, 1.8), (0.7, 1.2)] {
+            let support = LocalSupport::new(&Superellipsoid::new(e1, e2, [1.0, 2.5, 0.4]).unwrap()).unwrap();
+            for _ in 0..100 {
+                let u = unit(&mut rng);
+                let (_, _, hessian) = support.support_with_hessian(&u);
+                let step = 1e-6;
+                for k in 0..3 {
+                    let du = Vector3::ith(k, step);
+                    let column = (support.support(&(u + du)).1 - support.support(&(u - du)).1) / (2.0 * step);
+                    let scale = hessian.norm().max(1.0);
+                    assert!(
+                        (hessian.column(k) - column).norm() < 1e-5 * scale,
+                        "ε = ({e1}, {e2}), u = {u}: {} vs {column}",
+                        hessian.column(k)
+                    );
+                }
+                assert!((hessian * u).norm() < 1e-9 * hessian.norm().max(1.0), "h is homogeneous: H·u = 0");
             }
         }
     }
