@@ -6,6 +6,7 @@ use supershape::code::Decoded;
 use supershape::spec::ShapeSpec;
 use supershape::{Shape, Superellipsoid};
 use supershape_io::FitDocument;
+use supershape_query::{bodies_intersect, body_proximity, Body};
 
 /// What `query` computes.
 #[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
@@ -18,19 +19,20 @@ pub enum QueryKind {
     Contact,
 }
 
-/// One superellipsoid from a shape code, a shape description or scene leaf JSON file
-/// (`{"kind": "superellipsoid", …}`), or a fit document with exactly one superquadric.
-pub fn read_superellipsoid(input: &str) -> Result<Superellipsoid> {
+/// The parts of a shape argument: one superellipsoid from a shape code or a shape description
+/// / scene leaf JSON file (`{"kind": "superellipsoid", …}`), or every superquadric of a fit
+/// document (`fit --json`, or the parts of `abstract --json`).
+pub fn read_parts(input: &str) -> Result<Vec<Superellipsoid>> {
     let shape = if Path::new(input).is_file() {
         let text = std::fs::read_to_string(input).with_context(|| format!("reading {input}"))?;
         let value: serde_json::Value = serde_json::from_str(&text).with_context(|| format!("{input}: not JSON"))?;
         if value.get("superquadrics").is_some() {
             let doc: FitDocument = serde_json::from_value(value).with_context(|| format!("{input}: not a fit document"))?;
-            let mut shapes = doc.superellipsoids().with_context(|| input.to_string())?;
-            match shapes.len() {
-                1 => return Ok(shapes.remove(0)),
-                n => bail!("{input} holds {n} superquadrics: a query takes one per input (unions of parts are not supported yet)"),
+            let parts = doc.superellipsoids().with_context(|| input.to_string())?;
+            if parts.is_empty() {
+                bail!("{input} holds no superquadric");
             }
+            return Ok(parts);
         }
         let mut map = value.as_object().cloned().with_context(|| format!("{input}: expected a JSON object"))?;
         map.remove("op");
@@ -42,17 +44,17 @@ pub fn read_superellipsoid(input: &str) -> Result<Superellipsoid> {
         }
     };
     match shape {
-        Shape::Superellipsoid(s) => Ok(s),
+        Shape::Superellipsoid(s) => Ok(vec![s]),
         other => bail!("{input:.40} is a {}: queries take superellipsoids", other.kind()),
     }
 }
 
-/// `supershape query KIND A B`.
+/// `supershape query KIND A B`: a pair of superellipsoids, or bodies of several parts.
 pub fn run_query(kind: QueryKind, a: &str, b: &str, json: bool) -> Result<()> {
-    let (a, b) = (read_superellipsoid(a)?, read_superellipsoid(b)?);
+    let (a, b) = (Body::new(read_parts(a)?)?, Body::new(read_parts(b)?)?);
     let start = std::time::Instant::now();
     if kind == QueryKind::Intersect {
-        let intersecting = supershape_query::intersects(&a, &b)?;
+        let intersecting = bodies_intersect(&a, &b)?;
         let seconds = start.elapsed().as_secs_f64();
         if json {
             crate::print_json(&serde_json::json!({"intersecting": intersecting, "seconds": seconds}));
@@ -61,21 +63,38 @@ pub fn run_query(kind: QueryKind, a: &str, b: &str, json: bool) -> Result<()> {
         }
         return Ok(());
     }
-    let p = supershape_query::proximity(&a, &b)?;
+    let found = body_proximity(&a, &b)?;
     let seconds = start.elapsed().as_secs_f64();
+    let p = found.pair;
     let depth = (-p.distance).max(0.0);
+    let several = a.parts().len() > 1 || b.parts().len() > 1;
     if json {
-        crate::print_json(&serde_json::json!({
+        let mut out = serde_json::json!({
             "distance": p.distance, "intersecting": p.intersecting, "penetration_depth": depth,
             "point_a": p.point_a.coords.as_slice(), "point_b": p.point_b.coords.as_slice(), "normal": p.normal.as_slice(),
             "certificate": p.certificate, "seconds": seconds,
-        }));
+        });
+        if several {
+            out["part_a"] = serde_json::json!(found.part_a);
+            out["part_b"] = serde_json::json!(found.part_b);
+            out["pairs_queried"] = serde_json::json!(found.pairs_queried);
+        }
+        crate::print_json(&out);
     } else {
         let v = |x: &[f64]| format!("({:.9}, {:.9}, {:.9})", x[0], x[1], x[2]);
         if p.intersecting {
             println!("intersecting: penetration depth {depth:.12} (±{:.1e})", p.certificate);
         } else {
             println!("apart: distance {:.12} (±{:.1e})", p.distance, p.certificate);
+        }
+        if several {
+            println!(
+                "parts {} and {} ({} of {} pairs queried)",
+                found.part_a,
+                found.part_b,
+                found.pairs_queried,
+                a.parts().len() * b.parts().len()
+            );
         }
         println!(
             "point on A {}  point on B {}  normal A→B {}",

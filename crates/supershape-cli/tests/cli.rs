@@ -502,6 +502,14 @@ fn query_measures_distance_and_contact_from_codes_and_files() {
         assert!((v["penetration_depth"].as_f64().unwrap() - 0.5).abs() < 1e-9, "{v}");
     }
     assert_eq!(json(&["query", "intersect", a, doc.to_str().unwrap(), "--json"])["intersecting"], true);
+    // A body of parts: the parts of a synthetic multi-part object against a small sphere above it.
+    let dir = temp("query_multi");
+    assert!(supershape(&["synth", "--multi", "--count", "1", "--out", dir.to_str().unwrap()]).status.success());
+    let parts = dir.join("multi_000.json");
+    let probe =
+        stdout(&supershape(&["code", "encode", "superellipsoid", "--scale", "0.2,0.2,0.2", "--translate", "0,0,6"])).trim().to_string();
+    let v = json(&["query", "distance", parts.to_str().unwrap(), &probe, "--json"]);
+    assert!(v["distance"].as_f64().unwrap() > 0.0 && v["part_a"].is_u64() && v["pairs_queried"].as_u64().unwrap() >= 1, "{v}");
     // Bad input: one line, non-zero exit.
     let pinched = stdout(&supershape(&["code", "encode", "superellipsoid", "--eps1", "3"])).trim().to_string();
     for args in [vec!["query", "distance", a, &pinched], vec!["query", "distance", a, "nonsense"]] {

@@ -57,6 +57,24 @@ fn queries(c: &mut Criterion) {
     group.bench_function("penetration_depth_parry_epa_on_1000_vertex_polyhedra", |bench| {
         bench.iter(|| parry3d_f64::query::contact(&pa, black_box(&ha), &pb, black_box(&hb), 0.0).unwrap().map(|c| c.dist))
     });
+    // A scan abstracted into 20 parts against a two-finger gripper just above it.
+    let scan = supershape_query::Body::new(
+        (0..20)
+            .map(|k| {
+                let (x, y) = ((k % 5) as f64 * 1.2 - 2.4, (k / 5) as f64 * 1.2 - 1.8);
+                Superellipsoid::new(0.3 + 0.05 * (k % 7) as f64, 0.8, [0.5, 0.4, 0.3 + 0.02 * k as f64])
+                    .unwrap()
+                    .with_pose(Pose::from_parts(Translation3::new(x, y, 0.0), rotation_from_euler_zyx_deg([7.0 * k as f64, 0.0, 0.0])))
+                    .unwrap()
+            })
+            .collect(),
+    )
+    .unwrap();
+    let finger = |x: f64| Superellipsoid::new(0.1, 0.1, [0.1, 0.3, 0.8]).unwrap().with_pose(Pose::translation(x, 0.1, 1.6)).unwrap();
+    let gripper = supershape_query::Body::new(vec![finger(-0.4), finger(0.4)]).unwrap();
+    group.bench_function("union_of_20_parts_vs_gripper", |bench| {
+        bench.iter(|| supershape_query::body_proximity(black_box(&scan), black_box(&gripper)).unwrap().pair.distance)
+    });
     group.finish();
 }
 

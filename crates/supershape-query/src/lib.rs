@@ -9,6 +9,8 @@
 //! - [`ConvexSuperellipsoid`]: the same as a parry [`Shape`](parry3d_f64::shape::Shape)
 //!   (support map, exact point projection, AABB, bounding sphere, closed-form mass properties),
 //!   so every parry query, compound shapes and the broad phase take superquadrics.
+//! - [`Body`]: a union of parts (an abstracted scan, a gripper), with [`body_proximity`] and
+//!   [`bodies_intersect`] visiting part pairs nearest-bound first.
 //! - [`proximity`], [`intersects`], [`time_of_impact`]: the queries. GJK/EPA (parry) find the
 //!   neighbourhood of the answer; a Newton refinement of its dual form — dist(A, B) =
 //!   max over unit u of −h_A(u) − h_B(−u), depth = min over u of h_A(u) + h_B(−u) — makes it exact,
@@ -25,10 +27,12 @@
 //! # Ok::<(), supershape::Error>(())
 //! ```
 
+mod body;
 mod shape;
 mod sphere;
 pub mod support;
 
+pub use body::{bodies_intersect, body_proximity, Body, BodyProximity};
 pub use shape::{parry_pose, ConvexSuperellipsoid};
 
 use nalgebra::{Point3, Vector3};

@@ -319,3 +319,44 @@ fn polyhedra_are_off_by_their_facet_error() {
     );
     assert!(error > 1e-5 && exact.certificate < 1e-12, "{error}");
 }
+
+/// A body of parts against another: the same answer as every pair queried, with few pairs
+/// actually queried.
+#[test]
+fn bodies_answer_as_their_closest_pair() {
+    use supershape_query::{bodies_intersect, body_proximity, Body};
+    let mut rng = ChaCha8Rng::seed_from_u64(23);
+    let scan = Body::new(
+        (0..20)
+            .map(|_| {
+                let centre = Vector3::new(rng.random_range(-3.0..3.0), rng.random_range(-3.0..3.0), rng.random_range(-1.0..1.0));
+                random_shape(&mut rng, centre)
+            })
+            .collect(),
+    )
+    .unwrap();
+    let finger = |x: f64| Superellipsoid::new(0.1, 0.1, [0.1, 0.3, 0.8]).unwrap().with_pose(Pose::translation(x, 0.0, 3.5)).unwrap();
+    let gripper = Body::new(vec![finger(-0.5), finger(0.5)]).unwrap();
+    for dz in [0.0, -1.0, -2.0, -3.0] {
+        let g = gripper.translated(&Vector3::new(0.0, 0.0, dz)).unwrap();
+        let found = body_proximity(&scan, &g).unwrap();
+        let brute =
+            scan.parts().iter().flat_map(|a| g.parts().iter().map(move |b| proximity(a, b).unwrap().distance)).fold(f64::MAX, f64::min);
+        assert!((found.pair.distance - brute).abs() < 1e-12, "dz {dz}: {} vs {brute}", found.pair.distance);
+        assert_eq!(bodies_intersect(&scan, &g).unwrap(), brute <= 0.0);
+        assert!(found.pairs_queried < 40, "dz {dz}: {} pairs queried", found.pairs_queried);
+        // parry's compound of the same parts agrees where the bodies are apart.
+        if brute > 0.0 {
+            let parry = parry3d_f64::query::distance(
+                &parry3d_f64::math::Pose::IDENTITY,
+                &scan.to_compound().unwrap(),
+                &parry3d_f64::math::Pose::IDENTITY,
+                &g.to_compound().unwrap(),
+            )
+            .unwrap()
+            .distance;
+            assert!((parry - brute).abs() < 1e-5 * brute.max(1e-3), "parry compound {parry} vs {brute}");
+        }
+    }
+    assert!(Body::new(vec![]).is_err());
+}
