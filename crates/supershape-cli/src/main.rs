@@ -316,6 +316,28 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Mesh the Minkowski sum of two convex superellipsoids, or the configuration-space obstacle
+    /// of a robot body (B) among an obstacle (A).
+    #[command(
+        after_help = "A and B as for `query` (one superellipsoid each).\n\nExamples:\n  supershape minkowski sq-CAD0AdwF6APQB7gLLA sq-CAHoA-gD6APoA-gDoA8AAAAAFA -o sum.glb\n  supershape minkowski obstacle.json robot.json --cspace -o cspace.stl --json"
+    )]
+    Minkowski {
+        /// The first shape (the obstacle with --cspace).
+        a: String,
+        /// The second shape (the robot body with --cspace: its rotation counts, its translation not).
+        b: String,
+        /// The configuration-space obstacle A ⊕ (−B) instead of A ⊕ B.
+        #[arg(long)]
+        cspace: bool,
+        /// Output mesh: .obj, .stl, .ply or .glb.
+        #[arg(short, long)]
+        output: Option<PathBuf>,
+        /// Segments around the longest ring of A's mesh.
+        #[arg(long, default_value_t = 128)]
+        resolution: usize,
+        #[arg(long)]
+        json: bool,
+    },
     #[command(
         after_help = "Examples:\n  supershape explore --open\n  supershape explore --port 9000\n  supershape explore --host 0.0.0.0 --port 8080   # reachable from other machines: no authentication!"
     )]
@@ -468,6 +490,9 @@ fn run(cli: Cli) -> Result<()> {
         Command::Demo { out, resolution, json } => demo::run(&out, resolution, json)?,
         Command::Explore { port, host, open, json } => explore(host, port, open, json)?,
         Command::Query { kind, a, b, json } => query::run_query(kind, &a, &b, json)?,
+        Command::Minkowski { a, b, cspace, output, resolution, json } => {
+            query::run_minkowski(&a, &b, cspace, required_output(&output)?, resolution, json)?
+        }
         Command::Fit { input, method, outlier_ratio, sample, output, json } => {
             recover::run_fit(&input, &recover::options(&method, outlier_ratio)?, sample, output.as_deref(), json)?
         }

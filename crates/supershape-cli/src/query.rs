@@ -105,3 +105,30 @@ pub fn run_query(kind: QueryKind, a: &str, b: &str, json: bool) -> Result<()> {
     }
     Ok(())
 }
+
+fn single(input: &str) -> Result<Superellipsoid> {
+    let mut parts = read_parts(input)?;
+    match parts.len() {
+        1 => Ok(parts.remove(0)),
+        n => bail!("{input} holds {n} superquadrics: a Minkowski sum takes one superellipsoid per operand"),
+    }
+}
+
+/// `supershape minkowski A B -o sum.glb`: A ⊕ B, or with `cspace` the configuration-space
+/// obstacle A ⊕ (−B) of robot B among obstacle A, meshed.
+pub fn run_minkowski(a: &str, b: &str, cspace: bool, output: &Path, resolution: usize, json: bool) -> Result<()> {
+    supershape_io::MeshFormat::from_path(output, false)?;
+    let (a, b) = (single(a)?, single(b)?);
+    let sum =
+        if cspace { supershape_query::MinkowskiSum::configuration_obstacle(&a, &b)? } else { supershape_query::MinkowskiSum::new(&a, &b)? };
+    let mesh = sum.mesh(&supershape::mesh::MeshOptions::with_resolution(resolution))?;
+    supershape_io::save_mesh(output, &mesh, false).with_context(|| format!("writing {}", output.display()))?;
+    let what = if cspace { "configuration-space obstacle" } else { "Minkowski sum" };
+    if json {
+        crate::print_json(&serde_json::json!({"output": output, "kind": what, "vertices": mesh.positions.len(),
+            "triangles": mesh.triangles.len(), "volume": mesh.volume(), "closed_manifold": mesh.is_closed_manifold()}));
+    } else {
+        println!("{what}: {} triangles, mesh volume {:.9}, written to {}", mesh.triangles.len(), mesh.volume(), output.display());
+    }
+    Ok(())
+}

@@ -144,3 +144,25 @@ pub fn bodies_intersect(a: &Body, b: &Body) -> Result<bool, QueryError> {
     }
     Ok(false)
 }
+
+/// The first time t ∈ [0, `max_time`] at which body B, moving with `velocity` (no rotation),
+/// touches the static body A, with the pair that touches first: the least of the part pairs'
+/// [`time_of_impact`](crate::time_of_impact), skipping pairs whose bounding spheres cannot meet
+/// within the time.
+pub fn body_time_of_impact(a: &Body, b: &Body, velocity: Vector3<f64>, max_time: f64) -> Result<Option<(f64, usize, usize)>, QueryError> {
+    if !(velocity.iter().all(|v| v.is_finite()) && max_time.is_finite() && max_time >= 0.0) {
+        return Err(QueryError::InvalidInput("the velocity and the time limit must be finite (the limit ≥ 0)".into()));
+    }
+    let mut first: Option<(f64, usize, usize)> = None;
+    for (bound, i, j) in a.pairs_by_bound(b) {
+        // A pair farther apart than B travels before the first contact found cannot come first.
+        if bound > velocity.norm() * first.map_or(max_time, |f| f.0) {
+            break;
+        }
+        let t = crate::time_of_impact(&a.parts[i], Vector3::zeros(), &b.parts[j], velocity, first.map_or(max_time, |f| f.0))?;
+        if let Some(t) = t.filter(|&t| first.is_none_or(|f| t < f.0)) {
+            first = Some((t, i, j));
+        }
+    }
+    Ok(first)
+}

@@ -11,8 +11,10 @@
 //!   so every parry query, compound shapes and the broad phase take superquadrics.
 //! - [`Body`]: a union of parts (an abstracted scan, a gripper), with [`body_proximity`] and
 //!   [`bodies_intersect`] visiting part pairs nearest-bound first.
-//! - [`proximity`], [`intersects`], [`time_of_impact`]: the queries. GJK/EPA (parry) find the
-//!   neighbourhood of the answer; a Newton refinement of its dual form — dist(A, B) =
+//! - [`MinkowskiSum`]: A ⊕ B and the configuration-space obstacle obstacle ⊕ (−robot), as a
+//!   support map and as a closed mesh (A's mesh moved by B's support points).
+//! - [`proximity`], [`intersects`], [`time_of_impact`]: the queries. A Newton refinement of
+//!   their dual form (GJK from parry where it is needed) — dist(A, B) =
 //!   max over unit u of −h_A(u) − h_B(−u), depth = min over u of h_A(u) + h_B(−u) — makes it exact,
 //!   and the primal gap |x_B − x_A| certifies it ([`Proximity::certificate`]).
 //!
@@ -28,16 +30,18 @@
 //! ```
 
 mod body;
+mod minkowski;
 mod shape;
 mod sphere;
 pub mod support;
 
-pub use body::{bodies_intersect, body_proximity, Body, BodyProximity};
+pub use body::{bodies_intersect, body_proximity, body_time_of_impact, Body, BodyProximity};
+pub use minkowski::MinkowskiSum;
 pub use shape::{parry_pose, ConvexSuperellipsoid};
 
 use nalgebra::{Point3, Vector3};
-use parry3d_f64::query::{self, ShapeCastOptions};
-use shape::{from_parry, to_parry};
+use parry3d_f64::query;
+use shape::from_parry;
 use supershape::Superellipsoid;
 use support::Support;
 
@@ -251,8 +255,10 @@ pub fn intersects(a: &Superellipsoid, b: &Superellipsoid) -> Result<bool, QueryE
 
 /// The first time t ∈ [0, `max_time`] at which A moving with velocity `velocity_a` and B with
 /// `velocity_b` (no rotation) touch, or `None` if they do not; `Some(0)` if they already
-/// overlap. Parry's conservative advancement brackets it; the exact signed distance
-/// ([`proximity`]) refines it by the secant method to 1e-12 of the size.
+/// overlap. Under translation the distance d(t) is a convex function of t (the distance of a
+/// point moving on a line to the convex set A − B), so Newton's method on d(t) = 0 with the exact
+/// distance and its derivative d′(t) = n·(v_B − v_A) climbs to the first contact from below,
+/// never past it, quadratically; it stops when d ≤ 1e-12 of the size.
 pub fn time_of_impact(
     a: &Superellipsoid,
     velocity_a: Vector3<f64>,
@@ -263,47 +269,33 @@ pub fn time_of_impact(
     if !(velocity_a.iter().chain(velocity_b.iter()).all(|v| v.is_finite()) && max_time.is_finite() && max_time >= 0.0) {
         return Err(QueryError::InvalidInput("velocities and the time limit must be finite (the limit ≥ 0)".into()));
     }
-    let (pa, pb) = (posed(a)?, posed(b)?);
-    let options = ShapeCastOptions { max_time_of_impact: max_time, stop_at_penetration: true, ..ShapeCastOptions::default() };
-    let hit = query::cast_shapes(&pa.pose, to_parry(&velocity_a), &pa.parry, &pb.pose, to_parry(&velocity_b), &pb.parry, options)
-        .map_err(|e| QueryError::Failed(e.to_string()))?;
-    let Some(hit) = hit else { return Ok(None) };
-    if hit.time_of_impact <= 0.0 {
-        return Ok(Some(0.0));
-    }
-    let moved = |t: f64| -> Result<f64, QueryError> {
-        let shift = |s: &Superellipsoid, v: &Vector3<f64>| {
-            let mut pose = *s.pose();
-            pose.translation.vector += v * t;
-            s.with_pose(pose).map_err(QueryError::Shape)
-        };
-        Ok(proximity(&shift(a, &velocity_a)?, &shift(b, &velocity_b)?)?.distance)
-    };
     let size = Vector3::from(a.scale()).norm().max(Vector3::from(b.scale()).norm());
-    let speed = (velocity_b - velocity_a).norm().max(f64::MIN_POSITIVE);
-    // Secant on d(t) from a bracket around parry's estimate.
-    let mut lo = (hit.time_of_impact - 1e-6 * size / speed).max(0.0);
-    let mut hi = (hit.time_of_impact + 1e-6 * size / speed).min(max_time);
-    let (mut d_lo, mut d_hi) = (moved(lo)?, moved(hi)?);
-    while d_lo < 0.0 && lo > 0.0 {
-        lo = (lo - 1e-3 * size / speed).max(0.0);
-        d_lo = moved(lo)?;
-    }
-    if d_hi > 0.0 {
-        return Ok(Some(hit.time_of_impact));
-    }
-    for _ in 0..60 {
-        let t = if d_lo > d_hi { lo + (hi - lo) * d_lo / (d_lo - d_hi) } else { 0.5 * (lo + hi) };
-        let t = t.clamp(lo + 0.01 * (hi - lo), hi - 0.01 * (hi - lo));
-        let d = moved(t)?;
-        if d > 0.0 {
-            (lo, d_lo) = (t, d);
-        } else {
-            (hi, d_hi) = (t, d);
+    let relative = velocity_b - velocity_a;
+    let (pa, pb) = (posed(a)?, posed(b)?);
+    // Only the distance and its normal are needed, not the points: the dual value (a lower bound,
+    // so a step never passes the contact) with Newton warm-started from the previous normal.
+    // B moved by δ: h_{B+δ}(−u) = h_B(−u) − u·δ.
+    let mut u = centre_direction(a, b);
+    let mut t = 0.0;
+    for _ in 0..100 {
+        let shift = relative * t;
+        let objective = |v: &Vector3<f64>| {
+            let (value, gradient, hessian) = dual_objective(&pa.support, &pb.support, v);
+            (value + v.dot(&shift), gradient + shift, hessian)
+        };
+        let (normal, distance, _) = sphere::maximize(&objective, u, 100);
+        u = normal;
+        if distance <= 1e-12 * size {
+            return Ok(Some(t));
         }
-        if (hi - lo) * speed <= 1e-12 * size || d.abs() <= 1e-13 * size {
-            break;
+        let rate = u.dot(&relative);
+        if rate >= 0.0 {
+            return Ok(None);
+        }
+        t -= distance / rate;
+        if t > max_time {
+            return Ok(None);
         }
     }
-    Ok(Some(if d_lo.abs() < d_hi.abs() { lo } else { hi }))
+    Ok(Some(t))
 }

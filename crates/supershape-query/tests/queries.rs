@@ -360,3 +360,86 @@ fn bodies_answer_as_their_closest_pair() {
     }
     assert!(Body::new(vec![]).is_err());
 }
+
+#[test]
+fn minkowski_sums_lie_on_the_boundary_of_the_sum() {
+    use supershape::mesh::MeshOptions;
+    use supershape_query::MinkowskiSum;
+    // Two balls: a ball of the summed radius around the summed centres.
+    let a = Superellipsoid::new(1.0, 1.0, [0.7; 3]).unwrap().with_pose(Pose::translation(1.0, 0.0, 0.0)).unwrap();
+    let b = Superellipsoid::new(1.0, 1.0, [0.4; 3]).unwrap().with_pose(Pose::translation(0.0, 2.0, 0.0)).unwrap();
+    let mesh = MinkowskiSum::new(&a, &b).unwrap().mesh(&MeshOptions::with_resolution(96)).unwrap();
+    assert!(mesh.is_closed_manifold());
+    for p in &mesh.positions {
+        assert!(((p - Point3::new(1.0, 2.0, 0.0)).norm() - 1.1).abs() < 1e-12);
+    }
+    let ball = 4.0 / 3.0 * std::f64::consts::PI * 1.1f64.powi(3);
+    assert!((mesh.volume() / ball - 1.0).abs() < 2e-3, "{} vs {ball}", mesh.volume());
+    // Random convex pairs: every vertex is the sum's support point for its normal, and no sum of
+    // surface samples goes beyond the sum's support function.
+    let mut rng = ChaCha8Rng::seed_from_u64(29);
+    for _ in 0..10 {
+        let (a, b) = pair_at(&mut rng, 3.0);
+        let sum = MinkowskiSum::new(&a, &b).unwrap();
+        let mesh = sum.mesh(&MeshOptions::with_resolution(48)).unwrap();
+        assert!(mesh.is_closed_manifold());
+        for (p, n) in mesh.positions.iter().zip(&mesh.normals) {
+            let h = sum.support(n).0;
+            assert!((n.dot(&p.coords) - h).abs() < 1e-12 * size(&a, &b), "off the boundary by {}", n.dot(&p.coords) - h);
+        }
+        let (sa, sb) = (surface_grid(&a, 30), surface_grid(&b, 30));
+        for _ in 0..20 {
+            let v = unit(&mut rng);
+            let sampled =
+                sa.iter().map(|x| v.dot(&x.coords)).fold(f64::MIN, f64::max) + sb.iter().map(|x| v.dot(&x.coords)).fold(f64::MIN, f64::max);
+            let h = sum.support(&v).0;
+            assert!(sampled <= h + 1e-12 && h - sampled < 0.05 * size(&a, &b), "sampled {sampled} vs h {h}");
+        }
+    }
+}
+
+#[test]
+fn the_configuration_obstacle_is_where_the_robot_touches() {
+    use supershape::mesh::MeshOptions;
+    use supershape_query::MinkowskiSum;
+    let obstacle = Superellipsoid::new(0.3, 0.6, [1.0, 0.8, 0.5])
+        .unwrap()
+        .with_pose(Pose::from_parts(Translation3::new(0.5, -0.2, 0.1), rotation_from_euler_zyx_deg([30.0, 10.0, 0.0])))
+        .unwrap();
+    let robot = Superellipsoid::new(0.2, 0.2, [0.3, 0.1, 0.4])
+        .unwrap()
+        .with_pose(Pose::from_parts(Translation3::new(9.0, 9.0, 9.0), rotation_from_euler_zyx_deg([0.0, 40.0, 15.0])))
+        .unwrap();
+    let c = MinkowskiSum::configuration_obstacle(&obstacle, &robot).unwrap();
+    let mesh = c.mesh(&MeshOptions::with_resolution(32)).unwrap();
+    assert!(mesh.is_closed_manifold());
+    // The robot with its reference point on the obstacle's C-space boundary just touches it.
+    for p in mesh.positions.iter().step_by(37) {
+        let mut pose = *robot.pose();
+        pose.translation.vector = p.coords;
+        let d = proximity(&obstacle, &robot.with_pose(pose).unwrap()).unwrap().distance;
+        assert!(d.abs() < 1e-9, "robot at a C-obstacle boundary point is {d} from the obstacle");
+    }
+}
+
+#[test]
+fn a_body_meets_a_body_when_its_first_pair_does() {
+    use supershape_query::{body_time_of_impact, Body};
+    let table = Body::new(vec![
+        Superellipsoid::new(0.2, 0.2, [1.0, 0.6, 0.05]).unwrap().with_pose(Pose::translation(0.0, 0.0, 1.0)).unwrap(),
+        Superellipsoid::new(0.2, 0.5, [0.05, 0.05, 0.5]).unwrap().with_pose(Pose::translation(0.9, 0.5, 0.5)).unwrap(),
+    ])
+    .unwrap();
+    let finger = |x: f64| Superellipsoid::new(0.1, 0.1, [0.03, 0.08, 0.2]).unwrap().with_pose(Pose::translation(x, 0.1, 2.0)).unwrap();
+    let gripper = Body::new(vec![finger(-0.3), finger(0.3)]).unwrap();
+    let velocity = Vector3::new(0.0, 0.0, -0.5);
+    let (t, part, _) = body_time_of_impact(&table, &gripper, velocity, 10.0).unwrap().expect("they meet");
+    assert_eq!(part, 0, "the top is met first");
+    // Fingers 0.2 tall, the top 0.05 thick: from z = 2.0 to about 1.25 at 0.5 per second (the
+    // rounded superellipsoid faces sit a hair inside the boxes), touching exactly then.
+    assert!((t - 1.5).abs() < 1e-6, "{t}");
+    let touching = gripper.translated(&(velocity * t)).unwrap();
+    let d = supershape_query::body_proximity(&table, &touching).unwrap().pair.distance;
+    assert!(d.abs() < 1e-11, "gap at the time of impact: {d}");
+    assert!(body_time_of_impact(&table, &gripper, -velocity, 10.0).unwrap().is_none());
+}
