@@ -518,3 +518,17 @@ fn query_measures_distance_and_contact_from_codes_and_files() {
         assert!(!o.status.success() && err.lines().count() == 1, "{args:?}: {err}");
     }
 }
+
+#[test]
+fn minkowski_meshes_sums_and_configuration_obstacles() {
+    let (a, b) = ("sq-CAD0AdwF6APQB7gLLA", "sq-CAHoA-gD6APoA-gDoA8AAAAAFA");
+    for extra in [vec![], vec!["--cspace"]] {
+        let out = temp("sum.stl");
+        let args: Vec<&str> =
+            ["minkowski", a, b, "-o", out.to_str().unwrap(), "--resolution", "48", "--json"].into_iter().chain(extra).collect();
+        let v = json(&args);
+        assert_eq!(v["closed_manifold"], true, "{v}");
+        // A ⊕ unit ball holds A (volume 4.6 for these axes) and more.
+        assert!(v["volume"].as_f64().unwrap() > 20.0, "{v}");
+    }
+}

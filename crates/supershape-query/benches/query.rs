@@ -57,6 +57,19 @@ fn queries(c: &mut Criterion) {
     group.bench_function("penetration_depth_parry_epa_on_1000_vertex_polyhedra", |bench| {
         bench.iter(|| parry3d_f64::query::contact(&pa, black_box(&ha), &pb, black_box(&hb), 0.0).unwrap().map(|c| c.dist))
     });
+    let (a, b) = pair(1.5);
+    group.bench_function("time_of_impact", |bench| {
+        bench.iter(|| {
+            supershape_query::time_of_impact(
+                black_box(&a),
+                nalgebra::Vector3::zeros(),
+                black_box(&b),
+                nalgebra::Vector3::new(-1.0, 0.0, 0.0),
+                10.0,
+            )
+            .unwrap()
+        })
+    });
     // A scan abstracted into 20 parts against a two-finger gripper just above it.
     let scan = supershape_query::Body::new(
         (0..20)
