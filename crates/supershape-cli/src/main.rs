@@ -298,8 +298,8 @@ enum Command {
     },
     /// Open the Shape Explorer: a local web app to edit shapes live, browse variations, keep a
     /// gallery of codes, export files and fit dropped point clouds.
-    /// Distance, intersection or contact between two convex superellipsoids (ε1, ε2 ≤ 2) or
-    /// bodies made of them (the parts of `abstract --json`).
+    /// Distance, intersection or contact between two superellipsoids or bodies made of convex
+    /// ones (the parts of `abstract --json`); a non-convex one (ε > 2) goes through meshes.
     #[command(
         after_help = "Each shape is a shape code, a shape description JSON file ({\"kind\": \"superellipsoid\", …}) or a fit document (`fit --json`; the parts of `abstract --json` make one body).\n\nExamples:\n  supershape query distance sq-CAD0AdwF6APQB7gLLA sq-CAHoA-gD6APoA-gDoA8AAAAAFA\n  supershape query contact gripper.json fitted.json --json\n  supershape query intersect a.json b.json"
     )]

@@ -3,6 +3,7 @@
 use anyhow::{bail, Context, Result};
 use std::path::Path;
 use supershape::code::Decoded;
+use supershape::solid::Solid;
 use supershape::spec::ShapeSpec;
 use supershape::{Shape, Superellipsoid};
 use supershape_io::FitDocument;
@@ -51,7 +52,12 @@ pub fn read_parts(input: &str) -> Result<Vec<Superellipsoid>> {
 
 /// `supershape query KIND A B`: a pair of superellipsoids, or bodies of several parts.
 pub fn run_query(kind: QueryKind, a: &str, b: &str, json: bool) -> Result<()> {
-    let (a, b) = (Body::new(read_parts(a)?)?, Body::new(read_parts(b)?)?);
+    let (a, b) = (read_parts(a)?, read_parts(b)?);
+    let convex = |parts: &[Superellipsoid]| parts.iter().all(|s| s.eps1() <= 2.0 && s.eps2() <= 2.0);
+    if !(convex(&a) && convex(&b)) {
+        return run_meshed_query(kind, &a, &b, json);
+    }
+    let (a, b) = (Body::new(a)?, Body::new(b)?);
     let start = std::time::Instant::now();
     if kind == QueryKind::Intersect {
         let intersecting = bodies_intersect(&a, &b)?;
@@ -102,6 +108,34 @@ pub fn run_query(kind: QueryKind, a: &str, b: &str, json: bool) -> Result<()> {
             v(p.point_b.coords.as_slice()),
             v(p.normal.as_slice())
         );
+    }
+    Ok(())
+}
+
+/// Mesh resolution of non-convex operands.
+const QUERY_RESOLUTION: usize = 128;
+
+/// A query with a non-convex superellipsoid (ε > 2): through watertight meshes, the accuracy
+/// reported beside the answer.
+fn run_meshed_query(kind: QueryKind, a: &[Superellipsoid], b: &[Superellipsoid], json: bool) -> Result<()> {
+    let (Ok([a]), Ok([b])) = (<&[Superellipsoid; 1]>::try_from(a), <&[Superellipsoid; 1]>::try_from(b)) else {
+        bail!("bodies of several parts must be convex (every eps ≤ 2); a non-convex superellipsoid is queried alone");
+    };
+    let start = std::time::Instant::now();
+    let p = supershape_query::solid_proximity(&Solid::Superellipsoid(*a), &Solid::Superellipsoid(*b), QUERY_RESOLUTION)?;
+    let seconds = start.elapsed().as_secs_f64();
+    if json {
+        let mut out = serde_json::json!({"intersecting": p.intersecting, "accuracy": p.accuracy, "seconds": seconds, "through": "meshes"});
+        if kind != QueryKind::Intersect {
+            out["distance"] = serde_json::json!(p.distance);
+            out["point_a"] = serde_json::json!(p.point_a.coords.as_slice());
+            out["point_b"] = serde_json::json!(p.point_b.coords.as_slice());
+        }
+        crate::print_json(&out);
+    } else if kind == QueryKind::Intersect || p.intersecting {
+        println!("{} (through meshes, accuracy ±{:.1e})", if p.intersecting { "intersecting" } else { "apart" }, p.accuracy);
+    } else {
+        println!("apart: distance {:.9} (through meshes, accuracy ±{:.1e})", p.distance, p.accuracy);
     }
     Ok(())
 }

@@ -510,9 +510,12 @@ fn query_measures_distance_and_contact_from_codes_and_files() {
         stdout(&supershape(&["code", "encode", "superellipsoid", "--scale", "0.2,0.2,0.2", "--translate", "0,0,6"])).trim().to_string();
     let v = json(&["query", "distance", parts.to_str().unwrap(), &probe, "--json"]);
     assert!(v["distance"].as_f64().unwrap() > 0.0 && v["part_a"].is_u64() && v["pairs_queried"].as_u64().unwrap() >= 1, "{v}");
+    // A non-convex superellipsoid goes through meshes and says how accurate that is.
+    let pinched = stdout(&supershape(&["code", "encode", "superellipsoid", "--eps1", "3", "--translate", "0,0,6"])).trim().to_string();
+    let v = json(&["query", "distance", a, &pinched, "--json"]);
+    assert!(v["distance"].as_f64().unwrap() > 0.0 && v["accuracy"].as_f64().unwrap() < 1e-2 && v["through"] == "meshes", "{v}");
     // Bad input: one line, non-zero exit.
-    let pinched = stdout(&supershape(&["code", "encode", "superellipsoid", "--eps1", "3"])).trim().to_string();
-    for args in [vec!["query", "distance", a, &pinched], vec!["query", "distance", a, "nonsense"]] {
+    for args in [vec!["query", "distance", parts.to_str().unwrap(), &pinched], vec!["query", "distance", a, "nonsense"]] {
         let o = supershape(&args);
         let err = String::from_utf8_lossy(&o.stderr);
         assert!(!o.status.success() && err.lines().count() == 1, "{args:?}: {err}");

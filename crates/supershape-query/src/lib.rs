@@ -13,6 +13,9 @@
 //!   [`bodies_intersect`] visiting part pairs nearest-bound first.
 //! - [`MinkowskiSum`]: A ⊕ B and the configuration-space obstacle obstacle ⊕ (−robot), as a
 //!   support map and as a closed mesh (A's mesh moved by B's support points).
+//! - [`solid_proximity`]: any two solids (non-convex superellipsoids, supertoroids, 3D
+//!   supershapes, sweeps) through watertight meshes ([`MeshedSolid`]), with the meshes' measured
+//!   deviation as the stated accuracy.
 //! - [`proximity`], [`intersects`], [`time_of_impact`]: the queries. A Newton refinement of
 //!   their dual form (GJK from parry where it is needed) — dist(A, B) =
 //!   max over unit u of −h_A(u) − h_B(−u), depth = min over u of h_A(u) + h_B(−u) — makes it exact,
@@ -30,12 +33,14 @@
 //! ```
 
 mod body;
+mod meshed;
 mod minkowski;
 mod shape;
 mod sphere;
 pub mod support;
 
 pub use body::{bodies_intersect, body_proximity, body_time_of_impact, Body, BodyProximity};
+pub use meshed::{solid_proximity, MeshedSolid, SolidProximity};
 pub use minkowski::MinkowskiSum;
 pub use shape::{parry_pose, ConvexSuperellipsoid};
 

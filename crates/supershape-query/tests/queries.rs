@@ -443,3 +443,38 @@ fn a_body_meets_a_body_when_its_first_pair_does() {
     assert!(d.abs() < 1e-11, "gap at the time of impact: {d}");
     assert!(body_time_of_impact(&table, &gripper, -velocity, 10.0).unwrap().is_none());
 }
+
+#[test]
+fn non_convex_solids_go_through_meshes_with_their_accuracy() {
+    use supershape::solid::Solid;
+    use supershape::Supertoroid;
+    use supershape_query::solid_proximity;
+    // A ring of major radius 2 and tube radius 1, a ball of radius 0.5.
+    let ring = Solid::Supertoroid(Supertoroid::new(1.0, 1.0, [1.0; 3], 2.0).unwrap());
+    let ball = |x: f64, y: f64, z: f64| {
+        Solid::Superellipsoid(Superellipsoid::new(1.0, 1.0, [0.5; 3]).unwrap().with_pose(Pose::translation(x, y, z)).unwrap())
+    };
+    // In the hole: apart (a convex hull of the ring would hold it).
+    let hole = solid_proximity(&ring, &ball(0.0, 0.0, 0.0), 128).unwrap();
+    assert!(!hole.intersecting && (hole.distance - 0.5).abs() <= hole.accuracy + 1e-9, "{hole:?}");
+    assert!(hole.accuracy > 0.0 && hole.accuracy < 5e-3, "deviation {}", hole.accuracy);
+    // Above: √13 − 1.5.
+    let above = solid_proximity(&ring, &ball(0.0, 0.0, 3.0), 128).unwrap();
+    assert!((above.distance - (13f64.sqrt() - 1.5)).abs() <= above.accuracy + 1e-9, "{above:?}");
+    // Inside the tube (no surface crossing): intersecting by containment.
+    let inside = solid_proximity(
+        &ring,
+        &Solid::Superellipsoid(Superellipsoid::new(1.0, 1.0, [0.2; 3]).unwrap().with_pose(Pose::translation(2.0, 0.0, 0.0)).unwrap()),
+        128,
+    )
+    .unwrap();
+    assert!(inside.intersecting, "{inside:?}");
+    // A pinched superellipsoid (ε = 3): a ball at its centre is inside it, one beyond its tip is not.
+    let star = Solid::Superellipsoid(Superellipsoid::new(3.0, 3.0, [1.0; 3]).unwrap());
+    assert!(solid_proximity(&star, &ball(0.0, 0.0, 0.0), 96).unwrap().intersecting);
+    let out = solid_proximity(&star, &ball(0.0, 0.0, 2.0), 96).unwrap();
+    assert!(!out.intersecting && (out.distance - 0.5).abs() <= out.accuracy + 1e-9, "{out:?}");
+    // Two convex superellipsoids keep the exact path.
+    let exact = solid_proximity(&ball(0.0, 0.0, 0.0), &ball(3.0, 0.0, 0.0), 8).unwrap();
+    assert!((exact.distance - 2.0).abs() < 1e-12 && exact.accuracy < 1e-12);
+}
