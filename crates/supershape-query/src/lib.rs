@@ -122,9 +122,9 @@ fn dual_objective(a: &Support, b: &Support, u: &Vector3<f64>) -> (f64, Vector3<f
 ///
 /// Apart, the dual problem is concave on the ball (one optimum): Newton starts from the line of
 /// centres, and only when that leaves a loose certificate (near-flat faces, creases) does GJK
-/// (parry) supply another start and a primal pair. Overlapping, the best of 53 screened
-/// directions start it next to the global optimum, which makes the answer the penetration depth
-/// rather than a local one.
+/// (parry) supply another start and a primal pair. Overlapping, the best four of 118 screened
+/// directions and EPA's normal (parry) start it next to the global optimum, which makes the
+/// answer the penetration depth rather than a local one.
 pub fn proximity(a: &Superellipsoid, b: &Superellipsoid) -> Result<Proximity, QueryError> {
     let (pa, pb) = (posed(a)?, posed(b)?);
     let size = Vector3::from(a.scale()).norm().max(Vector3::from(b.scale()).norm());
@@ -147,11 +147,18 @@ pub fn proximity(a: &Superellipsoid, b: &Superellipsoid) -> Result<Proximity, Qu
         return Ok(if (slow.distance, -slow.certificate) > (fast.distance, -fast.certificate) { slow } else { fast });
     }
     // Overlapping: the depth min_u h_{A−B}(u) has a local optimum per "face" of the Minkowski
-    // difference. Screen 53 directions — the 26 of a cube's faces, edges and corners in each
-    // shape's frame and the line of centres — by the support values alone, and refine the best
-    // three (cheaper and, in the tests, as reliable as parry's EPA on smooth shapes).
+    // difference. Screen 118 directions — the 26 of a cube's faces, edges and corners in each
+    // shape's frame, 64 spread evenly over the sphere (a Fibonacci lattice), the line of centres
+    // and the separated attempt's normal — by the support values alone, and refine the best four.
+    let golden = std::f64::consts::PI * (3.0 - 5f64.sqrt());
+    let lattice = (0..64).map(|k| {
+        let z = 1.0 - (2 * k + 1) as f64 / 64.0;
+        let (s, c) = (golden * k as f64).sin_cos();
+        Vector3::new(c * (1.0 - z * z).sqrt(), s * (1.0 - z * z).sqrt(), z)
+    });
     let mut screened: Vec<(f64, Vector3<f64>)> = vec![centre_direction(a, b), fast.normal]
         .into_iter()
+        .chain(lattice)
         .chain([a, b].into_iter().flat_map(|s| {
             let rotation = s.pose().rotation;
             (0..27)
@@ -161,10 +168,17 @@ pub fn proximity(a: &Superellipsoid, b: &Superellipsoid) -> Result<Proximity, Qu
         .map(|u| (-difference_support(&pa.support, &pb.support, &u).0, u))
         .collect();
     screened.sort_by(|x, y| y.0.total_cmp(&x.0));
+    // EPA's normal (parry) as one more start: the screen can miss a narrow basin.
+    let epa = query::contact(&pa.pose, &pa.parry, &pb.pose, &pb.parry, 0.0)
+        .map_err(failed)?
+        .map(|c| from_parry(c.normal1))
+        .filter(|n| n.norm() > 0.0);
     let best = screened
         .iter()
-        .take(3)
-        .map(|&(_, u)| refine(a, b, &pa, &pb, u, None, size))
+        .take(4)
+        .map(|&(_, u)| u)
+        .chain(epa)
+        .map(|u| refine(a, b, &pa, &pb, u, None, size))
         .chain([fast])
         .max_by(|x, y| (x.distance, -x.certificate).partial_cmp(&(y.distance, -y.certificate)).unwrap_or(std::cmp::Ordering::Equal))
         .expect("candidates");
@@ -220,25 +234,27 @@ fn refine(
     pairs.extend(pair);
     let score =
         |(qa, qb): &(Point3<f64>, Point3<f64>)| a.radial_distance(qa) + b.radial_distance(qb) + ((qb - qa).norm() - value.abs()).abs();
-    let (mut point_a, mut point_b) = pairs.into_iter().min_by(|p, q| score(p).total_cmp(&score(q))).expect("two candidates");
+    let (mut best, (mut point_a, mut point_b)) =
+        pairs.into_iter().map(|pair| (score(&pair), pair)).min_by(|p, q| p.0.total_cmp(&q.0)).expect("three candidates");
     // Still loose (a near-flat face or a near-edge on both sides): alternate exact point
     // projections, B's point onto A moved by −value·u and back, which converge to a closest pair.
     let project = |shape: &Superellipsoid, parry: &ConvexSuperellipsoid, x: Point3<f64>| {
         shape.pose() * parry.project_to_surface(&shape.pose().inverse_transform_point(&x)).0
     };
     for _ in 0..4 {
-        if score(&(point_a, point_b)) <= 1e-12 * size {
+        if best <= 1e-12 * size {
             break;
         }
         let qb = project(b, &pb.parry, point_a + u * value);
         let qa = project(a, &pa.parry, qb - u * value);
-        if score(&(qa, qb)) >= score(&(point_a, point_b)) {
+        let candidate = score(&(qa, qb));
+        if candidate >= best {
             break;
         }
-        (point_a, point_b) = (qa, qb);
+        (best, point_a, point_b) = (candidate, qa, qb);
     }
     // Plus the rounding of the support functions themselves (a few ulps of the size).
-    let certificate = score(&(point_a, point_b)) + 8.0 * f64::EPSILON * size;
+    let certificate = best + 8.0 * f64::EPSILON * size;
     Proximity { distance: value, intersecting: value <= 0.0, point_a, point_b, normal: u, certificate }
 }
 

@@ -43,7 +43,9 @@ impl PairNorm {
             return PairNorm { norm: 0.0, weight: [0.0; 2], ratio: [0.0; 2], sign: [0.0; 2] };
         }
         // powf(1, ∞) = 1 and powf(t < 1, ∞) = 0: the ℓ∞ limit comes out of the same expressions.
-        let (pu, pv) = ((u.abs() / m).powf(q), (v.abs() / m).powf(q));
+        // The larger ratio is 1: one power, not two.
+        let power = |x: f64| if x.abs() == m { 1.0 } else { (x.abs() / m).powf(q) };
+        let (pu, pv) = (power(u), power(v));
         let sum = pu + pv;
         let norm = m * sum.powf(1.0 / q);
         PairNorm { norm, weight: [pu / sum, pv / sum], ratio: [u.abs() / norm, v.abs() / norm], sign: [sign(u), sign(v)] }
@@ -152,30 +154,32 @@ impl LocalSupport {
 pub struct Support {
     local: LocalSupport,
     pose: supershape::Pose,
+    /// The pose's rotation as a matrix (queries apply it many times).
+    rotation: Matrix3<f64>,
 }
 
 impl Support {
     /// `None` when `shape` is not convex (ε1 or ε2 > 2).
     pub fn new(shape: &Superellipsoid) -> Option<Support> {
-        Some(Support { local: LocalSupport::new(shape)?, pose: *shape.pose() })
+        let pose = *shape.pose();
+        Some(Support { local: LocalSupport::new(shape)?, pose, rotation: *pose.rotation.to_rotation_matrix().matrix() })
     }
 
     /// h(u) = max over the solid of u·x, and the point where it is reached (on the surface;
     /// for a flat face or an edge, one of its points). `u` need not be a unit vector.
     #[inline]
     pub fn support(&self, u: &Vector3<f64>) -> (f64, Point3<f64>) {
-        let local_u = self.pose.rotation.inverse_transform_vector(u);
-        let (h, x) = self.local.support(&local_u);
-        (h + u.dot(&self.pose.translation.vector), self.pose * x)
+        let (h, x) = self.local.support(&self.rotation.tr_mul(u));
+        let t = &self.pose.translation.vector;
+        (h + u.dot(t), Point3::from(self.rotation * x.coords + t))
     }
 
     /// [`Support::support`] and the Hessian ∇²h(u) in world coordinates.
     #[inline]
     pub fn support_with_hessian(&self, u: &Vector3<f64>) -> (f64, Point3<f64>, Matrix3<f64>) {
-        let local_u = self.pose.rotation.inverse_transform_vector(u);
-        let (h, x, hessian) = self.local.support_with_hessian(&local_u);
-        let r = self.pose.rotation.to_rotation_matrix();
-        (h + u.dot(&self.pose.translation.vector), self.pose * x, r.matrix() * hessian * r.matrix().transpose())
+        let (h, x, hessian) = self.local.support_with_hessian(&self.rotation.tr_mul(u));
+        let t = &self.pose.translation.vector;
+        (h + u.dot(t), Point3::from(self.rotation * x.coords + t), self.rotation * hessian * self.rotation.transpose())
     }
 
     /// The shape's own frame.
