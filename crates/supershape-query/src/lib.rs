@@ -40,7 +40,7 @@ mod sphere;
 pub mod support;
 
 pub use body::{bodies_intersect, body_proximity, body_time_of_impact, Body, BodyProximity};
-pub use meshed::{solid_proximity, MeshedSolid, SolidProximity};
+pub use meshed::{meshed_proximity, solid_proximity, MeshedSolid, SolidProximity};
 pub use minkowski::MinkowskiSum;
 pub use shape::{parry_pose, ConvexSuperellipsoid};
 

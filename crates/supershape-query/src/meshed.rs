@@ -1,5 +1,5 @@
 //! Queries for every solid, convex or not — superellipsoids with ε > 2, supertoroids, 3D
-//! supershapes, sweeps — through a watertight mesh ([`MeshedSolid`], parry's `TriMesh` with
+//! supershapes, sweeps, CSG scenes — through a watertight mesh ([`MeshedSolid`], parry's `TriMesh` with
 //! pseudo-normals, so points inside count as inside), with the mesh's deviation from the true
 //! surface reported beside every answer. Convex superellipsoids keep their exact support map.
 //!
@@ -14,7 +14,8 @@ use nalgebra::Point3;
 use parry3d_f64::math::Pose;
 use parry3d_f64::query::{self, PointQuery};
 use parry3d_f64::shape::{Shape, TriMesh, TriMeshFlags};
-use supershape::implicit::{Field, Primitive};
+use supershape::implicit::{Field, Primitive, Scene};
+use supershape::mesh::isosurface::{mesh_field, IsosurfaceOptions};
 use supershape::mesh::MeshOptions;
 use supershape::solid::Solid;
 use supershape::Superellipsoid;
@@ -32,13 +33,28 @@ impl MeshedSolid {
     /// The solid meshed at `resolution` (segments around its longest ring).
     pub fn new(solid: &Solid, resolution: usize) -> Result<MeshedSolid, QueryError> {
         let mesh = solid.mesh(&MeshOptions::with_resolution(resolution)).map_err(QueryError::Shape)?;
-        if !mesh.is_closed_manifold() {
-            return Err(QueryError::InvalidInput(format!(
-                "the {} does not mesh to a closed surface at resolution {resolution}",
-                solid.kind()
-            )));
-        }
         let field = Primitive::solid(solid.clone()).map_err(QueryError::Shape)?;
+        MeshedSolid::from_mesh(&mesh, &field).map_err(|e| match e {
+            QueryError::InvalidInput(_) => {
+                QueryError::InvalidInput(format!("the {} does not mesh to a closed surface at resolution {resolution}", solid.kind()))
+            }
+            other => other,
+        })
+    }
+
+    /// A CSG scene, meshed by the isosurface mesher with `cells` along its longest side.
+    pub fn from_scene(scene: &Scene, cells: usize) -> Result<MeshedSolid, QueryError> {
+        let csg = scene.to_csg().map_err(QueryError::Shape)?;
+        let mesh = mesh_field(&csg, &IsosurfaceOptions::cells(cells)).map_err(QueryError::Shape)?;
+        MeshedSolid::from_mesh(&mesh, &csg)
+    }
+
+    /// A closed mesh of the solid whose length-like implicit field is `field` (positive inside):
+    /// the deviation is the largest |f| at every facet's centroid and edge midpoints.
+    pub fn from_mesh(mesh: &supershape::mesh::TriMesh, field: &dyn Field) -> Result<MeshedSolid, QueryError> {
+        if mesh.triangles.is_empty() || !mesh.is_closed_manifold() {
+            return Err(QueryError::InvalidInput("a meshed solid needs a closed, consistently oriented mesh".into()));
+        }
         let p = |i: u32| mesh.positions[i as usize];
         let deviation = mesh
             .triangles
@@ -155,7 +171,15 @@ pub fn solid_proximity(a: &Solid, b: &Solid, resolution: usize) -> Result<SolidP
             });
         }
     }
-    let (oa, ob) = (Operand::new(a, resolution)?, Operand::new(b, resolution)?);
+    operands_proximity(&Operand::new(a, resolution)?, &Operand::new(b, resolution)?)
+}
+
+/// The distance between two meshed solids (a CSG scene's mesh, say), to their deviations.
+pub fn meshed_proximity(a: &MeshedSolid, b: &MeshedSolid) -> Result<SolidProximity, QueryError> {
+    operands_proximity(&Operand::Meshed(a.clone()), &Operand::Meshed(b.clone()))
+}
+
+fn operands_proximity(oa: &Operand, ob: &Operand) -> Result<SolidProximity, QueryError> {
     let ((ga, pa), (gb, pb)) = (oa.shape(), ob.shape());
     let accuracy = oa.deviation() + ob.deviation();
     let failed = |e: parry3d_f64::query::Unsupported| QueryError::Failed(e.to_string());

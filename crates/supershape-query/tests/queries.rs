@@ -486,3 +486,40 @@ fn non_convex_solids_go_through_meshes_with_their_accuracy() {
     let exact = solid_proximity(&ball(0.0, 0.0, 0.0), &ball(3.0, 0.0, 0.0), 8).unwrap();
     assert!((exact.distance - 2.0).abs() < 1e-12 && exact.accuracy < 1e-12);
 }
+
+#[test]
+fn csg_scenes_are_query_operands_through_their_meshes() {
+    use supershape::implicit::Scene;
+    use supershape::solid::Solid;
+    use supershape_query::{meshed_proximity, MeshedSolid};
+    // A rounded box with a spherical hole of radius 0.6; a ball of radius 0.2 in the hole.
+    let scene: Scene = serde_json::from_str(
+        r#"{"root": {"op": "difference", "children": [
+            {"op": "shape", "kind": "superellipsoid", "eps1": 0.3, "eps2": 0.3, "scale": [1, 1, 1]},
+            {"op": "shape", "kind": "superellipsoid", "eps1": 1, "eps2": 1, "scale": [0.6, 0.6, 0.6]}]}}"#,
+    )
+    .unwrap();
+    let holed = MeshedSolid::from_scene(&scene, 48).unwrap();
+    let ball = |x: f64| {
+        MeshedSolid::new(
+            &Solid::Superellipsoid(Superellipsoid::new(1.0, 1.0, [0.2; 3]).unwrap().with_pose(Pose::translation(x, 0.0, 0.0)).unwrap()),
+            96,
+        )
+        .unwrap()
+    };
+    let inside_hole = meshed_proximity(&holed, &ball(0.0)).unwrap();
+    assert!(!inside_hole.intersecting, "the ball sits in the hole: {inside_hole:?}");
+    assert!((inside_hole.distance - 0.4).abs() <= inside_hole.accuracy + 1e-9, "{inside_hole:?}");
+    assert!(inside_hole.accuracy < 0.02, "deviation {}", inside_hole.accuracy);
+    // In the material: intersecting by containment (no surface crossing).
+    let in_material = meshed_proximity(
+        &holed,
+        &MeshedSolid::new(
+            &Solid::Superellipsoid(Superellipsoid::new(1.0, 1.0, [0.05; 3]).unwrap().with_pose(Pose::translation(0.8, 0.0, 0.0)).unwrap()),
+            48,
+        )
+        .unwrap(),
+    )
+    .unwrap();
+    assert!(in_material.intersecting, "{in_material:?}");
+}
