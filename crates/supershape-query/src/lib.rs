@@ -203,8 +203,9 @@ fn refine(
     // Where the support is not smooth (an exponent of exactly 2: flat faces and edges) Newton
     // may stop short of its start (GJK's or EPA's direction): keep whichever is better.
     let start = start.normalize();
-    if objective(&start).0 > value {
-        (u, value) = (start, objective(&start).0);
+    let at_start = objective(&start).0;
+    if at_start > value {
+        (u, value) = (start, at_start);
     }
     // Touching or barely overlapping, EPA's normal is unreliable (the Minkowski difference has
     // the origin on its boundary): start again from the axes of both shapes and the line of
