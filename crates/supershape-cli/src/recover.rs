@@ -178,12 +178,18 @@ pub fn run_synth_multi(count: usize, points: usize, seed: u64, out: &Path) -> Re
 }
 
 /// One evaluated cloud.
+#[derive(serde::Serialize)]
 struct Evaluation {
+    cloud: String,
     set: String,
     points: usize,
     seconds: f64,
     iou: f64,
     chamfer_rel: f64,
+    /// Fitted volume over true volume: a partial view must not be explained by a solid far
+    /// larger than the object.
+    volume_ratio: f64,
+    #[serde(skip)]
     outliers: Option<metrics::OutlierScore>,
 }
 
@@ -199,6 +205,8 @@ struct SetSummary {
     #[serde(rename = "iou_above_0.9")]
     iou_above_0_9: usize,
     median_chamfer_over_mean_axis: Option<f64>,
+    /// Fits whose volume exceeds twice the true volume.
+    volume_above_2x: usize,
     outlier_precision: Option<f64>,
     outlier_recall: Option<f64>,
 }
@@ -234,7 +242,9 @@ pub fn run_eval(dir: &Path, opts: &FitOptions, json_out: bool) -> Result<()> {
         let set = doc.set.clone().unwrap_or_else(|| {
             cloud.file_stem().and_then(|s| s.to_str()).and_then(|s| s.rsplit_once('_')).map_or("all".into(), |(a, _)| a.to_string())
         });
-        evaluations.push(Evaluation { set, points: points.len(), seconds, iou, chamfer_rel, outliers });
+        let volume_ratio = f.superellipsoid.volume() / truth.volume();
+        let cloud = cloud.file_name().and_then(|n| n.to_str()).unwrap_or("").to_string();
+        evaluations.push(Evaluation { cloud, set, points: points.len(), seconds, iou, chamfer_rel, volume_ratio, outliers });
         bar.inc(1);
     }
     bar.finish_and_clear();
@@ -257,17 +267,18 @@ pub fn run_eval(dir: &Path, opts: &FitOptions, json_out: bool) -> Result<()> {
                 median_iou: median_of(&|e| e.iou),
                 iou_above_0_9: e.iter().filter(|e| e.iou > 0.9).count(),
                 median_chamfer_over_mean_axis: median_of(&|e| e.chamfer_rel),
+                volume_above_2x: e.iter().filter(|e| e.volume_ratio > 2.0).count(),
                 outlier_precision: metrics::median(scores.iter().filter_map(|s| s.precision)),
                 outlier_recall: metrics::median(scores.iter().filter_map(|s| s.recall)),
             }
         })
         .collect();
     if json_out {
-        println!("{}", serde_json::to_string_pretty(&json!({"method": opts.method.name(), "sets": rows}))?);
+        println!("{}", serde_json::to_string_pretty(&json!({"method": opts.method.name(), "sets": rows, "clouds": evaluations}))?);
         return Ok(());
     }
     println!(
-        "method {}\n{:<10} {:>6} {:>9} {:>10} {:>10} {:>10} {:>11} {:>9} {:>9}",
+        "method {}\n{:<10} {:>6} {:>9} {:>10} {:>10} {:>10} {:>11} {:>8} {:>9} {:>9}",
         opts.method.name(),
         "set",
         "clouds",
@@ -276,13 +287,14 @@ pub fn run_eval(dir: &Path, opts: &FitOptions, json_out: bool) -> Result<()> {
         "median IoU",
         "IoU > 0.9",
         "Chamfer/ā",
+        "vol > 2×",
         "out.prec",
         "out.rec"
     );
     let cell = |v: Option<f64>| v.map_or("-".to_string(), |v| format!("{v:.4}"));
     for r in &rows {
         println!(
-            "{:<10} {:>6} {:>9.2} {:>10.2} {:>10.4} {:>7}/{:<2} {:>11.5} {:>9} {:>9}",
+            "{:<10} {:>6} {:>9.2} {:>10.2} {:>10.4} {:>7}/{:<2} {:>11.5} {:>8} {:>9} {:>9}",
             r.set,
             r.clouds,
             r.median_ms.unwrap_or(f64::NAN),
@@ -291,6 +303,7 @@ pub fn run_eval(dir: &Path, opts: &FitOptions, json_out: bool) -> Result<()> {
             r.iou_above_0_9,
             r.clouds,
             r.median_chamfer_over_mean_axis.unwrap_or(f64::NAN),
+            r.volume_above_2x,
             cell(r.outlier_precision),
             cell(r.outlier_recall)
         );

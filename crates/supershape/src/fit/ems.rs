@@ -192,16 +192,28 @@ const COARSE_EM_ITERATIONS: usize = 8;
 /// Subsample on which a large cloud converges before the polishing rounds on all points.
 const MEDIUM_POINTS: usize = 2000;
 const POLISH_EM_ITERATIONS: usize = 6;
-/// Points and EM rounds of the first screening of all starts.
+/// Points and EM rounds of the screening of all starts. The rounds take each start near its
+/// own optimum before starts are ranked: ranked after four rounds, a start whose σ shrinks fastest
+/// wins, and on 30 % partial views and 50 % outliers that was often the wrong basin (measured on
+/// 1 000 held-out-recipe clouds: 4 rounds → 88 % of partial views above IoU 0.9, 15 → 95 %).
 const SCREEN_POINTS: usize = 100;
-const SCREEN_EM_ITERATIONS: usize = 4;
+const SCREEN_EM_ITERATIONS: usize = 15;
+/// Screened starts refined on the coarse subsample.
+const SCREEN_SURVIVORS: usize = 3;
 
-/// EMS from `start`. Returns the model, the inlier posteriors and the number of passes.
+/// EMS from `starts`. Returns the model, the inlier posteriors and the number of passes.
 ///
 /// The search is coarse-to-fine: every start (each of `starts` in its three axis orders) and
-/// every switching candidate is first refined by a few
-/// EM rounds on a regular subsample of the cloud; only the likeliest is refined on all points.
-pub(crate) fn ems(cloud: &[Point3<f64>], starts: &[Model], outlier_ratio: Option<f64>, bounds: &Bounds) -> (Model, Vec<f64>, usize) {
+/// every switching candidate is first refined by EM on a regular subsample of `screen_points`
+/// (the dense core when there is one: outliers are sparser than the surface); the likeliest
+/// few are refined on a coarse subsample of the cloud, and only the best on all points.
+pub(crate) fn ems(
+    cloud: &[Point3<f64>],
+    screen_points: Option<&[Point3<f64>]>,
+    starts: &[Model],
+    outlier_ratio: Option<f64>,
+    bounds: &Bounds,
+) -> (Model, Vec<f64>, usize) {
     let (lo, hi) = cloud.iter().fold((cloud[0], cloud[0]), |(lo, hi), p| (lo.inf(p), hi.sup(p)));
     let extent = hi - lo;
     let p0 = 1.0 / (extent.x.max(1e-3) * extent.y.max(1e-3) * extent.z.max(1e-3));
@@ -216,16 +228,14 @@ pub(crate) fn ems(cloud: &[Point3<f64>], starts: &[Model], outlier_ratio: Option
         d2.sort_by(f64::total_cmp);
         State { model: m, sigma2: (d2[d2.len() / 2] / 3.0).max(1e-4), w: outlier_ratio.unwrap_or(0.3), nll: f64::INFINITY }
     };
-    let starts = starts.iter().flat_map(axis_orders);
-    // Successive halving: every start gets a few EM rounds on a sparse subsample, the three
-    // likeliest two a longer run on the coarse one, the best of those the full cloud.
-    let screen_cloud: Vec<Point3<f64>> = cloud.iter().step_by(cloud.len().div_ceil(SCREEN_POINTS)).copied().collect();
+    let screen_source = screen_points.unwrap_or(cloud);
+    let screen_cloud: Vec<Point3<f64>> = screen_source.iter().step_by(screen_source.len().div_ceil(SCREEN_POINTS)).copied().collect();
     let mut screen = Mixture { cloud: &screen_cloud, p0, fixed_w: outlier_ratio, bounds, evaluations: 0 };
-    let mut screened: Vec<State> = starts.map(|m| screen.run(seed_state(m), SCREEN_EM_ITERATIONS)).collect();
+    let mut screened: Vec<State> = starts.iter().flat_map(axis_orders).map(|m| screen.run(seed_state(m), SCREEN_EM_ITERATIONS)).collect();
     screened.sort_by(|a, b| a.nll.total_cmp(&b.nll));
     let best_start = screened
         .into_iter()
-        .take(2)
+        .take(SCREEN_SURVIVORS)
         .map(|s| coarse.run(State { nll: f64::INFINITY, ..s }, COARSE_EM_ITERATIONS))
         .min_by(|a, b| a.nll.total_cmp(&b.nll))
         .expect("at least one start");

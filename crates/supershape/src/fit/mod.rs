@@ -136,16 +136,19 @@ fn normalise(points: &[Point3<f64>]) -> Result<(Vec<Point3<f64>>, Frame, Axes), 
 /// Gaussian clutter is far sparser than a sampled surface). The cells are three times the
 /// spacing of points spread over a unit sphere's area (the cloud is normalised to unit RMS
 /// radius), so a surface cell holds ~10 points; counting by sorted cell keys keeps this cheap
-/// (a k-d tree's 9-nearest-neighbour queries cost ~15 % of a whole fit).
-fn dense_core(cloud: &[Point3<f64>]) -> Option<Vec<Point3<f64>>> {
+/// (a k-d tree's 9-nearest-neighbour queries cost ~15 % of a whole fit). The grid is aligned
+/// with the cloud's principal `axes` and centred on its centroid, so a rotated or moved cloud has
+/// the same core.
+fn dense_core(cloud: &[Point3<f64>], axes: &Matrix3<f64>) -> Option<Vec<Point3<f64>>> {
     if cloud.len() < 40 {
         return None;
     }
     let cell = 3.0 * (4.0 * std::f64::consts::PI / cloud.len() as f64).sqrt();
     let key = |p: &Point3<f64>| -> u64 {
+        let q = axes.tr_mul(&p.coords);
         // 21 bits per axis: the normalised cloud spans far fewer cells.
         let c = |v: f64| ((v / cell).floor() as i64 + (1 << 20)).clamp(0, (1 << 21) - 1) as u64;
-        (c(p.x) << 42) | (c(p.y) << 21) | c(p.z)
+        (c(q.x) << 42) | (c(q.y) << 21) | c(q.z)
     };
     let keys: Vec<u64> = cloud.iter().map(key).collect();
     let mut sorted = keys.clone();
@@ -182,6 +185,70 @@ fn initial_model(eigen: &Axes) -> Model {
     Model { eps: [1.0, 1.0], scale, rotation, translation: Vector3::zeros() }
 }
 
+/// The ellipsoid of the algebraic quadric fit to the points: the quadric xᵀAx + 2bᵀx + c = 0
+/// whose coefficient vector (unit norm) minimises Σ(quadric value)², the smallest eigenvector of
+/// the 10 × 10 scatter of the monomials. A patch of a smooth surface pins down its quadric far
+/// better than its principal axes do — those describe the patch, not the solid it bounds — so this
+/// is the start that reaches the object's centre from a partial view. `None` when the best quadric
+/// is not an ellipsoid (a hyperboloid, a plane, a cylinder).
+fn quadric_start(points: &[Point3<f64>]) -> Option<Model> {
+    let monomials = |p: &Point3<f64>| {
+        let (x, y, z) = (p.x, p.y, p.z);
+        // √2 on the cross terms makes |coefficients|² = ‖A‖²_F + |b|² + c², so the fit of a
+        // rotated cloud is the rotated fit.
+        let r = std::f64::consts::SQRT_2;
+        nalgebra::SVector::<f64, 10>::from([x * x, y * y, z * z, r * x * y, r * x * z, r * y * z, 2.0 * x, 2.0 * y, 2.0 * z, 1.0])
+    };
+    let scatter = points.iter().fold(nalgebra::SMatrix::<f64, 10, 10>::zeros(), |acc, p| {
+        let m = monomials(p);
+        acc + m * m.transpose()
+    });
+    let eigen = SymmetricEigen::new(scatter);
+    let smallest = (0..10).min_by(|&i, &j| eigen.eigenvalues[i].total_cmp(&eigen.eigenvalues[j]))?;
+    let v = eigen.eigenvectors.column(smallest);
+    let (a12, a13, a23) =
+        (v[3] * std::f64::consts::FRAC_1_SQRT_2, v[4] * std::f64::consts::FRAC_1_SQRT_2, v[5] * std::f64::consts::FRAC_1_SQRT_2);
+    let a = Matrix3::new(v[0], a12, a13, a12, v[1], a23, a13, a23, v[2]);
+    let b = Vector3::new(v[6], v[7], v[8]);
+    let centre = -a.try_inverse()? * b;
+    // (x − x₀)ᵀA(x − x₀) = bᵀA⁻¹b − c = k: an ellipsoid when A/k is positive definite.
+    let k = -b.dot(&centre) - v[9];
+    let shape = SymmetricEigen::new(a / k);
+    if !shape.eigenvalues.iter().all(|&l| l > 0.0) || !centre.iter().all(|c| c.is_finite()) {
+        return None;
+    }
+    let mut axes = shape.eigenvectors;
+    if axes.determinant() < 0.0 {
+        axes.column_mut(2).neg_mut();
+    }
+    Some(Model {
+        eps: [1.0, 1.0],
+        scale: [0, 1, 2].map(|i| (1.0 / shape.eigenvalues[i].sqrt()).clamp(0.05, 10.0)),
+        rotation: Rotation3::from_matrix_unchecked(axes),
+        translation: centre,
+    })
+}
+
+/// The sphere of the algebraic fit |p|² = 2c·p + k (linear least squares): from a patch of a
+/// convex surface, a centre behind the patch where the solid's centre is.
+fn sphere_start(points: &[Point3<f64>], eigen: &Axes) -> Option<Model> {
+    let mut normal = nalgebra::Matrix4::<f64>::zeros();
+    let mut rhs = nalgebra::Vector4::<f64>::zeros();
+    for p in points {
+        let row = nalgebra::Vector4::new(2.0 * p.x, 2.0 * p.y, 2.0 * p.z, 1.0);
+        normal += row * row.transpose();
+        rhs += row * p.coords.norm_squared();
+    }
+    let sol = normal.cholesky()?.solve(&rhs);
+    let centre = Vector3::new(sol[0], sol[1], sol[2]);
+    let r2 = sol[3] + centre.norm_squared();
+    if !(r2 > 0.0) || !centre.iter().all(|c| c.is_finite()) || centre.norm() > 10.0 {
+        return None;
+    }
+    let r = r2.sqrt().clamp(0.05, 10.0);
+    Some(Model { translation: centre, scale: [r; 3], ..initial_model(eigen) })
+}
+
 fn bounds(options: &FitOptions) -> Bounds {
     Bounds { eps: options.eps_bounds, scale: [1e-3, 20.0] }
 }
@@ -216,19 +283,21 @@ fn fit_with_start(points: &[Point3<f64>], options: &FitOptions, warm: Option<&Su
     }
     let (cloud, frame, eigen) = normalise(points)?;
     let start = initial_model(&eigen);
-    let dense_start = dense_core(&cloud).map(|core| {
-        let (centre, axes) = principal_axes(&core);
+    let core = dense_core(&cloud, &eigen.eigenvectors);
+    let dense_start = core.as_ref().map(|core| {
+        let (centre, axes) = principal_axes(core);
         Model { translation: centre, ..initial_model(&axes) }
     });
     let bounds = bounds(options);
     let (model, posteriors, evaluations) = match options.method {
         FitMethod::Ems => {
-            // Outliers inflate the principal extents of the whole cloud: also start smaller, and
-            // from the dense core.
-            let shrunk = Model { scale: start.scale.map(|a| 0.6 * a), ..start };
+            // Outliers inflate the principal extents of the whole cloud: also start from the dense
+            // core; a partial view's principal axes describe the patch, not the solid: also start
+            // from the fitted quadric and sphere, whose centres lie behind the patch.
             let warm = warm.map(|s| normalised_model(s, &frame));
-            let starts: Vec<Model> = [warm, Some(start), Some(shrunk), dense_start].into_iter().flatten().collect();
-            ems::ems(&cloud, &starts, options.outlier_ratio, &bounds)
+            let starts: Vec<Model> =
+                [warm, Some(start), dense_start, quadric_start(&cloud), sphere_start(&cloud, &eigen)].into_iter().flatten().collect();
+            ems::ems(&cloud, core.as_deref(), &starts, options.outlier_ratio, &bounds)
         }
         FitMethod::Radial | FitMethod::Lsq => {
             let residual = |m: &Model, _: usize, p: &Point3<f64>| match options.method {
