@@ -23,7 +23,12 @@ pub fn options(method: &str, outlier_ratio: Option<f64>) -> Result<FitOptions> {
 
 /// The fit document of one fit.
 pub fn fit_document(f: &Fit, method: FitMethod, points: usize, seconds: f64) -> FitDocument {
-    FitDocument::new(vec![SuperquadricEntry::new(&f.superellipsoid, f.inlier_ratio, f.residual)], method.name(), points, seconds)
+    let entry = SuperquadricEntry {
+        observed_extent: Some(f.observed_extent),
+        unobserved_axes: Some(f.unobserved_axes()),
+        ..SuperquadricEntry::new(&f.superellipsoid, f.inlier_ratio, f.residual)
+    };
+    FitDocument::new(vec![entry], method.name(), points, seconds)
 }
 
 fn mesh_points(sample: Option<usize>) -> MeshPoints {
@@ -102,6 +107,13 @@ pub fn run_fit(input: &Path, opts: &FitOptions, sample: Option<usize>, output: O
         println!("translation {:.6} {:.6} {:.6}", t.x, t.y, t.z);
         println!("rotation (ZYX Euler, degrees) {:?}", euler_zyx_deg(&s.pose().rotation).map(|a| (a * 1e4).round() / 1e4 + 0.0));
         println!("inlier ratio {:.4}  residual {:.6}", f.inlier_ratio, f.residual);
+        for k in f.unobserved_axes() {
+            println!(
+                "a{} unobserved: the points span {:.0} % of the extent along it; its size is extrapolated from the shape",
+                k + 1,
+                100.0 * f.observed_extent[k]
+            );
+        }
     }
     Ok(())
 }

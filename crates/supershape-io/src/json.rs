@@ -33,6 +33,14 @@ pub struct SuperquadricEntry {
     /// RMS radial distance of those points (0 for ground truth).
     #[serde(default)]
     pub residual: f64,
+    /// Single fits: per semi-axis, the share of the extent along it that the inliers span
+    /// (`supershape::fit::Fit::observed_extent`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub observed_extent: Option<[f64; 3]>,
+    /// Single fits: the semi-axes (0, 1, 2) whose extent the points do not span — a partial view
+    /// whose size along them is extrapolated, not measured.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub unobserved_axes: Option<Vec<usize>>,
 }
 
 impl SuperquadricEntry {
@@ -47,6 +55,8 @@ impl SuperquadricEntry {
             translation: [t.x, t.y, t.z],
             inlier_ratio,
             residual,
+            observed_extent: None,
+            unobserved_axes: None,
         }
     }
 

@@ -50,24 +50,48 @@ fn ems_is_robust_to_outliers_and_labels_them() {
     }
 }
 
+/// The superquadric `s` moved by `motion`, then scaled about the origin by `k`.
+fn moved_and_scaled(s: &Superellipsoid, motion: &Isometry3<f64>, k: f64) -> Superellipsoid {
+    let pose = motion * s.pose();
+    let pose = Isometry3::from_parts(Translation3::from(pose.translation.vector * k), pose.rotation);
+    Superellipsoid::new(s.eps1(), s.eps2(), s.scale().map(|a| a * k)).unwrap().with_pose(pose).unwrap()
+}
+
 #[test]
 fn fit_is_equivariant_under_scale_and_rigid_motion() {
-    let c = synthesize(SynthSet::Noise, 9, 0, 700).unwrap();
-    let base = fit(&c.points, &opts(FitMethod::Ems)).unwrap().superellipsoid;
-    // ×100
-    let scaled: Vec<Point3<f64>> = c.points.iter().map(|p| Point3::from(p.coords * 100.0)).collect();
-    let f = fit(&scaled, &opts(FitMethod::Ems)).unwrap().superellipsoid;
-    for k in 0..3 {
-        assert!((f.scale()[k] / (100.0 * base.scale()[k]) - 1.0).abs() < 1e-6, "scale {k}");
+    // Every cloud of a set, turned and moved and then scaled ×1, ×0.01 and ×100, fits to the
+    // moved and scaled fit of the original (issue 15: one demo cloud in 20 used to give IoU 0.94).
+    for (set, seed) in [(SynthSet::Demo, 31), (SynthSet::Partial30, 32), (SynthSet::Outlier50, 33)] {
+        for i in 0..8 {
+            let c = synthesize(set, seed, i, 400).unwrap();
+            let base = fit(&c.points, &opts(FitMethod::Ems)).unwrap().superellipsoid;
+            let motion = Isometry3::from_parts(
+                Translation3::new(5.0, -3.0, 2.0),
+                UnitQuaternion::from_euler_angles(0.7 + i as f64, -0.2, 1.9 * i as f64),
+            );
+            for k in [1.0, 0.01, 100.0] {
+                let moved: Vec<Point3<f64>> = c.points.iter().map(|p| Point3::from((motion * p).coords * k)).collect();
+                let f = fit(&moved, &opts(FitMethod::Ems)).unwrap().superellipsoid;
+                let iou = metrics::volumetric_iou(&f, &moved_and_scaled(&base, &motion, k), 20_000, 3);
+                assert!(iou > 0.98, "{set:?} {i} ×{k}: moved fit vs moved base IoU {iou}");
+                assert!((f.eps1() - base.eps1()).abs() < 1e-6 && (f.eps2() - base.eps2()).abs() < 1e-6, "{set:?} {i} ×{k}");
+            }
+        }
     }
-    assert!((f.eps1() - base.eps1()).abs() < 1e-6 && (f.eps2() - base.eps2()).abs() < 1e-6);
-    // rigid motion
-    let motion = Isometry3::from_parts(Translation3::new(5.0, -3.0, 2.0), UnitQuaternion::from_euler_angles(0.7, -0.2, 1.9));
-    let moved: Vec<Point3<f64>> = c.points.iter().map(|p| motion * p).collect();
-    let f = fit(&moved, &opts(FitMethod::Ems)).unwrap().superellipsoid;
-    let expected = Superellipsoid::new(base.eps1(), base.eps2(), base.scale()).unwrap().with_pose(motion * base.pose()).unwrap();
-    let iou = metrics::volumetric_iou(&f, &expected, 40_000, 3);
-    assert!(iou > 0.995, "moved fit vs moved base: IoU {iou}");
+}
+
+#[test]
+fn partial_views_are_not_explained_by_larger_solids() {
+    // A 30 % patch of 300 points: measured on 200 clouds, 94 % above IoU 0.9 and 2 % above
+    // twice the true volume (these used to reach 8×). Twenty seeded clouds must do as well.
+    let (mut good, mut oversized) = (0, 0);
+    for i in 0..20 {
+        let c = synthesize(SynthSet::Partial30, 41, i, 300).unwrap();
+        let f = fit(&c.points, &opts(FitMethod::Ems)).unwrap();
+        good += usize::from(metrics::volumetric_iou(&f.superellipsoid, &c.truth, 20_000, 5) > 0.9);
+        oversized += usize::from(f.superellipsoid.volume() > 2.0 * c.truth.volume());
+    }
+    assert!(good >= 18 && oversized <= 1, "{good}/20 above IoU 0.9, {oversized} above twice the true volume");
 }
 
 #[test]

@@ -88,19 +88,53 @@ pub struct Fit {
     pub residual: f64,
     /// Passes over the cloud (residual and Jacobian evaluations).
     pub evaluations: usize,
+    /// Per semi-axis a1, a2, a3: the share of the solid's extent along that axis that the
+    /// inliers span, (max − min of their shape-frame coordinate)/(2·a_k), in [0, 1]. A partial
+    /// view leaves an axis below ~0.6: its far side was not seen and the size along it rests on
+    /// the superquadric's symmetry alone — [`Fit::unobserved_axes`] names them.
+    pub observed_extent: [f64; 3],
 }
 
-/// The normalisation applied before fitting: q = (p − centre)/scale.
+impl Fit {
+    /// Below this share of an axis spanned by the inliers, the extent along it is reported as
+    /// unobserved.
+    pub const OBSERVED_EXTENT_MIN: f64 = 0.6;
+
+    /// The semi-axes (0 = a1, 1 = a2, 2 = a3) whose extent the inliers do not span (see
+    /// [`Fit::observed_extent`]).
+    pub fn unobserved_axes(&self) -> Vec<usize> {
+        (0..3).filter(|&k| self.observed_extent[k] < Self::OBSERVED_EXTENT_MIN).collect()
+    }
+}
+
+/// Per semi-axis of `model`, the share of its extent spanned by the `inliers` (see
+/// [`Fit::observed_extent`]).
+fn observed_extent(model: &Model, cloud: &[Point3<f64>], inliers: &[usize]) -> [f64; 3] {
+    let mut lo = Vector3::repeat(f64::INFINITY);
+    let mut hi = Vector3::repeat(f64::NEG_INFINITY);
+    for &i in inliers {
+        let x = model.local(&cloud[i]);
+        lo = lo.inf(&x);
+        hi = hi.sup(&x);
+    }
+    [0, 1, 2].map(|k| if inliers.is_empty() { 0.0 } else { ((hi[k] - lo[k]) / (2.0 * model.scale[k])).clamp(0.0, 1.0) })
+}
+
+/// The normalisation applied before fitting: q = Rᵀ(p − centre)/scale, with R the cloud's
+/// principal axes. Fitting in this frame makes every later step — starts, the dense-core grid,
+/// the outliers' bounding box, subsamples — blind to the pose and units of the input.
 #[derive(Clone, Copy, Debug)]
 struct Frame {
     centre: Vector3<f64>,
     scale: f64,
+    rotation: Rotation3<f64>,
 }
 
 /// Principal axes of a cloud (eigen-decomposition of its covariance).
 type Axes = SymmetricEigen<f64, nalgebra::U3>;
 
-/// Checks the cloud and returns its normalised copy with the frame and principal axes.
+/// Checks the cloud and returns its normalised copy with the frame and its principal axes (the
+/// coordinate axes, variances in decreasing order).
 fn normalise(points: &[Point3<f64>]) -> Result<(Vec<Point3<f64>>, Frame, Axes), Error> {
     const MIN_POINTS: usize = 10;
     if points.len() < MIN_POINTS {
@@ -122,13 +156,33 @@ fn normalise(points: &[Point3<f64>]) -> Result<(Vec<Point3<f64>>, Frame, Axes), 
         return Err(Error::InvalidInput("all points are identical".into()));
     }
     let eigen = SymmetricEigen::new(cov / (scale * scale));
-    let mut sorted = eigen.eigenvalues.as_slice().to_vec();
-    sorted.sort_by(f64::total_cmp);
-    if sorted[1] < 1e-12 * sorted[2] {
+    let mut order = [0, 1, 2];
+    order.sort_by(|&i, &j| eigen.eigenvalues[j].total_cmp(&eigen.eigenvalues[i]));
+    let variances = Vector3::from(order.map(|k| eigen.eigenvalues[k]));
+    if variances[1] < 1e-12 * variances[0] {
         return Err(Error::InvalidInput("the points are collinear".into()));
     }
-    let normalised = points.iter().map(|p| Point3::from((p.coords - centre) / scale)).collect();
-    Ok((normalised, Frame { centre, scale }, eigen))
+    // Each axis points to the side of the cloud's larger third moment (a sign that moves with
+    // the cloud), and the frame is right-handed.
+    let mut columns = order.map(|k| eigen.eigenvectors.column(k).into_owned());
+    for axis in &mut columns[..2] {
+        let skew: f64 = points.iter().map(|p| (p.coords - centre).dot(axis).powi(3)).sum();
+        if skew < 0.0 {
+            axis.neg_mut();
+        }
+    }
+    columns[2] = columns[0].cross(&columns[1]);
+    let rotation = Rotation3::from_matrix_unchecked(Matrix3::from_columns(&columns));
+    // Rounded to 2⁻²⁶ of the RMS radius (far below any scanner's noise): the same cloud moved,
+    // turned or rescaled then normalises to the same bits, where 1e-16 differences would
+    // otherwise flip one of EM's accept/reject decisions and, now and then, the basin it ends in.
+    const GRID: f64 = (1u64 << 26) as f64;
+    let normalised = points
+        .iter()
+        .map(|p| Point3::from((rotation.inverse_transform_vector(&(p.coords - centre)) / scale * GRID).map(f64::round) / GRID))
+        .collect();
+    let axes = Axes { eigenvectors: Matrix3::identity(), eigenvalues: variances };
+    Ok((normalised, Frame { centre, scale, rotation }, axes))
 }
 
 /// The denser half of the cloud — the points whose grid cell holds at least the median count
@@ -270,7 +324,12 @@ pub fn fit_from(points: &[Point3<f64>], start: &Superellipsoid, options: &FitOpt
 /// The model of a world-frame superellipsoid in the normalised frame.
 fn normalised_model(s: &Superellipsoid, frame: &Frame) -> Model {
     let m = Model::of(s);
-    Model { scale: m.scale.map(|a| a / frame.scale), translation: (m.translation - frame.centre) / frame.scale, ..m }
+    Model {
+        scale: m.scale.map(|a| a / frame.scale),
+        rotation: frame.rotation.inverse() * m.rotation,
+        translation: frame.rotation.inverse_transform_vector(&(m.translation - frame.centre)) / frame.scale,
+        ..m
+    }
 }
 
 fn fit_with_start(points: &[Point3<f64>], options: &FitOptions, warm: Option<&Superellipsoid>) -> Result<Fit, Error> {
@@ -327,6 +386,7 @@ fn fit_with_start(points: &[Point3<f64>], options: &FitOptions, warm: Option<&Su
         inlier_posteriors: posteriors,
         residual,
         evaluations,
+        observed_extent: observed_extent(&model, &cloud, &inliers),
     })
 }
 
@@ -338,8 +398,8 @@ fn world_superellipsoid(model: &Model, frame: &Frame) -> Result<Superellipsoid, 
         model.scale.map(|a| a * frame.scale),
     )?
     .with_pose(Pose::from_parts(
-        (model.translation * frame.scale + frame.centre).into(),
-        UnitQuaternion::from_rotation_matrix(&model.rotation),
+        (frame.rotation * model.translation * frame.scale + frame.centre).into(),
+        UnitQuaternion::from_rotation_matrix(&(frame.rotation * model.rotation)),
     ))
 }
 
