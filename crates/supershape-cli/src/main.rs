@@ -137,6 +137,10 @@ enum Command {
         /// For a mesh input: fit N area-uniform surface samples instead of its vertices.
         #[arg(long, value_name = "N")]
         sample: Option<usize>,
+        /// Keep at most N points of a larger cloud, every k-th, read as a stream (PLY, PCD): a
+        /// 10⁸-point scan fits in bounded memory. 0 keeps every point.
+        #[arg(long, value_name = "N", default_value_t = 4_000_000)]
+        max_points: usize,
         /// Write the fitted superquadric as a mesh (.glb, .obj, .stl, .ply).
         #[arg(short, long)]
         output: Option<PathBuf>,
@@ -303,8 +307,6 @@ enum Command {
         #[command(subcommand)]
         action: model::CodeAction,
     },
-    /// Open the Shape Explorer: a local web app to edit shapes live, browse variations, keep a
-    /// gallery of codes, export files and fit dropped point clouds.
     /// Distance, intersection or contact between two superellipsoids or bodies made of convex
     /// ones (the parts of `abstract --json`), exact; any other solid (ε > 2, supertoroids, 3D
     /// supershapes, CSG scenes) goes through watertight meshes, its accuracy printed beside.
@@ -435,6 +437,8 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Open the Shape Explorer: a local web app to edit shapes live, browse variations, keep a
+    /// gallery of codes, export files and fit dropped point clouds.
     #[command(
         after_help = "Examples:\n  supershape explore --open\n  supershape explore --port 9000\n  supershape explore --host 0.0.0.0 --port 8080   # reachable from other machines: no authentication!"
     )]
@@ -608,8 +612,9 @@ fn run(cli: Cli) -> Result<()> {
         Command::Minkowski { a, b, cspace, output, resolution, json } => {
             query::run_minkowski(&a, &b, cspace, required_output(&output)?, resolution, json)?
         }
-        Command::Fit { input, method, outlier_ratio, sample, output, json } => {
-            recover::run_fit(&input, &recover::options(&method, outlier_ratio)?, sample, output.as_deref(), json)?
+        Command::Fit { input, method, outlier_ratio, sample, max_points, output, json } => {
+            let reading = recover::Reading { sample, max_points: (max_points > 0).then_some(max_points) };
+            recover::run_fit(&input, &recover::options(&method, outlier_ratio)?, reading, output.as_deref(), json)?
         }
         Command::Sample { shape: SampleShape::Superellipsoid(args), spacing, random, seed, output, ascii } => {
             let path = required_output(&output)?;

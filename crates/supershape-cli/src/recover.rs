@@ -12,7 +12,7 @@ use supershape::mesh::MeshOptions;
 use supershape::sample::synth::{synthesize, SynthSet};
 use supershape::spec::euler_zyx_deg;
 use supershape::Superellipsoid;
-use supershape_io::{read_points, write_points, BatchEntry, FitDocument, MeshPoints, SuperquadricEntry};
+use supershape_io::{read_points, read_points_at_most, write_points, BatchEntry, FitDocument, MeshPoints, SuperquadricEntry};
 
 /// Extensions `fit DIR` and `eval DIR` pick up.
 const CLOUD_EXTENSIONS: [&str; 9] = ["ply", "pcd", "xyz", "csv", "txt", "pts", "obj", "stl", "off"];
@@ -29,6 +29,13 @@ pub fn fit_document(f: &Fit, method: FitMethod, points: usize, seconds: f64) -> 
         ..SuperquadricEntry::new(&f.superellipsoid, f.inlier_ratio, f.residual)
     };
     FitDocument::new(vec![entry], method.name(), points, seconds)
+}
+
+/// How `fit` reads a file: mesh vertices or `sample` surface points, at most `max_points`.
+#[derive(Clone, Copy, Debug)]
+pub struct Reading {
+    pub sample: Option<usize>,
+    pub max_points: Option<usize>,
 }
 
 fn mesh_points(sample: Option<usize>) -> MeshPoints {
@@ -52,7 +59,7 @@ pub fn progress(len: usize) -> ProgressBar {
 }
 
 /// `supershape fit INPUT`: one cloud, or every cloud of a folder in parallel.
-pub fn run_fit(input: &Path, opts: &FitOptions, sample: Option<usize>, output: Option<&Path>, json_out: bool) -> Result<()> {
+pub fn run_fit(input: &Path, opts: &FitOptions, reading: Reading, output: Option<&Path>, json_out: bool) -> Result<()> {
     if input.is_dir() {
         let files = clouds_in(input)?;
         if files.is_empty() {
@@ -62,7 +69,7 @@ pub fn run_fit(input: &Path, opts: &FitOptions, sample: Option<usize>, output: O
         let results: Vec<BatchEntry> = files
             .par_iter()
             .map(|path| {
-                let r = fit_file(path, opts, sample).map(|(doc, _)| doc);
+                let r = fit_file(path, opts, reading).map(|(doc, _)| doc);
                 bar.inc(1);
                 match r {
                     Ok(doc) => BatchEntry { file: path.clone(), fit: Some(doc), error: None },
@@ -91,7 +98,7 @@ pub fn run_fit(input: &Path, opts: &FitOptions, sample: Option<usize>, output: O
         }
         return Ok(());
     }
-    let (doc, f) = fit_file(input, opts, sample)?;
+    let (doc, f) = fit_file(input, opts, reading)?;
     if let Some(path) = output {
         let mesh = f.superellipsoid.mesh(&MeshOptions::with_resolution(128))?;
         supershape_io::save_mesh(path, &mesh, false).with_context(|| format!("writing {}", path.display()))?;
@@ -118,8 +125,8 @@ pub fn run_fit(input: &Path, opts: &FitOptions, sample: Option<usize>, output: O
     Ok(())
 }
 
-fn fit_file(path: &Path, opts: &FitOptions, sample: Option<usize>) -> Result<(FitDocument, Fit)> {
-    let points = read_points(path, mesh_points(sample))?;
+fn fit_file(path: &Path, opts: &FitOptions, reading: Reading) -> Result<(FitDocument, Fit)> {
+    let points = read_points_at_most(path, mesh_points(reading.sample), reading.max_points)?;
     let start = Instant::now();
     let f = fit(&points, opts).with_context(|| path.display().to_string())?;
     let seconds = start.elapsed().as_secs_f64();

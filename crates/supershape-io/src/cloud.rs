@@ -3,9 +3,11 @@
 //! extra fields ignored), XYZ/CSV/TXT/PTS (whitespace or comma separated), and meshes
 //! (OBJ, STL, OFF, PLY with faces) either as their vertices or as area-uniform surface samples.
 
+use crate::ply::ReadPlan;
 use crate::IoError;
 use nalgebra::Point3;
-use std::io::{BufRead, Cursor};
+use std::fs::File;
+use std::io::{BufRead, BufReader, Cursor, Read};
 use std::path::Path;
 use supershape::mesh::TriMesh;
 
@@ -24,8 +26,11 @@ pub fn read_surface(path: &Path) -> Result<Surface, IoError> {
     let ext = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).unwrap_or_default();
     let mesh = match ext.as_str() {
         "ply" => {
-            let bytes = std::fs::read(path).map_err(|e| IoError::Io(std::io::Error::new(e.kind(), format!("{}: {e}", path.display()))))?;
-            read_ply_cloud(&bytes)?.1
+            let data = crate::ply::read_data(&mut open(path)?, ReadPlan { faces: true, max_points: None })?;
+            if data.triangles.is_empty() {
+                return Ok(Surface::Points(finite(data.positions, &path.display().to_string())?));
+            }
+            Some(crate::validated(TriMesh { positions: data.positions, normals: data.normals, triangles: data.triangles }, "PLY")?)
         }
         "off" => Some(read_off(&std::fs::read(path)?)?),
         "obj" | "stl" => {
@@ -63,37 +68,84 @@ pub enum MeshPoints {
 /// from the extension. Points with a non-finite coordinate are dropped (organised PCD clouds mark
 /// missing pixels with NaN); a file with no finite point is an error.
 pub fn read_points(path: &Path, mesh_points: MeshPoints) -> Result<Vec<Point3<f64>>, IoError> {
+    read_points_at_most(path, mesh_points, None)
+}
+
+/// [`read_points`] keeping at most `max_points` points: every k-th, k = ⌈count/max_points⌉.
+/// PLY and PCD files stream (their headers give the count): memory is bounded by the points
+/// kept, whatever the file's size. Text and mesh formats are read whole, then thinned.
+pub fn read_points_at_most(path: &Path, mesh_points: MeshPoints, max_points: Option<usize>) -> Result<Vec<Point3<f64>>, IoError> {
     let ext = path.extension().and_then(|e| e.to_str()).unwrap_or_default();
-    let bytes = std::fs::read(path).map_err(|e| IoError::Io(std::io::Error::new(e.kind(), format!("{}: {e}", path.display()))))?;
-    read_points_from(&bytes, ext, &path.display().to_string(), mesh_points)
+    read_cloud(&mut open(path)?, ext, &path.display().to_string(), mesh_points, max_points)
 }
 
 /// [`read_points`] of a file's bytes (an upload, say): `extension` names the format (`ply`,
 /// `pcd`, `xyz`, `csv`, `txt`, `pts`, `obj`, `stl`, `off`), `name` is used in error messages.
 pub fn read_points_from(bytes: &[u8], extension: &str, name: &str, mesh_points: MeshPoints) -> Result<Vec<Point3<f64>>, IoError> {
+    read_cloud(&mut Cursor::new(bytes), extension, name, mesh_points, None)
+}
+
+fn open(path: &Path) -> Result<BufReader<File>, IoError> {
+    let file = File::open(path).map_err(|e| IoError::Io(std::io::Error::new(e.kind(), format!("{}: {e}", path.display()))))?;
+    Ok(BufReader::with_capacity(1 << 20, file))
+}
+
+fn read_cloud<R: BufRead>(
+    input: &mut R,
+    extension: &str,
+    name: &str,
+    mesh_points: MeshPoints,
+    max_points: Option<usize>,
+) -> Result<Vec<Point3<f64>>, IoError> {
     let extension = extension.to_ascii_lowercase();
+    let whole = |input: &mut R| -> Result<Vec<u8>, IoError> {
+        let mut bytes = Vec::new();
+        input.read_to_end(&mut bytes)?;
+        Ok(bytes)
+    };
     let points = match extension.as_str() {
-        "pcd" => read_pcd(bytes)?,
-        "xyz" | "csv" | "txt" | "pts" => read_xyz(bytes)?,
+        "pcd" => read_pcd(input, max_points)?,
         "ply" => {
-            let (points, mesh) = read_ply_cloud(bytes)?;
-            match (mesh, mesh_points) {
-                (Some(mesh), MeshPoints::Sample { count, seed }) => sample(&mesh, count, seed)?,
-                _ => points,
+            let faces = matches!(mesh_points, MeshPoints::Sample { .. });
+            let data = crate::ply::read_data(input, ReadPlan { faces, max_points })?;
+            match mesh_points {
+                MeshPoints::Sample { count, seed } if !data.triangles.is_empty() => {
+                    let mesh =
+                        crate::validated(TriMesh { positions: data.positions, normals: data.normals, triangles: data.triangles }, "PLY")?;
+                    sample(&mesh, count, seed)?
+                }
+                _ => data.positions,
             }
         }
-        "off" => mesh_to_points(read_off(bytes)?, mesh_points)?,
+        "xyz" | "csv" | "txt" | "pts" => thinned(read_xyz(&whole(input)?)?, max_points),
+        "off" => thinned(mesh_to_points(read_off(&whole(input)?)?, mesh_points)?, max_points),
         "obj" | "stl" => {
             let format = if extension == "obj" { crate::MeshFormat::Obj } else { crate::MeshFormat::StlBinary };
-            mesh_to_points(crate::read_mesh(&mut Cursor::new(bytes), format)?, mesh_points)?
+            thinned(mesh_to_points(crate::read_mesh(&mut Cursor::new(whole(input)?), format)?, mesh_points)?, max_points)
         }
         _ => return Err(IoError::Unsupported(format!("{name}: expected .ply, .pcd, .xyz, .csv, .txt, .pts, .obj, .stl or .off"))),
     };
-    let finite: Vec<Point3<f64>> = points.into_iter().filter(|p| p.coords.iter().all(|c| c.is_finite())).collect();
-    if finite.is_empty() {
+    finite(points, name)
+}
+
+/// Every k-th point, at most `max_points`.
+fn thinned(points: Vec<Point3<f64>>, max_points: Option<usize>) -> Vec<Point3<f64>> {
+    match max_points {
+        Some(m) if points.len() > m => {
+            let step = points.len().div_ceil(m.max(1));
+            points.into_iter().step_by(step).collect()
+        }
+        _ => points,
+    }
+}
+
+/// The finite points; none is an error.
+fn finite(mut points: Vec<Point3<f64>>, name: &str) -> Result<Vec<Point3<f64>>, IoError> {
+    points.retain(|p| p.coords.iter().all(|c| c.is_finite()));
+    if points.is_empty() {
         return Err(IoError::malformed("point cloud", format!("{name}: no finite points")));
     }
-    Ok(finite)
+    Ok(points)
 }
 
 fn mesh_to_points(mesh: TriMesh, how: MeshPoints) -> Result<Vec<Point3<f64>>, IoError> {
@@ -107,16 +159,6 @@ fn sample(mesh: &TriMesh, count: usize, seed: u64) -> Result<Vec<Point3<f64>>, I
     use rand::SeedableRng;
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
     supershape::sample::mesh_surface_samples(mesh, count, &mut rng).map_err(|e| IoError::malformed("mesh", e.to_string()))
-}
-
-/// PLY vertices (x, y, z of any numeric type) and, if the file has faces, the mesh.
-fn read_ply_cloud(bytes: &[u8]) -> Result<(Vec<Point3<f64>>, Option<TriMesh>), IoError> {
-    let mesh = crate::ply::read(&mut Cursor::new(bytes))?;
-    if mesh.triangles.is_empty() {
-        Ok((mesh.positions, None))
-    } else {
-        Ok((mesh.positions.clone(), Some(mesh)))
-    }
 }
 
 /// Whitespace- or comma-separated text, x y z in the first three columns; leading lines that do
@@ -178,15 +220,19 @@ struct PcdHeader {
 }
 
 /// Point Cloud Library PCD v0.7: ascii, binary (row-major records) and binary_compressed
-/// (LZF-compressed, column-major by field).
-fn read_pcd(bytes: &[u8]) -> Result<Vec<Point3<f64>>, IoError> {
+/// (LZF-compressed, column-major by field), read as a stream keeping every k-th point so that
+/// at most `max_points` remain (binary_compressed must hold its compressed block and the
+/// decompressed one).
+fn read_pcd<R: BufRead>(input: &mut R, max_points: Option<usize>) -> Result<Vec<Point3<f64>>, IoError> {
     let bad = |r: &str| IoError::malformed("PCD", r);
-    let mut cursor = Cursor::new(bytes);
     let mut header = PcdHeader { fields: vec![], sizes: vec![], types: vec![], counts: vec![], points: 0, data: String::new() };
     let (mut width, mut height) = (0usize, 1usize);
+    let mut header_bytes = 0;
     loop {
         let mut line = String::new();
-        if cursor.read_line(&mut line)? == 0 {
+        let read = input.read_line(&mut line).map_err(|_| bad("the header is not text"))?;
+        header_bytes += read;
+        if read == 0 || header_bytes > 1 << 20 {
             return Err(bad("header ends before DATA"));
         }
         let mut parts = line.split_whitespace();
@@ -212,7 +258,7 @@ fn read_pcd(bytes: &[u8]) -> Result<Vec<Point3<f64>>, IoError> {
         }
     }
     if header.points == 0 {
-        header.points = width * height;
+        header.points = width.checked_mul(height).ok_or_else(|| bad("WIDTH × HEIGHT overflows"))?;
     }
     let nf = header.fields.len();
     if header.counts.is_empty() {
@@ -221,88 +267,88 @@ fn read_pcd(bytes: &[u8]) -> Result<Vec<Point3<f64>>, IoError> {
     if header.sizes.len() != nf || header.types.len() != nf || header.counts.len() != nf {
         return Err(bad("FIELDS, SIZE, TYPE and COUNT disagree in length"));
     }
+    if header.sizes.iter().any(|&s| !matches!(s, 1 | 2 | 4 | 8)) || header.counts.iter().any(|&c| c == 0 || c > 1 << 16) {
+        return Err(bad("a SIZE is not 1, 2, 4 or 8, or a COUNT is 0 or huge"));
+    }
     let column = |name: &str| header.fields.iter().position(|f| f == name).ok_or_else(|| bad(&format!("no {name} field")));
     let xyz = [column("x")?, column("y")?, column("z")?];
-    let start = cursor.position() as usize;
-    let body = &bytes[start..];
+    for &f in &xyz {
+        value(&[0; 8], header.types[f], header.sizes[f])?;
+    }
     let n = header.points;
+    let stride = max_points.map_or(1, |m| n.div_ceil(m.max(1)).max(1));
+    let mut points = Vec::with_capacity(n.div_ceil(stride).min(1 << 20));
+    // Byte size of each field in a record, and its offset.
+    let widths: Vec<usize> = header.sizes.iter().zip(&header.counts).map(|(s, c)| s * c).collect();
+    let offsets: Vec<usize> = widths.iter().scan(0, |acc, w| Some(std::mem::replace(acc, *acc + w))).collect();
+    let record: usize = widths.iter().sum();
+    let decode = |b: &[u8], k: usize| value(b, header.types[xyz[k]], header.sizes[xyz[k]]);
     match header.data.as_str() {
         "ascii" => {
-            let text = std::str::from_utf8(body).map_err(|_| bad("ascii data is not UTF-8"))?;
             // Column index of each field's first value in a row.
-            let offsets: Vec<usize> = header
-                .counts
-                .iter()
-                .scan(0, |acc, c| {
-                    let o = *acc;
-                    *acc += c;
-                    Some(o)
-                })
-                .collect();
-            text.lines()
-                .filter(|l| !l.trim().is_empty())
-                .take(n)
-                .map(|l| {
-                    let v: Vec<&str> = l.split_whitespace().collect();
-                    let get =
-                        |k: usize| v.get(offsets[xyz[k]]).and_then(|t| t.parse::<f64>().ok()).ok_or_else(|| bad(&format!("bad row {l:?}")));
-                    Ok(Point3::new(get(0)?, get(1)?, get(2)?))
-                })
-                .collect()
+            let columns: Vec<usize> = header.counts.iter().scan(0, |acc, c| Some(std::mem::replace(acc, *acc + c))).collect();
+            let mut line = String::new();
+            let mut row = 0;
+            while row < n {
+                line.clear();
+                if input.read_line(&mut line).map_err(|_| bad("ascii data is not UTF-8"))? == 0 {
+                    break;
+                }
+                if line.trim().is_empty() {
+                    continue;
+                }
+                if row % stride == 0 {
+                    let v: Vec<&str> = line.split_whitespace().collect();
+                    let get = |k: usize| {
+                        v.get(columns[xyz[k]]).and_then(|t| t.parse::<f64>().ok()).ok_or_else(|| bad(&format!("bad row {:?}", line.trim())))
+                    };
+                    points.push(Point3::new(get(0)?, get(1)?, get(2)?));
+                }
+                row += 1;
+            }
         }
         "binary" => {
-            let record: usize = header.sizes.iter().zip(&header.counts).map(|(s, c)| s * c).sum();
-            let offsets: Vec<usize> = header
-                .sizes
-                .iter()
-                .zip(&header.counts)
-                .scan(0, |acc, (s, c)| {
-                    let o = *acc;
-                    *acc += s * c;
-                    Some(o)
-                })
-                .collect();
-            if body.len() < record * n {
-                return Err(bad("binary data shorter than POINTS records"));
+            let per_block = ((1 << 20) / record).max(1);
+            let mut block = vec![0u8; per_block * record];
+            let mut row = 0;
+            while row < n {
+                let count = per_block.min(n - row);
+                let bytes = &mut block[..count * record];
+                input.read_exact(bytes).map_err(|_| bad("binary data shorter than POINTS records"))?;
+                for (i, r) in bytes.chunks_exact(record).enumerate() {
+                    if (row + i) % stride == 0 {
+                        let at = |k: usize| &r[offsets[xyz[k]]..];
+                        points.push(Point3::new(decode(at(0), 0)?, decode(at(1), 1)?, decode(at(2), 2)?));
+                    }
+                }
+                row += count;
             }
-            (0..n)
-                .map(|i| {
-                    let get = |k: usize| value(&body[i * record + offsets[xyz[k]]..], header.types[xyz[k]], header.sizes[xyz[k]]);
-                    Ok(Point3::new(get(0)?, get(1)?, get(2)?))
-                })
-                .collect()
         }
         "binary_compressed" => {
-            let word = |at: usize| {
-                body.get(at..at + 4)
-                    .map(|b| u32::from_le_bytes([b[0], b[1], b[2], b[3]]) as usize)
-                    .ok_or_else(|| bad("truncated compressed header"))
-            };
-            let (compressed, raw) = (word(0)?, word(4)?);
-            let data = body.get(8..8 + compressed).ok_or_else(|| bad("truncated compressed data"))?;
-            let plain = lzf_decompress(data, raw)?;
-            // Column-major: all values of field 0, then field 1, …
-            let mut offsets = Vec::with_capacity(nf);
-            let mut acc = 0;
-            for k in 0..nf {
-                offsets.push(acc);
-                acc += header.sizes[k] * header.counts[k] * n;
+            let mut sizes = [0u8; 8];
+            input.read_exact(&mut sizes).map_err(|_| bad("truncated compressed header"))?;
+            let word = |k: usize| u32::from_le_bytes([sizes[k], sizes[k + 1], sizes[k + 2], sizes[k + 3]]) as usize;
+            let (compressed, raw) = (word(0), word(4));
+            let mut data = Vec::new();
+            input.take(compressed as u64).read_to_end(&mut data)?;
+            if data.len() < compressed {
+                return Err(bad("truncated compressed data"));
             }
-            if plain.len() < acc {
+            let plain = lzf_decompress(&data, raw)?;
+            drop(data);
+            // Column-major: all values of field 0, then field 1, …
+            let column_start: Vec<usize> = widths.iter().scan(0, |acc, w| Some(std::mem::replace(acc, *acc + w * n))).collect();
+            if plain.len() < record.saturating_mul(n) {
                 return Err(bad("decompressed data shorter than the fields"));
             }
-            (0..n)
-                .map(|i| {
-                    let get = |k: usize| {
-                        let f = xyz[k];
-                        value(&plain[offsets[f] + i * header.sizes[f] * header.counts[f]..], header.types[f], header.sizes[f])
-                    };
-                    Ok(Point3::new(get(0)?, get(1)?, get(2)?))
-                })
-                .collect()
+            for i in (0..n).step_by(stride) {
+                let at = |k: usize| &plain[column_start[xyz[k]] + i * widths[xyz[k]]..];
+                points.push(Point3::new(decode(at(0), 0)?, decode(at(1), 1)?, decode(at(2), 2)?));
+            }
         }
-        other => Err(bad(&format!("unknown DATA encoding {other:?}"))),
+        other => return Err(bad(&format!("unknown DATA encoding {other:?}"))),
     }
+    Ok(points)
 }
 
 /// One little-endian scalar of PCD type `kind` (F, I, U) and `size` bytes.
@@ -329,7 +375,8 @@ fn value(b: &[u8], kind: char, size: usize) -> Result<f64, IoError> {
 /// byte when c >> 5 == 7) at distance ((c & 31) << 8) + next byte + 1.
 pub(crate) fn lzf_decompress(input: &[u8], expected: usize) -> Result<Vec<u8>, IoError> {
     let bad = |r: &str| IoError::malformed("PCD", format!("LZF: {r}"));
-    let mut out = Vec::with_capacity(expected);
+    // A corrupt header may declare gigabytes: grow as the data does.
+    let mut out = Vec::with_capacity(expected.min(input.len().saturating_mul(8)));
     let mut i = 0;
     while i < input.len() {
         let ctrl = input[i] as usize;
@@ -363,36 +410,36 @@ pub(crate) fn lzf_decompress(input: &[u8], expected: usize) -> Result<Vec<u8>, I
     Ok(out)
 }
 
-/// Writes points as PLY (binary little-endian doubles, or ASCII with `ascii`), or as XYZ text
-/// for `.xyz`/`.txt`/`.csv` (comma separated for `.csv`), the format from the extension.
+/// Writes points as PLY or PCD (binary little-endian doubles, or ASCII with `ascii`), or as
+/// XYZ text for `.xyz`/`.txt`/`.csv` (comma separated for `.csv`), the format from the
+/// extension.
 pub fn write_points(path: &Path, points: &[Point3<f64>], ascii: bool) -> Result<(), IoError> {
     use std::io::Write;
     let ext = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).unwrap_or_default();
-    let separator = match ext.as_str() {
-        "ply" => None,
-        "xyz" | "txt" => Some(' '),
-        "csv" => Some(','),
-        _ => return Err(IoError::Unsupported(format!("{}: expected .ply, .xyz, .txt or .csv", path.display()))),
-    };
-    let mut out = std::io::BufWriter::new(std::fs::File::create(path)?);
-    match separator {
-        Some(sep) => {
-            for p in points {
-                writeln!(out, "{}{sep}{}{sep}{}", p.x, p.y, p.z)?;
-            }
-        }
-        None => {
+    let n = points.len();
+    let (header, separator) = match ext.as_str() {
+        "ply" => {
             let encoding = if ascii { "ascii" } else { "binary_little_endian" };
-            write!(out, "ply\nformat {encoding} 1.0\ncomment supershape point cloud\nelement vertex {}\nproperty double x\nproperty double y\nproperty double z\nend_header\n", points.len())?;
-            for p in points {
-                if ascii {
-                    writeln!(out, "{} {} {}", p.x, p.y, p.z)?;
-                } else {
-                    for c in [p.x, p.y, p.z] {
-                        out.write_all(&c.to_le_bytes())?;
-                    }
-                }
+            (format!("ply\nformat {encoding} 1.0\ncomment supershape point cloud\nelement vertex {n}\nproperty double x\nproperty double y\nproperty double z\nend_header\n"), ' ')
+        }
+        "pcd" => {
+            let data = if ascii { "ascii" } else { "binary" };
+            (format!("# .PCD v0.7 - supershape point cloud\nVERSION 0.7\nFIELDS x y z\nSIZE 8 8 8\nTYPE F F F\nCOUNT 1 1 1\nWIDTH {n}\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS {n}\nDATA {data}\n"), ' ')
+        }
+        "xyz" | "txt" => (String::new(), ' '),
+        "csv" => (String::new(), ','),
+        _ => return Err(IoError::Unsupported(format!("{}: expected .ply, .pcd, .xyz, .txt or .csv", path.display()))),
+    };
+    let binary = !ascii && matches!(ext.as_str(), "ply" | "pcd");
+    let mut out = std::io::BufWriter::with_capacity(1 << 20, File::create(path)?);
+    out.write_all(header.as_bytes())?;
+    for p in points {
+        if binary {
+            for c in [p.x, p.y, p.z] {
+                out.write_all(&c.to_le_bytes())?;
             }
+        } else {
+            writeln!(out, "{}{separator}{}{separator}{}", p.x, p.y, p.z)?;
         }
     }
     out.flush()?;

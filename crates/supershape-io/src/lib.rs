@@ -4,8 +4,9 @@
 //! and curves travel in: OBJ, STL (binary and ASCII), PLY (ASCII and binary little-endian),
 //! glTF 2.0 binary (GLB), and SVG / CSV polylines for 2D curves.
 //!
-//! STL goes through `stl_io`, PLY through `ply-rs-bw`, OBJ is read with `tobj`; OBJ writing,
-//! GLB and SVG are small enough to write by hand (GLB: a JSON chunk and a binary chunk).
+//! STL goes through `stl_io`, OBJ is read with `tobj`; OBJ writing, GLB and SVG are small
+//! enough to write by hand (GLB: a JSON chunk and a binary chunk), and PLY and PCD are read
+//! and written directly, streaming (`ply.rs` says why).
 
 mod cloud;
 mod curve;
@@ -16,7 +17,7 @@ mod outline;
 mod ply;
 mod stl;
 
-pub use cloud::{read_points, read_points_from, read_surface, write_points, MeshPoints, Surface};
+pub use cloud::{read_points, read_points_at_most, read_points_from, read_surface, write_points, MeshPoints, Surface};
 pub use curve::{write_csv, write_svg};
 pub use gltf::{read_glb, write_glb, GlbNode};
 pub use json::{BatchEntry, FitDocument, SuperquadricEntry};

@@ -3,7 +3,7 @@
 
 use nalgebra::Point3;
 use std::path::PathBuf;
-use supershape_io::{read_points, read_points_from, write_points, MeshPoints};
+use supershape_io::{read_points, read_points_at_most, read_points_from, read_surface, write_points, MeshPoints, Surface};
 
 fn dir() -> PathBuf {
     let d = std::env::temp_dir().join(format!("supershape-io-clouds-{}", std::process::id()));
@@ -157,4 +157,60 @@ fn reader_errors_are_one_short_line() {
         }
     }
     assert!(checked > 500, "only {checked} errors seen");
+}
+
+#[test]
+fn ply_with_other_elements_lists_and_quads() {
+    // An element before the vertices (skipped), a list property among the vertex's, a quad
+    // (fan-triangulated), and a trailing element after the faces.
+    let text = "ply\r\nformat ascii 1.0\r\ncomment made by hand\r\nelement camera 1\r\nproperty float f\r\nproperty list uchar float k\r\n\
+                element vertex 4\r\nproperty double x\r\nproperty double y\r\nproperty list uchar int tags\r\nproperty double z\r\n\
+                element face 1\r\nproperty uchar flags\r\nproperty list uchar uint vertex_index\r\nelement edge 1\r\nproperty int a\r\nend_header\r\n\
+                2.5 2 0.1 0.2\r\n0 0 0 0\r\n1 0 2 7 7 0\r\n1 1 1 9 0\r\n0 1 0 0\r\n1 4 0 1 2 3\r\n0\r\n";
+    let path = write("lists.ply", text.as_bytes());
+    let points = read_points(&path, MeshPoints::Vertices).unwrap();
+    close(&points, &[Point3::new(0.0, 0.0, 0.0), Point3::new(1.0, 0.0, 0.0), Point3::new(1.0, 1.0, 0.0), Point3::new(0.0, 1.0, 0.0)], 0.0);
+    let Surface::Mesh(mesh) = read_surface(&path).unwrap() else { panic!("a mesh") };
+    assert_eq!(mesh.triangles, vec![[0, 1, 2], [0, 2, 3]]);
+    // The same file with one value missing from a vertex row is an error naming it.
+    let broken = text.replace("1 1 1 9 0\r\n", "1 1 1 9\r\n");
+    let e = read_points(&write("broken.ply", broken.as_bytes()), MeshPoints::Vertices).unwrap_err().to_string();
+    assert!(e.contains("vertex"), "{e}");
+}
+
+#[test]
+fn large_clouds_are_thinned_while_reading() {
+    let pts: Vec<Point3<f64>> = (0..1000).map(|i| Point3::new(i as f64, 0.5 * i as f64, 1.0)).collect();
+    for name in ["thin.ply", "thin.pcd", "thin.xyz"] {
+        for ascii in [false, true] {
+            let p = dir().join(format!("{ascii}{name}"));
+            write_points(&p, &pts, ascii).unwrap();
+            close(&read_points(&p, MeshPoints::Vertices).unwrap(), &pts, 0.0);
+            // Every 4th point: ⌈1000/300⌉ = 4.
+            let thinned = read_points_at_most(&p, MeshPoints::Vertices, Some(300)).unwrap();
+            let every_fourth: Vec<Point3<f64>> = pts.iter().step_by(4).copied().collect();
+            close(&thinned, &every_fourth, 0.0);
+        }
+    }
+}
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig { cases: 300, ..Default::default() })]
+    /// Truncated and corrupted PLY and PCD files (binary and ASCII) are errors or clouds, never a
+    /// panic or an allocation of what a corrupt header claims.
+    #[test]
+    fn mutated_ply_and_pcd_never_panic(cut in 0usize..2000, flips in proptest::collection::vec((0usize..2000, 0u8..=255), 0..6), which in 0usize..4) {
+        let pts: Vec<Point3<f64>> = (0..40).map(|i| Point3::new(i as f64, 1.0, -2.0)).collect();
+        let (name, ascii) = [("m.ply", false), ("m.ply", true), ("m.pcd", false), ("m.pcd", true)][which];
+        let p = dir().join(format!("{which}{name}"));
+        write_points(&p, &pts, ascii).unwrap();
+        let mut bytes = std::fs::read(&p).unwrap();
+        for (at, value) in flips {
+            let n = bytes.len();
+            bytes[at % n] = value;
+        }
+        bytes.truncate(cut.max(1).min(bytes.len()));
+        let _ = read_points_from(&bytes, &name[2..], "mutated", MeshPoints::Vertices);
+        let _ = read_points_from(&bytes, &name[2..], "mutated", MeshPoints::Sample { count: 10, seed: 1 });
+    }
 }

@@ -15,6 +15,8 @@
 use super::lm::Normal;
 use super::model::{Bounds, Model};
 use nalgebra::{Point3, Rotation3, Vector3};
+use rayon::prelude::*;
+use std::borrow::Cow;
 
 const MAX_EM_ITERATIONS: usize = 40;
 /// Smallest σ² (the cloud is normalised to unit RMS radius): a noise-free cloud would otherwise
@@ -189,8 +191,10 @@ fn similar(m: &Model, bounds: &Bounds) -> Vec<Model> {
 /// Points used for the coarse search over starts and switching candidates.
 const COARSE_POINTS: usize = 200;
 const COARSE_EM_ITERATIONS: usize = 8;
-/// Subsample on which a large cloud converges before the polishing rounds on all points.
+/// Subsample on which a large cloud converges before the polishing rounds.
 const MEDIUM_POINTS: usize = 2000;
+/// Subsample of the polishing rounds.
+const POLISH_POINTS: usize = 50_000;
 const POLISH_EM_ITERATIONS: usize = 6;
 /// Points and EM rounds of the screening of all starts. The rounds take each start near its
 /// own optimum before starts are ranked: ranked after four rounds, a start whose σ shrinks fastest
@@ -201,7 +205,8 @@ const SCREEN_EM_ITERATIONS: usize = 15;
 /// Screened starts refined on the coarse subsample.
 const SCREEN_SURVIVORS: usize = 3;
 
-/// EMS from `starts`. Returns the model, the inlier posteriors and the number of passes.
+/// EMS from `starts`. Returns the model, the inlier posteriors, the points' radial distances and
+/// the number of passes.
 ///
 /// The search is coarse-to-fine: every start (each of `starts` in its three axis orders) and
 /// every switching candidate is first refined by EM on a regular subsample of `screen_points`
@@ -213,14 +218,13 @@ pub(crate) fn ems(
     starts: &[Model],
     outlier_ratio: Option<f64>,
     bounds: &Bounds,
-) -> (Model, Vec<f64>, usize) {
+) -> (Model, Vec<f64>, Vec<f64>, usize) {
     let (lo, hi) = cloud.iter().fold((cloud[0], cloud[0]), |(lo, hi), p| (lo.inf(p), hi.sup(p)));
     let extent = hi - lo;
     let p0 = 1.0 / (extent.x.max(1e-3) * extent.y.max(1e-3) * extent.z.max(1e-3));
     let stride = cloud.len().div_ceil(COARSE_POINTS);
     let coarse_cloud: Vec<Point3<f64>> = cloud.iter().step_by(stride).copied().collect();
     let mut coarse = Mixture { cloud: &coarse_cloud, p0, fixed_w: outlier_ratio, bounds, evaluations: 0 };
-    let mut fine = Mixture { cloud, p0, fixed_w: outlier_ratio, bounds, evaluations: 0 };
     let seed_state = |m: Model| {
         // A robust initial σ²: the median squared radial distance, not the mean, which
         // outliers dominate.
@@ -239,16 +243,20 @@ pub(crate) fn ems(
         .map(|s| coarse.run(State { nll: f64::INFINITY, ..s }, COARSE_EM_ITERATIONS))
         .min_by(|a, b| a.nll.total_cmp(&b.nll))
         .expect("at least one start");
-    // A large cloud converges on a 2000-point subsample first; the full cloud then only polishes.
-    let mut best = if cloud.len() > 2 * MEDIUM_POINTS {
-        let medium_cloud: Vec<Point3<f64>> = cloud.iter().step_by(cloud.len().div_ceil(MEDIUM_POINTS)).copied().collect();
-        let mut medium = Mixture { cloud: &medium_cloud, p0, fixed_w: outlier_ratio, bounds, evaluations: 0 };
-        let converged = medium.run(best_start, MAX_EM_ITERATIONS);
-        fine.evaluations += medium.evaluations.div_ceil(cloud.len().div_ceil(MEDIUM_POINTS));
-        fine.run(State { nll: f64::INFINITY, ..converged }, POLISH_EM_ITERATIONS)
-    } else {
-        fine.run(best_start, MAX_EM_ITERATIONS)
+    // A large cloud converges and switches on a subsample of MEDIUM_POINTS, is polished on one of
+    // at most POLISH_POINTS, and only the final posteriors are computed for every point: past
+    // ~50 000 points the parameters' statistical error is far below any model error, while the
+    // passes would cost ~0.1 s per million points each.
+    let every_kth = |n: usize| -> Cow<'_, [Point3<f64>]> {
+        if cloud.len() > 2 * n {
+            Cow::Owned(cloud.iter().step_by(cloud.len().div_ceil(n)).copied().collect())
+        } else {
+            Cow::Borrowed(cloud)
+        }
     };
+    let medium_cloud = every_kth(MEDIUM_POINTS);
+    let mut medium = Mixture { cloud: &medium_cloud, p0, fixed_w: outlier_ratio, bounds, evaluations: 0 };
+    let mut best = medium.run(best_start, MAX_EM_ITERATIONS);
     for _ in 0..MAX_SWITCHES {
         let current = screen.e_step(&best, &mut Vec::new());
         let candidate = similar(&best.model, bounds)
@@ -257,7 +265,7 @@ pub(crate) fn ems(
             .min_by(|a, b| a.nll.total_cmp(&b.nll));
         match candidate {
             Some(c) if c.nll < current - 1e-6 * current.abs().max(1.0) => {
-                let refined = fine.run(c, MAX_EM_ITERATIONS);
+                let refined = medium.run(c, MAX_EM_ITERATIONS);
                 if refined.nll < best.nll {
                     best = refined;
                 } else {
@@ -267,7 +275,34 @@ pub(crate) fn ems(
             _ => break,
         }
     }
-    let mut z = Vec::new();
-    fine.e_step(&best, &mut z);
-    (best.model, z, screen.evaluations + coarse.evaluations + fine.evaluations)
+    let mut passes = [(&screen, screen_cloud.len()), (&coarse, coarse_cloud.len()), (&medium, medium_cloud.len())]
+        .iter()
+        .map(|(m, n)| m.evaluations * n)
+        .sum::<usize>();
+    if medium_cloud.len() < cloud.len() {
+        let polish_cloud = every_kth(POLISH_POINTS);
+        let mut polish = Mixture { cloud: &polish_cloud, p0, fixed_w: outlier_ratio, bounds, evaluations: 0 };
+        best = polish.run(State { nll: f64::INFINITY, ..best }, POLISH_EM_ITERATIONS);
+        passes += polish.evaluations * polish_cloud.len();
+    }
+    let distances = radial_distances(&best.model, cloud);
+    (best.model, posteriors(&distances, &best, p0), distances, passes.div_ceil(cloud.len()) + 1)
+}
+
+/// The inlier posterior of every point at `distances` from the model of `state`.
+fn posteriors(distances: &[f64], state: &State, p0: f64) -> Vec<f64> {
+    let norm = Mixture::gaussian_norm(state);
+    let outlier = state.w * p0;
+    distances.iter().map(|d| Mixture::posterior(state, norm, outlier, if d.is_finite() { d * d } else { f64::INFINITY }).0).collect()
+}
+
+/// The signed radial distance of every point to `model` (in parallel for large clouds; the same
+/// bits either way).
+pub(crate) fn radial_distances(model: &Model, cloud: &[Point3<f64>]) -> Vec<f64> {
+    const PARALLEL_POINTS: usize = 50_000;
+    if cloud.len() > PARALLEL_POINTS {
+        cloud.par_iter().map(|p| model.radial_distance(p)).collect()
+    } else {
+        cloud.iter().map(|p| model.radial_distance(p)).collect()
+    }
 }

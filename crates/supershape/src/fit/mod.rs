@@ -296,7 +296,7 @@ fn sphere_start(points: &[Point3<f64>], eigen: &Axes) -> Option<Model> {
     let sol = normal.cholesky()?.solve(&rhs);
     let centre = Vector3::new(sol[0], sol[1], sol[2]);
     let r2 = sol[3] + centre.norm_squared();
-    if !(r2 > 0.0) || !centre.iter().all(|c| c.is_finite()) || centre.norm() > 10.0 {
+    if r2.is_nan() || r2 <= 0.0 || !centre.iter().all(|c| c.is_finite()) || centre.norm() > 10.0 {
         return None;
     }
     let r = r2.sqrt().clamp(0.05, 10.0);
@@ -342,20 +342,29 @@ fn fit_with_start(points: &[Point3<f64>], options: &FitOptions, warm: Option<&Su
     }
     let (cloud, frame, eigen) = normalise(points)?;
     let start = initial_model(&eigen);
-    let core = dense_core(&cloud, &eigen.eigenvectors);
+    // The starts are statistics of the cloud's shape, which 20 000 points fix as well as millions.
+    const START_POINTS: usize = 20_000;
+    let start_cloud: std::borrow::Cow<[Point3<f64>]> = if cloud.len() > 2 * START_POINTS {
+        cloud.iter().step_by(cloud.len().div_ceil(START_POINTS)).copied().collect::<Vec<_>>().into()
+    } else {
+        cloud.as_slice().into()
+    };
+    let core = dense_core(&start_cloud, &eigen.eigenvectors);
     let dense_start = core.as_ref().map(|core| {
         let (centre, axes) = principal_axes(core);
         Model { translation: centre, ..initial_model(&axes) }
     });
     let bounds = bounds(options);
-    let (model, posteriors, evaluations) = match options.method {
+    let (model, posteriors, distances, evaluations) = match options.method {
         FitMethod::Ems => {
             // Outliers inflate the principal extents of the whole cloud: also start from the dense
             // core; a partial view's principal axes describe the patch, not the solid: also start
             // from the fitted quadric and sphere, whose centres lie behind the patch.
             let warm = warm.map(|s| normalised_model(s, &frame));
-            let starts: Vec<Model> =
-                [warm, Some(start), dense_start, quadric_start(&cloud), sphere_start(&cloud, &eigen)].into_iter().flatten().collect();
+            let starts: Vec<Model> = [warm, Some(start), dense_start, quadric_start(&start_cloud), sphere_start(&start_cloud, &eigen)]
+                .into_iter()
+                .flatten()
+                .collect();
             ems::ems(&cloud, core.as_deref(), &starts, options.outlier_ratio, &bounds)
         }
         FitMethod::Radial | FitMethod::Lsq => {
@@ -370,7 +379,7 @@ fn fit_with_start(points: &[Point3<f64>], options: &FitOptions, warm: Option<&Su
                     best = (m.model, best.1, best.2 + m.evaluations, m.cost);
                 }
             }
-            (best.0, best.1, best.2)
+            (best.0, best.1, ems::radial_distances(&best.0, &cloud), best.2)
         }
     };
     let world = world_superellipsoid(&model, &frame)?;
@@ -378,7 +387,7 @@ fn fit_with_start(points: &[Point3<f64>], options: &FitOptions, warm: Option<&Su
     let residual = if inliers.is_empty() {
         0.0
     } else {
-        (inliers.iter().map(|&i| model.radial_distance(&cloud[i]).powi(2)).sum::<f64>() / inliers.len() as f64).sqrt() * frame.scale
+        (inliers.iter().map(|&i| distances[i].powi(2)).sum::<f64>() / inliers.len() as f64).sqrt() * frame.scale
     };
     Ok(Fit {
         superellipsoid: world,
