@@ -27,7 +27,7 @@ use nalgebra::{Point3, Vector3};
 use rayon::prelude::*;
 use std::collections::HashMap;
 use std::sync::Mutex;
-use supershape::fit::{fit, fit_from, FitOptions};
+use supershape::fit::{fit, fit_from, FitOptions, Screening};
 use supershape::Superellipsoid;
 
 /// Which probes of one part lie inside another.
@@ -53,10 +53,10 @@ pub(crate) struct Cloud<'a> {
     pub tau: f64,
     /// Least number of points a primitive must explain.
     pub min_points: usize,
-    /// Link radius of the Euclidean clustering.
+    /// Least link radius of the Euclidean clustering (a point links at 3× its spacing if more).
     pub link: f64,
-    /// Points per unit area.
-    pub density: f64,
+    /// Per point, the local sample spacing (`cluster::local_spacing`).
+    pub spacing: Vec<f64>,
     /// Most primitives kept.
     pub max_primitives: usize,
     pub progress: &'a (dyn Fn(&str) + Sync),
@@ -77,7 +77,7 @@ impl<'a> Cloud<'a> {
         tau: f64,
         min_points: usize,
         link: f64,
-        density: f64,
+        spacing: Vec<f64>,
         max_primitives: usize,
         progress: &'a (dyn Fn(&str) + Sync),
     ) -> Self {
@@ -88,13 +88,18 @@ impl<'a> Cloud<'a> {
             tau,
             min_points,
             link,
-            density,
+            spacing,
             max_primitives,
             progress,
             tree,
             inside: Mutex::new(HashMap::new()),
             next_id: std::sync::atomic::AtomicU64::new(0),
         }
+    }
+
+    /// The clustering link radius at point `i`.
+    fn link_radius(&self, i: usize) -> f64 {
+        self.link.max(3.0 * self.spacing[i])
     }
 
     fn cap(&self) -> f64 {
@@ -120,15 +125,15 @@ impl<'a> Cloud<'a> {
         let column = self.points.par_iter().map(|p| surface.distance(p, cap)).collect();
         let stride = surface.samples.len().div_ceil(PROBES).max(1);
         let probes: Vec<Point3<f64>> = surface.samples.iter().step_by(stride).copied().collect();
-        let weight = self.density * surface.area / probes.len() as f64;
-        // A point of a perfectly sampled surface is typically 1/(2√δ) from the nearest sample:
-        // only distance beyond 1.5 of that is unsupported surface.
-        let gap = 0.75 / self.density.sqrt();
+        let area = surface.area / probes.len() as f64;
         let probe_cost = probes
             .par_iter()
             .map(|q| {
-                let d = self.tree.query(&[q.x, q.y, q.z]).nearest_one::<SquaredEuclidean<f64>>().execute().distance.sqrt();
-                weight * (d - gap).clamp(0.0, self.tau).powi(2)
+                let nearest = self.tree.query(&[q.x, q.y, q.z]).nearest_one::<SquaredEuclidean<f64>>().execute();
+                // At the local spacing s of the data (density δ = 1/(4s²)) a point of the surface
+                // is typically s from the nearest sample: only distance beyond 1.5 s is unsupported.
+                let s = self.spacing[nearest.item as usize].max(1e-9);
+                area / (4.0 * s * s) * (nearest.distance.sqrt() - 1.5 * s).clamp(0.0, self.tau).powi(2)
             })
             .collect();
         Some(Part { id, surface, column, probes, probe_cost })
@@ -178,7 +183,7 @@ impl<'a> Cloud<'a> {
     /// The EMS fit to `indices` (from `warm` too, if given) as a part.
     fn fit_part(&self, indices: &[usize], warm: Option<&Superellipsoid>) -> Option<Part> {
         let points: Vec<Point3<f64>> = indices.iter().map(|&i| self.points[i]).collect();
-        let options = FitOptions::default();
+        let options = FitOptions { screening: Screening::Quick, ..FitOptions::default() };
         let fitted = match warm {
             Some(w) => fit_from(&points, w, &options),
             None => fit(&points, &options),
@@ -192,7 +197,7 @@ impl<'a> Cloud<'a> {
     pub fn hierarchy(&self) -> Vec<Part> {
         let budget = 2 * self.max_primitives;
         let all: Vec<usize> = (0..self.points.len()).collect();
-        let mut queue: Vec<Vec<usize>> = euclidean_clusters(self.points, &all, self.link);
+        let mut queue: Vec<Vec<usize>> = euclidean_clusters(self.points, &all, &|i| self.link_radius(i));
         queue.retain(|c| c.len() >= self.min_points);
         let mut parts: Vec<Part> = Vec::new();
         let mut attempts = 0;
@@ -213,7 +218,9 @@ impl<'a> Cloud<'a> {
             };
             let rest: Vec<usize> = cluster.iter().copied().filter(|&i| part.column[i] >= self.tau).collect();
             parts.push(part);
-            queue.extend(euclidean_clusters(self.points, &rest, self.link).into_iter().filter(|c| c.len() >= self.min_points));
+            queue.extend(
+                euclidean_clusters(self.points, &rest, &|i| self.link_radius(i)).into_iter().filter(|c| c.len() >= self.min_points),
+            );
         }
         parts
     }
@@ -326,7 +333,7 @@ impl<'a> Cloud<'a> {
     fn add_uncovered(&self, parts: &mut Vec<Part>) -> bool {
         let nearest = self.nearest(parts);
         let uncovered: Vec<usize> = (0..self.points.len()).filter(|&i| nearest[i].1 >= self.tau).collect();
-        let mut queue: Vec<(Vec<usize>, usize)> = euclidean_clusters(self.points, &uncovered, self.link)
+        let mut queue: Vec<(Vec<usize>, usize)> = euclidean_clusters(self.points, &uncovered, &|i| self.link_radius(i))
             .into_iter()
             .filter(|c| c.len() >= self.min_points)
             .map(|c| (c, 0))

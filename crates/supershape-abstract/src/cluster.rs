@@ -1,13 +1,15 @@
 //! Euclidean clustering: connected components of the graph that links points closer than a
 //! radius (DBSCAN with a minimum of one neighbour), by breadth-first search over k-d tree
-//! range queries.
+//! range queries; and the sampling statistics abstraction sets its scales from.
 
 use kiddo::{ImmutableKdTree, SquaredEuclidean};
 use nalgebra::Point3;
 
-/// Clusters of `points[indices]` linked at `radius`, as lists of indices into `points`,
-/// largest first.
-pub(crate) fn euclidean_clusters(points: &[Point3<f64>], indices: &[usize], radius: f64) -> Vec<Vec<usize>> {
+/// Clusters of `points[indices]`, two points linked when closer than the larger of their
+/// `radius` (a function of the point's index in `points`, so that sparse regions of a scan link
+/// at their own spacing), as lists of indices into `points`, largest first. Radii of neighbours
+/// are taken to differ by less than 2×.
+pub(crate) fn euclidean_clusters(points: &[Point3<f64>], indices: &[usize], radius: &dyn Fn(usize) -> f64) -> Vec<Vec<usize>> {
     if indices.is_empty() {
         return Vec::new();
     }
@@ -26,11 +28,13 @@ pub(crate) fn euclidean_clusters(points: &[Point3<f64>], indices: &[usize], radi
         let mut members = vec![seed];
         let mut next = 0;
         while next < members.len() {
-            let q = entries[members[next]];
+            let m = members[next];
+            let q = entries[m];
             next += 1;
-            for neighbour in tree.query(&q).within::<SquaredEuclidean<f64>>(radius * radius).unsorted().execute() {
+            let r = radius(indices[m]);
+            for neighbour in tree.query(&q).within::<SquaredEuclidean<f64>>(4.0 * r * r).unsorted().execute() {
                 let j = neighbour.item as usize;
-                if cluster_of[j] == usize::MAX {
+                if cluster_of[j] == usize::MAX && neighbour.distance < r.max(radius(indices[j])).powi(2) {
                     cluster_of[j] = id;
                     members.push(j);
                 }
@@ -58,6 +62,36 @@ pub(crate) fn median_spacing(points: &[Point3<f64>]) -> f64 {
         .collect();
     d.sort_by(f64::total_cmp);
     d[d.len() / 2]
+}
+
+/// Per point, the local sample spacing: the distance r to its 6th nearest neighbour, scaled so
+/// that the median over the cloud equals the median nearest-neighbour distance (for a uniform
+/// sampling of δ points per unit area, 1/(2√δ)). Scans are denser near the scanner and along
+/// scan lines: one global spacing calls the sparse regions unsupported and cuts them apart, and
+/// r₆ varies far less from point to point than the nearest-neighbour distance itself.
+pub(crate) fn local_spacing(points: &[Point3<f64>]) -> Vec<f64> {
+    const K: usize = 6;
+    if points.len() <= K {
+        return vec![median_spacing(points); points.len()];
+    }
+    let entries: Vec<[f64; 3]> = points.iter().map(|p| [p.x, p.y, p.z]).collect();
+    let Ok(tree) = ImmutableKdTree::<f64, 3>::new_from_slice(&entries) else {
+        return vec![0.0; points.len()];
+    };
+    use rayon::prelude::*;
+    let distances = |q: &[f64; 3], k: usize| {
+        let k = std::num::NonZeroUsize::new(k).expect("k > 0");
+        tree.query(q).nearest_n::<SquaredEuclidean<f64>>(k).execute().into_iter().map(|n| n.distance).fold(0.0, f64::max).sqrt()
+    };
+    let r6: Vec<f64> = entries.par_iter().map(|q| distances(q, K + 1)).collect();
+    let nearest: Vec<f64> = entries.par_iter().map(|q| distances(q, 2)).collect();
+    let median = |v: &[f64]| {
+        let mut v = v.to_vec();
+        v.sort_by(f64::total_cmp);
+        v[v.len() / 2]
+    };
+    let scale = median(&nearest) / median(&r6).max(f64::MIN_POSITIVE);
+    r6.into_iter().map(|r| r * scale).collect()
 }
 
 /// The noise of a sampled surface: the median, over up to 1000 evenly chosen points, of the
@@ -99,9 +133,9 @@ mod tests {
         let mut points: Vec<Point3<f64>> = (0..50).map(|i| Point3::new(i as f64 * 0.1, 0.0, 0.0)).collect();
         points.extend((0..30).map(|i| Point3::new(i as f64 * 0.1, 1.0, 0.0)));
         let all: Vec<usize> = (0..points.len()).collect();
-        let clusters = euclidean_clusters(&points, &all, 0.15);
+        let clusters = euclidean_clusters(&points, &all, &|_| 0.15);
         assert_eq!(clusters.iter().map(Vec::len).collect::<Vec<_>>(), vec![50, 30]);
         assert!((median_spacing(&points) - 0.1).abs() < 1e-9);
-        assert_eq!(euclidean_clusters(&points, &all, 2.0).len(), 1);
+        assert_eq!(euclidean_clusters(&points, &all, &|_| 2.0).len(), 1);
     }
 }

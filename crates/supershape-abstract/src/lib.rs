@@ -188,14 +188,13 @@ pub fn abstract_points(points: &[Point3<f64>], options: &AbstractOptions, progre
     // Beyond WORKING_POINTS the surface is oversampled for the parts abstraction resolves: work
     // on an even subsample, label every point at the end.
     let normalised: Vec<Point3<f64>> = all.iter().step_by(all.len().div_ceil(WORKING_POINTS)).copied().collect();
-    let spacing = cluster::median_spacing(&normalised);
+    let spacing = cluster::local_spacing(&normalised);
     let min_points = ((options.min_share * normalised.len() as f64).ceil() as usize).max(15);
-    let link = (3.0 * spacing).max(0.5 * options.tolerance);
-    // The mean nearest-neighbour distance of points of density δ on a surface is 1/(2√δ).
-    let density = 1.0 / (4.0 * spacing * spacing).max(1e-12);
+    let link = 0.5 * options.tolerance;
     // Noisier than the tolerance: widen it to 3σ.
     let tau = options.tolerance.max(3.0 * cluster::surface_noise(&normalised)).min(0.05);
-    let mut run = cloud::Cloud::new(&normalised, tau, min_points, link, density, options.max_primitives, progress);
+    let median = supershape::fit::metrics::median(spacing.iter().copied()).unwrap_or(0.0);
+    let mut run = cloud::Cloud::new(&normalised, tau, min_points, link, spacing, options.max_primitives, progress);
     let hierarchy = run.hierarchy();
     if hierarchy.is_empty() {
         return Err(Error::InvalidInput("no superquadric explains enough of the points".into()));
@@ -204,7 +203,8 @@ pub fn abstract_points(points: &[Point3<f64>], options: &AbstractOptions, progre
     if normalised.len() < all.len() {
         progress("labelling every point");
         let shapes: Vec<Superellipsoid> = parts.iter().map(|p| p.surface.shape).collect();
-        run = cloud::Cloud::new(&all, run.tau, min_points, link, density, options.max_primitives, progress);
+        // Labelling needs only distances to the parts, not the data's spacing.
+        run = cloud::Cloud::new(&all, run.tau, min_points, link, vec![median; all.len()], options.max_primitives, progress);
         parts = shapes.iter().filter_map(|s| run.part(s)).collect();
     }
     let nearest = run.nearest(&parts);

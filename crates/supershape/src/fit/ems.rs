@@ -196,14 +196,8 @@ const MEDIUM_POINTS: usize = 2000;
 /// Subsample of the polishing rounds.
 const POLISH_POINTS: usize = 50_000;
 const POLISH_EM_ITERATIONS: usize = 6;
-/// Points and EM rounds of the screening of all starts. The rounds take each start near its
-/// own optimum before starts are ranked: ranked after four rounds, a start whose σ shrinks fastest
-/// wins, and on 30 % partial views and 50 % outliers that was often the wrong basin (measured on
-/// 1 000 held-out-recipe clouds: 4 rounds → 88 % of partial views above IoU 0.9, 15 → 95 %).
+/// Points of the screening of all starts (`Screening` says how many rounds).
 const SCREEN_POINTS: usize = 100;
-const SCREEN_EM_ITERATIONS: usize = 15;
-/// Screened starts refined on the coarse subsample.
-const SCREEN_SURVIVORS: usize = 3;
 
 /// EMS from `starts`. Returns the model, the inlier posteriors, the points' radial distances and
 /// the number of passes.
@@ -217,6 +211,7 @@ pub(crate) fn ems(
     screen_points: Option<&[Point3<f64>]>,
     starts: &[Model],
     outlier_ratio: Option<f64>,
+    (screen_rounds, survivors): (usize, usize),
     bounds: &Bounds,
 ) -> (Model, Vec<f64>, Vec<f64>, usize) {
     let (lo, hi) = cloud.iter().fold((cloud[0], cloud[0]), |(lo, hi), p| (lo.inf(p), hi.sup(p)));
@@ -235,11 +230,11 @@ pub(crate) fn ems(
     let screen_source = screen_points.unwrap_or(cloud);
     let screen_cloud: Vec<Point3<f64>> = screen_source.iter().step_by(screen_source.len().div_ceil(SCREEN_POINTS)).copied().collect();
     let mut screen = Mixture { cloud: &screen_cloud, p0, fixed_w: outlier_ratio, bounds, evaluations: 0 };
-    let mut screened: Vec<State> = starts.iter().flat_map(axis_orders).map(|m| screen.run(seed_state(m), SCREEN_EM_ITERATIONS)).collect();
+    let mut screened: Vec<State> = starts.iter().flat_map(axis_orders).map(|m| screen.run(seed_state(m), screen_rounds)).collect();
     screened.sort_by(|a, b| a.nll.total_cmp(&b.nll));
     let best_start = screened
         .into_iter()
-        .take(SCREEN_SURVIVORS)
+        .take(survivors)
         .map(|s| coarse.run(State { nll: f64::INFINITY, ..s }, COARSE_EM_ITERATIONS))
         .min_by(|a, b| a.nll.total_cmp(&b.nll))
         .expect("at least one start");

@@ -66,11 +66,37 @@ pub struct FitOptions {
     pub outlier_ratio: Option<f64>,
     /// Bounds on ε1, ε2.
     pub eps_bounds: [f64; 2],
+    /// EMS: how far every start is taken before the starts are ranked.
+    pub screening: Screening,
 }
 
 impl Default for FitOptions {
     fn default() -> Self {
-        FitOptions { method: FitMethod::Ems, outlier_ratio: None, eps_bounds: [0.004, 2.0] }
+        FitOptions { method: FitMethod::Ems, outlier_ratio: None, eps_bounds: [0.004, 2.0], screening: Screening::Converged }
+    }
+}
+
+/// How EMS ranks its starts (each in three axis orders) before refining the likeliest.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Screening {
+    /// After 15 EM rounds on 100 points, the best three refined further: one object seen in
+    /// part or among many outliers (measured on 30 % views of 300 points: 94 % above IoU 0.9,
+    /// against 86 % ranked after 4 rounds). The default.
+    Converged,
+    /// After 4 rounds, the best two refined: regions of a larger object, as shape abstraction
+    /// fits them, where a start taken far enough to explain the whole region as one fat solid
+    /// outranks the tight fit of its main part (measured: 88 % against 80 % of synthetic
+    /// multi-part objects above IoU 0.9), and ~2× cheaper.
+    Quick,
+}
+
+impl Screening {
+    /// EM rounds per start, and the starts kept for refinement.
+    fn rounds_and_survivors(self) -> (usize, usize) {
+        match self {
+            Screening::Converged => (15, 3),
+            Screening::Quick => (4, 2),
+        }
     }
 }
 
@@ -365,7 +391,7 @@ fn fit_with_start(points: &[Point3<f64>], options: &FitOptions, warm: Option<&Su
                 .into_iter()
                 .flatten()
                 .collect();
-            ems::ems(&cloud, core.as_deref(), &starts, options.outlier_ratio, &bounds)
+            ems::ems(&cloud, core.as_deref(), &starts, options.outlier_ratio, options.screening.rounds_and_survivors(), &bounds)
         }
         FitMethod::Radial | FitMethod::Lsq => {
             let residual = |m: &Model, _: usize, p: &Point3<f64>| match options.method {
