@@ -662,6 +662,13 @@ pub(crate) fn write_curve(path: &Path, points: &[nalgebra::Point2<f64>], closed:
 }
 
 fn main() -> ExitCode {
+    // Rust ignores SIGPIPE, so `supershape fit … | head -1` would panic in println! once `head`
+    // exits; a command-line tool should end quietly as `cat` does.
+    #[cfg(unix)]
+    // SAFETY: restoring the default disposition of one signal before any thread starts.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
     match run(Cli::parse()) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {

@@ -74,12 +74,24 @@ fn recovery(c: &mut Criterion) {
             b.iter(|| fit(black_box(&cloud.points), &FitOptions::default()).unwrap())
         });
     }
+    // Small clouds: a 30 % view of 300 points (fixed costs dominate).
+    let view = synthesize(SynthSet::Partial30, 1, 0, 300).unwrap();
+    group.throughput(Throughput::Elements(view.points.len() as u64));
+    group.bench_function("ems_fit_300_points_partial30", |b| b.iter(|| fit(black_box(&view.points), &FitOptions::default()).unwrap()));
     let cloud = synthesize(SynthSet::Noise, 1, 0, 1000).unwrap();
+    group.throughput(Throughput::Elements(cloud.points.len() as u64));
     for method in [FitMethod::Radial, FitMethod::Lsq] {
         let opts = FitOptions { method, ..FitOptions::default() };
         group
             .bench_function(format!("{}_fit_1k_points_noise", method.name()), |b| b.iter(|| fit(black_box(&cloud.points), &opts).unwrap()));
     }
+    group.finish();
+    // A scan-sized cloud: converged on 2 000 points, polished on 50 000, posteriors for all.
+    let large = synthesize(SynthSet::Noise, 1, 0, 1_000_000).unwrap();
+    let mut group = c.benchmark_group("fit_large");
+    group.sample_size(10);
+    group.throughput(Throughput::Elements(large.points.len() as u64));
+    group.bench_function("ems_fit_1m_points_noise", |b| b.iter(|| fit(black_box(&large.points), &FitOptions::default()).unwrap()));
     group.finish();
 }
 
