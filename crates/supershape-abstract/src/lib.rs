@@ -188,6 +188,13 @@ pub fn abstract_points(points: &[Point3<f64>], options: &AbstractOptions, progre
     // Beyond WORKING_POINTS the surface is oversampled for the parts abstraction resolves: work
     // on an even subsample, label every point at the end.
     let normalised: Vec<Point3<f64>> = all.iter().step_by(all.len().div_ceil(WORKING_POINTS)).copied().collect();
+    // Merged scans repeat points exactly: a repeat is no evidence, and zero spacing between
+    // copies would make every scale of the method zero. The first of each is kept, in order.
+    let mut seen = std::collections::HashSet::with_capacity(normalised.len());
+    let normalised: Vec<Point3<f64>> = normalised.into_iter().filter(|p| seen.insert([p.x, p.y, p.z].map(f64::to_bits))).collect();
+    if normalised.len() < MIN_POINTS {
+        return Err(Error::InvalidInput(format!("{} distinct points; an abstraction needs at least {MIN_POINTS}", normalised.len())));
+    }
     let spacing = cluster::local_spacing(&normalised);
     let min_points = ((options.min_share * normalised.len() as f64).ceil() as usize).max(15);
     let link = 0.5 * options.tolerance;

@@ -88,6 +88,18 @@ fn unevenly_sampled_scans_do_not_collapse() {
 }
 
 #[test]
+fn repeated_points_are_one_point() {
+    // A scan merged from overlapping passes repeats points exactly (here each five times, in
+    // blocks); it used to fail with "no superquadric explains enough of the points".
+    let object = synthesize_multi(1, 2, 2000, 0.002).unwrap();
+    let repeated: Vec<Point3<f64>> = (0..5).flat_map(|_| object.points.iter().copied()).collect();
+    let result = abstract_points(&repeated, &AbstractOptions::default(), &quiet).unwrap();
+    assert!(result.coverage > 0.95, "coverage {}", result.coverage);
+    assert!(union_iou(&result.primitives, &object.parts, &object.points) > 0.9);
+    assert_eq!(result.labels.len(), repeated.len());
+}
+
+#[test]
 fn thin_table_legs_each_get_a_primitive() {
     let cloud = table_cloud(5000, 0.002);
     let result = abstract_points(&cloud, &AbstractOptions::default(), &quiet).unwrap();

@@ -10,7 +10,7 @@ use supershape::fit::metrics;
 use supershape::mesh::{MeshOptions, TriMesh};
 use supershape::Superellipsoid;
 use supershape_abstract::{abstract_mesh, abstract_points, eval, AbstractOptions, Abstraction, MeshSolid};
-use supershape_io::{read_surface, FitDocument, GlbNode, SuperquadricEntry, Surface};
+use supershape_io::{read_surface, read_surface_at_most, FitDocument, GlbNode, SuperquadricEntry, Surface};
 
 /// Distinct colours for the parts of an abstraction (golden-angle hues).
 fn part_colour(k: usize) -> [f32; 4] {
@@ -80,6 +80,7 @@ pub struct AbstractArgs<'a> {
     pub tolerance: f64,
     pub resolution: usize,
     pub labels: bool,
+    pub max_points: Option<usize>,
     pub output: Option<&'a Path>,
     pub json: bool,
 }
@@ -95,7 +96,7 @@ pub fn run_abstract(input: &Path, args: &AbstractArgs) -> Result<()> {
         resolution: args.resolution,
         ..AbstractOptions::default()
     };
-    let surface = read_surface(input).with_context(|| format!("reading {}", input.display()))?;
+    let surface = read_surface_at_most(input, args.max_points).with_context(|| format!("reading {}", input.display()))?;
     let spinner = ProgressBar::new_spinner();
     spinner.enable_steady_tick(std::time::Duration::from_millis(100));
     let progress = |m: &str| spinner.set_message(m.to_string());

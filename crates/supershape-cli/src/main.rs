@@ -237,6 +237,10 @@ enum Command {
         /// Include per-point labels (primitive index or null) in the JSON.
         #[arg(long)]
         labels: bool,
+        /// Keep at most N points of a larger cloud, every k-th, read as a stream (PLY, PCD);
+        /// meshes are read whole. 0 keeps every point.
+        #[arg(long, value_name = "N", default_value_t = 4_000_000)]
+        max_points: usize,
         /// Output mesh: .glb (one coloured node per primitive) or .obj, .stl, .ply (merged).
         #[arg(short, long)]
         output: Option<PathBuf>,
@@ -569,13 +573,14 @@ fn run(cli: Cli) -> Result<()> {
             model::run_csg(scene.as_deref(), code.as_deref(), output.as_deref(), resolution, cell_size, ascii, json)?
         }
         Command::Code { action } => model::run_code(action)?,
-        Command::Abstract { input, method, max_primitives, tolerance, resolution, labels, output, json } => {
+        Command::Abstract { input, method, max_primitives, tolerance, resolution, labels, max_points, output, json } => {
             let args = abstraction::AbstractArgs {
                 method: method.as_deref(),
                 max_primitives,
                 tolerance,
                 resolution,
                 labels,
+                max_points: (max_points > 0).then_some(max_points),
                 output: output.as_deref(),
                 json,
             };

@@ -23,10 +23,16 @@ pub enum Surface {
 /// Reads `path` as a mesh if its format has faces and it has triangles, else as a point cloud
 /// (see [`read_points`]).
 pub fn read_surface(path: &Path) -> Result<Surface, IoError> {
+    read_surface_at_most(path, None)
+}
+
+/// [`read_surface`] keeping at most `max_points` points of a cloud (see
+/// [`read_points_at_most`]); meshes are read whole.
+pub fn read_surface_at_most(path: &Path, max_points: Option<usize>) -> Result<Surface, IoError> {
     let ext = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).unwrap_or_default();
     let mesh = match ext.as_str() {
         "ply" => {
-            let data = crate::ply::read_data(&mut open(path)?, ReadPlan { faces: true, max_points: None })?;
+            let data = crate::ply::read_data(&mut open(path)?, ReadPlan { faces: true, max_points })?;
             if data.triangles.is_empty() {
                 return Ok(Surface::Points(finite(data.positions, &path.display().to_string())?));
             }
@@ -46,7 +52,7 @@ pub fn read_surface(path: &Path) -> Result<Surface, IoError> {
             }
             Ok(Surface::Mesh(mesh))
         }
-        _ => Ok(Surface::Points(read_points(path, MeshPoints::Vertices)?)),
+        _ => Ok(Surface::Points(read_points_at_most(path, MeshPoints::Vertices, max_points)?)),
     }
 }
 

@@ -17,7 +17,9 @@ mod outline;
 mod ply;
 mod stl;
 
-pub use cloud::{read_points, read_points_at_most, read_points_from, read_surface, write_points, MeshPoints, Surface};
+pub use cloud::{
+    read_points, read_points_at_most, read_points_from, read_surface, read_surface_at_most, write_points, MeshPoints, Surface,
+};
 pub use curve::{write_csv, write_svg};
 pub use gltf::{read_glb, write_glb, GlbNode};
 pub use json::{BatchEntry, FitDocument, SuperquadricEntry};

@@ -177,7 +177,8 @@ pub(crate) struct PlyData {
 pub(crate) struct ReadPlan {
     /// Read the faces (else reading stops after the vertices).
     pub faces: bool,
-    /// Keep at most this many vertices, every k-th (faces are then not read).
+    /// Keep at most this many vertices, every k-th — unless faces are read and the file has
+    /// some: a mesh is read whole.
     pub max_points: Option<usize>,
 }
 
@@ -243,6 +244,8 @@ impl<R: BufRead> Records<'_, R> {
 /// Reads a PLY file's vertices and, if `plan.faces`, its faces.
 pub(crate) fn read_data<R: BufRead>(input: &mut R, plan: ReadPlan) -> Result<PlyData, IoError> {
     let (format, elements) = header(input)?;
+    let has_faces = elements.iter().any(|e| e.name == "face" && e.count > 0);
+    let plan = ReadPlan { max_points: plan.max_points.filter(|_| !(plan.faces && has_faces)), ..plan };
     let mut data = PlyData { positions: Vec::new(), normals: Vec::new(), triangles: Vec::new() };
     let mut seen_vertices = false;
     let mut records = Records { input, format, tokens: Default::default(), line: String::new() };

@@ -3,7 +3,9 @@
 
 use nalgebra::Point3;
 use std::path::PathBuf;
-use supershape_io::{read_points, read_points_at_most, read_points_from, read_surface, write_points, MeshPoints, Surface};
+use supershape_io::{
+    read_points, read_points_at_most, read_points_from, read_surface, read_surface_at_most, write_points, MeshPoints, Surface,
+};
 
 fn dir() -> PathBuf {
     let d = std::env::temp_dir().join(format!("supershape-io-clouds-{}", std::process::id()));
@@ -172,6 +174,9 @@ fn ply_with_other_elements_lists_and_quads() {
     close(&points, &[Point3::new(0.0, 0.0, 0.0), Point3::new(1.0, 0.0, 0.0), Point3::new(1.0, 1.0, 0.0), Point3::new(0.0, 1.0, 0.0)], 0.0);
     let Surface::Mesh(mesh) = read_surface(&path).unwrap() else { panic!("a mesh") };
     assert_eq!(mesh.triangles, vec![[0, 1, 2], [0, 2, 3]]);
+    // A mesh is read whole even when a cloud would be thinned.
+    let Surface::Mesh(whole) = read_surface_at_most(&path, Some(2)).unwrap() else { panic!("a mesh") };
+    assert_eq!(whole, mesh);
     // The same file with one value missing from a vertex row is an error naming it.
     let broken = text.replace("1 1 1 9 0\r\n", "1 1 1 9\r\n");
     let e = read_points(&write("broken.ply", broken.as_bytes()), MeshPoints::Vertices).unwrap_err().to_string();
