@@ -1,9 +1,10 @@
 //! Recovery of one superquadric from a point cloud: Solina–Bajcsy least squares, radial-distance
 //! least squares, and the probabilistic EMS method (Liu et al., CVPR 2022).
 //!
-//! Every method works on a normalised copy of the cloud — centred on its centroid and scaled to
-//! unit RMS radius — so defaults mean the same at any units, and maps the result back; the fit
-//! of a cloud scaled by k or moved rigidly is the fit of the original scaled or moved likewise.
+//! Every method works on a normalised copy of the cloud — centred on its centroid, turned into
+//! its principal axes, scaled to unit RMS radius and rounded to 2⁻²⁶ of it — so defaults mean the
+//! same at any units, and maps the result back; the fit of a cloud scaled by k or moved rigidly
+//! is the fit of the original scaled or moved likewise, to the last bit in all but freak cases.
 
 mod ems;
 mod lm;
