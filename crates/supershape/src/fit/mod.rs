@@ -217,19 +217,18 @@ fn normalise(points: &[Point3<f64>]) -> Result<(Vec<Point3<f64>>, Frame, Axes), 
 /// Gaussian clutter is far sparser than a sampled surface). The cells are three times the
 /// spacing of points spread over a unit sphere's area (the cloud is normalised to unit RMS
 /// radius), so a surface cell holds ~10 points; counting by sorted cell keys keeps this cheap
-/// (a k-d tree's 9-nearest-neighbour queries cost ~15 % of a whole fit). The grid is aligned
-/// with the cloud's principal `axes` and centred on its centroid, so a rotated or moved cloud has
-/// the same core.
-fn dense_core(cloud: &[Point3<f64>], axes: &Matrix3<f64>) -> Option<Vec<Point3<f64>>> {
+/// (a k-d tree's 9-nearest-neighbour queries cost ~15 % of a whole fit). The normalised cloud
+/// is in its principal frame, so the grid is aligned with the principal axes and centred on the
+/// centroid: a rotated or moved cloud has the same core.
+fn dense_core(cloud: &[Point3<f64>]) -> Option<Vec<Point3<f64>>> {
     if cloud.len() < 40 {
         return None;
     }
     let cell = 3.0 * (4.0 * std::f64::consts::PI / cloud.len() as f64).sqrt();
     let key = |p: &Point3<f64>| -> u64 {
-        let q = axes.tr_mul(&p.coords);
         // 21 bits per axis: the normalised cloud spans far fewer cells.
         let c = |v: f64| ((v / cell).floor() as i64 + (1 << 20)).clamp(0, (1 << 21) - 1) as u64;
-        (c(q.x) << 42) | (c(q.y) << 21) | c(q.z)
+        (c(p.x) << 42) | (c(p.y) << 21) | c(p.z)
     };
     let keys: Vec<u64> = cloud.iter().map(key).collect();
     let mut sorted = keys.clone();
@@ -376,7 +375,7 @@ fn fit_with_start(points: &[Point3<f64>], options: &FitOptions, warm: Option<&Su
     } else {
         cloud.as_slice().into()
     };
-    let core = dense_core(&start_cloud, &eigen.eigenvectors);
+    let core = dense_core(&start_cloud);
     let dense_start = core.as_ref().map(|core| {
         let (centre, axes) = principal_axes(core);
         Model { translation: centre, ..initial_model(&axes) }
