@@ -16,7 +16,6 @@ use super::lm::Normal;
 use super::model::{Bounds, Model};
 use nalgebra::{Point3, Rotation3, Vector3};
 use rayon::prelude::*;
-use std::borrow::Cow;
 
 const MAX_EM_ITERATIONS: usize = 40;
 /// Smallest σ² (the cloud is normalised to unit RMS radius): a noise-free cloud would otherwise
@@ -242,14 +241,7 @@ pub(crate) fn ems(
     // at most POLISH_POINTS, and only the final posteriors are computed for every point: past
     // ~50 000 points the parameters' statistical error is far below any model error, while the
     // passes would cost ~0.1 s per million points each.
-    let every_kth = |n: usize| -> Cow<'_, [Point3<f64>]> {
-        if cloud.len() > 2 * n {
-            Cow::Owned(cloud.iter().step_by(cloud.len().div_ceil(n)).copied().collect())
-        } else {
-            Cow::Borrowed(cloud)
-        }
-    };
-    let medium_cloud = every_kth(MEDIUM_POINTS);
+    let medium_cloud = super::every_kth(cloud, MEDIUM_POINTS);
     let mut medium = Mixture { cloud: &medium_cloud, p0, fixed_w: outlier_ratio, bounds, evaluations: 0 };
     let mut best = medium.run(best_start, MAX_EM_ITERATIONS);
     for _ in 0..MAX_SWITCHES {
@@ -275,7 +267,7 @@ pub(crate) fn ems(
         .map(|(m, n)| m.evaluations * n)
         .sum::<usize>();
     if medium_cloud.len() < cloud.len() {
-        let polish_cloud = every_kth(POLISH_POINTS);
+        let polish_cloud = super::every_kth(cloud, POLISH_POINTS);
         let mut polish = Mixture { cloud: &polish_cloud, p0, fixed_w: outlier_ratio, bounds, evaluations: 0 };
         best = polish.run(State { nll: f64::INFINITY, ..best }, POLISH_EM_ITERATIONS);
         passes += polish.evaluations * polish_cloud.len();

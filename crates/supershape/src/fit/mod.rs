@@ -242,6 +242,15 @@ fn dense_core(cloud: &[Point3<f64>]) -> Option<Vec<Point3<f64>>> {
     (core.len() >= 10).then_some(core)
 }
 
+/// Every k-th point, about `n` of them, or all the points when there are fewer than 2n.
+fn every_kth(cloud: &[Point3<f64>], n: usize) -> std::borrow::Cow<'_, [Point3<f64>]> {
+    if cloud.len() > 2 * n {
+        cloud.iter().step_by(cloud.len().div_ceil(n)).copied().collect::<Vec<_>>().into()
+    } else {
+        cloud.into()
+    }
+}
+
 /// Centroid and principal axes of points.
 fn principal_axes(points: &[Point3<f64>]) -> (Vector3<f64>, Axes) {
     let n = points.len() as f64;
@@ -370,11 +379,7 @@ fn fit_with_start(points: &[Point3<f64>], options: &FitOptions, warm: Option<&Su
     let start = initial_model(&eigen);
     // The starts are statistics of the cloud's shape, which 20 000 points fix as well as millions.
     const START_POINTS: usize = 20_000;
-    let start_cloud: std::borrow::Cow<[Point3<f64>]> = if cloud.len() > 2 * START_POINTS {
-        cloud.iter().step_by(cloud.len().div_ceil(START_POINTS)).copied().collect::<Vec<_>>().into()
-    } else {
-        cloud.as_slice().into()
-    };
+    let start_cloud = every_kth(&cloud, START_POINTS);
     let core = dense_core(&start_cloud);
     let dense_start = core.as_ref().map(|core| {
         let (centre, axes) = principal_axes(core);
