@@ -24,8 +24,9 @@ fn fails_in_one_line(args: &[&str]) {
     assert!(!o.status.success() && err.lines().count() == 1, "{args:?}: {err}");
 }
 
+/// A path in Cargo's per-target scratch directory (`target/tmp`), so runs do not pile up in `/tmp`.
 fn temp(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("supershape-cli-test-{}", std::process::id()));
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("cli");
     std::fs::create_dir_all(&dir).unwrap();
     dir.join(name)
 }

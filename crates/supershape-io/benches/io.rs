@@ -36,7 +36,7 @@ fn float_clouds(dir: &std::path::Path) -> [std::path::PathBuf; 2] {
 }
 
 fn clouds(c: &mut Criterion) {
-    let dir = std::env::temp_dir().join(format!("supershape-io-bench-{}", std::process::id()));
+    let dir = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("io-bench");
     std::fs::create_dir_all(&dir).unwrap();
     let [ply, pcd] = float_clouds(&dir);
     let mut group = c.benchmark_group("cloud_io");

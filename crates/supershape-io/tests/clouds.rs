@@ -8,7 +8,7 @@ use supershape_io::{
 };
 
 fn dir() -> PathBuf {
-    let d = std::env::temp_dir().join(format!("supershape-io-clouds-{}", std::process::id()));
+    let d = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("clouds");
     std::fs::create_dir_all(&d).unwrap();
     d
 }
