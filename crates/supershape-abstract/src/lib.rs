@@ -90,7 +90,8 @@ impl Default for AbstractOptions {
 }
 
 impl AbstractOptions {
-    fn check(&self) -> Result<(), Error> {
+    /// Checks every option's range (the abstraction calls it; a batch calls it once first).
+    pub fn check(&self) -> Result<(), Error> {
         if !(1..=200).contains(&self.max_primitives) {
             return Err(Error::invalid("max_primitives", self.max_primitives, "expected 1 to 200"));
         }

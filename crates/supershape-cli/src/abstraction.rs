@@ -2,15 +2,15 @@
 
 use anyhow::{bail, Context, Result};
 use indicatif::ProgressBar;
-use nalgebra::Point3;
 use serde_json::json;
 use std::path::Path;
 use std::time::Instant;
 use supershape::fit::metrics;
 use supershape::mesh::{MeshOptions, TriMesh};
 use supershape::Superellipsoid;
-use supershape_abstract::{abstract_mesh, abstract_points, eval, AbstractOptions, Abstraction, MeshSolid};
-use supershape_io::{read_surface, read_surface_at_most, FitDocument, GlbNode, SuperquadricEntry, Surface};
+use supershape_abstract::{abstract_mesh, abstract_points, eval, AbstractOptions, MeshSolid};
+use supershape_batch::abstraction_document;
+use supershape_io::{read_surface, read_surface_at_most, FitDocument, GlbNode, Surface};
 
 /// Distinct colours for the parts of an abstraction (golden-angle hues).
 fn part_colour(k: usize) -> [f32; 4] {
@@ -46,33 +46,6 @@ pub fn write_parts(path: &Path, parts: &[Superellipsoid]) -> Result<()> {
     Ok(())
 }
 
-/// The fit document of an abstraction: one entry per primitive, its inlier ratio the share of
-/// the points it explains and its residual their RMS distance.
-pub fn abstraction_document(result: &Abstraction, points: &[Point3<f64>], seconds: f64, with_labels: bool) -> FitDocument {
-    let entries: Vec<SuperquadricEntry> = result
-        .primitives
-        .iter()
-        .enumerate()
-        .map(|(k, s)| {
-            let own: Vec<f64> = points
-                .iter()
-                .zip(&result.labels)
-                .filter(|(_, l)| **l == Some(k))
-                .map(|(p, _)| supershape::fit::signed_radial_distance(s, p).powi(2))
-                .collect();
-            let ratio = if points.is_empty() { 0.0 } else { own.len() as f64 / points.len() as f64 };
-            let rms = if own.is_empty() { 0.0 } else { (own.iter().sum::<f64>() / own.len() as f64).sqrt() };
-            SuperquadricEntry::new(s, ratio, rms)
-        })
-        .collect();
-    FitDocument {
-        coverage: Some(result.coverage),
-        tolerance: Some(result.tolerance),
-        labels: with_labels.then(|| result.labels.clone()),
-        ..FitDocument::new(entries, result.method.name(), points.len(), seconds)
-    }
-}
-
 /// Options of `supershape abstract`.
 pub struct AbstractArgs<'a> {
     pub method: Option<&'a str>,
@@ -85,17 +58,24 @@ pub struct AbstractArgs<'a> {
     pub json: bool,
 }
 
+impl AbstractArgs<'_> {
+    /// The library's options.
+    pub fn options(&self) -> Result<AbstractOptions> {
+        Ok(AbstractOptions {
+            method: self.method.map(str::parse).transpose()?,
+            max_primitives: self.max_primitives,
+            tolerance: self.tolerance,
+            resolution: self.resolution,
+            ..AbstractOptions::default()
+        })
+    }
+}
+
 pub fn run_abstract(input: &Path, args: &AbstractArgs) -> Result<()> {
     if let Some(out) = args.output {
         supershape_io::MeshFormat::from_path(out, false)?;
     }
-    let options = AbstractOptions {
-        method: args.method.map(str::parse).transpose()?,
-        max_primitives: args.max_primitives,
-        tolerance: args.tolerance,
-        resolution: args.resolution,
-        ..AbstractOptions::default()
-    };
+    let options = args.options()?;
     let surface = read_surface_at_most(input, args.max_points).with_context(|| format!("reading {}", input.display()))?;
     let spinner = ProgressBar::new_spinner();
     spinner.enable_steady_tick(std::time::Duration::from_millis(100));

@@ -4,6 +4,7 @@
 //! `supershape-io` libraries.
 
 mod abstraction;
+mod dataset;
 mod demo;
 mod design;
 mod measure;
@@ -22,6 +23,7 @@ use std::process::ExitCode;
 use supershape::mesh::MeshOptions;
 use supershape::sample::synth::SynthSet;
 use supershape::{measure as measures, Shape};
+use supershape_batch::{Job, Reading};
 
 #[derive(Parser)]
 #[command(name = "supershape", version, about = "Superquadrics and Gielis supershapes: shapes, exact measures, watertight meshes.")]
@@ -123,11 +125,14 @@ enum Command {
     /// Recover a superquadric from a point cloud (PLY, PCD, XYZ/CSV/TXT, or a mesh OBJ/STL/OFF/PLY),
     /// or from every cloud in a folder, in parallel.
     #[command(
-        after_help = "Examples:\n  supershape fit scan.ply\n  supershape fit scan.pcd --method radial --json -o fitted.glb\n  supershape fit mesh.obj --sample 2000\n  supershape fit clouds/ --json > fits.json"
+        after_help = "Examples:\n  supershape fit scan.ply\n  supershape fit scan.pcd --method radial --json -o fitted.glb\n  supershape fit mesh.obj --sample 2000\n  supershape fit clouds/ --json > fits.json\n  supershape fit --manifest list.txt --shard 3/16 --out results_3.jsonl   # one Slurm array task\n  supershape fit dataset/ --out results.jsonl                           # a folder tree, resumable"
     )]
     Fit {
-        /// A point cloud or mesh file, or a folder of them.
-        input: PathBuf,
+        /// A point cloud or mesh file, or a folder of them (with --out: the whole tree).
+        #[arg(required_unless_present = "manifest")]
+        input: Option<PathBuf>,
+        #[command(flatten)]
+        dataset: dataset::DatasetArgs,
         /// ems (robust to noise, outliers, partial views), radial or lsq.
         #[arg(long, default_value = "ems")]
         method: String,
@@ -216,11 +221,15 @@ enum Command {
     /// Point clouds (and open meshes) go through hierarchical EMS with split/merge/prune
     /// refinement; closed meshes through Marching-Primitives on a signed distance grid.
     #[command(
-        after_help = "Examples:\n  supershape synth --multi --count 1 --out multi && supershape abstract multi/multi_000.ply -o parts.glb\n  supershape abstract scan.pcd --max-primitives 10 --json --labels > parts.json\n  supershape abstract chair.obj --method marching --resolution 96 -o chair_parts.glb"
+        after_help = "Examples:\n  supershape synth --multi --count 1 --out multi && supershape abstract multi/multi_000.ply -o parts.glb\n  supershape abstract scan.pcd --max-primitives 10 --json --labels > parts.json\n  supershape abstract chair.obj --method marching --resolution 96 -o chair_parts.glb\n  supershape abstract --manifest scans.txt --shard 0/8 --out parts_0.jsonl"
     )]
     Abstract {
-        /// A point cloud (.ply, .pcd, .xyz, .csv, .txt, .pts) or a mesh (.obj, .stl, .off, .ply with faces).
-        input: PathBuf,
+        /// A point cloud (.ply, .pcd, .xyz, .csv, .txt, .pts) or a mesh (.obj, .stl, .off, .ply
+        /// with faces); with --out, a folder tree of them.
+        #[arg(required_unless_present = "manifest")]
+        input: Option<PathBuf>,
+        #[command(flatten)]
+        dataset: dataset::DatasetArgs,
         /// hierarchical or marching (default: marching for closed meshes, hierarchical otherwise).
         #[arg(long)]
         method: Option<String>,
@@ -573,7 +582,7 @@ fn run(cli: Cli) -> Result<()> {
             model::run_csg(scene.as_deref(), code.as_deref(), output.as_deref(), resolution, cell_size, ascii, json)?
         }
         Command::Code { action } => model::run_code(action)?,
-        Command::Abstract { input, method, max_primitives, tolerance, resolution, labels, max_points, output, json } => {
+        Command::Abstract { input, dataset, method, max_primitives, tolerance, resolution, labels, max_points, output, json } => {
             let args = abstraction::AbstractArgs {
                 method: method.as_deref(),
                 max_primitives,
@@ -584,7 +593,13 @@ fn run(cli: Cli) -> Result<()> {
                 output: output.as_deref(),
                 json,
             };
-            abstraction::run_abstract(&input, &args)?
+            match input {
+                Some(input) if !dataset.is_batch() => abstraction::run_abstract(&input, &args)?,
+                input => {
+                    let job = Job::Abstract { options: args.options()?, max_points: args.max_points, labels };
+                    dataset::run_dataset(input.as_deref(), &dataset, &job, json)?
+                }
+            }
         }
         Command::EvalAbstraction { synthetic: Some(objects), points, noise, seed, json, .. } => {
             abstraction::run_synthetic_benchmark(objects, points, noise, seed, json)?
@@ -617,9 +632,13 @@ fn run(cli: Cli) -> Result<()> {
         Command::Minkowski { a, b, cspace, output, resolution, json } => {
             query::run_minkowski(&a, &b, cspace, required_output(&output)?, resolution, json)?
         }
-        Command::Fit { input, method, outlier_ratio, sample, max_points, output, json } => {
-            let reading = recover::Reading { sample, max_points: (max_points > 0).then_some(max_points) };
-            recover::run_fit(&input, &recover::options(&method, outlier_ratio)?, reading, output.as_deref(), json)?
+        Command::Fit { input, dataset, method, outlier_ratio, sample, max_points, output, json } => {
+            let reading = Reading { sample, max_points: (max_points > 0).then_some(max_points) };
+            let options = recover::options(&method, outlier_ratio)?;
+            match input {
+                Some(input) if !dataset.is_batch() => recover::run_fit(&input, &options, reading, output.as_deref(), json)?,
+                input => dataset::run_dataset(input.as_deref(), &dataset, &Job::Fit { options, reading }, json)?,
+            }
         }
         Command::Sample { shape: SampleShape::Superellipsoid(args), spacing, random, seed, output, ascii } => {
             let path = required_output(&output)?;

@@ -7,46 +7,28 @@ use rayon::prelude::*;
 use serde_json::json;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
-use supershape::fit::{fit, metrics, Fit, FitMethod, FitOptions};
+use supershape::fit::{fit, metrics, Fit, FitOptions};
 use supershape::mesh::MeshOptions;
 use supershape::sample::synth::{synthesize, SynthSet};
 use supershape::spec::euler_zyx_deg;
 use supershape::Superellipsoid;
+use supershape_batch::{fit_document, is_input, Reading};
 use supershape_io::{read_points, read_points_at_most, write_points, BatchEntry, FitDocument, MeshPoints, SuperquadricEntry};
-
-/// Extensions `fit DIR` and `eval DIR` pick up.
-const CLOUD_EXTENSIONS: [&str; 9] = ["ply", "pcd", "xyz", "csv", "txt", "pts", "obj", "stl", "off"];
 
 pub fn options(method: &str, outlier_ratio: Option<f64>) -> Result<FitOptions> {
     Ok(FitOptions { method: method.parse()?, outlier_ratio, ..FitOptions::default() })
-}
-
-/// The fit document of one fit.
-pub fn fit_document(f: &Fit, method: FitMethod, points: usize, seconds: f64) -> FitDocument {
-    let entry = SuperquadricEntry {
-        observed_extent: Some(f.observed_extent),
-        unobserved_axes: Some(f.unobserved_axes()),
-        ..SuperquadricEntry::new(&f.superellipsoid, f.inlier_ratio, f.residual)
-    };
-    FitDocument::new(vec![entry], method.name(), points, seconds)
-}
-
-/// How `fit` reads a file: mesh vertices or `sample` surface points, at most `max_points`.
-#[derive(Clone, Copy, Debug)]
-pub struct Reading {
-    pub sample: Option<usize>,
-    pub max_points: Option<usize>,
 }
 
 fn mesh_points(sample: Option<usize>) -> MeshPoints {
     sample.map_or(MeshPoints::Vertices, |count| MeshPoints::Sample { count, seed: 0 })
 }
 
+/// The input files directly in `dir` (not below it: a tree is a dataset, `--out`).
 fn clouds_in(dir: &Path) -> Result<Vec<PathBuf>> {
     let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
         .with_context(|| format!("reading {}", dir.display()))?
         .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| p.extension().and_then(|e| e.to_str()).is_some_and(|e| CLOUD_EXTENSIONS.contains(&e.to_ascii_lowercase().as_str())))
+        .filter(|p| p.is_file() && is_input(p))
         .collect();
     files.sort();
     Ok(files)

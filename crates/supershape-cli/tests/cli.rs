@@ -712,3 +712,35 @@ fn synthetic_outlines_are_scored_against_their_truth() {
         assert!(set["iou_above_0_95"].as_u64().unwrap() >= 2, "{set}");
     }
 }
+
+#[test]
+fn manifest_shards_write_one_line_per_input_and_resume() {
+    let dir = temp("dataset");
+    std::fs::create_dir_all(&dir).unwrap();
+    let d = dir.to_str().unwrap();
+    let synth = supershape(&["synth", "--set", "clean", "--count", "4", "--points", "300", "--out", d]);
+    assert!(synth.status.success());
+    let manifest = dir.join("list.txt");
+    std::fs::write(&manifest, "clean_000.ply\nclean_001.ply\nclean_002.ply\nclean_003.ply\nmissing.ply\n").unwrap();
+    let results = dir.join("results.jsonl");
+    let _ = std::fs::remove_file(&results);
+    let (m, r) = (manifest.to_str().unwrap(), results.to_str().unwrap());
+    for shard in ["0/2", "1/2", "1/2"] {
+        let v = json(&["fit", "--manifest", m, "--shard", shard, "--out", r, "--json"]);
+        let expected_new = if shard == "0/2" {
+            3
+        } else if v["summary"]["skipped"] == 0 {
+            2
+        } else {
+            0
+        };
+        assert_eq!(v["summary"]["succeeded"].as_u64().unwrap() + v["summary"]["failed"].as_u64().unwrap(), expected_new, "{shard}: {v}");
+    }
+    let text = std::fs::read_to_string(&results).unwrap();
+    let entries: Vec<serde_json::Value> = text.lines().map(|l| serde_json::from_str(l).unwrap()).collect();
+    assert_eq!(entries.len(), 5);
+    assert_eq!(entries.iter().filter(|e| e["error"].is_string()).count(), 1);
+    assert!(entries.iter().filter(|e| e["error"].is_null()).all(|e| e["superquadrics"][0]["eps1"].is_number()));
+    fails_in_one_line(&["fit", "--manifest", m, "--shard", "2/2", "--out", r]);
+    fails_in_one_line(&["fit", "--manifest", m]);
+}

@@ -77,6 +77,21 @@ impl Default for FitOptions {
     }
 }
 
+impl FitOptions {
+    /// Checks the options a caller set: ε bounds with 0 < lower < upper ≤ 4, an outlier prior
+    /// in [0, 0.99]. [`fit`] calls it; a batch calls it once before its first input.
+    pub fn check(&self) -> Result<(), Error> {
+        let [lo, hi] = self.eps_bounds;
+        if !(lo > 0.0 && lo < hi && hi <= crate::solid::MAX_EPS) {
+            return Err(Error::invalid("eps_bounds", format!("[{lo}, {hi}]"), "need 0 < lower < upper ≤ 4"));
+        }
+        if let Some(w) = self.outlier_ratio {
+            crate::check_range("outlier_ratio", w, 0.0, 0.99, false)?;
+        }
+        Ok(())
+    }
+}
+
 /// How EMS ranks its starts (each in three axis orders) before refining the likeliest.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Screening {
@@ -368,13 +383,7 @@ fn normalised_model(s: &Superellipsoid, frame: &Frame) -> Model {
 }
 
 fn fit_with_start(points: &[Point3<f64>], options: &FitOptions, warm: Option<&Superellipsoid>) -> Result<Fit, Error> {
-    let [lo, hi] = options.eps_bounds;
-    if !(lo > 0.0 && lo < hi && hi <= crate::solid::MAX_EPS) {
-        return Err(Error::invalid("eps_bounds", format!("[{lo}, {hi}]"), "need 0 < lower < upper ≤ 4"));
-    }
-    if let Some(w) = options.outlier_ratio {
-        crate::check_range("outlier_ratio", w, 0.0, 0.99, false)?;
-    }
+    options.check()?;
     let (cloud, frame, eigen) = normalise(points)?;
     let start = initial_model(&eigen);
     // The starts are statistics of the cloud's shape, which 20 000 points fix as well as millions.

@@ -1,0 +1,44 @@
+//! The fit document (ARCHITECTURE.md §5) of one fit and of one abstraction.
+
+use nalgebra::Point3;
+use supershape::fit::{signed_radial_distance, Fit, FitMethod};
+use supershape_abstract::Abstraction;
+use supershape_io::{FitDocument, SuperquadricEntry};
+
+/// The fit document of one fit, with its observed extents.
+pub fn fit_document(f: &Fit, method: FitMethod, points: usize, seconds: f64) -> FitDocument {
+    let entry = SuperquadricEntry {
+        observed_extent: Some(f.observed_extent),
+        unobserved_axes: Some(f.unobserved_axes()),
+        ..SuperquadricEntry::new(&f.superellipsoid, f.inlier_ratio, f.residual)
+    };
+    FitDocument::new(vec![entry], method.name(), points, seconds)
+}
+
+/// The fit document of an abstraction: one entry per primitive, its inlier ratio the share of
+/// the points it explains and its residual their RMS radial distance. `points` are the
+/// abstracted points (empty for a mesh input: no per-point shares then).
+pub fn abstraction_document(result: &Abstraction, points: &[Point3<f64>], seconds: f64, with_labels: bool) -> FitDocument {
+    let entries: Vec<SuperquadricEntry> = result
+        .primitives
+        .iter()
+        .enumerate()
+        .map(|(k, s)| {
+            let own: Vec<f64> = points
+                .iter()
+                .zip(&result.labels)
+                .filter(|(_, l)| **l == Some(k))
+                .map(|(p, _)| signed_radial_distance(s, p).powi(2))
+                .collect();
+            let ratio = if points.is_empty() { 0.0 } else { own.len() as f64 / points.len() as f64 };
+            let rms = if own.is_empty() { 0.0 } else { (own.iter().sum::<f64>() / own.len() as f64).sqrt() };
+            SuperquadricEntry::new(s, ratio, rms)
+        })
+        .collect();
+    FitDocument {
+        coverage: Some(result.coverage),
+        tolerance: Some(result.tolerance),
+        labels: with_labels.then(|| result.labels.clone()),
+        ..FitDocument::new(entries, result.method.name(), points.len(), seconds)
+    }
+}
