@@ -96,7 +96,8 @@ pub fn inputs_in_tree(dir: &Path) -> Result<Vec<PathBuf>, BatchError> {
 }
 
 /// The inputs a manifest names: one path per line, relative paths taken from the manifest's
-/// folder; blank lines and lines starting with `#` are skipped. Order is kept.
+/// folder (and cleaned of `.` and `..` steps, lexically, so results name each input once);
+/// blank lines and lines starting with `#` are skipped. Order is kept.
 pub fn read_manifest(manifest: &Path) -> Result<Vec<PathBuf>, BatchError> {
     let text = std::fs::read_to_string(manifest).map_err(io_error(manifest))?;
     let base = manifest.parent().unwrap_or(Path::new(""));
@@ -104,12 +105,34 @@ pub fn read_manifest(manifest: &Path) -> Result<Vec<PathBuf>, BatchError> {
         .lines()
         .map(str::trim)
         .filter(|l| !l.is_empty() && !l.starts_with('#'))
-        .map(|l| if Path::new(l).is_absolute() { PathBuf::from(l) } else { base.join(l) })
+        .map(|l| lexically_clean(&base.join(l)))
         .collect();
     if inputs.is_empty() {
         return Err(BatchError::NoInputs(manifest.to_path_buf()));
     }
     Ok(inputs)
+}
+
+/// `path` without `.` steps and with each `..` cancelling the step before it (kept at the start
+/// of a relative path, dropped at the root).
+fn lexically_clean(path: &Path) -> PathBuf {
+    use std::path::Component;
+    let mut clean = PathBuf::new();
+    for component in path.components() {
+        match component {
+            Component::CurDir => {}
+            Component::ParentDir => match clean.components().next_back() {
+                Some(Component::Normal(_)) => {
+                    clean.pop();
+                }
+                // `/..` is `/`
+                Some(Component::RootDir | Component::Prefix(_)) => {}
+                _ => clean.push(".."),
+            },
+            other => clean.push(other),
+        }
+    }
+    clean
 }
 
 /// Share `index` of `count` of a dataset: the inputs at positions k with k mod count = index.
@@ -185,11 +208,7 @@ impl Job {
 
     /// The fit document of one input (with `input` set to its path).
     pub fn run(&self, path: &Path) -> Result<FitDocument, String> {
-        // Readers name the file already; the fit's own errors do not.
-        let located = |e: &dyn std::fmt::Display| {
-            let (message, name) = (e.to_string(), path.display().to_string());
-            supershape::one_line(&if message.contains(&name) { message } else { format!("{name}: {message}") })
-        };
+        let located = |e: &dyn std::fmt::Display| supershape::said_of(&path.display().to_string(), &e.to_string());
         let mut doc = match *self {
             Job::Fit { options, reading } => {
                 let mesh_points = reading.sample.map_or(MeshPoints::Vertices, |count| MeshPoints::Sample { count, seed: 0 });

@@ -53,8 +53,10 @@ fn shards_partition_the_inputs_round_robin() {
 #[test]
 fn manifests_resolve_relative_paths_and_skip_comments() {
     let dir = scratch("manifest");
-    std::fs::write(dir.join("list.txt"), "# scans\n a/one.ply \n\n/abs/two.pcd\n").unwrap();
-    assert_eq!(read_manifest(&dir.join("list.txt")).unwrap(), vec![dir.join("a/one.ply"), PathBuf::from("/abs/two.pcd")]);
+    std::fs::write(dir.join("list.txt"), "# scans\n a/one.ply \n\n/abs/two.pcd\n./b/../../manifest/c.xyz\n../../../../../../../../../../up.ply").unwrap();
+    let read = read_manifest(&dir.join("list.txt")).unwrap();
+    assert_eq!(read[..3], [dir.join("a/one.ply"), PathBuf::from("/abs/two.pcd"), dir.join("c.xyz")]);
+    assert_eq!(read[3], PathBuf::from("/up.ply"), "`..` above the root stays at the root");
     std::fs::write(dir.join("empty.txt"), "# nothing\n\n").unwrap();
     assert!(matches!(read_manifest(&dir.join("empty.txt")), Err(BatchError::NoInputs(_))));
     assert!(matches!(read_manifest(&dir.join("absent.txt")), Err(BatchError::Io { .. })));

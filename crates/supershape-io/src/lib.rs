@@ -143,20 +143,6 @@ pub fn save_colored_mesh(path: &Path, mesh: &TriMesh, colors: &[[f32; 3]], ascii
     Ok(())
 }
 
-/// Face normals' area-weighted mean per vertex, for formats without vertex normals.
-fn vertex_normals_from_faces(mesh: &mut TriMesh) {
-    use nalgebra::Vector3;
-    let mut normals = vec![Vector3::zeros(); mesh.positions.len()];
-    for t in &mesh.triangles {
-        let [a, b, c] = t.map(|i| mesh.positions[i as usize]);
-        let n = (b - a).cross(&(c - a));
-        for &i in t {
-            normals[i as usize] += n;
-        }
-    }
-    mesh.normals = normals.into_iter().map(|n| n.try_normalize(0.0).unwrap_or(Vector3::z())).collect();
-}
-
 /// Checks what a reader produced (finite coordinates, indices in range) and fills in vertex
 /// normals from the faces when the file had none.
 pub(crate) fn validated(mut mesh: TriMesh, format: &'static str) -> Result<TriMesh, IoError> {
@@ -168,7 +154,7 @@ pub(crate) fn validated(mut mesh: TriMesh, format: &'static str) -> Result<TriMe
         return Err(IoError::malformed(format, format!("face {i} refers past the {n} vertices")));
     }
     if mesh.normals.len() != mesh.positions.len() {
-        vertex_normals_from_faces(&mut mesh);
+        mesh = TriMesh::from_faces(mesh.positions, mesh.triangles);
     }
     Ok(mesh)
 }

@@ -115,6 +115,12 @@ pub fn short_text(text: &str) -> String {
     shorten(text, ECHO_LIMIT)
 }
 
+/// `message` said of `subject` (a file, an input): `subject: message` as [`one_line`], unless
+/// the message names the subject already (readers name their file).
+pub fn said_of(subject: &str, message: &str) -> String {
+    one_line(&if message.contains(subject) { message.to_string() } else { format!("{subject}: {message}") })
+}
+
 /// A message as one line of at most [`MESSAGE_LIMIT`] characters: line breaks become spaces.
 pub fn one_line(message: &str) -> String {
     shorten(&message.split_whitespace().collect::<Vec<_>>().join(" "), MESSAGE_LIMIT)

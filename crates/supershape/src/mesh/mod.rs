@@ -73,6 +73,14 @@ impl ManifoldReport {
 }
 
 impl TriMesh {
+    /// A mesh of `positions` and `triangles` whose vertex normals are the area-weighted means
+    /// of the adjacent face normals (for data without normals: a file, an array).
+    pub fn from_faces(positions: Vec<Point3<f64>>, triangles: Vec<[u32; 3]>) -> TriMesh {
+        let mut mesh = TriMesh { positions, normals: Vec::new(), triangles };
+        mesh.normals = fill_normals(&mesh, vec![None; mesh.positions.len()]);
+        mesh
+    }
+
     /// Number of triangles.
     pub fn triangle_count(&self) -> usize {
         self.triangles.len()

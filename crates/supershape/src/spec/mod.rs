@@ -29,7 +29,7 @@ mod params;
 mod placement;
 
 pub use params::{params, Param, ParamType, Typical, MODULATIONS};
-pub use placement::{euler_zyx_deg, rotation_from_euler_zyx_deg, rotation_rows, Placement};
+pub use placement::{euler_zyx_deg, rotation_from_euler_zyx_deg, rotation_from_rows, rotation_rows, Placement};
 
 use crate::curve::{Modulation, Superellipse, Superformula, SuperformulaParams, Symmetry};
 use crate::shape::Shape;

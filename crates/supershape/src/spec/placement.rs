@@ -79,7 +79,9 @@ pub fn euler_zyx_deg(rotation: &UnitQuaternion<f64>) -> [f64; 3] {
     }
 }
 
-fn rotation_from_rows(rows: &[[f64; 3]; 3]) -> Result<UnitQuaternion<f64>, Error> {
+/// The rotation of a matrix given by rows: checked proper (orthonormal to 1e-6, det +1) and
+/// re-orthonormalised.
+pub fn rotation_from_rows(rows: &[[f64; 3]; 3]) -> Result<UnitQuaternion<f64>, Error> {
     let m = Matrix3::from_fn(|i, j| rows[i][j]);
     let orthonormal = m.iter().all(|v| v.is_finite()) && (m.transpose() * m - Matrix3::identity()).norm() < 1e-6 && m.determinant() > 0.0;
     if !orthonormal {
