@@ -92,7 +92,8 @@ fn fit_options(method: &str, outlier_ratio: Option<f64>, screening: &str) -> PyR
         "quick" => Screening::Quick,
         other => return Err(value_error(format!("screening {other:?}: expected converged or quick"))),
     };
-    let options = FitOptions { method: method.parse::<FitMethod>().map_err(value_error)?, outlier_ratio, screening, ..FitOptions::default() };
+    let options =
+        FitOptions { method: method.parse::<FitMethod>().map_err(value_error)?, outlier_ratio, screening, ..FitOptions::default() };
     options.check().map_err(value_error)?;
     Ok(options)
 }
@@ -190,25 +191,26 @@ fn abstract_shape<'py>(
         None => None,
     };
     let quiet = |_: &str| {};
-    let (doc, labels) = py.detach(|| {
-        let start = Instant::now();
-        match triangles {
-            None => {
-                let result = supershape_abstract::abstract_points(cloud, &options, &quiet)?;
-                let doc = supershape_batch::abstraction_document(&result, cloud, start.elapsed().as_secs_f64(), false);
-                Ok::<_, supershape::Error>((doc, result.labels))
+    let (doc, labels) = py
+        .detach(|| {
+            let start = Instant::now();
+            match triangles {
+                None => {
+                    let result = supershape_abstract::abstract_points(cloud, &options, &quiet)?;
+                    let doc = supershape_batch::abstraction_document(&result, cloud, start.elapsed().as_secs_f64(), false);
+                    Ok::<_, supershape::Error>((doc, result.labels))
+                }
+                Some(triangles) => {
+                    let mesh = TriMesh::from_faces(cloud.to_vec(), triangles);
+                    let result = supershape_abstract::abstract_mesh(&mesh, &options, &quiet)?;
+                    let mut doc = supershape_batch::abstraction_document(&result, &[], start.elapsed().as_secs_f64(), false);
+                    doc.points = cloud.len();
+                    doc.input_kind = Some("mesh".into());
+                    Ok((doc, Vec::new()))
+                }
             }
-            Some(triangles) => {
-                let mesh = TriMesh::from_faces(cloud.to_vec(), triangles);
-                let result = supershape_abstract::abstract_mesh(&mesh, &options, &quiet)?;
-                let mut doc = supershape_batch::abstraction_document(&result, &[], start.elapsed().as_secs_f64(), false);
-                doc.points = cloud.len();
-                doc.input_kind = Some("mesh".into());
-                Ok((doc, Vec::new()))
-            }
-        }
-    })
-    .map_err(value_error)?;
+        })
+        .map_err(value_error)?;
     let labels: Vec<i64> = labels.iter().map(|l| l.map_or(-1, |k| k as i64)).collect();
     Ok((json_text(&doc), labels.into_pyarray(py)))
 }
@@ -232,10 +234,14 @@ fn outline<'py>(py: Python<'py>, shape: &str, count: usize) -> PyResult<Bound<'p
     if count < 3 {
         return Err(PyValueError::new_err("count must be at least 3"));
     }
-    let flat: Vec<f64> = curve.even_parameters(count).into_iter().flat_map(|t| {
-        let p = curve.point(t);
-        [p.x, p.y]
-    }).collect();
+    let flat: Vec<f64> = curve
+        .even_parameters(count)
+        .into_iter()
+        .flat_map(|t| {
+            let p = curve.point(t);
+            [p.x, p.y]
+        })
+        .collect();
     flat.into_pyarray(py).reshape([count, 2])
 }
 
@@ -252,7 +258,9 @@ fn scene_mesh<'py>(py: Python<'py>, scene: &str, resolution: usize) -> PyResult<
             Decoded::Shape(shape) if shape.solid().is_some() => supershape::implicit::SceneNode::Shape(
                 supershape::implicit::SceneShape::from_shape(&shape, supershape::implicit::Solidify::Solid, &supershape::Pose::identity()),
             ),
-            Decoded::Shape(shape) => return Err(PyValueError::new_err(format!("a {} code is a 2D curve, not a scene", shape.kind().name()))),
+            Decoded::Shape(shape) => {
+                return Err(PyValueError::new_err(format!("a {} code is a 2D curve, not a scene", shape.kind().name())))
+            }
         }
     };
     let mesh = py
@@ -322,7 +330,9 @@ fn sample<'py>(py: Python<'py>, shape: &str, count: usize, seed: u64) -> PyResul
         .detach(|| match &shape {
             Shape::Superellipsoid(s) => supershape::sample::random_surface_samples(s, count, &mut rng),
             other => {
-                let solid = other.solid().ok_or_else(|| supershape::Error::InvalidInput(format!("a {} is a curve: use outline()", other.kind().name())))?;
+                let solid = other
+                    .solid()
+                    .ok_or_else(|| supershape::Error::InvalidInput(format!("a {} is a curve: use outline()", other.kind().name())))?;
                 supershape::sample::mesh_surface_samples(&solid.mesh(&MeshOptions::with_resolution(128))?, count, &mut rng)
             }
         })
@@ -337,13 +347,7 @@ type SynthCloud<'py> = (Bound<'py, PyArray2<f64>>, String, Bound<'py, PyArray1<b
 /// JSON, is_outlier).
 #[pyfunction]
 #[pyo3(signature = (set, index = 0, points = 1000, seed = 0))]
-fn synth<'py>(
-    py: Python<'py>,
-    set: &str,
-    index: u64,
-    points: usize,
-    seed: u64,
-) -> PyResult<SynthCloud<'py>> {
+fn synth<'py>(py: Python<'py>, set: &str, index: u64, points: usize, seed: u64) -> PyResult<SynthCloud<'py>> {
     let set = supershape::sample::synth::SynthSet::from_name(set).map_err(value_error)?;
     let cloud = py.detach(|| supershape::sample::synth::synthesize(set, seed, index, points)).map_err(value_error)?;
     let truth = json_text(&supershape_io::SuperquadricEntry::new(&cloud.truth, 1.0, 0.0));
@@ -353,7 +357,12 @@ fn synth<'py>(
 /// The points of a cloud or mesh file (PLY, PCD, XYZ/CSV/TXT/PTS, OBJ/STL/OFF): N×3.
 #[pyfunction]
 #[pyo3(signature = (path, max_points = None, sample = None))]
-fn read_points<'py>(py: Python<'py>, path: PathBuf, max_points: Option<usize>, sample: Option<usize>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+fn read_points<'py>(
+    py: Python<'py>,
+    path: PathBuf,
+    max_points: Option<usize>,
+    sample: Option<usize>,
+) -> PyResult<Bound<'py, PyArray2<f64>>> {
     let mesh_points = sample.map_or(MeshPoints::Vertices, |count| MeshPoints::Sample { count, seed: 0 });
     let points = py.detach(|| supershape_io::read_points_at_most(&path, mesh_points, max_points)).map_err(|e| read_error(&path, e))?;
     points_array(py, &points)
@@ -370,7 +379,13 @@ fn write_points(py: Python<'_>, path: PathBuf, points: PyReadonlyArray2<'_, f64>
 /// Writes a mesh (format by extension: .obj, .stl, .ply, .glb).
 #[pyfunction]
 #[pyo3(signature = (path, vertices, faces, ascii = false))]
-fn write_mesh(py: Python<'_>, path: PathBuf, vertices: PyReadonlyArray2<'_, f64>, faces: PyReadonlyArray2<'_, u32>, ascii: bool) -> PyResult<()> {
+fn write_mesh(
+    py: Python<'_>,
+    path: PathBuf,
+    vertices: PyReadonlyArray2<'_, f64>,
+    faces: PyReadonlyArray2<'_, u32>,
+    ascii: bool,
+) -> PyResult<()> {
     let positions = points_of(&vertices)?.to_vec();
     if faces.shape()[1] != 3 {
         return Err(PyValueError::new_err("faces must be an M×3 array"));
@@ -400,7 +415,8 @@ fn proximity(py: Python<'_>, a: &str, b: &str) -> PyResult<String> {
 #[pyfunction]
 fn time_of_impact(py: Python<'_>, a: &str, velocity_a: [f64; 3], b: &str, velocity_b: [f64; 3], max_time: f64) -> PyResult<Option<f64>> {
     let (a, b) = (superellipsoid_of(a)?, superellipsoid_of(b)?);
-    py.detach(|| supershape_query::time_of_impact(&a, Vector3::from(velocity_a), &b, Vector3::from(velocity_b), max_time)).map_err(value_error)
+    py.detach(|| supershape_query::time_of_impact(&a, Vector3::from(velocity_a), &b, Vector3::from(velocity_b), max_time))
+        .map_err(value_error)
 }
 
 /// Optimises a shape's parameters: `vary` as `NAME=LO..HI`, constraints as `MEASURE<=V` etc.
@@ -452,7 +468,11 @@ fn job_of(text: &str) -> PyResult<Job> {
     let spec: JobSpec = serde_json::from_str(text).map_err(|e| value_error(format!("job: {e}")))?;
     match spec.kind.as_str() {
         "fit" => Ok(Job::Fit {
-            options: fit_options(spec.method.as_deref().unwrap_or("ems"), spec.outlier_ratio, spec.screening.as_deref().unwrap_or("converged"))?,
+            options: fit_options(
+                spec.method.as_deref().unwrap_or("ems"),
+                spec.outlier_ratio,
+                spec.screening.as_deref().unwrap_or("converged"),
+            )?,
             reading: Reading { sample: spec.sample, max_points: spec.max_points },
         }),
         "abstract" => {
@@ -472,12 +492,21 @@ fn job_of(text: &str) -> PyResult<Job> {
     }
 }
 
-/// Runs a job on each path (in parallel) and returns one results line (JSON) per path, in
-/// order; an input's failure is its line's `error`. What a Ray task calls.
+/// Runs a job on each path (in parallel on `threads` threads, default all cores) and returns
+/// one results line (JSON) per path, in order; an input's failure is its line's `error`. What
+/// a Ray task calls, with the CPUs the task holds, so tasks do not oversubscribe a node.
 #[pyfunction]
-fn process_inputs(py: Python<'_>, paths: Vec<PathBuf>, job: &str) -> PyResult<Vec<String>> {
+#[pyo3(signature = (paths, job, threads = None))]
+fn process_inputs(py: Python<'_>, paths: Vec<PathBuf>, job: &str, threads: Option<usize>) -> PyResult<Vec<String>> {
     let job = job_of(job)?;
-    Ok(py.detach(|| paths.par_iter().map(|p| json_text(&job.entry(p))).collect()))
+    let work = || paths.par_iter().map(|p| json_text(&job.entry(p))).collect();
+    match threads {
+        None => Ok(py.detach(work)),
+        Some(n) => {
+            let pool = rayon::ThreadPoolBuilder::new().num_threads(n.max(1)).build().map_err(|e| PyOSError::new_err(e.to_string()))?;
+            Ok(py.detach(|| pool.install(work)))
+        }
+    }
 }
 
 /// Runs a job over inputs on this machine (rayon), appending to `out` and skipping inputs it

@@ -77,10 +77,10 @@ def _append_lines(out: str, lines: Iterable[str]) -> None:
         f.flush()
 
 
-def _process_chunk(paths: List[str], spec: str) -> List[str]:
-    # Runs in a Ray worker: one task per chunk, the chunk's inputs in parallel on the
-    # worker's cores (rayon), so a task amortises Ray's per-task cost over several inputs.
-    return _native.process_inputs(paths, spec)
+def _process_chunk(paths: List[str], spec: str, threads: int) -> List[str]:
+    # Runs in a Ray worker: one task per chunk, so a task amortises Ray's per-task cost over
+    # several inputs, on as many threads as the task holds CPUs.
+    return _native.process_inputs(paths, spec, threads)
 
 
 def run_ray(
@@ -115,6 +115,7 @@ def run_ray(
     pending = [p for p in all_inputs if p not in done]
     chunks = [pending[k : k + chunk] for k in range(0, len(pending), max(1, chunk))]
     remote = ray.remote(num_cpus=num_cpus_per_task)(_process_chunk)
+    threads = max(1, int(num_cpus_per_task))
     limit = max_in_flight or max(1, int(2 * ray.cluster_resources().get("CPU", 1)))
 
     summary = {"total": len(all_inputs), "skipped": len(all_inputs) - len(pending), "succeeded": 0, "failed": 0}
@@ -123,7 +124,7 @@ def run_ray(
     started = time.monotonic()
     while next_chunk < len(chunks) or in_flight:
         while next_chunk < len(chunks) and len(in_flight) < limit:
-            in_flight[remote.remote(chunks[next_chunk], spec)] = chunks[next_chunk]
+            in_flight[remote.remote(chunks[next_chunk], spec, threads)] = chunks[next_chunk]
             next_chunk += 1
         ready, _ = ray.wait(list(in_flight), num_returns=1)
         for ref in ready:

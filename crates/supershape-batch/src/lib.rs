@@ -101,12 +101,8 @@ pub fn inputs_in_tree(dir: &Path) -> Result<Vec<PathBuf>, BatchError> {
 pub fn read_manifest(manifest: &Path) -> Result<Vec<PathBuf>, BatchError> {
     let text = std::fs::read_to_string(manifest).map_err(io_error(manifest))?;
     let base = manifest.parent().unwrap_or(Path::new(""));
-    let inputs: Vec<PathBuf> = text
-        .lines()
-        .map(str::trim)
-        .filter(|l| !l.is_empty() && !l.starts_with('#'))
-        .map(|l| lexically_clean(&base.join(l)))
-        .collect();
+    let inputs: Vec<PathBuf> =
+        text.lines().map(str::trim).filter(|l| !l.is_empty() && !l.starts_with('#')).map(|l| lexically_clean(&base.join(l))).collect();
     if inputs.is_empty() {
         return Err(BatchError::NoInputs(manifest.to_path_buf()));
     }

@@ -53,7 +53,11 @@ fn shards_partition_the_inputs_round_robin() {
 #[test]
 fn manifests_resolve_relative_paths_and_skip_comments() {
     let dir = scratch("manifest");
-    std::fs::write(dir.join("list.txt"), "# scans\n a/one.ply \n\n/abs/two.pcd\n./b/../../manifest/c.xyz\n../../../../../../../../../../up.ply").unwrap();
+    std::fs::write(
+        dir.join("list.txt"),
+        "# scans\n a/one.ply \n\n/abs/two.pcd\n./b/../../manifest/c.xyz\n../../../../../../../../../../up.ply",
+    )
+    .unwrap();
     let read = read_manifest(&dir.join("list.txt")).unwrap();
     assert_eq!(read[..3], [dir.join("a/one.ply"), PathBuf::from("/abs/two.pcd"), dir.join("c.xyz")]);
     assert_eq!(read[3], PathBuf::from("/up.ply"), "`..` above the root stays at the root");
