@@ -1,8 +1,10 @@
 //! Planar curves: superellipses and superformulas.
 
+mod cpoints;
 pub(crate) mod superellipse;
 mod superformula;
 
+pub use cpoints::{CPoint, CPointCurve, Transition};
 pub use superellipse::{supercos, supersin, CurveSample, Superellipse};
 pub use superformula::{Modulation, PolarSample, Superformula, SuperformulaParams, Symmetry};
 

@@ -3,6 +3,7 @@
 //! These are written here rather than taken from a crate because each needs a property the
 //! available crates lack; the reason is given in each module.
 
+pub mod dual;
 pub mod quadrature;
 pub mod roots;
 pub mod special;

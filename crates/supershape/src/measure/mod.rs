@@ -6,6 +6,7 @@
 //! volumes, simply the relative error of the result); [`DEFAULT_TOLERANCE`] is 1e-10. They
 //! return an error rather than a wrong number when the tolerance cannot be met.
 
+mod cpoints;
 mod polygon;
 mod report;
 mod superellipse;

@@ -44,26 +44,31 @@ impl Superformula {
     /// [`Superformula::area`]: ∫∫x^i y^j dA = (1/(i+j+2))∮ρ^(i+j+2) cosⁱφ sinʲφ dφ.
     pub fn moments(&self, rel_tol: f64) -> Result<SuperformulaMoments, Error> {
         let [lo, hi] = self.angle_domain();
-        let int = |g: &dyn Fn(f64, f64, f64) -> f64| -> Result<f64, Error> {
+        polar_moments(|g| {
             Ok(self
                 .integrate(lo, hi, rel_tol, |q| {
                     let (s, c) = q.phi.sin_cos();
                     g(q.r, c, s)
                 })?
                 .value)
-        };
-        let area = 0.5 * int(&|r, _, _| r * r)?;
-        let mx = int(&|r, c, _| r * r * r * c)? / 3.0;
-        let my = int(&|r, _, s| r * r * r * s)? / 3.0;
-        let yy = int(&|r, _, s| (r * s).powi(2) * r * r)? / 4.0;
-        let xx = int(&|r, c, _| (r * c).powi(2) * r * r)? / 4.0;
-        let xy = int(&|r, c, s| r * r * r * r * c * s)? / 4.0;
-        let centroid = Point2::new(mx / area, my / area);
-        let ix = yy - area * centroid.y * centroid.y;
-        let iy = xx - area * centroid.x * centroid.x;
-        let ixy = xy - area * centroid.x * centroid.y;
-        Ok(SuperformulaMoments { area, centroid, ix, iy, ixy, j: ix + iy })
+        })
     }
+}
+
+/// Area, centroid and centroidal second moments of a region bounded by a polar curve, from a
+/// quadrature `int(g)` = ∮ g(ρ, cos φ, sin φ) dφ: ∫∫x^i y^j dA = (1/(i+j+2))∮ρ^(i+j+2) cosⁱφ sinʲφ dφ.
+pub(crate) fn polar_moments(int: impl Fn(&dyn Fn(f64, f64, f64) -> f64) -> Result<f64, Error>) -> Result<SuperformulaMoments, Error> {
+    let area = 0.5 * int(&|r, _, _| r * r)?;
+    let mx = int(&|r, c, _| r * r * r * c)? / 3.0;
+    let my = int(&|r, _, s| r * r * r * s)? / 3.0;
+    let yy = int(&|r, _, s| (r * s).powi(2) * r * r)? / 4.0;
+    let xx = int(&|r, c, _| (r * c).powi(2) * r * r)? / 4.0;
+    let xy = int(&|r, c, s| r * r * r * r * c * s)? / 4.0;
+    let centroid = Point2::new(mx / area, my / area);
+    let ix = yy - area * centroid.y * centroid.y;
+    let iy = xx - area * centroid.x * centroid.x;
+    let ixy = xy - area * centroid.x * centroid.y;
+    Ok(SuperformulaMoments { area, centroid, ix, iy, ixy, j: ix + iy })
 }
 
 #[cfg(test)]
