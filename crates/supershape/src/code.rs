@@ -4,8 +4,8 @@
 //! # Format, version 0
 //!
 //! Byte 0 is a header: bits 7–5 the format version (0), bits 4–2 the kind (0 superellipse,
-//! 1 superformula, 2 superellipsoid, 3 supertoroid, 4 supershape3d, 5 scene), bit 0 the
-//! precision of every real that follows:
+//! 1 superformula, 2 superellipsoid, 3 supertoroid, 4 supershape3d, 5 scene, 6 C-point curve),
+//! bit 0 the precision of every real that follows:
 //!
 //! - **compact** (bit 0 = 0): a *decimal16*, `m · 10^e` with a signed 14-bit mantissa
 //!   (−8192…8191) and e ∈ −3…0 — exact for the values a designer types (0.004, 0.1, 1.25,
@@ -23,12 +23,17 @@
 //! or explicit turns sets bit 6 of its flags and writes each factor as a superformula's body
 //! (its own flags byte, then its parameters), so every parameter of every kind has a code.
 //!
+//! A C-point curve's flags byte holds the transition (bits 4–6, in [`Transition::ALL`] order)
+//! and an open curve (bit 7); then the number of C-points, and per C-point its angle in degrees
+//! and a superformula's body (flags, m as p and q, n1 n2 n3): 11 bytes per C-point plus 4 — 26
+//! for two, 48 for four (a, b ≠ 1 or phases add 4 bytes to a C-point, m1 ≠ m2 adds 2).
+//!
 //! [`Precision::Auto`] picks compact when every value is exactly representable, so
 //! `decode(encode(s)) == s`; otherwise precise (f32). A decoded code re-encodes to the same
 //! bytes. A code with a bad check byte, a truncated or over-long body, an unknown version or
 //! parameters out of range is an error.
 //!
-//! The text form is a kind prefix (`se`, `sf`, `sq`, `st`, `s3`, `cs`), a dash and the bytes in
+//! The text form is a kind prefix (`se`, `sf`, `sq`, `st`, `s3`, `cs`, `cp`), a dash and the bytes in
 //! unpadded base64url. The format is frozen: this example is a test.
 //!
 //! ```
@@ -42,7 +47,7 @@
 //! # Ok::<(), supershape::Error>(())
 //! ```
 
-use crate::curve::{Modulation, Superellipse, Superformula, SuperformulaParams, Symmetry};
+use crate::curve::{CPoint, CPointCurve, Modulation, Superellipse, Superformula, SuperformulaParams, Symmetry, Transition};
 use crate::implicit::{Blend, SceneNode, SceneOp, SceneShape, Solidify};
 use crate::shape::Shape;
 use crate::solid::{Superellipsoid, Supershape3d, Supershape3dKind, Supertoroid};
@@ -53,9 +58,19 @@ use base64::Engine;
 /// The format version written by this library.
 pub const VERSION: u8 = 0;
 
-/// Text prefixes by kind number: the five [`ShapeKind::ALL`] in order, then scenes.
-const PREFIXES: [&str; 6] = ["se", "sf", "sq", "st", "s3", "cs"];
+/// Text prefixes by kind number: the first five [`ShapeKind::ALL`] in order, scenes, then
+/// C-point curves.
+const PREFIXES: [&str; 7] = ["se", "sf", "sq", "st", "s3", "cs", "cp"];
 const SCENE: u8 = 5;
+const CPOINTS: u8 = 6;
+
+/// The kind number of a shape kind (scenes hold 5).
+fn kind_number(kind: ShapeKind) -> u8 {
+    match kind {
+        ShapeKind::CPoints => CPOINTS,
+        _ => ShapeKind::ALL.iter().position(|k| *k == kind).expect("every kind is in ALL") as u8,
+    }
+}
 const CRC: crc::Crc<u8> = crc::Crc::<u8>::new(&crc::CRC_8_SMBUS);
 
 /// How reals are stored.
@@ -304,8 +319,7 @@ impl Writer {
     }
 
     fn shape(&mut self, shape: &Shape, leaf: Option<(Solidify, &Pose)>) -> Result<(), Error> {
-        let kind = ShapeKind::ALL.iter().position(|k| *k == shape.kind()).expect("every kind is in ALL") as u8;
-        self.header(kind);
+        self.header(kind_number(shape.kind()));
         let pose_flags = |p: &Pose| u8::from(p.translation.vector != nalgebra::Vector3::zeros()) | u8::from(p.rotation.angle() != 0.0) << 1;
         match shape {
             Shape::Superellipse(e) => {
@@ -373,6 +387,17 @@ impl Writer {
                 }
                 self.pose(s.pose())?;
             }
+            Shape::CPoints(c) => {
+                let (flags, pose) = leaf_flags(leaf, pose_flags);
+                let transition = Transition::ALL.iter().position(|t| *t == c.transition()).expect("every transition is in ALL") as u8;
+                self.bytes.push(flags | transition << 4 | u8::from(!c.closed()) << 7);
+                self.bytes.push(u8::try_from(c.cpoints().len()).map_err(|_| bad("too many C-points"))?);
+                for p in c.cpoints() {
+                    self.real(crate::spec::placement::degrees(p.angle))?;
+                    self.formula(&p.params, 0)?;
+                }
+                self.leaf_tail(leaf, pose)?;
+            }
         }
         Ok(())
     }
@@ -436,7 +461,7 @@ impl Writer {
                 self.bytes.push(0);
                 let (shape, solidify) = s.to_shape()?;
                 let pose = s.placement.pose()?;
-                return self.shape(&shape, matches!(shape, Shape::Superellipse(_) | Shape::Superformula(_)).then_some((solidify, &pose)));
+                return self.shape(&shape, shape.curve().is_some().then_some((solidify, &pose)));
             }
             SceneNode::Union(op) | SceneNode::Intersection(op) | SceneNode::Difference(op) | SceneNode::Complement(op) => op,
         };
@@ -602,9 +627,24 @@ impl Reader<'_> {
                 let twist = if flags & 8 != 0 { self.real()? } else { 0.0 };
                 Shape::Supershape3d(s.with_twist(twist)?.with_pose(self.pose(flags)?)?)
             }
+            6 => {
+                let transition = *Transition::ALL.get(usize::from(flags >> 4 & 7)).ok_or_else(|| bad("unknown transition"))?;
+                let count = self.byte()?;
+                let cpoints = (0..count)
+                    .map(|_| {
+                        let angle = self.real()?.to_radians();
+                        let own = self.byte()?;
+                        if own & 15 != 0 {
+                            return Err(bad("a C-point with placement flags"));
+                        }
+                        Ok(CPoint { angle, params: self.formula(own)? })
+                    })
+                    .collect::<Result<Vec<_>, Error>>()?;
+                Shape::CPoints(CPointCurve::new(cpoints, transition, flags & 128 == 0)?)
+            }
             k => return Err(bad(&format!("unknown kind {k}"))),
         };
-        let is_2d = matches!(shape, Shape::Superellipse(_) | Shape::Superformula(_));
+        let is_2d = shape.curve().is_some();
         let leaf = if is_2d && flags & 8 != 0 {
             let solidify = if flags & 4 != 0 { Solidify::Revolve } else { Solidify::Extrude(self.real()?) };
             Some((solidify, self.pose(flags)?))

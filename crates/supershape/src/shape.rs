@@ -1,11 +1,11 @@
 //! [`Shape`]: any one of the five shape kinds ([`ShapeKind`]), as codes, scenes and the CLI
 //! handle them.
 
-use crate::curve::{Curve2, Superellipse, Superformula};
+use crate::curve::{CPointCurve, Curve2, Superellipse, Superformula};
 use crate::solid::{Solid, Superellipsoid, Supershape3d, Supertoroid};
 use crate::spec::ShapeKind;
 
-/// One shape of one of the five kinds.
+/// One shape of one of the six kinds.
 // A 3D supershape holds two superformulas; boxing it would cost an allocation per shape to
 // save a few hundred bytes on curves.
 #[allow(clippy::large_enum_variant)]
@@ -21,6 +21,8 @@ pub enum Shape {
     Supertoroid(Supertoroid),
     /// A Gielis 3D supershape.
     Supershape3d(Supershape3d),
+    /// A C-point curve.
+    CPoints(CPointCurve),
 }
 
 impl Shape {
@@ -32,6 +34,7 @@ impl Shape {
             Shape::Superellipsoid(_) => ShapeKind::Superellipsoid,
             Shape::Supertoroid(_) => ShapeKind::Supertoroid,
             Shape::Supershape3d(_) => ShapeKind::Supershape3d,
+            Shape::CPoints(_) => ShapeKind::CPoints,
         }
     }
 
@@ -41,7 +44,7 @@ impl Shape {
             Shape::Superellipsoid(s) => Some(Solid::Superellipsoid(*s)),
             Shape::Supertoroid(s) => Some(Solid::Supertoroid(*s)),
             Shape::Supershape3d(s) => Some(Solid::Supershape3d(s.clone())),
-            Shape::Superellipse(_) | Shape::Superformula(_) => None,
+            Shape::Superellipse(_) | Shape::Superformula(_) | Shape::CPoints(_) => None,
         }
     }
 
@@ -51,6 +54,7 @@ impl Shape {
         match self {
             Shape::Superellipse(e) => Some(e),
             Shape::Superformula(f) => Some(f),
+            Shape::CPoints(c) => Some(c),
             _ => None,
         }
     }

@@ -184,3 +184,33 @@ fn a_supershape_with_general_factors_has_a_lossless_code() {
     assert!(bytes.len() <= 40, "{} bytes", bytes.len());
     assert_eq!(code::decode(&bytes).unwrap(), Decoded::Shape(shape));
 }
+
+/// C-point curves: a few bytes per C-point, exact round trips, every transition and closure.
+#[test]
+fn cpoint_curves_round_trip_in_a_few_bytes_per_cpoint() {
+    use supershape::curve::{CPoint, CPointCurve, Transition};
+    let sf = |m: &str, n: [f64; 3]| SuperformulaParams::new(Symmetry::parse(m).unwrap(), n[0], n[1], n[2]);
+    let mut lopsided = sf("5", [0.5, 1.7, 1.7]);
+    (lopsided.a, lopsided.b, lopsided.alpha) = (1.5, 0.75, 0.25);
+    let four = vec![
+        CPoint { angle: 0.0, params: sf("4", [100.0, 100.0, 100.0]) },
+        CPoint { angle: 100f64.to_radians(), params: sf("5", [0.4, 1.7, 1.7]) },
+        CPoint { angle: 190f64.to_radians(), params: sf("3", [2.0, 4.0, 4.0]) },
+        CPoint { angle: 275.5f64.to_radians(), params: lopsided },
+    ];
+    for transition in Transition::ALL {
+        for closed in [true, false] {
+            let shape = Shape::CPoints(CPointCurve::new(four.clone(), transition, closed).unwrap());
+            let bytes = code::encode(&shape, Precision::Auto).unwrap();
+            assert_eq!(bytes[0] & 1, 0, "compact");
+            assert!(bytes.len() <= 60, "four C-points in {} bytes", bytes.len());
+            let text = code::to_text(&bytes).unwrap();
+            assert!(text.starts_with("cp-") && text.len() < 100, "{text}");
+            assert_eq!(code::decode_text(&text).unwrap(), Decoded::Shape(shape.clone()));
+            assert_eq!(supershape::spec::ShapeSpec::from_shape(&shape).to_shape().unwrap(), shape);
+        }
+    }
+    // 11 bytes per plain C-point plus 4, as the format documentation says.
+    let two = Shape::CPoints(CPointCurve::new(four[1..3].to_vec(), Transition::Smoothstep, true).unwrap());
+    assert_eq!(code::encode(&two, Precision::Auto).unwrap().len(), 26);
+}

@@ -7,7 +7,7 @@
 //! of 2000).
 
 use super::{Aabb, Field, Region};
-use crate::curve::{Superellipse, Superformula};
+use crate::curve::{CPointCurve, Superellipse, Superformula};
 use crate::solid::{Solid, Supershape3dKind};
 use crate::spec::ShapeKind;
 use crate::{check_range, Error, Pose};
@@ -15,12 +15,14 @@ use nalgebra::{Point3, Vector2, Vector3};
 use std::f64::consts::TAU;
 
 /// A 2D profile for extrusions and revolutions.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub enum Profile {
     /// A superellipse.
     Superellipse(Superellipse),
     /// A single-turn superformula (star-shaped about the origin).
     Superformula(Superformula),
+    /// A closed C-point curve (star-shaped about the origin).
+    CPoints(Box<CPointCurve>),
 }
 
 /// One leaf of a CSG tree: a solid, or a 2D profile made solid.
@@ -108,13 +110,14 @@ impl Primitive {
             Body::Solid(Solid::Supertoroid(t)) => nested_bound(t.eps1(), t.eps2(), t.scale()),
             Body::Solid(Solid::Supershape3d(s)) if s.twist() == 0.0 => {
                 // |∇G|² = H_a²|∇ρ|² + H_b² ≤ |∇H|²·max(|∇ρ|², 1)
-                star_lipschitz(s.r2()).zip(star_lipschitz(s.r1())).map(|(l2, l1)| l2 * l1.max(1.0))
+                star_lipschitz(|phi| polar(s.r2(), phi)).zip(star_lipschitz(|phi| polar(s.r1(), phi))).map(|(l2, l1)| l2 * l1.max(1.0))
             }
             Body::Solid(_) => None,
             Body::Extrusion { profile, .. } | Body::Revolution { profile } => match profile {
                 Profile::Superellipse(e) if e.nx() == e.ny() && e.nx() >= 1.0 => Some(pnorm_gradient_bound(e.nx()) / e.a().min(e.b())),
                 Profile::Superellipse(_) => None,
-                Profile::Superformula(f) => star_lipschitz(f),
+                Profile::Superformula(f) => star_lipschitz(|phi| polar(f, phi)),
+                Profile::CPoints(c) => star_lipschitz(|phi| cpoint_polar(c, phi)),
             },
         };
         Primitive { shape, pose, half, margin: 0.05 * half.norm(), gauge_lipschitz }
@@ -127,6 +130,7 @@ impl Primitive {
             Body::Extrusion { profile, .. } | Body::Revolution { profile } => match profile {
                 Profile::Superellipse(_) => ShapeKind::Superellipse.name(),
                 Profile::Superformula(_) => ShapeKind::Superformula.name(),
+                Profile::CPoints(_) => ShapeKind::CPoints.name(),
             },
         }
     }
@@ -252,11 +256,11 @@ fn pnorm_gradient_bound(p: f64) -> f64 {
 
 /// max |∇G| = max √(1/r² + r′²/r⁴) of a star gauge, sampled at 4096 angles with a 10 % margin;
 /// `None` at a cusp (infinite slope).
-fn star_lipschitz(f: &Superformula) -> Option<f64> {
+fn star_lipschitz(polar: impl Fn(f64) -> (f64, f64)) -> Option<f64> {
     let n = 4096;
     let max = (0..n)
-        .map(|i| f.polar(TAU * (i as f64 + 0.5) / n as f64))
-        .map(|s| (1.0 / (s.r * s.r) + s.dr * s.dr / s.r.powi(4)).sqrt())
+        .map(|i| polar(TAU * (i as f64 + 0.5) / n as f64))
+        .map(|(r, dr)| (1.0 / (r * r) + dr * dr / r.powi(4)).sqrt())
         .fold(0.0, f64::max);
     (max.is_finite() && max > 0.0).then_some(1.1 * max)
 }
@@ -315,6 +319,20 @@ fn profile_half(profile: &Profile) -> Result<[f64; 2], Error> {
             }
             Ok([1.02 * hi, 1.02 * hi])
         }
+        Profile::CPoints(c) => {
+            if !c.closed() {
+                return Err(Error::invalid("closure", "open", "a profile must be a closed C-point curve"));
+            }
+            // The radius on a fine grid, with both sides of every C-point (a step jumps there).
+            let n = 4096;
+            let grid = (0..n).map(|i| TAU * i as f64 / n as f64);
+            let sides = c.cpoints().iter().flat_map(|p| [p.angle - 1e-9, p.angle]);
+            let (lo, hi) = grid.chain(sides).map(|phi| c.polar(phi).v).fold((f64::INFINITY, 0.0f64), |(lo, hi), r| (lo.min(r), hi.max(r)));
+            if !(lo > 0.0 && hi.is_finite()) {
+                return Err(Error::invalid("cpoints", format!("radius in [{lo}, {hi}]"), "the radius must stay positive and finite"));
+            }
+            Ok([1.05 * hi, 1.05 * hi])
+        }
     }
 }
 
@@ -336,7 +354,13 @@ fn profile_gauge(profile: &Profile, x: f64, y: f64) -> (f64, Vector2<f64>) {
             y,
         ),
         Profile::Superformula(f) => star_gauge(|phi| polar(f, phi), x, y),
+        Profile::CPoints(c) => star_gauge(|phi| cpoint_polar(c, phi), x, y),
     }
+}
+
+fn cpoint_polar(c: &CPointCurve, phi: f64) -> (f64, f64) {
+    let r = c.polar(phi);
+    (r.v, r.d)
 }
 
 fn polar(f: &Superformula, phi: f64) -> (f64, f64) {

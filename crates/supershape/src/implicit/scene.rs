@@ -192,6 +192,7 @@ pub fn primitive(shape: &Shape, solidify: Solidify, pose: Pose) -> Result<Primit
     let profile = match shape {
         Shape::Superellipse(e) => Profile::Superellipse(*e),
         Shape::Superformula(f) => Profile::Superformula(*f),
+        Shape::CPoints(c) => Profile::CPoints(Box::new(c.clone())),
         _ => return Primitive::solid(shape.solid().expect("a 3D kind")),
     };
     match solidify {

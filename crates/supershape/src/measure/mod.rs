@@ -16,7 +16,7 @@ mod supershape3d;
 mod supertoroid;
 
 pub use polygon::{polygon_contains, polygon_measures, signed_area, PolygonMeasures};
-pub use report::{report, solid_report, superellipse_report, superformula_report, MeasureReport, MeasureValue};
+pub use report::{cpoints_report, report, solid_report, superellipse_report, superformula_report, MeasureReport, MeasureValue};
 pub use superellipse::{compactness, most_compact_supercircle, pi_n, pi_n_derivative, pi_n_equals_pi};
 pub use superformula::SuperformulaMoments;
 

@@ -2,7 +2,7 @@
 //! The measure-JSON keys of ARCHITECTURE.md §5 (`area`, `perimeter`, `volume`, `surface_area`, `inertia`, `Ix`,
 //! `Iy`, `J`, `pi_n`, `compactness`, …). The CLI's `measure` and the explorer both print it.
 
-use crate::curve::{Superellipse, Superformula};
+use crate::curve::{CPointCurve, Superellipse, Superformula};
 use crate::solid::Solid;
 use crate::spec::ShapeKind;
 use crate::{Error, Shape};
@@ -98,6 +98,26 @@ pub fn superformula_report(s: &Superformula, rel_tol: f64) -> Result<MeasureRepo
     Ok(r)
 }
 
+/// Closure, area, perimeter (radial joins of a step transition included), centroid, centroidal
+/// second moments and compactness of a C-point curve (quadratures to `rel_tol`).
+pub fn cpoints_report(c: &CPointCurve, rel_tol: f64) -> Result<MeasureReport, Error> {
+    let mut r = MeasureReport::default();
+    r.push("kind", MeasureValue::Text(ShapeKind::CPoints.name()));
+    let m = c.moments(rel_tol)?;
+    let perimeter = c.perimeter(rel_tol)?;
+    r.push("closed", MeasureValue::Flag(c.closed()));
+    r.push("closing_scales", MeasureValue::Vector(c.closing_scales().to_vec()));
+    r.number("area", m.area);
+    r.number("perimeter", perimeter);
+    r.push("centroid", MeasureValue::Vector(vec![m.centroid.x, m.centroid.y]));
+    r.number("Ix", m.ix);
+    r.number("Iy", m.iy);
+    r.number("Ixy", m.ixy);
+    r.number("J", m.j);
+    r.number("compactness", m.area / perimeter);
+    Ok(r)
+}
+
 /// Volume of any solid; for a superellipsoid also surface area, centroid and the unit-density
 /// inertia tensor about the centroid in world axes (quadratures to `rel_tol`).
 pub fn solid_report(solid: &Solid, rel_tol: f64) -> Result<MeasureReport, Error> {
@@ -123,6 +143,7 @@ pub fn report(shape: &Shape, rel_tol: f64) -> Result<MeasureReport, Error> {
     match shape {
         Shape::Superellipse(e) => superellipse_report(e, rel_tol),
         Shape::Superformula(f) => superformula_report(f, rel_tol),
+        Shape::CPoints(c) => cpoints_report(c, rel_tol),
         _ => solid_report(&shape.solid().expect("a 3D kind"), rel_tol),
     }
 }

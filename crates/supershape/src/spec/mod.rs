@@ -26,12 +26,12 @@
 //! ```
 
 mod params;
-mod placement;
+pub(crate) mod placement;
 
 pub use params::{params, Param, ParamType, Typical, MODULATIONS};
 pub use placement::{euler_zyx_deg, rotation_from_euler_zyx_deg, rotation_from_rows, rotation_rows, Placement};
 
-use crate::curve::{Modulation, Superellipse, Superformula, SuperformulaParams, Symmetry};
+use crate::curve::{CPoint, CPointCurve, Modulation, Superellipse, Superformula, SuperformulaParams, Symmetry, Transition};
 use crate::shape::Shape;
 use crate::solid::{Superellipsoid, Supershape3d, Supershape3dKind, Supertoroid};
 use crate::{short_text, Error, Pose};
@@ -52,12 +52,21 @@ pub enum ShapeKind {
     Supertoroid,
     /// A Gielis 3D supershape.
     Supershape3d,
+    /// A C-point curve: superformula parameters that change around the curve.
+    CPoints,
 }
 
 impl ShapeKind {
-    /// Every kind, in the order of the code format's kind numbers.
-    pub const ALL: [ShapeKind; 5] =
-        [ShapeKind::Superellipse, ShapeKind::Superformula, ShapeKind::Superellipsoid, ShapeKind::Supertoroid, ShapeKind::Supershape3d];
+    /// Every kind, in the order of the code format's kind numbers (then scenes, 5, then the
+    /// C-point curve, 6).
+    pub const ALL: [ShapeKind; 6] = [
+        ShapeKind::Superellipse,
+        ShapeKind::Superformula,
+        ShapeKind::Superellipsoid,
+        ShapeKind::Supertoroid,
+        ShapeKind::Supershape3d,
+        ShapeKind::CPoints,
+    ];
 
     /// The name: `superellipse`, `superformula`, `superellipsoid`, `supertoroid`, `supershape3d`.
     pub fn name(self) -> &'static str {
@@ -67,6 +76,7 @@ impl ShapeKind {
             ShapeKind::Superellipsoid => "superellipsoid",
             ShapeKind::Supertoroid => "supertoroid",
             ShapeKind::Supershape3d => "supershape3d",
+            ShapeKind::CPoints => "cpoints",
         }
     }
 
@@ -78,13 +88,14 @@ impl ShapeKind {
             ShapeKind::Superellipsoid => "Barr superellipsoid (eps1, eps2, scale, pose)",
             ShapeKind::Supertoroid => "Barr supertoroid (eps1, eps2, scale, a4, pose)",
             ShapeKind::Supershape3d => "Gielis 3D supershape: spherical or toroidal product of two superformulas",
+            ShapeKind::CPoints => "C-point curve: a superformula whose parameters move between C-points around the curve",
         }
     }
 
     /// 2 for curves, 3 for solids.
     pub fn dimension(self) -> u8 {
         match self {
-            ShapeKind::Superellipse | ShapeKind::Superformula => 2,
+            ShapeKind::Superellipse | ShapeKind::Superformula | ShapeKind::CPoints => 2,
             _ => 3,
         }
     }
@@ -143,6 +154,8 @@ pub enum ParamValue {
     Rows([[f64; 3]; 3]),
     /// A superformula description (its kind is implied).
     Formula(Box<ShapeSpec>),
+    /// C-points: each an angle in degrees and a superformula description.
+    CPoints(Vec<(f64, ShapeSpec)>),
 }
 
 impl ParamValue {
@@ -155,7 +168,33 @@ impl ParamValue {
             ParamValue::Vec3(v) => serde_json::json!(v),
             ParamValue::Rows(r) => serde_json::json!(r),
             ParamValue::Formula(f) => Value::Object(f.to_json_map(false)),
+            ParamValue::CPoints(points) => Value::Array(
+                points
+                    .iter()
+                    .map(|(angle, f)| {
+                        let mut map = Map::new();
+                        map.insert("angle".into(), serde_json::json!(angle));
+                        map.extend(f.to_json_map(false));
+                        Value::Object(map)
+                    })
+                    .collect(),
+            ),
         }
+    }
+
+    /// C-points from the text form `angle:m,n1,n2,n3[,a,b];…` (degrees), as `--cpoints` takes it.
+    pub fn parse_cpoints(text: &str) -> Result<ParamValue, Error> {
+        let points = text
+            .split(';')
+            .map(str::trim)
+            .filter(|t| !t.is_empty())
+            .map(|point| {
+                let (angle, list) = point.split_once(':').ok_or_else(|| Error::invalid("cpoints", point, "expected angle:m,n1,n2,n3[,a,b]"))?;
+                let angle: f64 = angle.trim().parse().map_err(|_| Error::invalid("cpoints", angle, "the angle is not a number (degrees)"))?;
+                Ok((angle, ShapeSpec::from_params(&SuperformulaParams::parse_list(list)?)))
+            })
+            .collect::<Result<Vec<_>, Error>>()?;
+        Ok(ParamValue::CPoints(points))
     }
 
     /// Reads a value of `param`'s type (see [`ParamType`]).
@@ -187,6 +226,23 @@ impl ParamValue {
                 Value::Object(map) => ShapeSpec::from_json_map(ShapeKind::Superformula, map).map_err(|e| e.within(param.name))?,
                 _ => return Err(wrong("a superformula {m, n1, n2, n3, …} or \"m,n1,n2,n3[,a,b]\"")),
             })),
+            ParamType::CPoints => match value {
+                Value::String(text) => ParamValue::parse_cpoints(text)?,
+                Value::Array(items) => ParamValue::CPoints(
+                    items
+                        .iter()
+                        .enumerate()
+                        .map(|(k, item)| {
+                            let expected = || wrong("C-points [{\"angle\": degrees, \"m\": …, \"n1\": …}, …]");
+                            let mut map = item.as_object().ok_or_else(expected)?.clone();
+                            let angle = map.remove("angle").and_then(|a| a.as_f64()).ok_or_else(expected)?;
+                            let formula = ShapeSpec::from_json_map(ShapeKind::Superformula, &map).map_err(|e| e.within(&format!("C-point {k}")))?;
+                            Ok((angle, formula))
+                        })
+                        .collect::<Result<Vec<_>, Error>>()?,
+                ),
+                _ => return Err(wrong("a list of C-points or \"angle:m,n1,n2,n3;…\"")),
+            },
         })
     }
 }
@@ -368,6 +424,20 @@ impl ShapeSpec {
                 };
                 Shape::Supershape3d(s.with_twist(self.number("twist")?)?.with_pose(self.pose()?)?)
             }
+            ShapeKind::CPoints => {
+                let ParamValue::CPoints(points) = self.need("cpoints")? else { unreachable!("cpoints are C-points (checked by set)") };
+                let cpoints = points
+                    .iter()
+                    .enumerate()
+                    .map(|(k, (angle, f))| {
+                        let params = f.superformula_params().map_err(|e| e.within(&format!("C-point {k}")))?;
+                        Ok(CPoint { angle: angle.to_radians(), params })
+                    })
+                    .collect::<Result<Vec<_>, Error>>()?;
+                let ParamValue::Word(transition) = self.need("transition")? else { unreachable!("a choice") };
+                let closed = self.value("closure") != Some(ParamValue::Word("open"));
+                Shape::CPoints(CPointCurve::new(cpoints, Transition::from_name(transition)?, closed)?)
+            }
         })
     }
 
@@ -426,6 +496,12 @@ impl ShapeSpec {
                 }
                 spec.put("twist", n(s.twist()));
                 spec.put_pose(s.pose());
+            }
+            Shape::CPoints(c) => {
+                let points = c.cpoints().iter().map(|p| (crate::spec::placement::degrees(p.angle), ShapeSpec::from_params(&p.params))).collect();
+                spec.put("cpoints", ParamValue::CPoints(points));
+                spec.put("transition", ParamValue::Word(c.transition().name()));
+                spec.put("closure", ParamValue::Word(if c.closed() { "closed" } else { "open" }));
             }
         }
         spec

@@ -24,6 +24,9 @@ pub enum ParamType {
     /// A superformula (a factor of a 3D supershape): an object of the superformula's
     /// parameters, or the text `m,n1,n2,n3[,a,b]`.
     Formula,
+    /// C-points: a list of objects `{"angle": degrees, <superformula parameters>}`, or the text
+    /// `angle:m,n1,n2,n3[,a,b];…`.
+    CPoints,
 }
 
 /// Where a parameter's values usually lie: slider ranges and search bounds, not its domain (the
@@ -172,17 +175,40 @@ fn barr(extra: Option<Param>) -> Vec<Param> {
 }
 
 fn factor(name: &'static str, help: &'static str, m: u64, n: [f64; 3]) -> Param {
+    Param::new(name, help, ParamType::Formula).required(ParamValue::Formula(Box::new(formula_start(m, n))))
+}
+
+/// The words of a C-point curve's `transition`, in the code format's order.
+pub const TRANSITIONS: &[&str] = &["step", "linear", "smoothstep", "cosine", "hermite"];
+
+/// A superformula description of m, n1, n2, n3 built without the table (which is being built).
+fn formula_start(m: u64, n: [f64; 3]) -> ShapeSpec {
     let mut start = ShapeSpec::new(ShapeKind::Superformula);
     start.values.insert("m", int(m));
     for (key, x) in ["n1", "n2", "n3"].into_iter().zip(n) {
         start.values.insert(key, num(x));
     }
-    Param::new(name, help, ParamType::Formula).required(ParamValue::Formula(Box::new(start)))
+    start
+}
+
+fn cpoints() -> Vec<Param> {
+    // The seed's example: the symmetry changes from 3 to 5 around the curve.
+    let start = ParamValue::CPoints(vec![(0.0, formula_start(3, [2.0, 4.0, 4.0])), (180.0, formula_start(5, [2.0, 4.0, 4.0]))]);
+    vec![
+        Param::new("cpoints", "C-points: angle (degrees) and superformula parameters at each, angle:m,n1,n2,n3[,a,b];…", ParamType::CPoints)
+            .required(start),
+        Param { choices: TRANSITIONS, ..Param::new("transition", "how parameters move between C-points: step, linear, smoothstep, cosine, hermite", ParamType::Choice) }
+            .default(ParamValue::Word("smoothstep"))
+            .fixed(),
+        Param { choices: &["closed", "open"], ..Param::new("closure", "closed (one full turn, wrapping to the first C-point) or open (first to last C-point)", ParamType::Choice) }
+            .default(ParamValue::Word("closed"))
+            .fixed(),
+    ]
 }
 
 /// The parameters of `kind`, in display order.
 pub fn params(kind: ShapeKind) -> &'static [Param] {
-    static TABLE: OnceLock<[Vec<Param>; 5]> = OnceLock::new();
+    static TABLE: OnceLock<[Vec<Param>; 6]> = OnceLock::new();
     let table = TABLE.get_or_init(|| {
         let mut supershape3d = vec![
             factor("r1", "cross-section superformula r1(θ), longitude", 6, [1.0, 7.0, 8.0]),
@@ -204,6 +230,7 @@ pub fn params(kind: ShapeKind) -> &'static [Param] {
             barr(None),
             barr(Some(number("a4", "ring offset a4 (> 1): major radius over tube radius").required(num(2.0)).typical(1.05, 6.0, true))),
             supershape3d,
+            cpoints(),
         ]
     });
     &table[kind as usize]
