@@ -264,6 +264,29 @@ try {
   await startKind('supertoroid', 'st-');
   check(await page.inputValue('#param-scale-0') === '1', 'a kind chosen again starts from its defaults');
 
+  // 13. A C-point curve: drawn flat, a C-point added, one edited, and the URL reopens it.
+  await startKind('cpoints', 'cp-');
+  check(await page.locator('fieldset.cpoint').count() === 2 && await page.locator('#view2d path').count() >= 2, 'a C-point curve starts with two C-points and draws');
+  before = await renders();
+  await page.click('#cpoint-add');
+  await waitRendersAbove(before);
+  check(await page.locator('fieldset.cpoint').count() === 3 && await page.locator('#error').isHidden(), 'a C-point is added in the widest gap');
+  before = await renders();
+  await page.locator('#param-cpoints-2-n1').fill('0.6');
+  await page.locator('#param-cpoints-2-n1').dispatchEvent('change');
+  await waitRendersAbove(before);
+  before = await renders();
+  await page.selectOption('#param-transition', 'hermite');
+  await waitRendersAbove(before);
+  const cpointCode = await codeInUrl();
+  check(cpointCode.startsWith('cp-') && await page.locator('#error').isHidden(), `an edited C-point curve has a code (${cpointCode})`);
+  await page.reload();
+  await waitRendersAbove(0);
+  await page.waitForFunction((c) => document.getElementById('code').value === c, cpointCode);
+  check(await page.locator('fieldset.cpoint').count() === 3 && await page.inputValue('#param-cpoints-2-n1') === '0.6'
+    && await page.inputValue('#param-transition') === 'hermite', 'the URL reopens the same C-point curve');
+  await page.screenshot({ path: `${out}/cpoints.png` });
+
   check(pageErrors.length === 0, `no script errors${pageErrors.length ? `: ${pageErrors.join('; ')}` : ''}`);
   console.log(`all checks passed; screenshot: ${out}/explorer.png`);
 } catch (error) {

@@ -81,9 +81,9 @@ pub struct SpecArgs<const KINDS: u8> {
     given: Vec<(&'static str, String)>,
 }
 
-pub const CURVE_KINDS: u8 = 0b00011;
-pub const SOLID_KINDS: u8 = 0b11100;
-pub const ALL_KINDS: u8 = 0b11111;
+pub const CURVE_KINDS: u8 = 0b100011;
+pub const SOLID_KINDS: u8 = 0b011100;
+pub const ALL_KINDS: u8 = 0b111111;
 pub const SUPERELLIPSOID: u8 = 0b00100;
 
 fn kinds(set: u8) -> impl Iterator<Item = ShapeKind> {
@@ -102,6 +102,7 @@ fn kind_command(kind: ShapeKind) -> clap::Command {
             ParamType::Vec3 => "X,Y,Z",
             ParamType::Rows => "R11,…,R33",
             ParamType::Formula => "M,N1,N2,N3[,A,B]",
+            ParamType::CPoints => "DEG:M,N1,N2,N3[,A,B];…",
             ParamType::Symmetry => "M",
             _ => "VALUE",
         };
@@ -142,16 +143,18 @@ fn kind_command(kind: ShapeKind) -> clap::Command {
 fn cli_text(value: &ParamValue) -> String {
     match value {
         ParamValue::Vec3(v) => v.map(|x| x.to_string()).join(","),
-        ParamValue::Formula(f) => f
-            .to_shape()
-            .ok()
-            .and_then(|s| if let Shape::Superformula(f) = s { Some(f.params().to_list()) } else { None })
-            .unwrap_or_default(),
+        ParamValue::Formula(f) => formula_list(f),
+        ParamValue::CPoints(points) => points.iter().map(|(angle, f)| format!("{angle}:{}", formula_list(f))).collect::<Vec<_>>().join(";"),
         other => match other.to_json() {
             serde_json::Value::String(s) => s,
             v => v.to_string(),
         },
     }
+}
+
+/// A superformula description in the list form `m,n1,n2,n3[,a,b]`.
+fn formula_list(f: &ShapeSpec) -> String {
+    f.to_shape().ok().and_then(|s| if let Shape::Superformula(f) = s { Some(f.params().to_list()) } else { None }).unwrap_or_default()
 }
 
 /// A typed option as a description value.
@@ -171,7 +174,7 @@ fn cli_value(param: &'static Param, text: &str) -> Result<ParamValue> {
         ))?),
         ParamType::Vec3 => serde_json::json!(numbers(3)?),
         ParamType::Rows => serde_json::json!(numbers(9)?.chunks(3).collect::<Vec<_>>()),
-        ParamType::Symmetry | ParamType::Choice | ParamType::Formula => serde_json::json!(text),
+        ParamType::Symmetry | ParamType::Choice | ParamType::Formula | ParamType::CPoints => serde_json::json!(text),
     };
     Ok(ParamValue::from_json(param, &json)?)
 }

@@ -258,7 +258,9 @@ function buildControls() {
     add(parent, row);
   };
   for (const p of schemaOf(state.spec.kind).params) {
-    if (p.type === 'vec3' || p.type === 'factor') {
+    if (p.type === 'cpoints') {
+      cpointControls(form, p, control);
+    } else if (p.type === 'vec3' || p.type === 'factor') {
       const set = document.createElement('fieldset');
       set.innerHTML = `<legend title="${p.help}">${p.name}</legend>`;
       form.append(set);
@@ -277,6 +279,45 @@ function buildControls() {
 }
 
 function showControls() { state.rows.forEach((row) => row.show()); }
+
+/// Superformula parameters a C-point does not hold (a C-point curve has no modulation or turns).
+const NOT_IN_CPOINTS = ['modulation', 'factor', 'k', 'growth', 'turns'];
+
+/// One fieldset per C-point (its angle and superformula parameters, a remove button), then a
+/// button that adds a C-point in the middle of the widest gap.
+function cpointControls(form, p, control) {
+  const points = state.spec[p.name];
+  points.forEach((_, k) => {
+    const set = document.createElement('fieldset');
+    set.className = 'cpoint';
+    set.innerHTML = `<legend title="${p.help}">C-point ${k + 1}</legend>`;
+    if (points.length > 1) {
+      const remove = Object.assign(document.createElement('button'), { type: 'button', textContent: '×', title: 'remove this C-point', id: `cpoint-remove-${k}` });
+      remove.addEventListener('click', () => { state.spec[p.name].splice(k, 1); buildControls(); changed(true); });
+      set.querySelector('legend').append(remove);
+    }
+    form.append(set);
+    const angle = { name: 'angle', help: 'where the C-point sits, degrees (increasing from one C-point to the next)', type: 'number', min: 0, max: 360, log: false, optional: false };
+    control(set, angle, [p.name, k, 'angle'], 'angle°');
+    for (const part of state.factorParams) if (!NOT_IN_CPOINTS.includes(part.name)) control(set, part, [p.name, k, part.name], part.name);
+  });
+  const add = Object.assign(document.createElement('button'), { type: 'button', id: 'cpoint-add', textContent: 'add C-point' });
+  add.addEventListener('click', () => { addCPoint(state.spec[p.name]); buildControls(); changed(true); });
+  form.append(add);
+}
+
+/// Inserts a copy of the C-point before the widest angular gap (the wrap included), in its middle.
+function addCPoint(points) {
+  let widest = 0, gap = -1;
+  points.forEach((c, k) => {
+    const next = k + 1 < points.length ? points[k + 1].angle : points[0].angle + 360;
+    if (next - c.angle > gap) { gap = next - c.angle; widest = k; }
+  });
+  const copy = structuredClone(points[widest]);
+  copy.angle = tidy((points[widest].angle + gap / 2) % 360);
+  points.push(copy);
+  points.sort((a, b) => a.angle - b.angle);
+}
 
 // ---------------------------------------------------------------- updating the view
 

@@ -54,6 +54,9 @@ pub enum ParamType {
     },
     /// A superformula factor of a 3D supershape: an object with the [`factor_params`].
     Factor,
+    /// C-points: a list of objects, each an `angle` (degrees) and the [`factor_params`].
+    #[serde(rename = "cpoints")]
+    CPoints,
 }
 
 /// One parameter of a kind, as the page sees it.
@@ -103,11 +106,11 @@ fn page_params(kind: ShapeKind) -> Vec<Param> {
                 description::ParamType::Symmetry => ParamType::Symmetry,
                 description::ParamType::Choice => ParamType::Choice { choices: p.choices },
                 description::ParamType::Formula => ParamType::Factor,
+                description::ParamType::CPoints => ParamType::CPoints,
                 description::ParamType::Rows => return None,
             };
             let default = match &p.default {
-                Some(ParamValue::Formula(f)) => Value::Object(filled(f)),
-                Some(v) => v.to_json(),
+                Some(v) => filled_value(v),
                 None => Value::Null,
             };
             Some(Param { name: p.name, help: p.help, ty, default, optional: p.default.is_none(), vary: p.form, when: p.when, library: p })
@@ -140,17 +143,24 @@ pub fn kind_schema(kind: &str) -> Result<&'static KindSchema, ExplorerError> {
 fn filled(spec: &ShapeSpec) -> Map<String, Value> {
     let schema =
         if spec.kind() == ShapeKind::Superformula { factor_params() } else { &kind_schema(spec.kind().name()).expect("a kind").params };
-    schema
-        .iter()
-        .map(|p| {
-            let value = match spec.get(p.name) {
-                Some(ParamValue::Formula(f)) => Value::Object(filled(f)),
-                Some(v) => v.to_json(),
-                None => p.default.clone(),
-            };
-            (p.name.to_string(), value)
-        })
-        .collect()
+    schema.iter().map(|p| (p.name.to_string(), spec.get(p.name).map_or_else(|| p.default.clone(), filled_value))).collect()
+}
+
+/// A value as the page holds it: factors and C-points with every superformula parameter.
+fn filled_value(value: &ParamValue) -> Value {
+    match value {
+        ParamValue::Formula(f) => Value::Object(filled(f)),
+        ParamValue::CPoints(points) => Value::Array(points.iter().map(|(angle, f)| cpoint_object(*angle, filled(f))).collect()),
+        v => v.to_json(),
+    }
+}
+
+/// `{"angle": …, <factor parameters>}`.
+fn cpoint_object(angle: f64, factor: Map<String, Value>) -> Value {
+    let mut object = Map::new();
+    object.insert("angle".into(), serde_json::json!(angle));
+    object.extend(factor);
+    Value::Object(object)
 }
 
 /// A shape as the page holds it: kind plus every parameter (defaults filled in), checked
@@ -228,6 +238,16 @@ fn description_of(kind: ShapeKind, values: &Map<String, Value>, params: &[Param]
         let value = match &values[p.name] {
             Value::Null => continue,
             Value::Object(factor) => ParamValue::Formula(Box::new(description_of(ShapeKind::Superformula, factor, factor_params())?)),
+            Value::Array(points) if p.ty == ParamType::CPoints => ParamValue::CPoints(
+                points
+                    .iter()
+                    .map(|point| {
+                        let mut factor = point.as_object().cloned().unwrap_or_default();
+                        let angle = factor.remove("angle").and_then(|a| a.as_f64()).unwrap_or(0.0);
+                        Ok((angle, description_of(ShapeKind::Superformula, &factor, factor_params())?))
+                    })
+                    .collect::<Result<Vec<_>, supershape::Error>>()?,
+            ),
             v => ParamValue::from_json(p.library, v)?,
         };
         spec.set(p.name, Some(value))?;
@@ -281,6 +301,21 @@ fn check_value(p: &Param, value: Value) -> Result<Value, String> {
             }
         };
         return check_object(&object, factor_params(), p.name, &[]).map(Value::Object).map_err(|e| e.to_string());
+    }
+    if p.ty == ParamType::CPoints {
+        // The library reads every form (a list, the text form) and checks each C-point's keys.
+        let ParamValue::CPoints(points) = ParamValue::from_json(p.library, &value).map_err(|e| e.to_string())? else {
+            unreachable!("C-points read as C-points")
+        };
+        return points
+            .iter()
+            .enumerate()
+            .map(|(k, (angle, f))| {
+                let factor = check_object(&f.to_json_map(false), factor_params(), &format!("C-point {k}"), &[]).map_err(|e| e.to_string())?;
+                Ok(cpoint_object(*angle, factor))
+            })
+            .collect::<Result<Vec<_>, String>>()
+            .map(Value::Array);
     }
     // JSON has no non-finite numbers, so every real read here is finite.
     Ok(ParamValue::from_json(p.library, &value).map_err(|e| e.to_string())?.to_json())

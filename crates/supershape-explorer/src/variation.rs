@@ -6,7 +6,8 @@
 //! widened to include its current value. A symmetry number steps to a nearby integer (±1…3) or,
 //! one time in three (not in a 3D supershape's factors, which must close after one turn), to a
 //! nearby ratio p/q with q ≤ 6, so rational symmetries turn up as the seed says they should.
-//! Inside a factor only its symmetry, exponents and scales vary ([`FACTOR_KNOBS`]): a phase or
+//! Inside a factor (and inside each C-point of a C-point curve) only its symmetry, exponents
+//! and scales vary ([`FACTOR_KNOBS`]): a phase or
 //! a second symmetry turns a profile off its axis, which reads as a broken shape rather than a
 //! neighbour; they stay as the designer set them.
 //! Changed reals are rounded to the decimals a compact code stores exactly (three below 8.191,
@@ -46,7 +47,8 @@ struct Knob {
 impl Knob {
     fn label(&self) -> String {
         match (self.part, self.index) {
-            (Some(part), _) => format!("{}.{}", self.param.name, part.name),
+            (Some(part), Some(i)) => format!("{}[{i}].{}", self.param.name, part.name),
+            (Some(part), None) => format!("{}.{}", self.param.name, part.name),
             (None, Some(i)) => format!("{}[{i}]", self.param.name),
             (None, None) => self.param.name.to_string(),
         }
@@ -60,7 +62,8 @@ impl Knob {
     fn read(&self, spec: &Spec) -> Value {
         let v = spec.get(self.param.name);
         match (self.part, self.index) {
-            (Some(part), _) => v[part.name].clone(),
+            (Some(part), Some(i)) => v[i][part.name].clone(),
+            (Some(part), None) => v[part.name].clone(),
             (None, Some(i)) => v[i].clone(),
             (None, None) => v.clone(),
         }
@@ -69,7 +72,8 @@ impl Knob {
     fn write(&self, spec: &mut Spec, value: Value) -> Result<(), ExplorerError> {
         let mut whole = spec.get(self.param.name).clone();
         match (self.part, self.index) {
-            (Some(part), _) => whole[part.name] = value,
+            (Some(part), Some(i)) => whole[i][part.name] = value,
+            (Some(part), None) => whole[part.name] = value,
             (None, Some(i)) => whole[i] = value,
             (None, None) => whole = value,
         }
@@ -102,6 +106,13 @@ fn knobs(spec: &Spec) -> Vec<Knob> {
                     .filter(|part| FACTOR_KNOBS.contains(&part.name) && matters(part, &values[param.name]))
                     .map(|part| Knob { param, part: Some(part), index: None }),
             ),
+            ParamType::CPoints => {
+                let points = values[param.name].as_array().map_or(0, Vec::len);
+                for i in 0..points {
+                    let parts = factor_params().iter().filter(|part| FACTOR_KNOBS.contains(&part.name) && matters(part, &values[param.name][i]));
+                    out.extend(parts.map(|part| Knob { param, part: Some(part), index: Some(i) }));
+                }
+            }
             ParamType::Vec3 { .. } => out.extend((0..3).map(|i| Knob { param, part: None, index: Some(i) })),
             ParamType::Choice { .. } => {}
             _ => out.push(Knob { param, part: None, index: None }),

@@ -97,11 +97,11 @@ fn other_host_names_are_refused_unless_allowed() {
 }
 
 #[test]
-fn the_schema_covers_the_five_kinds_and_every_default_draws() {
+fn the_schema_covers_every_kind_and_every_default_draws() {
     let answer = get("/api/schema");
     assert_eq!(answer.status, StatusCode::OK);
     let kinds: Vec<String> = answer.json()["kinds"].as_array().unwrap().iter().map(|k| k["kind"].as_str().unwrap().to_string()).collect();
-    assert_eq!(kinds, ["superellipse", "superformula", "superellipsoid", "supertoroid", "supershape3d"]);
+    assert_eq!(kinds, ["superellipse", "superformula", "superellipsoid", "supertoroid", "supershape3d", "cpoints"]);
     for k in schema() {
         let route = if k.dimension == 2 { "/api/curve" } else { "/api/mesh" };
         let answer = post(route, json!({ "shape": { "kind": k.kind } }));
@@ -471,4 +471,25 @@ fn a_dropped_outline_becomes_its_superformula() {
     let bad = request("POST", "/api/fit-outline?name=line.csv", b"0,0\n1,1\n2,2\n3,3\n4,4\n5,5\n6,6\n7,7\n8,8\n".to_vec());
     assert_eq!(bad.status, StatusCode::BAD_REQUEST);
     assert!(bad.error().contains("line"), "{}", bad.error());
+}
+
+#[test]
+fn cpoint_curves_are_edited_drawn_and_coded() {
+    // The text form and the list form both read; the answer carries every C-point's parameters.
+    let shape = json!({"kind": "cpoints", "cpoints": "0:4,100,100,100;180:5,0.4,1.7,1.7", "transition": "hermite"});
+    let answer = post("/api/curve", json!({ "shape": shape, "points": 500 }));
+    assert_eq!(answer.status, StatusCode::OK, "{}", String::from_utf8_lossy(&answer.body));
+    let code = answer.json()["code"].as_str().unwrap().to_string();
+    assert!(code.starts_with("cp-"));
+    let decoded = post("/api/decode", json!({ "code": code }));
+    assert_eq!(decoded.status, StatusCode::OK);
+    let spec = &decoded.json()["shape"];
+    assert_eq!(spec["transition"], "hermite");
+    assert_eq!(spec["cpoints"][1]["angle"], 180.0);
+    assert_eq!(spec["cpoints"][1]["n1"], 0.4);
+    assert!(spec["cpoints"][0]["a"].is_number(), "every factor parameter is filled: {spec}");
+    // Angles that do not increase are a clear error.
+    let bad = post("/api/curve", json!({ "shape": {"kind": "cpoints", "cpoints": "90:4,1,1,1;10:5,1,1,1"} }));
+    assert_eq!(bad.status, StatusCode::BAD_REQUEST);
+    assert!(bad.json()["error"].as_str().unwrap().contains("angles increase"));
 }

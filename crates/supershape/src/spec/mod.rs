@@ -306,6 +306,7 @@ impl ShapeSpec {
                         | (ParamValue::Vec3(_), ParamType::Vec3)
                         | (ParamValue::Rows(_), ParamType::Rows)
                         | (ParamValue::Formula(_), ParamType::Formula)
+                        | (ParamValue::CPoints(_), ParamType::CPoints)
                 ) || matches!(v, ParamValue::Word(w) if param.choices.contains(&w));
                 if !fits {
                     return Err(Error::Spec(format!("{name}: a {:?} value does not fit a {:?} parameter", v, param.ty)));

@@ -26,6 +26,7 @@ pub enum ParamType {
     Formula,
     /// C-points: a list of objects `{"angle": degrees, <superformula parameters>}`, or the text
     /// `angle:m,n1,n2,n3[,a,b];…`.
+    #[serde(rename = "cpoints")]
     CPoints,
 }
 
