@@ -188,3 +188,16 @@ def test_the_documented_examples_run():
     for module in (supershape, supershape.datasets):
         failures, _ = doctest.testmod(module, optionflags=doctest.ELLIPSIS)
         assert failures == 0, module.__name__
+
+
+def test_cpoint_curves():
+    shape = {"kind": "cpoints", "cpoints": "0:3,1,4,4;180:5,1,4,4", "transition": "hermite"}
+    m = supershape.measure(shape)
+    assert m["closed"] and m["closing_scales"] == [1.0, 1.0]
+    xy = supershape.outline(shape, 4000)
+    area = 0.5 * abs(np.dot(xy[:, 0], np.roll(xy[:, 1], -1)) - np.dot(xy[:, 1], np.roll(xy[:, 0], -1)))
+    assert abs(area / m["area"] - 1) < 1e-4
+    code = supershape.encode(shape)
+    assert code.startswith("cp-") and supershape.decode(code)["shape"] == supershape.describe(shape)
+    with pytest.raises(ValueError, match="angles increase"):
+        supershape.measure({"kind": "cpoints", "cpoints": "90:4,1,1,1;10:5,1,1,1"})

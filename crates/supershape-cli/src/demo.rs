@@ -5,6 +5,7 @@ use anyhow::{Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
 use serde_json::json;
 use std::path::Path;
+use supershape::curve::{CPoint, CPointCurve, Transition};
 use supershape::mesh::MeshOptions;
 use supershape::solid::{Solid, Supershape3d, Sweep, SweepPath};
 use supershape::{measure, Curve2, Modulation, Superellipse, Superellipsoid, Superformula, SuperformulaParams, Supertoroid, Symmetry};
@@ -84,6 +85,18 @@ fn curves() -> Result<Vec<GalleryCurve>> {
     spiral.turns = Some(4.0);
     let spiral = Superformula::new(spiral)?;
     out.push(("spiral.svg", "superformula m=5 with an Archimedean spiral, 4 turns", sample(&spiral, 4000), false));
+    // C-points (Gielis seed §2): the local symmetry goes from 3 to 5 and back around the curve;
+    // a square (n = 100) becomes a four-pointed star (n1 = 0.4) between two C-points.
+    let cpoints = |points: &[(f64, SuperformulaParams)], transition| {
+        let cpoints = points.iter().map(|&(deg, params)| CPoint { angle_deg: deg, params }).collect();
+        CPointCurve::new(cpoints, transition, true)
+    };
+    let three_to_five =
+        cpoints(&[(0.0, *sf("3", 1.0, 4.0, 4.0)?.params()), (180.0, *sf("5", 1.0, 4.0, 4.0)?.params())], Transition::Smoothstep)?;
+    out.push(("cpoints_3_to_5.svg", "C-points: symmetry 3 at 0°, 5 at 180° (smoothstep)", sample(&three_to_five, 3000), true));
+    let square_star =
+        cpoints(&[(0.0, *sf("4", 100.0, 100.0, 100.0)?.params()), (180.0, *sf("4", 0.4, 1.7, 1.7)?.params())], Transition::Hermite)?;
+    out.push(("cpoints_square_to_star.svg", "C-points: a square at 0° into a star at 180° (hermite)", sample(&square_star, 3000), true));
     Ok(out)
 }
 

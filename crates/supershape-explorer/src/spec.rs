@@ -311,7 +311,8 @@ fn check_value(p: &Param, value: Value) -> Result<Value, String> {
             .iter()
             .enumerate()
             .map(|(k, (angle, f))| {
-                let factor = check_object(&f.to_json_map(false), factor_params(), &format!("C-point {k}"), &[]).map_err(|e| e.to_string())?;
+                let factor =
+                    check_object(&f.to_json_map(false), factor_params(), &format!("C-point {k}"), &[]).map_err(|e| e.to_string())?;
                 Ok(cpoint_object(*angle, factor))
             })
             .collect::<Result<Vec<_>, String>>()

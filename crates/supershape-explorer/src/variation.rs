@@ -109,7 +109,8 @@ fn knobs(spec: &Spec) -> Vec<Knob> {
             ParamType::CPoints => {
                 let points = values[param.name].as_array().map_or(0, Vec::len);
                 for i in 0..points {
-                    let parts = factor_params().iter().filter(|part| FACTOR_KNOBS.contains(&part.name) && matters(part, &values[param.name][i]));
+                    let parts =
+                        factor_params().iter().filter(|part| FACTOR_KNOBS.contains(&part.name) && matters(part, &values[param.name][i]));
                     out.extend(parts.map(|part| Knob { param, part: Some(part), index: Some(i) }));
                 }
             }

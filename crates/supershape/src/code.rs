@@ -393,7 +393,7 @@ impl Writer {
                 self.bytes.push(flags | transition << 4 | u8::from(!c.closed()) << 7);
                 self.bytes.push(u8::try_from(c.cpoints().len()).map_err(|_| bad("too many C-points"))?);
                 for p in c.cpoints() {
-                    self.real(crate::spec::placement::degrees(p.angle))?;
+                    self.real(p.angle_deg)?;
                     self.formula(&p.params, 0)?;
                 }
                 self.leaf_tail(leaf, pose)?;
@@ -632,12 +632,12 @@ impl Reader<'_> {
                 let count = self.byte()?;
                 let cpoints = (0..count)
                     .map(|_| {
-                        let angle = self.real()?.to_radians();
+                        let angle_deg = self.real()?;
                         let own = self.byte()?;
                         if own & 15 != 0 {
                             return Err(bad("a C-point with placement flags"));
                         }
-                        Ok(CPoint { angle, params: self.formula(own)? })
+                        Ok(CPoint { angle_deg, params: self.formula(own)? })
                     })
                     .collect::<Result<Vec<_>, Error>>()?;
                 Shape::CPoints(CPointCurve::new(cpoints, transition, flags & 128 == 0)?)

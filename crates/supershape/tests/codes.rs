@@ -193,10 +193,10 @@ fn cpoint_curves_round_trip_in_a_few_bytes_per_cpoint() {
     let mut lopsided = sf("5", [0.5, 1.7, 1.7]);
     (lopsided.a, lopsided.b, lopsided.alpha) = (1.5, 0.75, 0.25);
     let four = vec![
-        CPoint { angle: 0.0, params: sf("4", [100.0, 100.0, 100.0]) },
-        CPoint { angle: 100f64.to_radians(), params: sf("5", [0.4, 1.7, 1.7]) },
-        CPoint { angle: 190f64.to_radians(), params: sf("3", [2.0, 4.0, 4.0]) },
-        CPoint { angle: 275.5f64.to_radians(), params: lopsided },
+        CPoint { angle_deg: 0.0, params: sf("4", [100.0, 100.0, 100.0]) },
+        CPoint { angle_deg: 100.0, params: sf("5", [0.4, 1.7, 1.7]) },
+        CPoint { angle_deg: 190.0, params: sf("3", [2.0, 4.0, 4.0]) },
+        CPoint { angle_deg: 275.5, params: lopsided },
     ];
     for transition in Transition::ALL {
         for closed in [true, false] {

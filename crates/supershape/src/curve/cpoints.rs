@@ -13,10 +13,11 @@
 //! curve is — and a curve whose C-points all hold one parameter set is exactly that
 //! superformula. A closed curve makes one turn; it closes when the phase gained over the turn is
 //! a whole number of periods of the terms (π, or π/2 when every C-point has m1 = m2, α = β,
-//! a = b and n2 = n3). The closing scales s1, s2 are the nearest factors that make it so: 1 when
-//! every C-point's symmetry numbers are integers with a matching mean (the usual case: C-points
-//! with m = 3 and m = 5 and linear or smooth transitions close as they are), otherwise within a
-//! few per cent of 1; [`CPointCurve::closing_scales`] reports them.
+//! a = b and n2 = n3): the mean of m over the turn must be a whole number (an even one in
+//! general). The closing scales s1, s2 are the nearest factors that make it so — 1 whenever the
+//! mean is whole already (C-points with m = 3 and m = 5 and any symmetric transition: mean 4),
+//! else within 1 ± 1/(2·mean) (two C-points of m = 4 and 5: mean 4.5, scaled by 10/9);
+//! [`CPointCurve::closing_scales`] reports them, and the measure report lists them.
 //!
 //! Continuity in φ: [`Transition::Step`] jumps at each C-point (the curve joins the two radii
 //! with a radial segment, counted in the perimeter); `Linear` is C⁰; `Smoothstep`, `Cosine` and
@@ -48,7 +49,8 @@ pub enum Transition {
 
 impl Transition {
     /// Every transition, in the order of the code format.
-    pub const ALL: [Transition; 5] = [Transition::Step, Transition::Linear, Transition::Smoothstep, Transition::Cosine, Transition::Hermite];
+    pub const ALL: [Transition; 5] =
+        [Transition::Step, Transition::Linear, Transition::Smoothstep, Transition::Cosine, Transition::Hermite];
 
     /// Its name (`step`, `linear`, `smoothstep`, `cosine`, `hermite`).
     pub fn name(self) -> &'static str {
@@ -63,9 +65,10 @@ impl Transition {
 
     /// The transition of a name.
     pub fn from_name(name: &str) -> Result<Transition, Error> {
-        Transition::ALL.into_iter().find(|t| t.name() == name).ok_or_else(|| {
-            Error::invalid("transition", name, format!("expected one of {}", Transition::ALL.map(|t| t.name()).join(", ")))
-        })
+        Transition::ALL
+            .into_iter()
+            .find(|t| t.name() == name)
+            .ok_or_else(|| Error::invalid("transition", name, format!("expected one of {}", Transition::ALL.map(|t| t.name()).join(", "))))
     }
 
     /// (w(t), w′(t), ∫₀ᵗ w) of the weight-based transitions.
@@ -79,11 +82,12 @@ impl Transition {
     }
 }
 
-/// One C-point: a polar angle (radians) and the superformula parameters that hold there.
+/// One C-point: a polar angle and the superformula parameters that hold there.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct CPoint {
-    /// The polar angle φₖ, radians.
-    pub angle: f64,
+    /// The polar angle φₖ in degrees, as descriptions and codes hold it (radians do not all
+    /// survive a trip through degrees; degrees do).
+    pub angle_deg: f64,
     /// The parameters at φₖ (no modulation, no `turns`).
     pub params: SuperformulaParams,
 }
@@ -130,13 +134,21 @@ impl CPointCurve {
     pub fn new(cpoints: Vec<CPoint>, transition: Transition, closed: bool) -> Result<CPointCurve, Error> {
         let least = if closed { 1 } else { 2 };
         if !(least..=Self::MAX_CPOINTS).contains(&cpoints.len()) {
-            return Err(Error::invalid("cpoints", cpoints.len(), format!("a {} curve needs {least} to {} C-points", if closed { "closed" } else { "open" }, Self::MAX_CPOINTS)));
+            return Err(Error::invalid(
+                "cpoints",
+                cpoints.len(),
+                format!("a {} curve needs {least} to {} C-points", if closed { "closed" } else { "open" }, Self::MAX_CPOINTS),
+            ));
         }
         for (k, c) in cpoints.iter().enumerate() {
             let within = |e: Error| e.within(&format!("C-point {k}"));
-            crate::check_range("angle", c.angle, -1e4, 1e4, false).map_err(within)?;
+            crate::check_range("angle", c.angle_deg, -1e6, 1e6, false).map_err(within)?;
             if c.params.modulation != Modulation::None || c.params.turns.is_some() {
-                return Err(Error::invalid("cpoints", k, "a C-point holds m, m2, n1, n2, n3, a, b, alpha, beta only (no modulation or turns)"));
+                return Err(Error::invalid(
+                    "cpoints",
+                    k,
+                    "a C-point holds m, m2, n1, n2, n3, a, b, alpha, beta only (no modulation or turns)",
+                ));
             }
             Superformula::new(SuperformulaParams { turns: Some(1.0), ..c.params }).map_err(within)?;
             if c.params.n1.signum() != cpoints[0].params.n1.signum() {
@@ -144,31 +156,31 @@ impl CPointCurve {
             }
         }
         for (k, w) in cpoints.windows(2).enumerate() {
-            if w[1].angle <= w[0].angle {
-                return Err(Error::invalid("angle", w[1].angle.to_degrees(), format!("C-point {} must come after C-point {k} (angles increase)", k + 1)));
+            if w[1].angle_deg <= w[0].angle_deg {
+                return Err(Error::invalid(
+                    "angle",
+                    w[1].angle_deg,
+                    format!("C-point {} must come after C-point {k} (angles increase)", k + 1),
+                ));
             }
         }
-        let (first, last) = (cpoints[0].angle, cpoints[cpoints.len() - 1].angle);
-        if closed && last - first >= TAU {
-            return Err(Error::invalid("angle", last.to_degrees(), "the C-points of a closed curve lie within one turn"));
+        let last = cpoints[cpoints.len() - 1].angle_deg;
+        if closed && last - cpoints[0].angle_deg >= 360.0 {
+            return Err(Error::invalid("angle", last, "the C-points of a closed curve lie within one turn"));
         }
+        let angles: Vec<f64> = cpoints.iter().map(|c| c.angle_deg.to_radians()).collect();
+        let first = angles[0];
         let values: Vec<[f64; COUNT]> = cpoints.iter().map(|c| numeric(&c.params)).collect();
         let count = if closed { cpoints.len() } else { cpoints.len() - 1 };
-        let end = |k: usize| if k + 1 < cpoints.len() { cpoints[k + 1].angle } else { first + TAU };
-        let widths: Vec<f64> = (0..count).map(|k| end(k) - cpoints[k].angle).collect();
+        let end = |k: usize| if k + 1 < angles.len() { angles[k + 1] } else { first + TAU };
+        let widths: Vec<f64> = (0..count).map(|k| end(k) - angles[k]).collect();
         let slopes = hermite_slopes(&values, &widths, closed);
         let mut phase = [values[0][M1] * first / 4.0, values[0][M2] * first / 4.0];
         let mut spans = Vec::with_capacity(count);
         for k in 0..count {
             let next = (k + 1) % cpoints.len();
-            let span = Span {
-                start: cpoints[k].angle,
-                width: widths[k],
-                from: values[k],
-                to: values[next],
-                slopes: (slopes[k], slopes[next]),
-                phase,
-            };
+            let span =
+                Span { start: angles[k], width: widths[k], from: values[k], to: values[next], slopes: (slopes[k], slopes[next]), phase };
             let gained = [span.phase_integral(transition, M1, 1.0), span.phase_integral(transition, M2, 1.0)];
             phase = [phase[0] + gained[0], phase[1] + gained[1]];
             spans.push(span);
@@ -200,11 +212,12 @@ impl CPointCurve {
 
     /// The angles [φ0, φ0 + 2π] (closed) or [φ0, φ_last] (open).
     pub fn angle_domain(&self) -> [f64; 2] {
-        let first = self.cpoints[0].angle;
+        let first = self.spans[0].start;
         if self.closed {
             [first, first + TAU]
         } else {
-            [first, self.cpoints[self.cpoints.len() - 1].angle]
+            let last = &self.spans[self.spans.len() - 1];
+            [first, last.start + last.width]
         }
     }
 
@@ -222,12 +235,23 @@ impl CPointCurve {
         span.radius(self.transition, phi, self.scales)
     }
 
+    /// C-point k's angle in radians.
+    fn cpoint_angle(&self, k: usize) -> f64 {
+        match self.spans.get(k) {
+            Some(span) => span.start,
+            None => {
+                let last = &self.spans[self.spans.len() - 1];
+                last.start + last.width
+            }
+        }
+    }
+
     /// The radius just before a C-point's angle (from the span that ends there) and at it.
     fn radii_around(&self, k: usize) -> (f64, f64) {
         let spans = &self.spans;
         let before = if k == 0 { spans.len() - 1 } else { k - 1 };
         let s = &spans[before];
-        (s.radius(self.transition, s.start + s.width, self.scales).v, self.polar(self.cpoints[k].angle).v)
+        (s.radius(self.transition, s.start + s.width, self.scales).v, self.polar(self.cpoint_angle(k)).v)
     }
 
     /// The radial jumps |r(φₖ⁻) − r(φₖ⁺)| of a step transition at its C-points (interior ones for
@@ -237,11 +261,12 @@ impl CPointCurve {
             return Vec::new();
         }
         let interior = if self.closed { 0..self.cpoints.len() } else { 1..self.cpoints.len() - 1 };
-        interior.map(|k| {
-            let (a, b) = self.radii_around(k);
-            (a - b).abs()
-        })
-        .collect()
+        interior
+            .map(|k| {
+                let (a, b) = self.radii_around(k);
+                (a - b).abs()
+            })
+            .collect()
     }
 
     /// Where the radius may not be smooth: the C-points and every zero of cos ψ1 and sin ψ2
@@ -321,7 +346,8 @@ impl Span {
         let t = ((phi - self.start) / self.width).clamp(0.0, 1.0);
         let (a, b) = (self.from[i], self.to[i]);
         if transition == Transition::Hermite {
-            let (h00, h10, h01, h11) = (2.0 * t.powi(3) - 3.0 * t * t + 1.0, t.powi(3) - 2.0 * t * t + t, -2.0 * t.powi(3) + 3.0 * t * t, t.powi(3) - t * t);
+            let (h00, h10, h01, h11) =
+                (2.0 * t.powi(3) - 3.0 * t * t + 1.0, t.powi(3) - 2.0 * t * t + t, -2.0 * t.powi(3) + 3.0 * t * t, t.powi(3) - t * t);
             let (d00, d10, d01, d11) = (6.0 * t * t - 6.0 * t, 3.0 * t * t - 4.0 * t + 1.0, -6.0 * t * t + 6.0 * t, 3.0 * t * t - 2.0 * t);
             let (ma, mb) = (self.slopes.0[i] * self.width, self.slopes.1[i] * self.width);
             let v = h00 * a + h10 * ma + h01 * b + h11 * mb;
@@ -336,8 +362,12 @@ impl Span {
     fn phase_integral(&self, transition: Transition, term: usize, t: f64) -> f64 {
         let (a, b) = (self.from[term], self.to[term]);
         let integral = if transition == Transition::Hermite {
-            let (i00, i10, i01, i11) =
-                (t - t.powi(3) + t.powi(4) / 2.0, t * t / 2.0 - 2.0 * t.powi(3) / 3.0 + t.powi(4) / 4.0, t.powi(3) - t.powi(4) / 2.0, -t.powi(3) / 3.0 + t.powi(4) / 4.0);
+            let (i00, i10, i01, i11) = (
+                t - t.powi(3) + t.powi(4) / 2.0,
+                t * t / 2.0 - 2.0 * t.powi(3) / 3.0 + t.powi(4) / 4.0,
+                t.powi(3) - t.powi(4) / 2.0,
+                -t.powi(3) / 3.0 + t.powi(4) / 4.0,
+            );
             let (ma, mb) = (self.slopes.0[term] * self.width, self.slopes.1[term] * self.width);
             i00 * a + i10 * ma + i01 * b + i11 * mb
         } else {
@@ -411,7 +441,11 @@ fn closing_scales(cpoints: &[CPoint], spans: &[Span], transition: Transition) ->
         }
         let periods = (gained / period).round();
         if periods == 0.0 {
-            return Err(Error::invalid("m", gained * 4.0 / TAU, "the mean symmetry number is too small for the curve to close in one turn"));
+            return Err(Error::invalid(
+                "m",
+                gained * 4.0 / TAU,
+                "the mean symmetry number is too small for the curve to close in one turn",
+            ));
         }
         // Whole periods already (to rounding) keep their exact phases.
         let s = periods * period / gained;
@@ -443,7 +477,7 @@ mod tests {
     }
 
     fn curve(points: &[(f64, SuperformulaParams)], transition: Transition, closed: bool) -> CPointCurve {
-        let cpoints = points.iter().map(|&(deg, params)| CPoint { angle: f64::to_radians(deg), params }).collect();
+        let cpoints = points.iter().map(|&(angle_deg, params)| CPoint { angle_deg, params }).collect();
         CPointCurve::new(cpoints, transition, closed).unwrap()
     }
 
@@ -464,7 +498,7 @@ mod tests {
             // Both radii at every C-point, so the polygon has the radial segment.
             for k in 0..c.cpoints().len() {
                 let (before, _) = c.radii_around(k);
-                let phi = c.cpoints()[k].angle;
+                let phi = c.cpoints()[k].angle_deg.to_radians();
                 let at = points.partition_point(|p| p.y.atan2(p.x).rem_euclid(TAU) < phi.rem_euclid(TAU) - 1e-12);
                 points.insert(at, Point2::new(before * phi.cos(), before * phi.sin()));
             }
@@ -474,7 +508,16 @@ mod tests {
 
     #[test]
     fn one_parameter_set_everywhere_is_the_superformula() {
-        let sets = [params(5.0, 2.0, 7.0, 7.0), params(6.0, 1.0, 7.0, 8.0), { let mut p = params(4.0, 2.0, 2.0, 2.0); p.a = 2.0; p }, params(3.0, 0.5, 0.5, 0.5)];
+        let sets = [
+            params(5.0, 2.0, 7.0, 7.0),
+            params(6.0, 1.0, 7.0, 8.0),
+            {
+                let mut p = params(4.0, 2.0, 2.0, 2.0);
+                p.a = 2.0;
+                p
+            },
+            params(3.0, 0.5, 0.5, 0.5),
+        ];
         for p in sets {
             let plain = Superformula::new(p).unwrap();
             for transition in Transition::ALL {
@@ -505,7 +548,11 @@ mod tests {
             }
         }
         // A mean symmetry that is not whole: the phase is scaled (by little) so it closes.
-        let c = curve(&[(0.0, params(3.0, 2.0, 4.0, 4.0)), (90.0, params(6.0, 2.0, 4.0, 4.0)), (200.0, params(4.0, 2.0, 4.0, 4.0))], Transition::Linear, true);
+        let c = curve(
+            &[(0.0, params(3.0, 2.0, 4.0, 4.0)), (90.0, params(6.0, 2.0, 4.0, 4.0)), (200.0, params(4.0, 2.0, 4.0, 4.0))],
+            Transition::Linear,
+            true,
+        );
         let [s1, _] = c.closing_scales();
         assert!(s1 != 1.0 && (s1 - 1.0).abs() < 0.1, "{s1}");
         let (a, b) = (c.polar(0.0).v, c.polar(TAU - 1e-12).v);
@@ -561,7 +608,11 @@ mod tests {
 
     #[test]
     fn measures_match_a_dense_polygon() {
-        let square = { let mut p = params(4.0, 100.0, 100.0, 100.0); p.a = 1.0; p };
+        let square = {
+            let mut p = params(4.0, 100.0, 100.0, 100.0);
+            p.a = 1.0;
+            p
+        };
         let star = params(5.0, 0.4, 1.7, 1.7);
         let mut with_phase = params(6.0, 1.0, 7.0, 8.0);
         with_phase.alpha = 0.3;
@@ -578,7 +629,12 @@ mod tests {
             let m = c.moments(1e-11).unwrap();
             let perimeter = c.perimeter(1e-11).unwrap();
             assert!((m.area / reference.area - 1.0).abs() < 1e-6, "{:?}: area {} vs {}", c.transition(), m.area, reference.area);
-            assert!((perimeter / reference.perimeter - 1.0).abs() < 1e-5, "{:?}: perimeter {perimeter} vs {}", c.transition(), reference.perimeter);
+            assert!(
+                (perimeter / reference.perimeter - 1.0).abs() < 1e-5,
+                "{:?}: perimeter {perimeter} vs {}",
+                c.transition(),
+                reference.perimeter
+            );
             assert!((m.centroid - Point2::from(reference.centroid)).norm() < 1e-6 * m.area.sqrt(), "{:?}", c.transition());
             assert!((m.ix / reference.ix - 1.0).abs() < 1e-5 && (m.iy / reference.iy - 1.0).abs() < 1e-5, "{:?}", c.transition());
         }
@@ -591,7 +647,11 @@ mod tests {
         assert!(!c.is_closed() && c.area(1e-10).unwrap() > 0.0);
         let p = params(4.0, 2.0, 2.0, 2.0);
         let make = |points: Vec<(f64, SuperformulaParams)>, closed: bool| {
-            CPointCurve::new(points.into_iter().map(|(d, params)| CPoint { angle: f64::to_radians(d), params }).collect(), Transition::Linear, closed)
+            CPointCurve::new(
+                points.into_iter().map(|(angle_deg, params)| CPoint { angle_deg, params }).collect(),
+                Transition::Linear,
+                closed,
+            )
         };
         assert!(make(vec![(10.0, p), (5.0, p)], true).is_err(), "angles must increase");
         assert!(make(vec![(0.0, p), (360.0, p)], true).is_err(), "within one turn");

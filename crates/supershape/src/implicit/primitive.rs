@@ -326,7 +326,7 @@ fn profile_half(profile: &Profile) -> Result<[f64; 2], Error> {
             // The radius on a fine grid, with both sides of every C-point (a step jumps there).
             let n = 4096;
             let grid = (0..n).map(|i| TAU * i as f64 / n as f64);
-            let sides = c.cpoints().iter().flat_map(|p| [p.angle - 1e-9, p.angle]);
+            let sides = c.cpoints().iter().flat_map(|p| [p.angle_deg.to_radians() - 1e-9, p.angle_deg.to_radians()]);
             let (lo, hi) = grid.chain(sides).map(|phi| c.polar(phi).v).fold((f64::INFINITY, 0.0f64), |(lo, hi), r| (lo.min(r), hi.max(r)));
             if !(lo > 0.0 && hi.is_finite()) {
                 return Err(Error::invalid("cpoints", format!("radius in [{lo}, {hi}]"), "the radius must stay positive and finite"));

@@ -26,7 +26,7 @@
 //! ```
 
 mod params;
-pub(crate) mod placement;
+mod placement;
 
 pub use params::{params, Param, ParamType, Typical, MODULATIONS};
 pub use placement::{euler_zyx_deg, rotation_from_euler_zyx_deg, rotation_from_rows, rotation_rows, Placement};
@@ -189,8 +189,10 @@ impl ParamValue {
             .map(str::trim)
             .filter(|t| !t.is_empty())
             .map(|point| {
-                let (angle, list) = point.split_once(':').ok_or_else(|| Error::invalid("cpoints", point, "expected angle:m,n1,n2,n3[,a,b]"))?;
-                let angle: f64 = angle.trim().parse().map_err(|_| Error::invalid("cpoints", angle, "the angle is not a number (degrees)"))?;
+                let (angle, list) =
+                    point.split_once(':').ok_or_else(|| Error::invalid("cpoints", point, "expected angle:m,n1,n2,n3[,a,b]"))?;
+                let angle: f64 =
+                    angle.trim().parse().map_err(|_| Error::invalid("cpoints", angle, "the angle is not a number (degrees)"))?;
                 Ok((angle, ShapeSpec::from_params(&SuperformulaParams::parse_list(list)?)))
             })
             .collect::<Result<Vec<_>, Error>>()?;
@@ -236,7 +238,8 @@ impl ParamValue {
                             let expected = || wrong("C-points [{\"angle\": degrees, \"m\": …, \"n1\": …}, …]");
                             let mut map = item.as_object().ok_or_else(expected)?.clone();
                             let angle = map.remove("angle").and_then(|a| a.as_f64()).ok_or_else(expected)?;
-                            let formula = ShapeSpec::from_json_map(ShapeKind::Superformula, &map).map_err(|e| e.within(&format!("C-point {k}")))?;
+                            let formula =
+                                ShapeSpec::from_json_map(ShapeKind::Superformula, &map).map_err(|e| e.within(&format!("C-point {k}")))?;
                             Ok((angle, formula))
                         })
                         .collect::<Result<Vec<_>, Error>>()?,
@@ -432,7 +435,7 @@ impl ShapeSpec {
                     .enumerate()
                     .map(|(k, (angle, f))| {
                         let params = f.superformula_params().map_err(|e| e.within(&format!("C-point {k}")))?;
-                        Ok(CPoint { angle: angle.to_radians(), params })
+                        Ok(CPoint { angle_deg: *angle, params })
                     })
                     .collect::<Result<Vec<_>, Error>>()?;
                 let ParamValue::Word(transition) = self.need("transition")? else { unreachable!("a choice") };
@@ -499,7 +502,7 @@ impl ShapeSpec {
                 spec.put_pose(s.pose());
             }
             Shape::CPoints(c) => {
-                let points = c.cpoints().iter().map(|p| (crate::spec::placement::degrees(p.angle), ShapeSpec::from_params(&p.params))).collect();
+                let points = c.cpoints().iter().map(|p| (p.angle_deg, ShapeSpec::from_params(&p.params))).collect();
                 spec.put("cpoints", ParamValue::CPoints(points));
                 spec.put("transition", ParamValue::Word(c.transition().name()));
                 spec.put("closure", ParamValue::Word(if c.closed() { "closed" } else { "open" }));

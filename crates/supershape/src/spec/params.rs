@@ -194,16 +194,30 @@ fn formula_start(m: u64, n: [f64; 3]) -> ShapeSpec {
 
 fn cpoints() -> Vec<Param> {
     // The seed's example: the symmetry changes from 3 to 5 around the curve.
-    let start = ParamValue::CPoints(vec![(0.0, formula_start(3, [2.0, 4.0, 4.0])), (180.0, formula_start(5, [2.0, 4.0, 4.0]))]);
+    let start = ParamValue::CPoints(vec![(0.0, formula_start(3, [1.0, 4.0, 4.0])), (180.0, formula_start(5, [1.0, 4.0, 4.0]))]);
     vec![
-        Param::new("cpoints", "C-points: angle (degrees) and superformula parameters at each, angle:m,n1,n2,n3[,a,b];…", ParamType::CPoints)
-            .required(start),
-        Param { choices: TRANSITIONS, ..Param::new("transition", "how parameters move between C-points: step, linear, smoothstep, cosine, hermite", ParamType::Choice) }
-            .default(ParamValue::Word("smoothstep"))
-            .fixed(),
-        Param { choices: &["closed", "open"], ..Param::new("closure", "closed (one full turn, wrapping to the first C-point) or open (first to last C-point)", ParamType::Choice) }
-            .default(ParamValue::Word("closed"))
-            .fixed(),
+        Param::new(
+            "cpoints",
+            "C-points: angle (degrees) and superformula parameters at each, angle:m,n1,n2,n3[,a,b];…",
+            ParamType::CPoints,
+        )
+        .required(start),
+        Param {
+            choices: TRANSITIONS,
+            ..Param::new("transition", "how parameters move between C-points: step, linear, smoothstep, cosine, hermite", ParamType::Choice)
+        }
+        .default(ParamValue::Word("smoothstep"))
+        .fixed(),
+        Param {
+            choices: &["closed", "open"],
+            ..Param::new(
+                "closure",
+                "closed (one full turn, wrapping to the first C-point) or open (first to last C-point)",
+                ParamType::Choice,
+            )
+        }
+        .default(ParamValue::Word("closed"))
+        .fixed(),
     ]
 }
 

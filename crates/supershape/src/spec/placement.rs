@@ -79,14 +79,6 @@ pub fn euler_zyx_deg(rotation: &UnitQuaternion<f64>) -> [f64; 3] {
     }
 }
 
-/// An angle in radians as degrees that read back (`to_radians`) to exactly the same radians:
-/// rounded to nine decimals where that is so (100° reads 100), else the nearest such double.
-pub(crate) fn degrees(radians: f64) -> f64 {
-    let raw = radians.to_degrees();
-    let rounded = (raw * 1e9).round() / 1e9;
-    [rounded, raw, raw.next_up(), raw.next_down()].into_iter().find(|d| d.to_radians() == radians).unwrap_or(raw)
-}
-
 /// The rotation of a matrix given by rows: checked proper (orthonormal to 1e-6, det +1) and
 /// re-orthonormalised.
 pub fn rotation_from_rows(rows: &[[f64; 3]; 3]) -> Result<UnitQuaternion<f64>, Error> {
