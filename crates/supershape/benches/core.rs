@@ -58,6 +58,17 @@ fn measures(c: &mut Criterion) {
     group.bench_function("pi_n_2.5", |b| b.iter(|| supershape::measure::pi_n(black_box(2.5)).unwrap()));
     let s = Superellipsoid::new(0.1, 0.3, [1.0, 2.0, 3.0]).unwrap();
     group.bench_function("superellipsoid_surface_area_1e-9", |b| b.iter(|| black_box(&s).surface_area(1e-9).unwrap()));
+    // A C-point curve: four C-points (square, star, m = 3, phases), monotone Hermite transitions.
+    let sf = |m: f64, n1: f64, n2: f64| supershape::SuperformulaParams::new(supershape::Symmetry::from_f64(m).unwrap(), n1, n2, n2);
+    let mut shifted = sf(6.0, 1.0, 7.0);
+    (shifted.alpha, shifted.beta) = (0.3, 0.3);
+    let cpoints = [(0.0, sf(4.0, 100.0, 100.0)), (100.0, sf(5.0, 0.4, 1.7)), (190.0, sf(3.0, 2.0, 4.0)), (275.0, shifted)]
+        .map(|(angle_deg, params)| supershape::curve::CPoint { angle_deg, params });
+    let curve = supershape::curve::CPointCurve::new(cpoints.to_vec(), supershape::curve::Transition::Hermite, true).unwrap();
+    group.bench_function("cpoints_perimeter_1e-10_four_cpoints", |b| b.iter(|| black_box(&curve).perimeter(1e-10).unwrap()));
+    group.bench_function("cpoints_radius_10k_angles", |b| {
+        b.iter(|| (0..10_000).map(|i| black_box(&curve).polar(i as f64 * 6.283e-4).v).sum::<f64>())
+    });
     group.finish();
 }
 
