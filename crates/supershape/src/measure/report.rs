@@ -87,6 +87,12 @@ pub fn superformula_report(s: &Superformula, rel_tol: f64) -> Result<MeasureRepo
     let perimeter = s.perimeter(rel_tol)?;
     r.number("turns", s.turns());
     r.push("closed", MeasureValue::Flag(s.closes()));
+    push_region(&mut r, &m, perimeter);
+    Ok(r)
+}
+
+/// Area, perimeter, centroid, centroidal second moments and compactness of a polar curve.
+fn push_region(r: &mut MeasureReport, m: &super::SuperformulaMoments, perimeter: f64) {
     r.number("area", m.area);
     r.number("perimeter", perimeter);
     r.push("centroid", MeasureValue::Vector(vec![m.centroid.x, m.centroid.y]));
@@ -95,7 +101,6 @@ pub fn superformula_report(s: &Superformula, rel_tol: f64) -> Result<MeasureRepo
     r.number("Ixy", m.ixy);
     r.number("J", m.j);
     r.number("compactness", m.area / perimeter);
-    Ok(r)
 }
 
 /// Closure, area, perimeter (radial joins of a step transition included), centroid, centroidal
@@ -107,14 +112,7 @@ pub fn cpoints_report(c: &CPointCurve, rel_tol: f64) -> Result<MeasureReport, Er
     let perimeter = c.perimeter(rel_tol)?;
     r.push("closed", MeasureValue::Flag(c.closed()));
     r.push("closing_scales", MeasureValue::Vector(c.closing_scales().to_vec()));
-    r.number("area", m.area);
-    r.number("perimeter", perimeter);
-    r.push("centroid", MeasureValue::Vector(vec![m.centroid.x, m.centroid.y]));
-    r.number("Ix", m.ix);
-    r.number("Iy", m.iy);
-    r.number("Ixy", m.ixy);
-    r.number("J", m.j);
-    r.number("compactness", m.area / perimeter);
+    push_region(&mut r, &m, perimeter);
     Ok(r)
 }
 
