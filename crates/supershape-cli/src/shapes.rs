@@ -104,6 +104,7 @@ fn kind_command(kind: ShapeKind) -> clap::Command {
             ParamType::Formula => "M,N1,N2,N3[,A,B]",
             ParamType::CPoints => "DEG:M,N1,N2,N3[,A,B];…",
             ParamType::Symmetry => "M",
+            ParamType::Numbers => "C0,C1,…",
             _ => "VALUE",
         };
         let default = match &p.default {
@@ -143,6 +144,7 @@ fn kind_command(kind: ShapeKind) -> clap::Command {
 fn cli_text(value: &ParamValue) -> String {
     match value {
         ParamValue::Vec3(v) => v.map(|x| x.to_string()).join(","),
+        ParamValue::Numbers(v) => v.iter().map(|x| x.to_string()).collect::<Vec<_>>().join(","),
         ParamValue::Formula(f) => formula_list(f),
         ParamValue::CPoints(points) => points.iter().map(|(angle, f)| format!("{angle}:{}", formula_list(f))).collect::<Vec<_>>().join(";"),
         other => match other.to_json() {
@@ -174,7 +176,7 @@ fn cli_value(param: &'static Param, text: &str) -> Result<ParamValue> {
         ))?),
         ParamType::Vec3 => serde_json::json!(numbers(3)?),
         ParamType::Rows => serde_json::json!(numbers(9)?.chunks(3).collect::<Vec<_>>()),
-        ParamType::Symmetry | ParamType::Choice | ParamType::Formula | ParamType::CPoints => serde_json::json!(text),
+        ParamType::Symmetry | ParamType::Choice | ParamType::Formula | ParamType::CPoints | ParamType::Numbers => serde_json::json!(text),
     };
     Ok(ParamValue::from_json(param, &json)?)
 }

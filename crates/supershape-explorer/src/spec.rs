@@ -57,6 +57,8 @@ pub enum ParamType {
     /// C-points: a list of objects, each an `angle` (degrees) and the [`factor_params`].
     #[serde(rename = "cpoints")]
     CPoints,
+    /// A list of reals (a polynomial's coefficients).
+    Numbers,
 }
 
 /// One parameter of a kind, as the page sees it.
@@ -107,6 +109,7 @@ fn page_params(kind: ShapeKind) -> Vec<Param> {
                 description::ParamType::Choice => ParamType::Choice { choices: p.choices },
                 description::ParamType::Formula => ParamType::Factor,
                 description::ParamType::CPoints => ParamType::CPoints,
+                description::ParamType::Numbers => ParamType::Numbers,
                 description::ParamType::Rows => return None,
             };
             let default = match &p.default {

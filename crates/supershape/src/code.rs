@@ -23,6 +23,12 @@
 //! or explicit turns sets bit 6 of its flags and writes each factor as a superformula's body
 //! (its own flags byte, then its parameters), so every parameter of every kind has a code.
 //!
+//! A superformula's flags bit 7 announces an extras byte: the modulation (bits 0–2), the
+//! function pair in place of (cos, sin) (bits 3–5: 0 cos/sin, 1 cot/tan, 2 Jacobi, 3
+//! supercircle, 4 polynomials) and explicit turns (bit 7), followed by the modulation's value,
+//! the turns, and the pair's modulus or exponent (one real) or its two polynomials (a byte with
+//! their lengths in the low and high nibble, then the coefficients): +3 bytes for Jacobi's pair.
+//!
 //! A C-point curve's flags byte holds the transition (bits 4–6, in [`Transition::ALL`] order)
 //! and an open curve (bit 7); then the number of C-points, and per C-point its angle in degrees
 //! and a superformula's body (flags, m as p and q, n1 n2 n3): 11 bytes per C-point plus 4 — 26
@@ -47,7 +53,9 @@
 //! # Ok::<(), supershape::Error>(())
 //! ```
 
-use crate::curve::{CPoint, CPointCurve, Modulation, Superellipse, Superformula, SuperformulaParams, Symmetry, Transition};
+use crate::curve::{
+    CPoint, CPointCurve, FunctionPair, Modulation, Polynomial, Superellipse, Superformula, SuperformulaParams, Symmetry, Transition,
+};
 use crate::implicit::{Blend, SceneNode, SceneOp, SceneShape, Solidify};
 use crate::shape::Shape;
 use crate::solid::{Superellipsoid, Supershape3d, Supershape3dKind, Supertoroid};
@@ -63,6 +71,11 @@ pub const VERSION: u8 = 0;
 const PREFIXES: [&str; 7] = ["se", "sf", "sq", "st", "s3", "cs", "cp"];
 const SCENE: u8 = 5;
 const CPOINTS: u8 = 6;
+
+/// Whether a superformula needs its extras byte: a modulation, explicit turns or another pair.
+fn has_extras(p: &SuperformulaParams) -> bool {
+    p.modulation != Modulation::None || p.turns.is_some() || p.functions != FunctionPair::CosSin
+}
 
 /// The kind number of a shape kind (scenes hold 5).
 fn kind_number(kind: ShapeKind) -> u8 {
@@ -352,11 +365,12 @@ impl Writer {
             Shape::Supershape3d(s) => {
                 let ab = |f: &Superformula| f.params().a != 1.0 || f.params().b != 1.0;
                 let toroidal = matches!(s.kind(), Supershape3dKind::Toroidal { .. });
-                // Factors with m1 ≠ m2, phases, a constant factor or explicit turns are written
+                // Factors with m1 ≠ m2, phases, a constant factor, explicit turns or another
+                // function pair are written
                 // in full, as a superformula's body (bit 6); others in the short form.
                 let full = [s.r1(), s.r2()].iter().any(|f| {
                     let p = f.params();
-                    p.m1 != p.m2 || p.alpha != 0.0 || p.beta != 0.0 || p.modulation != Modulation::None || p.turns.is_some()
+                    p.m1 != p.m2 || p.alpha != 0.0 || p.beta != 0.0 || has_extras(p)
                 });
                 let short_ab = |f: &Superformula| !full && ab(f);
                 self.bytes.push(
@@ -403,13 +417,15 @@ impl Writer {
     }
 
     /// A superformula's body: its flags byte (`low` in bits 0–3, which optional parts follow
-    /// in bits 4–7), m1 [m2], n1 n2 n3 [a b] [α β] [modulation tag, k or value, turns].
+    /// in bits 4–7), m1 [m2], n1 n2 n3 [a b] [α β] [extras byte: modulation tag in bits 0–2,
+    /// function pair in bits 3–5, turns in bit 7; then k or the modulation's value, turns, and
+    /// the pair's modulus, exponent or polynomials].
     fn formula(&mut self, p: &SuperformulaParams, low: u8) -> Result<(), Error> {
         self.bytes.push(
             low | u8::from(p.m1 != p.m2) << 4
                 | u8::from(p.a != 1.0 || p.b != 1.0) << 5
                 | u8::from(p.alpha != 0.0 || p.beta != 0.0) << 6
-                | u8::from(p.modulation != Modulation::None || p.turns.is_some()) << 7,
+                | u8::from(has_extras(p)) << 7,
         );
         self.symmetry(p.m1)?;
         if p.m1 != p.m2 {
@@ -422,7 +438,7 @@ impl Writer {
         if p.alpha != 0.0 || p.beta != 0.0 {
             self.reals(&[p.alpha, p.beta])?;
         }
-        if p.modulation != Modulation::None || p.turns.is_some() {
+        if has_extras(p) {
             let (tag, value) = match p.modulation {
                 Modulation::None => (0, None),
                 Modulation::Constant { scale } => (1, Some(scale)),
@@ -430,7 +446,7 @@ impl Writer {
                 Modulation::Archimedean { growth } => (3, Some(growth)),
                 Modulation::Logarithmic { growth } => (4, Some(growth)),
             };
-            self.bytes.push(tag | u8::from(p.turns.is_some()) << 7);
+            self.bytes.push(tag | (p.functions.index() as u8) << 3 | u8::from(p.turns.is_some()) << 7);
             if let Modulation::Rhodonea { k } = p.modulation {
                 self.symmetry(k)?;
             }
@@ -439,6 +455,17 @@ impl Writer {
             }
             if let Some(t) = p.turns {
                 self.real(t)?;
+            }
+            match p.functions {
+                FunctionPair::CosSin | FunctionPair::CotTan => {}
+                FunctionPair::Jacobi { modulus } => self.real(modulus)?,
+                FunctionPair::Supercircle { n } => self.real(n)?,
+                FunctionPair::Polynomial { first, second } => {
+                    let (c1, c2) = (first.coefficients(), second.coefficients());
+                    self.bytes.push(c1.len() as u8 | (c2.len() as u8) << 4);
+                    self.reals(c1)?;
+                    self.reals(c2)?;
+                }
             }
         }
         Ok(())
@@ -567,7 +594,10 @@ impl Reader<'_> {
         }
         if flags & 128 != 0 {
             let tag = self.byte()?;
-            p.modulation = match tag & 0x7F {
+            if tag & 0x40 != 0 {
+                return Err(bad("unknown bit 6 in a superformula's extras"));
+            }
+            p.modulation = match tag & 7 {
                 0 => Modulation::None,
                 1 => Modulation::Constant { scale: self.real()? },
                 2 => Modulation::Rhodonea { k: self.symmetry()? },
@@ -578,6 +608,22 @@ impl Reader<'_> {
             if tag & 0x80 != 0 {
                 p.turns = Some(self.real()?);
             }
+            p.functions = match tag >> 3 & 7 {
+                0 => FunctionPair::CosSin,
+                1 => FunctionPair::CotTan,
+                2 => FunctionPair::Jacobi { modulus: self.real()? },
+                3 => FunctionPair::Supercircle { n: self.real()? },
+                4 => {
+                    let lengths = self.byte()?;
+                    let mut polynomial = |len: u8| -> Result<Polynomial, Error> {
+                        let coefficients = (0..len).map(|_| self.real()).collect::<Result<Vec<f64>, Error>>()?;
+                        Polynomial::new(&coefficients)
+                    };
+                    let first = polynomial(lengths & 15)?;
+                    FunctionPair::Polynomial { first, second: polynomial(lengths >> 4)? }
+                }
+                t => return Err(bad(&format!("unknown function pair {t}"))),
+            };
         }
         Ok(p)
     }

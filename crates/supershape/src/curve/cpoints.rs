@@ -24,7 +24,7 @@
 //! `Hermite` are C¹ wherever the superformula of the C-point is itself smooth there (not at a
 //! kink or cusp of its own).
 
-use super::{Curve2, Modulation, Superformula, SuperformulaParams};
+use super::{Curve2, FunctionPair, Modulation, Superformula, SuperformulaParams};
 use crate::math::dual::Dual;
 use crate::Error;
 use nalgebra::Point2;
@@ -149,6 +149,9 @@ impl CPointCurve {
                     k,
                     "a C-point holds m, m2, n1, n2, n3, a, b, alpha, beta only (no modulation or turns)",
                 ));
+            }
+            if c.params.functions != FunctionPair::CosSin {
+                return Err(Error::invalid("functions", c.params.functions.name(), format!("at C-point {k}: C-point curves use cos and sin")));
             }
             Superformula::new(SuperformulaParams { turns: Some(1.0), ..c.params }).map_err(within)?;
             if c.params.n1.signum() != cpoints[0].params.n1.signum() {

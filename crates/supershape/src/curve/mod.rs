@@ -1,10 +1,12 @@
 //! Planar curves: superellipses and superformulas.
 
 mod cpoints;
+mod function_pair;
 pub(crate) mod superellipse;
 mod superformula;
 
 pub use cpoints::{CPoint, CPointCurve, Transition};
+pub use function_pair::{FunctionPair, PairBreak, PairTerms, Polynomial};
 pub use superellipse::{supercos, supersin, CurveSample, Superellipse};
 pub use superformula::{Modulation, PolarSample, Superformula, SuperformulaParams, Symmetry};
 

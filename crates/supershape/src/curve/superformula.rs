@@ -1,6 +1,8 @@
 //! Gielis' superformula r(φ) = (|cos(m1·φ/4 + α)/a|^n2 + |sin(m2·φ/4 + β)/b|^n3)^(−1/n1),
-//! with rational or irrational symmetry numbers and an optional modulating factor f(φ).
+//! with rational or irrational symmetry numbers, an optional modulating factor f(φ), and
+//! (cos, sin) replaceable by another [`FunctionPair`].
 
+use super::function_pair::{FunctionPair, PairBreak, PairTerms};
 use super::superellipse::CurveSample;
 use super::Curve2;
 use crate::math::quadrature::{integrate_pieces, Integral};
@@ -211,12 +213,15 @@ pub struct SuperformulaParams {
     pub modulation: Modulation,
     /// Number of turns φ ∈ [0, 2π·turns]; `None` takes the closing period.
     pub turns: Option<f64>,
+    /// The functions in place of (cos, sin).
+    #[serde(default)]
+    pub functions: FunctionPair,
 }
 
 impl SuperformulaParams {
     /// m1 = m2 = m, a = b = 1, no phases, no modulation.
     pub fn new(m: Symmetry, n1: f64, n2: f64, n3: f64) -> Self {
-        SuperformulaParams { m1: m, m2: m, n1, n2, n3, a: 1.0, b: 1.0, alpha: 0.0, beta: 0.0, modulation: Modulation::None, turns: None }
+        SuperformulaParams { m1: m, m2: m, n1, n2, n3, a: 1.0, b: 1.0, alpha: 0.0, beta: 0.0, modulation: Modulation::None, turns: None, functions: FunctionPair::CosSin }
     }
 
     /// Parses the list form `m,n1,n2,n3[,a,b]` (m may be `p/q`), as in `--r1 6,1,7,8`.
@@ -266,16 +271,24 @@ pub struct PolarSample {
     pub dr: f64,
 }
 
-/// Which trig term of the superformula vanishes at a break, for exact evaluation near it.
+/// Which term of the superformula vanishes (or has a pole) at a break, for exact evaluation
+/// near it.
 #[derive(Clone, Copy, Default, Debug)]
 struct BreakKind {
-    cos_zero: bool,
-    sin_zero: bool,
+    first: Option<PairBreak>,
+    second: Option<PairBreak>,
+}
+
+impl BreakKind {
+    fn both_vanish(&self) -> bool {
+        self.first.is_some_and(|b| b.zero) && self.second.is_some_and(|b| b.zero)
+    }
 }
 
 impl Superformula {
     /// Validates `params` (every exponent finite, n1 ≠ 0, a, b > 0, a closing period or
-    /// `turns` ≤ 10⁴); symmetry numbers are kept in their [`Symmetry::canonical`] form.
+    /// `turns` ≤ 10⁴, r finite everywhere); symmetry numbers are kept in their
+    /// [`Symmetry::canonical`] form.
     pub fn new(mut params: SuperformulaParams) -> Result<Self, Error> {
         params.m1 = params.m1.canonical("m1")?;
         params.m2 = params.m2.canonical("m2")?;
@@ -296,8 +309,13 @@ impl Superformula {
         let m1 = check_range("m1", p.m1.value(), 0.0, 1e6, false)?;
         let m2 = check_range("m2", p.m2.value(), 0.0, 1e6, false)?;
         p.modulation.validate()?;
-        let symmetric = p.m1 == p.m2 && p.alpha == p.beta && p.a == p.b && p.n2 == p.n3;
+        p.functions.validate()?;
+        if p.functions.has_poles() && n1 < 0.0 && (p.n2 > 0.0 || p.n3 > 0.0) {
+            return Err(Error::invalid("n1", n1, format!("{} has poles, where r = ∞ for n1 < 0: use n1 > 0", p.functions.name())));
+        }
+        let symmetric = p.m1 == p.m2 && p.alpha == p.beta && p.a == p.b && p.n2 == p.n3 && p.functions.swaps_at_quarter();
         let period = match (p.m1, p.m1.closing_turns(), p.m2.closing_turns()) {
+            _ if !p.functions.is_periodic() => None,
             (Symmetry::Rational { q, .. }, Some(_), Some(_)) if symmetric => Some(q),
             (_, Some(k1), Some(k2)) => Some(lcm(k1, k2)),
             _ => None,
@@ -313,11 +331,39 @@ impl Superformula {
             (None, Some(k)) => {
                 return Err(Error::invalid("turns", k, format!("the curve closes only after {k} turns; give turns ≤ {MAX_TURNS}")))
             }
+            (None, None) if !p.functions.is_periodic() => {
+                return Err(Error::invalid("turns", "none", "a polynomial pair is not periodic, so the curve never closes: give the number of turns"))
+            }
             (None, None) => {
                 return Err(Error::invalid("turns", "none", "an irrational m or a spiral never closes: give the number of turns"))
             }
         };
-        Ok(Superformula { params, m1, m2, turns, closed })
+        let curve = Superformula { params, m1, m2, turns, closed };
+        curve.check_finite()?;
+        Ok(curve)
+    }
+
+    /// r = ∞ where both terms vanish together (n1 > 0) — possible with phases, m1 ≠ m2 or a
+    /// polynomial pair. Checked on the domain's first 2·10⁵ breaks (the whole domain for every
+    /// curve but those of very large m and many turns).
+    fn check_finite(&self) -> Result<(), Error> {
+        let p = &self.params;
+        // With one argument ψ the zeros of c and s lie at different quadrants of every pair.
+        let one_argument = p.m1 == p.m2 && p.alpha == p.beta && p.functions.is_periodic();
+        if one_argument || p.n1 < 0.0 || p.n2 == 0.0 || p.n3 == 0.0 {
+            return Ok(());
+        }
+        let [lo, hi] = self.angle_domain();
+        let per_radian = (self.m1 + self.m2) / (4.0 * PI) * 2.0;
+        let hi = hi.min(lo + 2e5 / per_radian.max(1e-300));
+        if let Some((phi, _)) = self.breaks(lo, hi).into_iter().find(|(_, kind)| kind.both_vanish()) {
+            return Err(Error::invalid(
+                "beta",
+                p.beta,
+                format!("both terms vanish at φ = {}, where r = ∞: change a phase, m or the pair", crate::short_number(phi)),
+            ));
+        }
+        Ok(())
     }
 
     /// The common case r(φ) with m1 = m2 = m and a = b = 1.
@@ -364,26 +410,33 @@ impl Superformula {
 
     /// (r, r′) from φ directly.
     fn polar_raw(&self, phi: f64) -> (f64, f64) {
-        let (s1, c1) = (self.m1 * phi / 4.0 + self.params.alpha).sin_cos();
-        let (s2, c2) = (self.m2 * phi / 4.0 + self.params.beta).sin_cos();
-        self.radius_from_terms(c1, s1, s2, c2)
+        let p = &self.params;
+        let (psi1, psi2) = (self.m1 * phi / 4.0 + p.alpha, self.m2 * phi / 4.0 + p.beta);
+        let first = p.functions.at(psi1);
+        let second = if psi2 == psi1 { first } else { p.functions.at(psi2) };
+        self.radius_from_terms(&first, &second)
     }
 
-    /// (r, r′) given cos ψ1 (`c1`), sin ψ1, sin ψ2 (`s2`) and cos ψ2, ψ1 = m1φ/4 + α,
-    /// ψ2 = m2φ/4 + β.
+    /// (r, r′) from the pair's c (with c′) at ψ1 = m1φ/4 + α and s (with s′) at ψ2 = m2φ/4 + β.
     #[inline]
-    fn radius_from_terms(&self, c1: f64, s1: f64, s2: f64, c2: f64) -> (f64, f64) {
+    fn radius_from_terms(&self, first: &PairTerms, second: &PairTerms) -> (f64, f64) {
         let p = &self.params;
-        let ca = c1.abs() / p.a;
-        let sb = s2.abs() / p.b;
+        let ca = first.c.abs() / p.a;
+        let sb = second.s.abs() / p.b;
         let u = ca.powf(p.n2);
         let v = sb.powf(p.n3);
         let sum = u + v;
         let r = sum.powf(-1.0 / p.n1);
-        // d|c|^n/dφ = n|c|^(n−1)·sign(c)·dc/dφ; the n = 0 term is constant.
-        let du = if p.n2 == 0.0 { 0.0 } else { p.n2 * ca.powf(p.n2 - 1.0) * c1.signum() * (-s1) * self.m1 / (4.0 * p.a) };
-        let dv = if p.n3 == 0.0 { 0.0 } else { p.n3 * sb.powf(p.n3 - 1.0) * s2.signum() * c2 * self.m2 / (4.0 * p.b) };
-        let dr = -r / (p.n1 * sum) * (du + dv);
+        if sum.is_infinite() {
+            // At a pole of cot or tan (n1 > 0 is enforced): r = 0 and r′ is taken as 0, its
+            // limit when the exponent ratio exceeds 1 (a single point either way).
+            return (r, 0.0);
+        }
+        // r′ = −(r/n1)·(u·n2·(c′/c)·m1/4 + v·n3·(s′/s)·m2/4)/(u + v): weights u/Σ, v/Σ ≤ 1 and
+        // logarithmic derivatives keep every factor finite next to a pole; a vanishing term
+        // (u = 0) contributes nothing, as does a constant one (n = 0).
+        let rate = |w: f64, n: f64, log_d: f64, m: f64| if w == 0.0 || n == 0.0 { 0.0 } else { w / sum * n * log_d * m / 4.0 };
+        let dr = -r / p.n1 * (rate(u, p.n2, first.log_dc, self.m1) + rate(v, p.n3, second.log_ds, self.m2));
         (r, dr)
     }
 
@@ -403,34 +456,43 @@ impl Superformula {
         CurveSample { point: Point2::new(q.r * c, q.r * s), normal }
     }
 
-    /// Angles in [lo, hi] where a trig term vanishes (kinks or cusps of r), with [lo, hi] as
-    /// the first and last entries.
+    /// Angles in [lo, hi] where a term vanishes or has a pole (kinks or cusps of r), with
+    /// [lo, hi] as the first and last entries.
     fn breaks(&self, lo: f64, hi: f64) -> Vec<(f64, BreakKind)> {
+        let p = &self.params;
         let mut out = vec![(lo, BreakKind::default()), (hi, BreakKind::default())];
-        let mut push_zeros = |m: f64, phase: f64, offset: f64, cos_zero: bool| {
+        for (first, m, phase) in [(true, self.m1, p.alpha), (false, self.m2, p.beta)] {
             if m == 0.0 {
-                return;
+                continue;
             }
-            // m·φ/4 + phase = offset + jπ
-            let j0 = ((m * lo / 4.0 + phase - offset) / PI).ceil() as i64;
-            let j1 = ((m * hi / 4.0 + phase - offset) / PI).floor() as i64;
-            for j in j0..=j1 {
-                let phi = (offset + j as f64 * PI - phase) * 4.0 / m;
-                if phi >= lo && phi <= hi {
-                    out.push((phi, BreakKind { cos_zero, sin_zero: !cos_zero }));
+            let kind = |b: Option<PairBreak>| if first { BreakKind { first: b, second: None } } else { BreakKind { first: None, second: b } };
+            if let FunctionPair::Polynomial { first: poly1, second: poly2 } = &p.functions {
+                let poly = if first { poly1 } else { poly2 };
+                let roots = poly.real_roots(m * lo / 4.0 + phase, m * hi / 4.0 + phase);
+                out.extend(roots.into_iter().map(|psi| ((psi - phase) * 4.0 / m, kind(Some(PairBreak { quadrant: 0, zero: true })))));
+                continue;
+            }
+            for &b in p.functions.breaks(first) {
+                // m·φ/4 + phase = offset + jπ
+                let offset = f64::from(b.quadrant) * FRAC_PI_2;
+                let j0 = ((m * lo / 4.0 + phase - offset) / PI).ceil() as i64;
+                let j1 = ((m * hi / 4.0 + phase - offset) / PI).floor() as i64;
+                for j in j0..=j1 {
+                    let phi = (offset + j as f64 * PI - phase) * 4.0 / m;
+                    if phi >= lo && phi <= hi {
+                        out.push((phi, kind(Some(b))));
+                    }
                 }
             }
-        };
-        push_zeros(self.m1, self.params.alpha, FRAC_PI_2, true);
-        push_zeros(self.m2, self.params.beta, 0.0, false);
+        }
         out.sort_by(|a, b| a.0.total_cmp(&b.0));
         let scale = hi.abs().max(lo.abs()).max(1.0) * 1e-14;
         let mut merged: Vec<(f64, BreakKind)> = Vec::with_capacity(out.len());
         for (phi, kind) in out {
             match merged.last_mut() {
                 Some(last) if phi - last.0 <= scale => {
-                    last.1.cos_zero |= kind.cos_zero;
-                    last.1.sin_zero |= kind.sin_zero;
+                    last.1.first = last.1.first.or(kind.first);
+                    last.1.second = last.1.second.or(kind.second);
                 }
                 _ => merged.push((phi, kind)),
             }
@@ -444,10 +506,10 @@ impl Superformula {
 
     /// ∫ g(ρ, ρ′, φ) dφ over [lo, hi] to relative tolerance `rel_tol` (relative to ∫|g|).
     ///
-    /// The interval is split at every zero of cos ψ1 and sin ψ2 (where r has kinks and, for
-    /// exponents below 1, integrable cusps) and each piece in four. Near a zero, the vanishing
-    /// term is evaluated as ±sin(m·d/4) from the exact distance d to the break, so cusps of any
-    /// strength integrate to full precision.
+    /// The interval is split at every zero (and pole) of c(ψ1) and s(ψ2) (where r has kinks
+    /// and, for exponents below 1, integrable cusps) and each piece in four. Near a break, the
+    /// term is evaluated from the exact distance d to it (for cos: ±sin(m·d/4)), so cusps of
+    /// any strength integrate to full precision.
     pub fn integrate(&self, lo: f64, hi: f64, rel_tol: f64, g: impl Fn(&PolarSample) -> f64) -> Result<Integral, Error> {
         const SUBDIVISIONS: usize = 4;
         let breaks = self.breaks(lo, hi);
@@ -467,18 +529,16 @@ impl Superformula {
         integrate_pieces(
             |piece, phi, dl, dr| {
                 let (left, right) = kinds[piece];
-                let (s1, mut c1) = (self.m1 * phi / 4.0 + p.alpha).sin_cos();
-                let (mut s2, c2) = (self.m2 * phi / 4.0 + p.beta).sin_cos();
                 let near_left = dl <= dr;
-                let d = if near_left { dl } else { dr };
-                let (cos_zero, sin_zero) = if near_left { (left.cos_zero, left.sin_zero) } else { (right.cos_zero, right.sin_zero) };
-                if cos_zero {
-                    c1 = (self.m1 * d / 4.0).sin().abs().copysign(c1);
-                }
-                if sin_zero {
-                    s2 = (self.m2 * d / 4.0).sin().abs().copysign(s2);
-                }
-                let (r, dr_) = self.radius_from_terms(c1, s1, s2, c2);
+                let (d, kind) = if near_left { (dl, left) } else { (-dr, right) };
+                // ψ = (the break's ψ) + m·d/4; the pair's quadrant form takes that offset exactly.
+                let term = |at_break: Option<PairBreak>, m: f64, phase: f64| match at_break {
+                    Some(b) if !matches!(p.functions, FunctionPair::Polynomial { .. }) => p.functions.at_quadrant(b.quadrant, m * d / 4.0),
+                    _ => p.functions.at(m * phi / 4.0 + phase),
+                };
+                let first = term(kind.first, self.m1, p.alpha);
+                let second = term(kind.second, self.m2, p.beta);
+                let (r, dr_) = self.radius_from_terms(&first, &second);
                 g(&self.modulate(phi, r, dr_))
             },
             &pieces,

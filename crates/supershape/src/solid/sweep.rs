@@ -55,6 +55,9 @@ impl Sweep {
             }
         }
         let (ps, pe) = (start.params(), end.params());
+        if ps.functions != pe.functions {
+            return Err(Error::invalid("functions", pe.functions.name(), "start and end cross-sections must use the same function pair"));
+        }
         if ps.m1 != pe.m1 || ps.m2 != pe.m2 {
             return Err(Error::invalid("m", format!("{} → {}", ps.m1, pe.m1), "start and end cross-sections must have the same m"));
         }

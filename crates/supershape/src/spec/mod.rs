@@ -28,10 +28,12 @@
 mod params;
 mod placement;
 
-pub use params::{params, Param, ParamType, Typical, MODULATIONS};
+pub use params::{params, Param, ParamType, Typical, FUNCTION_PAIRS, MODULATIONS};
 pub use placement::{euler_zyx_deg, rotation_from_euler_zyx_deg, rotation_from_rows, rotation_rows, Placement};
 
-use crate::curve::{CPoint, CPointCurve, Modulation, Superellipse, Superformula, SuperformulaParams, Symmetry, Transition};
+use crate::curve::{
+    CPoint, CPointCurve, FunctionPair, Modulation, Polynomial, Superellipse, Superformula, SuperformulaParams, Symmetry, Transition,
+};
 use crate::shape::Shape;
 use crate::solid::{Superellipsoid, Supershape3d, Supershape3dKind, Supertoroid};
 use crate::{short_text, Error, Pose};
@@ -156,6 +158,8 @@ pub enum ParamValue {
     Formula(Box<ShapeSpec>),
     /// C-points: each an angle in degrees and a superformula description.
     CPoints(Vec<(f64, ShapeSpec)>),
+    /// A list of reals.
+    Numbers(Vec<f64>),
 }
 
 impl ParamValue {
@@ -166,6 +170,7 @@ impl ParamValue {
             ParamValue::Symmetry(m) => Value::String(m.to_string()),
             ParamValue::Word(w) => Value::String((*w).to_string()),
             ParamValue::Vec3(v) => serde_json::json!(v),
+            ParamValue::Numbers(v) => serde_json::json!(v),
             ParamValue::Rows(r) => serde_json::json!(r),
             ParamValue::Formula(f) => Value::Object(f.to_json_map(false)),
             ParamValue::CPoints(points) => Value::Array(
@@ -199,6 +204,13 @@ impl ParamValue {
         Ok(ParamValue::CPoints(points))
     }
 
+    /// Reals from the text form `c0,c1,…`, as `--poly1` takes it.
+    pub fn parse_numbers(name: &'static str, text: &str) -> Result<Vec<f64>, Error> {
+        text.split(',')
+            .map(|t| t.trim().parse::<f64>().map_err(|_| Error::invalid(name, t, "is not a number (expected c0,c1,…)")))
+            .collect()
+    }
+
     /// Reads a value of `param`'s type (see [`ParamType`]).
     pub fn from_json(param: &'static Param, value: &Value) -> Result<ParamValue, Error> {
         let wrong = |expected: &str| Error::Spec(format!("{}: expected {expected}, got {}", param.name, short_text(&value.to_string())));
@@ -219,6 +231,11 @@ impl ParamValue {
                 ParamValue::Word(word.ok_or_else(|| wrong(&format!("one of {}", param.choices.join(", "))))?)
             }
             ParamType::Vec3 => ParamValue::Vec3(reals(value).ok_or_else(|| wrong("three numbers [x, y, z]"))?),
+            ParamType::Numbers => ParamValue::Numbers(match value {
+                Value::Array(items) => items.iter().map(real).collect::<Option<Vec<f64>>>().ok_or_else(|| wrong("a list of numbers"))?,
+                Value::String(text) => ParamValue::parse_numbers(param.name, text)?,
+                _ => return Err(wrong("a list of numbers [c0, c1, …] or \"c0,c1,…\"")),
+            }),
             ParamType::Rows => {
                 let rows = value.as_array().filter(|a| a.len() == 3).and_then(|a| Some([reals(&a[0])?, reals(&a[1])?, reals(&a[2])?]));
                 ParamValue::Rows(rows.ok_or_else(|| wrong("three rows of three numbers"))?)
@@ -310,6 +327,7 @@ impl ShapeSpec {
                         | (ParamValue::Rows(_), ParamType::Rows)
                         | (ParamValue::Formula(_), ParamType::Formula)
                         | (ParamValue::CPoints(_), ParamType::CPoints)
+                        | (ParamValue::Numbers(_), ParamType::Numbers)
                 ) || matches!(v, ParamValue::Word(w) if param.choices.contains(&w));
                 if !fits {
                     return Err(Error::Spec(format!("{name}: a {:?} value does not fit a {:?} parameter", v, param.ty)));
@@ -461,6 +479,19 @@ impl ShapeSpec {
             _ => Modulation::None,
         };
         p.turns = self.optional_number("turns");
+        let polynomial = |name: &'static str| -> Result<Polynomial, Error> {
+            match self.need(name)? {
+                ParamValue::Numbers(c) => Polynomial::new(&c).map_err(|e| e.within(name)),
+                _ => unreachable!("{name} is a list of numbers (checked by set)"),
+            }
+        };
+        p.functions = match self.value("functions") {
+            Some(ParamValue::Word("cot_tan")) => FunctionPair::CotTan,
+            Some(ParamValue::Word("jacobi")) => FunctionPair::Jacobi { modulus: self.number("modulus")? },
+            Some(ParamValue::Word("supercircle")) => FunctionPair::Supercircle { n: self.number("pair_n")? },
+            Some(ParamValue::Word("polynomial")) => FunctionPair::Polynomial { first: polynomial("poly1")?, second: polynomial("poly2")? },
+            _ => FunctionPair::CosSin,
+        };
         Ok(p)
     }
 
@@ -535,6 +566,16 @@ impl ShapeSpec {
         }
         if let Some(t) = p.turns {
             spec.put("turns", n(t));
+        }
+        spec.put("functions", ParamValue::Word(p.functions.name()));
+        match p.functions {
+            FunctionPair::Jacobi { modulus } => spec.put("modulus", n(modulus)),
+            FunctionPair::Supercircle { n: exponent } => spec.put("pair_n", n(exponent)),
+            FunctionPair::Polynomial { first, second } => {
+                spec.put("poly1", ParamValue::Numbers(first.coefficients().to_vec()));
+                spec.put("poly2", ParamValue::Numbers(second.coefficients().to_vec()));
+            }
+            FunctionPair::CosSin | FunctionPair::CotTan => {}
         }
         spec
     }

@@ -2,7 +2,7 @@
 //! table scenes, codes' decoded form, the explorer's schema and the CLI's options are read from.
 
 use super::{ParamValue, ShapeKind, ShapeSpec};
-use crate::curve::Symmetry;
+use crate::curve::{FunctionPair, Symmetry};
 use serde::Serialize;
 use std::f64::consts::PI;
 use std::sync::OnceLock;
@@ -28,6 +28,8 @@ pub enum ParamType {
     /// `angle:m,n1,n2,n3[,a,b];…`.
     #[serde(rename = "cpoints")]
     CPoints,
+    /// A list of reals `[c0, c1, …]`, or the text `c0,c1,…`.
+    Numbers,
 }
 
 /// Where a parameter's values usually lie: slider ranges and search bounds, not its domain (the
@@ -119,6 +121,9 @@ fn num(x: f64) -> ParamValue {
     ParamValue::Number(x)
 }
 
+/// The words of `functions`, the pair in place of (cos, sin).
+pub const FUNCTION_PAIRS: &[&str] = &FunctionPair::NAMES;
+
 /// The words of `modulation`.
 pub const MODULATIONS: &[&str] = &["none", "constant", "rhodonea", "archimedean", "logarithmic"];
 
@@ -149,7 +154,33 @@ fn superformula() -> Vec<Param> {
             .required(num(0.5))
             .typical(-2.0, 2.0, false)
             .when("modulation", &["archimedean", "logarithmic"]),
-        number("turns", "turns of φ (default: the closing period; needed for irrational m and spirals)").typical(0.5, 50.0, true).fixed(),
+        number("turns", "turns of φ (default: the closing period; needed for irrational m, spirals and polynomials)")
+            .typical(0.5, 50.0, true)
+            .fixed(),
+        Param {
+            choices: FUNCTION_PAIRS,
+            ..Param::new(
+                "functions",
+                "the pair in place of (cos, sin): cos_sin, cot_tan, jacobi (cn, sn), supercircle (its cos and sin), polynomial",
+                ParamType::Choice,
+            )
+        }
+        .default(ParamValue::Word("cos_sin"))
+        .fixed(),
+        number("modulus", "Jacobi modulus k of (cn, sn), in [0, 1): k = 0 is (cos, sin)")
+            .required(num(0.7))
+            .typical(0.0, 0.99, false)
+            .when("functions", &["jacobi"]),
+        number("pair_n", "exponent n of the supercircle |x|^n + |y|^n = 1 whose cosine and sine are used (n = 2: cos, sin)")
+            .required(num(4.0))
+            .typical(0.3, 20.0, true)
+            .when("functions", &["supercircle"]),
+        Param::new("poly1", "polynomial P(ψ1) in place of cos: coefficients c0,c1,… lowest first (degree ≤ 5)", ParamType::Numbers)
+            .required(ParamValue::Numbers(vec![1.0, 0.0, -0.5]))
+            .when("functions", &["polynomial"]),
+        Param::new("poly2", "polynomial Q(ψ2) in place of sin: coefficients c0,c1,… lowest first (degree ≤ 5)", ParamType::Numbers)
+            .required(ParamValue::Numbers(vec![0.0, 1.0]))
+            .when("functions", &["polynomial"]),
     ]
 }
 
