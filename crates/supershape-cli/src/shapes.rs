@@ -101,7 +101,7 @@ fn kind_command(kind: ShapeKind) -> clap::Command {
             ParamType::Vec3 if p.name.starts_with("euler_zyx") => "Z,Y,X",
             ParamType::Vec3 => "X,Y,Z",
             ParamType::Rows => "R11,…,R33",
-            ParamType::Formula => "M,N1,N2,N3[,A,B]",
+            ParamType::Formula => "M,N1,N2,N3[,A,B]|JSON",
             ParamType::CPoints => "DEG:M,N1,N2,N3[,A,B];…",
             ParamType::Symmetry => "M",
             ParamType::Numbers => "C0,C1,…",
@@ -176,6 +176,9 @@ fn cli_value(param: &'static Param, text: &str) -> Result<ParamValue> {
         ))?),
         ParamType::Vec3 => serde_json::json!(numbers(3)?),
         ParamType::Rows => serde_json::json!(numbers(9)?.chunks(3).collect::<Vec<_>>()),
+        // A factor or C-points may also be written as their JSON (every superformula parameter).
+        ParamType::Formula | ParamType::CPoints if text.trim_start().starts_with(['{', '[']) => serde_json::from_str(text)
+            .map_err(|e| anyhow::anyhow!("--{}: not valid JSON: {e}", option_name(param.name)))?,
         ParamType::Symmetry | ParamType::Choice | ParamType::Formula | ParamType::CPoints | ParamType::Numbers => serde_json::json!(text),
     };
     Ok(ParamValue::from_json(param, &json)?)

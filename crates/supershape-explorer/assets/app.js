@@ -226,6 +226,23 @@ function symmetryControl(param, path, label) {
   return row;
 }
 
+/// A list of reals (a polynomial's coefficients) typed as `c0, c1, …`.
+function numbersControl(param, path, label) {
+  let text;
+  const row = paramRow(param, path, label,
+    (id) => `<input type="text" id="${id}" title="numbers separated by commas, lowest degree first">`,
+    () => param.default,
+    (value) => { if (document.activeElement !== text) text.value = (value ?? []).join(', '); });
+  [, text] = row.children;
+  on(row, text, 'change', () => {
+    const values = text.value.split(',').map((t) => t.trim()).filter((t) => t !== '').map(Number);
+    const valid = values.length > 0 && values.every(Number.isFinite);
+    text.classList.toggle('invalid', !valid);
+    if (valid) { setPath(state.spec, path, values); row.show(); changed(true); }
+  });
+  return row;
+}
+
 function choiceControl(param, path) {
   const row = document.createElement('div');
   row.className = 'param';
@@ -247,6 +264,7 @@ function buildControls() {
   const control = (parent, p, path, label) => {
     const row = p.type === 'number' ? numberControl(p, path, label)
       : p.type === 'symmetry' ? symmetryControl(p, path, label)
+      : p.type === 'numbers' ? numbersControl(p, path, label)
       : p.type === 'choice' ? choiceControl(p, path) : null;
     if (!row) return;
     if (p.when) {
@@ -280,8 +298,9 @@ function buildControls() {
 
 function showControls() { state.rows.forEach((row) => row.show()); }
 
-/// Superformula parameters a C-point does not hold (a C-point curve has no modulation or turns).
-const NOT_IN_CPOINTS = ['modulation', 'factor', 'k', 'growth', 'turns'];
+/// Superformula parameters a C-point does not hold (a C-point curve has no modulation or turns,
+/// and uses cos and sin).
+const NOT_IN_CPOINTS = ['modulation', 'factor', 'k', 'growth', 'turns', 'functions', 'modulus', 'pair_n', 'poly1', 'poly2'];
 
 /// One fieldset per C-point (its angle and superformula parameters, a remove button), then a
 /// button that adds a C-point in the middle of the widest gap.

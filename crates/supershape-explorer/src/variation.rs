@@ -81,8 +81,9 @@ impl Knob {
     }
 }
 
-/// The parts of a 3D supershape factor that variations move.
-pub const FACTOR_KNOBS: [&str; 6] = ["m", "n1", "n2", "n3", "a", "b"];
+/// The parts of a 3D supershape factor that variations move (the pair's modulus and exponent
+/// only where that pair is chosen).
+pub const FACTOR_KNOBS: [&str; 8] = ["m", "n1", "n2", "n3", "a", "b", "modulus", "pair_n"];
 
 /// Whether `param` is set and applies in `values` (a rhodonea's `k` only with a rhodonea,
 /// spiral growth only with a spiral).
@@ -115,6 +116,10 @@ fn knobs(spec: &Spec) -> Vec<Knob> {
                 }
             }
             ParamType::Vec3 { .. } => out.extend((0..3).map(|i| Knob { param, part: None, index: Some(i) })),
+            ParamType::Numbers => {
+                let count = values[param.name].as_array().map_or(0, Vec::len);
+                out.extend((0..count).map(|i| Knob { param, part: None, index: Some(i) }));
+            }
             ParamType::Choice { .. } => {}
             _ => out.push(Knob { param, part: None, index: None }),
         }
@@ -166,6 +171,11 @@ fn vary_knob(spec: &mut Spec, knob: Knob, strength: f64, rng: &mut impl Rng) -> 
     let moved = match knob.leaf().ty {
         // A 3D supershape's factors must close after one turn: integers only.
         ParamType::Symmetry => json!(vary_symmetry(current.as_str().unwrap_or("1"), knob.part.is_none(), strength, rng)?),
+        // A polynomial's coefficient: a step on the scale of its own size.
+        ParamType::Numbers => {
+            let c = current.as_f64().unwrap_or(0.0);
+            json!(round_for_code(c + Normal::new(0.0, 0.1 * strength * (1.0 + c.abs())).expect("finite σ").sample(rng)))
+        }
         ty => json!(vary_real(current.as_f64().unwrap_or(1.0), ty, strength, rng)),
     };
     knob.write(spec, moved)

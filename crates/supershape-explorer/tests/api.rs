@@ -315,6 +315,30 @@ fn variations_are_nine_distinct_valid_neighbours() {
 }
 
 #[test]
+fn variations_move_the_function_pair() {
+    // Jacobi's modulus and a polynomial's coefficients are knobs; every variation stays valid.
+    let cases = [
+        (json!({"kind": "superformula", "m": "6", "n1": 1, "n2": 4, "n3": 4, "functions": "jacobi", "modulus": 0.7}), "modulus"),
+        (json!({"kind": "superformula", "m": "4", "n1": 1, "n2": 2, "n3": 2, "functions": "polynomial", "turns": 0.5}), "poly1["),
+        (
+            json!({"kind": "supershape3d", "r1": {"m": "6", "n1": 1, "n2": 3, "n3": 3, "functions": "supercircle", "pair_n": 3}, "r2": "4,2,2,2"}),
+            "r1.pair_n",
+        ),
+    ];
+    for (base, knob) in cases {
+        let base = Spec::parse(&base).unwrap();
+        let mut moved = false;
+        for seed in 0..10 {
+            for v in supershape_explorer::variation::variations(&base, seed, 1.0, 9).unwrap() {
+                v.shape.to_shape().unwrap();
+                moved |= v.changed.iter().any(|c| c.starts_with(knob));
+            }
+        }
+        assert!(moved, "no variation moved {knob}");
+    }
+}
+
+#[test]
 fn variations_reach_integer_and_rational_symmetries() {
     let base = Spec::parse(&json!({"kind": "superformula", "m": "5"})).unwrap();
     let (mut integer, mut rational) = (false, false);

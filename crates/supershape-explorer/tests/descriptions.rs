@@ -1,12 +1,13 @@
 //! One description for every layer: a shape of any kind with random valid parameters (phases,
-//! m1 ≠ m2, modulation, turns, separate exponents, toroidal products, twist, pose) survives
+//! m1 ≠ m2, modulation, turns, function pairs, separate exponents, toroidal products, twist,
+//! pose) survives
 //! shape → code → decode → description → scene JSON → shape → explorer spec → shape unchanged
 //! (the code to its stated precision, the rotation to rounding).
 
 use proptest::prelude::*;
 use serde_json::json;
 use supershape::code::{self, Decoded, Precision};
-use supershape::curve::{Modulation, Symmetry};
+use supershape::curve::{FunctionPair, Modulation, Polynomial, Symmetry};
 use supershape::implicit::{SceneNode, SceneShape, Solidify};
 use supershape::spec::{rotation_from_euler_zyx_deg, ShapeSpec};
 use supershape::{Pose, Shape, Superellipse, Superellipsoid, Superformula, SuperformulaParams, Supershape3d, Supertoroid};
@@ -43,6 +44,17 @@ fn modulation() -> impl Strategy<Value = Modulation> {
     ]
 }
 
+fn function_pair() -> impl Strategy<Value = FunctionPair> {
+    let polynomial = || prop::collection::vec(real(-2.0, 2.0), 1..=Polynomial::MAX_LEN).prop_filter_map("not zero", |c| Polynomial::new(&c).ok());
+    prop_oneof![
+        4 => Just(FunctionPair::CosSin),
+        1 => Just(FunctionPair::CotTan),
+        1 => real(0.0, 0.95).prop_map(|modulus| FunctionPair::Jacobi { modulus }),
+        1 => real(0.3, 10.0).prop_map(|n| FunctionPair::Supercircle { n }),
+        1 => (polynomial(), polynomial()).prop_map(|(first, second)| FunctionPair::Polynomial { first, second }),
+    ]
+}
+
 fn superformula_params(single_turn: bool) -> impl Strategy<Value = SuperformulaParams> {
     (
         symmetry(),
@@ -52,8 +64,9 @@ fn superformula_params(single_turn: bool) -> impl Strategy<Value = SuperformulaP
         [real(-3.0, 3.0), real(-3.0, 3.0)],
         modulation(),
         prop::option::of(real(1.0, 6.0)),
+        function_pair(),
     )
-        .prop_map(move |(m1, m2, [n1, n2, n3], [a, b], [alpha, beta], modulation, turns)| {
+        .prop_map(move |(m1, m2, [n1, n2, n3], [a, b], [alpha, beta], modulation, turns, functions)| {
             let mut p = SuperformulaParams::new(m1, n1, n2, n3);
             (p.m2, p.a, p.b, p.alpha, p.beta) = (m2.unwrap_or(m1), a, b, alpha, beta);
             if single_turn {
@@ -80,8 +93,14 @@ fn superformula_params(single_turn: bool) -> impl Strategy<Value = SuperformulaP
                     Modulation::None
                 };
                 p.turns = None;
+                // A polynomial pair never closes; the others do after one turn as cos/sin.
+                p.functions = if functions.is_periodic() { functions } else { FunctionPair::CosSin };
             } else {
                 (p.modulation, p.turns) = (modulation, turns);
+                p.functions = functions;
+                if !functions.is_periodic() {
+                    p.turns = Some(turns.unwrap_or(0.75));
+                }
             }
             p
         })

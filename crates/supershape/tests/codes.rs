@@ -214,3 +214,36 @@ fn cpoint_curves_round_trip_in_a_few_bytes_per_cpoint() {
     let two = Shape::CPoints(CPointCurve::new(four[1..3].to_vec(), Transition::Smoothstep, true).unwrap());
     assert_eq!(code::encode(&two, Precision::Auto).unwrap().len(), 26);
 }
+
+/// Function pairs: the extras byte and the pair's parameters, exact in compact codes.
+#[test]
+fn function_pairs_round_trip_in_three_bytes_or_so() {
+    use supershape::curve::{FunctionPair, Polynomial};
+    let plain = SuperformulaParams::new(Symmetry::integer(6), 1.0, 4.0, 4.0);
+    let size = |functions: FunctionPair, turns: Option<f64>| {
+        let shape = Shape::Superformula(Superformula::new(SuperformulaParams { functions, turns, ..plain }).unwrap());
+        let bytes = code::encode(&shape, Precision::Auto).unwrap();
+        assert_eq!(bytes[0] & 1, 0, "compact");
+        assert_eq!(code::decode(&bytes).unwrap(), Decoded::Shape(shape.clone()), "{functions:?}");
+        bytes.len()
+    };
+    let base = size(FunctionPair::CosSin, None);
+    assert_eq!(size(FunctionPair::CotTan, None), base + 1, "the extras byte");
+    assert_eq!(size(FunctionPair::Jacobi { modulus: 0.9 }, None), base + 3, "extras byte and a real");
+    assert_eq!(size(FunctionPair::Supercircle { n: 0.75 }, None), base + 3);
+    let first = Polynomial::new(&[1.0, 0.0, -0.5]).unwrap();
+    let second = Polynomial::new(&[0.0, 1.0]).unwrap();
+    // extras, turns, the lengths byte and five coefficients.
+    assert_eq!(size(FunctionPair::Polynomial { first, second }, Some(0.5)), base + 1 + 2 + 1 + 10);
+    // A pair number beyond the five, and the unused bit 6 of the extras byte, are errors.
+    let shape = Shape::Superformula(Superformula::new(SuperformulaParams { functions: FunctionPair::CotTan, ..plain }).unwrap());
+    let bytes = code::encode(&shape, Precision::Auto).unwrap();
+    let extras = bytes.iter().rposition(|b| *b == 1 << 3).expect("the extras byte of cot/tan");
+    for bad in [7u8 << 3, 1 << 3 | 1 << 6] {
+        let mut damaged = bytes.clone();
+        damaged[extras] = bad;
+        let last = damaged.len() - 1;
+        damaged[last] = crc8(&damaged[..last]);
+        assert!(code::decode(&damaged).is_err(), "extras byte {bad:#x}");
+    }
+}

@@ -125,6 +125,36 @@ fn supershapes_mesh_and_volume() {
     }
 }
 
+/// Factors with other function pairs: Jacobi's (cn, sn) and the supercircle's cosine and sine.
+#[test]
+fn supershapes_of_other_function_pairs_mesh_and_measure() {
+    use supershape::curve::FunctionPair;
+    let with = |m: &str, n: [f64; 3], functions: FunctionPair| {
+        Superformula::new(SuperformulaParams { functions, ..SuperformulaParams::new(Symmetry::parse(m).unwrap(), n[0], n[1], n[2]) })
+            .unwrap()
+    };
+    let cases = [
+        (with("6", [1.0, 3.0, 4.0], FunctionPair::Jacobi { modulus: 0.8 }), sf("4", 2.0, 2.0, 2.0)),
+        (with("6", [2.0, 3.0, 3.0], FunctionPair::Supercircle { n: 3.0 }), with("4", [2.0, 5.0, 5.0], FunctionPair::Jacobi { modulus: 0.5 })),
+    ];
+    for (r1, r2) in cases {
+        let what = format!("{} × {}", r1.params().functions.name(), r2.params().functions.name());
+        let s = Supershape3d::spherical(r1, r2).unwrap();
+        let v = s.volume(1e-10).unwrap();
+        let m = s.mesh(&MeshOptions::with_resolution(512)).unwrap();
+        assert_well_formed(&m, 2, &what);
+        assert!(rel(m.volume(), v) < 3e-3, "{what}: mesh {} vs {v}", m.volume());
+        let t = Supershape3d::toroidal(r1, r2, 3.0).unwrap();
+        let m = t.mesh(&MeshOptions::with_resolution(512)).unwrap();
+        assert_well_formed(&m, 0, &what);
+        assert!(rel(m.volume(), t.volume(1e-10).unwrap()) < 3e-3, "{what}: toroidal");
+    }
+    // cot and tan pinch the product to its axis: refused, with the reason.
+    let cot = with("4", [1.0, 1.0, 1.0], FunctionPair::CotTan);
+    let message = Supershape3d::spherical(cot, sf("4", 2.0, 2.0, 2.0)).unwrap_err().to_string();
+    assert!(message.contains("pinch"), "{message}");
+}
+
 #[test]
 fn twisted_ring_closes_and_keeps_its_volume() {
     let square = sf("4", 10.0, 10.0, 10.0);

@@ -65,6 +65,13 @@ impl Supershape3d {
                 return Err(Error::invalid(name, r.params().m1, "a 3D supershape factor must close after one turn (integer m, or m = p/q with q = 1 after symmetry) and have no spiral or rhodonea factor"));
             }
             let (lo, hi) = extent(r);
+            if r.params().functions.has_poles() {
+                return Err(Error::invalid(
+                    name,
+                    r.params().functions.name(),
+                    "r = 0 at every pole of cot and tan, so the product would pinch to a line: use this pair in 2D",
+                ));
+            }
             if !(lo > 0.0 && hi.is_finite()) {
                 return Err(Error::invalid(name, format!("radius in [{lo}, {hi}]"), "the radius must stay positive and finite"));
             }
