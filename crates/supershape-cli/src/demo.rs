@@ -5,7 +5,7 @@ use anyhow::{Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
 use serde_json::json;
 use std::path::Path;
-use supershape::curve::{CPoint, CPointCurve, Transition};
+use supershape::curve::{CPoint, CPointCurve, FunctionPair, Transition};
 use supershape::mesh::MeshOptions;
 use supershape::solid::{Solid, Supershape3d, Sweep, SweepPath};
 use supershape::{measure, Curve2, Modulation, Superellipse, Superellipsoid, Superformula, SuperformulaParams, Supertoroid, Symmetry};
@@ -97,6 +97,17 @@ fn curves() -> Result<Vec<GalleryCurve>> {
     let square_star =
         cpoints(&[(0.0, *sf("4", 100.0, 100.0, 100.0)?.params()), (180.0, *sf("4", 0.4, 1.7, 1.7)?.params())], Transition::Hermite)?;
     out.push(("cpoints_square_to_star.svg", "C-points: a square at 0° into a star at 180° (hermite)", sample(&square_star, 3000), true));
+    // Generalised transformations (seed §3.1): cos and sin replaced by cot and tan (its Fig. 3),
+    // by Jacobi's cn and sn, and by the supercircle's own cosine and sine (its Fig. 2).
+    let with = |m: &str, n: [f64; 3], functions: FunctionPair| -> Result<Superformula> {
+        Ok(Superformula::new(SuperformulaParams { functions, ..*sf(m, n[0], n[1], n[2])?.params() })?)
+    };
+    let cot_tan = with("4", [2.0, 2.0, 2.0], FunctionPair::CotTan)?;
+    out.push(("pair_cot_tan.svg", "cot and tan in place of cos and sin, m=4 n=(2, 2, 2)", sample(&cot_tan, 3000), true));
+    let jacobi = with("6", [1.0, 4.0, 4.0], FunctionPair::Jacobi { modulus: 0.95 })?;
+    out.push(("pair_jacobi.svg", "Jacobi cn and sn (k = 0.95), m=6 n=(1, 4, 4)", sample(&jacobi, 3000), true));
+    let supercircle = with("6", [1.0, 2.0, 2.0], FunctionPair::Supercircle { n: 0.6 })?;
+    out.push(("pair_supercircle.svg", "the supercircle's cosine and sine (n = 0.6), m=6 n=(1, 2, 2)", sample(&supercircle, 3000), true));
     Ok(out)
 }
 
