@@ -206,6 +206,38 @@ try {
   await waitRendersAbove(before);
   check((await page.inputValue('#param-m')) === '7/6' && await page.locator('#error').isHidden(), 'a rational symmetry m = 7/6 draws');
 
+  // 8b. Another function pair in place of (cos, sin): Jacobi's, its modulus shown only then.
+  check(await page.locator('#param-modulus').isHidden(), 'the Jacobi modulus is hidden while the pair is cos/sin');
+  const cosSinCode = await codeInUrl();
+  before = await renders();
+  await page.selectOption('#param-functions', 'jacobi');
+  await waitRendersAbove(before);
+  await page.waitForFunction((c) => new URL(location.href).searchParams.get('code') !== c, cosSinCode);
+  const jacobiCode = await codeInUrl();
+  check(await page.locator('#param-modulus').isVisible() && await page.locator('#error').isHidden(), `the Jacobi pair draws (${jacobiCode})`);
+  before = await renders();
+  await page.locator('#param-modulus').fill('0.9');
+  await page.locator('#param-modulus').dispatchEvent('change');
+  await waitRendersAbove(before);
+  await page.waitForFunction((c) => new URL(location.href).searchParams.get('code') !== c, jacobiCode);
+  const modulusCode = await codeInUrl();
+  // The browser's own Back and Forward walk the page's history.
+  await page.goBack();
+  await page.waitForFunction((c) => new URL(location.href).searchParams.get('code') === c, jacobiCode);
+  await page.waitForFunction(() => document.getElementById('param-modulus').value === '0.7');
+  check(true, "the browser's Back returns to the previous shape (modulus 0.7)");
+  await page.goForward();
+  await page.waitForFunction((c) => new URL(location.href).searchParams.get('code') === c, modulusCode);
+  await page.waitForFunction(() => document.getElementById('param-modulus').value === '0.9');
+  check(true, "the browser's Forward returns to modulus 0.9");
+  await page.reload();
+  await waitRendersAbove(0);
+  await page.waitForFunction((c) => document.getElementById('code').value === c, modulusCode);
+  check(await page.inputValue('#param-functions') === 'jacobi' && await page.inputValue('#param-modulus') === '0.9', 'the URL reopens the Jacobi pair');
+  before = await renders();
+  await page.selectOption('#param-functions', 'cos_sin');
+  await waitRendersAbove(before);
+
   // 9. A bad value shows a readable error, not a broken page.
   before = await renders();
   await page.locator('#param-n1').fill('0');
@@ -278,13 +310,35 @@ try {
   before = await renders();
   await page.selectOption('#param-transition', 'hermite');
   await waitRendersAbove(before);
+  // Drag the second C-point 20° further around the curve.
+  const handle = page.locator('#view2d .cpoint-handle').nth(1);
+  check(await page.locator('#view2d .cpoint-handle').count() === 3, 'the C-points are drawn on the curve');
+  const angleBefore = Number(await page.inputValue('#param-cpoints-1-angle'));
+  const box = await handle.boundingBox();
+  const target = await page.evaluate(([x, y]) => {
+    const svg = document.getElementById('view2d');
+    const ctm = svg.getScreenCTM();
+    const origin = new DOMPoint(0, 0).matrixTransform(ctm);
+    const t = -20 * Math.PI / 180; // screen y points down: a negative turn is counter-clockwise
+    const [dx, dy] = [x - origin.x, y - origin.y];
+    return [origin.x + dx * Math.cos(t) - dy * Math.sin(t), origin.y + dx * Math.sin(t) + dy * Math.cos(t)];
+  }, [box.x + box.width / 2, box.y + box.height / 2]);
+  before = await renders();
+  await page.mouse.move(box.x + box.width / 2, box.y + box.height / 2);
+  await page.mouse.down();
+  await page.mouse.move(target[0], target[1], { steps: 8 });
+  await page.mouse.up();
+  await waitRendersAbove(before);
+  const angleAfter = Number(await page.inputValue('#param-cpoints-1-angle'));
+  check(Math.abs(angleAfter - angleBefore - 20) < 2, `dragging a C-point moves it around the curve (${angleBefore}° → ${angleAfter}°)`);
   const cpointCode = await codeInUrl();
   check(cpointCode.startsWith('cp-') && await page.locator('#error').isHidden(), `an edited C-point curve has a code (${cpointCode})`);
   await page.reload();
   await waitRendersAbove(0);
   await page.waitForFunction((c) => document.getElementById('code').value === c, cpointCode);
   check(await page.locator('fieldset.cpoint').count() === 3 && await page.inputValue('#param-cpoints-2-n1') === '0.6'
-    && await page.inputValue('#param-transition') === 'hermite', 'the URL reopens the same C-point curve');
+    && await page.inputValue('#param-transition') === 'hermite' && Number(await page.inputValue('#param-cpoints-1-angle')) === angleAfter,
+  'the URL reopens the same C-point curve');
   await page.screenshot({ path: `${out}/cpoints.png` });
 
   check(pageErrors.length === 0, `no script errors${pageErrors.length ? `: ${pageErrors.join('; ')}` : ''}`);

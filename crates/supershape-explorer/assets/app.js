@@ -129,7 +129,7 @@ function curveFrame(points) {
 }
 
 /// Draws a flat polyline into an SVG element, y up, fitted with a margin, over faint axes.
-function drawCurve(svg, points, closed) {
+function drawCurve(svg, points, closed, handles = []) {
   const { x, y, w, h, extent } = curveFrame(points);
   svg.setAttribute('viewBox', `${x} ${y} ${w} ${h}`);
   svg.setAttribute('preserveAspectRatio', 'xMidYMid meet');
@@ -143,7 +143,47 @@ function drawCurve(svg, points, closed) {
     for (let i = 0; i < state.outline.length; i += 2) dots += `M${state.outline[i].toFixed(5)} ${(-state.outline[i + 1]).toFixed(5)}h0`;
   }
   const outline = dots ? `<path class="outline-points" d="${dots}" stroke="#1f4e8c" stroke-width="${extent / 120}" stroke-linecap="round"/>` : '';
-  svg.innerHTML = `${axes}<path d="${d}" fill="${closed ? '#f2c9a0' : 'none'}" fill-rule="evenodd" stroke="#8a4b14" stroke-width="${extent / 250}" stroke-linejoin="round"/>${outline}`;
+  // A C-point curve's C-points: handles to drag along the curve.
+  const knobs = handles.map(([hx, hy], k) => `<circle class="cpoint-handle" data-index="${k}" cx="${hx}" cy="${-hy}" r="${extent / 45}"><title>C-point ${k + 1}: drag to move it around the curve</title></circle>`).join('');
+  svg.innerHTML = `${axes}<path d="${d}" fill="${closed ? '#f2c9a0' : 'none'}" fill-rule="evenodd" stroke="#8a4b14" stroke-width="${extent / 250}" stroke-linejoin="round"/>${outline}${knobs}`;
+}
+
+/// Dragging a C-point handle moves its angle to the pointer's polar angle, kept between its
+/// neighbours (angles increase; a closed curve's C-points stay within one turn). The view is
+/// redrawn while dragging and the history records the release.
+function dragCPoints(svg) {
+  let dragging = null;
+  const angleAt = (event) => {
+    const p = new DOMPoint(event.clientX, event.clientY).matrixTransform(svg.getScreenCTM().inverse());
+    return Math.atan2(-p.y, p.x) * 180 / Math.PI;
+  };
+  svg.addEventListener('pointerdown', (event) => {
+    const handle = event.target.closest('.cpoint-handle');
+    if (!handle || state.spec.kind !== 'cpoints') return;
+    dragging = Number(handle.dataset.index);
+    svg.setPointerCapture(event.pointerId);
+    event.preventDefault();
+  });
+  svg.addEventListener('pointermove', (event) => {
+    if (dragging === null) return;
+    const points = state.spec.cpoints, k = dragging, n = points.length;
+    const closed = state.spec.closure !== 'open';
+    const current = points[k].angle;
+    // The pointer's angle nearest the C-point's (angles are not taken mod 360).
+    let angle = angleAt(event);
+    angle += 360 * Math.round((current - angle) / 360);
+    const gap = 0.5;
+    const below = k > 0 ? points[k - 1].angle : (closed && n > 1 ? points[n - 1].angle - 360 : -Infinity);
+    const above = k + 1 < n ? points[k + 1].angle : (closed && n > 1 ? points[0].angle + 360 : Infinity);
+    angle = tidy(Math.min(Math.max(angle, below + gap), above - gap));
+    if (angle === current) return;
+    points[k].angle = angle;
+    showControls();
+    changed(false);
+  });
+  const release = () => { if (dragging !== null) { dragging = null; changed(true); } };
+  svg.addEventListener('pointerup', release);
+  svg.addEventListener('pointercancel', release);
 }
 
 // ---------------------------------------------------------------- controls
@@ -385,7 +425,7 @@ async function updateCurve(spec) {
   const started = performance.now();
   const result = await api('/api/curve', { shape: spec, points: 2000 });
   showView(true);
-  drawCurve($('view2d'), result.points, result.closed);
+  drawCurve($('view2d'), result.points, result.closed, result.cpoints || []);
   setCode(result.code, spec);
   $('status').textContent = `${result.points.length / 2} points${result.closed ? '' : ' · open'} · ${Math.round(performance.now() - started)} ms`;
 }
@@ -419,7 +459,7 @@ async function setCode(code, spec) {
   $('code-note').textContent = `${Math.ceil((code.length - 3) * 3 / 4)} bytes`;
   const url = new URL(location.href);
   url.searchParams.set('code', code);
-  history.replaceState(null, '', url);
+  history.replaceState(history.state, '', url); // keeps the entry's place in the page's history
 }
 
 function showError(message) {
@@ -429,13 +469,34 @@ function showError(message) {
 
 // ---------------------------------------------------------------- history
 
+/// Records the current spec as a new step of the page's history, and as a new entry of the
+/// browser's (so its own Back and Forward walk the same steps; the first step replaces the entry
+/// the page was opened with). The entry's URL gets the shape's code once it is drawn.
 function record() {
   const entry = structuredClone(state.spec);
   if (state.at >= 0 && JSON.stringify(state.history[state.at]) === JSON.stringify(entry)) return;
   state.history.splice(state.at + 1);
   state.history.push(entry);
   state.at = state.history.length - 1;
+  if (state.at === 0) history.replaceState({ at: 0 }, '');
+  else history.pushState({ at: state.at }, '');
   showHistory();
+}
+
+/// The browser's Back or Forward: show that step (after a reload the steps are gone, and the
+/// entry's URL code stands in for them).
+async function onPopState(event) {
+  // A focused field keeps what is typed in it; the step shown replaces that.
+  if (document.activeElement instanceof HTMLElement) document.activeElement.blur();
+  const at = event.state && event.state.at;
+  if (Number.isInteger(at) && at < state.history.length) {
+    state.at = at;
+    setSpec(structuredClone(state.history[at]), { record: false });
+    showHistory();
+    return;
+  }
+  const code = new URL(location.href).searchParams.get('code');
+  if (code) await openCode(code, { fresh: true });
 }
 
 function showHistory() {
@@ -443,10 +504,10 @@ function showHistory() {
   $('forward').disabled = state.at >= state.history.length - 1;
 }
 
+/// The page's ← and → walk the browser's history, which calls back [`onPopState`].
 function go(step) {
-  state.at = Math.min(Math.max(state.at + step, 0), state.history.length - 1);
-  setSpec(structuredClone(state.history[state.at]), { record: false });
-  showHistory();
+  const target = Math.min(Math.max(state.at + step, 0), state.history.length - 1);
+  if (target !== state.at) history.go(target - state.at);
 }
 
 /// Makes `spec` current: controls (rebuilt for a new kind), view, history.
@@ -591,9 +652,12 @@ function showGallery() {
   }
 }
 
-async function openCode(code) {
+/// Opens a code as the current shape; `fresh`: as the first step of a new page history, in the
+/// browser entry shown.
+async function openCode(code, { fresh = false } = {}) {
   try {
     const { shape } = await api('/api/decode', { code });
+    if (fresh) [state.history, state.at] = [[], -1];
     setSpec(shape);
   } catch (error) {
     showError(`code ${code}: ${error.message}`);
@@ -710,6 +774,7 @@ async function start() {
     e.preventDefault();
   });
   $('variations').addEventListener('click', showVariations);
+  window.addEventListener('popstate', (e) => { onPopState(e).catch((error) => showError(error.message)); });
   $('back').addEventListener('click', () => go(-1));
   $('forward').addEventListener('click', () => go(1));
   $('save').addEventListener('click', saveToGallery);
@@ -718,6 +783,7 @@ async function start() {
   $('code').addEventListener('keydown', (e) => { if (e.key === 'Enter') openCode($('code').value.trim()); });
   $('cloud-file').addEventListener('change', () => { const f = $('cloud-file').files[0]; if (f) fitFile(f); });
   $('clear-cloud').addEventListener('click', clearCloud);
+  dragCPoints($('view2d'));
   const stage = $('stage');
   stage.addEventListener('dragover', (e) => { e.preventDefault(); $('drop-hint').hidden = false; });
   stage.addEventListener('dragleave', () => { $('drop-hint').hidden = true; });

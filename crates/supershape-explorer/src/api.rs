@@ -179,7 +179,12 @@ async fn curve(State(state): State<AppState>, body: Bytes) -> Result<Json<Value>
             let shape = spec.to_shape()?;
             let (points, closed) = curve_points(&shape, request.points)?;
             let flat: Vec<f64> = points.iter().flat_map(|p| [p.x, p.y]).collect();
-            Ok(Json(json!({ "code": code_of(&shape).ok(), "closed": closed, "points": flat })))
+            // A C-point curve's C-points on the curve, for the page to draw and drag.
+            let handles: Vec<[f64; 2]> = match &shape {
+                Shape::CPoints(c) => c.cpoints().iter().map(|p| c.point_at_angle(p.angle_deg.to_radians())).map(|p| [p.x, p.y]).collect(),
+                _ => Vec::new(),
+            };
+            Ok(Json(json!({ "code": code_of(&shape).ok(), "closed": closed, "points": flat, "cpoints": handles })))
         })
         .await
 }
