@@ -267,6 +267,19 @@ try {
   await page.waitForFunction((c) => new URL(location.href).searchParams.get('code') !== c, beforePart);
   check((await codeInUrl()).startsWith('sq-'), 'clicking the second part makes it the current shape');
   await page.screenshot({ path: `${out}/abstraction.png` });
+  // The set as one file: a GLB with a node per part, and a scene code whose link reopens both.
+  const [partsDownload] = await Promise.all([page.waitForEvent('download'), page.click('#parts-glb')]);
+  await partsDownload.saveAs(`${out}/parts.glb`); // .ci/run passes it through the glTF validator
+  const partsGlb = readFileSync(`${out}/parts.glb`);
+  const gltf = JSON.parse(partsGlb.subarray(20, 20 + partsGlb.readUInt32LE(12)).toString());
+  check(gltf.nodes.length === 2 && gltf.scenes[0].nodes.length === 2, `the parts export as one GLB with ${gltf.nodes.length} nodes`);
+  await page.click('#parts-scene');
+  await page.waitForFunction(() => !document.getElementById('parts-link').hidden);
+  const setLink = await page.getAttribute('#parts-link', 'href');
+  check(new URL(setLink).searchParams.get('code').startsWith('cs-'), `the set has a scene code (${new URL(setLink).searchParams.get('code')})`);
+  await page.goto(setLink);
+  await page.waitForFunction(() => document.querySelectorAll('#fit tr.part').length === 2);
+  check(true, 'the scene code link reopens both parts');
 
   // 11b. A dropped 2D outline: the superformula fitted to it becomes the current curve, drawn
   // over the outline's points.

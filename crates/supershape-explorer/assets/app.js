@@ -606,15 +606,18 @@ function showExports() {
 async function download(format) {
   try {
     const response = await api('/api/export', { shape: state.spec, format, resolution: Math.max(256, Number($('resolution').value)) }, true);
-    const name = /filename="([^"]+)"/.exec(response.headers.get('content-disposition') || '')?.[1] || `shape.${format}`;
-    const link = document.createElement('a');
-    link.href = URL.createObjectURL(await response.blob());
-    link.download = name;
-    link.click();
-    setTimeout(() => URL.revokeObjectURL(link.href), 10_000);
+    saveBlob(await response.blob(), /filename="([^"]+)"/.exec(response.headers.get('content-disposition') || '')?.[1] || `shape.${format}`);
   } catch (error) {
     showError(error.message);
   }
+}
+
+function saveBlob(blob, name) {
+  const link = document.createElement('a');
+  link.href = URL.createObjectURL(blob);
+  link.download = name;
+  link.click();
+  setTimeout(() => URL.revokeObjectURL(link.href), 10_000);
 }
 
 const GALLERY_KEY = 'supershape.gallery';
@@ -656,8 +659,14 @@ function showGallery() {
 /// browser entry shown.
 async function openCode(code, { fresh = false } = {}) {
   try {
-    const { shape } = await api('/api/decode', { code });
+    const { shape, parts } = await api('/api/decode', { code });
     if (fresh) [state.history, state.at] = [[], -1];
+    if (parts) {
+      // A set of parts (a scene code): each drawn, the first current.
+      clearCloud();
+      await listParts(parts, [['parts', parts.length], ['set', code]]);
+      return;
+    }
     setSpec(shape);
   } catch (error) {
     showError(`code ${code}: ${error.message}`);
@@ -684,17 +693,50 @@ async function fitCloud(file) {
       ? [['method', f.method], ['points', f.points], ['primitives', f.superquadrics.length], ['coverage', f.coverage], ['tolerance', f.tolerance], ['seconds', f.seconds]]
       : [['method', f.method], ['points', f.points], ...['eps1', 'eps2', 'scale', 'translation', 'rotation', 'inlier_ratio', 'residual'].map((k) => [k, f.superquadrics[0][k]]),
         ['seconds', f.seconds]];
-    const partRows = result.parts.length > 1
-      ? result.parts.map((p, i) => `<tr class="part" data-index="${i}" title="make it the current shape"><td>part ${i + 1}</td><td>${(100 * p.share).toFixed(1)} % · ${p.code || ''}</td></tr>`)
-      : [];
-    $('fit').innerHTML = rows.map(([k, v]) => `<tr><td>${k}</td><td>${formatValue(v)}</td></tr>`).join('') + partRows.join('');
-    $('fit').querySelectorAll('tr.part').forEach((row) => row.addEventListener('click', () => setSpec(structuredClone(result.parts[row.dataset.index].shape), { reframe: false })));
-    $('fit-section').hidden = false;
-    if (result.parts.length > 1) await showParts(result.parts);
-    setSpec(result.parts[0].shape);
+    await listParts(result.parts, rows);
   } catch (error) {
     showError(`${file.name}: ${error.message}`);
   }
+}
+
+/// Shows a fit's `rows` and, for several parts, one row per part (a click makes it current) and
+/// the set's exports: a GLB with one node per part, and the code of their union as a scene (a
+/// link to it reopens the whole set). The first part becomes the current shape.
+async function listParts(parts, rows) {
+  const partRows = parts.length > 1
+    ? parts.map((p, i) => `<tr class="part" data-index="${i}" title="make it the current shape"><td>part ${i + 1}</td><td>${p.share === undefined ? '' : `${(100 * p.share).toFixed(1)} % · `}${p.code || ''}</td></tr>`)
+    : [];
+  const exports = parts.length > 1
+    ? `<tr><td>all parts</td><td><button type="button" id="parts-glb">GLB</button> <button type="button" id="parts-scene">scene code</button> <a id="parts-link" hidden></a></td></tr>`
+    : '';
+  $('fit').innerHTML = rows.map(([k, v]) => `<tr><td>${k}</td><td>${formatValue(v)}</td></tr>`).join('') + partRows.join('') + exports;
+  $('fit').querySelectorAll('tr.part').forEach((row) => row.addEventListener('click', () => setSpec(structuredClone(parts[row.dataset.index].shape), { reframe: false })));
+  $('fit-section').hidden = false;
+  if (parts.length > 1) {
+    const shapes = parts.map((p) => p.shape);
+    $('parts-glb').addEventListener('click', () => downloadParts(shapes));
+    $('parts-scene').addEventListener('click', () => linkParts(shapes).catch((error) => showError(error.message)));
+    await showParts(parts);
+  }
+  setSpec(parts[0].shape);
+}
+
+async function downloadParts(shapes) {
+  try {
+    const response = await api('/api/export-parts', { parts: shapes, format: 'glb', resolution: Math.max(128, Number($('resolution').value)) }, true);
+    saveBlob(await response.blob(), /filename="([^"]+)"/.exec(response.headers.get('content-disposition') || '')?.[1] || 'parts.glb');
+  } catch (error) {
+    showError(error.message);
+  }
+}
+
+/// The set's scene code, as a link that reopens every part.
+async function linkParts(shapes) {
+  const { code } = await api('/api/export-parts', { parts: shapes, format: 'scene' });
+  const link = $('parts-link');
+  const url = new URL(location.href);
+  url.searchParams.set('code', code);
+  Object.assign(link, { href: url.href, textContent: code, title: 'this link reopens every part', hidden: false });
 }
 
 // ---------------------------------------------------------------- fitting an outline

@@ -18,7 +18,8 @@ use supershape::fit::{self, FitOptions};
 use supershape::mesh::{MeshOptions, TriMesh};
 use supershape::{measure, Shape};
 use supershape_abstract::AbstractOptions;
-use supershape_io::{FitDocument, MeshFormat, MeshPoints, SuperquadricEntry};
+use supershape::implicit::{Scene, SceneNode, SceneOp, SceneShape, Solidify};
+use supershape_io::{FitDocument, GlbNode, MeshFormat, MeshPoints, SuperquadricEntry};
 
 /// First four bytes of a binary mesh.
 pub const MESH_MAGIC: &[u8; 4] = b"SSM1";
@@ -34,6 +35,7 @@ pub(crate) fn routes(state: AppState) -> Router {
         .route("/api/curve", post(curve))
         .route("/api/measures", post(measures))
         .route("/api/export", post(export))
+        .route("/api/export-parts", post(export_parts))
         .route("/api/encode", post(encode))
         .route("/api/decode", post(decode))
         .route("/api/variations", post(vary))
@@ -263,6 +265,91 @@ async fn export(State(state): State<AppState>, body: Bytes) -> Result<Response, 
     Ok(([(header::CONTENT_TYPE, mime.to_string()), (header::CONTENT_DISPOSITION, disposition)], bytes).into_response())
 }
 
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct PartsRequest {
+    parts: Vec<Value>,
+    format: String,
+    #[serde(default = "default_export_resolution")]
+    resolution: usize,
+}
+
+/// Most parts of one set (an abstraction has at most a few dozen).
+const MAX_PARTS: usize = 256;
+
+/// The union of the solids `parts` as a scene (R0 blend: the parts' own surfaces where they
+/// do not overlap).
+fn union_of(parts: &[Shape]) -> SceneNode {
+    let children = parts.iter().map(|s| SceneNode::Shape(SceneShape::from_shape(s, Solidify::Solid, &supershape::Pose::identity()))).collect();
+    SceneNode::Union(SceneOp { children, ..SceneOp::default() })
+}
+
+/// A set of solids (an abstraction's parts) as one file: `glb` with one node per part, or
+/// `scene`: the scene JSON of their union and its code.
+async fn export_parts(State(state): State<AppState>, body: Bytes) -> Result<Response, ExplorerError> {
+    let request: PartsRequest = parse(&body)?;
+    if !(1..=MAX_PARTS).contains(&request.parts.len()) {
+        return Err(ExplorerError::bad(format!("{} parts: give 1 to {MAX_PARTS}", request.parts.len())));
+    }
+    let specs = request.parts.iter().map(Spec::parse).collect::<Result<Vec<_>, _>>()?;
+    let resolution = check_resolution(request.resolution)?;
+    let format = request.format;
+    state
+        .compute(move || {
+            let shapes = specs.iter().map(|s| s.to_shape()).collect::<Result<Vec<_>, _>>()?;
+            for (i, shape) in shapes.iter().enumerate() {
+                solid_of(shape).map_err(|e| ExplorerError::bad(format!("part {}: {e}", i + 1)))?;
+            }
+            match format.as_str() {
+                "glb" => {
+                    let meshes = shapes
+                        .iter()
+                        .map(|s| Ok(solid_of(s)?.mesh(&MeshOptions::with_resolution(resolution))?))
+                        .collect::<Result<Vec<_>, ExplorerError>>()?;
+                    let names: Vec<String> = (1..=meshes.len()).map(|i| format!("part {i}")).collect();
+                    let nodes: Vec<GlbNode> = meshes
+                        .iter()
+                        .zip(&names)
+                        .enumerate()
+                        .map(|(i, (mesh, name))| GlbNode { name, mesh, color: part_color(i), vertex_colors: None })
+                        .collect();
+                    let mut out = Vec::new();
+                    supershape_io::write_glb(&mut out, &nodes)?;
+                    let disposition = format!("attachment; filename=\"parts-{}.glb\"", shapes.len());
+                    Ok(([(header::CONTENT_TYPE, "model/gltf-binary".to_string()), (header::CONTENT_DISPOSITION, disposition)], out).into_response())
+                }
+                "scene" => {
+                    let root = union_of(&shapes);
+                    let code = code::to_text(&code::encode_scene(&root, Precision::Auto)?)?;
+                    let scene = Scene { name: Some(format!("{} parts", shapes.len())), root };
+                    Ok(Json(json!({ "scene": scene, "code": code })).into_response())
+                }
+                other => Err(ExplorerError::bad(format!("format {other:?}: expected glb or scene"))),
+            }
+        })
+        .await
+}
+
+/// The leaves of a union of solids without blend, placement or stretch (at least one).
+fn parts_of(root: &SceneNode) -> Option<Vec<&SceneShape>> {
+    let SceneNode::Union(op) = root else { return None };
+    let plain = SceneOp { children: Vec::new(), ..SceneOp::default() };
+    if op.children.is_empty() || op.blend != plain.blend || op.placement != plain.placement || op.scale_by.is_some() {
+        return None;
+    }
+    op.children.iter().map(|c| if let SceneNode::Shape(leaf) = c { (leaf.solidify == Solidify::Solid).then_some(leaf) } else { None }).collect()
+}
+
+/// A distinct colour per part (golden-angle hues, linear RGB).
+fn part_color(i: usize) -> [f32; 4] {
+    let hue = (i as f32 * 0.381_966) % 1.0;
+    let channel = |offset: f32| {
+        let x = ((hue + offset) % 1.0 * 6.0 - 3.0).abs() - 1.0;
+        0.15 + 0.7 * x.clamp(0.0, 1.0)
+    };
+    [channel(0.0), channel(2.0 / 3.0), channel(1.0 / 3.0), 1.0]
+}
+
 async fn encode(body: Bytes) -> Result<Json<Value>, ExplorerError> {
     let spec = Spec::parse(&parse::<ShapeRequest>(&body)?.shape)?;
     let shape = spec.to_shape()?;
@@ -279,6 +366,18 @@ async fn decode(body: Bytes) -> Result<Json<Value>, ExplorerError> {
     let request: DecodeRequest = parse(&body)?;
     match code::decode_text(&request.code)? {
         Decoded::Shape(shape) => Ok(Json(json!({ "shape": Spec::from_shape(&shape), "code": code_of(&shape)? }))),
+        // A plain union of solids (a set of parts, as `export-parts` writes it) opens as its parts.
+        Decoded::Scene(root) if parts_of(&root).is_some() => {
+            let parts = parts_of(&root)
+                .expect("checked by the guard")
+                .into_iter()
+                .map(|leaf| {
+                    let (shape, _) = leaf.to_shape()?;
+                    Ok(json!({ "shape": Spec::from_shape(&shape), "code": code_of(&shape).ok() }))
+                })
+                .collect::<Result<Vec<_>, ExplorerError>>()?;
+            Ok(Json(json!({ "shape": parts[0]["shape"], "parts": parts, "code": request.code })))
+        }
         Decoded::Scene(_) => Err(ExplorerError::bad("this is a CSG scene code: mesh it with `supershape csg --code`")),
     }
 }
