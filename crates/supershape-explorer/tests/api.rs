@@ -391,6 +391,37 @@ fn exports_are_files_of_their_format() {
 }
 
 #[test]
+fn a_set_of_parts_exports_as_one_file() {
+    let parts = json!([
+        {"kind": "superellipsoid", "eps1": 0.5, "eps2": 1, "scale": [1, 0.5, 0.3]},
+        {"kind": "superellipsoid", "eps1": 0.2, "scale": [0.3, 0.3, 1], "translation": [2, 0, 0], "euler_zyx_deg": [30, 0, 0]},
+        {"kind": "supertoroid", "eps1": 0.5, "eps2": 1, "a4": 3},
+    ]);
+    // One GLB node per part, each the part's own mesh.
+    let glb = post("/api/export-parts", json!({ "parts": parts, "format": "glb", "resolution": 32 }));
+    assert_eq!(glb.status, StatusCode::OK);
+    let json_length = u32_at(&glb.body, 12) as usize;
+    let gltf: Value = serde_json::from_slice(&glb.body[20..20 + json_length]).unwrap();
+    assert_eq!(gltf["nodes"].as_array().unwrap().len(), 3);
+    assert_eq!(gltf["nodes"][1]["name"], "part 2");
+    // The scene code of their union decodes into the same parts.
+    let scene = post("/api/export-parts", json!({ "parts": parts, "format": "scene" })).json();
+    let code = scene["code"].as_str().unwrap();
+    assert!(code.starts_with("cs-") && scene["scene"]["root"]["op"] == "union", "{scene}");
+    let decoded = post("/api/decode", json!({ "code": code })).json();
+    let reopened = decoded["parts"].as_array().unwrap();
+    assert_eq!(reopened.len(), 3);
+    for (part, given) in reopened.iter().zip(parts.as_array().unwrap()) {
+        assert_eq!(Spec::parse(&part["shape"]).unwrap(), Spec::parse(given).unwrap());
+    }
+    // A curve is not a part; nor is an empty set.
+    let curve = post("/api/export-parts", json!({ "parts": [{"kind": "superformula"}], "format": "glb" }));
+    assert_eq!(curve.status, StatusCode::BAD_REQUEST);
+    assert!(curve.json()["error"].as_str().unwrap().contains("part 1"));
+    assert_eq!(post("/api/export-parts", json!({ "parts": [], "format": "glb" })).status, StatusCode::BAD_REQUEST);
+}
+
+#[test]
 fn measures_are_the_library_report() {
     let sphere = post("/api/measures", json!({"shape": {"kind": "superellipsoid"}})).json();
     assert!((sphere["volume"].as_f64().unwrap() - 4.0 / 3.0 * std::f64::consts::PI).abs() < 1e-12);

@@ -69,6 +69,20 @@ fn measures(c: &mut Criterion) {
     group.bench_function("cpoints_radius_10k_angles", |b| {
         b.iter(|| (0..10_000).map(|i| black_box(&curve).polar(i as f64 * 6.283e-4).v).sum::<f64>())
     });
+    // Function pairs (generalised transformations): radius evaluation and a perimeter each.
+    use supershape::curve::FunctionPair;
+    for (name, functions) in [
+        ("cos_sin", FunctionPair::CosSin),
+        ("cot_tan", FunctionPair::CotTan),
+        ("jacobi", FunctionPair::Jacobi { modulus: 0.9 }),
+        ("supercircle", FunctionPair::Supercircle { n: 0.6 }),
+    ] {
+        let pair = Superformula::new(supershape::SuperformulaParams { functions, ..sf(6.0, 1.0, 4.0) }).unwrap();
+        group.bench_function(format!("pair_{name}_radius_10k_angles"), |b| {
+            b.iter(|| (0..10_000).map(|i| black_box(&pair).polar(i as f64 * 6.283e-4).r).sum::<f64>())
+        });
+        group.bench_function(format!("pair_{name}_perimeter_1e-10"), |b| b.iter(|| black_box(&pair).perimeter(1e-10).unwrap()));
+    }
     group.finish();
 }
 
