@@ -354,6 +354,28 @@ try {
   'the URL reopens the same C-point curve');
   await page.screenshot({ path: `${out}/cpoints.png` });
 
+  // 14. A sweep: a kind of its own, along a line, then a helix with a different end section.
+  await startKind('sweep', 'sw-');
+  check(await page.locator('#view').isVisible() && await page.locator('#error').isHidden(), 'a sweep draws in the 3D view');
+  before = await renders();
+  await page.selectOption('#param-path', 'helix');
+  await waitRendersAbove(before);
+  check(await page.locator('#param-pitch').isVisible() && await page.locator('#param-length').isHidden(), 'a helix shows its radius, pitch and turns');
+  before = await renders();
+  await page.check('#param-end-on');
+  await waitRendersAbove(before);
+  before = await renders();
+  await page.locator('#param-end-n1').fill('6');
+  await page.locator('#param-end-n1').dispatchEvent('change');
+  await waitRendersAbove(before);
+  const sweepCode = await codeInUrl();
+  check(sweepCode.startsWith('sw-') && await page.locator('#error').isHidden(), `a helical sweep into another section has a code (${sweepCode})`);
+  await page.screenshot({ path: `${out}/sweep.png` });
+  await page.reload();
+  await waitRendersAbove(0);
+  await page.waitForFunction((c) => document.getElementById('code').value === c, sweepCode);
+  check(await page.inputValue('#param-path') === 'helix' && await page.inputValue('#param-end-n1') === '6', 'the URL reopens the same sweep');
+
   check(pageErrors.length === 0, `no script errors${pageErrors.length ? `: ${pageErrors.join('; ')}` : ''}`);
   console.log(`all checks passed; screenshot: ${out}/explorer.png`);
 } catch (error) {

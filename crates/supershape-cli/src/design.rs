@@ -100,7 +100,7 @@ fn hole(shape: Option<CurveArgs>, code: Option<&str>) -> Result<Option<Shape>> {
     if shape.is_none() && code.is_none() {
         return Ok(None);
     }
-    let args = shape.map(|s| ShapeArgs::Shape(s.widen()));
+    let args = shape.map(|s| s.widen());
     Ok(Some(Given::resolve(args.as_ref(), code)?.into_curve()?))
 }
 
@@ -189,8 +189,7 @@ pub struct OptimizeRequest<'a> {
 /// `supershape optimize`.
 pub fn run_optimize(request: OptimizeRequest) -> Result<()> {
     let base: ShapeSpec = match (&request.shape, request.code) {
-        (Some(ShapeArgs::Shape(args)), None) => args.spec()?,
-        (Some(ShapeArgs::Sweep(_)), _) => bail!("sweeps have no shape description to optimise yet"),
+        (Some(args), None) => args.spec()?,
         (None, Some(code)) => ShapeSpec::from_shape(&Given::from_code(code)?.into_shape()?),
         (Some(_), Some(_)) => bail!("give a shape kind with parameters or --code, not both"),
         (None, None) => bail!("give a shape kind (e.g. superellipse --n 2) or --code CODE"),

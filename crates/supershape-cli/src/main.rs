@@ -36,7 +36,7 @@ struct Cli {
 enum Command {
     /// Mesh a 3D shape to OBJ, STL, PLY or GLB (format from the extension).
     #[command(
-        after_help = "Examples:\n  supershape mesh superellipsoid --eps1 0.5 --eps2 1.5 --scale 1,2,3 -o rounded.glb\n  supershape mesh supershape3d --r1 6,1,7,8 --r2 4,12,15,15 --resolution 512 -o flower.stl\n  supershape mesh supertoroid --eps1 0.3 --a4 3 -o ring.ply --ascii\n  supershape mesh sweep --start 5,2,7,7 --helix 1.5,1.5,3 -o spring.obj\n  supershape mesh --code sq-CAD0AdwF6APQB7gLLA -o from-code.stl"
+        after_help = "Examples:\n  supershape mesh superellipsoid --eps1 0.5 --eps2 1.5 --scale 1,2,3 -o rounded.glb\n  supershape mesh supershape3d --r1 6,1,7,8 --r2 4,12,15,15 --resolution 512 -o flower.stl\n  supershape mesh supertoroid --eps1 0.3 --a4 3 -o ring.ply --ascii\n  supershape mesh sweep --start 5,2,7,7 --start-size 0.3 --end-size 0.3 --path helix --radius 1.5 --pitch 1.5 --turns 3 -o spring.obj\n  supershape mesh --code sq-CAD0AdwF6APQB7gLLA -o from-code.stl"
     )]
     Mesh {
         #[command(subcommand)]
@@ -503,10 +503,7 @@ fn run(cli: Cli) -> Result<()> {
     match cli.command {
         Command::Mesh { shape, code, output, resolution, ascii, json } => {
             let path = required_output(&output)?;
-            let shape = shape.map(|s| match s {
-                SolidArgs::Shape(s) => ShapeArgs::Shape(s.widen()),
-                SolidArgs::Sweep(a) => ShapeArgs::Sweep(a),
-            });
+            let shape = shape.map(|s| s.widen());
             let solid = Given::resolve(shape.as_ref(), code.as_deref())?.into_solid()?;
             let start = std::time::Instant::now();
             let mesh = solid.mesh(&MeshOptions::with_resolution(resolution))?;
@@ -531,7 +528,7 @@ fn run(cli: Cli) -> Result<()> {
             if !(2..=10_000_000).contains(&points) {
                 bail!("--points must be in [2, 10000000]");
             }
-            let curve = Given::resolve(shape.map(|s| ShapeArgs::Shape(s.widen())).as_ref(), code.as_deref())?.into_curve()?;
+            let curve = Given::resolve(shape.map(|s| s.widen()).as_ref(), code.as_deref())?.into_curve()?;
             let kind = curve.kind();
             let line = curve.curve().expect("a 2D kind");
             let (pts, closed): (Vec<_>, bool) =

@@ -1,13 +1,12 @@
 //! Command-line options of each shape kind, read from the library's parameter table (the
-//! options are the description's parameter names), and the sweep, which has no description.
+//! options are the description's parameter names).
 
-use anyhow::{bail, Context, Result};
-use clap::{Args, Subcommand};
+use anyhow::{bail, Result};
 use std::str::FromStr;
 use supershape::code::Decoded;
-use supershape::solid::{Solid, Sweep, SweepPath};
-use supershape::spec::{Param, ParamType, ParamValue, Placement, ShapeKind, ShapeSpec};
-use supershape::{Pose, Shape, Superformula, SuperformulaParams};
+use supershape::solid::Solid;
+use supershape::spec::{Param, ParamType, ParamValue, ShapeKind, ShapeSpec};
+use supershape::Shape;
 
 /// A comma-separated list of numbers, e.g. `1,2,3`.
 #[derive(Clone, Debug, PartialEq)]
@@ -20,47 +19,6 @@ impl FromStr for Numbers {
             .map(|t| t.trim().parse::<f64>().map_err(|_| format!("{t:?} is not a number")))
             .collect::<Result<Vec<_>, _>>()
             .map(Numbers)
-    }
-}
-
-impl Numbers {
-    fn exactly<const N: usize>(&self, what: &str) -> Result<[f64; N]> {
-        <[f64; N]>::try_from(self.0.as_slice())
-            .map_err(|_| anyhow::anyhow!("{what} needs {N} comma-separated numbers, got {}", self.0.len()))
-    }
-}
-
-/// A superformula given as `m,n1,n2,n3[,a,b]` (m may be `p/q`).
-#[derive(Clone, Debug)]
-pub struct FormulaSpec(pub SuperformulaParams);
-
-impl FromStr for FormulaSpec {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Self, String> {
-        let p = SuperformulaParams::parse_list(s).map_err(|e| e.to_string())?;
-        Ok(FormulaSpec(p))
-    }
-}
-
-/// Where the shape sits: `p_world = R·p + t`.
-#[derive(Args, Clone, Debug, Default)]
-pub struct PoseArgs {
-    /// Translation t as x,y,z.
-    #[arg(long, value_name = "X,Y,Z", allow_hyphen_values = true, alias = "translation")]
-    pub translate: Option<Numbers>,
-    /// Rotation as ZYX intrinsic Euler angles in degrees (R = Rz·Ry·Rx), as z,y,x.
-    #[arg(long, value_name = "Z,Y,X", allow_hyphen_values = true, alias = "euler-zyx-deg")]
-    pub euler_zyx: Option<Numbers>,
-}
-
-impl PoseArgs {
-    pub fn pose(&self) -> Result<Pose> {
-        let placement = Placement {
-            translation: self.translate.as_ref().map(|n| n.exactly::<3>("--translate")).transpose()?,
-            euler_zyx_deg: self.euler_zyx.as_ref().map(|n| n.exactly::<3>("--euler-zyx")).transpose()?,
-            rotation: None,
-        };
-        Ok(placement.pose()?)
     }
 }
 
@@ -81,9 +39,9 @@ pub struct SpecArgs<const KINDS: u8> {
     given: Vec<(&'static str, String)>,
 }
 
-pub const CURVE_KINDS: u8 = 0b100011;
-pub const SOLID_KINDS: u8 = 0b011100;
-pub const ALL_KINDS: u8 = 0b111111;
+pub const CURVE_KINDS: u8 = 0b0100011;
+pub const SOLID_KINDS: u8 = 0b1011100;
+pub const ALL_KINDS: u8 = 0b1111111;
 pub const SUPERELLIPSOID: u8 = 0b00100;
 
 fn kinds(set: u8) -> impl Iterator<Item = ShapeKind> {
@@ -177,8 +135,9 @@ fn cli_value(param: &'static Param, text: &str) -> Result<ParamValue> {
         ParamType::Vec3 => serde_json::json!(numbers(3)?),
         ParamType::Rows => serde_json::json!(numbers(9)?.chunks(3).collect::<Vec<_>>()),
         // A factor or C-points may also be written as their JSON (every superformula parameter).
-        ParamType::Formula | ParamType::CPoints if text.trim_start().starts_with(['{', '[']) => serde_json::from_str(text)
-            .map_err(|e| anyhow::anyhow!("--{}: not valid JSON: {e}", option_name(param.name)))?,
+        ParamType::Formula | ParamType::CPoints if text.trim_start().starts_with(['{', '[']) => {
+            serde_json::from_str(text).map_err(|e| anyhow::anyhow!("--{}: not valid JSON: {e}", option_name(param.name)))?
+        }
         ParamType::Symmetry | ParamType::Choice | ParamType::Formula | ParamType::CPoints | ParamType::Numbers => serde_json::json!(text),
     };
     Ok(ParamValue::from_json(param, &json)?)
@@ -252,74 +211,14 @@ impl<const KINDS: u8> clap::Subcommand for SpecArgs<KINDS> {
     }
 }
 
-#[derive(Args, Clone, Debug)]
-pub struct SweepArgs {
-    /// Cross-section at the start, m,n1,n2,n3[,a,b].
-    #[arg(long, default_value = "5,2,7,7")]
-    pub start: FormulaSpec,
-    /// Cross-section at the end (same m), default: the start.
-    #[arg(long)]
-    pub end: Option<FormulaSpec>,
-    /// Cross-section size at start and end, s0,s1.
-    #[arg(long, value_name = "S0,S1", default_value = "0.3,0.3")]
-    pub size: Numbers,
-    /// A straight path of this length along z.
-    #[arg(long, value_name = "LENGTH", conflicts_with = "helix")]
-    pub line: Option<f64>,
-    /// A helix: radius,pitch,turns[,growth per turn].
-    #[arg(long, value_name = "R,PITCH,TURNS[,GROWTH]", default_value = "1.5,1.5,3")]
-    pub helix: Numbers,
-    #[command(flatten)]
-    pub pose: PoseArgs,
-}
-
-impl SweepArgs {
-    pub fn build(&self) -> Result<Solid> {
-        let start = Superformula::new(self.start.0).context("--start")?;
-        let end = match &self.end {
-            Some(e) => Superformula::new(e.0).context("--end")?,
-            None => start,
-        };
-        let path = match self.line {
-            Some(length) => SweepPath::Line { length },
-            None => {
-                let h = &self.helix.0;
-                if !(h.len() == 3 || h.len() == 4) {
-                    bail!("--helix needs radius,pitch,turns[,growth]");
-                }
-                SweepPath::Helix { radius: h[0], pitch: h[1], turns: h[2], growth: h.get(3).copied().unwrap_or(0.0) }
-            }
-        };
-        Ok(Solid::Sweep(Sweep::new(start, end, self.size.exactly::<2>("--size")?, path)?.with_pose(self.pose.pose()?)?))
-    }
-}
-
 /// A 3D shape kind and its parameters.
-// Parsed once per run.
-#[allow(clippy::large_enum_variant)]
-#[derive(Subcommand, Clone, Debug)]
-pub enum SolidArgs {
-    #[command(flatten)]
-    Shape(SpecArgs<SOLID_KINDS>),
-    /// A superformula cross-section swept along a line or helix.
-    #[command(allow_negative_numbers = true)]
-    Sweep(SweepArgs),
-}
+pub type SolidArgs = SpecArgs<SOLID_KINDS>;
 
 /// A 2D curve kind and its parameters.
 pub type CurveArgs = SpecArgs<CURVE_KINDS>;
 
 /// Any shape kind, for `measure`.
-// Parsed once per run.
-#[allow(clippy::large_enum_variant)]
-#[derive(Subcommand, Clone, Debug)]
-pub enum ShapeArgs {
-    #[command(flatten)]
-    Shape(SpecArgs<ALL_KINDS>),
-    /// A superformula cross-section swept along a line or helix.
-    #[command(allow_negative_numbers = true)]
-    Sweep(SweepArgs),
-}
+pub type ShapeArgs = SpecArgs<ALL_KINDS>;
 
 /// A shape given on the command line, by parameters or by `--code`.
 #[derive(Clone, Debug)]
@@ -352,8 +251,7 @@ impl Given {
             (Some(_), Some(_)) => bail!("give a shape kind with parameters or --code, not both"),
             (None, None) => bail!("give a shape kind (e.g. superellipsoid --eps1 0.5) or --code CODE"),
             (None, Some(code)) => Given::from_code(code),
-            (Some(ShapeArgs::Sweep(a)), None) => Ok(Given::Solid(a.build()?)),
-            (Some(ShapeArgs::Shape(s)), None) => Ok(Given::from_shape(s.build()?)),
+            (Some(s), None) => Ok(Given::from_shape(s.build()?)),
         }
     }
 

@@ -76,7 +76,7 @@ fn measure_json_has_the_contract_keys() {
     }
     let v = json(&["measure", "superellipse", "--n", "2", "--json"]);
     assert!((v["pi_n"].as_f64().unwrap() - std::f64::consts::PI).abs() < 1e-14);
-    for kind in [&["supertoroid"][..], &["supershape3d", "--torus", "3"], &["sweep", "--line", "2"]] {
+    for kind in [&["supertoroid"][..], &["supershape3d", "--torus", "3"], &["sweep", "--length", "2"]] {
         let mut args = vec!["measure"];
         args.extend_from_slice(kind);
         args.push("--json");

@@ -322,6 +322,14 @@ function buildControls() {
       const set = document.createElement('fieldset');
       set.innerHTML = `<legend title="${p.help}">${p.name}</legend>`;
       form.append(set);
+      if (p.type === 'factor' && p.optional) {
+        // An optional factor (a sweep's end): a check box sets it (from the start) or clears it.
+        const toggle = Object.assign(document.createElement('input'), { type: 'checkbox', id: `param-${p.name}-on`, title: 'set', checked: state.spec[p.name] !== null });
+        const first = schemaOf(state.spec.kind).params.find((q) => q.type === 'factor').name;
+        toggle.addEventListener('change', () => { state.spec[p.name] = toggle.checked ? structuredClone(state.spec[first]) : null; buildControls(); changed(true); });
+        set.querySelector('legend').prepend(toggle);
+        if (state.spec[p.name] === null) continue;
+      }
       if (p.type === 'vec3') {
         const labels = VECTOR_LABELS[p.name] || ['0', '1', '2'];
         [0, 1, 2].forEach((i) => control(set, { ...p, type: 'number' }, [p.name, i], labels[i]));

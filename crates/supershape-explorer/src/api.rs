@@ -15,10 +15,10 @@ use serde_json::{json, Value};
 use std::time::Instant;
 use supershape::code::{self, Decoded, Precision};
 use supershape::fit::{self, FitOptions};
+use supershape::implicit::{Scene, SceneNode, SceneOp, SceneShape, Solidify};
 use supershape::mesh::{MeshOptions, TriMesh};
 use supershape::{measure, Shape};
 use supershape_abstract::AbstractOptions;
-use supershape::implicit::{Scene, SceneNode, SceneOp, SceneShape, Solidify};
 use supershape_io::{FitDocument, GlbNode, MeshFormat, MeshPoints, SuperquadricEntry};
 
 /// First four bytes of a binary mesh.
@@ -280,7 +280,8 @@ const MAX_PARTS: usize = 256;
 /// The union of the solids `parts` as a scene (R0 blend: the parts' own surfaces where they
 /// do not overlap).
 fn union_of(parts: &[Shape]) -> SceneNode {
-    let children = parts.iter().map(|s| SceneNode::Shape(SceneShape::from_shape(s, Solidify::Solid, &supershape::Pose::identity()))).collect();
+    let children =
+        parts.iter().map(|s| SceneNode::Shape(SceneShape::from_shape(s, Solidify::Solid, &supershape::Pose::identity()))).collect();
     SceneNode::Union(SceneOp { children, ..SceneOp::default() })
 }
 
@@ -316,7 +317,8 @@ async fn export_parts(State(state): State<AppState>, body: Bytes) -> Result<Resp
                     let mut out = Vec::new();
                     supershape_io::write_glb(&mut out, &nodes)?;
                     let disposition = format!("attachment; filename=\"parts-{}.glb\"", shapes.len());
-                    Ok(([(header::CONTENT_TYPE, "model/gltf-binary".to_string()), (header::CONTENT_DISPOSITION, disposition)], out).into_response())
+                    Ok(([(header::CONTENT_TYPE, "model/gltf-binary".to_string()), (header::CONTENT_DISPOSITION, disposition)], out)
+                        .into_response())
                 }
                 "scene" => {
                     let root = union_of(&shapes);
@@ -337,7 +339,10 @@ fn parts_of(root: &SceneNode) -> Option<Vec<&SceneShape>> {
     if op.children.is_empty() || op.blend != plain.blend || op.placement != plain.placement || op.scale_by.is_some() {
         return None;
     }
-    op.children.iter().map(|c| if let SceneNode::Shape(leaf) = c { (leaf.solidify == Solidify::Solid).then_some(leaf) } else { None }).collect()
+    op.children
+        .iter()
+        .map(|c| if let SceneNode::Shape(leaf) = c { (leaf.solidify == Solidify::Solid).then_some(leaf) } else { None })
+        .collect()
 }
 
 /// A distinct colour per part (golden-angle hues, linear RGB).

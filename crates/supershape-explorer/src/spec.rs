@@ -127,8 +127,7 @@ pub fn factor_params() -> &'static [Param] {
     FACTOR.get_or_init(|| page_params(ShapeKind::Superformula))
 }
 
-/// Every kind's schema (the five kinds; sweeps have no description, so the explorer leaves them
-/// to the CLI).
+/// Every kind's schema, in [`ShapeKind::ALL`] order.
 pub fn schema() -> &'static [KindSchema] {
     static SCHEMA: OnceLock<Vec<KindSchema>> = OnceLock::new();
     SCHEMA.get_or_init(|| {

@@ -101,7 +101,7 @@ fn the_schema_covers_every_kind_and_every_default_draws() {
     let answer = get("/api/schema");
     assert_eq!(answer.status, StatusCode::OK);
     let kinds: Vec<String> = answer.json()["kinds"].as_array().unwrap().iter().map(|k| k["kind"].as_str().unwrap().to_string()).collect();
-    assert_eq!(kinds, ["superellipse", "superformula", "superellipsoid", "supertoroid", "supershape3d", "cpoints"]);
+    assert_eq!(kinds, ["superellipse", "superformula", "superellipsoid", "supertoroid", "supershape3d", "cpoints", "sweep"]);
     for k in schema() {
         let route = if k.dimension == 2 { "/api/curve" } else { "/api/mesh" };
         let answer = post(route, json!({ "shape": { "kind": k.kind } }));

@@ -9,6 +9,7 @@ use serde_json::json;
 use supershape::code::{self, Decoded, Precision};
 use supershape::curve::{FunctionPair, Modulation, Polynomial, Symmetry};
 use supershape::implicit::{SceneNode, SceneShape, Solidify};
+use supershape::solid::{Sweep, SweepPath};
 use supershape::spec::{rotation_from_euler_zyx_deg, ShapeSpec};
 use supershape::{Pose, Shape, Superellipse, Superellipsoid, Superformula, SuperformulaParams, Supershape3d, Supertoroid};
 use supershape_explorer::Spec;
@@ -45,7 +46,8 @@ fn modulation() -> impl Strategy<Value = Modulation> {
 }
 
 fn function_pair() -> impl Strategy<Value = FunctionPair> {
-    let polynomial = || prop::collection::vec(real(-2.0, 2.0), 1..=Polynomial::MAX_LEN).prop_filter_map("not zero", |c| Polynomial::new(&c).ok());
+    let polynomial =
+        || prop::collection::vec(real(-2.0, 2.0), 1..=Polynomial::MAX_LEN).prop_filter_map("not zero", |c| Polynomial::new(&c).ok());
     prop_oneof![
         4 => Just(FunctionPair::CosSin),
         1 => Just(FunctionPair::CotTan),
@@ -129,6 +131,25 @@ fn shape() -> impl Strategy<Value = Option<Shape>> {
                 s.with_twist(twist).ok()?.with_pose(pose).ok().map(Shape::Supershape3d)
             }
         ),
+        (
+            superformula_params(true),
+            prop::option::of([real(0.5, 10.0), real(0.5, 10.0), real(0.5, 10.0)]),
+            [real(0.1, 1.0), real(0.1, 1.0)],
+            prop_oneof![
+                real(0.5, 10.0).prop_map(|length| SweepPath::Line { length }),
+                (real(3.0, 10.0), real(0.0, 3.0), real(0.3, 3.0), prop_oneof![Just(0.0), real(0.0, 2.0)])
+                    .prop_map(|(radius, pitch, turns, growth)| SweepPath::Helix { radius, pitch: pitch + 12.0, turns, growth }),
+            ],
+            pose(),
+        )
+            .prop_map(|(start, end, sizes, path, pose)| {
+                let start = Superformula::new(start).ok()?;
+                let end = match end {
+                    Some([n1, n2, n3]) => Superformula::new(SuperformulaParams { n1, n2, n3, ..*start.params() }).ok()?,
+                    None => start,
+                };
+                Sweep::new(start, end, sizes, path).and_then(|s| s.with_pose(pose)).ok().map(Shape::Sweep)
+            }),
     ]
 }
 
@@ -137,6 +158,7 @@ fn pose_of(shape: &Shape) -> Option<&Pose> {
         Shape::Superellipsoid(s) => Some(s.pose()),
         Shape::Supertoroid(s) => Some(s.pose()),
         Shape::Supershape3d(s) => Some(s.pose()),
+        Shape::Sweep(s) => Some(s.pose()),
         _ => None,
     }
 }
@@ -151,6 +173,7 @@ fn assert_same(a: &Shape, b: &Shape, what: &str) {
                 Shape::Superellipsoid(s) => Shape::Superellipsoid(s.with_pose(Pose::identity()).unwrap()),
                 Shape::Supertoroid(s) => Shape::Supertoroid(s.with_pose(Pose::identity()).unwrap()),
                 Shape::Supershape3d(s) => Shape::Supershape3d(s.with_pose(Pose::identity()).unwrap()),
+                Shape::Sweep(s) => Shape::Sweep(s.with_pose(Pose::identity()).unwrap()),
                 other => other,
             };
             assert_eq!(unposed(a), unposed(b), "{what}");

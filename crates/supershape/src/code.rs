@@ -4,7 +4,8 @@
 //! # Format, version 0
 //!
 //! Byte 0 is a header: bits 7–5 the format version (0), bits 4–2 the kind (0 superellipse,
-//! 1 superformula, 2 superellipsoid, 3 supertoroid, 4 supershape3d, 5 scene, 6 C-point curve),
+//! 1 superformula, 2 superellipsoid, 3 supertoroid, 4 supershape3d, 5 scene, 6 C-point curve,
+//! 7 sweep),
 //! bit 0 the precision of every real that follows:
 //!
 //! - **compact** (bit 0 = 0): a *decimal16*, `m · 10^e` with a signed 14-bit mantissa
@@ -34,12 +35,17 @@
 //! and a superformula's body (flags, m as p and q, n1 n2 n3): 11 bytes per C-point plus 4 — 26
 //! for two, 48 for four (a, b ≠ 1 or phases add 4 bytes to a C-point, m1 ≠ m2 adds 2).
 //!
+//! A sweep's flags byte holds the pose bits, a helix (bit 2), an end cross-section that differs
+//! from the start (bit 3), sizes other than 1 (bit 4) and a helix's growth (bit 5); then the start
+//! (a superformula's body), the end, the two sizes, the length or the helix's radius, pitch,
+//! turns [growth], and the pose: 14 bytes for a straight sweep of a plain cross-section.
+//!
 //! [`Precision::Auto`] picks compact when every value is exactly representable, so
 //! `decode(encode(s)) == s`; otherwise precise (f32). A decoded code re-encodes to the same
 //! bytes. A code with a bad check byte, a truncated or over-long body, an unknown version or
 //! parameters out of range is an error.
 //!
-//! The text form is a kind prefix (`se`, `sf`, `sq`, `st`, `s3`, `cs`, `cp`), a dash and the bytes in
+//! The text form is a kind prefix (`se`, `sf`, `sq`, `st`, `s3`, `cs`, `cp`, `sw`), a dash and the bytes in
 //! unpadded base64url. The format is frozen: this example is a test.
 //!
 //! ```
@@ -58,7 +64,7 @@ use crate::curve::{
 };
 use crate::implicit::{Blend, SceneNode, SceneOp, SceneShape, Solidify};
 use crate::shape::Shape;
-use crate::solid::{Superellipsoid, Supershape3d, Supershape3dKind, Supertoroid};
+use crate::solid::{Superellipsoid, Supershape3d, Supershape3dKind, Supertoroid, Sweep, SweepPath};
 use crate::spec::{euler_zyx_deg, rotation_from_euler_zyx_deg, Placement, ShapeKind};
 use crate::{Error, Pose};
 use base64::Engine;
@@ -67,10 +73,11 @@ use base64::Engine;
 pub const VERSION: u8 = 0;
 
 /// Text prefixes by kind number: the first five [`ShapeKind::ALL`] in order, scenes, then
-/// C-point curves.
-const PREFIXES: [&str; 7] = ["se", "sf", "sq", "st", "s3", "cs", "cp"];
+/// C-point curves and sweeps.
+const PREFIXES: [&str; 8] = ["se", "sf", "sq", "st", "s3", "cs", "cp", "sw"];
 const SCENE: u8 = 5;
 const CPOINTS: u8 = 6;
+const SWEEP: u8 = 7;
 
 /// Whether a superformula needs its extras byte: a modulation, explicit turns or another pair.
 fn has_extras(p: &SuperformulaParams) -> bool {
@@ -81,6 +88,7 @@ fn has_extras(p: &SuperformulaParams) -> bool {
 fn kind_number(kind: ShapeKind) -> u8 {
     match kind {
         ShapeKind::CPoints => CPOINTS,
+        ShapeKind::Sweep => SWEEP,
         _ => ShapeKind::ALL.iter().position(|k| *k == kind).expect("every kind is in ALL") as u8,
     }
 }
@@ -412,6 +420,35 @@ impl Writer {
                 }
                 self.leaf_tail(leaf, pose)?;
             }
+            Shape::Sweep(s) => {
+                let helix = match s.path() {
+                    SweepPath::Line { .. } => None,
+                    SweepPath::Helix { radius, pitch, turns, growth } => Some([radius, pitch, turns, growth]),
+                };
+                let differs = s.end() != s.start();
+                let sized = s.scale() != [1.0, 1.0];
+                let grows = helix.is_some_and(|h| h[3] != 0.0);
+                self.bytes.push(
+                    pose_flags(s.pose())
+                        | u8::from(helix.is_some()) << 2
+                        | u8::from(differs) << 3
+                        | u8::from(sized) << 4
+                        | u8::from(grows) << 5,
+                );
+                self.formula(s.start().params(), 0)?;
+                if differs {
+                    self.formula(s.end().params(), 0)?;
+                }
+                if sized {
+                    self.reals(&s.scale())?;
+                }
+                match (s.path(), helix) {
+                    (SweepPath::Line { length }, _) => self.real(length)?,
+                    (_, Some(h)) => self.reals(&h[..if grows { 4 } else { 3 }])?,
+                    (SweepPath::Helix { .. }, None) => unreachable!("a helix has its parameters"),
+                }
+                self.pose(s.pose())?;
+            }
         }
         Ok(())
     }
@@ -687,6 +724,29 @@ impl Reader<'_> {
                     })
                     .collect::<Result<Vec<_>, Error>>()?;
                 Shape::CPoints(CPointCurve::new(cpoints, transition, flags & 128 == 0)?)
+            }
+            7 => {
+                if flags & 0xC0 != 0 {
+                    return Err(bad("unknown sweep flags"));
+                }
+                let mut section = || -> Result<Superformula, Error> {
+                    let own = self.byte()?;
+                    if own & 15 != 0 {
+                        return Err(bad("a cross-section with placement flags"));
+                    }
+                    Superformula::new(self.formula(own)?)
+                };
+                let start = section()?;
+                let end = if flags & 8 != 0 { section()? } else { start };
+                let sizes = if flags & 16 != 0 { self.reals()? } else { [1.0, 1.0] };
+                let path = if flags & 4 != 0 {
+                    let [radius, pitch, turns] = self.reals()?;
+                    let growth = if flags & 32 != 0 { self.real()? } else { 0.0 };
+                    SweepPath::Helix { radius, pitch, turns, growth }
+                } else {
+                    SweepPath::Line { length: self.real()? }
+                };
+                Shape::Sweep(Sweep::new(start, end, sizes, path)?.with_pose(self.pose(flags)?)?)
             }
             k => return Err(bad(&format!("unknown kind {k}"))),
         };

@@ -1,11 +1,11 @@
-//! [`Shape`]: any one of the five shape kinds ([`ShapeKind`]), as codes, scenes and the CLI
+//! [`Shape`]: any one of the shape kinds ([`ShapeKind`]), as codes, scenes and the CLI
 //! handle them.
 
 use crate::curve::{CPointCurve, Curve2, Superellipse, Superformula};
-use crate::solid::{Solid, Superellipsoid, Supershape3d, Supertoroid};
+use crate::solid::{Solid, Superellipsoid, Supershape3d, Supertoroid, Sweep};
 use crate::spec::ShapeKind;
 
-/// One shape of one of the six kinds.
+/// One shape of one of the seven kinds.
 // A 3D supershape holds two superformulas; boxing it would cost an allocation per shape to
 // save a few hundred bytes on curves.
 #[allow(clippy::large_enum_variant)]
@@ -23,6 +23,8 @@ pub enum Shape {
     Supershape3d(Supershape3d),
     /// A C-point curve.
     CPoints(CPointCurve),
+    /// A sweep.
+    Sweep(Sweep),
 }
 
 impl Shape {
@@ -35,6 +37,7 @@ impl Shape {
             Shape::Supertoroid(_) => ShapeKind::Supertoroid,
             Shape::Supershape3d(_) => ShapeKind::Supershape3d,
             Shape::CPoints(_) => ShapeKind::CPoints,
+            Shape::Sweep(_) => ShapeKind::Sweep,
         }
     }
 
@@ -44,6 +47,7 @@ impl Shape {
             Shape::Superellipsoid(s) => Some(Solid::Superellipsoid(*s)),
             Shape::Supertoroid(s) => Some(Solid::Supertoroid(*s)),
             Shape::Supershape3d(s) => Some(Solid::Supershape3d(s.clone())),
+            Shape::Sweep(s) => Some(Solid::Sweep(s.clone())),
             Shape::Superellipse(_) | Shape::Superformula(_) | Shape::CPoints(_) => None,
         }
     }
@@ -60,14 +64,13 @@ impl Shape {
     }
 }
 
-impl TryFrom<Solid> for Shape {
-    type Error = crate::Error;
-    fn try_from(solid: Solid) -> Result<Self, Self::Error> {
+impl From<Solid> for Shape {
+    fn from(solid: Solid) -> Self {
         match solid {
-            Solid::Superellipsoid(s) => Ok(Shape::Superellipsoid(s)),
-            Solid::Supertoroid(s) => Ok(Shape::Supertoroid(s)),
-            Solid::Supershape3d(s) => Ok(Shape::Supershape3d(s)),
-            Solid::Sweep(_) => Err(crate::Error::invalid("kind", "sweep", "a sweep is not one of the five shape kinds")),
+            Solid::Superellipsoid(s) => Shape::Superellipsoid(s),
+            Solid::Supertoroid(s) => Shape::Supertoroid(s),
+            Solid::Supershape3d(s) => Shape::Supershape3d(s),
+            Solid::Sweep(s) => Shape::Sweep(s),
         }
     }
 }

@@ -247,3 +247,32 @@ fn function_pairs_round_trip_in_three_bytes_or_so() {
         assert!(code::decode(&damaged).is_err(), "extras byte {bad:#x}");
     }
 }
+
+/// Sweeps: a kind with a code (kind 7, `sw-`), exact in compact form, the sizes stated.
+#[test]
+fn sweeps_round_trip_in_a_few_bytes() {
+    use supershape::solid::{Sweep, SweepPath};
+    let star = Superformula::new(SuperformulaParams::new(Symmetry::integer(8), 1.0, 4.0, 4.0)).unwrap();
+    let rounder = Superformula::new(SuperformulaParams::new(Symmetry::integer(8), 3.0, 4.0, 4.0)).unwrap();
+    let cases = [
+        (Sweep::new(star, star, [1.0, 1.0], SweepPath::Line { length: 4.0 }).unwrap(), 14),
+        (Sweep::new(star, rounder, [0.6, 0.4], SweepPath::Line { length: 4.0 }).unwrap(), 14 + 9 + 4),
+        (
+            Sweep::new(star, star, [0.3, 0.3], SweepPath::Helix { radius: 1.5, pitch: 1.5, turns: 3.0, growth: 0.25 })
+                .unwrap()
+                .with_pose(placed([1.0, 0.0, -2.0], [90.0, 0.0, 0.0]))
+                .unwrap(),
+            14 + 4 + 6 + 12,
+        ),
+    ];
+    for (sweep, size) in cases {
+        let shape = Shape::Sweep(sweep);
+        let bytes = code::encode(&shape, Precision::Auto).unwrap();
+        assert_eq!(bytes[0] & 1, 0, "compact");
+        assert_eq!(bytes.len(), size, "{shape:?}");
+        let text = code::to_text(&bytes).unwrap();
+        assert!(text.starts_with("sw-"), "{text}");
+        assert_eq!(code::decode_text(&text).unwrap(), Decoded::Shape(shape.clone()));
+        assert_eq!(supershape::spec::ShapeSpec::from_shape(&shape).to_shape().unwrap(), shape);
+    }
+}

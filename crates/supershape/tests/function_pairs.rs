@@ -57,10 +57,8 @@ fn the_seeds_cotan_tan_curves() {
 
 #[test]
 fn every_pair_measures_like_its_polygon() {
-    let poly = FunctionPair::Polynomial {
-        first: Polynomial::new(&[1.0, 0.0, -0.5]).unwrap(),
-        second: Polynomial::new(&[0.3, 1.0]).unwrap(),
-    };
+    let poly =
+        FunctionPair::Polynomial { first: Polynomial::new(&[1.0, 0.0, -0.5]).unwrap(), second: Polynomial::new(&[0.3, 1.0]).unwrap() };
     let cases = [
         (formula(5, [1.0, 3.0, 4.0], FunctionPair::Jacobi { modulus: 0.5 }), None),
         (formula(6, [0.7, 1.5, 2.5], FunctionPair::Jacobi { modulus: 0.95 }), None),
@@ -139,7 +137,8 @@ fn poles_and_open_curves_are_errors_that_say_so() {
     let message = err(formula(4, [1.0, 1.0, 1.0], poly));
     assert!(message.contains("never closes") && message.contains("turns"), "{message}");
     // Two polynomials vanishing together: P = ψ − 1, Q = ψ² − 1 share ψ = 1.
-    let shared = FunctionPair::Polynomial { first: Polynomial::new(&[-1.0, 1.0]).unwrap(), second: Polynomial::new(&[-1.0, 0.0, 1.0]).unwrap() };
+    let shared =
+        FunctionPair::Polynomial { first: Polynomial::new(&[-1.0, 1.0]).unwrap(), second: Polynomial::new(&[-1.0, 0.0, 1.0]).unwrap() };
     let message = err(SuperformulaParams { turns: Some(1.0), ..formula(4, [1.0, 1.0, 1.0], shared) });
     assert!(message.contains("both terms vanish"), "{message}");
     // Phases that make cos ψ1 and sin ψ2 vanish together: r would be infinite.

@@ -135,7 +135,10 @@ fn supershapes_of_other_function_pairs_mesh_and_measure() {
     };
     let cases = [
         (with("6", [1.0, 3.0, 4.0], FunctionPair::Jacobi { modulus: 0.8 }), sf("4", 2.0, 2.0, 2.0)),
-        (with("6", [2.0, 3.0, 3.0], FunctionPair::Supercircle { n: 3.0 }), with("4", [2.0, 5.0, 5.0], FunctionPair::Jacobi { modulus: 0.5 })),
+        (
+            with("6", [2.0, 3.0, 3.0], FunctionPair::Supercircle { n: 3.0 }),
+            with("4", [2.0, 5.0, 5.0], FunctionPair::Jacobi { modulus: 0.5 }),
+        ),
     ];
     for (r1, r2) in cases {
         let what = format!("{} × {}", r1.params().functions.name(), r2.params().functions.name());

@@ -151,7 +151,11 @@ impl CPointCurve {
                 ));
             }
             if c.params.functions != FunctionPair::CosSin {
-                return Err(Error::invalid("functions", c.params.functions.name(), format!("at C-point {k}: C-point curves use cos and sin")));
+                return Err(Error::invalid(
+                    "functions",
+                    c.params.functions.name(),
+                    format!("at C-point {k}: C-point curves use cos and sin"),
+                ));
             }
             Superformula::new(SuperformulaParams { turns: Some(1.0), ..c.params }).map_err(within)?;
             if c.params.n1.signum() != cpoints[0].params.n1.signum() {

@@ -332,7 +332,6 @@ fn rotate_quarters(q: u8, c: f64, s: f64) -> (f64, f64) {
     }
 }
 
-
 #[cfg(test)]
 mod tests {
     use super::*;

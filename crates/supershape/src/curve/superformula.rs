@@ -221,7 +221,20 @@ pub struct SuperformulaParams {
 impl SuperformulaParams {
     /// m1 = m2 = m, a = b = 1, no phases, no modulation.
     pub fn new(m: Symmetry, n1: f64, n2: f64, n3: f64) -> Self {
-        SuperformulaParams { m1: m, m2: m, n1, n2, n3, a: 1.0, b: 1.0, alpha: 0.0, beta: 0.0, modulation: Modulation::None, turns: None, functions: FunctionPair::CosSin }
+        SuperformulaParams {
+            m1: m,
+            m2: m,
+            n1,
+            n2,
+            n3,
+            a: 1.0,
+            b: 1.0,
+            alpha: 0.0,
+            beta: 0.0,
+            modulation: Modulation::None,
+            turns: None,
+            functions: FunctionPair::CosSin,
+        }
     }
 
     /// Parses the list form `m,n1,n2,n3[,a,b]` (m may be `p/q`), as in `--r1 6,1,7,8`.
@@ -332,7 +345,11 @@ impl Superformula {
                 return Err(Error::invalid("turns", k, format!("the curve closes only after {k} turns; give turns ≤ {MAX_TURNS}")))
             }
             (None, None) if !p.functions.is_periodic() => {
-                return Err(Error::invalid("turns", "none", "a polynomial pair is not periodic, so the curve never closes: give the number of turns"))
+                return Err(Error::invalid(
+                    "turns",
+                    "none",
+                    "a polynomial pair is not periodic, so the curve never closes: give the number of turns",
+                ))
             }
             (None, None) => {
                 return Err(Error::invalid("turns", "none", "an irrational m or a spiral never closes: give the number of turns"))
@@ -465,7 +482,8 @@ impl Superformula {
             if m == 0.0 {
                 continue;
             }
-            let kind = |b: Option<PairBreak>| if first { BreakKind { first: b, second: None } } else { BreakKind { first: None, second: b } };
+            let kind =
+                |b: Option<PairBreak>| if first { BreakKind { first: b, second: None } } else { BreakKind { first: None, second: b } };
             if let FunctionPair::Polynomial { first: poly1, second: poly2 } = &p.functions {
                 let poly = if first { poly1 } else { poly2 };
                 let roots = poly.real_roots(m * lo / 4.0 + phase, m * hi / 4.0 + phase);

@@ -66,7 +66,7 @@ impl Solid {
             Solid::Superellipsoid(_) => ShapeKind::Superellipsoid.name(),
             Solid::Supertoroid(_) => ShapeKind::Supertoroid.name(),
             Solid::Supershape3d(_) => ShapeKind::Supershape3d.name(),
-            Solid::Sweep(_) => "sweep",
+            Solid::Sweep(_) => ShapeKind::Sweep.name(),
         }
     }
 }

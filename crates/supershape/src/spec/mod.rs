@@ -35,7 +35,7 @@ use crate::curve::{
     CPoint, CPointCurve, FunctionPair, Modulation, Polynomial, Superellipse, Superformula, SuperformulaParams, Symmetry, Transition,
 };
 use crate::shape::Shape;
-use crate::solid::{Superellipsoid, Supershape3d, Supershape3dKind, Supertoroid};
+use crate::solid::{Superellipsoid, Supershape3d, Supershape3dKind, Supertoroid, Sweep, SweepPath};
 use crate::{short_text, Error, Pose};
 use serde::{Deserialize, Serialize};
 use serde_json::{Map, Value};
@@ -56,21 +56,25 @@ pub enum ShapeKind {
     Supershape3d,
     /// A C-point curve: superformula parameters that change around the curve.
     CPoints,
+    /// A superformula cross-section swept along a line or a helix.
+    Sweep,
 }
 
 impl ShapeKind {
     /// Every kind, in the order of the code format's kind numbers (then scenes, 5, then the
-    /// C-point curve, 6).
-    pub const ALL: [ShapeKind; 6] = [
+    /// C-point curve, 6, and the sweep, 7).
+    pub const ALL: [ShapeKind; 7] = [
         ShapeKind::Superellipse,
         ShapeKind::Superformula,
         ShapeKind::Superellipsoid,
         ShapeKind::Supertoroid,
         ShapeKind::Supershape3d,
         ShapeKind::CPoints,
+        ShapeKind::Sweep,
     ];
 
-    /// The name: `superellipse`, `superformula`, `superellipsoid`, `supertoroid`, `supershape3d`.
+    /// The name: `superellipse`, `superformula`, `superellipsoid`, `supertoroid`,
+    /// `supershape3d`, `cpoints`, `sweep`.
     pub fn name(self) -> &'static str {
         match self {
             ShapeKind::Superellipse => "superellipse",
@@ -79,6 +83,7 @@ impl ShapeKind {
             ShapeKind::Supertoroid => "supertoroid",
             ShapeKind::Supershape3d => "supershape3d",
             ShapeKind::CPoints => "cpoints",
+            ShapeKind::Sweep => "sweep",
         }
     }
 
@@ -91,6 +96,9 @@ impl ShapeKind {
             ShapeKind::Supertoroid => "Barr supertoroid (eps1, eps2, scale, a4, pose)",
             ShapeKind::Supershape3d => "Gielis 3D supershape: spherical or toroidal product of two superformulas",
             ShapeKind::CPoints => "C-point curve: a superformula whose parameters move between C-points around the curve",
+            ShapeKind::Sweep => {
+                "sweep: a superformula cross-section carried along a line or a helix, its parameters moving from start to end"
+            }
         }
     }
 
@@ -288,11 +296,18 @@ impl ShapeSpec {
         ShapeSpec { kind, values: BTreeMap::new() }
     }
 
-    /// The kind's starting shape: every required parameter at its starting value.
+    /// The kind's starting shape: every required parameter that applies (a line's `length`,
+    /// not a helix's `pitch`) at its starting value.
     pub fn default_of(kind: ShapeKind) -> ShapeSpec {
         let values =
             kind.params().iter().filter(|p| p.required && p.when.is_none()).filter_map(|p| Some((p.name, p.default.clone()?))).collect();
-        ShapeSpec { kind, values }
+        let mut spec = ShapeSpec { kind, values };
+        for p in kind.params().iter().filter(|p| p.required && p.when.is_some()) {
+            if spec.applies(p) {
+                spec.values.insert(p.name, p.default.clone().expect("a required parameter has a starting value"));
+            }
+        }
+        spec
     }
 
     /// The kind.
@@ -460,6 +475,27 @@ impl ShapeSpec {
                 let closed = self.value("closure") != Some(ParamValue::Word("open"));
                 Shape::CPoints(CPointCurve::new(cpoints, Transition::from_name(transition)?, closed)?)
             }
+            ShapeKind::Sweep => {
+                let section = |name: &'static str| -> Result<Superformula, Error> {
+                    match self.need(name)? {
+                        ParamValue::Formula(f) => Superformula::new(f.superformula_params()?).map_err(|e| e.within(name)),
+                        _ => unreachable!("{name} is a superformula (checked by set)"),
+                    }
+                };
+                let start = section("start")?;
+                let end = if self.value("end").is_some() { section("end")? } else { start };
+                let path = match self.value("path") {
+                    Some(ParamValue::Word("helix")) => SweepPath::Helix {
+                        radius: self.number("radius")?,
+                        pitch: self.number("pitch")?,
+                        turns: self.number("turns")?,
+                        growth: self.number("growth")?,
+                    },
+                    _ => SweepPath::Line { length: self.number("length")? },
+                };
+                let sizes = [self.number("start_size")?, self.number("end_size")?];
+                Shape::Sweep(Sweep::new(start, end, sizes, path)?.with_pose(self.pose()?)?)
+            }
         })
     }
 
@@ -537,6 +573,25 @@ impl ShapeSpec {
                 spec.put("cpoints", ParamValue::CPoints(points));
                 spec.put("transition", ParamValue::Word(c.transition().name()));
                 spec.put("closure", ParamValue::Word(if c.closed() { "closed" } else { "open" }));
+            }
+            Shape::Sweep(s) => {
+                spec.put("start", ParamValue::Formula(Box::new(ShapeSpec::from_params(s.start().params()))));
+                if s.end() != s.start() {
+                    spec.put("end", ParamValue::Formula(Box::new(ShapeSpec::from_params(s.end().params()))));
+                }
+                let [start_size, end_size] = s.scale();
+                spec.put("start_size", n(start_size));
+                spec.put("end_size", n(end_size));
+                match s.path() {
+                    SweepPath::Line { length } => spec.put("length", n(length)),
+                    SweepPath::Helix { radius, pitch, turns, growth } => {
+                        spec.put("path", ParamValue::Word("helix"));
+                        for (name, x) in [("radius", radius), ("pitch", pitch), ("turns", turns), ("growth", growth)] {
+                            spec.put(name, n(x));
+                        }
+                    }
+                }
+                spec.put_pose(s.pose());
             }
         }
         spec

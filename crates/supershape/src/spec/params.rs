@@ -252,9 +252,38 @@ fn cpoints() -> Vec<Param> {
     ]
 }
 
+/// The words of a sweep's `path`.
+pub const SWEEP_PATHS: &[&str] = &["line", "helix"];
+
+fn sweep() -> Vec<Param> {
+    let helix = |p: Param| p.when("path", &["helix"]);
+    let mut params = vec![
+        Param::new("start", "cross-section superformula at the start (closes after one turn)", ParamType::Formula)
+            .required(ParamValue::Formula(Box::new(formula_start(5, [2.0, 7.0, 7.0])))),
+        Param::new("end", "cross-section at the end, same m (absent: the start)", ParamType::Formula),
+        number("start_size", "size factor of the cross-section at the start").default(num(1.0)).typical(0.05, 5.0, true),
+        number("end_size", "size factor of the cross-section at the end").default(num(1.0)).typical(0.05, 5.0, true),
+        Param {
+            choices: SWEEP_PATHS,
+            ..Param::new("path", "line (along z) or helix (about z, the cross-section in the meridian plane)", ParamType::Choice)
+        }
+        .default(ParamValue::Word("line"))
+        .fixed(),
+        number("length", "length of the line").required(num(4.0)).typical(0.2, 20.0, true).when("path", &["line"]),
+        helix(
+            number("radius", "helix radius of the centre line (> the cross-section's radius)").required(num(4.0)).typical(0.5, 20.0, true),
+        ),
+        helix(number("pitch", "rise per turn (> the cross-section's height when turns > 1)").required(num(5.0)).typical(0.5, 20.0, true)),
+        helix(number("turns", "number of turns of the helix").required(num(2.0)).typical(0.25, 10.0, true)),
+        helix(number("growth", "radius increase per turn (a conical spiral)").default(num(0.0)).typical(0.0, 5.0, false)),
+    ];
+    params.extend(pose());
+    params
+}
+
 /// The parameters of `kind`, in display order.
 pub fn params(kind: ShapeKind) -> &'static [Param] {
-    static TABLE: OnceLock<[Vec<Param>; 6]> = OnceLock::new();
+    static TABLE: OnceLock<[Vec<Param>; 7]> = OnceLock::new();
     let table = TABLE.get_or_init(|| {
         let mut supershape3d = vec![
             factor("r1", "cross-section superformula r1(θ), longitude", 6, [1.0, 7.0, 8.0]),
@@ -277,6 +306,7 @@ pub fn params(kind: ShapeKind) -> &'static [Param] {
             barr(Some(number("a4", "ring offset a4 (> 1): major radius over tube radius").required(num(2.0)).typical(1.05, 6.0, true))),
             supershape3d,
             cpoints(),
+            sweep(),
         ]
     });
     &table[kind as usize]
