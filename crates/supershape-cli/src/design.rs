@@ -190,7 +190,7 @@ pub struct OptimizeRequest<'a> {
 pub fn run_optimize(request: OptimizeRequest) -> Result<()> {
     let base: ShapeSpec = match (&request.shape, request.code) {
         (Some(args), None) => args.spec()?,
-        (None, Some(code)) => ShapeSpec::from_shape(&Given::from_code(code)?.into_shape()?),
+        (None, Some(code)) => ShapeSpec::from_shape(&Given::from_code(code)?.into_shape()),
         (Some(_), Some(_)) => bail!("give a shape kind with parameters or --code, not both"),
         (None, None) => bail!("give a shape kind (e.g. superellipse --n 2) or --code CODE"),
     };

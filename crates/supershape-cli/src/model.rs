@@ -137,7 +137,7 @@ pub fn run_code(action: CodeAction) -> Result<()> {
             let bytes = match (&shape, &scene) {
                 (Some(_), Some(_)) => bail!("give a shape or --scene, not both"),
                 (None, Some(path)) => code::encode_scene(&load_scene(Some(path), None)?.root, precision)?,
-                (shape, None) => code::encode(&Given::resolve(shape.as_ref(), None)?.into_shape()?, precision)?,
+                (shape, None) => code::encode(&Given::resolve(shape.as_ref(), None)?.into_shape(), precision)?,
             };
             let text = code::to_text(&bytes)?;
             if json {

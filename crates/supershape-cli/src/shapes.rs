@@ -272,10 +272,10 @@ impl Given {
     }
 
     /// As a library shape, for codes.
-    pub fn into_shape(self) -> Result<Shape> {
+    pub fn into_shape(self) -> Shape {
         match self {
-            Given::Curve(c) => Ok(c),
-            Given::Solid(s) => Ok(Shape::try_from(s)?),
+            Given::Curve(c) => c,
+            Given::Solid(s) => Shape::from(s),
         }
     }
 }

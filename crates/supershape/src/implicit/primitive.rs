@@ -15,6 +15,9 @@ use nalgebra::{Point3, Vector2, Vector3};
 use std::f64::consts::TAU;
 
 /// A 2D profile for extrusions and revolutions.
+// A superformula carries its function pair (two polynomials at most, ~300 bytes); a scene holds
+// a handful of profiles, so boxing it would buy nothing but an allocation per evaluation setup.
+#[allow(clippy::large_enum_variant)]
 #[derive(Clone, Debug, PartialEq)]
 pub enum Profile {
     /// A superellipse.

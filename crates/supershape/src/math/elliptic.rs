@@ -83,7 +83,9 @@ fn landen(agm: &Agm, mut phi: f64, k: f64) -> (f64, f64, f64) {
 mod tests {
     use super::*;
 
-    /// (u, k, sn, cn, dn) from mpmath 1.3.0 (`ellipfun` with m = k², 30 significant digits).
+    /// (u, k, sn, cn, dn) from mpmath 1.3.0 (`ellipfun` with m = k², 30 significant digits),
+    /// written with the 17 digits mpmath printed.
+    #[allow(clippy::excessive_precision)]
     const REFERENCE: [(f64, f64, f64, f64, f64); 8] = [
         (0.5, 0.5, 0.47508293602853651, 0.87994102296375834, 0.97137739883817884),
         (1.2, 0.3, 0.92483401715399229, 0.38037092517016741, 0.9607400187690387),
@@ -108,7 +110,7 @@ mod tests {
     #[test]
     fn quarter_period_matches_mpmath() {
         // mpmath.ellipk(k**2).
-        for (k, kk) in [(0.0, FRAC_PI_2), (0.5, 1.6857503548125961), (0.9, 2.2805491384227703), (0.999, 4.4955963958421437)] {
+        for (k, kk) in [(0.0, FRAC_PI_2), (0.5, 1.685750354812596), (0.9, 2.2805491384227703), (0.999, 4.495596395842144)] {
             assert!((elliptic_k(k) - kk).abs() < 1e-14 * kk, "K({k}) = {}, mpmath {kk}", elliptic_k(k));
         }
     }
