@@ -201,3 +201,21 @@ def test_cpoint_curves():
     assert code.startswith("cp-") and supershape.decode(code)["shape"] == supershape.describe(shape)
     with pytest.raises(ValueError, match="angles increase"):
         supershape.measure({"kind": "cpoints", "cpoints": "90:4,1,1,1;10:5,1,1,1"})
+
+
+def test_function_pairs_and_sweeps():
+    # The seed's cot/tan curve: its area in closed form, π(√2 − 1)/2 at n = 2.
+    cot_tan = {"kind": "superformula", "m": 4, "n1": 2, "n2": 2, "n3": 2, "functions": "cot_tan"}
+    assert abs(supershape.measure(cot_tan)["area"] - np.pi * (np.sqrt(2) - 1) / 2) < 1e-12
+    jacobi = {"kind": "superformula", "m": 6, "n1": 1, "n2": 4, "n3": 4, "functions": "jacobi", "modulus": 0.9}
+    code = supershape.encode(jacobi)
+    assert code.startswith("sf-") and supershape.decode(code)["shape"] == supershape.describe(jacobi)
+    with pytest.raises(ValueError, match="never closes"):
+        supershape.measure({"kind": "superformula", "m": 4, "n1": 1, "n2": 1, "n3": 1, "functions": "polynomial",
+                            "poly1": [1, 0, -0.5], "poly2": [0, 1]})
+    # A sweep is a kind: a mesh whose volume is the measure's.
+    sweep = {"kind": "sweep", "start": "8,1,4,4", "end": "8,3,4,4", "start_size": 0.6, "end_size": 0.4, "length": 4}
+    v, f, _ = supershape.mesh(sweep, 96)
+    volume = np.sum(np.einsum("ij,ij->i", v[f[:, 0]], np.cross(v[f[:, 1]], v[f[:, 2]]))) / 6
+    assert abs(volume / supershape.measure(sweep)["volume"] - 1) < 5e-3
+    assert supershape.encode(sweep).startswith("sw-")
