@@ -288,7 +288,8 @@ function choiceControl(param, path) {
   row.className = 'param';
   row.innerHTML = `<span class="name" title="${param.help}">${param.name}</span><select id="param-${path.join('-')}">${param.choices.map((c) => `<option>${c}</option>`).join('')}</select>`;
   const select = row.children[1];
-  on(row, select, 'change', () => { setPath(state.spec, path, select.value); showControls(); changed(true); });
+  // A choice (a helix for a line, a spiral) changes the extent: frame the shape anew.
+  on(row, select, 'change', () => { setPath(state.spec, path, select.value); showControls(); changed(true, { reframe: true }); });
   row.show = () => { select.value = getPath(state.spec, path); };
   return row;
 }
@@ -388,17 +389,17 @@ function addCPoint(points) {
 
 // ---------------------------------------------------------------- updating the view
 
-let inFlight = false, pending = false, measureTimer = 0;
+let inFlight = false, pending = false, pendingReframe = false, measureTimer = 0;
 
 /// The spec changed: redraw (latest wins while a request is in flight), and on `commit`
 /// (a released slider, a typed value) record it in the history.
-function changed(commit) {
+function changed(commit, { reframe = false } = {}) {
   if (commit) record();
-  update();
+  update({ reframe });
 }
 
 async function update({ reframe = false } = {}) {
-  if (inFlight) { pending = true; return; }
+  if (inFlight) { pending = true; pendingReframe ||= reframe; return; }
   inFlight = true;
   document.body.dataset.busy = '1';
   const spec = structuredClone(state.spec);
@@ -414,7 +415,11 @@ async function update({ reframe = false } = {}) {
     inFlight = false;
     state.renders += 1;
     document.body.dataset.renders = state.renders;
-    if (pending) { pending = false; update(); } else delete document.body.dataset.busy;
+    if (pending) {
+      const again = pendingReframe;
+      [pending, pendingReframe] = [false, false];
+      update({ reframe: again });
+    } else delete document.body.dataset.busy;
   }
 }
 
