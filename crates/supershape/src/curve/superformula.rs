@@ -375,9 +375,9 @@ impl Superformula {
         let hi = hi.min(lo + 2e5 / per_radian.max(1e-300));
         if let Some((phi, _)) = self.breaks(lo, hi).into_iter().find(|(_, kind)| kind.both_vanish()) {
             return Err(Error::invalid(
-                "beta",
-                p.beta,
-                format!("both terms vanish at φ = {}, where r = ∞: change a phase, m or the pair", crate::short_number(phi)),
+                "superformula",
+                format!("φ = {}", crate::short_number(phi)),
+                "both terms vanish there, so r = ∞: change a phase, m or the function pair",
             ));
         }
         Ok(())
