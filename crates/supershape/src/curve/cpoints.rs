@@ -24,7 +24,7 @@
 //! `Hermite` are C¹ wherever the superformula of the C-point is itself smooth there (not at a
 //! kink or cusp of its own).
 
-use super::{Curve2, FunctionPair, Modulation, Superformula, SuperformulaParams};
+use super::{Curve2, FunctionPair, Modulation, PairBreak, PairTerms, Superformula, SuperformulaParams};
 use crate::math::dual::Dual;
 use crate::Error;
 use nalgebra::Point2;
@@ -112,6 +112,8 @@ struct Span {
     slopes: ([f64; COUNT], [f64; COUNT]),
     /// Φ1, Φ2 (unscaled) at the start.
     phase: [f64; 2],
+    /// The functions in place of (cos, sin), one pair for the whole curve.
+    functions: FunctionPair,
 }
 
 /// A validated C-point curve (see the module documentation).
@@ -150,11 +152,11 @@ impl CPointCurve {
                     "a C-point holds m, m2, n1, n2, n3, a, b, alpha, beta only (no modulation or turns)",
                 ));
             }
-            if c.params.functions != FunctionPair::CosSin {
+            if c.params.functions != cpoints[0].params.functions || !c.params.functions.is_periodic() {
                 return Err(Error::invalid(
                     "functions",
                     c.params.functions.name(),
-                    format!("at C-point {k}: C-point curves use cos and sin"),
+                    format!("at C-point {k}: every C-point takes the first one's function pair, a periodic one"),
                 ));
             }
             Superformula::new(SuperformulaParams { turns: Some(1.0), ..c.params }).map_err(within)?;
@@ -186,8 +188,15 @@ impl CPointCurve {
         let mut spans = Vec::with_capacity(count);
         for k in 0..count {
             let next = (k + 1) % cpoints.len();
-            let span =
-                Span { start: angles[k], width: widths[k], from: values[k], to: values[next], slopes: (slopes[k], slopes[next]), phase };
+            let span = Span {
+                start: angles[k],
+                width: widths[k],
+                from: values[k],
+                to: values[next],
+                slopes: (slopes[k], slopes[next]),
+                phase,
+                functions: cpoints[0].params.functions,
+            };
             let gained = [span.phase_integral(transition, M1, 1.0), span.phase_integral(transition, M2, 1.0)];
             phase = [phase[0] + gained[0], phase[1] + gained[1]];
             spans.push(span);
@@ -276,19 +285,24 @@ impl CPointCurve {
             .collect()
     }
 
-    /// Where the radius may not be smooth: the C-points and every zero of cos ψ1 and sin ψ2
-    /// (kinks, or cusps for exponents below 1), sorted, with the domain's ends first and last.
+    /// Where the radius may not be smooth: the C-points and every break of c(ψ1) and s(ψ2)
+    /// (zeros: kinks, or cusps for exponents below 1; poles), sorted, with the domain's ends
+    /// first and last.
     pub fn breaks(&self) -> Vec<f64> {
         self.break_kinds().into_iter().map(|(phi, _)| phi).collect()
     }
 
-    /// [`CPointCurve::breaks`] with which term vanishes at each (`[cos ψ1, sin ψ2]`).
-    pub(crate) fn break_kinds(&self) -> Vec<(f64, [bool; 2])> {
+    /// [`CPointCurve::breaks`] with the break of each term there (`[c(ψ1), s(ψ2)]`).
+    pub(crate) fn break_kinds(&self) -> Vec<(f64, [Option<PairBreak>; 2])> {
         let [lo, hi] = self.angle_domain();
-        let mut out = vec![(lo, [false; 2]), (hi, [false; 2])];
+        let mut out = vec![(lo, [None; 2]), (hi, [None; 2])];
+        let functions = self.spans[0].functions;
+        let terms = [(M1, true), (M2, false)].into_iter().flat_map(|(term, first)| functions.breaks(first).iter().map(move |b| (term, *b)));
         for span in &self.spans {
-            out.push((span.start, [false; 2]));
-            for (k, (term, offset)) in [(M1, FRAC_PI_2), (M2, 0.0)].into_iter().enumerate() {
+            out.push((span.start, [None; 2]));
+            for (term, pair_break) in terms.clone() {
+                let k = term - M1;
+                let offset = f64::from(pair_break.quadrant) * FRAC_PI_2;
                 let psi = |phi: f64| span.phase(self.transition, phi, self.scales, term).v - offset;
                 const SAMPLES: usize = 48;
                 let at = |i: usize| span.start + span.width * i as f64 / SAMPLES as f64;
@@ -299,8 +313,8 @@ impl CPointCurve {
                     for j in j0..=j1 {
                         let level = j as f64 * PI;
                         if let Ok(root) = crate::math::roots::brent_root(|x| psi(x) - level, a, b, 1e-15 * hi.abs().max(1.0)) {
-                            let mut kind = [false; 2];
-                            kind[k] = true;
+                            let mut kind = [None; 2];
+                            kind[k] = Some(pair_break);
                             out.push((root, kind));
                         }
                     }
@@ -310,11 +324,11 @@ impl CPointCurve {
         out.retain(|(x, _)| *x >= lo && *x <= hi);
         out.sort_by(|a, b| a.0.total_cmp(&b.0));
         let close = 1e-13 * hi.abs().max(1.0);
-        let mut merged: Vec<(f64, [bool; 2])> = Vec::with_capacity(out.len());
+        let mut merged: Vec<(f64, [Option<PairBreak>; 2])> = Vec::with_capacity(out.len());
         for (phi, kind) in out {
             match merged.last_mut() {
                 Some(last) if phi - last.0 <= close => {
-                    last.1 = [last.1[0] | kind[0], last.1[1] | kind[1]];
+                    last.1 = [last.1[0].or(kind[0]), last.1[1].or(kind[1])];
                 }
                 _ => merged.push((phi, kind)),
             }
@@ -323,18 +337,17 @@ impl CPointCurve {
     }
 
     /// r and r′ at φ, at distances `left` and `right` from the ends of a quadrature piece whose
-    /// ends are the breaks `kinds`: next to a zero of a trig term its value is taken from the
-    /// exact distance, |sin(ψ′·d)|, rather than from cos ψ(φ) of a rounded φ, so cusps integrate
-    /// to full precision.
-    pub(crate) fn polar_near_breaks(&self, phi: f64, left: f64, right: f64, kinds: ([bool; 2], [bool; 2])) -> Dual {
+    /// ends are the breaks `kinds`: next to a break of a term its value is taken from the exact
+    /// distance (the pair's quadrant form at ψ′·d: for cos, |sin(ψ′·d)|) rather than from ψ(φ)
+    /// of a rounded φ, so cusps integrate to full precision.
+    pub(crate) fn polar_near_breaks(&self, phi: f64, left: f64, right: f64, kinds: BreakPair) -> Dual {
         let (span, phi) = self.span_at(phi);
         let (d, kind, sign) = if left <= right { (left, kinds.0, 1.0) } else { (right, kinds.1, -1.0) };
         let overrides: [Option<Dual>; 2] = std::array::from_fn(|k| {
             let rate = span.phase(self.transition, phi, self.scales, M1 + k).d;
-            (kind[k] && (rate * d).abs() < 1e-3).then(|| {
-                let x = rate.abs() * d;
-                Dual::new(x.sin(), sign * rate.abs() * x.cos())
-            })
+            let pair_break = kind[k].filter(|_| (rate * d).abs() < 1e-3)?;
+            let terms = span.functions.at_quadrant(pair_break.quadrant, sign * rate * d);
+            Some(term_of(&terms, k == 0, rate))
         });
         span.radius_with(self.transition, phi, self.scales, overrides)
     }
@@ -396,14 +409,27 @@ impl Span {
         self.radius_with(transition, phi, scales, [None, None])
     }
 
-    /// The radius with |cos ψ1| and |sin ψ2| replaced where `overrides` gives them.
+    /// The radius with |c(ψ1)| and |s(ψ2)| replaced where `overrides` gives them.
     fn radius_with(&self, transition: Transition, phi: f64, scales: [f64; 2], overrides: [Option<Dual>; 2]) -> Dual {
         let p = |i| self.param(transition, i, phi);
         let (n1, n2, n3, a, b) = (p(2), p(3), p(4), p(5), p(6));
-        let cos = overrides[0].unwrap_or_else(|| self.phase(transition, phi, scales, M1).cos().abs());
-        let sin = overrides[1].unwrap_or_else(|| self.phase(transition, phi, scales, M2).sin().abs());
-        ((cos / a).pow(n2) + (sin / b).pow(n3)).pow(Dual::constant(-1.0) / n1)
+        let term = |k: usize| {
+            let psi = self.phase(transition, phi, scales, M1 + k);
+            term_of(&self.functions.at(psi.v), k == 0, psi.d)
+        };
+        let c = overrides[0].unwrap_or_else(|| term(0));
+        let s = overrides[1].unwrap_or_else(|| term(1));
+        ((c / a).pow(n2) + (s / b).pow(n3)).pow(Dual::constant(-1.0) / n1)
     }
+}
+
+/// The breaks at the two ends of a quadrature piece, each `[c(ψ1), s(ψ2)]`.
+pub(crate) type BreakPair = ([Option<PairBreak>; 2], [Option<PairBreak>; 2]);
+
+/// |c| (`first`) or |s| of the pair's values, with its derivative in φ (dψ/dφ = `rate`).
+fn term_of(terms: &PairTerms, first: bool, rate: f64) -> Dual {
+    let (v, dv) = if first { (terms.c, terms.dc) } else { (terms.s, terms.ds) };
+    Dual::new(v.abs(), v.signum() * dv * rate)
 }
 
 /// dp/dφ at each C-point for the monotone cubic (Fritsch–Butland weights; zero at a local
@@ -437,7 +463,7 @@ fn hermite_slopes(values: &[[f64; COUNT]], widths: &[f64], closed: bool) -> Vec<
 fn closing_scales(cpoints: &[CPoint], spans: &[Span], transition: Transition) -> Result<[f64; 2], Error> {
     let symmetric = cpoints.iter().all(|c| {
         let p = &c.params;
-        p.m1 == p.m2 && p.alpha == p.beta && p.a == p.b && p.n2 == p.n3
+        p.m1 == p.m2 && p.alpha == p.beta && p.a == p.b && p.n2 == p.n3 && p.functions.swaps_at_quarter()
     });
     let period = if symmetric { FRAC_PI_2 } else { PI };
     let total = |term: usize| spans.iter().map(|s| s.phase_integral(transition, term, 1.0)).sum::<f64>();
@@ -645,6 +671,44 @@ mod tests {
             assert!((m.centroid - Point2::from(reference.centroid)).norm() < 1e-6 * m.area.sqrt(), "{:?}", c.transition());
             assert!((m.ix / reference.ix - 1.0).abs() < 1e-5 && (m.iy / reference.iy - 1.0).abs() < 1e-5, "{:?}", c.transition());
         }
+    }
+
+    #[test]
+    fn function_pairs_hold_across_the_cpoints() {
+        let with = |mut p: SuperformulaParams, functions: FunctionPair| {
+            p.functions = functions;
+            p
+        };
+        for functions in [FunctionPair::CotTan, FunctionPair::Jacobi { modulus: 0.8 }, FunctionPair::Supercircle { n: 0.7 }] {
+            // One parameter set everywhere is that superformula, with the pair.
+            let p = with(params(6.0, 1.5, 3.0, 3.0), functions);
+            let plain = Superformula::new(p).unwrap();
+            let c = curve(&[(10.0, p), (200.0, p)], Transition::Hermite, true);
+            for i in 0..300 {
+                let phi = 0.1 + TAU * i as f64 / 300.0;
+                let (a, b) = (c.polar(phi).v, plain.radius(phi));
+                assert!((a - b).abs() <= 1e-13 * (1.0 + b), "{functions:?} at {phi}: {a} vs {b}");
+            }
+            let (area, plain_area) = (c.area(1e-12).unwrap(), plain.area(1e-12).unwrap());
+            assert!((area / plain_area - 1.0).abs() < 1e-11, "{functions:?}: {area} vs {plain_area}");
+            // The symmetry changing from 4 to 8 with the pair: measures as a dense polygon's.
+            let changing = curve(
+                &[(0.0, with(params(4.0, 2.0, 2.0, 2.0), functions)), (180.0, with(params(8.0, 2.0, 3.0, 3.0), functions))],
+                Transition::Smoothstep,
+                true,
+            );
+            let reference = polygon_measures(&polygon(&changing, 400_000)).unwrap();
+            let area = changing.area(1e-11).unwrap();
+            assert!((area / reference.area - 1.0).abs() < 1e-6, "{functions:?}: area {area} vs {}", reference.area);
+        }
+        // One pair for the whole curve, and a periodic one.
+        let cot = with(params(4.0, 1.0, 1.0, 1.0), FunctionPair::CotTan);
+        let mixed = CPointCurve::new(
+            vec![CPoint { angle_deg: 0.0, params: cot }, CPoint { angle_deg: 90.0, params: params(4.0, 1.0, 1.0, 1.0) }],
+            Transition::Linear,
+            true,
+        );
+        assert!(mixed.unwrap_err().to_string().contains("function pair"));
     }
 
     #[test]
