@@ -347,8 +347,8 @@ function buildControls() {
 
 function showControls() { state.rows.forEach((row) => row.show()); }
 
-/// Superformula parameters a C-point does not hold (a C-point curve has no modulation or turns,
-/// and uses cos and sin).
+/// Superformula parameters a C-point does not hold here (a C-point curve has no modulation or
+/// turns; its one function pair, the same at every C-point, is kept from its description).
 const NOT_IN_CPOINTS = ['modulation', 'factor', 'k', 'growth', 'turns', 'functions', 'modulus', 'pair_n', 'poly1', 'poly2'];
 
 /// One fieldset per C-point (its angle and superformula parameters, a remove button), then a
@@ -491,17 +491,20 @@ function record() {
   state.history.splice(state.at + 1);
   state.history.push(entry);
   state.at = state.history.length - 1;
-  if (state.at === 0) history.replaceState({ at: 0 }, '');
-  else history.pushState({ at: state.at }, '');
+  if (state.at === 0) history.replaceState({ at: 0, page: PAGE }, '');
+  else history.pushState({ at: state.at, page: PAGE }, '');
   showHistory();
 }
 
-/// The browser's Back or Forward: show that step (after a reload the steps are gone, and the
-/// entry's URL code stands in for them).
+/// This page load: browser entries recorded before a reload name another one.
+const PAGE = Math.random().toString(36).slice(2);
+
+/// The browser's Back or Forward: show that step (an entry of an earlier page load has no step
+/// here, and its URL code stands in for it).
 async function onPopState(event) {
   // A focused field keeps what is typed in it; the step shown replaces that.
   if (document.activeElement instanceof HTMLElement) document.activeElement.blur();
-  const at = event.state && event.state.at;
+  const at = event.state && event.state.page === PAGE ? event.state.at : null;
   if (Number.isInteger(at) && at < state.history.length) {
     state.at = at;
     setSpec(structuredClone(state.history[at]), { record: false });
