@@ -60,7 +60,8 @@
 //! ```
 
 use crate::curve::{
-    CPoint, CPointCurve, FunctionPair, Modulation, Polynomial, Superellipse, Superformula, SuperformulaParams, Symmetry, Transition,
+    CPoint, CPointCurve, FunctionPair, Modulation, PolarCurve, Polynomial, Superellipse, Superformula, SuperformulaParams, Symmetry,
+    Transition,
 };
 use crate::implicit::{Blend, SceneNode, SceneOp, SceneShape, Solidify};
 use crate::shape::Shape;
@@ -78,6 +79,8 @@ const PREFIXES: [&str; 8] = ["se", "sf", "sq", "st", "s3", "cs", "cp", "sw"];
 const SCENE: u8 = 5;
 const CPOINTS: u8 = 6;
 const SWEEP: u8 = 7;
+/// The low flags of a section (product factor, sweep cross-section) that is a C-point curve.
+const SECTION_CPOINTS: u8 = 1;
 
 /// Whether a superformula needs its extras byte: a modulation, explicit turns or another pair.
 fn has_extras(p: &SuperformulaParams) -> bool {
@@ -371,34 +374,40 @@ impl Writer {
                 self.pose(t.pose())?;
             }
             Shape::Supershape3d(s) => {
-                let ab = |f: &Superformula| f.params().a != 1.0 || f.params().b != 1.0;
+                // Plain superformula factors (one m, no phases, no extras) take the short form;
+                // otherwise both are written in full as sections (bit 6).
+                let plain = |f: &PolarCurve| match f {
+                    PolarCurve::Formula(f) => {
+                        let p = f.params();
+                        (p.m1 == p.m2 && p.alpha == 0.0 && p.beta == 0.0 && !has_extras(p)).then_some(*p)
+                    }
+                    PolarCurve::CPoints(_) => None,
+                };
+                let short = plain(s.r1()).zip(plain(s.r2()));
+                let ab = |p: &SuperformulaParams| p.a != 1.0 || p.b != 1.0;
                 let toroidal = matches!(s.kind(), Supershape3dKind::Toroidal { .. });
-                // Factors with m1 ≠ m2, phases, a constant factor, explicit turns or another
-                // function pair are written
-                // in full, as a superformula's body (bit 6); others in the short form.
-                let full = [s.r1(), s.r2()].iter().any(|f| {
-                    let p = f.params();
-                    p.m1 != p.m2 || p.alpha != 0.0 || p.beta != 0.0 || has_extras(p)
-                });
-                let short_ab = |f: &Superformula| !full && ab(f);
+                let short_ab = |k: usize| short.is_some_and(|pair| ab(if k == 0 { &pair.0 } else { &pair.1 }));
                 self.bytes.push(
                     pose_flags(s.pose())
                         | u8::from(toroidal) << 2
                         | u8::from(s.twist() != 0.0) << 3
-                        | u8::from(short_ab(s.r1())) << 4
-                        | u8::from(short_ab(s.r2())) << 5
-                        | u8::from(full) << 6,
+                        | u8::from(short_ab(0)) << 4
+                        | u8::from(short_ab(1)) << 5
+                        | u8::from(short.is_none()) << 6,
                 );
-                for f in [s.r1(), s.r2()] {
-                    let p = f.params();
-                    if full {
-                        self.formula(p, 0)?;
-                        continue;
+                match short {
+                    Some((p1, p2)) => {
+                        for p in [p1, p2] {
+                            self.symmetry(p.m1)?;
+                            self.reals(&[p.n1, p.n2, p.n3])?;
+                            if ab(&p) {
+                                self.reals(&[p.a, p.b])?;
+                            }
+                        }
                     }
-                    self.symmetry(p.m1)?;
-                    self.reals(&[p.n1, p.n2, p.n3])?;
-                    if ab(f) {
-                        self.reals(&[p.a, p.b])?;
+                    None => {
+                        self.section(s.r1())?;
+                        self.section(s.r2())?;
                     }
                 }
                 if let Supershape3dKind::Toroidal { radius } = s.kind() {
@@ -411,13 +420,7 @@ impl Writer {
             }
             Shape::CPoints(c) => {
                 let (flags, pose) = leaf_flags(leaf, pose_flags);
-                let transition = Transition::ALL.iter().position(|t| *t == c.transition()).expect("every transition is in ALL") as u8;
-                self.bytes.push(flags | transition << 4 | u8::from(!c.closed()) << 7);
-                self.bytes.push(u8::try_from(c.cpoints().len()).map_err(|_| bad("too many C-points"))?);
-                for p in c.cpoints() {
-                    self.real(p.angle_deg)?;
-                    self.formula(&p.params, 0)?;
-                }
+                self.cpoints(c, flags)?;
                 self.leaf_tail(leaf, pose)?;
             }
             Shape::Sweep(s) => {
@@ -435,9 +438,9 @@ impl Writer {
                         | u8::from(sized) << 4
                         | u8::from(grows) << 5,
                 );
-                self.formula(s.start().params(), 0)?;
+                self.section(s.start())?;
                 if differs {
-                    self.formula(s.end().params(), 0)?;
+                    self.section(s.end())?;
                 }
                 if sized {
                     self.reals(&s.scale())?;
@@ -451,6 +454,29 @@ impl Writer {
             }
         }
         Ok(())
+    }
+
+    /// A C-point curve's body: its flags byte (`low` in bits 0–3, the transition in bits 4–6,
+    /// an open curve in bit 7), the number of C-points, and per C-point its angle and a
+    /// superformula's body.
+    fn cpoints(&mut self, c: &CPointCurve, low: u8) -> Result<(), Error> {
+        let transition = Transition::ALL.iter().position(|t| *t == c.transition()).expect("every transition is in ALL") as u8;
+        self.bytes.push(low | transition << 4 | u8::from(!c.closed()) << 7);
+        self.bytes.push(u8::try_from(c.cpoints().len()).map_err(|_| bad("too many C-points"))?);
+        for p in c.cpoints() {
+            self.real(p.angle_deg)?;
+            self.formula(&p.params, 0)?;
+        }
+        Ok(())
+    }
+
+    /// A product factor or sweep cross-section: a superformula's body (flags bits 0–3 clear) or
+    /// a C-point curve's (bit 0 set).
+    fn section(&mut self, curve: &PolarCurve) -> Result<(), Error> {
+        match curve {
+            PolarCurve::Formula(f) => self.formula(f.params(), 0),
+            PolarCurve::CPoints(c) => self.cpoints(c, SECTION_CPOINTS),
+        }
     }
 
     /// A superformula's body: its flags byte (`low` in bits 0–3, which optional parts follow
@@ -616,6 +642,33 @@ impl Reader<'_> {
         placement.pose()
     }
 
+    /// A C-point curve's body after its flags byte (see `Writer::cpoints`).
+    fn cpoints(&mut self, flags: u8) -> Result<CPointCurve, Error> {
+        let transition = *Transition::ALL.get(usize::from(flags >> 4 & 7)).ok_or_else(|| bad("unknown transition"))?;
+        let count = self.byte()?;
+        let cpoints = (0..count)
+            .map(|_| {
+                let angle_deg = self.real()?;
+                let own = self.byte()?;
+                if own & 15 != 0 {
+                    return Err(bad("a C-point with placement flags"));
+                }
+                Ok(CPoint { angle_deg, params: self.formula(own)? })
+            })
+            .collect::<Result<Vec<_>, Error>>()?;
+        CPointCurve::new(cpoints, transition, flags & 128 == 0)
+    }
+
+    /// A product factor or sweep cross-section (see `Writer::section`).
+    fn section(&mut self) -> Result<PolarCurve, Error> {
+        let own = self.byte()?;
+        match own & 15 {
+            0 => Ok(Superformula::new(self.formula(own)?)?.into()),
+            SECTION_CPOINTS => Ok(self.cpoints(own)?.into()),
+            _ => Err(bad("a section with placement flags")),
+        }
+    }
+
     /// A superformula's body after its flags byte (see `Writer::formula`).
     fn formula(&mut self, flags: u8) -> Result<SuperformulaParams, Error> {
         let m1 = self.symmetry()?;
@@ -688,13 +741,9 @@ impl Reader<'_> {
                 Shape::Supertoroid(Supertoroid::new(e1, e2, [a1, a2, a3], a4)?.with_pose(self.pose(flags)?)?)
             }
             4 => {
-                let mut factor = |ab: bool| -> Result<Superformula, Error> {
+                let mut factor = |ab: bool| -> Result<PolarCurve, Error> {
                     if flags & 64 != 0 {
-                        let own = self.byte()?;
-                        if own & 15 != 0 {
-                            return Err(bad("a 3D supershape factor with placement flags"));
-                        }
-                        return Superformula::new(self.formula(own)?);
+                        return self.section();
                     }
                     let m = self.symmetry()?;
                     let [n1, n2, n3] = self.reals()?;
@@ -702,7 +751,7 @@ impl Reader<'_> {
                     if ab {
                         [p.a, p.b] = self.reals()?;
                     }
-                    Superformula::new(p)
+                    Ok(Superformula::new(p)?.into())
                 };
                 let r1 = factor(flags & 16 != 0)?;
                 let r2 = factor(flags & 32 != 0)?;
@@ -710,34 +759,13 @@ impl Reader<'_> {
                 let twist = if flags & 8 != 0 { self.real()? } else { 0.0 };
                 Shape::Supershape3d(s.with_twist(twist)?.with_pose(self.pose(flags)?)?)
             }
-            6 => {
-                let transition = *Transition::ALL.get(usize::from(flags >> 4 & 7)).ok_or_else(|| bad("unknown transition"))?;
-                let count = self.byte()?;
-                let cpoints = (0..count)
-                    .map(|_| {
-                        let angle_deg = self.real()?;
-                        let own = self.byte()?;
-                        if own & 15 != 0 {
-                            return Err(bad("a C-point with placement flags"));
-                        }
-                        Ok(CPoint { angle_deg, params: self.formula(own)? })
-                    })
-                    .collect::<Result<Vec<_>, Error>>()?;
-                Shape::CPoints(CPointCurve::new(cpoints, transition, flags & 128 == 0)?)
-            }
+            6 => Shape::CPoints(self.cpoints(flags)?),
             7 => {
                 if flags & 0xC0 != 0 {
                     return Err(bad("unknown sweep flags"));
                 }
-                let mut section = || -> Result<Superformula, Error> {
-                    let own = self.byte()?;
-                    if own & 15 != 0 {
-                        return Err(bad("a cross-section with placement flags"));
-                    }
-                    Superformula::new(self.formula(own)?)
-                };
-                let start = section()?;
-                let end = if flags & 8 != 0 { section()? } else { start };
+                let start = self.section()?;
+                let end = if flags & 8 != 0 { self.section()? } else { start.clone() };
                 let sizes = if flags & 16 != 0 { self.reals()? } else { [1.0, 1.0] };
                 let path = if flags & 4 != 0 {
                     let [radius, pitch, turns] = self.reals()?;

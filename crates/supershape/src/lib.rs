@@ -39,7 +39,7 @@ mod shape;
 pub mod solid;
 pub mod spec;
 
-pub use curve::{Curve2, Modulation, Superellipse, Superformula, SuperformulaParams, Symmetry};
+pub use curve::{Curve2, Modulation, PolarCurve, Superellipse, Superformula, SuperformulaParams, Symmetry};
 pub use shape::Shape;
 pub use solid::{Pose, Superellipsoid, Supershape3d, Supertoroid, Sweep, SweepPath};
 

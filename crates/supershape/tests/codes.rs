@@ -276,3 +276,53 @@ fn sweeps_round_trip_in_a_few_bytes() {
         assert_eq!(supershape::spec::ShapeSpec::from_shape(&shape).to_shape().unwrap(), shape);
     }
 }
+
+/// C-point curves as product factors and sweep cross-sections: a section whose first byte has
+/// bit 0 set is a C-point curve's body (2 + 11 bytes per plain C-point); exact round trips
+/// through codes and through JSON descriptions.
+#[test]
+fn cpoint_sections_round_trip() {
+    use supershape::curve::{CPoint, CPointCurve, Transition};
+    use supershape::solid::{Sweep, SweepPath};
+    let sf = |m: &str, n: [f64; 3]| SuperformulaParams::new(Symmetry::parse(m).unwrap(), n[0], n[1], n[2]);
+    let section = |points: &[(f64, SuperformulaParams)]| {
+        CPointCurve::new(points.iter().map(|&(angle_deg, params)| CPoint { angle_deg, params }).collect(), Transition::Cosine, true)
+            .unwrap()
+    };
+    let three_five = section(&[(0.0, sf("3", [2.0, 4.0, 4.0])), (180.0, sf("5", [2.0, 7.0, 7.0]))]);
+    let square_star = section(&[(0.0, sf("4", [100.0, 100.0, 100.0])), (180.0, sf("4", [0.6, 1.5, 1.5]))]);
+    let later = section(&[(20.0, sf("4", [50.0, 60.0, 60.0])), (170.0, sf("4", [1.5, 2.0, 2.0]))]);
+    let circle = Superformula::new(sf("4", [2.0, 2.0, 2.0])).unwrap();
+    let cases = [
+        // header, flags, the C-point section (2 + 2·11), the superformula's body (9), check byte
+        (Shape::Supershape3d(Supershape3d::spherical(three_five.clone(), circle).unwrap()), 2 + 24 + 9 + 1),
+        (Shape::Supershape3d(Supershape3d::toroidal(circle, square_star.clone(), 3.0).unwrap()), 2 + 9 + 24 + 2 + 1),
+        (Shape::Supershape3d(Supershape3d::spherical(three_five, square_star.clone()).unwrap()), 2 + 24 + 24 + 1),
+        (
+            Shape::Sweep(Sweep::new(square_star.clone(), square_star.clone(), [1.0, 1.0], SweepPath::Line { length: 2.0 }).unwrap()),
+            2 + 24 + 2 + 1,
+        ),
+        (Shape::Sweep(Sweep::new(square_star, later, [1.0, 0.5], SweepPath::Line { length: 2.0 }).unwrap()), 2 + 48 + 4 + 2 + 1),
+    ];
+    for (shape, size) in cases {
+        let bytes = code::encode(&shape, Precision::Auto).unwrap();
+        assert_eq!(bytes[0] & 1, 0, "compact");
+        assert_eq!(bytes.len(), size, "{shape:?}");
+        assert_eq!(code::decode(&bytes).unwrap(), Decoded::Shape(shape.clone()));
+        let spec = supershape::spec::ShapeSpec::from_shape(&shape);
+        let json = serde_json::to_value(&spec).unwrap();
+        let back = supershape::spec::ShapeSpec::from_json(&json).unwrap();
+        assert_eq!(back.to_shape().unwrap(), shape, "{json}");
+    }
+    // A section's low flags other than 0 (superformula) and 1 (C-point curve) are errors.
+    let shape = Shape::Supershape3d(Supershape3d::spherical(section(&[(0.0, sf("4", [2.0, 2.0, 2.0]))]), circle).unwrap());
+    let mut bytes = code::encode(&shape, Precision::Auto).unwrap();
+    assert_eq!(bytes[2] & 15, 1, "the C-point section's flags");
+    bytes[2] = bytes[2] & !15 | 2;
+    let last = bytes.len() - 1;
+    bytes[last] = crc8(&bytes[..last]);
+    assert!(code::decode(&bytes).is_err());
+    // A nested description of another kind is refused.
+    let wrong = serde_json::json!({"kind": "supershape3d", "r1": {"kind": "superellipsoid"}, "r2": {"m": 4, "n1": 2, "n2": 2, "n3": 2}});
+    assert!(supershape::spec::ShapeSpec::from_json(&wrong).is_err());
+}

@@ -117,7 +117,7 @@ fn other_primitives_mesh_to_their_volumes() {
             "toroidal supershape",
         ),
         (
-            Primitive::extrusion(Profile::Superformula(star), 0.8, Pose::identity()).unwrap(),
+            Primitive::extrusion(Profile::Polar(star.into()), 0.8, Pose::identity()).unwrap(),
             star.area(1e-12).unwrap() * 0.8,
             "extruded superformula",
         ),

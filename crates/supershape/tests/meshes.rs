@@ -192,6 +192,123 @@ fn sweeps_are_capped_solids() {
     }
 }
 
+/// C-point curves as product factors and sweep cross-sections (Gielis seed §2 applied in 3D).
+mod cpoint_sections {
+    use super::*;
+    use supershape::curve::{CPoint, CPointCurve, PolarCurve, Transition};
+
+    fn params(m: &str, n: [f64; 3]) -> SuperformulaParams {
+        SuperformulaParams::new(Symmetry::parse(m).unwrap(), n[0], n[1], n[2])
+    }
+
+    fn curve(points: &[(f64, SuperformulaParams)], transition: Transition) -> CPointCurve {
+        CPointCurve::new(points.iter().map(|&(angle_deg, params)| CPoint { angle_deg, params }).collect(), transition, true).unwrap()
+    }
+
+    /// Symmetry 3 at 0°, 5 at 180° (the seed's example), and a square that becomes a star.
+    fn three_to_five(transition: Transition) -> CPointCurve {
+        curve(&[(0.0, params("3", [2.0, 4.0, 4.0])), (180.0, params("5", [2.0, 7.0, 7.0]))], transition)
+    }
+
+    #[test]
+    fn one_parameter_set_everywhere_is_the_plain_product() {
+        let (p1, p2) = (params("6", [1.0, 7.0, 8.0]), params("4", [12.0, 15.0, 15.0]));
+        let c1 = curve(&[(-30.0, p1), (100.0, p1), (200.0, p1)], Transition::Hermite);
+        let c2 = curve(&[(10.0, p2), (95.0, p2)], Transition::Cosine);
+        let (f1, f2) = (Superformula::new(p1).unwrap(), Superformula::new(p2).unwrap());
+        let plain = Supershape3d::spherical(f1, f2).unwrap();
+        let cpoint = Supershape3d::spherical(c1.clone(), c2.clone()).unwrap();
+        let (v, vc) = (plain.volume(1e-12).unwrap(), cpoint.volume(1e-12).unwrap());
+        assert!(rel(vc, v) < 1e-11, "{vc} vs {v}");
+        for i in 0..50 {
+            let (theta, phi) = (-3.1 + 0.124 * i as f64, -1.5 + 0.06 * i as f64);
+            assert!((plain.point(theta, phi) - cpoint.point(theta, phi)).norm() < 1e-12);
+        }
+        let torus = Supershape3d::toroidal(c1, c2, 3.0).unwrap().volume(1e-12).unwrap();
+        let plain_torus = Supershape3d::toroidal(f1, f2, 3.0).unwrap().volume(1e-12).unwrap();
+        assert!(rel(torus, plain_torus) < 1e-11);
+    }
+
+    /// Closed forms from the curve's own measures: with a unit-circle profile the spherical
+    /// product's volume is 4A/3 (A the cross-section's area); with a unit-circle cross-section
+    /// the toroidal product's is 2π(R·A2 + A2·x̄2) (Pappus, x̄2 the profile's centroid).
+    #[test]
+    fn volumes_follow_the_curves_own_measures_and_meshes() {
+        let circle = Superformula::new(params("4", [2.0, 2.0, 2.0])).unwrap();
+        for transition in [Transition::Linear, Transition::Smoothstep, Transition::Hermite, Transition::Step] {
+            let c = three_to_five(transition);
+            let what = format!("3 → 5, {}", transition.name());
+            let area = c.area(1e-13).unwrap();
+            let s = Supershape3d::spherical(c.clone(), circle).unwrap().with_pose(pose()).unwrap();
+            let v = s.volume(1e-12).unwrap();
+            assert!(rel(v, 4.0 * area / 3.0) < 1e-11, "{what}: {v} vs {}", 4.0 * area / 3.0);
+            let m = s.mesh(&MeshOptions::with_resolution(512)).unwrap();
+            assert_well_formed(&m, 2, &what);
+            assert!(rel(m.volume(), v) < 3e-3, "{what}: mesh {} vs {v}", m.volume());
+
+            let moments = c.moments(1e-13).unwrap();
+            let t = Supershape3d::toroidal(circle, c.clone(), 3.0).unwrap();
+            let pappus = std::f64::consts::TAU * moments.area * (3.0 + moments.centroid.x);
+            let vt = t.volume(1e-12).unwrap();
+            assert!(rel(vt, pappus) < 1e-10, "{what}: torus {vt} vs Pappus {pappus}");
+            let m = t.mesh(&MeshOptions::with_resolution(384)).unwrap();
+            assert_well_formed(&m, 0, &what);
+            assert!(rel(m.volume(), vt) < 3e-3, "{what}: torus mesh {} vs {vt}", m.volume());
+        }
+    }
+
+    #[test]
+    fn sweeps_carry_cpoint_sections() {
+        let square = params("4", [100.0, 100.0, 100.0]);
+        let star = params("4", [0.6, 1.5, 1.5]);
+        let morph = curve(&[(0.0, square), (180.0, star)], Transition::Smoothstep);
+        let later = curve(&[(30.0, params("4", [60.0, 60.0, 60.0])), (150.0, params("4", [1.2, 2.0, 2.0]))], Transition::Smoothstep);
+        // A straight sweep of one section: length × area.
+        let prism = Sweep::new(morph.clone(), morph.clone(), [1.0, 1.0], SweepPath::Line { length: 2.5 }).unwrap();
+        let area = morph.area(1e-13).unwrap();
+        assert!(rel(prism.volume(1e-11).unwrap(), 2.5 * area) < 1e-10);
+        let between = Sweep::new(morph.clone(), later.clone(), [1.0, 0.6], SweepPath::Line { length: 3.0 }).unwrap();
+        // Halfway, every C-point holds the mean of both ends' angles and parameters.
+        let (mid, size) = between.cross_section(0.5).unwrap();
+        assert_eq!(size, 0.8);
+        let PolarCurve::CPoints(mid) = mid else { panic!("a C-point section") };
+        assert_eq!(mid.cpoints()[1].angle_deg, 165.0);
+        assert_eq!(mid.cpoints()[0].params.n1, 80.0);
+        let helix = Sweep::new(morph, later, [0.2, 0.15], SweepPath::Helix { radius: 1.5, pitch: 1.5, turns: 2.0, growth: 0.0 }).unwrap();
+        for (what, s) in [("C-point prism", prism), ("C-point line sweep", between), ("C-point helix", helix)] {
+            let v = s.volume(1e-10).unwrap();
+            let m = s.mesh(&MeshOptions::with_resolution(256)).unwrap();
+            assert_well_formed(&m, 2, what);
+            assert!(rel(m.volume(), v) < 3e-3, "{what}: {} vs {v}", m.volume());
+        }
+    }
+
+    #[test]
+    fn sections_that_cannot_make_a_solid_are_refused() {
+        let circle = Superformula::new(params("4", [2.0, 2.0, 2.0])).unwrap();
+        let open = CPointCurve::new(
+            vec![
+                CPoint { angle_deg: 0.0, params: params("4", [2.0, 2.0, 2.0]) },
+                CPoint { angle_deg: 90.0, params: params("3", [2.0, 2.0, 2.0]) },
+            ],
+            Transition::Linear,
+            false,
+        )
+        .unwrap();
+        let message = Supershape3d::spherical(open, circle).unwrap_err().to_string();
+        assert!(message.contains("closed C-point curve"), "{message}");
+        let five = three_to_five(Transition::Linear);
+        let message = Sweep::new(five.clone(), circle, [1.0, 1.0], SweepPath::Line { length: 1.0 }).unwrap_err().to_string();
+        assert!(message.contains("both be superformulas or both C-point curves"), "{message}");
+        let three_points = curve(
+            &[(0.0, params("3", [2.0, 4.0, 4.0])), (90.0, params("4", [2.0, 4.0, 4.0])), (180.0, params("5", [2.0, 7.0, 7.0]))],
+            Transition::Linear,
+        );
+        let message = Sweep::new(five, three_points, [1.0, 1.0], SweepPath::Line { length: 1.0 }).unwrap_err().to_string();
+        assert!(message.contains("number of C-points"), "{message}");
+    }
+}
+
 #[test]
 fn bad_resolution_is_an_error() {
     let s = Superellipsoid::new(1.0, 1.0, [1.0; 3]).unwrap();

@@ -2,11 +2,13 @@
 
 mod cpoints;
 mod function_pair;
+mod polar_curve;
 pub(crate) mod superellipse;
 mod superformula;
 
 pub use cpoints::{CPoint, CPointCurve, Transition};
 pub use function_pair::{FunctionPair, PairBreak, PairTerms, Polynomial};
+pub use polar_curve::PolarCurve;
 pub use superellipse::{supercos, supersin, CurveSample, Superellipse};
 pub use superformula::{Modulation, PolarSample, Superformula, SuperformulaParams, Symmetry};
 

@@ -8,7 +8,7 @@ use super::Curve2;
 use crate::math::quadrature::{integrate_pieces, Integral};
 use crate::math::{gcd, lcm, rational_approximation};
 use crate::{check_range, Error};
-use nalgebra::{Point2, Vector2};
+use nalgebra::Point2;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
 
@@ -467,10 +467,7 @@ impl Superformula {
     /// Point and support-normalised outward normal (n·p = 1) at angle φ:
     /// n = (ρ cos φ + ρ′ sin φ, ρ sin φ − ρ′ cos φ)/ρ². Not finite at a cusp or where ρ = 0.
     pub fn sample(&self, phi: f64) -> CurveSample {
-        let q = self.polar(phi);
-        let (s, c) = phi.sin_cos();
-        let normal = Vector2::new(q.r * c + q.dr * s, q.r * s - q.dr * c) / (q.r * q.r);
-        CurveSample { point: Point2::new(q.r * c, q.r * s), normal }
+        CurveSample::from_polar(&self.polar(phi))
     }
 
     /// Angles in [lo, hi] where a term vanishes or has a pole (kinks or cusps of r), with

@@ -7,7 +7,7 @@
 //! of 2000).
 
 use super::{Aabb, Field, Region};
-use crate::curve::{CPointCurve, Superellipse, Superformula};
+use crate::curve::{PolarCurve, Superellipse};
 use crate::solid::{Solid, Supershape3dKind};
 use crate::spec::ShapeKind;
 use crate::{check_range, Error, Pose};
@@ -22,10 +22,8 @@ use std::f64::consts::TAU;
 pub enum Profile {
     /// A superellipse.
     Superellipse(Superellipse),
-    /// A single-turn superformula (star-shaped about the origin).
-    Superformula(Superformula),
-    /// A closed C-point curve (star-shaped about the origin).
-    CPoints(Box<CPointCurve>),
+    /// A single-turn superformula or closed C-point curve (star-shaped about the origin).
+    Polar(PolarCurve),
 }
 
 /// One leaf of a CSG tree: a solid, or a 2D profile made solid.
@@ -64,8 +62,8 @@ impl Primitive {
                 Vector3::new(a1 * (t.a4() + 1.0), a2 * (t.a4() + 1.0), a3)
             }
             Solid::Supershape3d(s) => {
-                let r1 = 1.02 * crate::solid::supershape3d_extent(s.r1()).1;
-                let r2 = 1.02 * crate::solid::supershape3d_extent(s.r2()).1;
+                let r1 = 1.02 * s.r1().extent().1;
+                let r2 = 1.02 * s.r2().extent().1;
                 match s.kind() {
                     Supershape3dKind::Spherical if s.twist() != 0.0 => {
                         return Err(Error::invalid(
@@ -119,8 +117,7 @@ impl Primitive {
             Body::Extrusion { profile, .. } | Body::Revolution { profile } => match profile {
                 Profile::Superellipse(e) if e.nx() == e.ny() && e.nx() >= 1.0 => Some(pnorm_gradient_bound(e.nx()) / e.a().min(e.b())),
                 Profile::Superellipse(_) => None,
-                Profile::Superformula(f) => star_lipschitz(|phi| polar(f, phi)),
-                Profile::CPoints(c) => star_lipschitz(|phi| cpoint_polar(c, phi)),
+                Profile::Polar(f) => star_lipschitz(|phi| polar(f, phi)),
             },
         };
         Primitive { shape, pose, half, margin: 0.05 * half.norm(), gauge_lipschitz }
@@ -132,8 +129,8 @@ impl Primitive {
             Body::Solid(s) => s.kind(),
             Body::Extrusion { profile, .. } | Body::Revolution { profile } => match profile {
                 Profile::Superellipse(_) => ShapeKind::Superellipse.name(),
-                Profile::Superformula(_) => ShapeKind::Superformula.name(),
-                Profile::CPoints(_) => ShapeKind::CPoints.name(),
+                Profile::Polar(PolarCurve::Formula(_)) => ShapeKind::Superformula.name(),
+                Profile::Polar(PolarCurve::CPoints(_)) => ShapeKind::CPoints.name(),
             },
         }
     }
@@ -312,29 +309,19 @@ impl Field for Primitive {
 fn profile_half(profile: &Profile) -> Result<[f64; 2], Error> {
     match profile {
         Profile::Superellipse(e) => Ok([e.a(), e.b()]),
-        Profile::Superformula(f) => {
+        Profile::Polar(f) => {
             if !f.is_single_turn() {
-                return Err(Error::invalid("m", f.params().m1, "a profile must close after one turn (a star-shaped superformula)"));
+                let why = match f {
+                    PolarCurve::Formula(_) => "a profile must close after one turn (a star-shaped superformula)",
+                    PolarCurve::CPoints(_) => "a profile must be a closed C-point curve",
+                };
+                return Err(Error::invalid("profile", "more than one turn or open", why));
             }
-            let (lo, hi) = crate::solid::supershape3d_extent(f);
+            let (lo, hi) = f.extent();
             if !(lo > 0.0 && hi.is_finite()) {
-                return Err(Error::invalid("superformula", format!("radius in [{lo}, {hi}]"), "the radius must stay positive and finite"));
+                return Err(Error::invalid("profile", format!("radius in [{lo}, {hi}]"), "the radius must stay positive and finite"));
             }
             Ok([1.02 * hi, 1.02 * hi])
-        }
-        Profile::CPoints(c) => {
-            if !c.closed() {
-                return Err(Error::invalid("closure", "open", "a profile must be a closed C-point curve"));
-            }
-            // The radius on a fine grid, with both sides of every C-point (a step jumps there).
-            let n = 4096;
-            let grid = (0..n).map(|i| TAU * i as f64 / n as f64);
-            let sides = c.cpoints().iter().flat_map(|p| [p.angle_deg.to_radians() - 1e-9, p.angle_deg.to_radians()]);
-            let (lo, hi) = grid.chain(sides).map(|phi| c.polar(phi).v).fold((f64::INFINITY, 0.0f64), |(lo, hi), r| (lo.min(r), hi.max(r)));
-            if !(lo > 0.0 && hi.is_finite()) {
-                return Err(Error::invalid("cpoints", format!("radius in [{lo}, {hi}]"), "the radius must stay positive and finite"));
-            }
-            Ok([1.05 * hi, 1.05 * hi])
         }
     }
 }
@@ -356,17 +343,11 @@ fn profile_gauge(profile: &Profile, x: f64, y: f64) -> (f64, Vector2<f64>) {
             x,
             y,
         ),
-        Profile::Superformula(f) => star_gauge(|phi| polar(f, phi), x, y),
-        Profile::CPoints(c) => star_gauge(|phi| cpoint_polar(c, phi), x, y),
+        Profile::Polar(f) => star_gauge(|phi| polar(f, phi), x, y),
     }
 }
 
-fn cpoint_polar(c: &CPointCurve, phi: f64) -> (f64, f64) {
-    let r = c.polar(phi);
-    (r.v, r.d)
-}
-
-fn polar(f: &Superformula, phi: f64) -> (f64, f64) {
+fn polar(f: &PolarCurve, phi: f64) -> (f64, f64) {
     let s = f.polar(phi);
     (s.r, s.dr)
 }

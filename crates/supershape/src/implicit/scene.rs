@@ -13,6 +13,7 @@
 //! need `extrude` (a height) or `revolve: true`.
 
 use super::{Blend, Csg, Primitive, Profile};
+use crate::curve::PolarCurve;
 use crate::shape::Shape;
 use crate::spec::{Placement, ShapeKind, ShapeSpec};
 use crate::{Error, Pose};
@@ -191,8 +192,8 @@ impl<'de> Deserialize<'de> for SceneShape {
 pub fn primitive(shape: &Shape, solidify: Solidify, pose: Pose) -> Result<Primitive, Error> {
     let profile = match shape {
         Shape::Superellipse(e) => Profile::Superellipse(*e),
-        Shape::Superformula(f) => Profile::Superformula(*f),
-        Shape::CPoints(c) => Profile::CPoints(Box::new(c.clone())),
+        Shape::Superformula(f) => Profile::Polar(PolarCurve::Formula(*f)),
+        Shape::CPoints(c) => Profile::Polar(PolarCurve::CPoints(c.clone())),
         _ => return Primitive::solid(shape.solid().expect("a 3D kind")),
     };
     match solidify {

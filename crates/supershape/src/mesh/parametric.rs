@@ -11,7 +11,7 @@
 
 use super::rings::{ring_mesh, ring_strides, round_resolution, RingLayout, Vertex};
 use super::{MeshOptions, TriMesh};
-use crate::curve::{even_parameters, Curve2, CurveSample, Superellipse};
+use crate::curve::{even_parameters, Curve2, CurveSample, PolarCurve, Superellipse};
 use crate::math::rational_approximation;
 use crate::solid::{Solid, Superellipsoid, Supershape3d, Supershape3dKind, Supertoroid, Sweep, SweepPath};
 use crate::{Error, Pose};
@@ -165,7 +165,7 @@ impl Supershape3d {
     pub fn mesh(&self, opts: &MeshOptions) -> Result<TriMesh, Error> {
         let n = check_options(opts)?;
         let (r1, r2) = (self.r1(), self.r2());
-        let cross_params = even_parameters(|t| r1.point_at_angle(t), -PI, PI, n, true);
+        let cross_params = polar_parameters(r1, -PI, PI, n, true);
         let cross: Vec<CurveSample> = cross_params.iter().map(|&t| r1.sample(t)).collect();
         let cross_length = curve_length(|t| r1.point_at_angle(t), -PI, PI, true);
         let twist = self.twist();
@@ -173,13 +173,13 @@ impl Supershape3d {
             Supershape3dKind::Spherical => {
                 let profile_length = curve_length(|t| r2.point_at_angle(t), -FRAC_PI_2, FRAC_PI_2, false);
                 let segments = profile_segments(n, cross_length, profile_length, n / 4);
-                let phis = even_parameters(|t| r2.point_at_angle(t), -FRAC_PI_2, FRAC_PI_2, segments + 1, false);
+                let phis = polar_parameters(r2, -FRAC_PI_2, FRAC_PI_2, segments + 1, false);
                 let product = Product {
                     cross,
-                    profile: phis[1..segments].iter().map(|&t| r2.sample(t)).collect(),
+                    profile: phis[1..phis.len() - 1].iter().map(|&t| r2.sample(t)).collect(),
                     poles: Some([r2.sample(-FRAC_PI_2), r2.sample(FRAC_PI_2)]),
                     offset: 0.0,
-                    analytic_normals: twist == 0.0,
+                    analytic_normals: twist == 0.0 && r1.is_continuous() && r2.is_continuous(),
                 };
                 let mut mesh = product.mesh(self.pose(), |j| (twist != 0.0).then(|| Rotation2::new(twist * phis[j + 1])));
                 // Pole normals from the faces: the pole may be a cone point.
@@ -193,13 +193,10 @@ impl Supershape3d {
                 if twist == 0.0 {
                     let product = Product {
                         cross,
-                        profile: even_parameters(|t| r2.point_at_angle(t), -PI, PI, segments, true)
-                            .into_iter()
-                            .map(|t| r2.sample(t))
-                            .collect(),
+                        profile: polar_parameters(r2, -PI, PI, segments, true).into_iter().map(|t| r2.sample(t)).collect(),
                         poles: None,
                         offset: radius,
-                        analytic_normals: true,
+                        analytic_normals: r1.is_continuous() && r2.is_continuous(),
                     };
                     return Ok(product.mesh(self.pose(), |_| None));
                 }
@@ -220,7 +217,7 @@ impl Supershape3d {
         let count = segments.div_ceil(4 * q) * 4 * q; // a multiple of 4q
         let shift = (p.rem_euclid(q as i64) as usize) * count / q;
         let profile: Vec<Point2<f64>> = (0..count).map(|i| r2.point_at_angle(-PI + TAU * i as f64 / count as f64)).collect();
-        let thetas = even_parameters(|t| r1.point_at_angle(t), -PI, PI, n, true);
+        let thetas = polar_parameters(r1, -PI, PI, n, true);
         let cross: Vec<Point2<f64>> = thetas.iter().map(|&t| r1.point_at_angle(t)).collect();
         let layout = RingLayout { n_master: count, strides: vec![1; n], periodic_shift: Some(shift) };
         let mut mesh = ring_mesh(&layout, None, |j, i| {
@@ -232,6 +229,31 @@ impl Supershape3d {
         mesh.transform(self.pose());
         Ok(mesh)
     }
+}
+
+/// `count` angles of [lo, hi] spread by arc length ([`even_parameters`]) and, where a C-point
+/// curve jumps (a step transition), both sides of each jump, so the mesh has the radial wall
+/// the curve has instead of a slanted face.
+fn polar_parameters(curve: &PolarCurve, lo: f64, hi: f64, count: usize, closed: bool) -> Vec<f64> {
+    let mut ts = even_parameters(|t| curve.point_at_angle(t), lo, hi, count, closed);
+    if let (PolarCurve::CPoints(c), false) = (curve, curve.is_continuous()) {
+        const SIDE: f64 = 1e-9;
+        let scale = c.cpoints().iter().map(|p| c.polar(p.angle_deg.to_radians()).v).fold(0.0, f64::max);
+        for (p, jump) in c.cpoints().iter().zip(c.jumps()) {
+            if jump <= 1e-9 * scale {
+                continue;
+            }
+            for phi in [p.angle_deg.to_radians() - SIDE, p.angle_deg.to_radians()] {
+                let phi = if closed { lo + (phi - lo).rem_euclid(TAU) } else { phi };
+                if phi > lo && phi < hi {
+                    ts.push(phi);
+                }
+            }
+        }
+        ts.sort_by(f64::total_cmp);
+        ts.dedup_by(|a, b| (*a - *b).abs() < 0.1 * SIDE);
+    }
+    ts
 }
 
 fn recompute_pole_normals(mesh: &mut TriMesh, poles: [usize; 2]) {
@@ -258,20 +280,20 @@ impl Sweep {
     pub fn mesh(&self, opts: &MeshOptions) -> Result<TriMesh, Error> {
         let n = check_options(opts)?;
         let (mid, mid_scale) = self.cross_section(0.5)?;
-        let thetas = even_parameters(|t| mid.point_at_angle(t), -PI, PI, n, true);
+        let thetas = polar_parameters(&mid, -PI, PI, n, true);
         let circumference = curve_length(|t| mid.point_at_angle(t), -PI, PI, true) * mid_scale;
         let path_length = match self.path() {
             SweepPath::Line { length } => length,
             SweepPath::Helix { radius, pitch, turns, growth } => turns * (TAU * (radius + 0.5 * growth * turns)).hypot(pitch),
         };
         let rings = ((n as f64 * path_length / circumference).round() as usize).max(2) + 1;
-        let sections: Vec<(crate::Superformula, f64, f64)> = (0..rings)
+        let sections: Vec<(PolarCurve, f64, f64)> = (0..rings)
             .map(|j| {
                 let t = j as f64 / (rings - 1) as f64;
                 self.cross_section(t).map(|(s, k)| (s, k, t))
             })
             .collect::<Result<_, _>>()?;
-        let layout = RingLayout { n_master: n, strides: vec![1; rings], periodic_shift: None };
+        let layout = RingLayout { n_master: thetas.len(), strides: vec![1; rings], periodic_shift: None };
         let cap = |t: f64| Vertex { position: self.centre(t), normal: None };
         let mut mesh = ring_mesh(&layout, Some([cap(0.0), cap(1.0)]), |j, i| {
             let (section, scale, t) = &sections[j];

@@ -9,7 +9,6 @@ mod supertoroid;
 mod sweep;
 
 pub use superellipsoid::Superellipsoid;
-pub(crate) use supershape3d::extent as supershape3d_extent;
 pub use supershape3d::{Supershape3d, Supershape3dKind};
 pub use supertoroid::Supertoroid;
 pub use sweep::{Sweep, SweepPath};

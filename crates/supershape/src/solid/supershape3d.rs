@@ -1,7 +1,7 @@
 //! Gielis' 3D supershape: the spherical (or toroidal) product of two superformulas.
 
 use super::{check_pose, Pose};
-use crate::curve::Superformula;
+use crate::curve::PolarCurve;
 use crate::{check_range, Error};
 use nalgebra::{Point2, Point3, Rotation2};
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
@@ -19,7 +19,8 @@ pub enum Supershape3dKind {
     },
 }
 
-/// A 3D supershape: `r1` is the cross-section in the xy plane, `r2` the profile.
+/// A 3D supershape: `r1` is the cross-section in the xy plane, `r2` the profile; each a
+/// superformula or a C-point curve ([`PolarCurve`]).
 ///
 /// `twist` τ turns the cross-section rigidly as it moves along the profile: for the spherical
 /// product the xy cross-section at latitude φ is rotated by τ·φ about z; for the toroidal
@@ -28,23 +29,24 @@ pub enum Supershape3dKind {
 /// A twist is a rigid rotation of each slice, so it leaves the volume unchanged.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Supershape3d {
-    r1: Superformula,
-    r2: Superformula,
+    r1: PolarCurve,
+    r2: PolarCurve,
     kind: Supershape3dKind,
     twist: f64,
     pose: Pose,
 }
 
 impl Supershape3d {
-    /// The spherical product of `r1` (cross-section) and `r2` (profile). Both must close after
-    /// one turn with no spiral or rhodonea factor, and be positive and finite.
-    pub fn spherical(r1: Superformula, r2: Superformula) -> Result<Self, Error> {
-        Self::build(r1, r2, Supershape3dKind::Spherical, 0.0)
+    /// The spherical product of `r1` (cross-section) and `r2` (profile), superformulas or
+    /// closed C-point curves. Both must close after one turn with no spiral or rhodonea factor,
+    /// and be positive and finite.
+    pub fn spherical(r1: impl Into<PolarCurve>, r2: impl Into<PolarCurve>) -> Result<Self, Error> {
+        Self::build(r1.into(), r2.into(), Supershape3dKind::Spherical, 0.0)
     }
 
     /// The toroidal product with major radius `radius`.
-    pub fn toroidal(r1: Superformula, r2: Superformula, radius: f64) -> Result<Self, Error> {
-        Self::build(r1, r2, Supershape3dKind::Toroidal { radius }, 0.0)
+    pub fn toroidal(r1: impl Into<PolarCurve>, r2: impl Into<PolarCurve>, radius: f64) -> Result<Self, Error> {
+        Self::build(r1.into(), r2.into(), Supershape3dKind::Toroidal { radius }, 0.0)
     }
 
     /// The same shape with twist τ (radians of rotation per radian of φ, resp. θ).
@@ -59,26 +61,12 @@ impl Supershape3d {
         Ok(self)
     }
 
-    fn build(r1: Superformula, r2: Superformula, kind: Supershape3dKind, twist: f64) -> Result<Self, Error> {
-        for (name, r) in [("r1", &r1), ("r2", &r2)] {
-            if !r.is_single_turn() {
-                return Err(Error::invalid(name, r.params().m1, "a 3D supershape factor must close after one turn (integer m, or m = p/q with q = 1 after symmetry) and have no spiral or rhodonea factor"));
-            }
-            let (lo, hi) = extent(r);
-            if r.params().functions.has_poles() {
-                return Err(Error::invalid(
-                    name,
-                    r.params().functions.name(),
-                    "r = 0 at every pole of cot and tan, so the product would pinch to a line: use this pair in 2D",
-                ));
-            }
-            if !(lo > 0.0 && hi.is_finite()) {
-                return Err(Error::invalid(name, format!("radius in [{lo}, {hi}]"), "the radius must stay positive and finite"));
-            }
-        }
+    fn build(r1: PolarCurve, r2: PolarCurve, kind: Supershape3dKind, twist: f64) -> Result<Self, Error> {
+        r1.check_factor("r1")?;
+        r2.check_factor("r2")?;
         let twist = check_range("twist", twist, -1e3, 1e3, false)?;
         if let Supershape3dKind::Toroidal { radius } = kind {
-            let (_, r2_max) = extent(&r2);
+            let (_, r2_max) = r2.extent();
             check_range("radius", radius, r2_max, 1e12, true).map_err(|_| {
                 Error::invalid("radius", radius, format!("must exceed the largest r2 ({r2_max:.6}) so the tube does not cross the axis"))
             })?;
@@ -102,12 +90,12 @@ impl Supershape3d {
         Ok(Supershape3d { r1, r2, kind, twist, pose: Pose::identity() })
     }
 
-    /// The cross-section superformula.
-    pub fn r1(&self) -> &Superformula {
+    /// The cross-section curve.
+    pub fn r1(&self) -> &PolarCurve {
         &self.r1
     }
-    /// The profile superformula.
-    pub fn r2(&self) -> &Superformula {
+    /// The profile curve.
+    pub fn r2(&self) -> &PolarCurve {
         &self.r2
     }
     /// Spherical or toroidal.
@@ -155,21 +143,10 @@ impl Supershape3d {
     }
 }
 
-/// (min, max) of the radius over one turn, sampled at 4096 angles (NaN if any sample is).
-pub(crate) fn extent(r: &Superformula) -> (f64, f64) {
-    let n = 4096;
-    (0..n).map(|i| r.polar(TAU * i as f64 / n as f64).r).fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
-        if v.is_nan() {
-            (f64::NAN, f64::NAN)
-        } else {
-            (lo.min(v), hi.max(v))
-        }
-    })
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::curve::Superformula;
 
     #[test]
     fn sphere_from_circles() {

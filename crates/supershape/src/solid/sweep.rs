@@ -1,8 +1,8 @@
 //! Sweeps: a superformula cross-section carried along a line or a helix, its parameters
 //! interpolated from start to end (Gielis' generalised cylinders and helices).
 
-use super::{check_pose, supershape3d::extent, Pose};
-use crate::curve::{Superformula, SuperformulaParams};
+use super::{check_pose, Pose};
+use crate::curve::{CPoint, CPointCurve, PolarCurve, Superformula, SuperformulaParams};
 use crate::{check_range, Error};
 use nalgebra::{Point2, Point3};
 use std::f64::consts::TAU;
@@ -32,12 +32,14 @@ pub enum SweepPath {
 
 /// A cross-section swept along a path: at path fraction t ∈ [0, 1] the cross-section has the
 /// parameters n1, n2, n3, a, b, α, β and the size `scale` linearly interpolated from `start` to
-/// `end` (m cannot change: a non-integer intermediate m would not close). Both ends are capped
-/// with flat faces, so the solid is closed.
+/// `end` (m cannot change: a non-integer intermediate m would not close). The cross-sections
+/// are superformulas or closed C-point curves; two C-point curves interpolate C-point by
+/// C-point (angles too), so they need as many C-points, the same transition and the same m at
+/// each. Both ends are capped with flat faces, so the solid is closed.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Sweep {
-    start: Superformula,
-    end: Superformula,
+    start: PolarCurve,
+    end: PolarCurve,
     scale: [f64; 2],
     path: SweepPath,
     pose: Pose,
@@ -48,18 +50,50 @@ impl Sweep {
     /// `scale[1]`) along `path`. Rejected: cross-sections that do not close in one turn or whose
     /// m differ; a helix whose tube crosses the axis (radius ≤ largest x-extent) or whose turns
     /// overlap (pitch ≤ height of the cross-section); both checked on 4096-point samplings.
-    pub fn new(start: Superformula, end: Superformula, scale: [f64; 2], path: SweepPath) -> Result<Self, Error> {
+    pub fn new(start: impl Into<PolarCurve>, end: impl Into<PolarCurve>, scale: [f64; 2], path: SweepPath) -> Result<Self, Error> {
+        let (start, end) = (start.into(), end.into());
         for r in [&start, &end] {
             if !r.is_single_turn() {
-                return Err(Error::invalid("cross-section", r.params().m1, "must close after one turn, without spiral or rhodonea factor"));
+                return Err(Error::invalid(
+                    "cross-section",
+                    "more than one turn or open",
+                    "must close after one turn, without spiral or rhodonea factor",
+                ));
             }
         }
-        let (ps, pe) = (start.params(), end.params());
-        if ps.functions != pe.functions {
-            return Err(Error::invalid("functions", pe.functions.name(), "start and end cross-sections must use the same function pair"));
+        if start.functions() != end.functions() {
+            return Err(Error::invalid(
+                "functions",
+                end.functions().name(),
+                "start and end cross-sections must use the same function pair",
+            ));
         }
-        if ps.m1 != pe.m1 || ps.m2 != pe.m2 {
-            return Err(Error::invalid("m", format!("{} → {}", ps.m1, pe.m1), "start and end cross-sections must have the same m"));
+        let same_m = |ps: &SuperformulaParams, pe: &SuperformulaParams| ps.m1 == pe.m1 && ps.m2 == pe.m2;
+        match (&start, &end) {
+            (PolarCurve::Formula(a), PolarCurve::Formula(b)) if !same_m(a.params(), b.params()) => {
+                let (ps, pe) = (a.params(), b.params());
+                return Err(Error::invalid("m", format!("{} → {}", ps.m1, pe.m1), "start and end cross-sections must have the same m"));
+            }
+            (PolarCurve::Formula(_), PolarCurve::Formula(_)) => {}
+            (PolarCurve::CPoints(a), PolarCurve::CPoints(b)) => {
+                let matched = a.cpoints().len() == b.cpoints().len()
+                    && a.transition() == b.transition()
+                    && a.cpoints().iter().zip(b.cpoints()).all(|(p, q)| same_m(&p.params, &q.params));
+                if !matched {
+                    return Err(Error::invalid(
+                        "end",
+                        format!("{} C-points", b.cpoints().len()),
+                        "a C-point end section needs the start's number of C-points, its transition and the same m at each C-point",
+                    ));
+                }
+            }
+            _ => {
+                return Err(Error::invalid(
+                    "end",
+                    "another kind",
+                    "start and end cross-sections must both be superformulas or both C-point curves",
+                ))
+            }
         }
         for s in scale {
             check_range("scale", s, 0.0, 1e12, true)?;
@@ -69,7 +103,7 @@ impl Sweep {
         let (mut max_r, mut min_r) = (0.0f64, f64::INFINITY);
         for k in 0..=16 {
             let (section, s) = sweep.cross_section(k as f64 / 16.0)?;
-            let (lo, hi) = extent(&section);
+            let (lo, hi) = section.extent();
             min_r = min_r.min(lo * s);
             max_r = max_r.max(hi * s);
         }
@@ -114,11 +148,11 @@ impl Sweep {
         &self.pose
     }
     /// The cross-section at the start.
-    pub fn start(&self) -> &Superformula {
+    pub fn start(&self) -> &PolarCurve {
         &self.start
     }
     /// The cross-section at the end.
-    pub fn end(&self) -> &Superformula {
+    pub fn end(&self) -> &PolarCurve {
         &self.end
     }
     /// Cross-section sizes at start and end.
@@ -127,20 +161,28 @@ impl Sweep {
     }
 
     /// The cross-section at path fraction `t ∈ [0, 1]` and its size factor.
-    pub fn cross_section(&self, t: f64) -> Result<(Superformula, f64), Error> {
-        let (ps, pe) = (self.start.params(), self.end.params());
-        let lerp = |a: f64, b: f64| a + (b - a) * t;
-        let params = SuperformulaParams {
-            n1: lerp(ps.n1, pe.n1),
-            n2: lerp(ps.n2, pe.n2),
-            n3: lerp(ps.n3, pe.n3),
-            a: lerp(ps.a, pe.a),
-            b: lerp(ps.b, pe.b),
-            alpha: lerp(ps.alpha, pe.alpha),
-            beta: lerp(ps.beta, pe.beta),
-            ..*ps
+    pub fn cross_section(&self, t: f64) -> Result<(PolarCurve, f64), Error> {
+        let size = self.scale[0] + (self.scale[1] - self.scale[0]) * t;
+        if self.end == self.start {
+            return Ok((self.start.clone(), size));
+        }
+        let section = match (&self.start, &self.end) {
+            (PolarCurve::Formula(a), PolarCurve::Formula(b)) => Superformula::new(lerp_params(a.params(), b.params(), t))?.into(),
+            (PolarCurve::CPoints(a), PolarCurve::CPoints(b)) => {
+                let cpoints = a
+                    .cpoints()
+                    .iter()
+                    .zip(b.cpoints())
+                    .map(|(p, q)| CPoint {
+                        angle_deg: p.angle_deg + (q.angle_deg - p.angle_deg) * t,
+                        params: lerp_params(&p.params, &q.params, t),
+                    })
+                    .collect();
+                CPointCurve::new(cpoints, a.transition(), true)?.into()
+            }
+            _ => unreachable!("both ends are of one kind (checked by Sweep::new)"),
         };
-        Ok((Superformula::new(params)?, lerp(self.scale[0], self.scale[1])))
+        Ok((section, size))
     }
 
     /// The centre of the cross-section at path fraction t, shape frame.
@@ -165,6 +207,22 @@ impl Sweep {
     pub fn point(&self, t: f64, theta: f64) -> Result<Point3<f64>, Error> {
         let (section, s) = self.cross_section(t)?;
         Ok(self.pose * self.place(t, section.point_at_angle(theta) * s))
+    }
+}
+
+/// The parameters n1, n2, n3, a, b, α, β moved linearly from `ps` (t = 0) to `pe` (t = 1); m
+/// and the function pair stay `ps`'s.
+fn lerp_params(ps: &SuperformulaParams, pe: &SuperformulaParams, t: f64) -> SuperformulaParams {
+    let lerp = |a: f64, b: f64| a + (b - a) * t;
+    SuperformulaParams {
+        n1: lerp(ps.n1, pe.n1),
+        n2: lerp(ps.n2, pe.n2),
+        n3: lerp(ps.n3, pe.n3),
+        a: lerp(ps.a, pe.a),
+        b: lerp(ps.b, pe.b),
+        alpha: lerp(ps.alpha, pe.alpha),
+        beta: lerp(ps.beta, pe.beta),
+        ..*ps
     }
 }
 

@@ -32,7 +32,8 @@ pub use params::{params, Param, ParamType, Typical, FUNCTION_PAIRS, MODULATIONS}
 pub use placement::{euler_zyx_deg, rotation_from_euler_zyx_deg, rotation_from_rows, rotation_rows, Placement};
 
 use crate::curve::{
-    CPoint, CPointCurve, FunctionPair, Modulation, Polynomial, Superellipse, Superformula, SuperformulaParams, Symmetry, Transition,
+    CPoint, CPointCurve, FunctionPair, Modulation, PolarCurve, Polynomial, Superellipse, Superformula, SuperformulaParams, Symmetry,
+    Transition,
 };
 use crate::shape::Shape;
 use crate::solid::{Superellipsoid, Supershape3d, Supershape3dKind, Supertoroid, Sweep, SweepPath};
@@ -162,7 +163,8 @@ pub enum ParamValue {
     Vec3([f64; 3]),
     /// A 3×3 matrix by rows.
     Rows([[f64; 3]; 3]),
-    /// A superformula description (its kind is implied).
+    /// A section: a superformula description (its kind implied) or, where a solid takes one
+    /// (product factors, sweep cross-sections), a C-point curve's (JSON `"kind": "cpoints"`).
     Formula(Box<ShapeSpec>),
     /// C-points: each an angle in degrees and a superformula description.
     CPoints(Vec<(f64, ShapeSpec)>),
@@ -180,7 +182,7 @@ impl ParamValue {
             ParamValue::Vec3(v) => serde_json::json!(v),
             ParamValue::Numbers(v) => serde_json::json!(v),
             ParamValue::Rows(r) => serde_json::json!(r),
-            ParamValue::Formula(f) => Value::Object(f.to_json_map(false)),
+            ParamValue::Formula(f) => Value::Object(f.to_json_map(f.kind != ShapeKind::Superformula)),
             ParamValue::CPoints(points) => Value::Array(
                 points
                     .iter()
@@ -250,8 +252,23 @@ impl ParamValue {
             }
             ParamType::Formula => ParamValue::Formula(Box::new(match value {
                 Value::String(list) => ShapeSpec::from_params(&SuperformulaParams::parse_list(list)?),
-                Value::Object(map) => ShapeSpec::from_json_map(ShapeKind::Superformula, map).map_err(|e| e.within(param.name))?,
-                _ => return Err(wrong("a superformula {m, n1, n2, n3, …} or \"m,n1,n2,n3[,a,b]\"")),
+                Value::Object(map) => {
+                    let kind = match map.get("kind") {
+                        None => ShapeKind::Superformula,
+                        Some(kind) => match kind.as_str().map(str::parse::<ShapeKind>) {
+                            Some(Ok(kind @ (ShapeKind::Superformula | ShapeKind::CPoints))) => kind,
+                            _ => return Err(wrong("a section of kind superformula or cpoints")),
+                        },
+                    };
+                    let mut rest = map.clone();
+                    rest.remove("kind");
+                    ShapeSpec::from_json_map(kind, &rest).map_err(|e| e.within(param.name))?
+                }
+                _ => {
+                    return Err(wrong(
+                        "a superformula {m, n1, n2, n3, …}, a C-point curve {\"kind\": \"cpoints\", …} or \"m,n1,n2,n3[,a,b]\"",
+                    ))
+                }
             })),
             ParamType::CPoints => match value {
                 Value::String(text) => ParamValue::parse_cpoints(text)?,
@@ -346,6 +363,14 @@ impl ShapeSpec {
                 ) || matches!(v, ParamValue::Word(w) if param.choices.contains(&w));
                 if !fits {
                     return Err(Error::Spec(format!("{name}: a {:?} value does not fit a {:?} parameter", v, param.ty)));
+                }
+                if let ParamValue::Formula(f) = &v {
+                    if !matches!(f.kind, ShapeKind::Superformula | ShapeKind::CPoints) {
+                        return Err(Error::Spec(format!(
+                            "{name}: a section is a superformula or a C-point curve, not a {}",
+                            f.kind.name()
+                        )));
+                    }
                 }
                 self.values.insert(param.name, v);
             }
@@ -448,13 +473,7 @@ impl ShapeSpec {
                     .with_pose(self.pose()?)?,
             ),
             ShapeKind::Supershape3d => {
-                let factor = |name: &'static str| -> Result<Superformula, Error> {
-                    match self.need(name)? {
-                        ParamValue::Formula(f) => Superformula::new(f.superformula_params()?).map_err(|e| e.within(name)),
-                        _ => unreachable!("{name} is a superformula (checked by set)"),
-                    }
-                };
-                let (r1, r2) = (factor("r1")?, factor("r2")?);
+                let (r1, r2) = (self.section("r1")?, self.section("r2")?);
                 let s = match self.optional_number("torus") {
                     Some(radius) => Supershape3d::toroidal(r1, r2, radius)?,
                     None => Supershape3d::spherical(r1, r2)?,
@@ -476,14 +495,8 @@ impl ShapeSpec {
                 Shape::CPoints(CPointCurve::new(cpoints, Transition::from_name(transition)?, closed)?)
             }
             ShapeKind::Sweep => {
-                let section = |name: &'static str| -> Result<Superformula, Error> {
-                    match self.need(name)? {
-                        ParamValue::Formula(f) => Superformula::new(f.superformula_params()?).map_err(|e| e.within(name)),
-                        _ => unreachable!("{name} is a superformula (checked by set)"),
-                    }
-                };
-                let start = section("start")?;
-                let end = if self.value("end").is_some() { section("end")? } else { start };
+                let start = self.section("start")?;
+                let end = if self.value("end").is_some() { self.section("end")? } else { start.clone() };
                 let path = match self.value("path") {
                     Some(ParamValue::Word("helix")) => SweepPath::Helix {
                         radius: self.number("radius")?,
@@ -497,6 +510,26 @@ impl ShapeSpec {
                 Shape::Sweep(Sweep::new(start, end, sizes, path)?.with_pose(self.pose()?)?)
             }
         })
+    }
+
+    /// The section `name`: a superformula or a C-point curve.
+    fn section(&self, name: &'static str) -> Result<PolarCurve, Error> {
+        let ParamValue::Formula(f) = self.need(name)? else { unreachable!("{name} is a section (checked by set)") };
+        match f.kind {
+            ShapeKind::CPoints => match f.to_shape().map_err(|e| e.within(name))? {
+                Shape::CPoints(c) => Ok(c.into()),
+                _ => unreachable!("a C-point description makes a C-point curve"),
+            },
+            _ => Ok(Superformula::new(f.superformula_params()?).map_err(|e| e.within(name))?.into()),
+        }
+    }
+
+    /// The description of a section (see [`ParamValue::Formula`]).
+    fn from_section(curve: &PolarCurve) -> ParamValue {
+        ParamValue::Formula(Box::new(match curve {
+            PolarCurve::Formula(f) => ShapeSpec::from_params(f.params()),
+            PolarCurve::CPoints(c) => ShapeSpec::from_shape(&Shape::CPoints(c.clone())),
+        }))
     }
 
     fn superformula_params(&self) -> Result<SuperformulaParams, Error> {
@@ -560,8 +593,8 @@ impl ShapeSpec {
                 spec.put_pose(s.pose());
             }
             Shape::Supershape3d(s) => {
-                spec.put("r1", ParamValue::Formula(Box::new(ShapeSpec::from_params(s.r1().params()))));
-                spec.put("r2", ParamValue::Formula(Box::new(ShapeSpec::from_params(s.r2().params()))));
+                spec.put("r1", ShapeSpec::from_section(s.r1()));
+                spec.put("r2", ShapeSpec::from_section(s.r2()));
                 if let Supershape3dKind::Toroidal { radius } = s.kind() {
                     spec.put("torus", n(radius));
                 }
@@ -575,9 +608,9 @@ impl ShapeSpec {
                 spec.put("closure", ParamValue::Word(if c.closed() { "closed" } else { "open" }));
             }
             Shape::Sweep(s) => {
-                spec.put("start", ParamValue::Formula(Box::new(ShapeSpec::from_params(s.start().params()))));
+                spec.put("start", ShapeSpec::from_section(s.start()));
                 if s.end() != s.start() {
-                    spec.put("end", ParamValue::Formula(Box::new(ShapeSpec::from_params(s.end().params()))));
+                    spec.put("end", ShapeSpec::from_section(s.end()));
                 }
                 let [start_size, end_size] = s.scale();
                 spec.put("start_size", n(start_size));
