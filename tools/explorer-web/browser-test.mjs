@@ -313,7 +313,7 @@ try {
   await startKind('cpoints', 'cp-');
   check(await page.locator('fieldset.cpoint').count() === 2 && await page.locator('#view2d path').count() >= 2, 'a C-point curve starts with two C-points and draws');
   before = await renders();
-  await page.click('#cpoint-add');
+  await page.click('#cpoints-add');
   await waitRendersAbove(before);
   check(await page.locator('fieldset.cpoint').count() === 3 && await page.locator('#error').isHidden(), 'a C-point is added in the widest gap');
   before = await renders();
@@ -323,6 +323,11 @@ try {
   before = await renders();
   await page.selectOption('#param-transition', 'hermite');
   await waitRendersAbove(before);
+  // One function pair for every C-point, edited once.
+  before = await renders();
+  await page.selectOption('#param-cpoints-0-functions', 'jacobi');
+  await waitRendersAbove(before);
+  check(await page.locator('#param-cpoints-0-modulus').isVisible() && await page.locator('#error').isHidden(), 'a C-point curve takes Jacobi\'s pair at every C-point');
   // Drag the second C-point 20° further around the curve.
   const handle = page.locator('#view2d .cpoint-handle').nth(1);
   check(await page.locator('#view2d .cpoint-handle').count() === 3, 'the C-points are drawn on the curve');
@@ -350,7 +355,8 @@ try {
   await waitRendersAbove(0);
   await page.waitForFunction((c) => document.getElementById('code').value === c, cpointCode);
   check(await page.locator('fieldset.cpoint').count() === 3 && await page.inputValue('#param-cpoints-2-n1') === '0.6'
-    && await page.inputValue('#param-transition') === 'hermite' && Number(await page.inputValue('#param-cpoints-1-angle')) === angleAfter,
+    && await page.inputValue('#param-transition') === 'hermite' && Number(await page.inputValue('#param-cpoints-1-angle')) === angleAfter
+    && await page.inputValue('#param-cpoints-0-functions') === 'jacobi',
   'the URL reopens the same C-point curve');
   await page.screenshot({ path: `${out}/cpoints.png` });
 
@@ -375,6 +381,28 @@ try {
   await waitRendersAbove(0);
   await page.waitForFunction((c) => document.getElementById('code').value === c, sweepCode);
   check(await page.inputValue('#param-path') === 'helix' && await page.inputValue('#param-end-n1') === '6', 'the URL reopens the same sweep');
+
+  // 15. A 3D supershape whose cross-section is a C-point curve: symmetry 6 on one side, 3 on the other.
+  await startKind('supershape3d', 's3-');
+  before = await renders();
+  await page.selectOption('#param-r1-kind', 'cpoints');
+  await waitRendersAbove(before);
+  check(await page.locator('#param-r1-cpoints-1-m').isVisible() && await page.locator('#error').isHidden(), 'a factor becomes a C-point curve of the same shape');
+  before = await renders();
+  await page.locator('#param-r1-cpoints-1-m').fill('3');
+  await page.locator('#param-r1-cpoints-1-m').dispatchEvent('change');
+  await waitRendersAbove(before);
+  const factorCode = await codeInUrl();
+  check(factorCode.startsWith('s3-') && await page.locator('#error').isHidden(), `a C-point cross-section has a code (${factorCode})`);
+  await page.screenshot({ path: `${out}/cpoint-factor.png` });
+  await page.reload();
+  await waitRendersAbove(0);
+  await page.waitForFunction((c) => document.getElementById('code').value === c, factorCode);
+  check(await page.inputValue('#param-r1-kind') === 'cpoints' && await page.inputValue('#param-r1-cpoints-1-m') === '3', 'the URL reopens the C-point cross-section');
+  before = await renders();
+  await page.selectOption('#param-r1-kind', 'superformula');
+  await waitRendersAbove(before);
+  check(await page.locator('#param-r1-n1').isVisible() && await page.locator('#error').isHidden(), 'a C-point factor turns back into a superformula');
 
   check(pageErrors.length === 0, `no script errors${pageErrors.length ? `: ${pageErrors.join('; ')}` : ''}`);
   console.log(`all checks passed; screenshot: ${out}/explorer.png`);

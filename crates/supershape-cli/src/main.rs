@@ -36,7 +36,7 @@ struct Cli {
 enum Command {
     /// Mesh a 3D shape to OBJ, STL, PLY or GLB (format from the extension).
     #[command(
-        after_help = "Examples:\n  supershape mesh superellipsoid --eps1 0.5 --eps2 1.5 --scale 1,2,3 -o rounded.glb\n  supershape mesh supershape3d --r1 6,1,7,8 --r2 4,12,15,15 --resolution 512 -o flower.stl\n  supershape mesh supertoroid --eps1 0.3 --a4 3 -o ring.ply --ascii\n  supershape mesh sweep --start 5,2,7,7 --start-size 0.3 --end-size 0.3 --path helix --radius 1.5 --pitch 1.5 --turns 3 -o spring.obj\n  supershape mesh --code sq-CAD0AdwF6APQB7gLLA -o from-code.stl"
+        after_help = "Examples:\n  supershape mesh superellipsoid --eps1 0.5 --eps2 1.5 --scale 1,2,3 -o rounded.glb\n  supershape mesh supershape3d --r1 6,1,7,8 --r2 4,12,15,15 --resolution 512 -o flower.stl\n  supershape mesh supertoroid --eps1 0.3 --a4 3 -o ring.ply --ascii\n  supershape mesh sweep --start 5,2,7,7 --start-size 0.3 --end-size 0.3 --path helix --radius 1.5 --pitch 1.5 --turns 3 -o spring.obj\n  supershape mesh supershape3d --r1 '{\"kind\":\"cpoints\",\"cpoints\":\"0:3,2,4,4;180:5,2,7,7\"}' --r2 4,2,2,2 -o three_to_five.glb\n  supershape mesh --code sq-CAD0AdwF6APQB7gLLA -o from-code.stl"
     )]
     Mesh {
         #[command(subcommand)]

@@ -318,7 +318,7 @@ function buildControls() {
   };
   for (const p of schemaOf(state.spec.kind).params) {
     if (p.type === 'cpoints') {
-      cpointControls(form, p, control);
+      cpointControls(form, [p.name], p.help, control);
     } else if (p.type === 'vec3' || p.type === 'factor') {
       const set = document.createElement('fieldset');
       set.innerHTML = `<legend title="${p.help}">${p.name}</legend>`;
@@ -335,7 +335,16 @@ function buildControls() {
         const labels = VECTOR_LABELS[p.name] || ['0', '1', '2'];
         [0, 1, 2].forEach((i) => control(set, { ...p, type: 'number' }, [p.name, i], labels[i]));
       } else {
-        for (const part of state.factorParams) control(set, part, [p.name, part.name], part.name);
+        set.querySelector('legend').append(factorKindSelect(p.name));
+        if (state.spec[p.name].kind === 'cpoints') {
+          const cpointSchema = schemaOf('cpoints').params;
+          for (const q of cpointSchema) {
+            if (q.type === 'cpoints') cpointControls(set, [p.name, q.name], q.help, control);
+            else if (q.name !== 'closure') control(set, q, [p.name, q.name], q.name);
+          }
+        } else {
+          for (const part of state.factorParams) control(set, part, [p.name, part.name], part.name);
+        }
       }
     } else {
       control(form, p, [p.name], p.name);
@@ -347,31 +356,74 @@ function buildControls() {
 
 function showControls() { state.rows.forEach((row) => row.show()); }
 
-/// Superformula parameters a C-point does not hold here (a C-point curve has no modulation or
-/// turns; its one function pair, the same at every C-point, is kept from its description).
-const NOT_IN_CPOINTS = ['modulation', 'factor', 'k', 'growth', 'turns', 'functions', 'modulus', 'pair_n', 'poly1', 'poly2'];
+/// Superformula parameters a C-point does not hold (a C-point curve has no modulation or turns);
+/// its one function pair is edited once for all C-points ([`PAIR_KEYS`]).
+const NOT_IN_CPOINTS = ['modulation', 'factor', 'k', 'growth', 'turns'];
+const PAIR_KEYS = ['functions', 'modulus', 'pair_n', 'poly1', 'poly2'];
 
-/// One fieldset per C-point (its angle and superformula parameters, a remove button), then a
-/// button that adds a C-point in the middle of the widest gap.
-function cpointControls(form, p, control) {
-  const points = state.spec[p.name];
+/// The C-point list at `path`: first the function pair every C-point shares (edited on the
+/// first, copied to the others by `syncPairs`), then one fieldset per C-point (its angle and
+/// superformula parameters, a remove button), then a button that adds a C-point in the middle
+/// of the widest gap.
+function cpointControls(parent, path, help, control) {
+  const points = getPath(state.spec, path);
+  const id = path.join('-');
+  const pair = document.createElement('fieldset');
+  pair.className = 'cpoint-pair';
+  pair.innerHTML = `<legend title="the functions in place of (cos, sin), the same at every C-point">function pair</legend>`;
+  parent.append(pair);
+  for (const part of state.factorParams) if (PAIR_KEYS.includes(part.name)) control(pair, part, [...path, 0, part.name], part.name);
   points.forEach((_, k) => {
     const set = document.createElement('fieldset');
     set.className = 'cpoint';
-    set.innerHTML = `<legend title="${p.help}">C-point ${k + 1}</legend>`;
+    set.innerHTML = `<legend title="${help}">C-point ${k + 1}</legend>`;
     if (points.length > 1) {
-      const remove = Object.assign(document.createElement('button'), { type: 'button', textContent: '×', title: 'remove this C-point', id: `cpoint-remove-${k}` });
-      remove.addEventListener('click', () => { state.spec[p.name].splice(k, 1); buildControls(); changed(true); });
+      const remove = Object.assign(document.createElement('button'), { type: 'button', textContent: '×', title: 'remove this C-point', id: `${id}-remove-${k}` });
+      remove.addEventListener('click', () => { getPath(state.spec, path).splice(k, 1); buildControls(); changed(true); });
       set.querySelector('legend').append(remove);
     }
-    form.append(set);
+    parent.append(set);
     const angle = { name: 'angle', help: 'where the C-point sits, degrees (increasing from one C-point to the next)', type: 'number', min: 0, max: 360, log: false, optional: false };
-    control(set, angle, [p.name, k, 'angle'], 'angle°');
-    for (const part of state.factorParams) if (!NOT_IN_CPOINTS.includes(part.name)) control(set, part, [p.name, k, part.name], part.name);
+    control(set, angle, [...path, k, 'angle'], 'angle°');
+    for (const part of state.factorParams) {
+      if (!NOT_IN_CPOINTS.includes(part.name) && !PAIR_KEYS.includes(part.name)) control(set, part, [...path, k, part.name], part.name);
+    }
   });
-  const add = Object.assign(document.createElement('button'), { type: 'button', id: 'cpoint-add', textContent: 'add C-point' });
-  add.addEventListener('click', () => { addCPoint(state.spec[p.name]); buildControls(); changed(true); });
-  form.append(add);
+  const add = Object.assign(document.createElement('button'), { type: 'button', id: `${id}-add`, textContent: 'add C-point' });
+  add.addEventListener('click', () => { addCPoint(getPath(state.spec, path)); buildControls(); changed(true); });
+  parent.append(add);
+}
+
+/// Copies the first C-point's function pair to every other C-point of each C-point list of
+/// `spec` (its own, and its factors'), as the library requires.
+function syncPairs(spec) {
+  const lists = [spec.cpoints, ...Object.values(spec).map((v) => v && v.cpoints)].filter(Array.isArray);
+  for (const points of lists) {
+    for (const c of points.slice(1)) for (const key of PAIR_KEYS) c[key] = structuredClone(points[0][key]);
+  }
+}
+
+/// A select that makes a factor a superformula or a C-point curve: a superformula becomes two
+/// C-points holding its parameters (the same shape), a C-point curve its first C-point.
+function factorKindSelect(name) {
+  const select = document.createElement('select');
+  select.id = `param-${name}-kind`;
+  select.title = 'a superformula, or a C-point curve whose parameters change around the turn';
+  select.innerHTML = '<option>superformula</option><option>cpoints</option>';
+  select.value = state.spec[name].kind === 'cpoints' ? 'cpoints' : 'superformula';
+  select.addEventListener('change', () => {
+    const factor = state.spec[name];
+    if (select.value === 'cpoints') {
+      const point = { ...structuredClone(factor), modulation: 'none', turns: null };
+      state.spec[name] = { kind: 'cpoints', cpoints: [{ angle: 0, ...point }, { angle: 180, ...structuredClone(point) }], transition: 'smoothstep', closure: 'closed' };
+    } else {
+      const { angle, ...first } = factor.cpoints[0];
+      state.spec[name] = first;
+    }
+    buildControls();
+    changed(true);
+  });
+  return select;
 }
 
 /// Inserts a copy of the C-point before the widest angular gap (the wrap included), in its middle.
@@ -394,6 +446,7 @@ let inFlight = false, pending = false, pendingReframe = false, measureTimer = 0;
 /// The spec changed: redraw (latest wins while a request is in flight), and on `commit`
 /// (a released slider, a typed value) record it in the history.
 function changed(commit, { reframe = false } = {}) {
+  syncPairs(state.spec);
   if (commit) record();
   update({ reframe });
 }

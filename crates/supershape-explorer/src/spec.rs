@@ -52,7 +52,8 @@ pub enum ParamType {
         /// Multiplicative scale.
         log: bool,
     },
-    /// A superformula factor of a 3D supershape: an object with the [`factor_params`].
+    /// A factor of a 3D supershape or a sweep's cross-section: an object with the
+    /// [`factor_params`], or a C-point curve `{"kind": "cpoints", "cpoints": […], "transition": …}`.
     Factor,
     /// C-points: a list of objects, each an `angle` (degrees) and the [`factor_params`].
     #[serde(rename = "cpoints")]
@@ -127,6 +128,24 @@ pub fn factor_params() -> &'static [Param] {
     FACTOR.get_or_init(|| page_params(ShapeKind::Superformula))
 }
 
+/// The kind of a factor object: a C-point curve when it says `"kind": "cpoints"`, else a
+/// superformula.
+pub fn factor_kind(object: &Map<String, Value>) -> ShapeKind {
+    if object.get("kind").and_then(Value::as_str) == Some(ShapeKind::CPoints.name()) {
+        ShapeKind::CPoints
+    } else {
+        ShapeKind::Superformula
+    }
+}
+
+/// The parameters of a factor of `kind`.
+fn section_params(kind: ShapeKind) -> &'static [Param] {
+    match kind {
+        ShapeKind::CPoints => &schema()[ShapeKind::CPoints as usize].params,
+        _ => factor_params(),
+    }
+}
+
 /// Every kind's schema, in [`ShapeKind::ALL`] order.
 pub fn schema() -> &'static [KindSchema] {
     static SCHEMA: OnceLock<Vec<KindSchema>> = OnceLock::new();
@@ -151,6 +170,11 @@ fn filled(spec: &ShapeSpec) -> Map<String, Value> {
 /// A value as the page holds it: factors and C-points with every superformula parameter.
 fn filled_value(value: &ParamValue) -> Value {
     match value {
+        ParamValue::Formula(f) if f.kind() == ShapeKind::CPoints => {
+            let mut object = Map::from_iter([("kind".to_string(), Value::String(f.kind().name().into()))]);
+            object.extend(filled(f));
+            Value::Object(object)
+        }
         ParamValue::Formula(f) => Value::Object(filled(f)),
         ParamValue::CPoints(points) => Value::Array(points.iter().map(|(angle, f)| cpoint_object(*angle, filled(f))).collect()),
         v => v.to_json(),
@@ -239,7 +263,10 @@ fn description_of(kind: ShapeKind, values: &Map<String, Value>, params: &[Param]
     for p in params {
         let value = match &values[p.name] {
             Value::Null => continue,
-            Value::Object(factor) => ParamValue::Formula(Box::new(description_of(ShapeKind::Superformula, factor, factor_params())?)),
+            Value::Object(factor) => {
+                let kind = factor_kind(factor);
+                ParamValue::Formula(Box::new(description_of(kind, factor, section_params(kind))?))
+            }
             Value::Array(points) if p.ty == ParamType::CPoints => ParamValue::CPoints(
                 points
                     .iter()
@@ -291,7 +318,7 @@ fn check_value(p: &Param, value: Value) -> Result<Value, String> {
         let object = match value {
             Value::Object(o) => o,
             Value::String(list) => match ParamValue::from_json(p.library, &Value::String(list)).map_err(|e| e.to_string())? {
-                ParamValue::Formula(f) => f.to_json_map(false),
+                ParamValue::Formula(f) => f.to_json_map(f.kind() != ShapeKind::Superformula),
                 _ => unreachable!("a factor reads as a formula"),
             },
             other => {
@@ -302,7 +329,17 @@ fn check_value(p: &Param, value: Value) -> Result<Value, String> {
                 ))
             }
         };
-        return check_object(&object, factor_params(), p.name, &[]).map(Value::Object).map_err(|e| e.to_string());
+        let kind = factor_kind(&object);
+        let mut checked = check_object(&object, section_params(kind), p.name, &["kind"]).map_err(|e| e.to_string())?;
+        match object.get("kind") {
+            None => {}
+            Some(Value::String(k)) if k == ShapeKind::Superformula.name() => {}
+            Some(Value::String(k)) if k == ShapeKind::CPoints.name() => {
+                checked.insert("kind".into(), Value::String(k.clone()));
+            }
+            Some(other) => return Err(format!("{}: a factor is a superformula or a C-point curve, not {other}", p.name)),
+        }
+        return Ok(Value::Object(checked));
     }
     if p.ty == ParamType::CPoints {
         // The library reads every form (a list, the text form) and checks each C-point's keys.

@@ -40,17 +40,20 @@ struct Knob {
     param: &'static Param,
     /// Inside a factor: the factor parameter.
     part: Option<&'static Param>,
-    /// Inside a vector: the component.
+    /// Inside a vector: the component; inside C-points: the C-point.
     index: Option<usize>,
+    /// The C-points are those of a factor that is a C-point curve.
+    factor_cpoints: bool,
 }
 
 impl Knob {
     fn label(&self) -> String {
+        let name = if self.factor_cpoints { format!("{}.cpoints", self.param.name) } else { self.param.name.to_string() };
         match (self.part, self.index) {
-            (Some(part), Some(i)) => format!("{}[{i}].{}", self.param.name, part.name),
-            (Some(part), None) => format!("{}.{}", self.param.name, part.name),
-            (None, Some(i)) => format!("{}[{i}]", self.param.name),
-            (None, None) => self.param.name.to_string(),
+            (Some(part), Some(i)) => format!("{name}[{i}].{}", part.name),
+            (Some(part), None) => format!("{name}.{}", part.name),
+            (None, Some(i)) => format!("{name}[{i}]"),
+            (None, None) => name,
         }
     }
 
@@ -59,24 +62,24 @@ impl Knob {
         self.part.unwrap_or(self.param)
     }
 
-    fn read(&self, spec: &Spec) -> Value {
-        let v = spec.get(self.param.name);
+    /// The knob's place in the parameter's value.
+    fn locate<'a>(&self, whole: &'a mut Value) -> &'a mut Value {
+        let v = if self.factor_cpoints { &mut whole["cpoints"] } else { whole };
         match (self.part, self.index) {
-            (Some(part), Some(i)) => v[i][part.name].clone(),
-            (Some(part), None) => v[part.name].clone(),
-            (None, Some(i)) => v[i].clone(),
-            (None, None) => v.clone(),
+            (Some(part), Some(i)) => &mut v[i][part.name],
+            (Some(part), None) => &mut v[part.name],
+            (None, Some(i)) => &mut v[i],
+            (None, None) => v,
         }
+    }
+
+    fn read(&self, spec: &Spec) -> Value {
+        self.locate(&mut spec.get(self.param.name).clone()).clone()
     }
 
     fn write(&self, spec: &mut Spec, value: Value) -> Result<(), ExplorerError> {
         let mut whole = spec.get(self.param.name).clone();
-        match (self.part, self.index) {
-            (Some(part), Some(i)) => whole[i][part.name] = value,
-            (Some(part), None) => whole[part.name] = value,
-            (None, Some(i)) => whole[i] = value,
-            (None, None) => whole = value,
-        }
+        *self.locate(&mut whole) = value;
         spec.set(self.param.name, whole)
     }
 }
@@ -84,6 +87,9 @@ impl Knob {
 /// The parts of a 3D supershape factor that variations move (the pair's modulus and exponent
 /// only where that pair is chosen).
 pub const FACTOR_KNOBS: [&str; 8] = ["m", "n1", "n2", "n3", "a", "b", "modulus", "pair_n"];
+
+/// The [`FACTOR_KNOBS`] of the function pair.
+const PAIR_KNOBS: [&str; 2] = ["modulus", "pair_n"];
 
 /// Whether `param` is set and applies in `values` (a rhodonea's `k` only with a rhodonea,
 /// spiral growth only with a spiral).
@@ -101,30 +107,42 @@ fn knobs(spec: &Spec) -> Vec<Knob> {
     let mut out = Vec::new();
     for param in spec.schema().params.iter().filter(|p| matters(p, &values)) {
         match param.ty {
+            ParamType::Factor if values[param.name]["cpoints"].is_array() => {
+                out.extend(cpoint_knobs(param, &values[param.name]["cpoints"], true));
+            }
             ParamType::Factor => out.extend(
                 factor_params()
                     .iter()
                     .filter(|part| FACTOR_KNOBS.contains(&part.name) && matters(part, &values[param.name]))
-                    .map(|part| Knob { param, part: Some(part), index: None }),
+                    .map(|part| Knob { param, part: Some(part), index: None, factor_cpoints: false }),
             ),
-            ParamType::CPoints => {
-                let points = values[param.name].as_array().map_or(0, Vec::len);
-                for i in 0..points {
-                    let parts =
-                        factor_params().iter().filter(|part| FACTOR_KNOBS.contains(&part.name) && matters(part, &values[param.name][i]));
-                    out.extend(parts.map(|part| Knob { param, part: Some(part), index: Some(i) }));
-                }
-            }
-            ParamType::Vec3 { .. } => out.extend((0..3).map(|i| Knob { param, part: None, index: Some(i) })),
+            ParamType::CPoints => out.extend(cpoint_knobs(param, &values[param.name], false)),
+            ParamType::Vec3 { .. } => out.extend((0..3).map(|i| Knob { param, part: None, index: Some(i), factor_cpoints: false })),
             ParamType::Numbers => {
                 let count = values[param.name].as_array().map_or(0, Vec::len);
-                out.extend((0..count).map(|i| Knob { param, part: None, index: Some(i) }));
+                out.extend((0..count).map(|i| Knob { param, part: None, index: Some(i), factor_cpoints: false }));
             }
             ParamType::Choice { .. } => {}
-            _ => out.push(Knob { param, part: None, index: None }),
+            _ => out.push(Knob { param, part: None, index: None, factor_cpoints: false }),
         }
     }
     out
+}
+
+/// The knobs of every C-point in `points`: the [`FACTOR_KNOBS`] that matter there, but not the
+/// function pair's modulus or exponent, which every C-point shares.
+fn cpoint_knobs(param: &'static Param, points: &Value, factor_cpoints: bool) -> Vec<Knob> {
+    let points = points.as_array().map_or(&[][..], Vec::as_slice);
+    points
+        .iter()
+        .enumerate()
+        .flat_map(|(i, point)| {
+            factor_params()
+                .iter()
+                .filter(move |part| FACTOR_KNOBS.contains(&part.name) && !PAIR_KNOBS.contains(&part.name) && matters(part, point))
+                .map(move |part| Knob { param, part: Some(part), index: Some(i), factor_cpoints })
+        })
+        .collect()
 }
 
 /// Rounds to the decimals a compact code keeps exactly (a 14-bit mantissa, up to 3 decimals).

@@ -548,3 +548,38 @@ fn cpoint_curves_are_edited_drawn_and_coded() {
     assert_eq!(bad.status, StatusCode::BAD_REQUEST);
     assert!(bad.json()["error"].as_str().unwrap().contains("angles increase"));
 }
+
+#[test]
+fn cpoint_factors_mesh_decode_and_vary() {
+    // A 3D supershape whose cross-section changes symmetry from 3 to 5, and a sweep from a
+    // square into a star: meshed, coded, decoded to the same filled factor, varied.
+    let cases = [
+        json!({"kind": "supershape3d", "r1": {"kind": "cpoints", "cpoints": "0:3,2,4,4;180:5,2,7,7"}, "r2": "4,2,2,2"}),
+        json!({"kind": "sweep", "start": {"kind": "cpoints", "cpoints": "0:4,100,100,100;180:4,0.6,1.5,1.5", "transition": "cosine"}, "length": 2}),
+    ];
+    for shape in cases {
+        let answer = post(
+            "/api/decode",
+            json!({ "code": code::encode_text(&Spec::parse(&shape).unwrap().to_shape().unwrap(), code::Precision::Auto).unwrap() }),
+        );
+        assert_eq!(answer.status, StatusCode::OK, "{}", String::from_utf8_lossy(&answer.body));
+        let decoded = Spec::parse(&answer.json()["shape"]).unwrap();
+        assert_eq!(decoded, Spec::parse(&shape).unwrap());
+        let factor = decoded.get(decoded.schema().params[0].name);
+        assert_eq!(factor["kind"], "cpoints", "{factor}");
+        assert!(factor["cpoints"][1]["a"].is_number(), "every C-point parameter is filled: {factor}");
+        let mesh = post("/api/mesh", json!({ "shape": shape, "resolution": 48 }));
+        assert_eq!(mesh.status, StatusCode::OK, "{}", String::from_utf8_lossy(&mesh.body));
+        let mut moved = false;
+        for seed in 0..4 {
+            for v in supershape_explorer::variation::variations(&decoded, seed, 1.0, 9).unwrap() {
+                v.shape.to_shape().unwrap();
+                moved |= v.changed.iter().any(|c| c.contains(".cpoints["));
+            }
+        }
+        assert!(moved, "no variation moved a C-point of the factor");
+    }
+    // A factor of another kind is a clear error.
+    let bad = post("/api/mesh", json!({ "shape": {"kind": "supershape3d", "r1": {"kind": "superellipsoid"}} }));
+    assert_eq!(bad.status, StatusCode::BAD_REQUEST);
+}

@@ -258,9 +258,13 @@ pub const SWEEP_PATHS: &[&str] = &["line", "helix"];
 fn sweep() -> Vec<Param> {
     let helix = |p: Param| p.when("path", &["helix"]);
     let mut params = vec![
-        Param::new("start", "cross-section superformula at the start (closes after one turn)", ParamType::Formula)
-            .required(ParamValue::Formula(Box::new(formula_start(5, [2.0, 7.0, 7.0])))),
-        Param::new("end", "cross-section at the end, same m (absent: the start)", ParamType::Formula),
+        Param::new(
+            "start",
+            "cross-section at the start: a superformula closing after one turn, or a closed C-point curve",
+            ParamType::Formula,
+        )
+        .required(ParamValue::Formula(Box::new(formula_start(5, [2.0, 7.0, 7.0])))),
+        Param::new("end", "cross-section at the end, same m (C-points: as many, same m at each; absent: the start)", ParamType::Formula),
         number("start_size", "size factor of the cross-section at the start").default(num(1.0)).typical(0.05, 5.0, true),
         number("end_size", "size factor of the cross-section at the end").default(num(1.0)).typical(0.05, 5.0, true),
         Param {
@@ -286,8 +290,13 @@ pub fn params(kind: ShapeKind) -> &'static [Param] {
     static TABLE: OnceLock<[Vec<Param>; 7]> = OnceLock::new();
     let table = TABLE.get_or_init(|| {
         let mut supershape3d = vec![
-            factor("r1", "cross-section superformula r1(θ), longitude", 6, [1.0, 7.0, 8.0]),
-            factor("r2", "profile superformula r2(φ), latitude", 4, [12.0, 15.0, 15.0]),
+            factor(
+                "r1",
+                "cross-section r1(θ), longitude: a superformula or a C-point curve {\"kind\": \"cpoints\", …}",
+                6,
+                [1.0, 7.0, 8.0],
+            ),
+            factor("r2", "profile r2(φ), latitude: a superformula or a C-point curve", 4, [12.0, 15.0, 15.0]),
             number("torus", "toroidal product with this major radius R (absent: spherical)").typical(0.5, 5.0, true),
             number("twist", "cross-section rotation τ, radians per radian of φ (toroidal: of θ)")
                 .default(num(0.0))
