@@ -219,3 +219,15 @@ def test_function_pairs_and_sweeps():
     volume = np.sum(np.einsum("ij,ij->i", v[f[:, 0]], np.cross(v[f[:, 1]], v[f[:, 2]]))) / 6
     assert abs(volume / supershape.measure(sweep)["volume"] - 1) < 5e-3
     assert supershape.encode(sweep).startswith("sw-")
+
+
+def test_cpoint_sections():
+    # A C-point curve as a product's cross-section: with a unit-circle profile the volume is 4A/3.
+    section = {"kind": "cpoints", "cpoints": "0:3,2,4,4;180:5,2,7,7", "transition": "hermite"}
+    area = supershape.measure(section)["area"]
+    product = {"kind": "supershape3d", "r1": section, "r2": "4,2,2,2"}
+    assert abs(supershape.measure(product)["volume"] - 4 * area / 3) < 1e-9
+    code = supershape.encode(product)
+    assert code.startswith("s3-") and supershape.decode(code)["shape"] == supershape.describe(product)
+    with pytest.raises(ValueError, match="closed C-point curve"):
+        supershape.measure({"kind": "supershape3d", "r1": dict(section, closure="open"), "r2": "4,2,2,2"})

@@ -1,13 +1,13 @@
 //! One description for every layer: a shape of any kind with random valid parameters (phases,
 //! m1 ≠ m2, modulation, turns, function pairs, separate exponents, toroidal products, twist,
-//! pose) survives
+//! pose, C-point curves alone and as sections of products and sweeps) survives
 //! shape → code → decode → description → scene JSON → shape → explorer spec → shape unchanged
 //! (the code to its stated precision, the rotation to rounding).
 
 use proptest::prelude::*;
 use serde_json::json;
 use supershape::code::{self, Decoded, Precision};
-use supershape::curve::{FunctionPair, Modulation, Polynomial, Symmetry};
+use supershape::curve::{CPoint, CPointCurve, FunctionPair, Modulation, PolarCurve, Polynomial, Symmetry, Transition};
 use supershape::implicit::{SceneNode, SceneShape, Solidify};
 use supershape::solid::{Sweep, SweepPath};
 use supershape::spec::{rotation_from_euler_zyx_deg, ShapeSpec};
@@ -108,8 +108,40 @@ fn superformula_params(single_turn: bool) -> impl Strategy<Value = SuperformulaP
         })
 }
 
+/// A C-point curve of 1–4 C-points (closed when `closed`, else either), all with the first
+/// C-point's function pair.
+fn cpoint_curve(closed: bool) -> impl Strategy<Value = Option<CPointCurve>> {
+    (real(-90.0, 90.0), prop::collection::vec((real(1.0, 85.0), superformula_params(true)), 1..5), 0..Transition::ALL.len(), any::<bool>())
+        .prop_map(move |(first, points, transition, open)| {
+            let functions = points[0].1.functions;
+            let mut angle = first;
+            let cpoints = points
+                .into_iter()
+                .map(|(gap, params)| {
+                    angle += gap;
+                    CPoint { angle_deg: angle, params: SuperformulaParams { modulation: Modulation::None, functions, ..params } }
+                })
+                .collect();
+            CPointCurve::new(cpoints, Transition::ALL[transition], closed || !open).ok()
+        })
+}
+
 fn shape() -> impl Strategy<Value = Option<Shape>> {
     prop_oneof![
+        cpoint_curve(false).prop_map(|c| c.map(Shape::CPoints)),
+        (cpoint_curve(true), superformula_params(true), any::<bool>(), prop::option::of(real(3.0, 6.0))).prop_map(|(c, p, swap, torus)| {
+            let (c, f) = (PolarCurve::from(c?), PolarCurve::from(Superformula::new(p).ok()?));
+            let (r1, r2) = if swap { (f, c) } else { (c, f) };
+            let s = match torus {
+                Some(radius) => Supershape3d::toroidal(r1, r2, radius).ok()?,
+                None => Supershape3d::spherical(r1, r2).ok()?,
+            };
+            Some(Shape::Supershape3d(s))
+        }),
+        (cpoint_curve(true), [real(0.1, 1.0), real(0.1, 1.0)], real(0.5, 10.0)).prop_map(|(c, sizes, length)| {
+            let c = c?;
+            Sweep::new(c.clone(), c, sizes, SweepPath::Line { length }).ok().map(Shape::Sweep)
+        }),
         (real(0.1, 5.0), real(0.1, 5.0), real(0.1, 30.0), prop::option::of(real(0.1, 30.0)))
             .prop_map(|(a, b, n, ny)| Superellipse::with_exponents(a, b, n, ny.unwrap_or(n)).ok().map(Shape::Superellipse)),
         superformula_params(false).prop_map(|p| Superformula::new(p).ok().map(Shape::Superformula)),

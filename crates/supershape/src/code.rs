@@ -35,6 +35,11 @@
 //! and a superformula's body (flags, m as p and q, n1 n2 n3): 11 bytes per C-point plus 4 — 26
 //! for two, 48 for four (a, b ≠ 1 or phases add 4 bytes to a C-point, m1 ≠ m2 adds 2).
 //!
+//! A *section* — a 3D supershape's factor written in full, a sweep's cross-section — is a
+//! superformula's body (flags bits 0–3 clear) or, with bit 0 of its first byte set, a C-point
+//! curve's body as above (a 3D supershape with a C-point factor writes both factors in full:
+//! 36 bytes for a two-C-point cross-section and a plain profile).
+//!
 //! A sweep's flags byte holds the pose bits, a helix (bit 2), an end cross-section that differs
 //! from the start (bit 3), sizes other than 1 (bit 4) and a helix's growth (bit 5); then the start
 //! (a superformula's body), the end, the two sizes, the length or the helix's radius, pitch,

@@ -104,8 +104,20 @@ fn other_primitives_mesh_to_their_volumes() {
     let torus = Supertoroid::new(0.5, 1.0, [1.0, 1.2, 0.6], 2.5).unwrap();
     let c = Superformula::simple(4.0, 2.0, 2.0, 2.0).unwrap();
     let star = Superformula::simple(5.0, 2.0, 7.0, 7.0).unwrap();
+    // A C-point cross-section: symmetry 3 at 0°, 5 at 180°.
+    let three_five = {
+        use supershape::curve::{CPoint, CPointCurve, Transition};
+        let at = |angle_deg: f64, m: f64, n: f64| CPoint { angle_deg, params: *Superformula::simple(m, 2.0, n, n).unwrap().params() };
+        CPointCurve::new(vec![at(0.0, 3.0, 4.0), at(180.0, 5.0, 7.0)], Transition::Smoothstep, true).unwrap()
+    };
+    let cpoint_product = Supershape3d::spherical(three_five, c).unwrap();
     let cases: Vec<(Primitive, f64, &str)> = vec![
         (Primitive::solid(Solid::Supertoroid(torus)).unwrap(), torus.volume(), "supertoroid"),
+        (
+            Primitive::solid(Solid::Supershape3d(cpoint_product.clone())).unwrap(),
+            cpoint_product.volume(1e-10).unwrap(),
+            "supershape3d of a C-point cross-section",
+        ),
         (
             Primitive::solid(Solid::Supershape3d(Supershape3d::spherical(star, c).unwrap())).unwrap(),
             Supershape3d::spherical(star, c).unwrap().volume(1e-10).unwrap(),

@@ -16,7 +16,8 @@
 //! a = b and n2 = n3): the mean of m over the turn must be a whole number (an even one in
 //! general). The closing scales s1, s2 are the nearest factors that make it so — 1 whenever the
 //! mean is whole already (C-points with m = 3 and m = 5 and any symmetric transition: mean 4),
-//! else within 1 ± 1/(2·mean) (two C-points of m = 4 and 5: mean 4.5, scaled by 10/9);
+//! else within 1 ± 1/(2·mean) (two C-points of m = 4 and 5: mean 4.5, scaled by 10/9; a mean too
+//! small for one period is stretched to one);
 //! [`CPointCurve::closing_scales`] reports them, and the measure report lists them.
 //!
 //! Continuity in φ: [`Transition::Step`] jumps at each C-point (the curve joins the two radii
@@ -472,14 +473,10 @@ fn closing_scales(cpoints: &[CPoint], spans: &[Span], transition: Transition) ->
         if gained == 0.0 {
             return Ok(1.0);
         }
-        let periods = (gained / period).round();
-        if periods == 0.0 {
-            return Err(Error::invalid(
-                "m",
-                gained * 4.0 / TAU,
-                "the mean symmetry number is too small for the curve to close in one turn",
-            ));
-        }
+        // The nearest whole number of periods, at least one: a mean symmetry below one
+        // period's worth (C-points of m = 2 and 0: mean 1, half a period) is stretched to one
+        // rather than refused, so no rounding of the parameters can turn a curve invalid.
+        let periods = (gained.abs() / period).round().max(1.0).copysign(gained);
         // Whole periods already (to rounding) keep their exact phases.
         let s = periods * period / gained;
         Ok(if (s - 1.0).abs() < 1e-12 { 1.0 } else { s })

@@ -47,20 +47,13 @@ pub struct Sweep {
 
 impl Sweep {
     /// A sweep of the cross-section `start` (scaled by `scale[0]`) into `end` (scaled by
-    /// `scale[1]`) along `path`. Rejected: cross-sections that do not close in one turn or whose
-    /// m differ; a helix whose tube crosses the axis (radius ≤ largest x-extent) or whose turns
+    /// `scale[1]`) along `path`. Rejected: cross-sections that do not close in one turn, have
+    /// poles (cot/tan: the tube would pinch) or whose m differ; a helix whose tube crosses the axis (radius ≤ largest x-extent) or whose turns
     /// overlap (pitch ≤ height of the cross-section); both checked on 4096-point samplings.
     pub fn new(start: impl Into<PolarCurve>, end: impl Into<PolarCurve>, scale: [f64; 2], path: SweepPath) -> Result<Self, Error> {
         let (start, end) = (start.into(), end.into());
-        for r in [&start, &end] {
-            if !r.is_single_turn() {
-                return Err(Error::invalid(
-                    "cross-section",
-                    "more than one turn or open",
-                    "must close after one turn, without spiral or rhodonea factor",
-                ));
-            }
-        }
+        start.check_factor("start")?;
+        end.check_factor("end")?;
         if start.functions() != end.functions() {
             return Err(Error::invalid(
                 "functions",
