@@ -69,6 +69,15 @@ fn measures(c: &mut Criterion) {
     group.bench_function("cpoints_radius_10k_angles", |b| {
         b.iter(|| (0..10_000).map(|i| black_box(&curve).polar(i as f64 * 6.283e-4).v).sum::<f64>())
     });
+    // The same curve as the cross-section of a 3D product (volume by split quadrature; mesh).
+    let circle = Superformula::simple(4.0, 2.0, 2.0, 2.0).unwrap();
+    let product = supershape::Supershape3d::spherical(curve.clone(), circle).unwrap();
+    group.bench_function("cpoint_product_volume_1e-10", |b| b.iter(|| black_box(&product).volume(1e-10).unwrap()));
+    group.bench_function("cpoint_product_mesh_256", |b| b.iter(|| black_box(&product).mesh(&MeshOptions::with_resolution(256)).unwrap()));
+    let plain = supershape::Supershape3d::spherical(Superformula::simple(6.0, 1.0, 7.0, 8.0).unwrap(), circle).unwrap();
+    group.bench_function("superformula_product_mesh_256", |b| {
+        b.iter(|| black_box(&plain).mesh(&MeshOptions::with_resolution(256)).unwrap())
+    });
     // Function pairs (generalised transformations): radius evaluation and a perimeter each.
     use supershape::curve::FunctionPair;
     for (name, functions) in [
