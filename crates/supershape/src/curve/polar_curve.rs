@@ -10,6 +10,9 @@ use std::f64::consts::TAU;
 /// A star-shaped closed curve ρ = r(φ): a superformula, or a C-point curve whose parameters
 /// change around the turn (Gielis seed §2). Products and sweeps take either; the measures and
 /// meshes of the solid follow from r(φ), r′(φ) and quadrature split at the curve's breaks.
+// A superformula carries its function pair (~300 bytes); a solid holds two sections, so boxing
+// would buy nothing but an allocation and an indirection on every radius evaluation.
+#[allow(clippy::large_enum_variant)]
 #[derive(Clone, Debug, PartialEq)]
 pub enum PolarCurve {
     /// A superformula (with its own closing period).
