@@ -40,6 +40,9 @@
 //! curve's body as above (a 3D supershape with a C-point factor writes both factors in full:
 //! 36 bytes for a two-C-point cross-section and a plain profile).
 //!
+//! A superellipsoid's flags byte holds the pose bits, a taper (bit 2: Kx, Ky follow the
+//! semi-axes) and a bend (bit 3: curvature and plane angle in degrees): +4 bytes each.
+//!
 //! A sweep's flags byte holds the pose bits, a helix (bit 2), an end cross-section that differs
 //! from the start (bit 3), sizes other than 1 (bit 4) and a helix's growth (bit 5); then the start
 //! (a superformula's body), the end, the two sizes, the length or the helix's radius, pitch,
@@ -70,7 +73,9 @@ use crate::curve::{
 };
 use crate::implicit::{Blend, SceneNode, SceneOp, SceneShape, Solidify};
 use crate::shape::Shape;
-use crate::solid::{Superellipsoid, Supershape3d, Supershape3dKind, Supertoroid, Sweep, SweepPath};
+use crate::solid::{
+    Bend, Deformation, DeformedSuperellipsoid, Superellipsoid, Supershape3d, Supershape3dKind, Supertoroid, Sweep, SweepPath,
+};
 use crate::spec::{euler_zyx_deg, rotation_from_euler_zyx_deg, Placement, ShapeKind};
 use crate::{Error, Pose};
 use base64::Engine;
@@ -369,6 +374,21 @@ impl Writer {
                 self.bytes.push(pose_flags(s.pose()));
                 self.reals(&[s.eps1(), s.eps2()])?;
                 self.reals(&s.scale())?;
+                self.pose(s.pose())?;
+            }
+            Shape::Deformed(d) => {
+                let s = d.base();
+                let Deformation { taper, bend } = *d.deformation();
+                let (tapered, bent) = (taper != [0.0, 0.0], bend.curvature != 0.0);
+                self.bytes.push(pose_flags(s.pose()) | u8::from(tapered) << 2 | u8::from(bent) << 3);
+                self.reals(&[s.eps1(), s.eps2()])?;
+                self.reals(&s.scale())?;
+                if tapered {
+                    self.reals(&taper)?;
+                }
+                if bent {
+                    self.reals(&[bend.curvature, bend.angle_deg])?;
+                }
                 self.pose(s.pose())?;
             }
             Shape::Supertoroid(t) => {
@@ -738,8 +758,20 @@ impl Reader<'_> {
             }
             1 => Shape::Superformula(Superformula::new(self.formula(flags)?)?),
             2 => {
+                if flags & 0xF0 != 0 {
+                    return Err(bad("unknown superellipsoid flags"));
+                }
                 let [e1, e2, a1, a2, a3] = self.reals()?;
-                Shape::Superellipsoid(Superellipsoid::new(e1, e2, [a1, a2, a3])?.with_pose(self.pose(flags)?)?)
+                let base = Superellipsoid::new(e1, e2, [a1, a2, a3])?;
+                let taper = if flags & 4 != 0 { self.reals()? } else { [0.0, 0.0] };
+                let [curvature, angle_deg] = if flags & 8 != 0 { self.reals()? } else { [0.0, 0.0] };
+                let base = base.with_pose(self.pose(flags)?)?;
+                let deformation = Deformation { taper, bend: Bend { curvature, angle_deg } };
+                if deformation.is_none() {
+                    Shape::Superellipsoid(base)
+                } else {
+                    Shape::Deformed(DeformedSuperellipsoid::new(base, deformation)?)
+                }
             }
             3 => {
                 let [e1, e2, a1, a2, a3, a4] = self.reals()?;

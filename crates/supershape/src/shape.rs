@@ -2,7 +2,7 @@
 //! handle them.
 
 use crate::curve::{CPointCurve, Curve2, Superellipse, Superformula};
-use crate::solid::{Solid, Superellipsoid, Supershape3d, Supertoroid, Sweep};
+use crate::solid::{DeformedSuperellipsoid, Solid, Superellipsoid, Supershape3d, Supertoroid, Sweep};
 use crate::spec::ShapeKind;
 
 /// One shape of one of the seven kinds.
@@ -17,6 +17,8 @@ pub enum Shape {
     Superformula(Superformula),
     /// A Barr superellipsoid.
     Superellipsoid(Superellipsoid),
+    /// A tapered and/or bent superellipsoid (kind superellipsoid, with its deformation).
+    Deformed(DeformedSuperellipsoid),
     /// A Barr supertoroid.
     Supertoroid(Supertoroid),
     /// A Gielis 3D supershape.
@@ -33,7 +35,7 @@ impl Shape {
         match self {
             Shape::Superellipse(_) => ShapeKind::Superellipse,
             Shape::Superformula(_) => ShapeKind::Superformula,
-            Shape::Superellipsoid(_) => ShapeKind::Superellipsoid,
+            Shape::Superellipsoid(_) | Shape::Deformed(_) => ShapeKind::Superellipsoid,
             Shape::Supertoroid(_) => ShapeKind::Supertoroid,
             Shape::Supershape3d(_) => ShapeKind::Supershape3d,
             Shape::CPoints(_) => ShapeKind::CPoints,
@@ -45,6 +47,7 @@ impl Shape {
     pub fn solid(&self) -> Option<Solid> {
         match self {
             Shape::Superellipsoid(s) => Some(Solid::Superellipsoid(*s)),
+            Shape::Deformed(s) => Some(Solid::Deformed(*s)),
             Shape::Supertoroid(s) => Some(Solid::Supertoroid(*s)),
             Shape::Supershape3d(s) => Some(Solid::Supershape3d(s.clone())),
             Shape::Sweep(s) => Some(Solid::Sweep(s.clone())),
@@ -68,6 +71,7 @@ impl From<Solid> for Shape {
     fn from(solid: Solid) -> Self {
         match solid {
             Solid::Superellipsoid(s) => Shape::Superellipsoid(s),
+            Solid::Deformed(s) => Shape::Deformed(s),
             Solid::Supertoroid(s) => Shape::Supertoroid(s),
             Solid::Supershape3d(s) => Shape::Supershape3d(s),
             Solid::Sweep(s) => Shape::Sweep(s),

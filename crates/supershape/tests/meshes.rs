@@ -309,6 +309,40 @@ mod cpoint_sections {
     }
 }
 
+/// Tapered and bent superellipsoids: closed meshes whose volume, area, centroid and inertia
+/// converge to the measures (closed-form volume, quadratures otherwise).
+#[test]
+fn deformed_superellipsoids_mesh_to_their_measures() {
+    use supershape::solid::{Bend, Deformation, DeformedSuperellipsoid};
+    let cases = [
+        ([0.5, 1.0], [0.6, -0.4], 0.0, 0.0),
+        ([1.0, 1.0], [0.0, 0.0], 0.45, 30.0),
+        ([0.3, 0.6], [-0.7, 0.5], 0.35, -100.0),
+        ([1.2, 0.4], [1.0, 1.0], 0.2, 90.0),
+    ];
+    for (eps, taper, curvature, angle_deg) in cases {
+        let what = format!("ε {eps:?}, taper {taper:?}, bend {curvature} at {angle_deg}°");
+        let base = Superellipsoid::new(eps[0], eps[1], [0.9, 0.6, 2.0]).unwrap().with_pose(pose()).unwrap();
+        let d = DeformedSuperellipsoid::new(base, Deformation { taper, bend: Bend { curvature, angle_deg } }).unwrap();
+        let mesh = d.mesh(&MeshOptions::with_resolution(512)).unwrap();
+        // A taper of ±1 pinches a pole end to a point: the ring there collapses onto the pole.
+        if taper.iter().all(|k| k.abs() < 1.0) {
+            assert_well_formed(&mesh, 2, &what);
+        } else {
+            assert!(mesh.manifold_report().is_closed_manifold(), "{what}");
+        }
+        let mass = mesh.mass_properties();
+        let v = d.volume();
+        assert!(rel(mass.volume, v) < 1e-3, "{what}: mesh {} vs {v}", mass.volume);
+        let area = d.surface_area(1e-8).unwrap();
+        assert!(rel(mesh.surface_area(), area) < 2e-3, "{what}: area {} vs {area}", mesh.surface_area());
+        let centroid = d.centroid(1e-10).unwrap();
+        assert!((mass.centroid - centroid).norm() < 1e-3, "{what}: centroid {} vs {centroid}", mass.centroid);
+        let inertia = d.inertia(1e-10).unwrap();
+        assert!((mass.inertia - inertia).norm() < 3e-3 * inertia.norm(), "{what}: inertia\n{}\nvs\n{inertia}", mass.inertia);
+    }
+}
+
 #[test]
 fn bad_resolution_is_an_error() {
     let s = Superellipsoid::new(1.0, 1.0, [1.0; 3]).unwrap();

@@ -57,6 +57,19 @@ impl Primitive {
     pub fn solid(solid: Solid) -> Result<Self, Error> {
         let half = match &solid {
             Solid::Superellipsoid(s) => Vector3::from(s.scale()),
+            Solid::Deformed(d) => {
+                // The largest |coordinate| of the deformed surface on a 96 × 48 grid, with a
+                // margin for what the grid misses.
+                let mut half = Vector3::zeros();
+                for i in 0..=48 {
+                    for j in 0..96 {
+                        let eta = -std::f64::consts::FRAC_PI_2 + std::f64::consts::PI * i as f64 / 48.0;
+                        let omega = TAU * j as f64 / 96.0;
+                        half = half.sup(&d.deform(&d.base().point_local(eta, omega)).coords.abs());
+                    }
+                }
+                half * 1.05
+            }
             Solid::Supertoroid(t) => {
                 let [a1, a2, a3] = t.scale();
                 Vector3::new(a1 * (t.a4() + 1.0), a2 * (t.a4() + 1.0), a3)
@@ -82,6 +95,7 @@ impl Primitive {
         };
         let pose = match &solid {
             Solid::Superellipsoid(s) => *s.pose(),
+            Solid::Deformed(d) => *d.pose(),
             Solid::Supertoroid(t) => *t.pose(),
             Solid::Supershape3d(s) => *s.pose(),
             Solid::Sweep(s) => *s.pose(),
@@ -189,6 +203,12 @@ fn solid_gauge(solid: &Solid, q: &Point3<f64>) -> (f64, Vector3<f64>) {
             let (ring, d_ring) = pnorm2(q.x / a1, q.y / a2, 2.0 / s.eps2());
             let (g, dg) = pnorm2(ring, q.z / a3, 2.0 / s.eps1());
             (g, Vector3::new(dg.x * d_ring.x / a1, dg.x * d_ring.y / a2, dg.y / a3))
+        }
+        Solid::Deformed(d) => {
+            // The superellipsoid's gauge at the undeformed point; ∇ through J⁻ᵀ.
+            let u = d.undeform(q);
+            let (g, grad) = solid_gauge(&Solid::Superellipsoid(*d.base()), &u);
+            (g, d.carry_normal(&u, &grad) / d.jacobian(&u).determinant())
         }
         Solid::Supertoroid(t) => {
             let [a1, a2, a3] = t.scale();

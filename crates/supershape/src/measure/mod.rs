@@ -7,6 +7,7 @@
 //! return an error rather than a wrong number when the tolerance cannot be met.
 
 mod cpoints;
+mod deformed;
 mod polygon;
 mod report;
 mod superellipse;
@@ -15,6 +16,7 @@ mod superformula;
 mod supershape3d;
 mod supertoroid;
 
+pub use deformed::MassMoments;
 pub use polygon::{polygon_contains, polygon_measures, signed_area, PolygonMeasures};
 pub use report::{cpoints_report, report, solid_report, superellipse_report, superformula_report, MeasureReport, MeasureValue};
 pub use superellipse::{compactness, most_compact_supercircle, pi_n, pi_n_derivative, pi_n_equals_pi};

@@ -128,6 +128,12 @@ pub fn solid_report(solid: &Solid, rel_tol: f64) -> Result<MeasureReport, Error>
             r.push("centroid", MeasureValue::Vector(s.pose().translation.vector.as_slice().to_vec()));
             r.push("inertia", MeasureValue::Matrix(rows(&s.inertia())));
         }
+        Solid::Deformed(s) => {
+            r.number("volume", s.volume());
+            r.number("surface_area", s.surface_area(rel_tol)?);
+            r.push("centroid", MeasureValue::Vector(s.centroid(rel_tol)?.coords.as_slice().to_vec()));
+            r.push("inertia", MeasureValue::Matrix(rows(&s.inertia(rel_tol)?)));
+        }
         Solid::Supertoroid(s) => r.number("volume", s.volume()),
         Solid::Supershape3d(s) => r.number("volume", s.volume(rel_tol)?),
         Solid::Sweep(s) => r.number("volume", s.volume(rel_tol)?),

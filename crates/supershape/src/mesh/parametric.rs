@@ -13,7 +13,7 @@ use super::rings::{ring_mesh, ring_strides, round_resolution, RingLayout, Vertex
 use super::{MeshOptions, TriMesh};
 use crate::curve::{even_parameters, Curve2, CurveSample, PolarCurve, Superellipse};
 use crate::math::rational_approximation;
-use crate::solid::{Solid, Superellipsoid, Supershape3d, Supershape3dKind, Supertoroid, Sweep, SweepPath};
+use crate::solid::{DeformedSuperellipsoid, Solid, Superellipsoid, Supershape3d, Supershape3dKind, Supertoroid, Sweep, SweepPath};
 use crate::{Error, Pose};
 use nalgebra::{Point2, Point3, Rotation2, Vector3};
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
@@ -131,6 +131,23 @@ impl Superellipsoid {
             analytic_normals: self.eps1() <= 2.0 && self.eps2() <= 2.0,
         };
         Ok(product.mesh(self.pose(), |_| None))
+    }
+}
+
+impl DeformedSuperellipsoid {
+    /// The superellipsoid's mesh ([`Superellipsoid::mesh`]) carried through the deformation:
+    /// positions by B∘T, normals by cof(J) ∝ J⁻ᵀ (the map is smooth and one-to-one, so the mesh stays
+    /// closed, manifold and outward).
+    pub fn mesh(&self, opts: &MeshOptions) -> Result<TriMesh, Error> {
+        let mut mesh = self.base().with_pose(Pose::identity())?.mesh(opts)?;
+        for (p, n) in mesh.positions.iter_mut().zip(&mut mesh.normals) {
+            if let Some(deformed) = self.carry_normal(p, n).try_normalize(0.0) {
+                *n = deformed;
+            }
+            *p = self.deform(p);
+        }
+        mesh.transform(self.pose());
+        Ok(mesh)
     }
 }
 
@@ -309,6 +326,7 @@ impl Solid {
     pub fn mesh(&self, opts: &MeshOptions) -> Result<TriMesh, Error> {
         match self {
             Solid::Superellipsoid(s) => s.mesh(opts),
+            Solid::Deformed(s) => s.mesh(opts),
             Solid::Supertoroid(s) => s.mesh(opts),
             Solid::Supershape3d(s) => s.mesh(opts),
             Solid::Sweep(s) => s.mesh(opts),

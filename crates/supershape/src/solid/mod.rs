@@ -3,11 +3,13 @@
 //! Measures live in [`crate::measure`], meshing in [`crate::mesh`]: a shape file holds the
 //! definition, its validation and its pointwise evaluation only.
 
+mod deformed;
 mod superellipsoid;
 mod supershape3d;
 mod supertoroid;
 mod sweep;
 
+pub use deformed::{Bend, Deformation, DeformedSuperellipsoid};
 pub use superellipsoid::Superellipsoid;
 pub use supershape3d::{Supershape3d, Supershape3dKind};
 pub use supertoroid::Supertoroid;
@@ -50,6 +52,8 @@ pub(crate) fn check_pose(pose: &Pose) -> Result<(), Error> {
 pub enum Solid {
     /// A superellipsoid.
     Superellipsoid(Superellipsoid),
+    /// A tapered and/or bent superellipsoid.
+    Deformed(DeformedSuperellipsoid),
     /// A supertoroid.
     Supertoroid(Supertoroid),
     /// A 3D supershape.
@@ -62,7 +66,7 @@ impl Solid {
     /// The kind's name ([`crate::spec::ShapeKind`]'s, or `sweep`).
     pub fn kind(&self) -> &'static str {
         match self {
-            Solid::Superellipsoid(_) => ShapeKind::Superellipsoid.name(),
+            Solid::Superellipsoid(_) | Solid::Deformed(_) => ShapeKind::Superellipsoid.name(),
             Solid::Supertoroid(_) => ShapeKind::Supertoroid.name(),
             Solid::Supershape3d(_) => ShapeKind::Supershape3d.name(),
             Solid::Sweep(_) => ShapeKind::Sweep.name(),

@@ -73,18 +73,17 @@ impl Superellipsoid {
     /// (likewise y), ∂F/∂z = (2/ε1)·spow(z/a3, 2/ε1 − 1)/a3. On the z axis (G = 0) the x and y
     /// components are 0.
     pub fn gradient(&self, p: &Point3<f64>) -> Vector3<f64> {
-        let q = self.pose.inverse_transform_point(p);
+        self.pose.rotation * self.gradient_local(&self.pose.inverse_transform_point(p))
+    }
+
+    /// ∇F at a point given in the shape frame, shape axes (see [`Superellipsoid::gradient`]).
+    pub fn gradient_local(&self, q: &Point3<f64>) -> Vector3<f64> {
         let [a1, a2, a3] = self.scale;
         let (e1, e2) = (self.eps1, self.eps2);
         let (x, y, z) = (q.x / a1, q.y / a2, q.z / a3);
         let g = x.abs().powf(2.0 / e2) + y.abs().powf(2.0 / e2);
         let gfac = if g > 0.0 { (2.0 / e1) * g.powf(e2 / e1 - 1.0) } else { 0.0 };
-        let local = Vector3::new(
-            gfac * spow(x, 2.0 / e2 - 1.0) / a1,
-            gfac * spow(y, 2.0 / e2 - 1.0) / a2,
-            (2.0 / e1) * spow(z, 2.0 / e1 - 1.0) / a3,
-        );
-        self.pose.rotation * local
+        Vector3::new(gfac * spow(x, 2.0 / e2 - 1.0) / a1, gfac * spow(y, 2.0 / e2 - 1.0) / a2, (2.0 / e1) * spow(z, 2.0 / e1 - 1.0) / a3)
     }
 
     /// Radial (Euclidean along the ray) distance of a world point to the surface (Gross &
@@ -98,22 +97,31 @@ impl Superellipsoid {
     /// The surface point at latitude η ∈ [−π/2, π/2] and longitude ω ∈ [−π, π), world frame:
     /// (a1·C_η^ε1·C_ω^ε2, a2·C_η^ε1·S_ω^ε2, a3·S_η^ε1), C, S signed powers of cos, sin.
     pub fn point(&self, eta: f64, omega: f64) -> Point3<f64> {
+        self.pose * self.point_local(eta, omega)
+    }
+
+    /// [`Superellipsoid::point`] in the shape frame.
+    pub fn point_local(&self, eta: f64, omega: f64) -> Point3<f64> {
         let [a1, a2, a3] = self.scale;
         let (se, ce) = eta.sin_cos();
         let (so, co) = omega.sin_cos();
         let ring = spow(ce, self.eps1);
-        self.pose * Point3::new(a1 * ring * spow(co, self.eps2), a2 * ring * spow(so, self.eps2), a3 * spow(se, self.eps1))
+        Point3::new(a1 * ring * spow(co, self.eps2), a2 * ring * spow(so, self.eps2), a3 * spow(se, self.eps1))
     }
 
     /// The outward unit normal at (η, ω), world frame:
     /// ∝ (C_η^(2−ε1)·C_ω^(2−ε2)/a1, C_η^(2−ε1)·S_ω^(2−ε2)/a2, S_η^(2−ε1)/a3).
     pub fn normal(&self, eta: f64, omega: f64) -> Unit<Vector3<f64>> {
+        Unit::new_normalize(self.pose.rotation * self.normal_local(eta, omega))
+    }
+
+    /// [`Superellipsoid::normal`] in shape axes, not normalised.
+    pub fn normal_local(&self, eta: f64, omega: f64) -> Vector3<f64> {
         let [a1, a2, a3] = self.scale;
         let (se, ce) = eta.sin_cos();
         let (so, co) = omega.sin_cos();
         let ring = spow(ce, 2.0 - self.eps1);
-        let n = Vector3::new(ring * spow(co, 2.0 - self.eps2) / a1, ring * spow(so, 2.0 - self.eps2) / a2, spow(se, 2.0 - self.eps1) / a3);
-        Unit::new_normalize(self.pose.rotation * n)
+        Vector3::new(ring * spow(co, 2.0 - self.eps2) / a1, ring * spow(so, 2.0 - self.eps2) / a2, spow(se, 2.0 - self.eps1) / a3)
     }
 }
 

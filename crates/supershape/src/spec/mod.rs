@@ -36,7 +36,9 @@ use crate::curve::{
     Transition,
 };
 use crate::shape::Shape;
-use crate::solid::{Superellipsoid, Supershape3d, Supershape3dKind, Supertoroid, Sweep, SweepPath};
+use crate::solid::{
+    Bend, Deformation, DeformedSuperellipsoid, Superellipsoid, Supershape3d, Supershape3dKind, Supertoroid, Sweep, SweepPath,
+};
 use crate::{short_text, Error, Pose};
 use serde::{Deserialize, Serialize};
 use serde_json::{Map, Value};
@@ -465,9 +467,18 @@ impl ShapeSpec {
                 )?)
             }
             ShapeKind::Superformula => Shape::Superformula(Superformula::new(self.superformula_params()?)?),
-            ShapeKind::Superellipsoid => Shape::Superellipsoid(
-                Superellipsoid::new(self.number("eps1")?, self.number("eps2")?, self.vec3("scale")?)?.with_pose(self.pose()?)?,
-            ),
+            ShapeKind::Superellipsoid => {
+                let base = Superellipsoid::new(self.number("eps1")?, self.number("eps2")?, self.vec3("scale")?)?.with_pose(self.pose()?)?;
+                let deformation = Deformation {
+                    taper: [self.number("taper_x")?, self.number("taper_y")?],
+                    bend: Bend { curvature: self.number("bend")?, angle_deg: self.number("bend_angle")? },
+                };
+                if deformation.is_none() {
+                    Shape::Superellipsoid(base)
+                } else {
+                    Shape::Deformed(DeformedSuperellipsoid::new(base, deformation)?)
+                }
+            }
             ShapeKind::Supertoroid => Shape::Supertoroid(
                 Supertoroid::new(self.number("eps1")?, self.number("eps2")?, self.vec3("scale")?, self.number("a4")?)?
                     .with_pose(self.pose()?)?,
@@ -584,6 +595,13 @@ impl ShapeSpec {
                 spec.put("eps2", n(s.eps2()));
                 spec.put("scale", ParamValue::Vec3(s.scale()));
                 spec.put_pose(s.pose());
+            }
+            Shape::Deformed(d) => {
+                spec = ShapeSpec::from_shape(&Shape::Superellipsoid(*d.base()));
+                let Deformation { taper: [kx, ky], bend } = *d.deformation();
+                for (name, x) in [("taper_x", kx), ("taper_y", ky), ("bend", bend.curvature), ("bend_angle", bend.angle_deg)] {
+                    spec.put(name, n(x));
+                }
             }
             Shape::Supertoroid(s) => {
                 spec.put("eps1", n(s.eps1()));

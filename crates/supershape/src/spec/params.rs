@@ -195,7 +195,23 @@ fn pose() -> [Param; 3] {
     ]
 }
 
-fn barr(extra: Option<Param>) -> Vec<Param> {
+/// A superellipsoid's tapering and bending (Barr; Solina & Bajcsy), all 0 by default.
+fn deformation() -> Vec<Param> {
+    vec![
+        number("taper_x", "linear taper Kx ∈ [−1, 1]: the x extent at height z is scaled by 1 + Kx·z/a3")
+            .default(num(0.0))
+            .typical(-1.0, 1.0, false),
+        number("taper_y", "linear taper Ky ∈ [−1, 1] of the y extent").default(num(0.0)).typical(-1.0, 1.0, false),
+        number("bend", "bending curvature k ≥ 0 (1/length): the z axis becomes an arc of radius 1/k")
+            .default(num(0.0))
+            .typical(0.0, 1.0, false),
+        number("bend_angle", "the bending plane's angle about z from x, degrees (the axis bends towards it)")
+            .default(num(0.0))
+            .typical(-180.0, 180.0, false),
+    ]
+}
+
+fn barr(extra: Vec<Param>) -> Vec<Param> {
     let mut p = vec![
         number("eps1", "north–south exponent ε1 (of a supertoroid: its tube)").required(num(1.0)).typical(0.02, 4.0, true),
         number("eps2", "east–west exponent ε2 (of a supertoroid: its ring)").required(num(1.0)).typical(0.02, 4.0, true),
@@ -311,8 +327,8 @@ pub fn params(kind: ShapeKind) -> &'static [Param] {
                 number("ny", "separate exponent of the y term (default: n)").typical(0.05, 40.0, true),
             ],
             superformula(),
-            barr(None),
-            barr(Some(number("a4", "ring offset a4 (> 1): major radius over tube radius").required(num(2.0)).typical(1.05, 6.0, true))),
+            barr(deformation()),
+            barr(vec![number("a4", "ring offset a4 (> 1): major radius over tube radius").required(num(2.0)).typical(1.05, 6.0, true)]),
             supershape3d,
             cpoints(),
             sweep(),

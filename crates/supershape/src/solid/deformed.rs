@@ -1,0 +1,304 @@
+//! Globally deformed superellipsoids: linear tapering along z, then circular bending (Barr 1984;
+//! Solina & Bajcsy 1990).
+//!
+//! In the shape frame a point q of the superellipsoid is tapered,
+//! X = (1 + Kx·z/a3)·x, Y = (1 + Ky·z/a3)·y, Z = z,
+//! then bent: with u = X cos α + Y sin α (the coordinate in the bending plane, at angle α about
+//! z), v = −X sin α + Y cos α, γ = k·Z and R = 1/k, the z axis becomes an arc of radius R
+//! about the centre of curvature at u = R:
+//! U = R − (R − u) cos γ, W = (R − u) sin γ, and (U, v, W) rotated back by α.
+//! Lengths along the axis are kept (an arc of length Z), a slice at height z is turned rigidly
+//! about the centre of curvature and stretched by (1 − k·u) across it, which is the bend's
+//! Jacobian. The pose places the deformed shape: p_world = pose · B(T(q)).
+
+use super::{check_pose, Pose, Superellipsoid};
+use crate::{check_range, Error};
+use nalgebra::{Matrix3, Point3, Unit, Vector3};
+
+/// Circular bending of the z axis with curvature `curvature` (1/length, ≥ 0) towards the
+/// direction at `angle_deg` (degrees about z from x) in the xy plane.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Bend {
+    /// Curvature k = 1/R of the bent axis (0: no bend).
+    pub curvature: f64,
+    /// The bending plane's angle α about z, degrees (as descriptions and codes hold it).
+    pub angle_deg: f64,
+}
+
+/// Tapering then bending; [`Deformation::NONE`] leaves the shape as it is.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Deformation {
+    /// Taper factors [Kx, Ky] ∈ [−1, 1]: the x (y) extent at height z is scaled by 1 + K·z/a3.
+    pub taper: [f64; 2],
+    /// The bend.
+    pub bend: Bend,
+}
+
+impl Deformation {
+    /// No deformation.
+    pub const NONE: Deformation = Deformation { taper: [0.0, 0.0], bend: Bend { curvature: 0.0, angle_deg: 0.0 } };
+
+    /// Whether this deforms nothing.
+    pub fn is_none(&self) -> bool {
+        self.taper == [0.0, 0.0] && self.bend.curvature == 0.0
+    }
+}
+
+/// A superellipsoid tapered and bent (see the module documentation).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DeformedSuperellipsoid {
+    base: Superellipsoid,
+    deformation: Deformation,
+    /// (cos α, sin α) of the bending plane.
+    direction: (f64, f64),
+}
+
+impl DeformedSuperellipsoid {
+    /// `base` (its pose places the deformed shape) tapered and bent by `deformation`. Valid:
+    /// Kx, Ky ∈ [−1, 1]; k ≥ 0 with k·a3 < π (the bent axis turns by less than a full circle)
+    /// and k·w < 1, w the largest extent in the bending plane after tapering (else the inner
+    /// side would pass through the centre of curvature and fold).
+    pub fn new(base: Superellipsoid, deformation: Deformation) -> Result<Self, Error> {
+        for k in deformation.taper {
+            check_range("taper", k, -1.0, 1.0, false)?;
+        }
+        let Bend { curvature: k, angle_deg } = deformation.bend;
+        check_range("bend", k, 0.0, 1e12, false)?;
+        check_range("bend_angle", angle_deg, -1e6, 1e6, false)?;
+        let (s, c) = angle_deg.to_radians().sin_cos();
+        let [a1, a2, a3] = base.scale();
+        let [kx, ky] = deformation.taper;
+        let width = a1 * c.abs() * (1.0 + kx.abs()) + a2 * s.abs() * (1.0 + ky.abs());
+        if k * a3 >= std::f64::consts::PI {
+            return Err(Error::invalid(
+                "bend",
+                k,
+                format!("bends the axis by more than a full circle: need bend·a3 < π (bend < {:.6})", std::f64::consts::PI / a3),
+            ));
+        }
+        if k * width >= 1.0 {
+            return Err(Error::invalid(
+                "bend",
+                k,
+                format!("is tighter than the shape is wide: need bend < 1/{width:.6} so the inner side does not fold"),
+            ));
+        }
+        Ok(DeformedSuperellipsoid { base, deformation, direction: (c, s) })
+    }
+
+    /// The same shape placed by `pose`.
+    pub fn with_pose(mut self, pose: Pose) -> Result<Self, Error> {
+        check_pose(&pose)?;
+        self.base = self.base.with_pose(pose)?;
+        Ok(self)
+    }
+
+    /// The undeformed superellipsoid (with the pose).
+    pub fn base(&self) -> &Superellipsoid {
+        &self.base
+    }
+    /// The deformation.
+    pub fn deformation(&self) -> &Deformation {
+        &self.deformation
+    }
+    /// World-from-shape pose.
+    pub fn pose(&self) -> &Pose {
+        self.base.pose()
+    }
+
+    /// (cos α, sin α) of the bending plane.
+    pub(crate) fn deformation_direction(&self) -> (f64, f64) {
+        self.direction
+    }
+
+    /// The taper factors (1 + Kx·z/a3, 1 + Ky·z/a3) at height z.
+    #[inline]
+    pub(crate) fn taper_at(&self, z: f64) -> (f64, f64) {
+        let a3 = self.base.scale()[2];
+        let [kx, ky] = self.deformation.taper;
+        (1.0 + kx * z / a3, 1.0 + ky * z / a3)
+    }
+
+    /// B(T(q)): a shape-frame point of the superellipsoid to its deformed place (shape frame).
+    pub fn deform(&self, q: &Point3<f64>) -> Point3<f64> {
+        let (sx, sy) = self.taper_at(q.z);
+        self.bend_tapered(&Point3::new(sx * q.x, sy * q.y, q.z))
+    }
+
+    /// B(p): the bend of a tapered point.
+    pub(crate) fn bend_tapered(&self, p: &Point3<f64>) -> Point3<f64> {
+        let (x, y, z) = (p.x, p.y, p.z);
+        let k = self.deformation.bend.curvature;
+        if k == 0.0 {
+            return Point3::new(x, y, z);
+        }
+        let (c, s) = self.direction;
+        let (u, v) = (c * x + s * y, -s * x + c * y);
+        let gamma = k * z;
+        let half = gamma / 2.0;
+        // (1 − cos γ)/k and sin γ/k written so that k → 0 loses nothing.
+        let (one_minus_cos_over_k, sin_over_k) = (z * half.sin() * sinc(half), z * sinc(gamma));
+        let big_u = u * gamma.cos() + one_minus_cos_over_k;
+        let w = sin_over_k - u * gamma.sin();
+        Point3::new(c * big_u - s * v, s * big_u + c * v, w)
+    }
+
+    /// T⁻¹(B⁻¹(p)): a shape-frame point of the deformed shape back to the superellipsoid.
+    /// Points past the taper's pinch (1 + K·z/a3 = 0) map to infinity.
+    pub fn undeform(&self, p: &Point3<f64>) -> Point3<f64> {
+        let k = self.deformation.bend.curvature;
+        let (x, y, z) = if k == 0.0 {
+            (p.x, p.y, p.z)
+        } else {
+            let (c, s) = self.direction;
+            let (big_u, v, w) = (c * p.x + s * p.y, -s * p.x + c * p.y, p.z);
+            // u = R − √((R − U)² + W²) and γ = atan2(W, R − U), multiplied through by k.
+            let (du, dw) = (1.0 - k * big_u, k * w);
+            let u = (2.0 * big_u - k * (big_u * big_u + w * w)) / (1.0 + du.hypot(dw));
+            let z = dw.atan2(du) / k;
+            (c * u - s * v, s * u + c * v, z)
+        };
+        let (sx, sy) = self.taper_at(z);
+        Point3::new(x / sx, y / sy, z)
+    }
+
+    /// The Jacobian ∂(B∘T)/∂q at a shape-frame point q of the superellipsoid.
+    pub fn jacobian(&self, q: &Point3<f64>) -> Matrix3<f64> {
+        let a3 = self.base.scale()[2];
+        let [kx, ky] = self.deformation.taper;
+        let (sx, sy) = self.taper_at(q.z);
+        let taper = Matrix3::new(sx, 0.0, kx * q.x / a3, 0.0, sy, ky * q.y / a3, 0.0, 0.0, 1.0);
+        let k = self.deformation.bend.curvature;
+        if k == 0.0 {
+            return taper;
+        }
+        let (c, s) = self.direction;
+        let u = c * sx * q.x + s * sy * q.y;
+        let (sg, cg) = (k * q.z).sin_cos();
+        let stretch = 1.0 - k * u;
+        // In (u, v, z) coordinates the bend is [[cos γ, 0, (1 − ku) sin γ], [0, 1, 0],
+        // [−sin γ, 0, (1 − ku) cos γ]]; R_α turns those coordinates back to (x, y, z).
+        let in_plane = Matrix3::new(cg, 0.0, stretch * sg, 0.0, 1.0, 0.0, -sg, 0.0, stretch * cg);
+        let turn = Matrix3::new(c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0);
+        turn * in_plane * turn.transpose() * taper
+    }
+
+    /// cof(J)·n = det(J)·J⁻ᵀ·n at q: how the deformation carries a normal (or an area
+    /// vector) at the superellipsoid's point q; defined where the taper pinches too (det J = 0).
+    pub fn carry_normal(&self, q: &Point3<f64>, n: &Vector3<f64>) -> Vector3<f64> {
+        let j = self.jacobian(q);
+        let (c1, c2, c3) = (j.column(0).into_owned(), j.column(1).into_owned(), j.column(2).into_owned());
+        c2.cross(&c3) * n.x + c3.cross(&c1) * n.y + c1.cross(&c2) * n.z
+    }
+
+    /// F(T⁻¹(B⁻¹(p))) at a world point: < 1 inside, 1 on the surface, > 1 outside.
+    pub fn inside_outside(&self, p: &Point3<f64>) -> f64 {
+        self.base.inside_outside_local(&self.undeform(&self.pose().inverse_transform_point(p)))
+    }
+
+    /// ∇(F∘D⁻¹) at a world point, world coordinates: J⁻ᵀ∇F at the undeformed point.
+    pub fn gradient(&self, p: &Point3<f64>) -> Vector3<f64> {
+        let q = self.undeform(&self.pose().inverse_transform_point(p));
+        // J⁻ᵀ∇F = cof(J)∇F / det J.
+        let local = self.carry_normal(&q, &self.base.gradient_local(&q)) / self.jacobian(&q).determinant();
+        self.pose().rotation * local
+    }
+
+    /// The radial distance of [`Superellipsoid::radial_distance`] measured in the undeformed
+    /// frame (at T⁻¹(B⁻¹(p))): exact without deformation, and within the deformation's local
+    /// stretch (between the extreme singular values of its Jacobian) of the distance otherwise.
+    pub fn radial_distance(&self, p: &Point3<f64>) -> f64 {
+        let q = self.undeform(&self.pose().inverse_transform_point(p));
+        let f = self.base.inside_outside_local(&q);
+        q.coords.norm() * (1.0 - f.powf(-self.base.eps1() / 2.0)).abs()
+    }
+
+    /// The surface point at latitude η and longitude ω (see [`Superellipsoid::point`]), world
+    /// frame.
+    pub fn point(&self, eta: f64, omega: f64) -> Point3<f64> {
+        self.pose() * self.deform(&self.base.point_local(eta, omega))
+    }
+
+    /// The outward unit normal at (η, ω), world frame: along J⁻ᵀ times the superellipsoid's.
+    pub fn normal(&self, eta: f64, omega: f64) -> Unit<Vector3<f64>> {
+        let q = self.base.point_local(eta, omega);
+        let n = self.base.normal_local(eta, omega);
+        Unit::new_normalize(self.pose().rotation * self.carry_normal(&q, &n))
+    }
+}
+
+/// sin x / x (1 at 0).
+#[inline]
+fn sinc(x: f64) -> f64 {
+    if x.abs() < 1e-4 {
+        1.0 - x * x / 6.0
+    } else {
+        x.sin() / x
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::{Translation3, UnitQuaternion};
+
+    fn shape(taper: [f64; 2], curvature: f64, angle_deg: f64) -> DeformedSuperellipsoid {
+        let pose = Pose::from_parts(Translation3::new(0.3, -1.0, 2.0), UnitQuaternion::from_euler_angles(0.3, -0.7, 1.1));
+        let base = Superellipsoid::new(0.6, 1.3, [0.8, 0.5, 2.0]).unwrap().with_pose(pose).unwrap();
+        DeformedSuperellipsoid::new(base, Deformation { taper, bend: Bend { curvature, angle_deg } }).unwrap()
+    }
+
+    #[test]
+    fn deform_and_undeform_are_inverse_and_the_jacobian_matches_differences() {
+        for s in
+            [shape([0.4, -0.7], 0.0, 0.0), shape([0.0, 0.0], 0.5, 30.0), shape([-0.5, 0.3], 0.7, -120.0), shape([0.2, 0.2], 1e-9, 10.0)]
+        {
+            for i in 0..40 {
+                let t = i as f64 * 0.37;
+                let q = Point3::new(0.7 * t.sin(), 0.4 * (1.3 * t).cos(), 1.9 * (0.7 * t).sin());
+                let p = s.deform(&q);
+                assert!((s.undeform(&p) - q).norm() < 1e-12, "{:?}", s.deformation());
+                let j = s.jacobian(&q);
+                let h = 1e-6;
+                for k in 0..3 {
+                    let mut dq = Vector3::zeros();
+                    dq[k] = h;
+                    let fd = (s.deform(&(q + dq)) - s.deform(&(q - dq))) / (2.0 * h);
+                    assert!((fd - j.column(k)).norm() < 1e-8, "column {k}: {fd} vs {}", j.column(k));
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn surface_points_are_on_the_surface_with_normals_along_the_gradient() {
+        let s = shape([-0.5, 0.3], 0.7, -120.0);
+        for i in 0..20 {
+            for j in 0..20 {
+                let (eta, omega) = (-1.45 + 0.15 * i as f64, -3.0 + 0.3 * j as f64);
+                let p = s.point(eta, omega);
+                assert!((s.inside_outside(&p) - 1.0).abs() < 1e-10);
+                assert!(s.radial_distance(&p) < 1e-10);
+                let g = s.gradient(&p);
+                assert!(g.normalize().dot(&s.normal(eta, omega)) > 1.0 - 1e-9);
+            }
+        }
+    }
+
+    #[test]
+    fn a_small_bend_is_almost_none_and_bad_deformations_are_refused() {
+        let (plain, slight) = (shape([0.3, 0.1], 0.0, 0.0), shape([0.3, 0.1], 1e-12, 45.0));
+        let q = Point3::new(0.3, -0.2, 1.5);
+        assert!((plain.deform(&q) - slight.deform(&q)).norm() < 1e-11);
+        let base = Superellipsoid::new(1.0, 1.0, [1.0, 1.0, 2.0]).unwrap();
+        let with = |taper: [f64; 2], curvature: f64| {
+            DeformedSuperellipsoid::new(base, Deformation { taper, bend: Bend { curvature, angle_deg: 0.0 } })
+        };
+        assert!(with([1.5, 0.0], 0.0).is_err());
+        assert!(with([0.0, f64::NAN], 0.0).is_err());
+        assert!(with([0.0, 0.0], -0.1).is_err());
+        assert!(with([0.0, 0.0], 1.6).is_err()); // k·a3 > π
+        assert!(with([0.5, 0.0], 0.7).unwrap_err().to_string().contains("fold")); // k·1.5 > 1
+        assert!(with([0.0, 0.0], 0.9).is_ok());
+    }
+}
