@@ -29,6 +29,29 @@ fn solids() -> Result<Vec<(&'static str, &'static str, Solid)>> {
             "superellipsoid ε=(1.5, 0.4) a=(1, 1, 1), posed",
             Solid::Superellipsoid(Superellipsoid::new(1.5, 0.4, [1.0, 1.0, 1.0])?.with_pose(pose)?),
         ),
+        (
+            "horn.glb",
+            "superellipsoid ε=(0.8, 1) tapered −0.8, bent k=0.6",
+            Solid::Deformed(supershape::solid::DeformedSuperellipsoid::new(
+                Superellipsoid::new(0.8, 1.0, [0.5, 0.5, 2.0])?,
+                supershape::solid::Deformation { taper: [-0.8, -0.8], bend: supershape::solid::Bend { curvature: 0.6, angle_deg: 0.0 } },
+            )?),
+        ),
+        (
+            "cpoint_flower.glb",
+            "supershape3d r1=C-points m 3→5, r2=4,2,2,2",
+            Solid::Supershape3d(Supershape3d::spherical(
+                supershape::curve::CPointCurve::new(
+                    vec![
+                        supershape::curve::CPoint { angle_deg: 0.0, params: *sf("3", 2.0, 4.0, 4.0)?.params() },
+                        supershape::curve::CPoint { angle_deg: 180.0, params: *sf("5", 2.0, 7.0, 7.0)?.params() },
+                    ],
+                    supershape::curve::Transition::Smoothstep,
+                    true,
+                )?,
+                sf("4", 2.0, 2.0, 2.0)?,
+            )?),
+        ),
         ("square_ring.glb", "supertoroid ε=(0.2, 0.2) a4=2.5", Solid::Supertoroid(Supertoroid::new(0.2, 0.2, [1.0, 1.0, 0.6], 2.5)?)),
         (
             "flower.glb",
@@ -127,6 +150,7 @@ pub fn run(out: &Path, resolution: usize, json: bool) -> Result<()> {
         supershape_io::save_mesh(&path, &mesh, false).with_context(|| format!("writing {}", path.display()))?;
         let exact = match solid {
             Solid::Superellipsoid(s) => s.volume(),
+            Solid::Deformed(s) => s.volume(),
             Solid::Supertoroid(s) => s.volume(),
             Solid::Supershape3d(s) => s.volume(measure::DEFAULT_TOLERANCE)?,
             Solid::Sweep(s) => s.volume(measure::DEFAULT_TOLERANCE)?,

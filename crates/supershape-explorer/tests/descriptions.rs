@@ -1,6 +1,7 @@
 //! One description for every layer: a shape of any kind with random valid parameters (phases,
 //! m1 ≠ m2, modulation, turns, function pairs, separate exponents, toroidal products, twist,
-//! pose, C-point curves alone and as sections of products and sweeps) survives
+//! pose, C-point curves alone and as sections of products and sweeps, tapered and bent
+//! superellipsoids) survives
 //! shape → code → decode → description → scene JSON → shape → explorer spec → shape unchanged
 //! (the code to its stated precision, the rotation to rounding).
 
@@ -9,7 +10,7 @@ use serde_json::json;
 use supershape::code::{self, Decoded, Precision};
 use supershape::curve::{CPoint, CPointCurve, FunctionPair, Modulation, PolarCurve, Polynomial, Symmetry, Transition};
 use supershape::implicit::{SceneNode, SceneShape, Solidify};
-use supershape::solid::{Sweep, SweepPath};
+use supershape::solid::{Bend, Deformation, DeformedSuperellipsoid, Sweep, SweepPath};
 use supershape::spec::{rotation_from_euler_zyx_deg, ShapeSpec};
 use supershape::{Pose, Shape, Superellipse, Superellipsoid, Superformula, SuperformulaParams, Supershape3d, Supertoroid};
 use supershape_explorer::Spec;
@@ -148,6 +149,23 @@ fn shape() -> impl Strategy<Value = Option<Shape>> {
         (real(0.01, 4.0), real(0.01, 4.0), [real(0.1, 5.0), real(0.1, 5.0), real(0.1, 5.0)], pose()).prop_map(|(e1, e2, scale, pose)| {
             Superellipsoid::new(e1, e2, scale).and_then(|s| s.with_pose(pose)).ok().map(Shape::Superellipsoid)
         }),
+        (
+            real(0.01, 4.0),
+            real(0.01, 4.0),
+            [real(0.1, 5.0), real(0.1, 5.0), real(0.1, 5.0)],
+            [real(-1.0, 1.0), real(-1.0, 1.0)],
+            real(0.0, 1.0),
+            real(-180.0, 180.0),
+            pose()
+        )
+            .prop_map(|(e1, e2, scale, taper, bend, angle_deg, pose)| {
+                let base = Superellipsoid::new(e1, e2, scale).and_then(|s| s.with_pose(pose)).ok()?;
+                // A bend the shape allows: a fraction of the largest curvature it takes.
+                let widest = scale[0].max(scale[1]) * 2.0;
+                let curvature = (bend * 0.9 / widest).min(3.0 / scale[2]);
+                let deformation = Deformation { taper, bend: Bend { curvature, angle_deg } };
+                DeformedSuperellipsoid::new(base, deformation).ok().map(Shape::Deformed)
+            }),
         (real(0.01, 4.0), real(0.01, 4.0), [real(0.1, 5.0), real(0.1, 5.0), real(0.1, 5.0)], real(1.1, 6.0), pose()).prop_map(
             |(e1, e2, scale, a4, pose)| Supertoroid::new(e1, e2, scale, a4).and_then(|s| s.with_pose(pose)).ok().map(Shape::Supertoroid)
         ),
@@ -188,6 +206,7 @@ fn shape() -> impl Strategy<Value = Option<Shape>> {
 fn pose_of(shape: &Shape) -> Option<&Pose> {
     match shape {
         Shape::Superellipsoid(s) => Some(s.pose()),
+        Shape::Deformed(s) => Some(s.pose()),
         Shape::Supertoroid(s) => Some(s.pose()),
         Shape::Supershape3d(s) => Some(s.pose()),
         Shape::Sweep(s) => Some(s.pose()),
@@ -203,6 +222,7 @@ fn assert_same(a: &Shape, b: &Shape, what: &str) {
             assert!(pa.rotation.angle_to(&pb.rotation) < 1e-12, "{what}: rotation {} rad off", pa.rotation.angle_to(&pb.rotation));
             let unposed = |s: &Shape| match s.clone() {
                 Shape::Superellipsoid(s) => Shape::Superellipsoid(s.with_pose(Pose::identity()).unwrap()),
+                Shape::Deformed(s) => Shape::Deformed(s.with_pose(Pose::identity()).unwrap()),
                 Shape::Supertoroid(s) => Shape::Supertoroid(s.with_pose(Pose::identity()).unwrap()),
                 Shape::Supershape3d(s) => Shape::Supershape3d(s.with_pose(Pose::identity()).unwrap()),
                 Shape::Sweep(s) => Shape::Sweep(s.with_pose(Pose::identity()).unwrap()),

@@ -326,3 +326,36 @@ fn cpoint_sections_round_trip() {
     let wrong = serde_json::json!({"kind": "supershape3d", "r1": {"kind": "superellipsoid"}, "r2": {"m": 4, "n1": 2, "n2": 2, "n3": 2}});
     assert!(supershape::spec::ShapeSpec::from_json(&wrong).is_err());
 }
+
+/// Deformed superellipsoids: the superellipsoid's code with a taper (+4 bytes) and a bend (+4),
+/// exact round trips through codes and descriptions; no deformation is the plain code.
+#[test]
+fn deformed_superellipsoids_round_trip_in_a_few_more_bytes() {
+    use supershape::solid::{Bend, Deformation, DeformedSuperellipsoid};
+    let base = Superellipsoid::new(0.5, 1.5, [1.0, 2.0, 3.0]).unwrap();
+    let plain = code::encode(&Shape::Superellipsoid(base), Precision::Auto).unwrap().len();
+    let with = |taper: [f64; 2], curvature: f64, angle_deg: f64| {
+        Shape::Deformed(DeformedSuperellipsoid::new(base, Deformation { taper, bend: Bend { curvature, angle_deg } }).unwrap())
+    };
+    for (shape, size) in
+        [(with([0.5, -0.25], 0.0, 0.0), plain + 4), (with([0.0, 0.0], 0.2, 90.0), plain + 4), (with([-1.0, 0.75], 0.125, -30.5), plain + 8)]
+    {
+        let bytes = code::encode(&shape, Precision::Auto).unwrap();
+        assert_eq!(bytes[0] & 1, 0, "compact");
+        assert_eq!(bytes.len(), size, "{shape:?}");
+        let text = code::to_text(&bytes).unwrap();
+        assert!(text.starts_with("sq-"), "{text}");
+        assert_eq!(code::decode_text(&text).unwrap(), Decoded::Shape(shape.clone()));
+        let spec = supershape::spec::ShapeSpec::from_shape(&shape);
+        assert_eq!(spec.kind(), supershape::spec::ShapeKind::Superellipsoid);
+        assert_eq!(spec.to_shape().unwrap(), shape);
+    }
+    // A zero deformation is the superellipsoid itself; unknown flag bits are refused.
+    let none = Shape::Deformed(DeformedSuperellipsoid::new(base, Deformation::NONE).unwrap());
+    assert_eq!(code::decode(&code::encode(&none, Precision::Auto).unwrap()).unwrap(), Decoded::Shape(Shape::Superellipsoid(base)));
+    let mut bytes = code::encode(&with([0.5, 0.0], 0.0, 0.0), Precision::Auto).unwrap();
+    bytes[1] |= 0x40;
+    let last = bytes.len() - 1;
+    bytes[last] = crc8(&bytes[..last]);
+    assert!(code::decode(&bytes).is_err());
+}

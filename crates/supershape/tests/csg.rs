@@ -111,8 +111,14 @@ fn other_primitives_mesh_to_their_volumes() {
         CPointCurve::new(vec![at(0.0, 3.0, 4.0), at(180.0, 5.0, 7.0)], Transition::Smoothstep, true).unwrap()
     };
     let cpoint_product = Supershape3d::spherical(three_five, c).unwrap();
+    let horn = {
+        use supershape::solid::{Bend, Deformation, DeformedSuperellipsoid};
+        let base = Superellipsoid::new(0.8, 1.0, [0.5, 0.4, 1.5]).unwrap();
+        DeformedSuperellipsoid::new(base, Deformation { taper: [-0.7, -0.5], bend: Bend { curvature: 0.8, angle_deg: 60.0 } }).unwrap()
+    };
     let cases: Vec<(Primitive, f64, &str)> = vec![
         (Primitive::solid(Solid::Supertoroid(torus)).unwrap(), torus.volume(), "supertoroid"),
+        (Primitive::solid(Solid::Deformed(horn)).unwrap(), horn.volume(), "tapered and bent superellipsoid"),
         (
             Primitive::solid(Solid::Supershape3d(cpoint_product.clone())).unwrap(),
             cpoint_product.volume(1e-10).unwrap(),

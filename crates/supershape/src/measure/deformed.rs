@@ -14,12 +14,12 @@
 //!
 //! Surface area by nested tanh-sinh quadrature of |cof(J)·(∂P/∂η × ∂P/∂ω)| over the eight
 //! octants of (η, ω), each angle range split at π/4 and integrated in w = sinᵉ or cosᵉ of the
-//! angle (as [`Superellipsoid::surface_area`] does), which removes the parametrisation's power
+//! angle (as [`crate::solid::Superellipsoid::surface_area`] does), which removes the parametrisation's power
 //! singularities; the deformation's cofactor matrix is smooth.
 
 use super::dirichlet;
 use crate::math::quadrature::integrate;
-use crate::solid::{DeformedSuperellipsoid, Superellipsoid};
+use crate::solid::DeformedSuperellipsoid;
 use crate::Error;
 use nalgebra::{Matrix3, Point3, Vector3};
 use std::f64::consts::FRAC_1_SQRT_2;

@@ -80,7 +80,7 @@ impl DeformedSuperellipsoid {
             return Err(Error::invalid(
                 "bend",
                 k,
-                format!("is tighter than the shape is wide: need bend < 1/{width:.6} so the inner side does not fold"),
+                format!("is tighter than the shape is wide ({width:.6} across the bending plane): need bend < {:.6} so the inner side does not fold", 1.0 / width),
             ));
         }
         Ok(DeformedSuperellipsoid { base, deformation, direction: (c, s) })
