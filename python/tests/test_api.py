@@ -231,3 +231,20 @@ def test_cpoint_sections():
     assert code.startswith("s3-") and supershape.decode(code)["shape"] == supershape.describe(product)
     with pytest.raises(ValueError, match="closed C-point curve"):
         supershape.measure({"kind": "supershape3d", "r1": dict(section, closure="open"), "r2": "4,2,2,2"})
+
+
+def test_deformed_superellipsoids():
+    # Tapering keeps the closed-form volume V0 + Kx·Ky·∫z²dV/a3²; bending keeps the volume.
+    plain = {"kind": "superellipsoid", "eps1": 1, "eps2": 1, "scale": [1, 1, 2]}
+    v0 = supershape.measure(plain)["volume"]
+    bent = dict(plain, bend=0.3, bend_angle=45)
+    assert abs(supershape.measure(bent)["volume"] / v0 - 1) < 1e-12
+    tapered = dict(plain, taper_x=0.5, taper_y=0.5)
+    # an ellipsoid's ∫z² dV = V0·a3²/5, so the tapered volume is V0·(1 + Kx·Ky/5)
+    assert abs(supershape.measure(tapered)["volume"] / v0 - (1 + 0.25 * 0.2)) < 1e-12
+    v, f, _ = supershape.mesh(dict(tapered, bend=0.4), 128)
+    volume = np.sum(np.einsum("ij,ij->i", v[f[:, 0]], np.cross(v[f[:, 1]], v[f[:, 2]]))) / 6
+    assert abs(volume / supershape.measure(tapered)["volume"] - 1) < 5e-3
+    assert supershape.decode(supershape.encode(bent))["shape"] == supershape.describe(bent)
+    with pytest.raises(ValueError, match="fold"):
+        supershape.measure(dict(plain, bend=1.5))
