@@ -158,3 +158,41 @@ fn multi_part_objects_are_sampled_on_the_union_surface() {
     assert!(synthesize_multi(5, 0, 5, 0.0).is_err());
     assert!(synthesize_multi(5, 0, 500, f64::NAN).is_err());
 }
+
+/// Tapered and bent superquadrics (1000 points, 2 % noise, 10 % outliers): the deformed fit
+/// against the truth, beside the rigid fit of the same clouds; on rigid clouds the choosing mode
+/// keeps the rigid fit.
+#[test]
+fn deformed_clouds_are_recovered_and_rigid_ones_stay_rigid() {
+    use supershape::fit::{fit_deformed, metrics::volumetric_iou, DeformMode};
+    use supershape::sample::synth::{synthesize_deformed, DeformedSet};
+    use supershape::solid::Solid;
+    const CLOUDS: u64 = 20;
+    for set in DeformedSet::ALL {
+        let (mut good, mut rigid_good, mut ious) = (0, 0, Vec::new());
+        for i in 0..CLOUDS {
+            let cloud = synthesize_deformed(set, 11, i, 1000).unwrap();
+            let f = fit_deformed(&cloud.points, &FitOptions::default(), DeformMode::Both).unwrap();
+            let Solid::Deformed(fitted) = &f.solid else { panic!("a deformed solid") };
+            let iou = volumetric_iou(fitted, &cloud.truth, 40_000, i);
+            let rigid = volumetric_iou(&f.rigid.superellipsoid, &cloud.truth, 40_000, i);
+            good += usize::from(iou > 0.9);
+            rigid_good += usize::from(rigid > 0.9);
+            ious.push((iou * 1000.0).round() / 1000.0);
+        }
+        println!("{}: deformed fit IoU > 0.9 on {good}/{CLOUDS}, rigid fit on {rigid_good}/{CLOUDS}; IoUs {ious:?}", set.name());
+        // Measured: 19, 19 and 14 of 20 (tapered and bent together, the bends up to 80 % of the
+        // tightest the shape allows — horseshoes — are missed where the rigid fit lays its
+        // longest axis across the bend).
+        let least = if set == DeformedSet::TaperBend { 14 } else { 19 };
+        assert!(good >= least, "{}: IoU > 0.9 on only {good}/{CLOUDS}: {ious:?}", set.name());
+    }
+    let mut rigid_kept = 0;
+    for i in 0..CLOUDS {
+        let cloud = synthesize(SynthSet::Noise, 12, i, 1000).unwrap();
+        let f = fit_deformed(&cloud.points, &FitOptions::default(), DeformMode::Auto).unwrap();
+        rigid_kept += usize::from(matches!(f.solid, Solid::Superellipsoid(_)));
+    }
+    println!("rigid noisy clouds: auto keeps the rigid fit on {rigid_kept}/{CLOUDS}");
+    assert!(rigid_kept >= 19, "auto deformed {} of {CLOUDS} rigid clouds", CLOUDS as usize - rigid_kept);
+}

@@ -45,27 +45,27 @@ struct Mixture<'a> {
 impl Mixture<'_> {
     /// Inlier posterior and mixture density of a point at squared distance `d_sq`.
     #[inline]
-    fn posterior(state: &State, norm: f64, outlier: f64, d_sq: f64) -> (f64, f64) {
-        let inlier = (1.0 - state.w) * norm * (-0.5 * d_sq / state.sigma2).exp();
+    fn posterior((w, sigma2): (f64, f64), norm: f64, outlier: f64, d_sq: f64) -> (f64, f64) {
+        let inlier = (1.0 - w) * norm * (-0.5 * d_sq / sigma2).exp();
         let total = inlier + outlier;
         (if total > 0.0 { inlier / total } else { 0.0 }, total)
     }
 
     /// The Gaussian's normalisation (2πσ²)^(−3/2).
-    fn gaussian_norm(state: &State) -> f64 {
-        (std::f64::consts::TAU * state.sigma2).powf(-1.5)
+    fn gaussian_norm(sigma2: f64) -> f64 {
+        (std::f64::consts::TAU * sigma2).powf(-1.5)
     }
 
     /// Posteriors and the negative log-likelihood at `state` (distances only).
     fn e_step(&mut self, state: &State, z: &mut Vec<f64>) -> f64 {
         self.evaluations += 1;
         z.clear();
-        let norm = Self::gaussian_norm(state);
+        let norm = Self::gaussian_norm(state.sigma2);
         let outlier = state.w * self.p0;
         let mut nll = 0.0;
         for p in self.cloud {
             let d = state.model.radial_distance(p);
-            let (zi, total) = Self::posterior(state, norm, outlier, if d.is_finite() { d * d } else { f64::INFINITY });
+            let (zi, total) = Self::posterior((state.w, state.sigma2), norm, outlier, if d.is_finite() { d * d } else { f64::INFINITY });
             z.push(zi);
             nll -= total.max(f64::MIN_POSITIVE).ln();
         }
@@ -86,7 +86,7 @@ impl Mixture<'_> {
         let mut accepted: Option<(State, Normal)> = None;
         for _ in 0..iterations {
             self.evaluations += 1;
-            let norm = Self::gaussian_norm(&state);
+            let norm = Self::gaussian_norm(state.sigma2);
             let outlier = state.w * self.p0;
             let mut normal = Normal::zero();
             let (mut nll, mut zsum, mut zd2) = (0.0, 0.0, 0.0);
@@ -95,7 +95,7 @@ impl Mixture<'_> {
                 let mut posterior = (0.0, 0.0);
                 let (d, g) = state.model.radial_lazy(p, |d| {
                     let d_sq = if d.is_finite() { d * d } else { f64::INFINITY };
-                    posterior = Self::posterior(&state, norm, outlier, d_sq);
+                    posterior = Self::posterior((state.w, state.sigma2), norm, outlier, d_sq);
                     posterior.0 > 1e-12
                 });
                 let (zi, total) = posterior;
@@ -158,7 +158,7 @@ pub(crate) fn axis_orders(m: &Model) -> Vec<Model> {
 
 /// Cycles the axes k times (x → y → z), optionally swapping ε1 and ε2 (the similar shape when
 /// the roles of the axes change).
-fn cycled(m: &Model, k: usize, swap_eps: bool) -> Model {
+pub(crate) fn cycled(m: &Model, k: usize, swap_eps: bool) -> Model {
     let mut rotation = m.rotation;
     let mut scale = m.scale;
     for _ in 0..k {
@@ -213,9 +213,7 @@ pub(crate) fn ems(
     (screen_rounds, survivors): (usize, usize),
     bounds: &Bounds,
 ) -> (Model, Vec<f64>, Vec<f64>, usize) {
-    let (lo, hi) = cloud.iter().fold((cloud[0], cloud[0]), |(lo, hi), p| (lo.inf(p), hi.sup(p)));
-    let extent = hi - lo;
-    let p0 = 1.0 / (extent.x.max(1e-3) * extent.y.max(1e-3) * extent.z.max(1e-3));
+    let p0 = outlier_density(cloud);
     let stride = cloud.len().div_ceil(COARSE_POINTS);
     let coarse_cloud: Vec<Point3<f64>> = cloud.iter().step_by(stride).copied().collect();
     let mut coarse = Mixture { cloud: &coarse_cloud, p0, fixed_w: outlier_ratio, bounds, evaluations: 0 };
@@ -276,11 +274,24 @@ pub(crate) fn ems(
     (best.model, posteriors(&distances, &best, p0), distances, passes.div_ceil(cloud.len()) + 1)
 }
 
+/// The uniform outlier density: one over the volume of the cloud's bounding box.
+pub(crate) fn outlier_density(cloud: &[Point3<f64>]) -> f64 {
+    let (lo, hi) = cloud.iter().fold((cloud[0], cloud[0]), |(lo, hi), p| (lo.inf(p), hi.sup(p)));
+    let extent = hi - lo;
+    1.0 / (extent.x.max(1e-3) * extent.y.max(1e-3) * extent.z.max(1e-3))
+}
+
 /// The inlier posterior of every point at `distances` from the model of `state`.
 fn posteriors(distances: &[f64], state: &State, p0: f64) -> Vec<f64> {
-    let norm = Mixture::gaussian_norm(state);
-    let outlier = state.w * p0;
-    distances.iter().map(|d| Mixture::posterior(state, norm, outlier, if d.is_finite() { d * d } else { f64::INFINITY }).0).collect()
+    inlier_posteriors(distances, state.sigma2, state.w, p0)
+}
+
+/// The inlier posterior of every point at `distances` from a model, for the mixture of a
+/// Gaussian of variance `sigma2` (weight 1 − w) and the uniform density `p0` (weight w).
+pub(crate) fn inlier_posteriors(distances: &[f64], sigma2: f64, w: f64, p0: f64) -> Vec<f64> {
+    let norm = Mixture::gaussian_norm(sigma2);
+    let outlier = w * p0;
+    distances.iter().map(|d| Mixture::posterior((w, sigma2), norm, outlier, if d.is_finite() { d * d } else { f64::INFINITY }).0).collect()
 }
 
 /// The signed radial distance of every point to `model` (in parallel for large clouds; the same

@@ -93,22 +93,42 @@ pub(crate) fn minimise(
     max_iterations: usize,
     rel_tol: f64,
 ) -> Minimum {
+    let (model, cost, evaluations) = descend(
+        start,
+        |m: &Model| accumulate(m, points, weights, &residual),
+        |m: &Model, step: &[f64; N_PARAMS]| m.stepped(step, bounds),
+        max_iterations,
+        rel_tol,
+    );
+    Minimum { model, cost, evaluations }
+}
+
+/// Levenberg–Marquardt over any parameter set `M` of `N` parameters: `normal` accumulates the
+/// normal equations at a parameter set, `stepped` applies (and bounds) a step. Returns the
+/// parameters, their cost and the number of `normal` evaluations.
+pub(crate) fn descend<M: Copy, const N: usize>(
+    start: M,
+    normal: impl Fn(&M) -> Normal<N>,
+    stepped: impl Fn(&M, &[f64; N]) -> M,
+    max_iterations: usize,
+    rel_tol: f64,
+) -> (M, f64, usize) {
     let mut model = start;
-    let mut normal = accumulate(&model, points, weights, &residual);
+    let mut current = normal(&model);
     let mut evaluations = 1;
     let mut lambda = 1e-3;
     for _ in 0..max_iterations {
-        let Some(step) = normal.step(lambda) else {
+        let Some(step) = current.step(lambda) else {
             lambda *= 4.0;
             continue;
         };
-        let candidate = model.stepped(&step, bounds);
-        let trial = accumulate(&candidate, points, weights, &residual);
+        let candidate = stepped(&model, &step);
+        let trial = normal(&candidate);
         evaluations += 1;
-        if trial.cost.is_finite() && trial.cost < normal.cost {
-            let gain = (normal.cost - trial.cost) / normal.cost.max(f64::MIN_POSITIVE);
+        if trial.cost.is_finite() && trial.cost < current.cost {
+            let gain = (current.cost - trial.cost) / current.cost.max(f64::MIN_POSITIVE);
             model = candidate;
-            normal = trial;
+            current = trial;
             lambda = (lambda / 3.0).max(1e-9);
             if gain < rel_tol {
                 break;
@@ -120,5 +140,5 @@ pub(crate) fn minimise(
             }
         }
     }
-    Minimum { model, cost: normal.cost, evaluations }
+    (model, current.cost, evaluations)
 }

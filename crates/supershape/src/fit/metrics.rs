@@ -1,32 +1,65 @@
 //! Accuracy measures of a fit against ground truth.
 
 use crate::sample::random_surface_samples;
-use crate::solid::Superellipsoid;
+use crate::solid::{DeformedSuperellipsoid, Superellipsoid};
 use crate::Error;
 use kiddo::{ImmutableKdTree, SquaredEuclidean};
 use nalgebra::{Point3, Vector3};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-/// World-frame bounding box of a posed superellipsoid (the box of its oriented bounding box).
-fn bounding_box(s: &Superellipsoid) -> (Point3<f64>, Point3<f64>) {
-    let r = s.pose().rotation.to_rotation_matrix();
-    let a = Vector3::from(s.scale());
-    let half = Vector3::from_fn(|i, _| (0..3).map(|j| r[(i, j)].abs() * a[j]).sum::<f64>());
-    let c = Point3::from(s.pose().translation.vector);
-    (c - half, c + half)
+/// A solid with an inside test and a world-frame box around it, for [`volumetric_iou`].
+pub trait Solid3 {
+    /// Whether a world point is inside (or on) the solid.
+    fn contains(&self, p: &Point3<f64>) -> bool;
+    /// A world-frame box containing the solid.
+    fn bounding_box(&self) -> (Point3<f64>, Point3<f64>);
+}
+
+impl Solid3 for Superellipsoid {
+    fn contains(&self, p: &Point3<f64>) -> bool {
+        self.inside_outside(p) <= 1.0
+    }
+    /// The box of its oriented bounding box.
+    fn bounding_box(&self) -> (Point3<f64>, Point3<f64>) {
+        let r = self.pose().rotation.to_rotation_matrix();
+        let a = Vector3::from(self.scale());
+        let half = Vector3::from_fn(|i, _| (0..3).map(|j| r[(i, j)].abs() * a[j]).sum::<f64>());
+        let c = Point3::from(self.pose().translation.vector);
+        (c - half, c + half)
+    }
+}
+
+impl Solid3 for DeformedSuperellipsoid {
+    fn contains(&self, p: &Point3<f64>) -> bool {
+        self.inside_outside(p) <= 1.0
+    }
+    /// The box of 96 × 49 surface points, widened by 5 % for what the grid misses.
+    fn bounding_box(&self) -> (Point3<f64>, Point3<f64>) {
+        let mut lo = Point3::from(Vector3::repeat(f64::INFINITY));
+        let mut hi = Point3::from(Vector3::repeat(f64::NEG_INFINITY));
+        for i in 0..=48 {
+            for j in 0..96 {
+                let eta = -std::f64::consts::FRAC_PI_2 + std::f64::consts::PI * i as f64 / 48.0;
+                let p = self.point(eta, std::f64::consts::TAU * j as f64 / 96.0);
+                (lo, hi) = (lo.inf(&p), hi.sup(&p));
+            }
+        }
+        let margin = (hi - lo) * 0.05;
+        (lo - margin, hi + margin)
+    }
 }
 
 /// Volumetric intersection over union of two solids by Monte Carlo: `samples` points uniform in
 /// the box around both (standard error ≈ √(IoU(1−IoU)/(samples·share of the box covered))).
-pub fn volumetric_iou(a: &Superellipsoid, b: &Superellipsoid, samples: usize, seed: u64) -> f64 {
-    let (alo, ahi) = bounding_box(a);
-    let (blo, bhi) = bounding_box(b);
+pub fn volumetric_iou(a: &impl Solid3, b: &impl Solid3, samples: usize, seed: u64) -> f64 {
+    let (alo, ahi) = a.bounding_box();
+    let (blo, bhi) = b.bounding_box();
     let (lo, hi) = (alo.inf(&blo), ahi.sup(&bhi));
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     overlap((0..samples).map(|_| {
         let p = Point3::from(Vector3::from_fn(|k, _| rng.random_range(lo[k]..=hi[k])));
-        (a.inside_outside(&p) <= 1.0, b.inside_outside(&p) <= 1.0)
+        (a.contains(&p), b.contains(&p))
     }))
 }
 

@@ -6,6 +6,7 @@
 //! same at any units, and maps the result back; the fit of a cloud scaled by k or moved rigidly
 //! is the fit of the original scaled or moved likewise, to the last bit in all but freak cases.
 
+mod deformed;
 mod ems;
 mod lm;
 pub mod metrics;
@@ -13,6 +14,7 @@ mod model;
 mod outline;
 mod sdf;
 
+pub use deformed::{fit_deformed, DeformMode, DeformedFit};
 pub use outline::{fit_outline, OutlineFit, OutlineOptions};
 pub use sdf::{fit_sdf, SdfFit};
 

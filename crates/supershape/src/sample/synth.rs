@@ -2,7 +2,7 @@
 //! with noise, outliers and partial views, by named recipe.
 
 use super::{random_rotation, random_surface_samples};
-use crate::solid::Superellipsoid;
+use crate::solid::{Bend, Deformation, DeformedSuperellipsoid, Superellipsoid};
 use crate::{Error, Pose};
 use nalgebra::{Point3, Translation3, UnitQuaternion, Vector3};
 use rand::{Rng, RngExt, SeedableRng};
@@ -166,6 +166,97 @@ pub fn synthesize(set: SynthSet, seed: u64, index: u64, surface_points: usize) -
         tagged.swap(i, rng.random_range(0..=i));
     }
     Ok(SynthCloud { truth, points: tagged.iter().map(|t| t.0).collect(), is_outlier: tagged.iter().map(|t| t.1).collect() })
+}
+
+/// A deformed recipe: which deformation the truth carries.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum DeformedSet {
+    /// Tapered only.
+    Taper,
+    /// Bent only.
+    Bend,
+    /// Tapered, then bent.
+    TaperBend,
+}
+
+impl DeformedSet {
+    /// Every deformed recipe.
+    pub const ALL: [DeformedSet; 3] = [DeformedSet::Taper, DeformedSet::Bend, DeformedSet::TaperBend];
+
+    /// Its name (`taper`, `bend`, `taper_bend`).
+    pub fn name(self) -> &'static str {
+        match self {
+            DeformedSet::Taper => "taper",
+            DeformedSet::Bend => "bend",
+            DeformedSet::TaperBend => "taper_bend",
+        }
+    }
+
+    /// The recipe of a name.
+    pub fn from_name(name: &str) -> Result<Self, Error> {
+        DeformedSet::ALL
+            .into_iter()
+            .find(|s| s.name() == name)
+            .ok_or_else(|| Error::invalid("set", name, "expected taper, bend or taper_bend"))
+    }
+}
+
+/// A synthetic cloud of a deformed superquadric with its ground truth.
+#[derive(Clone, Debug)]
+pub struct DeformedCloud {
+    /// The solid the surface points were drawn from.
+    pub truth: DeformedSuperellipsoid,
+    /// The cloud: surface points (noisy) then outliers, shuffled.
+    pub points: Vec<Point3<f64>>,
+    /// Per point, whether it is an outlier.
+    pub is_outlier: Vec<bool>,
+}
+
+/// Draws deformed cloud number `index` of a recipe from `seed`: ε ∈ [0.2, 1.6], an elongated
+/// superellipsoid (a1, a2 ∈ [0.3, 0.8], a3 ∈ [1.2, 2.4]), tapers |K| ∈ [0.3, 0.9] of random
+/// sign, a bend of 30–80 % of the largest curvature the shape allows in a random plane, a random
+/// pose; `surface_points` points on the surface (the undeformed shape's area-uniform samples,
+/// deformed) with Gaussian noise of σ = 2 % of the mean semi-axis, plus 10 % uniform outliers
+/// in the bounding box enlarged 1.5×.
+pub fn synthesize_deformed(set: DeformedSet, seed: u64, index: u64, surface_points: usize) -> Result<DeformedCloud, Error> {
+    if surface_points < 10 {
+        return Err(Error::invalid("points", surface_points, "need at least 10"));
+    }
+    let stream = 20 + set as u64;
+    let mut rng = ChaCha8Rng::seed_from_u64(seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) ^ index.wrapping_add(stream * 1_000_003));
+    let eps = [rng.random_range(0.2..1.6), rng.random_range(0.2..1.6)];
+    let scale = [rng.random_range(0.3..0.8), rng.random_range(0.3..0.8), rng.random_range(1.2..2.4)];
+    let base = Superellipsoid::new(eps[0], eps[1], scale)?;
+    let mut signed = || rng.random_range(0.3..0.9) * if rng.random_range(0.0..1.0) < 0.5 { -1.0 } else { 1.0 };
+    let taper = if set == DeformedSet::Bend { [0.0, 0.0] } else { [signed(), signed()] };
+    let bend = if set == DeformedSet::Taper {
+        Bend { curvature: 0.0, angle_deg: 0.0 }
+    } else {
+        let angle_deg = rng.random_range(-180.0..180.0);
+        let (pi_limit, fold_limit, _) = DeformedSuperellipsoid::curvature_limits(&base, taper, angle_deg);
+        Bend { curvature: rng.random_range(0.3..0.8) * pi_limit.min(fold_limit), angle_deg }
+    };
+    let rotation = UnitQuaternion::from_rotation_matrix(&random_rotation(&mut rng));
+    let t = Vector3::from_fn(|_, _| rng.random_range(-1.0..1.0));
+    let pose = Pose::from_parts(Translation3::from(t), rotation);
+    let shape = DeformedSuperellipsoid::new(base, Deformation { taper, bend })?;
+    let truth = shape.with_pose(pose)?;
+    let sigma = 0.02 * scale.iter().sum::<f64>() / 3.0;
+    let normal = Normal::new(0.0, sigma).expect("σ > 0");
+    let surface: Vec<Point3<f64>> = random_surface_samples(&base, surface_points, &mut rng)?
+        .into_iter()
+        .map(|q| pose * shape.deform(&q) + Vector3::from_fn(|_, _| normal.sample(&mut rng)))
+        .collect();
+    let count = (surface.len() as f64 * 0.1 / 0.9).round() as usize;
+    let (lo, hi) = surface.iter().fold((surface[0], surface[0]), |(lo, hi), p| (lo.inf(p), hi.sup(p)));
+    let (centre, half) = (nalgebra::center(&lo, &hi), (hi - lo) * 0.75);
+    let outliers: Vec<Point3<f64>> = (0..count).map(|_| centre + Vector3::from_fn(|k, _| rng.random_range(-half[k]..=half[k]))).collect();
+    let mut tagged: Vec<(Point3<f64>, bool)> =
+        surface.into_iter().map(|p| (p, false)).chain(outliers.into_iter().map(|p| (p, true))).collect();
+    for i in (1..tagged.len()).rev() {
+        tagged.swap(i, rng.random_range(0..=i));
+    }
+    Ok(DeformedCloud { truth, points: tagged.iter().map(|t| t.0).collect(), is_outlier: tagged.iter().map(|t| t.1).collect() })
 }
 
 /// A synthetic multi-part object: the union of several superquadrics, sampled on its outer

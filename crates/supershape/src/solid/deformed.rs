@@ -65,25 +65,39 @@ impl DeformedSuperellipsoid {
         let Bend { curvature: k, angle_deg } = deformation.bend;
         check_range("bend", k, 0.0, 1e12, false)?;
         check_range("bend_angle", angle_deg, -1e6, 1e6, false)?;
+        let (pi_limit, fold_limit, width) = Self::curvature_limits(&base, deformation.taper, angle_deg);
+        if k >= pi_limit {
+            return Err(Error::invalid(
+                "bend",
+                k,
+                format!("bends the axis by more than a full circle: need bend·a3 < π (bend < {pi_limit:.6})"),
+            ));
+        }
+        if k >= fold_limit {
+            return Err(Error::invalid(
+                "bend",
+                k,
+                format!("is tighter than the shape is wide ({width:.6} across the bending plane): need bend < {fold_limit:.6} so the inner side does not fold"),
+            ));
+        }
+        Ok(Self::unchecked(base, deformation))
+    }
+
+    /// The curvatures a bend must stay below: (π/a3, so the axis turns by less than a full
+    /// circle; 1/w, so the inner side does not fold — w the largest extent across the bending
+    /// plane after tapering, a bound from the semi-axes), and w.
+    pub(crate) fn curvature_limits(base: &Superellipsoid, taper: [f64; 2], angle_deg: f64) -> (f64, f64, f64) {
         let (s, c) = angle_deg.to_radians().sin_cos();
         let [a1, a2, a3] = base.scale();
-        let [kx, ky] = deformation.taper;
-        let width = a1 * c.abs() * (1.0 + kx.abs()) + a2 * s.abs() * (1.0 + ky.abs());
-        if k * a3 >= std::f64::consts::PI {
-            return Err(Error::invalid(
-                "bend",
-                k,
-                format!("bends the axis by more than a full circle: need bend·a3 < π (bend < {:.6})", std::f64::consts::PI / a3),
-            ));
-        }
-        if k * width >= 1.0 {
-            return Err(Error::invalid(
-                "bend",
-                k,
-                format!("is tighter than the shape is wide ({width:.6} across the bending plane): need bend < {:.6} so the inner side does not fold", 1.0 / width),
-            ));
-        }
-        Ok(DeformedSuperellipsoid { base, deformation, direction: (c, s) })
+        let width = a1 * c.abs() * (1.0 + taper[0].abs()) + a2 * s.abs() * (1.0 + taper[1].abs());
+        (std::f64::consts::PI / a3, 1.0 / width, width)
+    }
+
+    /// Without the range checks, for an optimiser that keeps its own bounds and differentiates
+    /// across them.
+    pub(crate) fn unchecked(base: Superellipsoid, deformation: Deformation) -> Self {
+        let (s, c) = deformation.bend.angle_deg.to_radians().sin_cos();
+        DeformedSuperellipsoid { base, deformation, direction: (c, s) }
     }
 
     /// The same shape placed by `pose`.
@@ -164,13 +178,19 @@ impl DeformedSuperellipsoid {
 
     /// The Jacobian ∂(B∘T)/∂q at a shape-frame point q of the superellipsoid.
     pub fn jacobian(&self, q: &Point3<f64>) -> Matrix3<f64> {
+        let (bend, taper) = self.jacobians(q);
+        bend * taper
+    }
+
+    /// (∂B/∂p at p = T(q), ∂T/∂q): the bend's and the taper's Jacobians.
+    pub(crate) fn jacobians(&self, q: &Point3<f64>) -> (Matrix3<f64>, Matrix3<f64>) {
         let a3 = self.base.scale()[2];
         let [kx, ky] = self.deformation.taper;
         let (sx, sy) = self.taper_at(q.z);
         let taper = Matrix3::new(sx, 0.0, kx * q.x / a3, 0.0, sy, ky * q.y / a3, 0.0, 0.0, 1.0);
         let k = self.deformation.bend.curvature;
         if k == 0.0 {
-            return taper;
+            return (Matrix3::identity(), taper);
         }
         let (c, s) = self.direction;
         let u = c * sx * q.x + s * sy * q.y;
@@ -180,7 +200,7 @@ impl DeformedSuperellipsoid {
         // [−sin γ, 0, (1 − ku) cos γ]]; R_α turns those coordinates back to (x, y, z).
         let in_plane = Matrix3::new(cg, 0.0, stretch * sg, 0.0, 1.0, 0.0, -sg, 0.0, stretch * cg);
         let turn = Matrix3::new(c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0);
-        turn * in_plane * turn.transpose() * taper
+        (turn * in_plane * turn.transpose(), taper)
     }
 
     /// cof(J)·n = det(J)·J⁻ᵀ·n at q: how the deformation carries a normal (or an area

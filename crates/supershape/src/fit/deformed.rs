@@ -1,0 +1,430 @@
+//! Recovery of a tapered and/or bent superquadric (Solina & Bajcsy 1990): the rigid fit, then
+//! the deformation and every other parameter together.
+//!
+//! The residual is the radial distance measured in the undeformed frame,
+//! d = |q|(1 − F(q)^(−ε1/2)) at q = T⁻¹(B⁻¹(y)), y the point in the shape frame. Its gradient
+//! is analytic in the shape parameters and, through the inverse function theorem
+//! (∂q/∂y = J⁻¹, ∂q/∂θ = −J⁻¹·∂D/∂θ), in the pose and the deformation: the taper's Kx, Ky
+//! (and a3, to which the taper is relative) in closed form, the bend — a vector
+//! b = k(cos α, sin α), smooth through k = 0 — by central differences of the deformation map. With EMS the M-step is this weighted least squares and the E-step the
+//! EMS mixture's posteriors of the deformed distances; the least-squares methods weigh every
+//! point alike.
+//!
+//! Tapering and bending act along the shape's z axis: the fit bends and tapers about the rigid
+//! fit's longest axis (turned to z), the axis a banana, a horn or a tapered leg has.
+//!
+//! [`DeformMode::Auto`] keeps a deformation only when it pays by the Bayesian information
+//! criterion on the inliers: n·ln(Σd²/n) + k·ln n with k = 11 rigid parameters, 15 deformed.
+
+use super::ems::{inlier_posteriors, outlier_density};
+use super::lm::{descend, Normal};
+use super::model::{Bounds, Model};
+use super::{normalise, normalised_model, world_superellipsoid, Fit, FitMethod, FitOptions, Frame};
+use crate::solid::{Bend, Deformation, DeformedSuperellipsoid, Solid, Superellipsoid};
+use crate::Error;
+use nalgebra::{Point3, Rotation3, Vector3};
+
+/// Which deformations [`fit_deformed`] may use.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum DeformMode {
+    /// Linear tapering only.
+    Taper,
+    /// Circular bending only.
+    Bend,
+    /// Both, tapering then bending.
+    Both,
+    /// Both where they pay by the information criterion, else the rigid fit.
+    Auto,
+}
+
+impl std::str::FromStr for DeformMode {
+    type Err = Error;
+    fn from_str(s: &str) -> Result<Self, Error> {
+        match s {
+            "taper" => Ok(DeformMode::Taper),
+            "bend" => Ok(DeformMode::Bend),
+            "both" => Ok(DeformMode::Both),
+            "auto" => Ok(DeformMode::Auto),
+            _ => Err(Error::invalid("deform", s, "expected taper, bend, both or auto")),
+        }
+    }
+}
+
+impl DeformMode {
+    /// Its name (`taper`, `bend`, `both`, `auto`).
+    pub fn name(self) -> &'static str {
+        match self {
+            DeformMode::Taper => "taper",
+            DeformMode::Bend => "bend",
+            DeformMode::Both => "both",
+            DeformMode::Auto => "auto",
+        }
+    }
+
+    /// (taper free, bend free).
+    fn free(self) -> (bool, bool) {
+        match self {
+            DeformMode::Taper => (true, false),
+            DeformMode::Bend => (false, true),
+            DeformMode::Both | DeformMode::Auto => (true, true),
+        }
+    }
+}
+
+/// A recovered deformed superquadric.
+#[derive(Clone, Debug, PartialEq)]
+pub struct DeformedFit {
+    /// The rigid fit the deformation started from.
+    pub rigid: Fit,
+    /// The fitted solid, world frame: deformed, or — in [`DeformMode::Auto`] when no
+    /// deformation pays — the rigid superellipsoid.
+    pub solid: Solid,
+    /// Per input point, the inlier posterior under the fitted solid.
+    pub inlier_posteriors: Vec<f64>,
+    /// Share of points with inlier posterior > 1/2.
+    pub inlier_ratio: f64,
+    /// RMS radial distance (undeformed frame) of the inliers, world units.
+    pub residual: f64,
+    /// The information criterion of the rigid and of the deformed model on the same inliers.
+    pub bic: [f64; 2],
+    /// Passes over the cloud, the rigid fit's included.
+    pub evaluations: usize,
+}
+
+/// Deformation parameters (Kx, Ky, bx, by) in the normalised frame.
+type Warp = [f64; 4];
+/// Rigid parameters (the 11 of [`Model`]) then the warp.
+const N: usize = 15;
+
+/// A model and its deformation in the normalised frame.
+#[derive(Clone, Copy, Debug)]
+struct State {
+    model: Model,
+    warp: Warp,
+}
+
+impl State {
+    /// The deformed solid of the state's shape, in the shape frame (identity pose).
+    fn solid(&self, warp: &Warp) -> DeformedSuperellipsoid {
+        let base = Superellipsoid::new(self.model.eps[0], self.model.eps[1], self.model.scale)
+            .unwrap_or_else(|_| Superellipsoid::new(1.0, 1.0, [1.0; 3]).expect("a unit sphere"));
+        DeformedSuperellipsoid::unchecked(base, deformation(warp))
+    }
+
+    /// The radial residual of a normalised point and its gradient in the 15 parameters.
+    fn residual(&self, solids: &Solids, p: &Point3<f64>) -> Option<(f64, [f64; N])> {
+        let y = self.model.local(p);
+        let q = solids.centre.undeform(&Point3::from(y));
+        let unposed = Model { rotation: Rotation3::identity(), translation: Vector3::zeros(), ..self.model };
+        let (d, g) = unposed.radial(&q);
+        // Unposed, the translation gradient is −∂d/∂q.
+        let d_q = -Vector3::new(g[8], g[9], g[10]);
+        let (bend, taper) = solids.centre.jacobians(&q);
+        let d_y = (bend * taper).transpose().lu().solve(&d_q)?;
+        let mut row = [0.0; N];
+        row[..5].copy_from_slice(&g[..5]);
+        let d_rot = d_y.cross(&y);
+        let d_t = -(self.model.rotation * d_y);
+        row[5..8].copy_from_slice(d_rot.as_slice());
+        row[8..11].copy_from_slice(d_t.as_slice());
+        // ∂d/∂θ = −(∂d/∂y)ᵀ·∂D/∂θ at fixed q: the taper's terms in closed form (through the
+        // bend's Jacobian), the bend vector's by central differences.
+        let a3 = self.model.scale[2];
+        let pull = -(bend.transpose() * d_y);
+        let (zx, zy) = (q.x * q.z / a3, q.y * q.z / a3);
+        row[11] = pull.x * zx;
+        row[12] = pull.y * zy;
+        row[4] -= (pull.x * self.warp[0] * zx + pull.y * self.warp[1] * zy) / a3;
+        for (k, (plus, minus)) in solids.bent.iter().enumerate() {
+            let d_deform = (plus.deform(&q) - minus.deform(&q)) / (2.0 * STEP);
+            row[13 + k] = -d_y.dot(&d_deform);
+        }
+        (d.is_finite() && row.iter().all(|v| v.is_finite())).then_some((d, row))
+    }
+}
+
+/// Central-difference step of the deformation parameters (normalised frame).
+const STEP: f64 = 1e-6;
+
+/// The deformed solids a pass over the cloud needs: the state's and its perturbations in the
+/// bend vector (bx, by).
+struct Solids {
+    centre: DeformedSuperellipsoid,
+    bent: Vec<(DeformedSuperellipsoid, DeformedSuperellipsoid)>,
+}
+
+impl Solids {
+    fn of(state: &State, (_, bend_free): (bool, bool)) -> Solids {
+        let bent = if bend_free {
+            (2..4)
+                .map(|k| {
+                    let at = |h: f64| {
+                        let mut w = state.warp;
+                        w[k] += h;
+                        state.solid(&w)
+                    };
+                    (at(STEP), at(-STEP))
+                })
+                .collect()
+        } else {
+            Vec::new()
+        };
+        Solids { centre: state.solid(&state.warp), bent }
+    }
+}
+
+/// The deformation of a warp (taper as is; the bend vector as curvature and angle).
+fn deformation(warp: &Warp) -> Deformation {
+    let curvature = warp[2].hypot(warp[3]);
+    let angle_deg = if curvature > 0.0 { warp[3].atan2(warp[2]).to_degrees() } else { 0.0 };
+    Deformation { taper: [warp[0], warp[1]], bend: Bend { curvature, angle_deg } }
+}
+
+/// The rigid model with its longest semi-axis as z: the axes cycled, ε1 and ε2 swapped when
+/// they change roles (EMS's similar shape).
+fn longest_axis_on_z(model: &Model) -> Model {
+    let longest = (0..3).max_by(|&a, &b| model.scale[a].total_cmp(&model.scale[b])).expect("three axes");
+    // One cycle makes x the new z, two make y the new z.
+    super::ems::cycled(model, [1, 2, 0][longest], true)
+}
+
+/// Fits a tapered and/or bent superquadric to `points` (world frame); see the module
+/// documentation. Errors as [`super::fit`].
+pub fn fit_deformed(points: &[Point3<f64>], options: &FitOptions, mode: DeformMode) -> Result<DeformedFit, Error> {
+    let rigid = super::fit(points, options)?;
+    let (cloud, frame, _) = normalise(points)?;
+    let rigid_model = normalised_model(&rigid.superellipsoid, &frame);
+    let start = longest_axis_on_z(&rigid_model);
+    let bounds = super::bounds(options);
+    let free = mode.free();
+    let robust = options.method == FitMethod::Ems;
+    let p0 = outlier_density(&cloud);
+    let prior = if robust { rigid.inlier_posteriors.clone() } else { vec![1.0; cloud.len()] };
+    // Starts refined on a subsample: the rigid fit, and the same axes with round ends and the
+    // taper read off the inliers' widths along z — a strongly tapered solid's rigid fit has
+    // pointed ends (large ε1) and a long a3, a basin the deformed fit does not leave.
+    let stride = cloud.len().div_ceil(SUBSAMPLE).max(1);
+    let sub: Vec<Point3<f64>> = cloud.iter().step_by(stride).copied().collect();
+    let sub_prior: Vec<f64> = prior.iter().step_by(stride).copied().collect();
+    let mut evaluations = rigid.evaluations;
+    let starts = [State { model: start, warp: [0.0; 4] }, widths_start(&start, &cloud, &prior, free)];
+    let mut best: Option<(f64, State)> = None;
+    for s in starts {
+        let (state, weights, passes) = refine(s, &sub, sub_prior.clone(), p0, options, &bounds, free, 3, 15);
+        evaluations += passes * sub.len() / cloud.len();
+        let d = distances(&state, &sub);
+        let score: f64 = d.iter().zip(&weights).map(|(d, w)| w * d * d).sum::<f64>()
+            + weights.iter().map(|w| 1.0 - w).sum::<f64>() * 9.0 * sigma2_of(&d, &weights);
+        if best.as_ref().is_none_or(|b| score < b.0) {
+            best = Some((score, state));
+        }
+    }
+    let (_, state) = best.expect("at least one start");
+    let (state, weights, passes) = refine(state, &cloud, prior, p0, options, &bounds, free, 2, 12);
+    evaluations += passes;
+    // The information criterion of both models on the same inliers.
+    let deformed_d = distances(&state, &cloud);
+    let rigid_d = super::ems::radial_distances(&rigid_model, &cloud);
+    let inliers: Vec<usize> = (0..cloud.len()).filter(|&i| weights[i] > 0.5).collect();
+    let n = inliers.len().max(1) as f64;
+    let bic = |d: &[f64], k: f64| n * (inliers.iter().map(|&i| d[i] * d[i]).sum::<f64>() / n).max(1e-300).ln() + k * n.ln();
+    let (taper_free, bend_free) = free;
+    let bic = [bic(&rigid_d, 11.0), bic(&deformed_d, 11.0 + 2.0 * (f64::from(u8::from(taper_free)) + f64::from(u8::from(bend_free))))];
+    let keep_deformed = mode != DeformMode::Auto || bic[1] < bic[0];
+    let (solid, used) = if keep_deformed {
+        (Solid::Deformed(world_solid(&state, &frame)?), &deformed_d)
+    } else {
+        (Solid::Superellipsoid(rigid.superellipsoid), &rigid_d)
+    };
+    let posteriors = if keep_deformed { weights } else { rigid.inlier_posteriors.clone() };
+    let kept: Vec<usize> = (0..cloud.len()).filter(|&i| posteriors[i] > 0.5).collect();
+    let residual =
+        if kept.is_empty() { 0.0 } else { (kept.iter().map(|&i| used[i].powi(2)).sum::<f64>() / kept.len() as f64).sqrt() * frame.scale };
+    Ok(DeformedFit {
+        inlier_ratio: kept.len() as f64 / cloud.len() as f64,
+        rigid,
+        solid,
+        inlier_posteriors: posteriors,
+        residual,
+        bic,
+        evaluations,
+    })
+}
+
+/// Points of the subsample on which the starts are refined.
+const SUBSAMPLE: usize = 400;
+
+/// σ² of the weighted distances: Σw·d² / (3Σw).
+fn sigma2_of(d: &[f64], weights: &[f64]) -> f64 {
+    let total: f64 = weights.iter().sum();
+    (weights.iter().zip(d).map(|(w, d)| w * d * d).sum::<f64>() / (3.0 * total.max(1e-12))).max(1e-8)
+}
+
+/// `rounds` of EM (EMS) or one least-squares descent: Levenberg–Marquardt (at most
+/// `iterations` steps) on the weighted residuals, then the mixture's posteriors of the new
+/// distances. Returns the state, the
+/// weights and the passes over `cloud`.
+#[allow(clippy::too_many_arguments)]
+fn refine(
+    mut state: State,
+    cloud: &[Point3<f64>],
+    mut weights: Vec<f64>,
+    p0: f64,
+    options: &FitOptions,
+    bounds: &Bounds,
+    free: (bool, bool),
+    rounds: usize,
+    iterations: usize,
+) -> (State, Vec<f64>, usize) {
+    let robust = options.method == FitMethod::Ems;
+    let mut passes = 0;
+    for _ in 0..if robust { rounds } else { 1 } {
+        let (next, _, evaluations) = descend(
+            state,
+            |s: &State| {
+                let solids = Solids::of(s, free);
+                let mut normal = Normal::<N>::zero();
+                for (p, &w) in cloud.iter().zip(&weights) {
+                    if w > 1e-12 {
+                        match s.residual(&solids, p) {
+                            Some((r, g)) => normal.add(w, r, &g),
+                            None => normal.cost += w * 1e6,
+                        }
+                    }
+                }
+                normal.mirror();
+                normal
+            },
+            |s: &State, step: &[f64; N]| stepped(s, step, bounds, free),
+            if robust { iterations } else { 60 },
+            1e-10,
+        );
+        state = next;
+        passes += evaluations;
+        if robust {
+            let d = distances(&state, cloud);
+            let total: f64 = weights.iter().sum();
+            let w = options.outlier_ratio.unwrap_or(1.0 - total / cloud.len() as f64).clamp(0.0, 0.99);
+            weights = inlier_posteriors(&d, sigma2_of(&d, &weights), w, p0);
+        }
+    }
+    (state, weights, passes)
+}
+
+/// The rigid axes with ε1 = 1 and a3 the inliers' half extent along z, tapers from the slopes
+/// of |x| and |y| against z over the inliers (|x| ≈ c·(1 + Kx·z/a3)), the bend from how the
+/// inliers bow away from the axis. The bend is clamped by the first step.
+fn widths_start(model: &Model, cloud: &[Point3<f64>], weights: &[f64], (taper_free, bend_free): (bool, bool)) -> State {
+    let local: Vec<(Vector3<f64>, f64)> = cloud.iter().zip(weights).filter(|(_, &w)| w > 0.5).map(|(p, &w)| (model.local(p), w)).collect();
+    let (lo, hi) = local.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), (x, _)| (lo.min(x.z), hi.max(x.z)));
+    let a3 = if hi > lo { 0.5 * (hi - lo) } else { model.scale[2] };
+    let slope = |coordinate: fn(&Vector3<f64>) -> f64| -> f64 {
+        let n = local.len().max(1) as f64;
+        let (mz, mw) = local.iter().fold((0.0, 0.0), |(a, b), (x, _)| (a + x.z / n, b + coordinate(x).abs() / n));
+        let (cov, var) =
+            local.iter().fold((0.0, 0.0), |(c, v), (x, _)| (c + (x.z - mz) * (coordinate(x).abs() - mw), v + (x.z - mz).powi(2)));
+        let beta = if var > 0.0 { cov / var } else { 0.0 };
+        let at_centre = mw - beta * mz;
+        if at_centre > 0.0 {
+            (beta * a3 / at_centre).clamp(-0.9, 0.9)
+        } else {
+            0.0
+        }
+    };
+    // A bend moves the axis by about b·z²/2 (b the bend vector): the slopes of x and y
+    // against z²/2.
+    let bow = |coordinate: fn(&Vector3<f64>) -> f64| -> f64 {
+        let n = local.len().max(1) as f64;
+        let (mq, mc) = local.iter().fold((0.0, 0.0), |(a, b), (x, _)| (a + x.z * x.z / 2.0 / n, b + coordinate(x) / n));
+        let (cov, var) = local
+            .iter()
+            .fold((0.0, 0.0), |(c, v), (x, _)| (c + (x.z * x.z / 2.0 - mq) * (coordinate(x) - mc), v + (x.z * x.z / 2.0 - mq).powi(2)));
+        if var > 0.0 {
+            cov / var
+        } else {
+            0.0
+        }
+    };
+    let taper = if taper_free { [slope(|x| x.x), slope(|x| x.y)] } else { [0.0; 2] };
+    let bend = if bend_free { [bow(|x| x.x), bow(|x| x.y)] } else { [0.0; 2] };
+    let warp = [taper[0], taper[1], bend[0], bend[1]];
+    let mut scale = model.scale;
+    scale[2] = a3;
+    State { model: Model { eps: [1.0, model.eps[1]], scale, ..*model }, warp }
+}
+
+/// The radial distances (undeformed frame) of the cloud to the state's solid.
+fn distances(state: &State, cloud: &[Point3<f64>]) -> Vec<f64> {
+    let solid = state.solid(&state.warp);
+    let unposed = Model { rotation: Rotation3::identity(), translation: Vector3::zeros(), ..state.model };
+    cloud.iter().map(|p| unposed.radial_distance(&solid.undeform(&Point3::from(state.model.local(p))))).collect()
+}
+
+/// A step of the 15 parameters: the rigid part as [`Model::stepped`], the taper within
+/// [−0.99, 0.99] and the bend below 95 % of the curvature the shape allows.
+fn stepped(state: &State, step: &[f64; N], bounds: &Bounds, (taper_free, bend_free): (bool, bool)) -> State {
+    let rigid: [f64; 11] = std::array::from_fn(|k| step[k]);
+    let model = state.model.stepped(&rigid, bounds);
+    let mut warp = state.warp;
+    if taper_free {
+        warp[0] = (warp[0] + step[11]).clamp(-0.99, 0.99);
+        warp[1] = (warp[1] + step[12]).clamp(-0.99, 0.99);
+    }
+    if bend_free {
+        let (bx, by) = (warp[2] + step[13], warp[3] + step[14]);
+        let angle = by.atan2(bx).to_degrees();
+        let base = Superellipsoid::new(model.eps[0], model.eps[1], model.scale)
+            .unwrap_or_else(|_| Superellipsoid::new(1.0, 1.0, [1.0; 3]).expect("a unit sphere"));
+        let (pi_limit, fold_limit, _) = DeformedSuperellipsoid::curvature_limits(&base, [warp[0], warp[1]], angle);
+        let limit = 0.95 * pi_limit.min(fold_limit);
+        let k = bx.hypot(by);
+        let shrink = if k > limit { limit / k } else { 1.0 };
+        (warp[2], warp[3]) = (bx * shrink, by * shrink);
+    }
+    State { model, warp }
+}
+
+/// The world-frame deformed solid of a normalised state: curvature scales as 1/length, the
+/// taper and the bending plane's angle are the same in every frame.
+fn world_solid(state: &State, frame: &Frame) -> Result<DeformedSuperellipsoid, Error> {
+    let base = world_superellipsoid(&state.model, frame)?;
+    let mut deformation = deformation(&state.warp);
+    deformation.bend.curvature /= frame.scale;
+    // Rounding of the frame can push a bend a hair past its limit: take it back inside.
+    let (pi_limit, fold_limit, _) = DeformedSuperellipsoid::curvature_limits(&base, deformation.taper, deformation.bend.angle_deg);
+    deformation.bend.curvature = deformation.bend.curvature.min(0.999 * pi_limit.min(fold_limit));
+    DeformedSuperellipsoid::new(base, deformation)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_gradient_matches_differences() {
+        let state = State {
+            model: Model {
+                eps: [0.7, 1.2],
+                scale: [0.4, 0.5, 1.3],
+                rotation: Rotation3::from_euler_angles(0.3, -0.4, 1.2),
+                translation: Vector3::new(0.2, -0.1, 0.3),
+            },
+            warp: [0.3, -0.2, 0.25, -0.15],
+        };
+        let bounds = Bounds { eps: [1e-3, 4.0], scale: [1e-6, 1e6] };
+        let residual = |s: &State, p: &Point3<f64>| s.residual(&Solids::of(s, (true, true)), p).unwrap();
+        for p in [Point3::new(0.5, 0.4, -0.3), Point3::new(-0.8, 0.9, 0.5), Point3::new(0.1, 0.05, 1.0)] {
+            let (_, g) = residual(&state, &p);
+            for k in 0..N {
+                let h = 1e-6;
+                let mut step = [0.0; N];
+                step[k] = h;
+                let plus = residual(&stepped(&state, &step, &bounds, (true, true)), &p).0;
+                step[k] = -h;
+                let minus = residual(&stepped(&state, &step, &bounds, (true, true)), &p).0;
+                let fd = (plus - minus) / (2.0 * h);
+                assert!((fd - g[k]).abs() < 1e-5 * (1.0 + g[k].abs()), "parameter {k} at {p}: fd {fd} vs {}", g[k]);
+            }
+        }
+    }
+}
