@@ -21,7 +21,6 @@ use shapes::{CurveArgs, Given, ShapeArgs, SolidArgs};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use supershape::mesh::MeshOptions;
-use supershape::sample::synth::SynthSet;
 use supershape::{measure as measures, Shape};
 use supershape_batch::{Job, Reading};
 
@@ -125,7 +124,7 @@ enum Command {
     /// Recover a superquadric from a point cloud (PLY, PCD, XYZ/CSV/TXT, or a mesh OBJ/STL/OFF/PLY),
     /// or from every cloud in a folder, in parallel.
     #[command(
-        after_help = "Examples:\n  supershape fit scan.ply\n  supershape fit scan.pcd --method radial --json -o fitted.glb\n  supershape fit mesh.obj --sample 2000\n  supershape fit clouds/ --json > fits.json\n  supershape fit --manifest list.txt --shard 3/16 --out results_3.jsonl   # one Slurm array task\n  supershape fit dataset/ --out results.jsonl                           # a folder tree, resumable"
+        after_help = "Examples:\n  supershape fit scan.ply\n  supershape fit scan.pcd --method radial --json -o fitted.glb\n  supershape fit mesh.obj --sample 2000\n  supershape fit clouds/ --json > fits.json\n  supershape fit banana.ply --deform auto -o banana_fit.glb\n  supershape fit --manifest list.txt --shard 3/16 --out results_3.jsonl   # one Slurm array task\n  supershape fit dataset/ --out results.jsonl                           # a folder tree, resumable"
     )]
     Fit {
         /// A point cloud or mesh file, or a folder of them (with --out: the whole tree).
@@ -146,6 +145,10 @@ enum Command {
         /// 10⁸-point scan fits in bounded memory. 0 keeps every point.
         #[arg(long, value_name = "N", default_value_t = 4_000_000)]
         max_points: usize,
+        /// Fit a tapered and/or bent superquadric: taper, bend, both, or auto (a deformation
+        /// only where it pays by the information criterion). One cloud at a time.
+        #[arg(long, value_name = "MODE")]
+        deform: Option<String>,
         /// Write the fitted superquadric as a mesh (.glb, .obj, .stl, .ply).
         #[arg(short, long)]
         output: Option<PathBuf>,
@@ -177,7 +180,7 @@ enum Command {
     },
     /// Generate random ground-truth superquadric clouds (PLY + truth JSON per cloud).
     #[command(
-        after_help = "Sets: clean, noise, noise5, outlier20, outlier50, noise_outlier20, partial60, partial30, demo, all.\nExamples:\n  supershape synth --set all --count 20 --out bench/\n  supershape synth --set outlier50 --count 5 --points 2000 --seed 7 --out /tmp/o50\n  supershape synth --multi --count 20 --points 5000 --out multi/"
+        after_help = "Sets: clean, noise, noise5, outlier20, outlier50, noise_outlier20, partial60, partial30, demo, all; deformed: taper, bend, taper_bend, deformed.\nExamples:\n  supershape synth --set all --count 20 --out bench/\n  supershape synth --set outlier50 --count 5 --points 2000 --seed 7 --out /tmp/o50\n  supershape synth --multi --count 20 --points 5000 --out multi/"
     )]
     Synth {
         /// A set name, a comma-separated list, or `all`.
@@ -629,9 +632,16 @@ fn run(cli: Cli) -> Result<()> {
         Command::Minkowski { a, b, cspace, output, resolution, json } => {
             query::run_minkowski(&a, &b, cspace, required_output(&output)?, resolution, json)?
         }
-        Command::Fit { input, dataset, method, outlier_ratio, sample, max_points, output, json } => {
+        Command::Fit { input, dataset, method, outlier_ratio, sample, max_points, deform, output, json } => {
             let reading = Reading { sample, max_points: (max_points > 0).then_some(max_points) };
             let options = recover::options(&method, outlier_ratio)?;
+            if let Some(mode) = deform {
+                let input = match input {
+                    Some(input) if !dataset.is_batch() => input,
+                    _ => bail!("--deform fits one cloud: give one input file, without --out or --manifest"),
+                };
+                return recover::run_fit_deformed(&input, &options, mode.parse()?, reading, output.as_deref(), json);
+            }
             match input {
                 Some(input) if !dataset.is_batch() => recover::run_fit(&input, &options, reading, output.as_deref(), json)?,
                 input => dataset::run_dataset(input.as_deref(), &dataset, &Job::Fit { options, reading }, json)?,
@@ -639,7 +649,10 @@ fn run(cli: Cli) -> Result<()> {
         }
         Command::Sample { shape: SampleShape::Superellipsoid(args), spacing, random, seed, output, ascii } => {
             let path = required_output(&output)?;
-            let Shape::Superellipsoid(s) = args.build()? else { unreachable!("built from superellipsoid arguments") };
+            let s = match args.build()? {
+                Shape::Superellipsoid(s) => s,
+                _ => bail!("sample draws points on undeformed superellipsoids; mesh a tapered or bent one with `supershape mesh`"),
+            };
             let n = recover::run_sample(&s, spacing, random, seed, path, ascii)?;
             println!("{n} points written to {}", path.display());
         }
@@ -652,12 +665,7 @@ fn run(cli: Cli) -> Result<()> {
             println!("{n} multi-part objects with ground truth written to {}", out.display());
         }
         Command::Synth { set, count, points, seed, out, .. } => {
-            let sets = if set == "all" {
-                SynthSet::ALL.to_vec()
-            } else {
-                set.split(',').map(|s| SynthSet::from_name(s.trim())).collect::<Result<_, _>>()?
-            };
-            let n = recover::run_synth(&sets, count, points, seed, &out)?;
+            let n = recover::run_synth(&recover::Recipe::parse_list(&set)?, count, points, seed, &out)?;
             println!("{n} clouds with ground truth written to {}", out.display());
         }
         Command::Eval { dir, json, .. } if outline::has_outlines(&dir) => outline::run_eval(&dir, json)?,

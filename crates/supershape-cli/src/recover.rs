@@ -7,9 +7,10 @@ use rayon::prelude::*;
 use serde_json::json;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
-use supershape::fit::{fit, metrics, Fit, FitOptions};
+use supershape::fit::{fit, fit_deformed, metrics, DeformMode, Fit, FitOptions};
 use supershape::mesh::MeshOptions;
-use supershape::sample::synth::{synthesize, SynthSet};
+use supershape::sample::synth::{synthesize, synthesize_deformed, DeformedSet, SynthSet};
+use supershape::solid::Solid;
 use supershape::spec::euler_zyx_deg;
 use supershape::Superellipsoid;
 use supershape_batch::{fit_document, is_input, Reading};
@@ -107,6 +108,51 @@ pub fn run_fit(input: &Path, opts: &FitOptions, reading: Reading, output: Option
     Ok(())
 }
 
+/// `supershape fit INPUT --deform MODE`: one cloud, a tapered and/or bent superquadric.
+pub fn run_fit_deformed(
+    input: &Path,
+    opts: &FitOptions,
+    mode: DeformMode,
+    reading: Reading,
+    output: Option<&Path>,
+    json_out: bool,
+) -> Result<()> {
+    if input.is_dir() {
+        bail!("--deform fits one cloud at a time; {} is a folder", input.display());
+    }
+    let points = read_points_at_most(input, mesh_points(reading.sample), reading.max_points)?;
+    let start = Instant::now();
+    let f = fit_deformed(&points, opts, mode).with_context(|| input.display().to_string())?;
+    let seconds = start.elapsed().as_secs_f64();
+    let entry = match &f.solid {
+        Solid::Deformed(d) => SuperquadricEntry::deformed(d, f.inlier_ratio, f.residual),
+        Solid::Superellipsoid(s) => SuperquadricEntry::new(s, f.inlier_ratio, f.residual),
+        _ => unreachable!("a deformed fit is a superellipsoid, deformed or not"),
+    };
+    let doc = FitDocument::new(vec![entry], opts.method.name(), points.len(), seconds);
+    if let Some(path) = output {
+        let mesh = f.solid.mesh(&MeshOptions::with_resolution(128))?;
+        supershape_io::save_mesh(path, &mesh, false).with_context(|| format!("writing {}", path.display()))?;
+    }
+    let chosen = if matches!(f.solid, Solid::Deformed(_)) { "deformed" } else { "rigid" };
+    if json_out {
+        let mut value = serde_json::to_value(&doc)?;
+        value["deform"] = json!({"mode": mode.name(), "chosen": chosen, "bic": {"rigid": f.bic[0], "deformed": f.bic[1]}});
+        println!("{}", serde_json::to_string_pretty(&value)?);
+    } else {
+        let e = &doc.superquadrics[0];
+        println!("method {} --deform {}  points {}  {:.2} ms: {chosen}", opts.method.name(), mode.name(), points.len(), seconds * 1e3);
+        println!("eps1 {:.6}  eps2 {:.6}", e.eps1, e.eps2);
+        println!("scale {:.6} {:.6} {:.6}", e.scale[0], e.scale[1], e.scale[2]);
+        if let Some(d) = e.deformation {
+            println!("taper {:.6} {:.6}  bend {:.6} at {:.3}°", d.taper[0], d.taper[1], d.bend, d.bend_angle);
+        }
+        println!("translation {:.6} {:.6} {:.6}", e.translation[0], e.translation[1], e.translation[2]);
+        println!("inlier ratio {:.4}  residual {:.6}  BIC rigid {:.1}, deformed {:.1}", f.inlier_ratio, f.residual, f.bic[0], f.bic[1]);
+    }
+    Ok(())
+}
+
 fn fit_file(path: &Path, opts: &FitOptions, reading: Reading) -> Result<(FitDocument, Fit)> {
     let points = read_points_at_most(path, mesh_points(reading.sample), reading.max_points)?;
     let start = Instant::now();
@@ -130,22 +176,73 @@ pub fn run_sample(s: &Superellipsoid, spacing: Option<f64>, random: Option<usize
 /// The method name of ground-truth documents.
 const GROUND_TRUTH: &str = "ground_truth";
 
-/// `supershape synth`: ground-truth clouds of the named sets, with their truth as fit JSON.
-pub fn run_synth(sets: &[SynthSet], count: usize, points: usize, seed: u64, out: &Path) -> Result<usize> {
+/// A synthetic recipe: a rigid set, or a deformed one (tapered, bent, both).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Recipe {
+    /// A rigid superquadric recipe.
+    Rigid(SynthSet),
+    /// A deformed superquadric recipe.
+    Deformed(DeformedSet),
+}
+
+impl Recipe {
+    /// The recipes of a comma-separated list: set names, `all` (the rigid sets) and `deformed`
+    /// (the deformed ones).
+    pub fn parse_list(text: &str) -> Result<Vec<Recipe>> {
+        let mut out = Vec::new();
+        for name in text.split(',').map(str::trim) {
+            match name {
+                "all" => out.extend(SynthSet::ALL.map(Recipe::Rigid)),
+                "deformed" => out.extend(DeformedSet::ALL.map(Recipe::Deformed)),
+                _ => out.push(match DeformedSet::from_name(name) {
+                    Ok(set) => Recipe::Deformed(set),
+                    Err(_) => Recipe::Rigid(SynthSet::from_name(name)?),
+                }),
+            }
+        }
+        Ok(out)
+    }
+
+    fn name(self) -> &'static str {
+        match self {
+            Recipe::Rigid(set) => set.name(),
+            Recipe::Deformed(set) => set.name(),
+        }
+    }
+}
+
+/// `supershape synth`: ground-truth clouds of the named recipes, with their truth as fit JSON.
+pub fn run_synth(recipes: &[Recipe], count: usize, points: usize, seed: u64, out: &Path) -> Result<usize> {
     std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
     let mut written = 0;
-    for &set in sets {
+    for &recipe in recipes {
         for i in 0..count {
-            let c = synthesize(set, seed, i as u64, points)?;
-            let stem = format!("{}_{i:03}", set.name());
-            write_points(&out.join(format!("{stem}.ply")), &c.points, false)?;
-            let outliers: Vec<usize> = c.is_outlier.iter().enumerate().filter(|(_, &o)| o).map(|(k, _)| k).collect();
-            let entry = SuperquadricEntry::new(&c.truth, 1.0 - outliers.len() as f64 / c.points.len() as f64, 0.0);
+            let (cloud, is_outlier, entry) = match recipe {
+                Recipe::Rigid(set) => {
+                    let c = synthesize(set, seed, i as u64, points)?;
+                    (
+                        c.points,
+                        c.is_outlier,
+                        Box::new(move |ratio| SuperquadricEntry::new(&c.truth, ratio, 0.0)) as Box<dyn Fn(f64) -> SuperquadricEntry>,
+                    )
+                }
+                Recipe::Deformed(set) => {
+                    let c = synthesize_deformed(set, seed, i as u64, points)?;
+                    (
+                        c.points,
+                        c.is_outlier,
+                        Box::new(move |ratio| SuperquadricEntry::deformed(&c.truth, ratio, 0.0)) as Box<dyn Fn(f64) -> SuperquadricEntry>,
+                    )
+                }
+            };
+            let stem = format!("{}_{i:03}", recipe.name());
+            write_points(&out.join(format!("{stem}.ply")), &cloud, false)?;
+            let outliers: Vec<usize> = is_outlier.iter().enumerate().filter(|(_, &o)| o).map(|(k, _)| k).collect();
             let truth = FitDocument {
-                set: Some(set.name().to_string()),
+                set: Some(recipe.name().to_string()),
                 seed: Some(seed),
-                outlier_indices: Some(outliers),
-                ..FitDocument::new(vec![entry], GROUND_TRUTH, c.points.len(), 0.0)
+                outlier_indices: Some(outliers.clone()),
+                ..FitDocument::new(vec![entry(1.0 - outliers.len() as f64 / cloud.len() as f64)], GROUND_TRUTH, cloud.len(), 0.0)
             };
             std::fs::write(out.join(format!("{stem}.json")), serde_json::to_string_pretty(&truth)?)?;
             written += 1;
@@ -186,7 +283,12 @@ struct Evaluation {
     points: usize,
     seconds: f64,
     iou: f64,
-    chamfer_rel: f64,
+    /// Deformed truths: the IoU of the rigid fit of the same cloud.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    rigid_iou: Option<f64>,
+    /// Rigid truths: Chamfer distance over the mean semi-axis.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    chamfer_rel: Option<f64>,
     /// Fitted volume over true volume: a partial view must not be explained by a solid far
     /// larger than the object.
     volume_ratio: f64,
@@ -205,6 +307,9 @@ struct SetSummary {
     median_iou: Option<f64>,
     #[serde(rename = "iou_above_0.9")]
     iou_above_0_9: usize,
+    /// Deformed sets: rigid fits above IoU 0.9.
+    #[serde(rename = "rigid_iou_above_0.9", skip_serializing_if = "Option::is_none")]
+    rigid_iou_above_0_9: Option<usize>,
     median_chamfer_over_mean_axis: Option<f64>,
     /// Fits whose volume exceeds twice the true volume.
     volume_above_2x: usize,
@@ -226,32 +331,49 @@ pub fn run_eval(dir: &Path, opts: &FitOptions, json_out: bool) -> Result<()> {
     for (cloud, truth_path) in &files {
         bar.set_message(cloud.file_name().and_then(|n| n.to_str()).unwrap_or("").to_string());
         let doc = FitDocument::from_json(&std::fs::read_to_string(truth_path)?).with_context(|| truth_path.display().to_string())?;
-        let truth = doc.superellipsoids()?.into_iter().next().context("ground truth has no superquadric")?;
+        let truth = doc.superquadrics.first().context("ground truth has no superquadric")?.solid()?;
         let points: Vec<Point3<f64>> = read_points(cloud, MeshPoints::Vertices)?;
         let start = Instant::now();
-        let f = fit(&points, opts).with_context(|| cloud.display().to_string())?;
-        let seconds = start.elapsed().as_secs_f64();
-        let iou = metrics::volumetric_iou(&f.superellipsoid, &truth, 40_000, 11);
-        let mean_axis = truth.scale().iter().sum::<f64>() / 3.0;
-        let chamfer_rel = metrics::chamfer_distance(&f.superellipsoid, &truth, 2000, 13)? / mean_axis;
+        // A deformed truth is fitted deformed (taper and bend), and its rigid fit scored beside.
+        let (posteriors, seconds, iou, rigid_iou, chamfer_rel, volume_ratio) = match &truth {
+            Solid::Deformed(t) => {
+                let f = fit_deformed(&points, opts, DeformMode::Both).with_context(|| cloud.display().to_string())?;
+                let seconds = start.elapsed().as_secs_f64();
+                let Solid::Deformed(fitted) = &f.solid else { unreachable!("--deform both keeps the deformation") };
+                let iou = metrics::volumetric_iou(fitted, t, 40_000, 11);
+                let rigid = metrics::volumetric_iou(&f.rigid.superellipsoid, t, 40_000, 11);
+                (f.inlier_posteriors, seconds, iou, Some(rigid), None, fitted.volume() / t.volume())
+            }
+            Solid::Superellipsoid(t) => {
+                let f = fit(&points, opts).with_context(|| cloud.display().to_string())?;
+                let seconds = start.elapsed().as_secs_f64();
+                let mean_axis = t.scale().iter().sum::<f64>() / 3.0;
+                let chamfer = metrics::chamfer_distance(&f.superellipsoid, t, 2000, 13)? / mean_axis;
+                let iou = metrics::volumetric_iou(&f.superellipsoid, t, 40_000, 11);
+                (f.inlier_posteriors, seconds, iou, None, Some(chamfer), f.superellipsoid.volume() / t.volume())
+            }
+            _ => bail!("{}: the truth is not a superquadric", truth_path.display()),
+        };
         let outliers = doc.outlier_indices.as_ref().filter(|a| !a.is_empty()).map(|indices| {
             let mut is_outlier = vec![false; points.len()];
             indices.iter().filter(|&&i| i < points.len()).for_each(|&i| is_outlier[i] = true);
-            let flagged: Vec<bool> = f.inlier_posteriors.iter().map(|&z| z < 0.5).collect();
+            let flagged: Vec<bool> = posteriors.iter().map(|&z| z < 0.5).collect();
             metrics::outlier_score(&flagged, &is_outlier)
         });
         let set = doc.set.clone().unwrap_or_else(|| {
             cloud.file_stem().and_then(|s| s.to_str()).and_then(|s| s.rsplit_once('_')).map_or("all".into(), |(a, _)| a.to_string())
         });
-        let volume_ratio = f.superellipsoid.volume() / truth.volume();
         let cloud = cloud.file_name().and_then(|n| n.to_str()).unwrap_or("").to_string();
-        evaluations.push(Evaluation { cloud, set, points: points.len(), seconds, iou, chamfer_rel, volume_ratio, outliers });
+        evaluations.push(Evaluation { cloud, set, points: points.len(), seconds, iou, rigid_iou, chamfer_rel, volume_ratio, outliers });
         bar.inc(1);
     }
     bar.finish_and_clear();
     let mut sets: Vec<String> = evaluations.iter().map(|e| e.set.clone()).collect();
     sets.dedup();
-    sets.sort_by_key(|s| SynthSet::ALL.iter().position(|k| k.name() == s).unwrap_or(usize::MAX));
+    let order = |s: &String| {
+        SynthSet::ALL.iter().map(|k| k.name()).chain(DeformedSet::ALL.iter().map(|k| k.name())).position(|k| k == s).unwrap_or(usize::MAX)
+    };
+    sets.sort_by_key(order);
     sets.dedup();
     let rows: Vec<SetSummary> = sets
         .iter()
@@ -267,7 +389,11 @@ pub fn run_eval(dir: &Path, opts: &FitOptions, json_out: bool) -> Result<()> {
                 median_ms_per_1k_points: median_of(&|e| e.seconds * 1e6 / e.points as f64),
                 median_iou: median_of(&|e| e.iou),
                 iou_above_0_9: e.iter().filter(|e| e.iou > 0.9).count(),
-                median_chamfer_over_mean_axis: median_of(&|e| e.chamfer_rel),
+                rigid_iou_above_0_9: e
+                    .iter()
+                    .any(|e| e.rigid_iou.is_some())
+                    .then(|| e.iter().filter(|e| e.rigid_iou.is_some_and(|r| r > 0.9)).count()),
+                median_chamfer_over_mean_axis: metrics::median(e.iter().filter_map(|e| e.chamfer_rel)),
                 volume_above_2x: e.iter().filter(|e| e.volume_ratio > 2.0).count(),
                 outlier_precision: metrics::median(scores.iter().filter_map(|s| s.precision)),
                 outlier_recall: metrics::median(scores.iter().filter_map(|s| s.recall)),
@@ -279,7 +405,7 @@ pub fn run_eval(dir: &Path, opts: &FitOptions, json_out: bool) -> Result<()> {
         return Ok(());
     }
     println!(
-        "method {}\n{:<10} {:>6} {:>9} {:>10} {:>10} {:>10} {:>11} {:>8} {:>9} {:>9}",
+        "method {}\n{:<10} {:>6} {:>9} {:>10} {:>10} {:>10} {:>10} {:>11} {:>8} {:>9} {:>9}",
         opts.method.name(),
         "set",
         "clouds",
@@ -287,6 +413,7 @@ pub fn run_eval(dir: &Path, opts: &FitOptions, json_out: bool) -> Result<()> {
         "ms/1k pts",
         "median IoU",
         "IoU > 0.9",
+        "rigid",
         "Chamfer/ā",
         "vol > 2×",
         "out.prec",
@@ -295,7 +422,7 @@ pub fn run_eval(dir: &Path, opts: &FitOptions, json_out: bool) -> Result<()> {
     let cell = |v: Option<f64>| v.map_or("-".to_string(), |v| format!("{v:.4}"));
     for r in &rows {
         println!(
-            "{:<10} {:>6} {:>9.2} {:>10.2} {:>10.4} {:>7}/{:<2} {:>11.5} {:>8} {:>9} {:>9}",
+            "{:<10} {:>6} {:>9.2} {:>10.2} {:>10.4} {:>7}/{:<2} {:>10} {:>11} {:>8} {:>9} {:>9}",
             r.set,
             r.clouds,
             r.median_ms.unwrap_or(f64::NAN),
@@ -303,7 +430,8 @@ pub fn run_eval(dir: &Path, opts: &FitOptions, json_out: bool) -> Result<()> {
             r.median_iou.unwrap_or(f64::NAN),
             r.iou_above_0_9,
             r.clouds,
-            r.median_chamfer_over_mean_axis.unwrap_or(f64::NAN),
+            r.rigid_iou_above_0_9.map_or("-".to_string(), |n| format!("{n}/{}", r.clouds)),
+            r.median_chamfer_over_mean_axis.map_or("-".to_string(), |v| format!("{v:.5}")),
             r.volume_above_2x,
             cell(r.outlier_precision),
             cell(r.outlier_recall)

@@ -10,6 +10,7 @@
 use crate::IoError;
 use serde::{Deserialize, Serialize};
 use std::path::PathBuf;
+use supershape::solid::{Bend, Deformation, DeformedSuperellipsoid, Solid};
 use supershape::spec::{rotation_rows, Placement};
 use supershape::Superellipsoid;
 
@@ -41,6 +42,21 @@ pub struct SuperquadricEntry {
     /// whose size along them is extrapolated, not measured.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub unobserved_axes: Option<Vec<usize>>,
+    /// A tapered and/or bent superquadric: its deformation (absent: rigid).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub deformation: Option<DeformationEntry>,
+}
+
+/// The deformation of a superquadric entry (`supershape::solid::Deformation`): tapers Kx, Ky,
+/// the bend's curvature (1/length) and its plane's angle about z (degrees).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct DeformationEntry {
+    /// [Kx, Ky].
+    pub taper: [f64; 2],
+    /// Curvature k.
+    pub bend: f64,
+    /// The bending plane's angle, degrees.
+    pub bend_angle: f64,
 }
 
 impl SuperquadricEntry {
@@ -57,7 +73,29 @@ impl SuperquadricEntry {
             residual,
             observed_extent: None,
             unobserved_axes: None,
+            deformation: None,
         }
+    }
+
+    /// The entry of a deformed superellipsoid.
+    pub fn deformed(d: &DeformedSuperellipsoid, inlier_ratio: f64, residual: f64) -> SuperquadricEntry {
+        let Deformation { taper, bend } = *d.deformation();
+        SuperquadricEntry {
+            deformation: Some(DeformationEntry { taper, bend: bend.curvature, bend_angle: bend.angle_deg }),
+            ..SuperquadricEntry::new(d.base(), inlier_ratio, residual)
+        }
+    }
+
+    /// The solid: the superellipsoid, deformed if the entry has a deformation.
+    pub fn solid(&self) -> Result<Solid, supershape::Error> {
+        let base = self.superellipsoid()?;
+        Ok(match self.deformation {
+            None => Solid::Superellipsoid(base),
+            Some(DeformationEntry { taper, bend, bend_angle }) => Solid::Deformed(DeformedSuperellipsoid::new(
+                base,
+                Deformation { taper, bend: Bend { curvature: bend, angle_deg: bend_angle } },
+            )?),
+        })
     }
 
     /// The superellipsoid (the rotation re-orthonormalised: rows read back from decimal text

@@ -22,7 +22,7 @@ pub use cloud::{
 };
 pub use curve::{write_csv, write_svg};
 pub use gltf::{read_glb, write_glb, GlbNode};
-pub use json::{BatchEntry, FitDocument, SuperquadricEntry};
+pub use json::{BatchEntry, DeformationEntry, FitDocument, SuperquadricEntry};
 pub use outline::{parse_points, parse_svg, read_outline, read_outline_from, trace_silhouette, OutlineInput};
 
 use std::io::{BufRead, Read, Seek, Write};

@@ -5,8 +5,8 @@
 //! d = |q|(1 − F(q)^(−ε1/2)) at q = T⁻¹(B⁻¹(y)), y the point in the shape frame. Its gradient
 //! is analytic in the shape parameters and, through the inverse function theorem
 //! (∂q/∂y = J⁻¹, ∂q/∂θ = −J⁻¹·∂D/∂θ), in the pose and the deformation: the taper's Kx, Ky
-//! (and a3, to which the taper is relative) in closed form, the bend — a vector
-//! b = k(cos α, sin α), smooth through k = 0 — by central differences of the deformation map. With EMS the M-step is this weighted least squares and the E-step the
+//! (and a3, to which the taper is relative) and the bend, a vector b = k(cos α, sin α) smooth
+//! through k = 0 — all in closed form, checked against central differences in the tests. With EMS the M-step is this weighted least squares and the E-step the
 //! EMS mixture's posteriors of the deformed distances; the least-squares methods weigh every
 //! point alike.
 //!
@@ -112,14 +112,14 @@ impl State {
     }
 
     /// The radial residual of a normalised point and its gradient in the 15 parameters.
-    fn residual(&self, solids: &Solids, p: &Point3<f64>) -> Option<(f64, [f64; N])> {
+    fn residual(&self, solid: &DeformedSuperellipsoid, p: &Point3<f64>) -> Option<(f64, [f64; N])> {
         let y = self.model.local(p);
-        let q = solids.centre.undeform(&Point3::from(y));
+        let q = solid.undeform(&Point3::from(y));
         let unposed = Model { rotation: Rotation3::identity(), translation: Vector3::zeros(), ..self.model };
         let (d, g) = unposed.radial(&q);
         // Unposed, the translation gradient is −∂d/∂q.
         let d_q = -Vector3::new(g[8], g[9], g[10]);
-        let (bend, taper) = solids.centre.jacobians(&q);
+        let (bend, taper) = solid.jacobians(&q);
         let d_y = (bend * taper).transpose().lu().solve(&d_q)?;
         let mut row = [0.0; N];
         row[..5].copy_from_slice(&g[..5]);
@@ -127,49 +127,19 @@ impl State {
         let d_t = -(self.model.rotation * d_y);
         row[5..8].copy_from_slice(d_rot.as_slice());
         row[8..11].copy_from_slice(d_t.as_slice());
-        // ∂d/∂θ = −(∂d/∂y)ᵀ·∂D/∂θ at fixed q: the taper's terms in closed form (through the
-        // bend's Jacobian), the bend vector's by central differences.
+        // ∂d/∂θ = −(∂d/∂y)ᵀ·∂D/∂θ at fixed q: the taper's through the bend's Jacobian, the bend
+        // vector's from its own gradient.
         let a3 = self.model.scale[2];
         let pull = -(bend.transpose() * d_y);
         let (zx, zy) = (q.x * q.z / a3, q.y * q.z / a3);
         row[11] = pull.x * zx;
         row[12] = pull.y * zy;
         row[4] -= (pull.x * self.warp[0] * zx + pull.y * self.warp[1] * zy) / a3;
-        for (k, (plus, minus)) in solids.bent.iter().enumerate() {
-            let d_deform = (plus.deform(&q) - minus.deform(&q)) / (2.0 * STEP);
-            row[13 + k] = -d_y.dot(&d_deform);
-        }
+        let (sx, sy) = solid.taper_at(q.z);
+        let d_bend = solid.bend_gradient(&Point3::new(sx * q.x, sy * q.y, q.z)).transpose() * d_y;
+        row[13] = -d_bend.x;
+        row[14] = -d_bend.y;
         (d.is_finite() && row.iter().all(|v| v.is_finite())).then_some((d, row))
-    }
-}
-
-/// Central-difference step of the deformation parameters (normalised frame).
-const STEP: f64 = 1e-6;
-
-/// The deformed solids a pass over the cloud needs: the state's and its perturbations in the
-/// bend vector (bx, by).
-struct Solids {
-    centre: DeformedSuperellipsoid,
-    bent: Vec<(DeformedSuperellipsoid, DeformedSuperellipsoid)>,
-}
-
-impl Solids {
-    fn of(state: &State, (_, bend_free): (bool, bool)) -> Solids {
-        let bent = if bend_free {
-            (2..4)
-                .map(|k| {
-                    let at = |h: f64| {
-                        let mut w = state.warp;
-                        w[k] += h;
-                        state.solid(&w)
-                    };
-                    (at(STEP), at(-STEP))
-                })
-                .collect()
-        } else {
-            Vec::new()
-        };
-        Solids { centre: state.solid(&state.warp), bent }
     }
 }
 
@@ -251,6 +221,10 @@ pub fn fit_deformed(points: &[Point3<f64>], options: &FitOptions, mode: DeformMo
     })
 }
 
+/// Relative cost decrease below which a descent stops: far below the noise of any scan, and
+/// well above where steps stop paying.
+const DESCENT_TOLERANCE: f64 = 1e-7;
+
 /// Points of the subsample on which the starts are refined.
 const SUBSAMPLE: usize = 400;
 
@@ -282,11 +256,11 @@ fn refine(
         let (next, _, evaluations) = descend(
             state,
             |s: &State| {
-                let solids = Solids::of(s, free);
+                let solid = s.solid(&s.warp);
                 let mut normal = Normal::<N>::zero();
                 for (p, &w) in cloud.iter().zip(&weights) {
                     if w > 1e-12 {
-                        match s.residual(&solids, p) {
+                        match s.residual(&solid, p) {
                             Some((r, g)) => normal.add(w, r, &g),
                             None => normal.cost += w * 1e6,
                         }
@@ -297,7 +271,7 @@ fn refine(
             },
             |s: &State, step: &[f64; N]| stepped(s, step, bounds, free),
             if robust { iterations } else { 60 },
-            1e-10,
+            DESCENT_TOLERANCE,
         );
         state = next;
         passes += evaluations;
@@ -412,7 +386,7 @@ mod tests {
             warp: [0.3, -0.2, 0.25, -0.15],
         };
         let bounds = Bounds { eps: [1e-3, 4.0], scale: [1e-6, 1e6] };
-        let residual = |s: &State, p: &Point3<f64>| s.residual(&Solids::of(s, (true, true)), p).unwrap();
+        let residual = |s: &State, p: &Point3<f64>| s.residual(&s.solid(&s.warp), p).unwrap();
         for p in [Point3::new(0.5, 0.4, -0.3), Point3::new(-0.8, 0.9, 0.5), Point3::new(0.1, 0.05, 1.0)] {
             let (_, g) = residual(&state, &p);
             for k in 0..N {

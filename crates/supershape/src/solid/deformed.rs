@@ -203,6 +203,38 @@ impl DeformedSuperellipsoid {
         (turn * in_plane * turn.transpose(), taper)
     }
 
+    /// ∂B/∂b at a tapered point p: how the bent point moves with the bend vector
+    /// b = k(cos α, sin α) (columns ∂/∂bx, ∂/∂by). With ê = b/k, ê⊥ its normal, u = ê·p,
+    /// v = ê⊥·p, ρ = 1/k − u, γ = kz: the bent point is p + ê·ρ(1 − cos γ) in the plane and
+    /// ρ sin γ along z, and ∂k/∂b = ê, ∂ê/∂b = ê⊥ê⊥ᵀ/k, ∂u/∂b = (v/k)ê⊥, ∂γ/∂b = z·ê. At
+    /// k → 0 the limit is (z²/2)·I in the plane and −z·p along z.
+    pub(crate) fn bend_gradient(&self, p: &Point3<f64>) -> nalgebra::Matrix3x2<f64> {
+        use nalgebra::{Matrix3x2, RowVector2, Vector2};
+        let k = self.deformation.bend.curvature;
+        let plane = Vector2::new(p.x, p.y);
+        if k < 1e-9 {
+            let z2 = p.z * p.z / 2.0;
+            return Matrix3x2::new(z2, 0.0, 0.0, z2, -p.z * p.x, -p.z * p.y);
+        }
+        let (c, s) = self.direction;
+        let (e, normal) = (Vector2::new(c, s), Vector2::new(-s, c));
+        let (u, v) = (e.dot(&plane), normal.dot(&plane));
+        let gamma = k * p.z;
+        let (sg, cg) = gamma.sin_cos();
+        let one_minus_cos = 2.0 * (gamma / 2.0).sin().powi(2);
+        let rho = 1.0 / k - u;
+        let d_rho = -e / (k * k) - normal * (v / k);
+        let d_gamma = e * p.z;
+        let d_shift = d_rho * one_minus_cos + d_gamma * (rho * sg);
+        let d_height = d_rho * sg + d_gamma * (rho * cg);
+        let shift = rho * one_minus_cos;
+        let in_plane = e * d_shift.transpose() + normal * normal.transpose() * (shift / k);
+        let mut out = Matrix3x2::zeros();
+        out.fixed_view_mut::<2, 2>(0, 0).copy_from(&in_plane);
+        out.set_row(2, &RowVector2::new(d_height.x, d_height.y));
+        out
+    }
+
     /// cof(J)·n = det(J)·J⁻ᵀ·n at q: how the deformation carries a normal (or an area
     /// vector) at the superellipsoid's point q; defined where the taper pinches too (det J = 0).
     pub fn carry_normal(&self, q: &Point3<f64>, n: &Vector3<f64>) -> Vector3<f64> {
@@ -285,6 +317,29 @@ mod tests {
                     dq[k] = h;
                     let fd = (s.deform(&(q + dq)) - s.deform(&(q - dq))) / (2.0 * h);
                     assert!((fd - j.column(k)).norm() < 1e-8, "column {k}: {fd} vs {}", j.column(k));
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn the_bend_gradient_matches_differences() {
+        let base = Superellipsoid::new(0.6, 1.3, [0.8, 0.5, 2.0]).unwrap();
+        for b in [[0.3, -0.2], [0.0, 0.45], [1e-12, 0.0], [0.0, 0.0]] {
+            let at = |b: [f64; 2]| {
+                let curvature = b[0].hypot(b[1]);
+                let angle_deg = if curvature > 0.0 { b[1].atan2(b[0]).to_degrees() } else { 0.0 };
+                DeformedSuperellipsoid::unchecked(base, Deformation { taper: [0.0, 0.0], bend: Bend { curvature, angle_deg } })
+            };
+            for p in [Point3::new(0.4, -0.3, 1.2), Point3::new(-0.2, 0.1, -1.7)] {
+                let g = at(b).bend_gradient(&p);
+                for k in 0..2 {
+                    let h = 1e-6;
+                    let (mut plus, mut minus) = (b, b);
+                    plus[k] += h;
+                    minus[k] -= h;
+                    let fd = (at(plus).bend_tapered(&p) - at(minus).bend_tapered(&p)) / (2.0 * h);
+                    assert!((fd - g.column(k)).norm() < 1e-7, "b {b:?}, column {k}: {fd} vs {}", g.column(k));
                 }
             }
         }
