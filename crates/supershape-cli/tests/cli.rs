@@ -744,3 +744,28 @@ fn manifest_shards_write_one_line_per_input_and_resume() {
     fails_in_one_line(&["fit", "--manifest", m, "--shard", "2/2", "--out", r]);
     fails_in_one_line(&["fit", "--manifest", m]);
 }
+
+#[test]
+fn deformed_clouds_synth_fit_and_eval() {
+    let dir = temp("synth_deformed");
+    let o = supershape(&["synth", "--set", "bend", "--count", "2", "--points", "600", "--out", dir.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    // The truth carries its deformation; the fit document of --deform does too.
+    let truth: supershape_io::FitDocument = serde_json::from_str(&std::fs::read_to_string(dir.join("bend_000.json")).unwrap()).unwrap();
+    assert!(truth.superquadrics[0].deformation.is_some_and(|d| d.bend > 0.0));
+    let glb = temp("bent_fit.glb");
+    let v = json(&["fit", dir.join("bend_000.ply").to_str().unwrap(), "--deform", "auto", "--json", "-o", glb.to_str().unwrap()]);
+    assert_eq!(v["deform"]["chosen"], "deformed", "{v}");
+    let fitted: supershape_io::FitDocument = serde_json::from_value(v).unwrap();
+    let (t, f) = (truth.superquadrics[0].solid().unwrap(), fitted.superquadrics[0].solid().unwrap());
+    let (supershape::solid::Solid::Deformed(t), supershape::solid::Solid::Deformed(f)) = (t, f) else { panic!("deformed solids") };
+    assert!(supershape::fit::metrics::volumetric_iou(&t, &f, 20_000, 1) > 0.9);
+    assert!(glb.exists());
+    let e = json(&["eval", dir.to_str().unwrap(), "--json"]);
+    let set = &e["sets"][0];
+    assert_eq!(set["set"], "bend");
+    assert!(set["rigid_iou_above_0.9"].is_number() && set["iou_above_0.9"].as_u64().unwrap() >= 1, "{set}");
+    fails_in_one_line(&["fit", dir.to_str().unwrap(), "--deform", "auto"]);
+    fails_in_one_line(&["fit", dir.join("bend_000.ply").to_str().unwrap(), "--deform", "sideways"]);
+    fails_in_one_line(&["sample", "superellipsoid", "--bend", "0.2", "--random", "100", "-o", temp("bent.ply").to_str().unwrap()]);
+}

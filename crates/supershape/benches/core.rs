@@ -32,6 +32,13 @@ fn inside_outside(c: &mut Criterion) {
     group.bench_function("radial_residual_and_jacobian_100k_points", |b| {
         b.iter(|| pts.iter().map(|p| supershape::fit::radial_residual(&s, black_box(p)).1[3]).sum::<f64>())
     });
+    // Tapered and bent: the inverse deformation before F.
+    let deformation =
+        supershape::solid::Deformation { taper: [0.4, -0.3], bend: supershape::solid::Bend { curvature: 0.3, angle_deg: 30.0 } };
+    let d = supershape::solid::DeformedSuperellipsoid::new(s, deformation).unwrap();
+    group.bench_function("deformed_superellipsoid_100k_points", |b| {
+        b.iter(|| pts.iter().map(|p| d.inside_outside(black_box(p))).sum::<f64>())
+    });
     group.finish();
 }
 
@@ -112,6 +119,20 @@ fn recovery(c: &mut Criterion) {
     let view = synthesize(SynthSet::Partial30, 1, 0, 300).unwrap();
     group.throughput(Throughput::Elements(view.points.len() as u64));
     group.bench_function("ems_fit_300_points_partial30", |b| b.iter(|| fit(black_box(&view.points), &FitOptions::default()).unwrap()));
+    // Deformed recipes: the deformed fit beside the rigid fit of the same cloud.
+    use supershape::sample::synth::{synthesize_deformed, DeformedSet};
+    for set in DeformedSet::ALL {
+        let cloud = synthesize_deformed(set, 1, 0, 1000).unwrap();
+        group.throughput(Throughput::Elements(cloud.points.len() as u64));
+        group.bench_function(format!("rigid_fit_1k_points_{}", set.name()), |b| {
+            b.iter(|| fit(black_box(&cloud.points), &FitOptions::default()).unwrap())
+        });
+        group.bench_function(format!("deformed_fit_1k_points_{}", set.name()), |b| {
+            b.iter(|| {
+                supershape::fit::fit_deformed(black_box(&cloud.points), &FitOptions::default(), supershape::fit::DeformMode::Both).unwrap()
+            })
+        });
+    }
     let cloud = synthesize(SynthSet::Noise, 1, 0, 1000).unwrap();
     group.throughput(Throughput::Elements(cloud.points.len() as u64));
     for method in [FitMethod::Radial, FitMethod::Lsq] {
