@@ -102,6 +102,16 @@ fn json_text(value: &impl serde::Serialize) -> String {
     serde_json::to_string(value).expect("documents serialise")
 }
 
+/// One fit, deformed when `deform` names a mode: (fit document JSON, per-point inlier
+/// posterior).
+fn fit_deformed_one(points: &[Point3<f64>], options: &FitOptions, deform: &str) -> Result<(String, Vec<f64>), String> {
+    let mode = deform.parse::<supershape::fit::DeformMode>().map_err(|e| e.to_string())?;
+    let start = Instant::now();
+    let f = supershape::fit::fit_deformed(points, options, mode).map_err(|e| supershape::one_line(&e.to_string()))?;
+    let doc = supershape_batch::deformed_fit_document(&f, options.method, points.len(), start.elapsed().as_secs_f64());
+    Ok((json_text(&doc), f.inlier_posteriors))
+}
+
 /// One fit: (fit document JSON, per-point inlier posterior).
 fn fit_one(points: &[Point3<f64>], options: &FitOptions) -> Result<(String, Vec<f64>), String> {
     let start = Instant::now();
@@ -112,17 +122,23 @@ fn fit_one(points: &[Point3<f64>], options: &FitOptions) -> Result<(String, Vec<
 
 /// Fits one superquadric; returns (fit document JSON, inlier posterior per point).
 #[pyfunction]
-#[pyo3(signature = (points, method = "ems", outlier_ratio = None, screening = "converged"))]
+#[pyo3(signature = (points, method = "ems", outlier_ratio = None, screening = "converged", deform = None))]
 fn fit<'py>(
     py: Python<'py>,
     points: PyReadonlyArray2<'py, f64>,
     method: &str,
     outlier_ratio: Option<f64>,
     screening: &str,
+    deform: Option<&str>,
 ) -> PyResult<(String, Bound<'py, PyArray1<f64>>)> {
     let options = fit_options(method, outlier_ratio, screening)?;
     let cloud = points_of(&points)?;
-    let (doc, posterior) = py.detach(|| fit_one(cloud, &options)).map_err(PyValueError::new_err)?;
+    let (doc, posterior) = py
+        .detach(|| match deform {
+            Some(mode) => fit_deformed_one(cloud, &options, mode),
+            None => fit_one(cloud, &options),
+        })
+        .map_err(PyValueError::new_err)?;
     Ok((doc, posterior.into_pyarray(py)))
 }
 

@@ -103,6 +103,9 @@ class Superquadric:
     """Share of the input points this superquadric explains (fits and abstraction parts)."""
     residual: float = 0.0
     """RMS radial distance of those points, world units."""
+    deformation: Optional[Dict[str, Any]] = None
+    """A tapered and/or bent superquadric: ``{"taper": [Kx, Ky], "bend": k, "bend_angle":
+    degrees}`` (ARCHITECTURE.md §3); ``None`` when rigid."""
 
     @classmethod
     def from_entry(cls, entry: Mapping[str, Any]) -> "Superquadric":
@@ -115,6 +118,7 @@ class Superquadric:
             np.array(entry["translation"], dtype=np.float64),
             float(entry.get("inlier_ratio", 1.0)),
             float(entry.get("residual", 0.0)),
+            entry.get("deformation"),
         )
 
     @property
@@ -136,7 +140,7 @@ class Superquadric:
     @property
     def shape(self) -> Dict[str, Any]:
         """The shape description (what :func:`mesh`, :func:`measure`, :func:`encode` take)."""
-        return {
+        shape = {
             "kind": "superellipsoid",
             "eps1": self.eps1,
             "eps2": self.eps2,
@@ -144,13 +148,37 @@ class Superquadric:
             "translation": self.translation.tolist(),
             "rotation": self.rotation.tolist(),
         }
+        if self.deformation is not None:
+            d = self.deformation
+            shape.update(taper_x=d["taper"][0], taper_y=d["taper"][1], bend=d["bend"], bend_angle=d["bend_angle"])
+        return shape
 
     def inside_outside(self, points: Any) -> np.ndarray:
-        """F at each world point: < 1 inside, 1 on the surface, > 1 outside."""
+        """F at each world point: < 1 inside, 1 on the surface, > 1 outside (through the
+        inverse deformation for a tapered or bent superquadric)."""
         local = (_cloud(points) - self.translation) @ self.rotation
+        if self.deformation is not None:
+            local = self._undeform(local)
         x, y, z = np.abs(local / self.scale).T
         xy = x ** (2.0 / self.eps2) + y ** (2.0 / self.eps2)
         return xy ** (self.eps2 / self.eps1) + z ** (2.0 / self.eps1)
+
+    def _undeform(self, local: np.ndarray) -> np.ndarray:
+        """The inverse bend, then the inverse taper, of shape-frame points (ARCHITECTURE.md §3)."""
+        d = self.deformation
+        x, y, z = local.T.copy()
+        k = float(d["bend"])
+        if k > 0.0:
+            a = np.radians(float(d["bend_angle"]))
+            c, s = np.cos(a), np.sin(a)
+            big_u, v, w = c * x + s * y, -s * x + c * y, z
+            du, dw = 1.0 - k * big_u, k * w
+            u = (2.0 * big_u - k * (big_u * big_u + w * w)) / (1.0 + np.hypot(du, dw))
+            z = np.arctan2(dw, du) / k
+            x, y = c * u - s * v, s * u + c * v
+        a3 = self.scale[2]
+        kx, ky = d["taper"]
+        return np.stack([x / (1.0 + kx * z / a3), y / (1.0 + ky * z / a3), z], axis=1)
 
     def mesh(self, resolution: int = 64) -> MeshArrays:
         """A watertight mesh: see :func:`mesh`."""
@@ -167,6 +195,7 @@ class Superquadric:
             "translation": self.translation.tolist(),
             "inlier_ratio": self.inlier_ratio,
             "residual": self.residual,
+            **({"deformation": self.deformation} if self.deformation is not None else {}),
         }
 
 
@@ -199,6 +228,7 @@ class Fit(Superquadric):
             base.translation,
             base.inlier_ratio,
             base.residual,
+            base.deformation,
             posterior=posterior,
             observed_extent=np.array(entry.get("observed_extent", [1.0, 1.0, 1.0])),
             unobserved_axes=tuple(entry.get("unobserved_axes", ())),
@@ -242,20 +272,24 @@ class Abstraction:
         )
 
 
-def fit(points: Any, method: str = "ems", outlier_ratio: Optional[float] = None, screening: str = "converged") -> Fit:
+def fit(
+    points: Any, method: str = "ems", outlier_ratio: Optional[float] = None, screening: str = "converged", deform: Optional[str] = None
+) -> Fit:
     """Recover one superquadric from an N×3 point cloud.
 
     ``method``: ``"ems"`` (probabilistic, robust to noise, outliers and partial views),
     ``"radial"`` or ``"lsq"`` (least squares). ``outlier_ratio``: EMS's outlier prior w in
     [0, 0.99]; ``None`` (default) estimates it from the data. ``screening``: ``"converged"``
-    (default) or ``"quick"`` (~2× cheaper, for regions of a larger object).
+    (default) or ``"quick"`` (~2× cheaper, for regions of a larger object). ``deform``:
+    ``"taper"``, ``"bend"``, ``"both"`` or ``"auto"`` fits a tapered and/or bent superquadric
+    (``auto``: only where the deformation pays by the BIC); the fit's ``deformation`` says which.
 
     >>> points, _, _ = synth("clean", points=500, seed=3)
     >>> f = fit(points)
     >>> f.posterior.shape == (500,) and f.to_dict()["method"] == "ems"
     True
     """
-    document, posterior = _native.fit(_cloud(points), method, outlier_ratio, screening)
+    document, posterior = _native.fit(_cloud(points), method, outlier_ratio, screening, deform)
     return Fit._of(document, posterior)
 
 

@@ -13,7 +13,9 @@ _Points = npt.NDArray[np.float64]
 _Mesh = Tuple[npt.NDArray[np.float64], npt.NDArray[np.uint32], npt.NDArray[np.float64]]
 _Path = Union[str, PathLike]
 
-def fit(points: _Points, method: str = "ems", outlier_ratio: Optional[float] = None, screening: str = "converged") -> Tuple[str, npt.NDArray[np.float64]]: ...
+def fit(
+    points: _Points, method: str = "ems", outlier_ratio: Optional[float] = None, screening: str = "converged", deform: Optional[str] = None
+) -> Tuple[str, npt.NDArray[np.float64]]: ...
 def fit_many(
     clouds: Sequence[_Points], method: str = "ems", outlier_ratio: Optional[float] = None, screening: str = "converged"
 ) -> List[Tuple[Optional[str], Optional[npt.NDArray[np.float64]], Optional[str]]]: ...

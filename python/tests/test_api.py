@@ -248,3 +248,18 @@ def test_deformed_superellipsoids():
     assert supershape.decode(supershape.encode(bent))["shape"] == supershape.describe(bent)
     with pytest.raises(ValueError, match="fold"):
         supershape.measure(dict(plain, bend=1.5))
+
+
+def test_deformed_fit():
+    # A bent cloud: area-uniform points on the description's surface.
+    truth = {"kind": "superellipsoid", "eps1": 0.8, "eps2": 1, "scale": [0.5, 0.5, 2], "bend": 0.5, "bend_angle": 30}
+    v = supershape.sample(truth, 2000, seed=1)
+    f = supershape.fit(v, deform="auto")
+    assert f.deformation is not None and abs(f.deformation["bend"] - 0.5) < 0.05, f.deformation
+    # Its surface points are on the fitted surface: F ≈ 1 through the inverse deformation.
+    assert np.median(np.abs(f.inside_outside(v) - 1.0)) < 0.02
+    assert supershape.measure(f.shape)["volume"] > 0
+    rigid = supershape.fit(v)
+    assert rigid.deformation is None
+    with pytest.raises(ValueError, match="deform"):
+        supershape.fit(v, deform="sideways")

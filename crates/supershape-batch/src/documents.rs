@@ -1,7 +1,8 @@
 //! The fit document (ARCHITECTURE.md §5) of one fit and of one abstraction.
 
 use nalgebra::Point3;
-use supershape::fit::{signed_radial_distance, Fit, FitMethod};
+use supershape::fit::{signed_radial_distance, DeformedFit, Fit, FitMethod};
+use supershape::solid::Solid;
 use supershape_abstract::Abstraction;
 use supershape_io::{FitDocument, SuperquadricEntry};
 
@@ -11,6 +12,17 @@ pub fn fit_document(f: &Fit, method: FitMethod, points: usize, seconds: f64) -> 
         observed_extent: Some(f.observed_extent),
         unobserved_axes: Some(f.unobserved_axes()),
         ..SuperquadricEntry::new(&f.superellipsoid, f.inlier_ratio, f.residual)
+    };
+    FitDocument::new(vec![entry], method.name(), points, seconds)
+}
+
+/// The fit document of a deformed fit: the deformed superquadric's entry (with its
+/// `deformation`), or the rigid one where `auto` kept the rigid fit.
+pub fn deformed_fit_document(f: &DeformedFit, method: FitMethod, points: usize, seconds: f64) -> FitDocument {
+    let entry = match &f.solid {
+        Solid::Deformed(d) => SuperquadricEntry::deformed(d, f.inlier_ratio, f.residual),
+        Solid::Superellipsoid(s) => SuperquadricEntry::new(s, f.inlier_ratio, f.residual),
+        _ => unreachable!("a deformed fit is a superellipsoid, deformed or not"),
     };
     FitDocument::new(vec![entry], method.name(), points, seconds)
 }

@@ -20,8 +20,8 @@ use serde_json::json;
 use shapes::{CurveArgs, Given, ShapeArgs, SolidArgs};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
+use supershape::measure as measures;
 use supershape::mesh::MeshOptions;
-use supershape::{measure as measures, Shape};
 use supershape_batch::{Job, Reading};
 
 #[derive(Parser)]
@@ -649,11 +649,7 @@ fn run(cli: Cli) -> Result<()> {
         }
         Command::Sample { shape: SampleShape::Superellipsoid(args), spacing, random, seed, output, ascii } => {
             let path = required_output(&output)?;
-            let s = match args.build()? {
-                Shape::Superellipsoid(s) => s,
-                _ => bail!("sample draws points on undeformed superellipsoids; mesh a tapered or bent one with `supershape mesh`"),
-            };
-            let n = recover::run_sample(&s, spacing, random, seed, path, ascii)?;
+            let n = recover::run_sample(&args.build()?, spacing, random, seed, path, ascii)?;
             println!("{n} points written to {}", path.display());
         }
         Command::Synth { outlines: true, count, points, seed, out, .. } => {

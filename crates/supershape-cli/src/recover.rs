@@ -12,8 +12,8 @@ use supershape::mesh::MeshOptions;
 use supershape::sample::synth::{synthesize, synthesize_deformed, DeformedSet, SynthSet};
 use supershape::solid::Solid;
 use supershape::spec::euler_zyx_deg;
-use supershape::Superellipsoid;
-use supershape_batch::{fit_document, is_input, Reading};
+use supershape::Shape;
+use supershape_batch::{deformed_fit_document, fit_document, is_input, Reading};
 use supershape_io::{read_points, read_points_at_most, write_points, BatchEntry, FitDocument, MeshPoints, SuperquadricEntry};
 
 pub fn options(method: &str, outlier_ratio: Option<f64>) -> Result<FitOptions> {
@@ -124,12 +124,7 @@ pub fn run_fit_deformed(
     let start = Instant::now();
     let f = fit_deformed(&points, opts, mode).with_context(|| input.display().to_string())?;
     let seconds = start.elapsed().as_secs_f64();
-    let entry = match &f.solid {
-        Solid::Deformed(d) => SuperquadricEntry::deformed(d, f.inlier_ratio, f.residual),
-        Solid::Superellipsoid(s) => SuperquadricEntry::new(s, f.inlier_ratio, f.residual),
-        _ => unreachable!("a deformed fit is a superellipsoid, deformed or not"),
-    };
-    let doc = FitDocument::new(vec![entry], opts.method.name(), points.len(), seconds);
+    let doc = deformed_fit_document(&f, opts.method, points.len(), seconds);
     if let Some(path) = output {
         let mesh = f.solid.mesh(&MeshOptions::with_resolution(128))?;
         supershape_io::save_mesh(path, &mesh, false).with_context(|| format!("writing {}", path.display()))?;
@@ -161,13 +156,20 @@ fn fit_file(path: &Path, opts: &FitOptions, reading: Reading) -> Result<(FitDocu
     Ok((fit_document(&f, opts.method, points.len(), seconds), f))
 }
 
-/// `supershape sample`: points on a superellipsoid, equal-distance or area-uniform.
-pub fn run_sample(s: &Superellipsoid, spacing: Option<f64>, random: Option<usize>, seed: u64, output: &Path, ascii: bool) -> Result<usize> {
+/// `supershape sample`: points on a superellipsoid, equal-distance or area-uniform; on a
+/// tapered or bent one, area-uniform on its fine mesh.
+pub fn run_sample(shape: &Shape, spacing: Option<f64>, random: Option<usize>, seed: u64, output: &Path, ascii: bool) -> Result<usize> {
     use rand::SeedableRng;
-    let points = match (spacing, random) {
-        (Some(d), None) => supershape::sample::equal_distance_samples(s, d)?,
-        (None, Some(n)) => supershape::sample::random_surface_samples(s, n, &mut rand_chacha::ChaCha8Rng::seed_from_u64(seed))?,
-        _ => bail!("give exactly one of --spacing D or --random N"),
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+    let points = match (shape, spacing, random) {
+        (Shape::Superellipsoid(s), Some(d), None) => supershape::sample::equal_distance_samples(s, d)?,
+        (Shape::Superellipsoid(s), None, Some(n)) => supershape::sample::random_surface_samples(s, n, &mut rng)?,
+        (Shape::Deformed(d), None, Some(n)) => {
+            supershape::sample::mesh_surface_samples(&d.mesh(&MeshOptions::with_resolution(256))?, n, &mut rng)?
+        }
+        (Shape::Deformed(_), Some(_), None) => bail!("equal-distance samples are for undeformed superellipsoids: use --random N"),
+        (Shape::Superellipsoid(_) | Shape::Deformed(_), _, _) => bail!("give exactly one of --spacing D or --random N"),
+        _ => bail!("sample draws points on superellipsoids"),
     };
     write_points(output, &points, ascii)?;
     Ok(points.len())

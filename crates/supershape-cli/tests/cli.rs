@@ -767,5 +767,7 @@ fn deformed_clouds_synth_fit_and_eval() {
     assert!(set["rigid_iou_above_0.9"].is_number() && set["iou_above_0.9"].as_u64().unwrap() >= 1, "{set}");
     fails_in_one_line(&["fit", dir.to_str().unwrap(), "--deform", "auto"]);
     fails_in_one_line(&["fit", dir.join("bend_000.ply").to_str().unwrap(), "--deform", "sideways"]);
-    fails_in_one_line(&["sample", "superellipsoid", "--bend", "0.2", "--random", "100", "-o", temp("bent.ply").to_str().unwrap()]);
+    fails_in_one_line(&["sample", "superellipsoid", "--bend", "0.2", "--spacing", "0.1", "-o", temp("bent.ply").to_str().unwrap()]);
+    let o = supershape(&["sample", "superellipsoid", "--bend", "0.2", "--random", "100", "-o", temp("bent.ply").to_str().unwrap()]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
 }
