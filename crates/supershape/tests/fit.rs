@@ -181,10 +181,10 @@ fn deformed_clouds_are_recovered_and_rigid_ones_stay_rigid() {
             ious.push((iou * 1000.0).round() / 1000.0);
         }
         println!("{}: deformed fit IoU > 0.9 on {good}/{CLOUDS}, rigid fit on {rigid_good}/{CLOUDS}; IoUs {ious:?}", set.name());
-        // Measured: 19, 19 and 14 of 20 (tapered and bent together, the bends up to 80 % of the
-        // tightest the shape allows — horseshoes — are missed where the rigid fit lays its
-        // longest axis across the bend).
-        let least = if set == DeformedSet::TaperBend { 14 } else { 19 };
+        // Measured on this seed: 19, 19 and 15 of 20 (on seed 12: 12, 15 and 11 — the misses
+        // are local minima, strongly tapered or bent solids whose rigid fit lays its axes
+        // across the deformation); the bound guards against regression, not the target.
+        let least = if set == DeformedSet::TaperBend { 15 } else { 19 };
         assert!(good >= least, "{}: IoU > 0.9 on only {good}/{CLOUDS}: {ious:?}", set.name());
     }
     let mut rigid_kept = 0;

@@ -177,10 +177,16 @@ pub fn fit_deformed(points: &[Point3<f64>], options: &FitOptions, mode: DeformMo
     let sub: Vec<Point3<f64>> = cloud.iter().step_by(stride).copied().collect();
     let sub_prior: Vec<f64> = prior.iter().step_by(stride).copied().collect();
     let mut evaluations = rigid.evaluations;
-    let starts = [State { model: start, warp: [0.0; 4] }, widths_start(&start, &cloud, &prior, free)];
+    let mut starts = vec![State { model: start, warp: [0.0; 4] }, widths_start(&start, &cloud, &prior, free)];
+    if free.1 {
+        starts.extend(arc_start(&cloud, &prior));
+    }
     let mut best: Option<(f64, State)> = None;
-    for s in starts {
-        let (state, weights, passes) = refine(s, &sub, sub_prior.clone(), p0, options, &bounds, free, 3, 15);
+    for (k, s) in starts.into_iter().enumerate() {
+        // The rigid fit's posteriors suit its own start and the widths' (its axes); the arc,
+        // another frame, begins from its own E-step (EMS's seeding: σ² from the median).
+        let seed = if k < 2 || !robust { sub_prior.clone() } else { seed_weights(&s, &sub, p0, options.outlier_ratio) };
+        let (state, weights, passes) = refine(s, &sub, seed, p0, options, &bounds, free, 3, 15);
         evaluations += passes * sub.len() / cloud.len();
         let d = distances(&state, &sub);
         let score: f64 = d.iter().zip(&weights).map(|(d, w)| w * d * d).sum::<f64>()
@@ -227,6 +233,15 @@ const DESCENT_TOLERANCE: f64 = 1e-7;
 
 /// Points of the subsample on which the starts are refined.
 const SUBSAMPLE: usize = 400;
+
+/// The inlier posteriors of a start, as EMS seeds them: σ² a third of the median squared
+/// distance, the outlier prior the caller's or 0.3.
+fn seed_weights(state: &State, cloud: &[Point3<f64>], p0: f64, outlier_ratio: Option<f64>) -> Vec<f64> {
+    let d = distances(state, cloud);
+    let mut d2: Vec<f64> = d.iter().map(|d| d * d).collect();
+    d2.sort_by(f64::total_cmp);
+    inlier_posteriors(&d, (d2[d2.len() / 2] / 3.0).max(1e-4), outlier_ratio.unwrap_or(0.3), p0)
+}
 
 /// σ² of the weighted distances: Σw·d² / (3Σw).
 fn sigma2_of(d: &[f64], weights: &[f64]) -> f64 {
@@ -283,6 +298,62 @@ fn refine(
         }
     }
     (state, weights, passes)
+}
+
+/// A strongly bent solid (a horseshoe) whose rigid fit lays its axes across the bend: the arc
+/// through the inliers in the cloud's plane of largest spread (the normalised frame's xy plane)
+/// — a least-squares circle (Kåsa) of radius R — gives the bent axis: z along the arc's tangent
+/// at its middle, bending towards the centre with k = 1/R, a3 = R × half the angle the points
+/// span. `None` when the points do not follow an arc (residual over a quarter of R, less than
+/// 60° of it, or R beyond ten times their spread).
+fn arc_start(cloud: &[Point3<f64>], weights: &[f64]) -> Option<State> {
+    let inliers: Vec<&Point3<f64>> = cloud.iter().zip(weights).filter(|(_, &w)| w > 0.5).map(|(p, _)| p).collect();
+    if inliers.len() < 10 {
+        return None;
+    }
+    let plane: Vec<nalgebra::Point2<f64>> = inliers.iter().map(|p| nalgebra::Point2::new(p.x, p.y)).collect();
+    let centre = super::outline::circle_centre(&plane)?;
+    let radii: Vec<f64> = plane.iter().map(|p| (p - centre).norm()).collect();
+    let radius = radii.iter().sum::<f64>() / radii.len() as f64;
+    let spread = plane.iter().map(|p| p.coords.norm()).fold(0.0, f64::max);
+    let misfit = (radii.iter().map(|r| (r - radius).powi(2)).sum::<f64>() / radii.len() as f64).sqrt();
+    if !(radius > 0.0 && radius < 10.0 * spread && misfit < 0.25 * radius) {
+        return None;
+    }
+    let (sum_sin, sum_cos) = plane.iter().fold((0.0, 0.0), |(s, c), p| {
+        let d = (p - centre) / radius;
+        (s + d.y, c + d.x)
+    });
+    let middle = sum_sin.atan2(sum_cos);
+    let half_span = plane
+        .iter()
+        .map(|p| {
+            let d = p - centre;
+            ((d.y.atan2(d.x) - middle + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU) - std::f64::consts::PI).abs()
+        })
+        .fold(0.0, f64::max);
+    if half_span < std::f64::consts::FRAC_PI_6 {
+        return None;
+    }
+    let (sm, cm) = middle.sin_cos();
+    // x towards the centre of curvature, y out of the plane, z along the arc: right-handed.
+    let axes = nalgebra::Matrix3::new(-cm, 0.0, -sm, -sm, 0.0, cm, 0.0, 1.0, 0.0);
+    let mean_z = inliers.iter().map(|p| p.z).sum::<f64>() / inliers.len() as f64;
+    // Half extents across the arc and out of its plane: the 90th percentiles (a few stray
+    // points do not fatten the start).
+    let percentile = |mut v: Vec<f64>| {
+        v.sort_by(f64::total_cmp);
+        v[(0.9 * (v.len() - 1) as f64) as usize].max(1e-3)
+    };
+    let thickness = percentile(radii.iter().map(|r| (r - radius).abs()).collect());
+    let height = percentile(inliers.iter().map(|p| (p.z - mean_z).abs()).collect());
+    let model = Model {
+        eps: [1.0, 1.0],
+        scale: [thickness, height, radius * half_span.min(0.95 * std::f64::consts::PI)],
+        rotation: Rotation3::from_matrix_unchecked(axes),
+        translation: Vector3::new(centre.x + radius * cm, centre.y + radius * sm, mean_z),
+    };
+    Some(State { model, warp: [0.0, 0.0, 0.9 / radius, 0.0] })
 }
 
 /// The rigid axes with ε1 = 1 and a3 the inliers' half extent along z, tapers from the slopes

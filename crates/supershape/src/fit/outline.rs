@@ -222,7 +222,7 @@ fn profile(points: &[Point2<f64>], centre: &Point2<f64>, bins: usize) -> Vec<Opt
 /// The centre of the least-squares circle through the points (Kåsa: x² + y² + Dx + Ey + F = 0
 /// in the least-squares sense), which a gap in the outline does not move as it moves the
 /// centroid.
-fn circle_centre(points: &[Point2<f64>]) -> Option<Point2<f64>> {
+pub(crate) fn circle_centre(points: &[Point2<f64>]) -> Option<Point2<f64>> {
     let mean = points.iter().map(|p| p.coords).sum::<Vector2<f64>>() / points.len() as f64;
     let mut normal = nalgebra::Matrix3::zeros();
     let mut rhs = nalgebra::Vector3::zeros();
