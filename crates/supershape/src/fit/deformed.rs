@@ -189,8 +189,11 @@ pub fn fit_deformed(points: &[Point3<f64>], options: &FitOptions, mode: DeformMo
         let (state, weights, passes) = refine(s, &sub, seed, p0, options, &bounds, free, 3, 15);
         evaluations += passes * sub.len() / cloud.len();
         let d = distances(&state, &sub);
-        let score: f64 = d.iter().zip(&weights).map(|(d, w)| w * d * d).sum::<f64>()
-            + weights.iter().map(|w| 1.0 - w).sum::<f64>() * 9.0 * sigma2_of(&d, &weights);
+        // The mixture's negative log-likelihood, EMS's own criterion: comparable across starts.
+        let sigma2 = sigma2_of(&d, &weights);
+        let w = (1.0 - weights.iter().sum::<f64>() / weights.len() as f64).clamp(1e-6, 0.99);
+        let norm = (std::f64::consts::TAU * sigma2).powf(-1.5);
+        let score: f64 = -d.iter().map(|d| ((1.0 - w) * norm * (-0.5 * d * d / sigma2).exp() + w * p0).ln()).sum::<f64>();
         if best.as_ref().is_none_or(|b| score < b.0) {
             best = Some((score, state));
         }
