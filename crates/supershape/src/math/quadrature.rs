@@ -203,6 +203,28 @@ where
     Ok(total)
 }
 
+/// ∫ₐᵇ ∫꜀ᵈ f(x, y) dy dx by nested [`integrate`] (the inner integrals to a tenth of
+/// `rel_tol`); an inner integral that fails is the error.
+pub fn integrate_2d(f: impl Fn(f64, f64) -> f64, (a, b): (f64, f64), (c, d): (f64, f64), rel_tol: f64) -> Result<Integral, Error> {
+    let failure = std::cell::Cell::new(None);
+    let outer = integrate(
+        |x, _, _| match integrate(|y, _, _| f(x, y), c, d, rel_tol * 0.1) {
+            Ok(r) => r.value,
+            Err(e) => {
+                failure.set(Some(e));
+                f64::NAN
+            }
+        },
+        a,
+        b,
+        rel_tol,
+    );
+    match failure.take() {
+        Some(e) => Err(e),
+        None => outer,
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -18,7 +18,7 @@
 //! singularities; the deformation's cofactor matrix is smooth.
 
 use super::dirichlet;
-use crate::math::quadrature::integrate;
+use crate::math::quadrature::{integrate, integrate_2d};
 use crate::solid::DeformedSuperellipsoid;
 use crate::Error;
 use nalgebra::{Matrix3, Point3, Vector3};
@@ -119,7 +119,6 @@ impl DeformedSuperellipsoid {
         let [a1, a2, a3] = base.scale();
         let (e1, e2) = (base.eps1(), base.eps2());
         let (top_eta, top_omega) = (FRAC_1_SQRT_2.powf(e1), FRAC_1_SQRT_2.powf(e2));
-        let inner_tol = rel_tol * 0.1;
         let mut total = 0.0;
         for octant in 0..8u8 {
             let sign = |bit: u8| if octant >> bit & 1 == 1 { -1.0 } else { 1.0 };
@@ -140,23 +139,7 @@ impl DeformedSuperellipsoid {
                     // Scaled first: next to an edge the factors are large enough to overflow.
                     self.carry_normal(&p, &(normal / scale)).norm() * scale
                 };
-                let failure = std::cell::Cell::new(None);
-                let outer = integrate(
-                    |w_omega, _, _| match integrate(|w_eta, _, _| element(w_eta, w_omega), 0.0, top_eta, inner_tol) {
-                        Ok(r) => r.value,
-                        Err(e) => {
-                            failure.set(Some(e));
-                            f64::NAN
-                        }
-                    },
-                    0.0,
-                    top_omega,
-                    rel_tol,
-                );
-                if let Some(e) = failure.take() {
-                    return Err(e);
-                }
-                total += outer?.value;
+                total += integrate_2d(|w_omega, w_eta| element(w_eta, w_omega), (0.0, top_omega), (0.0, top_eta), rel_tol)?.value;
             }
         }
         Ok(total)

@@ -1,6 +1,6 @@
 //! Superellipsoid volume, moments and inertia in closed form; surface area by quadrature.
 
-use crate::math::quadrature::integrate;
+use crate::math::quadrature::integrate_2d;
 use crate::math::special::{beta, gamma, ln_gamma};
 use crate::solid::Superellipsoid;
 use crate::Error;
@@ -86,30 +86,14 @@ impl Superellipsoid {
             }
         };
         let (w_eta, w_omega) = (half.powf(e1), half.powf(e2));
-        let inner_tol = rel_tol * 0.1;
         let mut total = 0.0;
         for near_equator in [true, false] {
             for near_x_axis in [true, false] {
-                let failure = std::cell::Cell::new(None);
-                let outer = integrate(
-                    |w, _, _| {
-                        let (t1, t2) = omega_terms(w, near_x_axis);
-                        match integrate(|v, _, _| eta_value(v, near_equator, t1, t2), 0.0, w_eta, inner_tol) {
-                            Ok(r) => r.value,
-                            Err(e) => {
-                                failure.set(Some(e));
-                                f64::NAN
-                            }
-                        }
-                    },
-                    0.0,
-                    w_omega,
-                    rel_tol,
-                );
-                if let Some(e) = failure.take() {
-                    return Err(e);
-                }
-                total += outer?.value;
+                let element = |w: f64, v: f64| {
+                    let (t1, t2) = omega_terms(w, near_x_axis);
+                    eta_value(v, near_equator, t1, t2)
+                };
+                total += integrate_2d(element, (0.0, w_omega), (0.0, w_eta), rel_tol)?.value;
             }
         }
         Ok(8.0 * total)
