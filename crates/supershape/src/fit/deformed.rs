@@ -170,9 +170,10 @@ pub fn fit_deformed(points: &[Point3<f64>], options: &FitOptions, mode: DeformMo
     let robust = options.method == FitMethod::Ems;
     let p0 = outlier_density(&cloud);
     let prior = if robust { rigid.inlier_posteriors.clone() } else { vec![1.0; cloud.len()] };
-    // Starts refined on a subsample: the rigid fit, and the same axes with round ends and the
-    // taper read off the inliers' widths along z — a strongly tapered solid's rigid fit has
-    // pointed ends (large ε1) and a long a3, a basin the deformed fit does not leave.
+    // Starts refined on a subsample: the rigid fit; the same axes with round ends and the taper
+    // and bow read off the inliers — a strongly tapered solid's rigid fit has pointed ends
+    // (large ε1) and a long a3, a basin the deformed fit does not leave; and, when bending is
+    // free, an arc through the inliers.
     let stride = cloud.len().div_ceil(SUBSAMPLE).max(1);
     let sub: Vec<Point3<f64>> = cloud.iter().step_by(stride).copied().collect();
     let sub_prior: Vec<f64> = prior.iter().step_by(stride).copied().collect();
