@@ -583,3 +583,29 @@ fn cpoint_factors_mesh_decode_and_vary() {
     let bad = post("/api/mesh", json!({ "shape": {"kind": "supershape3d", "r1": {"kind": "superellipsoid"}} }));
     assert_eq!(bad.status, StatusCode::BAD_REQUEST);
 }
+
+#[test]
+fn deformed_superellipsoids_are_edited_coded_and_varied() {
+    // The superellipsoid's taper and bend are parameters of the page: a bent shape meshes, its
+    // code reopens it, and variations move the deformation too.
+    let shape =
+        json!({"kind": "superellipsoid", "eps1": 0.8, "eps2": 1, "scale": [0.5, 0.5, 2], "taper_x": -0.5, "bend": 0.4, "bend_angle": 30});
+    let mesh = post("/api/mesh", json!({ "shape": shape, "resolution": 48 }));
+    assert_eq!(mesh.status, StatusCode::OK, "{}", String::from_utf8_lossy(&mesh.body));
+    let spec = Spec::parse(&shape).unwrap();
+    let text = code::encode_text(&spec.to_shape().unwrap(), code::Precision::Auto).unwrap();
+    let decoded = post("/api/decode", json!({ "code": text }));
+    assert_eq!(Spec::parse(&decoded.json()["shape"]).unwrap(), spec);
+    let mut moved = false;
+    for seed in 0..6 {
+        for v in supershape_explorer::variation::variations(&spec, seed, 1.0, 9).unwrap() {
+            v.shape.to_shape().unwrap();
+            moved |= v.changed.iter().any(|c| c.starts_with("taper") || c.starts_with("bend"));
+        }
+    }
+    assert!(moved, "no variation moved the deformation");
+    // A bend tighter than the shape is wide is a clear error.
+    let bad = post("/api/mesh", json!({ "shape": {"kind": "superellipsoid", "bend": 3.0} }));
+    assert_eq!(bad.status, StatusCode::BAD_REQUEST);
+    assert!(bad.json()["error"].as_str().unwrap().contains("bend"));
+}
