@@ -167,12 +167,19 @@ fn fit_many<'py>(
         .collect())
 }
 
-fn abstract_options(method: Option<&str>, max_primitives: usize, tolerance: f64, resolution: usize) -> PyResult<AbstractOptions> {
+fn abstract_options(
+    method: Option<&str>,
+    max_primitives: usize,
+    tolerance: f64,
+    resolution: usize,
+    deform: bool,
+) -> PyResult<AbstractOptions> {
     let options = AbstractOptions {
         method: method.map(str::parse::<Method>).transpose().map_err(value_error)?,
         max_primitives,
         tolerance,
         resolution,
+        deform,
         ..AbstractOptions::default()
     };
     options.check().map_err(value_error)?;
@@ -182,7 +189,8 @@ fn abstract_options(method: Option<&str>, max_primitives: usize, tolerance: f64,
 /// Shape abstraction of a cloud (`faces` None) or a mesh; returns (fit document JSON with
 /// per-point labels for a cloud, labels as int64 with −1 for unexplained points).
 #[pyfunction]
-#[pyo3(signature = (points, faces = None, method = None, max_primitives = 20, tolerance = 0.01, resolution = 100))]
+#[pyo3(signature = (points, faces = None, method = None, max_primitives = 20, tolerance = 0.01, resolution = 100, deform = false))]
+#[allow(clippy::too_many_arguments)] // a Python keyword signature
 fn abstract_shape<'py>(
     py: Python<'py>,
     points: PyReadonlyArray2<'py, f64>,
@@ -191,8 +199,9 @@ fn abstract_shape<'py>(
     max_primitives: usize,
     tolerance: f64,
     resolution: usize,
+    deform: bool,
 ) -> PyResult<(String, Bound<'py, PyArray1<i64>>)> {
-    let options = abstract_options(method, max_primitives, tolerance, resolution)?;
+    let options = abstract_options(method, max_primitives, tolerance, resolution, deform)?;
     let cloud = points_of(&points)?;
     let triangles = match &faces {
         Some(f) if f.shape()[1] == 3 => {
@@ -213,13 +222,13 @@ fn abstract_shape<'py>(
             match triangles {
                 None => {
                     let result = supershape_abstract::abstract_points(cloud, &options, &quiet)?;
-                    let doc = supershape_batch::abstraction_document(&result, cloud, start.elapsed().as_secs_f64(), false);
+                    let doc = supershape_batch::abstraction_document(&result, cloud, start.elapsed().as_secs_f64(), false)?;
                     Ok::<_, supershape::Error>((doc, result.labels))
                 }
                 Some(triangles) => {
                     let mesh = TriMesh::from_faces(cloud.to_vec(), triangles);
                     let result = supershape_abstract::abstract_mesh(&mesh, &options, &quiet)?;
-                    let mut doc = supershape_batch::abstraction_document(&result, &[], start.elapsed().as_secs_f64(), false);
+                    let mut doc = supershape_batch::abstraction_document(&result, &[], start.elapsed().as_secs_f64(), false)?;
                     doc.points = cloud.len();
                     doc.input_kind = Some("mesh".into());
                     Ok((doc, Vec::new()))
@@ -465,7 +474,7 @@ fn optimize(
 
 /// A dataset job from its JSON: `{"kind": "fit", "method", "outlier_ratio", "sample",
 /// "max_points"}` or `{"kind": "abstract", "method", "max_primitives", "tolerance",
-/// "resolution", "labels", "max_points"}` (every key but `kind` optional).
+/// "resolution", "labels", "max_points", "deform"}` (every key but `kind` optional).
 fn job_of(text: &str) -> PyResult<Job> {
     #[derive(serde::Deserialize)]
     #[serde(deny_unknown_fields)]
@@ -480,6 +489,7 @@ fn job_of(text: &str) -> PyResult<Job> {
         tolerance: Option<f64>,
         resolution: Option<usize>,
         labels: Option<bool>,
+        deform: Option<bool>,
     }
     let spec: JobSpec = serde_json::from_str(text).map_err(|e| value_error(format!("job: {e}")))?;
     match spec.kind.as_str() {
@@ -499,6 +509,7 @@ fn job_of(text: &str) -> PyResult<Job> {
                     spec.max_primitives.unwrap_or(d.max_primitives),
                     spec.tolerance.unwrap_or(d.tolerance),
                     spec.resolution.unwrap_or(d.resolution),
+                    spec.deform.unwrap_or(d.deform),
                 )?,
                 max_points: spec.max_points,
                 labels: spec.labels.unwrap_or(false),

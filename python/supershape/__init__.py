@@ -314,15 +314,17 @@ def abstract(
     max_primitives: int = 20,
     tolerance: float = 0.01,
     resolution: int = 100,
+    deform: bool = False,
 ) -> Abstraction:
     """Abstract an object as a handful of superquadrics: a point cloud (N×3), or a mesh given
     as ``(vertices, faces)`` or ``points`` with ``faces``. ``method``: ``"hierarchical"``
     (clouds, open meshes) or ``"marching"`` (closed meshes); default by input. ``tolerance``
-    is a fraction of the bounding-box diagonal."""
+    is a fraction of the bounding-box diagonal. ``deform=True`` lets parts be tapered and bent
+    (hierarchical method; each part's ``deformation`` then says how)."""
     if faces is None and isinstance(points, tuple) and len(points) >= 2:
         points, faces = points[0], points[1]
     face_array = None if faces is None else np.ascontiguousarray(faces, dtype=np.uint32)
-    document, labels = _native.abstract_shape(_cloud(points), face_array, method, max_primitives, tolerance, resolution)
+    document, labels = _native.abstract_shape(_cloud(points), face_array, method, max_primitives, tolerance, resolution, deform)
     doc = json.loads(document)
     return Abstraction(
         parts=[Superquadric.from_entry(e) for e in doc["superquadrics"]],

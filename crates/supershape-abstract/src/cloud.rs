@@ -27,7 +27,8 @@ use nalgebra::{Point3, Vector3};
 use rayon::prelude::*;
 use std::collections::HashMap;
 use std::sync::Mutex;
-use supershape::fit::{fit, fit_from, FitOptions, Screening};
+use supershape::fit::{fit, fit_deformed, fit_from, DeformMode, FitOptions, Screening};
+use supershape::solid::{DeformedSuperellipsoid, Solid};
 use supershape::Superellipsoid;
 
 /// Which probes of one part lie inside another.
@@ -60,6 +61,8 @@ pub(crate) struct Cloud<'a> {
     /// Most primitives kept.
     pub max_primitives: usize,
     pub progress: &'a (dyn Fn(&str) + Sync),
+    /// Whether refits and merges may also try tapered and bent parts.
+    pub deform: bool,
     tree: ImmutableKdTree<f64, 3>,
     /// For parts (a, b): which of a's probes lie inside b.
     inside: Mutex<HashMap<(u64, u64), Mask>>,
@@ -91,6 +94,7 @@ impl<'a> Cloud<'a> {
             spacing,
             max_primitives,
             progress,
+            deform: false,
             tree,
             inside: Mutex::new(HashMap::new()),
             next_id: std::sync::atomic::AtomicU64::new(0),
@@ -111,16 +115,17 @@ impl<'a> Cloud<'a> {
     }
 
     /// A part for `shape`: its sampled surface, distance column and probes.
-    pub fn part(&self, shape: &Superellipsoid) -> Option<Part> {
+    pub fn part(&self, shape: &DeformedSuperellipsoid) -> Option<Part> {
         let id = self.next_id.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
         // Seeded by the shape, not by `id`, whose order depends on thread scheduling: the same
         // input must give the same abstraction.
-        let seed = [shape.eps1(), shape.eps2()]
+        let (base, deformation) = (shape.base(), shape.deformation());
+        let seed = [base.eps1(), base.eps2(), deformation.taper[0], deformation.taper[1], deformation.bend.curvature]
             .iter()
-            .chain(&shape.scale())
-            .chain(shape.pose().translation.vector.iter())
+            .chain(&base.scale())
+            .chain(base.pose().translation.vector.iter())
             .fold(0u64, |h, v| (h ^ v.to_bits()).wrapping_mul(0x100_0000_01b3));
-        let surface = PartSurface::new(shape, self.tau, seed).ok()?;
+        let surface = PartSurface::new(*shape, self.tau, seed).ok()?;
         let cap = self.cap();
         let column = self.points.par_iter().map(|p| surface.distance(p, cap)).collect();
         let stride = surface.samples.len().div_ceil(PROBES).max(1);
@@ -189,7 +194,21 @@ impl<'a> Cloud<'a> {
             None => fit(&points, &options),
         }
         .ok()?;
-        self.part(&fitted.superellipsoid)
+        self.part(&fitted.superellipsoid.into())
+    }
+
+    /// The rigid fit to `indices` warm-started from `warm`'s undeformed superellipsoid and, when
+    /// deformations are on, the tapered and bent fit too: the candidates for one part.
+    fn fit_candidates(&self, indices: &[usize], warm: &DeformedSuperellipsoid) -> Vec<Part> {
+        let mut candidates: Vec<Part> = self.fit_part(indices, Some(warm.base())).into_iter().collect();
+        if self.deform {
+            let points: Vec<Point3<f64>> = indices.iter().map(|&i| self.points[i]).collect();
+            let options = FitOptions { screening: Screening::Quick, ..FitOptions::default() };
+            if let Ok(Solid::Deformed(shape)) = fit_deformed(&points, &options, DeformMode::Both).map(|f| f.solid) {
+                candidates.extend(self.part(&shape));
+            }
+        }
+        candidates
     }
 
     /// Stage 1: the hierarchy — EMS fits of clusters, each kept if it explains m points; a
@@ -271,20 +290,19 @@ impl<'a> Cloud<'a> {
     /// Refits each primitive to the points nearest to it; keeps each refit that lowers C.
     fn refit(&self, parts: &mut [Part]) -> bool {
         let nearest = self.nearest(parts);
-        let candidates: Vec<Option<Part>> = (0..parts.len())
+        let candidates: Vec<Vec<Part>> = (0..parts.len())
             .into_par_iter()
             .map(|k| {
                 let own: Vec<usize> = (0..self.points.len()).filter(|&i| nearest[i].0 == k && nearest[i].1 < 2.0 * self.tau).collect();
                 if own.len() < self.min_points {
-                    return None;
+                    return Vec::new();
                 }
-                self.fit_part(&own, Some(&parts[k].surface.shape))
+                self.fit_candidates(&own, &parts[k].surface.shape)
             })
             .collect();
         let mut changed = false;
         let mut cost = self.total(parts);
-        for (k, candidate) in candidates.into_iter().enumerate() {
-            let Some(candidate) = candidate else { continue };
+        for (k, candidate) in candidates.into_iter().enumerate().flat_map(|(k, c)| c.into_iter().map(move |c| (k, c))) {
             let trial = self.cost(&parts.iter().enumerate().map(|(j, p)| if j == k { &candidate } else { p }).collect::<Vec<_>>());
             if trial < cost - 1e-12 {
                 cost = trial;
@@ -388,11 +406,11 @@ impl<'a> Cloud<'a> {
         pairs.truncate(MERGE_TRIES);
         let trials: Vec<(usize, usize, Part)> = pairs
             .par_iter()
-            .filter_map(|&(_, k, l)| {
+            .flat_map_iter(|&(_, k, l)| {
                 let union: Vec<usize> =
                     (0..self.points.len()).filter(|&i| (nearest[i].0 == k || nearest[i].0 == l) && nearest[i].1 < 2.0 * self.tau).collect();
                 let warm = if parts[k].surface.area >= parts[l].surface.area { &parts[k] } else { &parts[l] };
-                self.fit_part(&union, Some(&warm.surface.shape)).map(|p| (k, l, p))
+                self.fit_candidates(&union, &warm.surface.shape).into_iter().map(move |p| (k, l, p))
             })
             .collect();
         let cost = self.total(parts);

@@ -8,9 +8,11 @@ use nalgebra::{Point3, Vector3};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
+use supershape::fit::metrics::Solid3;
 use supershape::mesh::TriMesh;
 use supershape::sample::synth::union_surface_samples;
-use supershape::{Error, Superellipsoid};
+use supershape::solid::DeformedSuperellipsoid;
+use supershape::Error;
 
 fn tree(points: &[Point3<f64>]) -> Result<ImmutableKdTree<f64, 3>, Error> {
     let entries: Vec<[f64; 3]> = points.iter().map(|p| [p.x, p.y, p.z]).collect();
@@ -26,8 +28,9 @@ fn mean_nearest(from: &[Point3<f64>], to: &ImmutableKdTree<f64, 3>) -> f64 {
 /// union surface of `parts`, divided by the bounding-box diagonal of `surface`:
 /// ½(mean over the surface points of the distance to the union + mean over union samples of
 /// the distance to the surface points). The union is sampled about 4× as densely as the input,
-/// so the estimate of two identical surfaces is a fraction of the input's point spacing.
-pub fn chamfer_l1(surface: &[Point3<f64>], parts: &[Superellipsoid], seed: u64) -> Result<f64, Error> {
+/// so the estimate of two identical surfaces is a fraction of the input's point spacing. Parts
+/// may be superellipsoids or tapered and bent ones.
+pub fn chamfer_l1<P: Copy + Into<DeformedSuperellipsoid>>(surface: &[Point3<f64>], parts: &[P], seed: u64) -> Result<f64, Error> {
     let frame = Frame::of(surface)?;
     if parts.is_empty() {
         return Err(Error::InvalidInput("no primitives".into()));
@@ -41,8 +44,8 @@ pub fn chamfer_l1(surface: &[Point3<f64>], parts: &[Superellipsoid], seed: u64) 
 
 /// Volumetric IoU of the union of `parts` and a solid given by its inside test, by Monte Carlo
 /// over `samples` points uniform in the box around both (standard error ≈ √(IoU(1−IoU)/n_inside)).
-pub fn iou(
-    parts: &[Superellipsoid],
+pub fn iou<P: Solid3 + Sync>(
+    parts: &[P],
     inside: impl Fn(&Point3<f64>) -> bool + Sync,
     solid_box: (Point3<f64>, Point3<f64>),
     samples: usize,
@@ -50,12 +53,9 @@ pub fn iou(
 ) -> f64 {
     let (mut lo, mut hi) = solid_box;
     for p in parts {
-        let r = p.pose().rotation.to_rotation_matrix();
-        let a = Vector3::from(p.scale());
-        let half = Vector3::from_fn(|i, _| (0..3).map(|j| r[(i, j)].abs() * a[j]).sum::<f64>());
-        let c = Point3::from(p.pose().translation.vector);
-        lo = lo.inf(&(c - half));
-        hi = hi.sup(&(c + half));
+        let (part_lo, part_hi) = p.bounding_box();
+        lo = lo.inf(&part_lo);
+        hi = hi.sup(&part_hi);
     }
     let chunks = 64;
     let per = samples.div_ceil(chunks);
@@ -66,7 +66,7 @@ pub fn iou(
             let (mut both, mut either) = (0usize, 0usize);
             for _ in 0..per {
                 let p = Point3::from(Vector3::from_fn(|k, _| rng.random_range(lo[k]..=hi[k])));
-                let a = parts.iter().any(|s| s.inside_outside(&p) <= 1.0);
+                let a = parts.iter().any(|s| s.contains(&p));
                 let b = inside(&p);
                 both += usize::from(a && b);
                 either += usize::from(a || b);
@@ -82,10 +82,15 @@ pub fn iou(
 }
 
 /// Share of `count` area-uniform samples of `mesh` within `tolerance` of a primitive's surface.
-pub fn mesh_coverage(mesh: &TriMesh, parts: &[Superellipsoid], tolerance: f64, count: usize) -> Result<f64, Error> {
+pub fn mesh_coverage<P: Copy + Into<DeformedSuperellipsoid>>(
+    mesh: &TriMesh,
+    parts: &[P],
+    tolerance: f64,
+    count: usize,
+) -> Result<f64, Error> {
     let mut rng = ChaCha8Rng::seed_from_u64(3);
     let samples = supershape::sample::mesh_surface_samples(mesh, count, &mut rng)?;
-    let surfaces = parts.iter().enumerate().map(|(k, p)| PartSurface::new(p, tolerance, k as u64)).collect::<Result<Vec<_>, _>>()?;
+    let surfaces = parts.iter().enumerate().map(|(k, p)| PartSurface::new(*p, tolerance, k as u64)).collect::<Result<Vec<_>, _>>()?;
     let covered = samples.par_iter().filter(|p| surfaces.iter().any(|s| s.distance(p, 2.0 * tolerance) < tolerance)).count();
     Ok(covered as f64 / samples.len() as f64)
 }

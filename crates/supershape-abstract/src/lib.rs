@@ -32,6 +32,7 @@ pub use grid::{MeshSolid, SdfGrid};
 
 use nalgebra::{Point3, Vector3};
 use supershape::mesh::TriMesh;
+use supershape::solid::{Bend, Deformation, DeformedSuperellipsoid};
 use supershape::{Error, Pose, Superellipsoid};
 
 /// How to abstract.
@@ -81,11 +82,15 @@ pub struct AbstractOptions {
     pub min_share: f64,
     /// Cells of the signed distance grid along the longest side (marching).
     pub resolution: usize,
+    /// Whether parts may be tapered and bent (hierarchical): refits and merges also try the
+    /// deformed fit, kept where it lowers the cost — one bent part for a curved limb that rigid
+    /// parts explain only as a chain.
+    pub deform: bool,
 }
 
 impl Default for AbstractOptions {
     fn default() -> Self {
-        AbstractOptions { method: None, max_primitives: 20, tolerance: 0.01, min_share: 0.005, resolution: 100 }
+        AbstractOptions { method: None, max_primitives: 20, tolerance: 0.01, min_share: 0.005, resolution: 100, deform: false }
     }
 }
 
@@ -107,8 +112,12 @@ impl AbstractOptions {
 /// The result of an abstraction.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Abstraction {
-    /// The primitives, world frame.
+    /// The primitives, world frame — each before its deformation (so exactly the part when
+    /// `deformations` holds none for it, always the case unless [`AbstractOptions::deform`]; the
+    /// exact parts are [`Abstraction::parts`]).
     pub primitives: Vec<Superellipsoid>,
+    /// Per primitive, its taper and bend in its own frame ([`Deformation::NONE`] for a rigid one).
+    pub deformations: Vec<Deformation>,
     /// Per input point (clouds) the primitive that explains it, `None` for points farther than
     /// twice the tolerance from every primitive (outliers); empty for mesh input.
     pub labels: Vec<Option<usize>>,
@@ -118,6 +127,18 @@ pub struct Abstraction {
     pub coverage: f64,
     /// The tolerance used, world units.
     pub tolerance: f64,
+}
+
+impl Abstraction {
+    /// The parts as they are: each primitive with its deformation.
+    pub fn parts(&self) -> Result<Vec<DeformedSuperellipsoid>, Error> {
+        self.primitives.iter().zip(&self.deformations).map(|(&s, &d)| DeformedSuperellipsoid::new(s, d)).collect()
+    }
+
+    /// How many parts are tapered or bent.
+    pub fn deformed_count(&self) -> usize {
+        self.deformations.iter().filter(|d| !d.is_none()).count()
+    }
 }
 
 /// The normalisation q = (p − centre)/scale: centre and diagonal of the bounding box along the
@@ -164,6 +185,12 @@ impl Frame {
         Superellipsoid::new(s.eps1(), s.eps2(), s.scale().map(|a| a * self.scale))?
             .with_pose(Pose::from_parts((pose.translation.vector * self.scale + self.centre).into(), pose.rotation))
     }
+
+    /// A deformed part back to world units: tapers are ratios and stay; the curvature scales as
+    /// 1/length.
+    pub fn world_deformation(&self, d: &Deformation) -> Deformation {
+        Deformation { taper: d.taper, bend: Bend { curvature: d.bend.curvature / self.scale, angle_deg: d.bend.angle_deg } }
+    }
 }
 
 /// Least points of an input.
@@ -203,6 +230,7 @@ pub fn abstract_points(points: &[Point3<f64>], options: &AbstractOptions, progre
     let tau = options.tolerance.max(3.0 * cluster::surface_noise(&normalised)).min(0.05);
     let median = supershape::fit::metrics::median(spacing.iter().copied()).unwrap_or(0.0);
     let mut run = cloud::Cloud::new(&normalised, tau, min_points, link, spacing, options.max_primitives, progress);
+    run.deform = options.deform;
     let hierarchy = run.hierarchy();
     if hierarchy.is_empty() {
         return Err(Error::InvalidInput("no superquadric explains enough of the points".into()));
@@ -210,7 +238,7 @@ pub fn abstract_points(points: &[Point3<f64>], options: &AbstractOptions, progre
     let mut parts = run.refine(hierarchy);
     if normalised.len() < all.len() {
         progress("labelling every point");
-        let shapes: Vec<Superellipsoid> = parts.iter().map(|p| p.surface.shape).collect();
+        let shapes: Vec<DeformedSuperellipsoid> = parts.iter().map(|p| p.surface.shape).collect();
         // Labelling needs only distances to the parts, not the data's spacing.
         run = cloud::Cloud::new(&all, run.tau, min_points, link, vec![median; all.len()], options.max_primitives, progress);
         parts = shapes.iter().filter_map(|s| run.part(s)).collect();
@@ -218,8 +246,9 @@ pub fn abstract_points(points: &[Point3<f64>], options: &AbstractOptions, progre
     let nearest = run.nearest(&parts);
     let labels = nearest.iter().map(|&(k, d)| (d < 2.0 * run.tau).then_some(k)).collect();
     let coverage = nearest.iter().filter(|n| n.1 < run.tau).count() as f64 / points.len() as f64;
-    let primitives = parts.iter().map(|p| frame.world(&p.surface.shape)).collect::<Result<Vec<_>, _>>()?;
-    Ok(Abstraction { primitives, labels, method: Method::Hierarchical, coverage, tolerance: run.tau * frame.scale })
+    let primitives = parts.iter().map(|p| frame.world(p.surface.shape.base())).collect::<Result<Vec<_>, _>>()?;
+    let deformations = parts.iter().map(|p| frame.world_deformation(p.surface.shape.deformation())).collect();
+    Ok(Abstraction { primitives, deformations, labels, method: Method::Hierarchical, coverage, tolerance: run.tau * frame.scale })
 }
 
 /// Abstracts a triangle mesh: Marching-Primitives on its signed distance grid when it is a
@@ -228,9 +257,15 @@ pub fn abstract_points(points: &[Point3<f64>], options: &AbstractOptions, progre
 pub fn abstract_mesh(mesh: &TriMesh, options: &AbstractOptions, progress: &(dyn Fn(&str) + Sync)) -> Result<Abstraction, Error> {
     options.check()?;
     let closed = mesh.is_closed_manifold();
-    let method = options.method.unwrap_or(if closed { Method::Marching } else { Method::Hierarchical });
+    // Deformed parts come from the hierarchical method's refits: asking for them picks it.
+    let method = options.method.unwrap_or(if closed && !options.deform { Method::Marching } else { Method::Hierarchical });
     match method {
         Method::Marching => {
+            if options.deform {
+                return Err(Error::InvalidInput(
+                    "the marching method fits rigid parts only; deformed parts need the hierarchical method".into(),
+                ));
+            }
             if !closed {
                 return Err(Error::InvalidInput(
                     "the marching method needs a closed, consistently oriented mesh (this one has boundary or non-manifold edges)".into(),

@@ -81,6 +81,7 @@ pub(crate) fn abstract_grid(grid: &SdfGrid, options: &AbstractOptions, progress:
     }
     let primitives = primitives.iter().map(|s| frame.world(s)).collect::<Result<Vec<_>, _>>()?;
     Ok(Abstraction {
+        deformations: vec![supershape::solid::Deformation::NONE; primitives.len()],
         primitives,
         labels: Vec::new(),
         method: Method::Marching,

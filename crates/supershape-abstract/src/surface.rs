@@ -1,4 +1,4 @@
-//! Distances from points to superquadric surfaces.
+//! Distances from points to superquadric surfaces (tapered and bent ones too).
 //!
 //! The radial distance that EMS minimises overestimates the Euclidean distance badly off the
 //! long axes of thin parts (a point 0.01 above a plate of thickness 0.03 can be 0.1 away along
@@ -11,11 +11,13 @@ use kiddo::{ImmutableKdTree, SquaredEuclidean};
 use nalgebra::{Point3, Vector3};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
-use supershape::{Error, Superellipsoid};
+use supershape::solid::DeformedSuperellipsoid;
+use supershape::Error;
 
 /// One superquadric's sampled surface.
 pub(crate) struct PartSurface {
-    pub shape: Superellipsoid,
+    /// The part ([`supershape::solid::Deformation::NONE`] for a rigid one).
+    pub shape: DeformedSuperellipsoid,
     pub samples: Vec<Point3<f64>>,
     normals: Vec<Vector3<f64>>,
     tree: ImmutableKdTree<f64, 3>,
@@ -31,11 +33,12 @@ const MAX_SAMPLES: usize = 40_000;
 
 impl PartSurface {
     /// Samples `shape` about `spacing` apart.
-    pub fn new(shape: &Superellipsoid, spacing: f64, seed: u64) -> Result<Self, Error> {
+    pub fn new(shape: impl Into<DeformedSuperellipsoid>, spacing: f64, seed: u64) -> Result<Self, Error> {
+        let shape: DeformedSuperellipsoid = shape.into();
         let area = shape.surface_area(1e-4)?;
         let count = ((area / (spacing * spacing)).ceil() as usize).clamp(200, MAX_SAMPLES);
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
-        let samples = supershape::sample::random_surface_samples_at(shape, count, 64, &mut rng)?;
+        let samples = supershape::sample::random_deformed_surface_samples_at(&shape, count, 64, &mut rng)?;
         let normals = samples
             .iter()
             .map(|q| {
@@ -51,7 +54,7 @@ impl PartSurface {
         let entries: Vec<[f64; 3]> = samples.iter().map(|p| [p.x, p.y, p.z]).collect();
         let tree = ImmutableKdTree::new_from_slice(&entries).map_err(|e| Error::InvalidInput(format!("k-d tree: {e:?}")))?;
         let (lo, hi) = samples.iter().fold((samples[0], samples[0]), |(lo, hi), p| (lo.inf(p), hi.sup(p)));
-        Ok(PartSurface { shape: *shape, samples, normals, tree, lo, hi, spacing: (area / count as f64).sqrt(), area })
+        Ok(PartSurface { shape, samples, normals, tree, lo, hi, spacing: (area / count as f64).sqrt(), area })
     }
 
     /// Unsigned distance from `p` to the surface, or `cap` if it is at least that far.

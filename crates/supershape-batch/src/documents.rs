@@ -27,30 +27,43 @@ pub fn deformed_fit_document(f: &DeformedFit, method: FitMethod, points: usize, 
     FitDocument::new(vec![entry], method.name(), points, seconds)
 }
 
-/// The fit document of an abstraction: one entry per primitive, its inlier ratio the share of
-/// the points it explains and its residual their RMS radial distance. `points` are the
-/// abstracted points (empty for a mesh input: no per-point shares then).
-pub fn abstraction_document(result: &Abstraction, points: &[Point3<f64>], seconds: f64, with_labels: bool) -> FitDocument {
+/// The fit document of an abstraction: one entry per primitive (with its `deformation` if it is
+/// tapered or bent), its inlier ratio the share of the points it explains and its residual their
+/// RMS radial distance (in the undeformed frame for a deformed part). `points` are the
+/// abstracted points (empty for a mesh input: no per-point shares then). Errors if a
+/// deformation is not valid for its primitive.
+pub fn abstraction_document(
+    result: &Abstraction,
+    points: &[Point3<f64>],
+    seconds: f64,
+    with_labels: bool,
+) -> Result<FitDocument, supershape::Error> {
     let entries: Vec<SuperquadricEntry> = result
-        .primitives
+        .parts()?
         .iter()
         .enumerate()
-        .map(|(k, s)| {
+        .map(|(k, part)| {
             let own: Vec<f64> = points
                 .iter()
                 .zip(&result.labels)
                 .filter(|(_, l)| **l == Some(k))
-                .map(|(p, _)| signed_radial_distance(s, p).powi(2))
+                .map(|(p, _)| {
+                    if part.deformation().is_none() { signed_radial_distance(part.base(), p) } else { part.radial_distance(p) }.powi(2)
+                })
                 .collect();
             let ratio = if points.is_empty() { 0.0 } else { own.len() as f64 / points.len() as f64 };
             let rms = if own.is_empty() { 0.0 } else { (own.iter().sum::<f64>() / own.len() as f64).sqrt() };
-            SuperquadricEntry::new(s, ratio, rms)
+            if part.deformation().is_none() {
+                SuperquadricEntry::new(part.base(), ratio, rms)
+            } else {
+                SuperquadricEntry::deformed(part, ratio, rms)
+            }
         })
         .collect();
-    FitDocument {
+    Ok(FitDocument {
         coverage: Some(result.coverage),
         tolerance: Some(result.tolerance),
         labels: with_labels.then(|| result.labels.clone()),
         ..FitDocument::new(entries, result.method.name(), points.len(), seconds)
-    }
+    })
 }

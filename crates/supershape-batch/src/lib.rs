@@ -220,11 +220,11 @@ impl Job {
                 match &surface {
                     Surface::Points(points) => {
                         let result = abstract_points(points, &options, &quiet).map_err(|e| located(&e))?;
-                        abstraction_document(&result, points, start.elapsed().as_secs_f64(), labels)
+                        abstraction_document(&result, points, start.elapsed().as_secs_f64(), labels).map_err(|e| located(&e))?
                     }
                     Surface::Mesh(mesh) => {
                         let result = abstract_mesh(mesh, &options, &quiet).map_err(|e| located(&e))?;
-                        let mut doc = abstraction_document(&result, &[], start.elapsed().as_secs_f64(), false);
+                        let mut doc = abstraction_document(&result, &[], start.elapsed().as_secs_f64(), false).map_err(|e| located(&e))?;
                         doc.points = mesh.positions.len();
                         doc.input_kind = Some("mesh".into());
                         doc

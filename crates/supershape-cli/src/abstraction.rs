@@ -7,7 +7,7 @@ use std::path::Path;
 use std::time::Instant;
 use supershape::fit::metrics;
 use supershape::mesh::{MeshOptions, TriMesh};
-use supershape::Superellipsoid;
+use supershape::solid::DeformedSuperellipsoid;
 use supershape_abstract::{abstract_mesh, abstract_points, eval, AbstractOptions, MeshSolid};
 use supershape_batch::abstraction_document;
 use supershape_io::{read_surface, read_surface_at_most, FitDocument, GlbNode, Surface};
@@ -22,8 +22,9 @@ fn part_colour(k: usize) -> [f32; 4] {
     [f(5.0), f(3.0), f(1.0), 1.0]
 }
 
-/// Writes the primitives: one coloured node per primitive (.glb) or one merged mesh.
-pub fn write_parts(path: &Path, parts: &[Superellipsoid]) -> Result<()> {
+/// Writes the primitives (deformed ones as they are): one coloured node per primitive (.glb) or
+/// one merged mesh.
+pub fn write_parts(path: &Path, parts: &[DeformedSuperellipsoid]) -> Result<()> {
     let meshes = parts.iter().map(|p| p.mesh(&MeshOptions::with_resolution(64))).collect::<Result<Vec<TriMesh>, _>>()?;
     let is_glb = path.extension().and_then(|e| e.to_str()).is_some_and(|e| e.eq_ignore_ascii_case("glb"));
     if is_glb {
@@ -56,6 +57,7 @@ pub struct AbstractArgs<'a> {
     pub max_points: Option<usize>,
     pub output: Option<&'a Path>,
     pub json: bool,
+    pub deform: bool,
 }
 
 impl AbstractArgs<'_> {
@@ -66,6 +68,7 @@ impl AbstractArgs<'_> {
             max_primitives: self.max_primitives,
             tolerance: self.tolerance,
             resolution: self.resolution,
+            deform: self.deform,
             ..AbstractOptions::default()
         })
     }
@@ -89,9 +92,9 @@ pub fn run_abstract(input: &Path, args: &AbstractArgs) -> Result<()> {
     let result = result?;
     let seconds = start.elapsed().as_secs_f64();
     if let Some(out) = args.output {
-        write_parts(out, &result.primitives)?;
+        write_parts(out, &result.parts()?)?;
     }
-    let mut doc = abstraction_document(&result, &points, seconds, args.labels);
+    let mut doc = abstraction_document(&result, &points, seconds, args.labels)?;
     doc.input = Some(input.to_path_buf());
     if let Surface::Mesh(mesh) = &surface {
         doc.points = mesh.positions.len();
@@ -101,19 +104,28 @@ pub fn run_abstract(input: &Path, args: &AbstractArgs) -> Result<()> {
         println!("{}", serde_json::to_string_pretty(&doc)?);
     } else {
         println!(
-            "{}: {} primitives by {} in {:.2} s; {:.1} % of the surface within {:.4} of a primitive{}",
+            "{}: {} primitives{} by {} in {:.2} s; {:.1} % of the surface within {:.4} of a primitive{}",
             input.display(),
             result.primitives.len(),
+            match result.deformed_count() {
+                0 => String::new(),
+                n => format!(" ({n} tapered or bent)"),
+            },
             result.method.name(),
             seconds,
             100.0 * result.coverage,
             result.tolerance,
             args.output.map_or(String::new(), |o| format!("; written to {}", o.display()))
         );
-        for (k, s) in result.primitives.iter().enumerate() {
+        for (k, (s, d)) in result.primitives.iter().zip(&result.deformations).enumerate() {
             let t = s.pose().translation.vector;
+            let deformation = if d.is_none() {
+                String::new()
+            } else {
+                format!(", taper = ({:.3}, {:.3}), bend = {:.4} at {:.1}°", d.taper[0], d.taper[1], d.bend.curvature, d.bend.angle_deg)
+            };
             println!(
-                "  {k:2}: eps = ({:.3}, {:.3}), scale = ({:.4}, {:.4}, {:.4}), centre = ({:.4}, {:.4}, {:.4})",
+                "  {k:2}: eps = ({:.3}, {:.3}), scale = ({:.4}, {:.4}, {:.4}), centre = ({:.4}, {:.4}, {:.4}){deformation}",
                 s.eps1(),
                 s.eps2(),
                 s.scale()[0],
@@ -136,7 +148,7 @@ pub struct Measures {
 
 /// Chamfer-L1 against the input's points (a cloud, or 20 000 samples of a mesh) and, for a
 /// closed mesh or given ground-truth parts, volumetric IoU.
-pub fn measure(surface: &Surface, parts: &[Superellipsoid], truth: Option<&[Superellipsoid]>) -> Result<Measures> {
+pub fn measure(surface: &Surface, parts: &[DeformedSuperellipsoid], truth: Option<&[DeformedSuperellipsoid]>) -> Result<Measures> {
     let points = match surface {
         Surface::Points(p) => p.clone(),
         Surface::Mesh(mesh) => {
@@ -157,10 +169,10 @@ pub fn measure(surface: &Surface, parts: &[Superellipsoid], truth: Option<&[Supe
     Ok(Measures { chamfer, iou })
 }
 
-fn read_parts(path: &Path) -> Result<(Vec<Superellipsoid>, FitDocument)> {
+fn read_parts(path: &Path) -> Result<(Vec<DeformedSuperellipsoid>, FitDocument)> {
     let text = std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
     let doc = FitDocument::from_json(&text).with_context(|| path.display().to_string())?;
-    Ok((doc.superellipsoids().with_context(|| path.display().to_string())?, doc))
+    Ok((doc.parts().with_context(|| path.display().to_string())?, doc))
 }
 
 pub fn run_eval_abstraction(input: &Path, parts_path: &Path, truth: Option<&Path>, json: bool) -> Result<()> {
@@ -197,26 +209,61 @@ struct BenchmarkRow {
     iou: f64,
     chamfer_l1_over_diagonal: f64,
     seconds: f64,
+    /// Deformed objects: how many found parts are tapered or bent ...
+    #[serde(skip_serializing_if = "Option::is_none")]
+    deformed_primitives: Option<usize>,
+    /// ... and the rigid method on the same object.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    rigid: Option<RigidRow>,
+}
+
+/// The rigid abstraction of a deformed object.
+#[derive(serde::Serialize)]
+struct RigidRow {
+    primitives: usize,
+    iou: f64,
+    chamfer_l1_over_diagonal: f64,
+    seconds: f64,
 }
 
 /// `eval-abstraction --synthetic N`: abstracts N synthetic multi-part objects and compares with
-/// their ground truth.
-pub fn run_synthetic_benchmark(objects: usize, points: usize, noise: f64, seed: u64, json: bool) -> Result<()> {
+/// their ground truth; with `deformed`, objects of tapered and bent parts, abstracted with
+/// deformed parts and rigidly (both reported).
+pub fn run_synthetic_benchmark(objects: usize, points: usize, noise: f64, seed: u64, deformed: bool, json: bool) -> Result<()> {
     let bar = crate::recover::progress(objects);
     let mut rows = Vec::new();
     for index in 0..objects as u64 {
-        let object = supershape::sample::synth::synthesize_multi(seed, index, points, noise)?;
-        let start = Instant::now();
-        let result = abstract_points(&object.points, &AbstractOptions::default(), &|_| {})?;
-        let seconds = start.elapsed().as_secs_f64();
-        let m = measure(&Surface::Points(object.points.clone()), &result.primitives, Some(&object.parts))?;
+        let (cloud, truth) = if deformed {
+            let object = supershape::sample::synth::synthesize_multi_deformed(seed, index, points, noise)?;
+            (object.points, object.parts)
+        } else {
+            let object = supershape::sample::synth::synthesize_multi(seed, index, points, noise)?;
+            (object.points, object.parts.into_iter().map(DeformedSuperellipsoid::from).collect())
+        };
+        let surface = Surface::Points(cloud.clone());
+        let run = |deform: bool| -> Result<(supershape_abstract::Abstraction, Measures, f64)> {
+            let start = Instant::now();
+            let result = abstract_points(&cloud, &AbstractOptions { deform, ..AbstractOptions::default() }, &|_| {})?;
+            let seconds = start.elapsed().as_secs_f64();
+            let m = measure(&surface, &result.parts()?, Some(&truth))?;
+            Ok((result, m, seconds))
+        };
+        let (result, m, seconds) = run(deformed)?;
+        let rigid = if deformed {
+            let (r, m, seconds) = run(false)?;
+            Some(RigidRow { primitives: r.primitives.len(), iou: m.iou.unwrap_or(f64::NAN), chamfer_l1_over_diagonal: m.chamfer, seconds })
+        } else {
+            None
+        };
         rows.push(BenchmarkRow {
             index,
-            truth_primitives: object.parts.len(),
+            truth_primitives: truth.len(),
             primitives: result.primitives.len(),
             iou: m.iou.unwrap_or(f64::NAN),
             chamfer_l1_over_diagonal: m.chamfer,
             seconds,
+            deformed_primitives: deformed.then(|| result.deformed_count()),
+            rigid,
         });
         bar.inc(1);
     }
@@ -228,24 +275,48 @@ pub fn run_synthetic_benchmark(objects: usize, points: usize, noise: f64, seed: 
     let within_one = share(&|r| r.primitives.abs_diff(r.truth_primitives) <= 1);
     let median = |f: fn(&BenchmarkRow) -> f64| metrics::median(rows.iter().map(f)).unwrap_or(f64::NAN);
     let (median_iou, median_chamfer, median_seconds) = (median(|r| r.iou), median(|r| r.chamfer_l1_over_diagonal), median(|r| r.seconds));
-    let summary = json!({"objects": objects, "points": points, "noise": noise, "seed": seed,
+    let total = |f: fn(&BenchmarkRow) -> Option<usize>| rows.iter().filter_map(f).sum::<usize>();
+    let rigid_median = |f: fn(&RigidRow) -> f64| metrics::median(rows.iter().filter_map(|r| r.rigid.as_ref().map(f))).unwrap_or(f64::NAN);
+    let rigid = deformed.then(|| {
+        json!({"primitives": total(|r| r.rigid.as_ref().map(|x| x.primitives)), "median_iou": rigid_median(|r| r.iou),
+            "median_chamfer_l1_over_diagonal": rigid_median(|r| r.chamfer_l1_over_diagonal), "median_seconds": rigid_median(|r| r.seconds)})
+    });
+    let summary = json!({"objects": objects, "points": points, "noise": noise, "seed": seed, "deformed": deformed,
         "iou_at_least_0_9": iou_share, "count_right": count_share, "count_within_one": within_one,
+        "primitives": total(|r| Some(r.primitives)), "truth_primitives": total(|r| Some(r.truth_primitives)),
         "median_iou": median_iou, "median_chamfer_l1_over_diagonal": median_chamfer,
         "median_seconds": median_seconds, "max_seconds": rows.iter().map(|r| r.seconds).fold(0.0, f64::max),
-        "objects_detail": rows});
+        "rigid": rigid, "objects_detail": rows});
     if json {
         crate::print_json(&summary);
     } else {
-        println!("{:>6} {:>6} {:>6} {:>7} {:>9} {:>7}", "object", "truth", "found", "IoU", "Chamfer%", "s");
+        let rigid_header =
+            if deformed { format!(" {:>8} {:>6} {:>7} {:>9} {:>7}", "deformed", "rigid", "IoU", "Chamfer%", "s") } else { String::new() };
+        println!("{:>6} {:>6} {:>6} {:>7} {:>9} {:>7}{rigid_header}", "object", "truth", "found", "IoU", "Chamfer%", "s");
         for r in &rows {
+            let rigid = match (&r.rigid, r.deformed_primitives) {
+                (Some(x), Some(d)) => {
+                    format!(" {d:>8} {:>6} {:>7.3} {:>9.3} {:>7.2}", x.primitives, x.iou, 100.0 * x.chamfer_l1_over_diagonal, x.seconds)
+                }
+                _ => String::new(),
+            };
             println!(
-                "{:>6} {:>6} {:>6} {:>7.3} {:>9.3} {:>7.2}",
+                "{:>6} {:>6} {:>6} {:>7.3} {:>9.3} {:>7.2}{rigid}",
                 r.index,
                 r.truth_primitives,
                 r.primitives,
                 r.iou,
                 100.0 * r.chamfer_l1_over_diagonal,
                 r.seconds
+            );
+        }
+        if deformed {
+            println!(
+                "rigid method on the same objects: {} primitives in all (deformed: {}), median Chamfer-L1 {:.3} %, median IoU {:.3}",
+                total(|r| r.rigid.as_ref().map(|x| x.primitives)),
+                total(|r| Some(r.primitives)),
+                100.0 * rigid_median(|r| r.chamfer_l1_over_diagonal),
+                rigid_median(|r| r.iou)
             );
         }
         println!(

@@ -224,7 +224,7 @@ enum Command {
     /// Point clouds (and open meshes) go through hierarchical EMS with split/merge/prune
     /// refinement; closed meshes through Marching-Primitives on a signed distance grid.
     #[command(
-        after_help = "Examples:\n  supershape synth --multi --count 1 --out multi && supershape abstract multi/multi_000.ply -o parts.glb\n  supershape abstract scan.pcd --max-primitives 10 --json --labels > parts.json\n  supershape abstract chair.obj --method marching --resolution 96 -o chair_parts.glb\n  supershape abstract --manifest scans.txt --shard 0/8 --out parts_0.jsonl"
+        after_help = "Examples:\n  supershape synth --multi --count 1 --out multi && supershape abstract multi/multi_000.ply -o parts.glb\n  supershape abstract scan.pcd --max-primitives 10 --json --labels > parts.json\n  supershape abstract chair.obj --method marching --resolution 96 -o chair_parts.glb\n  supershape abstract horn_and_handle.ply --deform -o parts.glb\n  supershape abstract --manifest scans.txt --shard 0/8 --out parts_0.jsonl"
     )]
     Abstract {
         /// A point cloud (.ply, .pcd, .xyz, .csv, .txt, .pts) or a mesh (.obj, .stl, .off, .ply
@@ -246,6 +246,10 @@ enum Command {
         /// Signed-distance grid cells along the longest side (marching).
         #[arg(long, default_value_t = 100)]
         resolution: usize,
+        /// Let parts be tapered and bent where one such part explains what rigid ones explain
+        /// only as a chain (hierarchical method; slower).
+        #[arg(long)]
+        deform: bool,
         /// Include per-point labels (primitive index or null) in the JSON.
         #[arg(long)]
         labels: bool,
@@ -264,7 +268,7 @@ enum Command {
     /// volumetric IoU for closed meshes or against ground truth, primitive count, time; or run
     /// the synthetic benchmark.
     #[command(
-        after_help = "Examples:\n  supershape abstract cat.ply --json > cat_parts.json && supershape eval-abstraction cat.ply cat_parts.json\n  supershape eval-abstraction multi/multi_000.ply parts.json --truth multi/multi_000.json\n  supershape eval-abstraction --synthetic 50 --points 5000 --noise 0.002"
+        after_help = "Examples:\n  supershape abstract cat.ply --json > cat_parts.json && supershape eval-abstraction cat.ply cat_parts.json\n  supershape eval-abstraction multi/multi_000.ply parts.json --truth multi/multi_000.json\n  supershape eval-abstraction --synthetic 50 --points 5000 --noise 0.002\n  supershape eval-abstraction --synthetic 10 --deformed --points 3000 --noise 0.002"
     )]
     EvalAbstraction {
         /// The input the abstraction was made from.
@@ -287,6 +291,10 @@ enum Command {
         noise: f64,
         #[arg(long, default_value_t = 1)]
         seed: u64,
+        /// Synthetic: objects of tapered and bent parts, abstracted with deformed parts and,
+        /// beside it, rigidly.
+        #[arg(long, requires = "synthetic")]
+        deformed: bool,
         #[arg(long)]
         json: bool,
     },
@@ -582,7 +590,7 @@ fn run(cli: Cli) -> Result<()> {
             model::run_csg(scene.as_deref(), code.as_deref(), output.as_deref(), resolution, cell_size, ascii, json)?
         }
         Command::Code { action } => model::run_code(action)?,
-        Command::Abstract { input, dataset, method, max_primitives, tolerance, resolution, labels, max_points, output, json } => {
+        Command::Abstract { input, dataset, method, max_primitives, tolerance, resolution, labels, max_points, output, json, deform } => {
             let args = abstraction::AbstractArgs {
                 method: method.as_deref(),
                 max_primitives,
@@ -592,6 +600,7 @@ fn run(cli: Cli) -> Result<()> {
                 max_points: (max_points > 0).then_some(max_points),
                 output: output.as_deref(),
                 json,
+                deform,
             };
             match input {
                 Some(input) if !dataset.is_batch() => abstraction::run_abstract(&input, &args)?,
@@ -601,8 +610,8 @@ fn run(cli: Cli) -> Result<()> {
                 }
             }
         }
-        Command::EvalAbstraction { synthetic: Some(objects), points, noise, seed, json, .. } => {
-            abstraction::run_synthetic_benchmark(objects, points, noise, seed, json)?
+        Command::EvalAbstraction { synthetic: Some(objects), points, noise, seed, deformed, json, .. } => {
+            abstraction::run_synthetic_benchmark(objects, points, noise, seed, deformed, json)?
         }
         Command::EvalAbstraction { input: Some(input), parts: Some(parts), truth, json, .. } => {
             abstraction::run_eval_abstraction(&input, &parts, truth.as_deref(), json)?

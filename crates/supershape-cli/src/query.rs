@@ -43,11 +43,13 @@ pub fn read_operand(input: &str) -> Result<Operand> {
         let value: serde_json::Value = serde_json::from_str(&text).with_context(|| format!("{input}: not JSON"))?;
         if value.get("superquadrics").is_some() {
             let doc: FitDocument = serde_json::from_value(value).with_context(|| format!("{input}: not a fit document"))?;
-            let parts = doc.superellipsoids().with_context(|| input.to_string())?;
-            if parts.is_empty() {
-                bail!("{input} holds no superquadric");
-            }
-            return Ok(Operand::Parts(parts));
+            let parts = doc.parts().with_context(|| input.to_string())?;
+            return match parts.as_slice() {
+                [] => bail!("{input} holds no superquadric"),
+                [part] if !part.deformation().is_none() => Ok(Operand::Solid(Box::new(Solid::Deformed(*part)))),
+                parts if parts.iter().all(|p| p.deformation().is_none()) => Ok(Operand::Parts(parts.iter().map(|p| *p.base()).collect())),
+                _ => bail!("{input}: a body with tapered or bent parts; query its parts one at a time"),
+            };
         }
         if value.get("root").is_some() {
             return Ok(Operand::Scene(Box::new(serde_json::from_value(value).with_context(|| format!("{input} is not a valid scene"))?)));

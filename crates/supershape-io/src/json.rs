@@ -86,16 +86,21 @@ impl SuperquadricEntry {
         }
     }
 
-    /// The solid: the superellipsoid, deformed if the entry has a deformation.
+    /// The solid: the superellipsoid, deformed if the entry has a (non-zero) deformation.
     pub fn solid(&self) -> Result<Solid, supershape::Error> {
+        let part = self.part()?;
+        Ok(if part.deformation().is_none() { Solid::Superellipsoid(*part.base()) } else { Solid::Deformed(part) })
+    }
+
+    /// The superellipsoid with its deformation ([`Deformation::NONE`] without one).
+    pub fn part(&self) -> Result<DeformedSuperellipsoid, supershape::Error> {
         let base = self.superellipsoid()?;
-        Ok(match self.deformation {
-            None => Solid::Superellipsoid(base),
-            Some(DeformationEntry { taper, bend, bend_angle }) => Solid::Deformed(DeformedSuperellipsoid::new(
-                base,
-                Deformation { taper, bend: Bend { curvature: bend, angle_deg: bend_angle } },
-            )?),
-        })
+        match self.deformation {
+            None => Ok(base.into()),
+            Some(DeformationEntry { taper, bend, bend_angle }) => {
+                DeformedSuperellipsoid::new(base, Deformation { taper, bend: Bend { curvature: bend, angle_deg: bend_angle } })
+            }
+        }
     }
 
     /// The superellipsoid (the rotation re-orthonormalised: rows read back from decimal text
@@ -158,12 +163,28 @@ impl FitDocument {
         serde_json::from_str(text).map_err(|e| IoError::malformed("fit JSON", supershape::short_text(&e.to_string())))
     }
 
-    /// The superquadrics as shapes; an invalid entry is an error naming its index.
+    /// The superquadrics as superellipsoids; an invalid entry, or a tapered or bent one (see
+    /// [`FitDocument::parts`]), is an error naming its index.
     pub fn superellipsoids(&self) -> Result<Vec<Superellipsoid>, IoError> {
         self.superquadrics
             .iter()
             .enumerate()
-            .map(|(i, e)| e.superellipsoid().map_err(|err| IoError::malformed("fit JSON", format!("superquadric {i}: {err}"))))
+            .map(|(i, e)| match e.deformation {
+                Some(_) => {
+                    Err(IoError::malformed("fit JSON", format!("superquadric {i} is tapered or bent; expected rigid superquadrics")))
+                }
+                None => e.superellipsoid().map_err(|err| IoError::malformed("fit JSON", format!("superquadric {i}: {err}"))),
+            })
+            .collect()
+    }
+
+    /// The superquadrics with their deformations ([`Deformation::NONE`] for a rigid entry); an
+    /// invalid entry is an error naming its index.
+    pub fn parts(&self) -> Result<Vec<DeformedSuperellipsoid>, IoError> {
+        self.superquadrics
+            .iter()
+            .enumerate()
+            .map(|(i, e)| e.part().map_err(|err| IoError::malformed("fit JSON", format!("superquadric {i}: {err}"))))
             .collect()
     }
 }

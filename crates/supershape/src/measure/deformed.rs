@@ -116,6 +116,9 @@ impl DeformedSuperellipsoid {
     /// Surface area to relative tolerance `rel_tol` (see the module documentation).
     pub fn surface_area(&self, rel_tol: f64) -> Result<f64, Error> {
         let base = self.base();
+        if self.deformation().is_none() {
+            return base.surface_area(rel_tol);
+        }
         let [a1, a2, a3] = base.scale();
         let (e1, e2) = (base.eps1(), base.eps2());
         let (top_eta, top_omega) = (FRAC_1_SQRT_2.powf(e1), FRAC_1_SQRT_2.powf(e2));

@@ -6,7 +6,7 @@ pub mod synth;
 
 use crate::curve::{ArcLengthTable, Superellipse};
 use crate::mesh::{MeshOptions, TriMesh};
-use crate::solid::Superellipsoid;
+use crate::solid::{DeformedSuperellipsoid, Superellipsoid};
 use crate::Error;
 use nalgebra::{Point3, Rotation3, UnitQuaternion};
 use rand::{Rng, RngExt};
@@ -91,14 +91,30 @@ pub fn random_surface_samples_at(
     resolution: usize,
     rng: &mut impl Rng,
 ) -> Result<Vec<Point3<f64>>, Error> {
-    let local = Superellipsoid::new(s.eps1(), s.eps2(), s.scale())?;
+    random_deformed_surface_samples_at(&DeformedSuperellipsoid::from(*s), count, resolution, rng)
+}
+
+/// `count` points i.i.d. area-uniform on a tapered and bent superellipsoid, as
+/// [`random_surface_samples_at`]: area-uniform on the deformed shape's mesh of `resolution`
+/// segments, each point then taken back through the inverse deformation, moved along its ray onto
+/// the superellipsoid's F = 1 and deformed again (the deformed surface is area-weighted by the
+/// mesh, not by the undeformed parameters, whose density the deformation would stretch).
+pub fn random_deformed_surface_samples_at(
+    s: &DeformedSuperellipsoid,
+    count: usize,
+    resolution: usize,
+    rng: &mut impl Rng,
+) -> Result<Vec<Point3<f64>>, Error> {
+    let base = Superellipsoid::new(s.base().eps1(), s.base().eps2(), s.base().scale())?;
+    let local = DeformedSuperellipsoid::new(base, *s.deformation())?;
     let mesh = local.mesh(&MeshOptions::with_resolution(resolution))?;
     let points = mesh_surface_samples(&mesh, count, rng)?;
     Ok(points
         .into_iter()
         .map(|p| {
-            let f = local.inside_outside_local(&p);
-            let p = if f > 0.0 && f.is_finite() { Point3::from(p.coords * f.powf(-s.eps1() / 2.0)) } else { p };
+            let q = local.undeform(&p);
+            let f = base.inside_outside_local(&q);
+            let p = if f > 0.0 && f.is_finite() { local.deform(&Point3::from(q.coords * f.powf(-base.eps1() / 2.0))) } else { p };
             s.pose() * p
         })
         .collect())

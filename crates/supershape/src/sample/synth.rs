@@ -1,7 +1,7 @@
 //! Ground-truth synthetic point clouds for recovery benchmarks: random superquadrics sampled
 //! with noise, outliers and partial views, by named recipe.
 
-use super::{random_rotation, random_surface_samples};
+use super::{random_deformed_surface_samples_at, random_rotation, random_surface_samples};
 use crate::solid::{Bend, Deformation, DeformedSuperellipsoid, Superellipsoid};
 use crate::{Error, Pose};
 use nalgebra::{Point3, Translation3, UnitQuaternion, Vector3};
@@ -301,6 +301,59 @@ pub fn synthesize_multi(seed: u64, index: u64, points: usize, noise: f64) -> Res
     Ok(MultiCloud { parts, points, labels })
 }
 
+/// A synthetic multi-part object of tapered and bent parts: ground truth for abstraction with
+/// deformed primitives.
+#[derive(Clone, Debug, PartialEq)]
+pub struct DeformedMultiCloud {
+    /// The parts.
+    pub parts: Vec<DeformedSuperellipsoid>,
+    /// Points on the union's surface, with noise.
+    pub points: Vec<Point3<f64>>,
+    /// Per point, the part it was drawn on.
+    pub labels: Vec<usize>,
+}
+
+/// Draws deformed multi-part object number `index` from `seed`: 2–5 elongated superquadrics
+/// (ε ∈ [0.2, 1.4], cross semi-axes in [0.12, 0.3], half-length in [0.6, 1.2]) — horns, limbs,
+/// handles: each bent (at 30–70 % of the tightest valid curvature, in a random plane) with
+/// probability 0.7 and tapered (|K| ∈ [0.3, 0.8]) with probability 0.5 — grown from one another as
+/// in [`synthesize_multi`], then `points` area-uniform samples of the union's surface with
+/// Gaussian noise of σ = `noise` × the bounding-box diagonal.
+pub fn synthesize_multi_deformed(seed: u64, index: u64, points: usize, noise: f64) -> Result<DeformedMultiCloud, Error> {
+    if points < 10 {
+        return Err(Error::invalid("points", points, "need at least 10"));
+    }
+    crate::check_range("noise", noise, 0.0, 0.1, false)?;
+    let mut rng = ChaCha8Rng::seed_from_u64(seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) ^ index.wrapping_add(10 * 1_000_003));
+    let count = rng.random_range(2..=5);
+    let mut parts: Vec<DeformedSuperellipsoid> = Vec::with_capacity(count);
+    for _ in 0..count {
+        let eps = [rng.random_range(0.2..1.4), rng.random_range(0.2..1.4)];
+        let scale = [rng.random_range(0.12..0.3), rng.random_range(0.12..0.3), rng.random_range(0.6..1.2)];
+        let base = Superellipsoid::new(eps[0], eps[1], scale)?;
+        let signed = |rng: &mut ChaCha8Rng| rng.random_range(0.3..0.8) * if rng.random_range(0.0..1.0) < 0.5 { -1.0 } else { 1.0 };
+        let taper = if rng.random_range(0.0..1.0) < 0.5 { [signed(&mut rng), signed(&mut rng)] } else { [0.0, 0.0] };
+        let bend = if rng.random_range(0.0..1.0) < 0.7 {
+            let angle_deg = rng.random_range(-180.0..180.0);
+            let (pi_limit, fold_limit, _) = DeformedSuperellipsoid::curvature_limits(&base, taper, angle_deg);
+            Bend { curvature: rng.random_range(0.3..0.7) * pi_limit.min(fold_limit), angle_deg }
+        } else {
+            Bend { curvature: 0.0, angle_deg: 0.0 }
+        };
+        let centre = match parts.len() {
+            0 => Vector3::zeros(),
+            n => super::random_deformed_surface_samples_at(&parts[rng.random_range(0..n)], 1, 64, &mut rng)?[0].coords,
+        };
+        let rotation = UnitQuaternion::from_rotation_matrix(&random_rotation(&mut rng));
+        parts.push(
+            DeformedSuperellipsoid::new(base, Deformation { taper, bend })?
+                .with_pose(Pose::from_parts(Translation3::from(centre), rotation))?,
+        );
+    }
+    let (points, labels) = union_surface_samples(&parts, points, noise, &mut rng)?;
+    Ok(DeformedMultiCloud { parts, points, labels })
+}
+
 /// A table as five superquadrics (world units, z up): a rounded top 2.4 × 1.4 × 0.12 on four
 /// legs 0.1 thick — about 3.6 % of the bounding-box diagonal, the thin parts abstraction must
 /// keep. The same object as `examples/scenes/table.json`.
@@ -317,11 +370,11 @@ pub fn table_parts() -> Vec<Superellipsoid> {
     parts
 }
 
-/// `points` area-uniform samples of the surface of the union of `parts` (each part's surface
-/// where it is inside no other part), with Gaussian noise of σ = `noise` × the bounding-box
+/// `points` area-uniform samples of the surface of the union of `parts` — superellipsoids, or
+/// tapered and bent ones — (each part's surface where it is inside no other part), with Gaussian noise of σ = `noise` × the bounding-box
 /// diagonal, and per point the part it was drawn on.
-pub fn union_surface_samples(
-    parts: &[Superellipsoid],
+pub fn union_surface_samples<P: Copy + Into<DeformedSuperellipsoid>>(
+    parts: &[P],
     points: usize,
     noise: f64,
     rng: &mut impl Rng,
@@ -330,10 +383,12 @@ pub fn union_surface_samples(
         return Err(Error::InvalidInput("need at least one part and one point".into()));
     }
     crate::check_range("noise", noise, 0.0, 0.1, false)?;
+    let parts: Vec<DeformedSuperellipsoid> = parts.iter().map(|&p| p.into()).collect();
     let areas = parts
         .iter()
         .map(|p| {
-            Ok(Superellipsoid::new(p.eps1(), p.eps2(), p.scale())?.mesh(&crate::mesh::MeshOptions::with_resolution(64))?.surface_area())
+            let base = Superellipsoid::new(p.base().eps1(), p.base().eps2(), p.base().scale())?;
+            Ok(DeformedSuperellipsoid::new(base, *p.deformation())?.mesh(&crate::mesh::MeshOptions::with_resolution(64))?.surface_area())
         })
         .collect::<Result<Vec<f64>, Error>>()?;
     let total: f64 = areas.iter().sum();
@@ -345,7 +400,7 @@ pub fn union_surface_samples(
         let mut batch: Vec<(Point3<f64>, usize)> = Vec::new();
         for (i, part) in parts.iter().enumerate() {
             let n = (points as f64 * areas[i] / total).ceil() as usize;
-            batch.extend(random_surface_samples(part, n, rng)?.into_iter().filter(|p| !hidden(p, i)).map(|p| (p, i)));
+            batch.extend(random_deformed_surface_samples_at(part, n, 256, rng)?.into_iter().filter(|p| !hidden(p, i)).map(|p| (p, i)));
         }
         for i in (1..batch.len()).rev() {
             batch.swap(i, rng.random_range(0..=i));

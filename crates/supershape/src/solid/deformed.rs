@@ -53,6 +53,13 @@ pub struct DeformedSuperellipsoid {
     direction: (f64, f64),
 }
 
+/// The superellipsoid undeformed ([`Deformation::NONE`]).
+impl From<Superellipsoid> for DeformedSuperellipsoid {
+    fn from(base: Superellipsoid) -> Self {
+        DeformedSuperellipsoid::unchecked(base, Deformation::NONE)
+    }
+}
+
 impl DeformedSuperellipsoid {
     /// `base` (its pose places the deformed shape) tapered and bent by `deformation`. Valid:
     /// Kx, Ky ∈ [−1, 1]; k ≥ 0 with k·a3 < π (the bent axis turns by less than a full circle)
@@ -245,11 +252,17 @@ impl DeformedSuperellipsoid {
 
     /// F(T⁻¹(B⁻¹(p))) at a world point: < 1 inside, 1 on the surface, > 1 outside.
     pub fn inside_outside(&self, p: &Point3<f64>) -> f64 {
+        if self.deformation.is_none() {
+            return self.base.inside_outside(p);
+        }
         self.base.inside_outside_local(&self.undeform(&self.pose().inverse_transform_point(p)))
     }
 
     /// ∇(F∘D⁻¹) at a world point, world coordinates: J⁻ᵀ∇F at the undeformed point.
     pub fn gradient(&self, p: &Point3<f64>) -> Vector3<f64> {
+        if self.deformation.is_none() {
+            return self.base.gradient(p);
+        }
         let q = self.undeform(&self.pose().inverse_transform_point(p));
         // J⁻ᵀ∇F = cof(J)∇F / det J.
         let local = self.carry_normal(&q, &self.base.gradient_local(&q)) / self.jacobian(&q).determinant();
