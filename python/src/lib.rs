@@ -473,8 +473,8 @@ fn optimize(
 }
 
 /// A dataset job from its JSON: `{"kind": "fit", "method", "outlier_ratio", "sample",
-/// "max_points"}` or `{"kind": "abstract", "method", "max_primitives", "tolerance",
-/// "resolution", "labels", "max_points", "deform"}` (every key but `kind` optional).
+/// "max_points", "deform" (a mode)}` or `{"kind": "abstract", "method", "max_primitives",
+/// "tolerance", "resolution", "labels", "max_points", "deform" (true or false)}` (every key but `kind` optional).
 fn job_of(text: &str) -> PyResult<Job> {
     #[derive(serde::Deserialize)]
     #[serde(deny_unknown_fields)]
@@ -489,7 +489,14 @@ fn job_of(text: &str) -> PyResult<Job> {
         tolerance: Option<f64>,
         resolution: Option<usize>,
         labels: Option<bool>,
-        deform: Option<bool>,
+        deform: Option<DeformSpec>,
+    }
+    /// `"deform"`: a mode for a fit job, a flag for an abstraction.
+    #[derive(serde::Deserialize)]
+    #[serde(untagged)]
+    enum DeformSpec {
+        Flag(bool),
+        Mode(String),
     }
     let spec: JobSpec = serde_json::from_str(text).map_err(|e| value_error(format!("job: {e}")))?;
     match spec.kind.as_str() {
@@ -500,6 +507,11 @@ fn job_of(text: &str) -> PyResult<Job> {
                 spec.screening.as_deref().unwrap_or("converged"),
             )?,
             reading: Reading { sample: spec.sample, max_points: spec.max_points },
+            deform: match spec.deform {
+                None => None,
+                Some(DeformSpec::Mode(mode)) => Some(mode.parse().map_err(value_error)?),
+                Some(DeformSpec::Flag(_)) => return Err(value_error("job: a fit's deform is a mode: taper, bend, both or auto")),
+            },
         }),
         "abstract" => {
             let d = AbstractOptions::default();
@@ -509,7 +521,11 @@ fn job_of(text: &str) -> PyResult<Job> {
                     spec.max_primitives.unwrap_or(d.max_primitives),
                     spec.tolerance.unwrap_or(d.tolerance),
                     spec.resolution.unwrap_or(d.resolution),
-                    spec.deform.unwrap_or(d.deform),
+                    match spec.deform {
+                        None => d.deform,
+                        Some(DeformSpec::Flag(on)) => on,
+                        Some(DeformSpec::Mode(_)) => return Err(value_error("job: an abstraction's deform is true or false")),
+                    },
                 )?,
                 max_points: spec.max_points,
                 labels: spec.labels.unwrap_or(false),

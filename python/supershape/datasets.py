@@ -54,9 +54,9 @@ def finished(out: Union[str, os.PathLike]) -> Set[str]:
 
 def job_spec(job: str = "fit", **options: Any) -> str:
     """The job as the Rust side reads it: ``job`` is ``"fit"`` (options ``method``,
-    ``outlier_ratio``, ``screening``, ``sample``, ``max_points``) or ``"abstract"``
+    ``outlier_ratio``, ``screening``, ``sample``, ``max_points``, ``deform``: a mode) or ``"abstract"``
     (``method``, ``max_primitives``, ``tolerance``, ``resolution``, ``labels``,
-    ``max_points``, ``deform``). Unknown options raise ``ValueError``."""
+    ``max_points``, ``deform``: true or false). Unknown options raise ``ValueError``."""
     return json.dumps({"kind": job, **{k: v for k, v in options.items() if v is not None}})
 
 

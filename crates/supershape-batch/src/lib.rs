@@ -30,7 +30,7 @@ use std::io::{BufRead, Read, Seek, SeekFrom, Write};
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 use std::time::Instant;
-use supershape::fit::{fit, FitOptions};
+use supershape::fit::{fit, fit_deformed, DeformMode, FitOptions};
 use supershape_abstract::{abstract_mesh, abstract_points, AbstractOptions};
 use supershape_io::{read_points_at_most, read_surface_at_most, BatchEntry, FitDocument, MeshPoints, Surface};
 
@@ -184,6 +184,8 @@ pub enum Job {
         options: FitOptions,
         /// How the input is read.
         reading: Reading,
+        /// Fit a tapered and/or bent superquadric (`supershape fit --deform`).
+        deform: Option<DeformMode>,
     },
     /// Shape abstraction of each input (`supershape abstract`).
     Abstract {
@@ -199,19 +201,27 @@ pub enum Job {
 impl Job {
     /// A default EMS fit of every point.
     pub fn fit_default() -> Job {
-        Job::Fit { options: FitOptions::default(), reading: Reading::default() }
+        Job::Fit { options: FitOptions::default(), reading: Reading::default(), deform: None }
     }
 
     /// The fit document of one input (with `input` set to its path).
     pub fn run(&self, path: &Path) -> Result<FitDocument, String> {
         let located = |e: &dyn std::fmt::Display| supershape::said_of(&path.display().to_string(), &e.to_string());
         let mut doc = match *self {
-            Job::Fit { options, reading } => {
+            Job::Fit { options, reading, deform } => {
                 let mesh_points = reading.sample.map_or(MeshPoints::Vertices, |count| MeshPoints::Sample { count, seed: 0 });
                 let points = read_points_at_most(path, mesh_points, reading.max_points).map_err(|e| located(&e))?;
                 let start = Instant::now();
-                let f = fit(&points, &options).map_err(|e| located(&e))?;
-                fit_document(&f, options.method, points.len(), start.elapsed().as_secs_f64())
+                match deform {
+                    None => {
+                        let f = fit(&points, &options).map_err(|e| located(&e))?;
+                        fit_document(&f, options.method, points.len(), start.elapsed().as_secs_f64())
+                    }
+                    Some(mode) => {
+                        let f = fit_deformed(&points, &options, mode).map_err(|e| located(&e))?;
+                        deformed_fit_document(&f, options.method, points.len(), start.elapsed().as_secs_f64())
+                    }
+                }
             }
             Job::Abstract { options, max_points, labels } => {
                 let surface = read_surface_at_most(path, max_points).map_err(|e| located(&e))?;

@@ -134,7 +134,43 @@ fn invalid_options_fail_before_any_input() {
     let dir = scratch("options");
     let results = dir.join("r.jsonl");
     let options = supershape::fit::FitOptions { outlier_ratio: Some(1.5), ..Default::default() };
-    let job = Job::Fit { options, reading: Default::default() };
+    let job = Job::Fit { options, reading: Default::default(), deform: None };
     assert!(matches!(run(&[dir.join("x.ply")], &job, &results, &|_| {}), Err(BatchError::Options(_))));
     assert!(!results.exists(), "no results file is created for a run that cannot start");
+}
+
+#[test]
+fn abstraction_documents_keep_deformed_parts() {
+    use nalgebra::{Point3, Translation3, UnitQuaternion};
+    use supershape::solid::{Bend, Deformation, DeformedSuperellipsoid};
+    use supershape_abstract::{Abstraction, Method};
+    let pose = supershape::Pose::from_parts(Translation3::new(0.1, 0.2, -0.3), UnitQuaternion::from_euler_angles(0.5, 0.1, -1.0));
+    let bent = Deformation { taper: [0.3, -0.2], bend: Bend { curvature: 0.4, angle_deg: 75.0 } };
+    let result = Abstraction {
+        primitives: vec![
+            supershape::Superellipsoid::new(0.5, 1.2, [0.3, 0.4, 1.5]).unwrap().with_pose(pose).unwrap(),
+            supershape::Superellipsoid::new(1.0, 1.0, [0.5; 3]).unwrap(),
+        ],
+        deformations: vec![bent, Deformation::NONE],
+        labels: vec![Some(0), Some(1), None],
+        method: Method::Hierarchical,
+        coverage: 2.0 / 3.0,
+        tolerance: 0.01,
+    };
+    let parts = result.parts().unwrap();
+    // Points on each part: the deformed one's residual is measured through its deformation.
+    let points = [parts[0].point(0.3, 1.0), parts[1].point(-0.2, 2.0), Point3::new(5.0, 5.0, 5.0)];
+    let doc = supershape_batch::abstraction_document(&result, &points, 0.5, true).unwrap();
+    assert!(doc.superquadrics[0].deformation.is_some() && doc.superquadrics[1].deformation.is_none());
+    assert!(doc.superquadrics.iter().all(|e| e.residual < 1e-12), "{:?}", doc.superquadrics);
+    let back = supershape_io::FitDocument::from_json(&serde_json::to_string(&doc).unwrap()).unwrap();
+    let read: Vec<DeformedSuperellipsoid> = back.parts().unwrap();
+    for (a, b) in read.iter().zip(&parts) {
+        assert_eq!(a.deformation(), b.deformation());
+        let q = Point3::new(0.2, -0.1, 0.4);
+        assert!((a.inside_outside(&q) - b.inside_outside(&q)).abs() < 1e-12);
+    }
+    // Commands that take rigid superquadrics refuse the deformed one by name.
+    let err = back.superellipsoids().unwrap_err().to_string();
+    assert!(err.contains("superquadric 0 is tapered or bent"), "{err}");
 }

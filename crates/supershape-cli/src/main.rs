@@ -644,16 +644,10 @@ fn run(cli: Cli) -> Result<()> {
         Command::Fit { input, dataset, method, outlier_ratio, sample, max_points, deform, output, json } => {
             let reading = Reading { sample, max_points: (max_points > 0).then_some(max_points) };
             let options = recover::options(&method, outlier_ratio)?;
-            if let Some(mode) = deform {
-                let input = match input {
-                    Some(input) if !dataset.is_batch() => input,
-                    _ => bail!("--deform fits one cloud: give one input file, without --out or --manifest"),
-                };
-                return recover::run_fit_deformed(&input, &options, mode.parse()?, reading, output.as_deref(), json);
-            }
+            let deform = deform.as_deref().map(str::parse).transpose()?;
             match input {
-                Some(input) if !dataset.is_batch() => recover::run_fit(&input, &options, reading, output.as_deref(), json)?,
-                input => dataset::run_dataset(input.as_deref(), &dataset, &Job::Fit { options, reading }, json)?,
+                Some(input) if !dataset.is_batch() => recover::run_fit(&input, &options, reading, deform, output.as_deref(), json)?,
+                input => dataset::run_dataset(input.as_deref(), &dataset, &Job::Fit { options, reading, deform }, json)?,
             }
         }
         Command::Sample { shape: SampleShape::Superellipsoid(args), spacing, random, seed, output, ascii } => {

@@ -13,7 +13,7 @@ use supershape::sample::synth::{synthesize, synthesize_deformed, DeformedSet, Sy
 use supershape::solid::Solid;
 use supershape::spec::euler_zyx_deg;
 use supershape::Shape;
-use supershape_batch::{deformed_fit_document, fit_document, is_input, Reading};
+use supershape_batch::{deformed_fit_document, fit_document, is_input, Job, Reading};
 use supershape_io::{read_points, read_points_at_most, write_points, BatchEntry, FitDocument, MeshPoints, SuperquadricEntry};
 
 pub fn options(method: &str, outlier_ratio: Option<f64>) -> Result<FitOptions> {
@@ -42,21 +42,29 @@ pub fn progress(len: usize) -> ProgressBar {
 }
 
 /// `supershape fit INPUT`: one cloud, or every cloud of a folder in parallel.
-pub fn run_fit(input: &Path, opts: &FitOptions, reading: Reading, output: Option<&Path>, json_out: bool) -> Result<()> {
+pub fn run_fit(
+    input: &Path,
+    opts: &FitOptions,
+    reading: Reading,
+    deform: Option<DeformMode>,
+    output: Option<&Path>,
+    json_out: bool,
+) -> Result<()> {
     if input.is_dir() {
         let files = clouds_in(input)?;
         if files.is_empty() {
             bail!("{}: no point cloud files", input.display());
         }
         let bar = progress(files.len());
+        let job = Job::Fit { options: *opts, reading, deform };
         let results: Vec<BatchEntry> = files
             .par_iter()
             .map(|path| {
-                let r = fit_file(path, opts, reading).map(|(doc, _)| doc);
+                let r = job.run(path);
                 bar.inc(1);
                 match r {
                     Ok(doc) => BatchEntry { file: path.clone(), fit: Some(doc), error: None },
-                    Err(e) => BatchEntry { file: path.clone(), fit: None, error: Some(format!("{e:#}")) },
+                    Err(e) => BatchEntry { file: path.clone(), fit: None, error: Some(e) },
                 }
             })
             .collect();
@@ -68,18 +76,25 @@ pub fn run_fit(input: &Path, opts: &FitOptions, reading: Reading, output: Option
                 match (&r.error, r.fit.as_ref().and_then(|f| f.superquadrics.first())) {
                     (Some(e), _) => println!("{}: error: {e}", r.file.display()),
                     (None, Some(s)) => println!(
-                        "{}: eps = ({:.4}, {:.4}), scale = {:?}, inliers {:.1} %",
+                        "{}: eps = ({:.4}, {:.4}), scale = {:?}, inliers {:.1} %{}",
                         r.file.display(),
                         s.eps1,
                         s.eps2,
                         s.scale,
-                        100.0 * s.inlier_ratio
+                        100.0 * s.inlier_ratio,
+                        s.deformation.as_ref().map_or(String::new(), |d| format!(
+                            ", taper = ({:.3}, {:.3}), bend = {:.4} at {:.1}°",
+                            d.taper[0], d.taper[1], d.bend, d.bend_angle
+                        ))
                     ),
                     (None, None) => {}
                 }
             }
         }
         return Ok(());
+    }
+    if let Some(mode) = deform {
+        return run_fit_deformed(input, opts, mode, reading, output, json_out);
     }
     let (doc, f) = fit_file(input, opts, reading)?;
     if let Some(path) = output {
@@ -109,7 +124,7 @@ pub fn run_fit(input: &Path, opts: &FitOptions, reading: Reading, output: Option
 }
 
 /// `supershape fit INPUT --deform MODE`: one cloud, a tapered and/or bent superquadric.
-pub fn run_fit_deformed(
+fn run_fit_deformed(
     input: &Path,
     opts: &FitOptions,
     mode: DeformMode,
@@ -117,9 +132,6 @@ pub fn run_fit_deformed(
     output: Option<&Path>,
     json_out: bool,
 ) -> Result<()> {
-    if input.is_dir() {
-        bail!("--deform fits one cloud at a time; {} is a folder", input.display());
-    }
     let points = read_points_at_most(input, mesh_points(reading.sample), reading.max_points)?;
     let start = Instant::now();
     let f = fit_deformed(&points, opts, mode).with_context(|| input.display().to_string())?;

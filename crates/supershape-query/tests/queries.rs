@@ -509,6 +509,36 @@ fn non_convex_solids_go_through_meshes_with_their_accuracy() {
 }
 
 #[test]
+fn bent_superellipsoids_are_query_operands_through_their_meshes() {
+    use nalgebra::{Point3, Translation3, UnitQuaternion};
+    use supershape::solid::{Bend, Deformation, DeformedSuperellipsoid, Solid};
+    use supershape_query::solid_proximity;
+    // A round rod (radius 0.2, half-length π/2) bent with curvature 1: half of a torus of major
+    // radius 1 about the centre of curvature, whose inner side is 0.8 from it everywhere.
+    let pose = Pose::from_parts(Translation3::new(0.5, -1.0, 2.0), UnitQuaternion::from_euler_angles(0.3, -0.8, 1.2));
+    let rod = Superellipsoid::new(0.2, 1.0, [0.2, 0.2, std::f64::consts::FRAC_PI_2]).unwrap().with_pose(pose).unwrap();
+    let bent = DeformedSuperellipsoid::new(rod, Deformation { taper: [0.0, 0.0], bend: Bend { curvature: 1.0, angle_deg: 0.0 } }).unwrap();
+    let ball = |centre: Point3<f64>, r: f64| {
+        Solid::Superellipsoid(
+            Superellipsoid::new(1.0, 1.0, [r; 3]).unwrap().with_pose(Pose::translation(centre.x, centre.y, centre.z)).unwrap(),
+        )
+    };
+    let bent = Solid::Deformed(bent);
+    // A ball of radius 0.3 at the centre of curvature: 0.8 − 0.3 = 0.5 apart (the rigid rod
+    // would pass through it).
+    let centre = pose * Point3::new(1.0, 0.0, 0.0);
+    let apart = solid_proximity(&bent, &ball(centre, 0.3), 128).unwrap();
+    assert!(!apart.intersecting && (apart.distance - 0.5).abs() <= apart.accuracy + 1e-9, "{apart:?}");
+    assert!(apart.accuracy > 0.0 && apart.accuracy < 5e-3, "deviation {}", apart.accuracy);
+    assert!(solid_proximity(&Solid::Superellipsoid(rod), &ball(centre, 0.3), 128).unwrap().distance > 0.6);
+    // The witness on the bent rod lies on its inner side, 0.8 from the centre.
+    assert!(((apart.point_a - centre).norm() - 0.8).abs() <= apart.accuracy + 1e-9, "{apart:?}");
+    // A small ball on the bent axis, a quarter turn along it: inside.
+    let on_axis = pose * Point3::new(1.0 - (0.25f64).cos(), 0.0, (0.25f64).sin());
+    assert!(solid_proximity(&bent, &ball(on_axis, 0.05), 128).unwrap().intersecting);
+}
+
+#[test]
 fn csg_scenes_are_query_operands_through_their_meshes() {
     use supershape::implicit::Scene;
     use supershape::solid::Solid;

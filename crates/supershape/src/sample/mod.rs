@@ -167,4 +167,37 @@ mod tests {
         let r = random_rotation(&mut rng);
         assert!((r.matrix().determinant() - 1.0).abs() < 1e-12);
     }
+
+    #[test]
+    fn deformed_samples_are_on_the_surface_and_area_uniform() {
+        use crate::solid::{Bend, Deformation};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(8);
+        let pose = crate::Pose::from_parts(nalgebra::Translation3::new(1.0, -2.0, 0.5), UnitQuaternion::from_euler_angles(0.4, 1.0, -0.3));
+        let base = Superellipsoid::new(0.6, 1.1, [0.5, 0.3, 1.5]).unwrap().with_pose(pose).unwrap();
+        // Strongly tapered: the half above z = 0 holds far less area than the half below.
+        let shape =
+            DeformedSuperellipsoid::new(base, Deformation { taper: [-0.8, -0.6], bend: Bend { curvature: 0.5, angle_deg: 30.0 } }).unwrap();
+        let count = 20_000;
+        let pts = random_deformed_surface_samples_at(&shape, count, 64, &mut rng).unwrap();
+        assert!(pts.iter().all(|p| (shape.inside_outside(p) - 1.0).abs() < 1e-9));
+        let local_height = |p: &Point3<f64>| shape.undeform(&pose.inverse_transform_point(p)).z;
+        let up = pts.iter().filter(|p| local_height(p) > 0.0).count() as f64 / count as f64;
+        // The same share of the area from a fine mesh, independently of the sampler.
+        let mesh = shape.mesh(&MeshOptions::with_resolution(256)).unwrap();
+        let (mut above, mut total) = (0.0, 0.0);
+        for t in &mesh.triangles {
+            let [a, b, c] = t.map(|i| mesh.positions[i as usize]);
+            let area = 0.5 * (b - a).cross(&(c - a)).norm();
+            total += area;
+            if local_height(&Point3::from((a.coords + b.coords + c.coords) / 3.0)) > 0.0 {
+                above += area;
+            }
+        }
+        let expected = above / total;
+        assert!(expected < 0.4, "the test shape must be lopsided: {expected}");
+        assert!(
+            (up - expected).abs() < 4.0 * (expected * (1.0 - expected) / count as f64).sqrt(),
+            "share above {up}, area share {expected}"
+        );
+    }
 }
