@@ -27,7 +27,7 @@ use nalgebra::{Point3, Vector3};
 use rayon::prelude::*;
 use std::collections::HashMap;
 use std::sync::Mutex;
-use supershape::fit::{fit, fit_deformed, fit_from, DeformMode, FitOptions, Screening};
+use supershape::fit::{fit, fit_deformed, fit_deformed_from, fit_from, DeformMode, FitOptions, Screening};
 use supershape::solid::{DeformedSuperellipsoid, Solid};
 use supershape::Superellipsoid;
 
@@ -198,13 +198,19 @@ impl<'a> Cloud<'a> {
     }
 
     /// The rigid fit to `indices` warm-started from `warm`'s undeformed superellipsoid and, when
-    /// deformations are on, the tapered and bent fit too: the candidates for one part.
+    /// deformations are on, the tapered and bent fit too (from `warm` if it is deformed): the
+    /// candidates for one part.
     fn fit_candidates(&self, indices: &[usize], warm: &DeformedSuperellipsoid) -> Vec<Part> {
         let mut candidates: Vec<Part> = self.fit_part(indices, Some(warm.base())).into_iter().collect();
         if self.deform {
             let points: Vec<Point3<f64>> = indices.iter().map(|&i| self.points[i]).collect();
             let options = FitOptions { screening: Screening::Quick, ..FitOptions::default() };
-            if let Ok(Solid::Deformed(shape)) = fit_deformed(&points, &options, DeformMode::Both).map(|f| f.solid) {
+            let fitted = if warm.deformation().is_none() {
+                fit_deformed(&points, &options, DeformMode::Both)
+            } else {
+                fit_deformed_from(&points, warm, &options, DeformMode::Both)
+            };
+            if let Ok(Solid::Deformed(shape)) = fitted.map(|f| f.solid) {
                 candidates.extend(self.part(&shape));
             }
         }

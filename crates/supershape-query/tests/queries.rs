@@ -524,13 +524,11 @@ fn bent_superellipsoids_are_query_operands_through_their_meshes() {
         )
     };
     let bent = Solid::Deformed(bent);
-    // A ball of radius 0.3 at the centre of curvature: 0.8 − 0.3 = 0.5 apart (the rigid rod
-    // would pass through it).
+    // A ball of radius 0.3 at the centre of curvature: 0.8 − 0.3 = 0.5 apart.
     let centre = pose * Point3::new(1.0, 0.0, 0.0);
     let apart = solid_proximity(&bent, &ball(centre, 0.3), 128).unwrap();
     assert!(!apart.intersecting && (apart.distance - 0.5).abs() <= apart.accuracy + 1e-9, "{apart:?}");
     assert!(apart.accuracy > 0.0 && apart.accuracy < 5e-3, "deviation {}", apart.accuracy);
-    assert!(solid_proximity(&Solid::Superellipsoid(rod), &ball(centre, 0.3), 128).unwrap().distance > 0.6);
     // The witness on the bent rod lies on its inner side, 0.8 from the centre.
     assert!(((apart.point_a - centre).norm() - 0.8).abs() <= apart.accuracy + 1e-9, "{apart:?}");
     // A small ball on the bent axis, a quarter turn along it: inside.

@@ -161,7 +161,32 @@ fn longest_axis_on_z(model: &Model) -> Model {
 /// Fits a tapered and/or bent superquadric to `points` (world frame); see the module
 /// documentation. Errors as [`super::fit`].
 pub fn fit_deformed(points: &[Point3<f64>], options: &FitOptions, mode: DeformMode) -> Result<DeformedFit, Error> {
-    let rigid = super::fit(points, options)?;
+    fit_deformed_with(points, options, mode, None)
+}
+
+/// [`fit_deformed`] from `warm` too — an earlier fit of about the same points, such as a part
+/// an abstraction refits: the rigid fit starts from its superellipsoid and `warm` itself is one
+/// more start (its deformation restricted to what `mode` frees), so the result is never a worse
+/// basin than `warm`'s.
+pub fn fit_deformed_from(
+    points: &[Point3<f64>],
+    warm: &DeformedSuperellipsoid,
+    options: &FitOptions,
+    mode: DeformMode,
+) -> Result<DeformedFit, Error> {
+    fit_deformed_with(points, options, mode, Some(warm))
+}
+
+fn fit_deformed_with(
+    points: &[Point3<f64>],
+    options: &FitOptions,
+    mode: DeformMode,
+    warm: Option<&DeformedSuperellipsoid>,
+) -> Result<DeformedFit, Error> {
+    let rigid = match warm {
+        Some(w) => super::fit_from(points, w.base(), options)?,
+        None => super::fit(points, options)?,
+    };
     let (cloud, frame, _) = normalise(points)?;
     let rigid_model = normalised_model(&rigid.superellipsoid, &frame);
     let start = longest_axis_on_z(&rigid_model);
@@ -181,6 +206,13 @@ pub fn fit_deformed(points: &[Point3<f64>], options: &FitOptions, mode: DeformMo
     let mut starts = vec![State { model: start, warp: [0.0; 4] }, widths_start(&start, &cloud, &prior, free)];
     if free.1 {
         starts.extend(arc_start(&cloud, &prior));
+    }
+    if let Some(w) = warm {
+        let Deformation { taper, bend } = *w.deformation();
+        let (sin, cos) = bend.angle_deg.to_radians().sin_cos();
+        let k = if free.1 { bend.curvature * frame.scale } else { 0.0 };
+        let taper = if free.0 { taper } else { [0.0; 2] };
+        starts.push(State { model: normalised_model(w.base(), &frame), warp: [taper[0], taper[1], k * cos, k * sin] });
     }
     let mut best: Option<(f64, State)> = None;
     for (k, s) in starts.into_iter().enumerate() {

@@ -14,7 +14,7 @@ mod model;
 mod outline;
 mod sdf;
 
-pub use deformed::{fit_deformed, DeformMode, DeformedFit};
+pub use deformed::{fit_deformed, fit_deformed_from, DeformMode, DeformedFit};
 pub use outline::{fit_outline, OutlineFit, OutlineOptions};
 pub use sdf::{fit_sdf, SdfFit};
 
