@@ -281,6 +281,18 @@ try {
   await page.waitForFunction(() => document.querySelectorAll('#fit tr.part').length === 2);
   check(true, 'the scene code link reopens both parts');
 
+  // 11a. A bent cloud fitted as one tapered or bent superquadric: its bend is shown and set.
+  const bent = superellipsoidPoints([0.3, 0.3, 1.2], 0).trim().split('\n').map((line) => {
+    const [x, y, z] = line.split(' ').map(Number), k = 0.8, g = k * z;
+    return `${x * Math.cos(g) + (1 - Math.cos(g)) / k} ${y} ${Math.sin(g) / k - x * Math.sin(g)}`;
+  }).join('\n');
+  await page.selectOption('#fit-parts', 'one-deformed');
+  await drop(page, 'bent.xyz', bent);
+  await page.waitForFunction(() => document.getElementById('fit').textContent.includes('bend'));
+  const bend = Number(await page.inputValue('#param-bend'));
+  check(Math.abs(bend - 0.8) < 0.08, `a bent cloud is fitted bent: bend ${bend} (truth 0.8)`);
+  await page.selectOption('#fit-parts', 'one');
+
   // 11b. A dropped 2D outline: the superformula fitted to it becomes the current curve, drawn
   // over the outline's points.
   let star = '';

@@ -511,6 +511,7 @@ async function updateMeasures(spec) {
 function formatValue(v) {
   if (typeof v === 'number') return Math.abs(v) < 1e-12 ? '0' : Number(v.toPrecision(10)).toString();
   if (Array.isArray(v)) return v.map((row) => (Array.isArray(row) ? row.map(formatValue).join('  ') : formatValue(row))).join('<br>');
+  if (v && typeof v === 'object') return Object.entries(v).map(([k, x]) => `${k} ${formatValue(x)}`).join('<br>');
   return String(v);
 }
 
@@ -746,7 +747,8 @@ async function openCode(code, { fresh = false } = {}) {
 
 async function fitCloud(file) {
   const parts = $('fit-parts').value;
-  $('status').textContent = `${parts === 'many' ? 'abstracting' : 'fitting'} ${file.name}…`;
+  const many = parts.startsWith('many');
+  $('status').textContent = `${many ? 'abstracting' : 'fitting'} ${file.name}…`;
   try {
     const response = await fetch(`/api/fit?name=${encodeURIComponent(file.name)}&parts=${parts}`, { method: 'POST', body: file });
     const result = await response.json();
@@ -758,10 +760,12 @@ async function fitCloud(file) {
     scene.add(state.cloud);
     material.transparent = true; material.opacity = 0.55;
     const f = result.fit;
-    const rows = parts === 'many'
-      ? [['method', f.method], ['points', f.points], ['primitives', f.superquadrics.length], ['coverage', f.coverage], ['tolerance', f.tolerance], ['seconds', f.seconds]]
-      : [['method', f.method], ['points', f.points], ...['eps1', 'eps2', 'scale', 'translation', 'rotation', 'inlier_ratio', 'residual'].map((k) => [k, f.superquadrics[0][k]]),
-        ['seconds', f.seconds]];
+    const deformed = f.superquadrics.filter((s) => s.deformation).length;
+    const rows = many
+      ? [['method', f.method], ['points', f.points], ['primitives', f.superquadrics.length], ...(deformed ? [['tapered or bent', deformed]] : []),
+        ['coverage', f.coverage], ['tolerance', f.tolerance], ['seconds', f.seconds]]
+      : [['method', f.method], ['points', f.points], ...['eps1', 'eps2', 'scale', 'translation', 'rotation', 'deformation', 'inlier_ratio', 'residual']
+        .filter((k) => f.superquadrics[0][k] !== undefined).map((k) => [k, f.superquadrics[0][k]]), ['seconds', f.seconds]];
     await listParts(result.parts, rows);
   } catch (error) {
     showError(`${file.name}: ${error.message}`);

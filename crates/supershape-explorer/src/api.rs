@@ -17,6 +17,7 @@ use supershape::code::{self, Decoded, Precision};
 use supershape::fit::{self, FitOptions};
 use supershape::implicit::{Scene, SceneNode, SceneOp, SceneShape, Solidify};
 use supershape::mesh::{MeshOptions, TriMesh};
+use supershape::solid::{DeformedSuperellipsoid, Solid};
 use supershape::{measure, Shape};
 use supershape_abstract::AbstractOptions;
 use supershape_io::{FitDocument, GlbNode, MeshFormat, MeshPoints, SuperquadricEntry};
@@ -414,13 +415,21 @@ struct FitQuery {
     parts: Parts,
 }
 
-/// One superquadric for the cloud, or the whole object as several (shape abstraction).
+/// One superquadric for the cloud, or the whole object as several (shape abstraction); rigid,
+/// or tapered and bent where that pays.
 #[derive(Deserialize, Default, Clone, Copy)]
-#[serde(rename_all = "lowercase")]
 enum Parts {
     #[default]
+    #[serde(rename = "one")]
     One,
+    #[serde(rename = "many")]
     Many,
+    /// One superquadric, deformed if the information criterion says so (`fit --deform auto`).
+    #[serde(rename = "one-deformed")]
+    OneDeformed,
+    /// Parts that may be tapered and bent (`abstract --deform`).
+    #[serde(rename = "many-deformed")]
+    ManyDeformed,
 }
 
 async fn fit_cloud(State(state): State<AppState>, Query(query): Query<FitQuery>, body: Bytes) -> Result<Json<Value>, ExplorerError> {
@@ -432,27 +441,49 @@ async fn fit_cloud(State(state): State<AppState>, Query(query): Query<FitQuery>,
             let start = Instant::now();
             let points = supershape_io::read_points_from(&body, &extension, &name, MeshPoints::Sample { count: FIT_POINTS, seed: 1 })?;
             let shown: Vec<f64> = every_kth(&points, SHOWN_POINTS).iter().flat_map(|p| [p.x, p.y, p.z]).collect();
-            let part = |s: &supershape::Superellipsoid, share: f64| -> Value {
-                let shape = Shape::Superellipsoid(*s);
+            // A deformed superellipsoid is its own shape kind only when it is deformed.
+            let shape_of = |d: &DeformedSuperellipsoid| if d.deformation().is_none() { Shape::Superellipsoid(*d.base()) } else { Shape::Deformed(*d) };
+            let entry_of = |d: &DeformedSuperellipsoid, share: f64, residual: f64| {
+                if d.deformation().is_none() {
+                    SuperquadricEntry::new(d.base(), share, residual)
+                } else {
+                    SuperquadricEntry::deformed(d, share, residual)
+                }
+            };
+            let part = |d: &DeformedSuperellipsoid, share: f64| -> Value {
+                let shape = shape_of(d);
                 json!({ "shape": Spec::from_shape(&shape), "code": code_of(&shape).ok(), "share": share })
             };
             let options = FitOptions::default();
             match query.parts {
-                Parts::One => {
-                    let fitted = fit::fit(&every_kth(&points, FIT_POINTS), &options)?;
-                    let entry = SuperquadricEntry::new(&fitted.superellipsoid, fitted.inlier_ratio, fitted.residual);
-                    let document = FitDocument::new(vec![entry], options.method.name(), points.len(), start.elapsed().as_secs_f64());
-                    Ok(Json(json!({ "points": shown, "fit": document, "parts": [part(&fitted.superellipsoid, fitted.inlier_ratio)] })))
+                Parts::One | Parts::OneDeformed => {
+                    let cloud = every_kth(&points, FIT_POINTS);
+                    let (fitted, ratio, residual) = if matches!(query.parts, Parts::OneDeformed) {
+                        let f = fit::fit_deformed(&cloud, &options, fit::DeformMode::Auto)?;
+                        // `auto` keeps the rigid fit where no deformation pays.
+                        let fitted = match f.solid {
+                            Solid::Deformed(d) => d,
+                            _ => f.rigid.superellipsoid.into(),
+                        };
+                        (fitted, f.inlier_ratio, f.residual)
+                    } else {
+                        let f = fit::fit(&cloud, &options)?;
+                        (f.superellipsoid.into(), f.inlier_ratio, f.residual)
+                    };
+                    let document = FitDocument::new(vec![entry_of(&fitted, ratio, residual)], options.method.name(), points.len(), start.elapsed().as_secs_f64());
+                    Ok(Json(json!({ "points": shown, "fit": document, "parts": [part(&fitted, ratio)] })))
                 }
-                Parts::Many => {
+                Parts::Many | Parts::ManyDeformed => {
                     // The abstraction subsamples large clouds itself and labels every point.
-                    let abstraction = supershape_abstract::abstract_points(&points, &AbstractOptions::default(), &|_| {})?;
+                    let options = AbstractOptions { deform: matches!(query.parts, Parts::ManyDeformed), ..AbstractOptions::default() };
+                    let abstraction = supershape_abstract::abstract_points(&points, &options, &|_| {})?;
                     let mut counts = vec![0usize; abstraction.primitives.len()];
                     abstraction.labels.iter().flatten().for_each(|&i| counts[i] += 1);
-                    let mut parts: Vec<(f64, &supershape::Superellipsoid)> =
-                        abstraction.primitives.iter().zip(&counts).map(|(s, &c)| (c as f64 / points.len() as f64, s)).collect();
+                    let found = abstraction.parts()?;
+                    let mut parts: Vec<(f64, &DeformedSuperellipsoid)> =
+                        found.iter().zip(&counts).map(|(s, &c)| (c as f64 / points.len() as f64, s)).collect();
                     parts.sort_by(|a, b| b.0.total_cmp(&a.0));
-                    let entries = parts.iter().map(|(share, s)| SuperquadricEntry::new(s, *share, 0.0)).collect();
+                    let entries = parts.iter().map(|(share, s)| entry_of(s, *share, 0.0)).collect();
                     let fit_json = FitDocument {
                         coverage: Some(abstraction.coverage),
                         tolerance: Some(abstraction.tolerance),

@@ -444,6 +444,31 @@ fn measures_are_the_library_report() {
 }
 
 #[test]
+fn an_uploaded_bent_cloud_is_fitted_bent_and_its_deformation_shown() {
+    use supershape::solid::{Bend, Deformation, DeformedSuperellipsoid};
+    let base = Superellipsoid::new(0.5, 1.0, [0.3, 0.3, 1.2]).unwrap();
+    let truth = DeformedSuperellipsoid::new(base, Deformation { taper: [0.0, 0.0], bend: Bend { curvature: 0.9, angle_deg: 40.0 } }).unwrap();
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+    let text: String = supershape::sample::random_deformed_surface_samples_at(&truth, 2000, 128, &mut rng)
+        .unwrap()
+        .iter()
+        .map(|p| format!("{} {} {}\n", p.x, p.y, p.z))
+        .collect();
+    let answer = request("POST", "/api/fit?name=bent.xyz&parts=one-deformed", text.clone().into_bytes());
+    assert_eq!(answer.status, StatusCode::OK, "{}", String::from_utf8_lossy(&answer.body));
+    let result = answer.json();
+    let deformation = &result["fit"]["superquadrics"][0]["deformation"];
+    assert!((deformation["bend"].as_f64().unwrap() - 0.9).abs() < 0.05, "{deformation}");
+    // The part is the bent shape itself, with a code that reopens it.
+    let Shape::Deformed(fitted) = Spec::parse(&result["parts"][0]["shape"]).unwrap().to_shape().unwrap() else { panic!("a bent part") };
+    assert!(supershape::fit::metrics::volumetric_iou(&fitted, &truth, 20_000, 2) > 0.95);
+    assert!(result["parts"][0]["code"].as_str().is_some_and(|c| c.starts_with("sq-")), "{}", result["parts"][0]);
+    // The rigid choice stays rigid.
+    let rigid = request("POST", "/api/fit?name=bent.xyz&parts=one", text.into_bytes()).json();
+    assert!(rigid["fit"]["superquadrics"][0].get("deformation").is_none());
+}
+
+#[test]
 fn an_uploaded_cloud_of_two_parts_is_abstracted_into_two() {
     let truth = [
         Superellipsoid::new(0.3, 1.0, [0.6, 0.6, 0.3]).unwrap(),
