@@ -45,25 +45,24 @@ fn synthetic_multi_part_objects_are_recovered() {
 fn bent_and_tapered_objects_take_fewer_deformed_parts() {
     // Object 3 of seed 1 of the deformed multi-part set: two bent parts, which rigid parts
     // explain only as a chain of five.
-    for index in [3] {
-        let object = synthesize_multi_deformed(1, index, 3000, 0.002).unwrap();
-        let rigid = abstract_points(&object.points, &AbstractOptions::default(), &quiet).unwrap();
-        let deformed = abstract_points(&object.points, &AbstractOptions { deform: true, ..AbstractOptions::default() }, &quiet).unwrap();
-        let parts = deformed.parts().unwrap();
-        let chamfer_rigid = eval::chamfer_l1(&object.points, &rigid.primitives, 1).unwrap();
-        let chamfer = eval::chamfer_l1(&object.points, &parts, 1).unwrap();
-        let iou = eval::iou(&parts, |p| object.parts.iter().any(|s| s.inside_outside(p) <= 1.0), box_of(&object.points), 200_000, 9);
-        let summary = format!(
-            "object {index}: truth {} parts; rigid {} (Chamfer {chamfer_rigid:.4}); deformed {} with {} deformed (Chamfer {chamfer:.4}, IoU {iou:.3})",
-            object.parts.len(),
-            rigid.primitives.len(),
-            parts.len(),
-            deformed.deformed_count()
-        );
-        assert!(deformed.deformed_count() > 0 && parts.len() < rigid.primitives.len(), "{summary}");
-        assert!(parts.len() <= object.parts.len() + 1 && chamfer <= 1.05 * chamfer_rigid && iou > 0.85, "{summary}");
-        assert!(deformed.coverage > 0.95, "{summary}: coverage {}", deformed.coverage);
-    }
+    let index = 3;
+    let object = synthesize_multi_deformed(1, index, 3000, 0.002).unwrap();
+    let rigid = abstract_points(&object.points, &AbstractOptions::default(), &quiet).unwrap();
+    let deformed = abstract_points(&object.points, &AbstractOptions { deform: true, ..AbstractOptions::default() }, &quiet).unwrap();
+    let parts = deformed.parts().unwrap();
+    let chamfer_rigid = eval::chamfer_l1(&object.points, &rigid.primitives, 1).unwrap();
+    let chamfer = eval::chamfer_l1(&object.points, &parts, 1).unwrap();
+    let iou = eval::iou(&parts, |p| object.parts.iter().any(|s| s.inside_outside(p) <= 1.0), box_of(&object.points), 200_000, 9);
+    let summary = format!(
+        "object {index}: truth {} parts; rigid {} (Chamfer {chamfer_rigid:.4}); deformed {} with {} deformed (Chamfer {chamfer:.4}, IoU {iou:.3})",
+        object.parts.len(),
+        rigid.primitives.len(),
+        parts.len(),
+        deformed.deformed_count()
+    );
+    assert!(deformed.deformed_count() > 0 && parts.len() < rigid.primitives.len(), "{summary}");
+    assert!(parts.len() <= object.parts.len() + 1 && chamfer <= 1.05 * chamfer_rigid && iou > 0.85, "{summary}");
+    assert!(deformed.coverage > 0.95, "{summary}: coverage {}", deformed.coverage);
 }
 
 /// Resamples `points` as a scan does: kept with a probability rising 50-fold along x (a density

@@ -442,7 +442,8 @@ async fn fit_cloud(State(state): State<AppState>, Query(query): Query<FitQuery>,
             let points = supershape_io::read_points_from(&body, &extension, &name, MeshPoints::Sample { count: FIT_POINTS, seed: 1 })?;
             let shown: Vec<f64> = every_kth(&points, SHOWN_POINTS).iter().flat_map(|p| [p.x, p.y, p.z]).collect();
             // A deformed superellipsoid is its own shape kind only when it is deformed.
-            let shape_of = |d: &DeformedSuperellipsoid| if d.deformation().is_none() { Shape::Superellipsoid(*d.base()) } else { Shape::Deformed(*d) };
+            let shape_of =
+                |d: &DeformedSuperellipsoid| if d.deformation().is_none() { Shape::Superellipsoid(*d.base()) } else { Shape::Deformed(*d) };
             let entry_of = |d: &DeformedSuperellipsoid, share: f64, residual: f64| {
                 if d.deformation().is_none() {
                     SuperquadricEntry::new(d.base(), share, residual)
@@ -470,7 +471,12 @@ async fn fit_cloud(State(state): State<AppState>, Query(query): Query<FitQuery>,
                         let f = fit::fit(&cloud, &options)?;
                         (f.superellipsoid.into(), f.inlier_ratio, f.residual)
                     };
-                    let document = FitDocument::new(vec![entry_of(&fitted, ratio, residual)], options.method.name(), points.len(), start.elapsed().as_secs_f64());
+                    let document = FitDocument::new(
+                        vec![entry_of(&fitted, ratio, residual)],
+                        options.method.name(),
+                        points.len(),
+                        start.elapsed().as_secs_f64(),
+                    );
                     Ok(Json(json!({ "points": shown, "fit": document, "parts": [part(&fitted, ratio)] })))
                 }
                 Parts::Many | Parts::ManyDeformed => {

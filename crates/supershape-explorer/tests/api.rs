@@ -447,7 +447,8 @@ fn measures_are_the_library_report() {
 fn an_uploaded_bent_cloud_is_fitted_bent_and_its_deformation_shown() {
     use supershape::solid::{Bend, Deformation, DeformedSuperellipsoid};
     let base = Superellipsoid::new(0.5, 1.0, [0.3, 0.3, 1.2]).unwrap();
-    let truth = DeformedSuperellipsoid::new(base, Deformation { taper: [0.0, 0.0], bend: Bend { curvature: 0.9, angle_deg: 40.0 } }).unwrap();
+    let truth =
+        DeformedSuperellipsoid::new(base, Deformation { taper: [0.0, 0.0], bend: Bend { curvature: 0.9, angle_deg: 40.0 } }).unwrap();
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
     let text: String = supershape::sample::random_deformed_surface_samples_at(&truth, 2000, 128, &mut rng)
         .unwrap()
