@@ -765,7 +765,11 @@ fn deformed_clouds_synth_fit_and_eval() {
     let set = &e["sets"][0];
     assert_eq!(set["set"], "bend");
     assert!(set["rigid_iou_above_0.9"].is_number() && set["iou_above_0.9"].as_u64().unwrap() >= 1, "{set}");
-    fails_in_one_line(&["fit", dir.to_str().unwrap(), "--deform", "auto"]);
+    // A folder: every cloud fitted deformed, one entry each.
+    let batch = json(&["fit", dir.to_str().unwrap(), "--deform", "both", "--json"]);
+    let fits = batch["fits"].as_array().unwrap();
+    assert_eq!(fits.len(), 2, "{batch}");
+    assert!(fits.iter().all(|f| f["superquadrics"][0]["deformation"]["bend"].as_f64().is_some_and(|k| k > 0.0)), "{batch}");
     fails_in_one_line(&["fit", dir.join("bend_000.ply").to_str().unwrap(), "--deform", "sideways"]);
     fails_in_one_line(&["sample", "superellipsoid", "--bend", "0.2", "--spacing", "0.1", "-o", temp("bent.ply").to_str().unwrap()]);
     let o = supershape(&["sample", "superellipsoid", "--bend", "0.2", "--random", "100", "-o", temp("bent.ply").to_str().unwrap()]);
