@@ -290,8 +290,8 @@ impl Writer {
         vs.iter().try_for_each(|&v| self.real(v))
     }
 
-    /// p, q bytes; q = 0 escapes to an f32 (irrational m, or a ratio beyond u16 terms that an
-    /// f32 holds exactly) or to u16 p, u16 q (large ratios). A real is written as the number a
+    /// p, q bytes; q = 0 escapes to an f32 (irrational m), to u16 p, u16 q (large ratios) or to
+    /// u32 p, u32 q (ratios beyond u16 terms). A real is written as the number a
     /// reader will see: an f32 that is a ratio ([`Symmetry::canonical`]) is written as that
     /// ratio, so a decoded code re-encodes to the same bytes.
     fn symmetry(&mut self, m: Symmetry) -> Result<(), Error> {
@@ -317,11 +317,10 @@ impl Writer {
                 self.bytes.extend_from_slice(&(q as u16).to_le_bytes());
             }
             Symmetry::Rational { p, q } => {
-                let v = p as f64 / q as f64;
-                if f64::from(v as f32) != v || Symmetry::from_f64(v) != Ok(m) {
-                    return Err(bad(&format!("m = {p}/{q} has terms beyond 65535")));
-                }
-                f32_escape(self, v);
+                // Terms are at most 1e6 (`Symmetry::rational`), so u32 holds them.
+                self.bytes.extend_from_slice(&[2, 0]);
+                self.bytes.extend_from_slice(&(p as u32).to_le_bytes());
+                self.bytes.extend_from_slice(&(q as u32).to_le_bytes());
             }
             Symmetry::Real(v) => f32_escape(self, v),
         }
@@ -653,6 +652,7 @@ impl Reader<'_> {
         match (p, q) {
             (0, 0) => Ok(Symmetry::Real(f64::from(f32::from_le_bytes(self.take()?)))),
             (1, 0) => Symmetry::rational(u16::from_le_bytes(self.take()?).into(), u16::from_le_bytes(self.take()?).into()),
+            (2, 0) => Symmetry::rational(u32::from_le_bytes(self.take()?).into(), u32::from_le_bytes(self.take()?).into()),
             (_, 0) => Err(bad("bad symmetry escape")),
             (p, q) => Symmetry::rational(p.into(), q.into()),
         }

@@ -78,6 +78,22 @@ fn untypable_values_fall_back_to_f32() {
 }
 
 #[test]
+fn ratios_beyond_u16_terms_round_trip_exactly() {
+    // A real m the shape recognises as a ratio with large terms (the CI's proptest found
+    // 19.598125064386526 = 190239/9707) once had no code at all; as a closed curve it must stay
+    // that ratio, not become an irrational f32 that never closes.
+    for (p, q) in [(190239, 9707), (70000, 3), (1_000_000, 3)] {
+        let m = Symmetry::rational(p, q).unwrap();
+        let shape = Shape::Superformula(Superformula::new(SuperformulaParams::new(m, 0.2, 0.1, 0.1)).unwrap());
+        let bytes = code::encode(&shape, Precision::Auto).unwrap();
+        assert_eq!(bytes[0] & 1, 0, "{p}/{q}: exact, so compact");
+        let Decoded::Shape(back) = code::decode(&bytes).unwrap() else { panic!("a shape") };
+        assert_eq!(back, shape, "{p}/{q}");
+        assert_eq!(code::encode(&back, Precision::Auto).unwrap(), bytes, "{p}/{q} re-encodes to itself");
+    }
+}
+
+#[test]
 fn damaged_codes_are_errors() {
     let bytes = code::encode(&samples()[3], Precision::Auto).unwrap();
     // every single-byte corruption is caught by the CRC

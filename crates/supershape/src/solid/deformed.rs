@@ -64,14 +64,18 @@ impl DeformedSuperellipsoid {
     /// `base` (its pose places the deformed shape) tapered and bent by `deformation`. Valid:
     /// Kx, Ky ∈ [−1, 1]; k ≥ 0 with k·a3 < π (the bent axis turns by less than a full circle)
     /// and k·w < 1, w the largest extent in the bending plane after tapering (else the inner
-    /// side would pass through the centre of curvature and fold).
-    pub fn new(base: Superellipsoid, deformation: Deformation) -> Result<Self, Error> {
+    /// side would pass through the centre of curvature and fold). Without a bend (k = 0) the
+    /// plane's angle means nothing and is set to 0, so equal shapes compare equal.
+    pub fn new(base: Superellipsoid, mut deformation: Deformation) -> Result<Self, Error> {
         for k in deformation.taper {
             check_range("taper", k, -1.0, 1.0, false)?;
         }
         let Bend { curvature: k, angle_deg } = deformation.bend;
         check_range("bend", k, 0.0, 1e12, false)?;
         check_range("bend_angle", angle_deg, -1e6, 1e6, false)?;
+        if k == 0.0 {
+            deformation.bend = Bend { curvature: 0.0, angle_deg: 0.0 };
+        }
         let (pi_limit, fold_limit, width) = Self::curvature_limits(&base, deformation.taper, angle_deg);
         if k >= pi_limit {
             return Err(Error::invalid(
