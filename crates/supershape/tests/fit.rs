@@ -181,11 +181,9 @@ fn deformed_clouds_are_recovered_and_rigid_ones_stay_rigid() {
             ious.push((iou * 1000.0).round() / 1000.0);
         }
         println!("{}: deformed fit IoU > 0.9 on {good}/{CLOUDS}, rigid fit on {rigid_good}/{CLOUDS}; IoUs {ious:?}", set.name());
-        // Measured on this seed: 19, 19 and 15 of 20 (on seed 12: 12, 15 and 11 — the misses
-        // are local minima, strongly tapered or bent solids whose rigid fit lays its axes
-        // across the deformation); the bound guards against regression, not the target.
-        let least = if set == DeformedSet::TaperBend { 15 } else { 19 };
-        assert!(good >= least, "{}: IoU > 0.9 on only {good}/{CLOUDS}: {ious:?}", set.name());
+        // Measured on this seed: 19, 20 and 19 of 20 (seeds 12–18: 18–20 of 20 each; the
+        // target of issue 18 is 19).
+        assert!(good >= 19, "{}: IoU > 0.9 on only {good}/{CLOUDS}: {ious:?}", set.name());
     }
     let mut rigid_kept = 0;
     for i in 0..CLOUDS {

@@ -83,7 +83,8 @@ pub struct DeformedFit {
     pub inlier_posteriors: Vec<f64>,
     /// Share of points with inlier posterior > 1/2.
     pub inlier_ratio: f64,
-    /// RMS radial distance (undeformed frame) of the inliers, world units.
+    /// RMS radial distance of the inliers, world units (measured in the undeformed frame and
+    /// carried back by the deformation's stretch along the ray).
     pub residual: f64,
     /// The information criterion of the rigid and of the deformed model on the same inliers.
     pub bic: [f64; 2],
@@ -111,8 +112,9 @@ impl State {
         DeformedSuperellipsoid::unchecked(base, deformation(warp))
     }
 
-    /// The radial residual of a normalised point and its gradient in the 15 parameters.
-    fn residual(&self, solid: &DeformedSuperellipsoid, p: &Point3<f64>) -> Option<(f64, [f64; N])> {
+    /// The radial residual of a normalised point and its gradient in the 15 parameters, and
+    /// the deformation's stretch along the ray ([`stretch`]).
+    fn residual(&self, solid: &DeformedSuperellipsoid, p: &Point3<f64>) -> Option<(f64, [f64; N], f64)> {
         let y = self.model.local(p);
         let q = solid.undeform(&Point3::from(y));
         let unposed = Model { rotation: Rotation3::identity(), translation: Vector3::zeros(), ..self.model };
@@ -139,7 +141,21 @@ impl State {
         let d_bend = solid.bend_gradient(&Point3::new(sx * q.x, sy * q.y, q.z)).transpose() * d_y;
         row[13] = -d_bend.x;
         row[14] = -d_bend.y;
-        (d.is_finite() && row.iter().all(|v| v.is_finite())).then_some((d, row))
+        (d.is_finite() && row.iter().all(|v| v.is_finite())).then_some((d, row, stretch(&(bend * taper), &q)))
+    }
+}
+
+/// How much the deformation stretches the radial ray at the undeformed point q: |J·q/|q||, J
+/// its Jacobian there. The radial distance is measured in the undeformed frame; times this it
+/// is about the distance in the world, so a strongly tapered end (where undoing the taper
+/// magnifies every residual) is not judged by inflated distances — which would favour the
+/// rigid basin.
+fn stretch(jacobian: &nalgebra::Matrix3<f64>, q: &Point3<f64>) -> f64 {
+    let length = q.coords.norm();
+    if length > 0.0 {
+        (jacobian * q.coords).norm() / length
+    } else {
+        1.0
     }
 }
 
@@ -214,11 +230,12 @@ fn fit_deformed_with(
         let taper = if free.0 { taper } else { [0.0; 2] };
         starts.push(State { model: normalised_model(w.base(), &frame), warp: [taper[0], taper[1], k * cos, k * sin] });
     }
-    let mut best: Option<(f64, State)> = None;
+    let mut best: Option<(f64, State, f64, f64)> = None;
     for (k, s) in starts.into_iter().enumerate() {
-        // The rigid fit's posteriors suit its own start and the widths' (its axes); the arc,
-        // another frame, begins from its own E-step (EMS's seeding: σ² from the median).
-        let seed = if k < 2 || !robust { sub_prior.clone() } else { seed_weights(&s, &sub, p0, options.outlier_ratio) };
+        // The rigid fit's posteriors suit its own start only: every other start begins from
+        // its own E-step (EMS's seeding: σ² from the median) — the rigid posteriors of a
+        // strongly tapered solid mark its tip as outliers and pull the start back.
+        let seed = if k < 1 || !robust { sub_prior.clone() } else { seed_weights(&s, &sub, p0, options.outlier_ratio) };
         let (state, weights, passes) = refine(s, &sub, seed, p0, options, &bounds, free, 3, 15);
         evaluations += passes * sub.len() / cloud.len();
         let d = distances(&state, &sub);
@@ -228,11 +245,14 @@ fn fit_deformed_with(
         let norm = (std::f64::consts::TAU * sigma2).powf(-1.5);
         let score: f64 = -d.iter().map(|d| ((1.0 - w) * norm * (-0.5 * d * d / sigma2).exp() + w * p0).ln()).sum::<f64>();
         if best.as_ref().is_none_or(|b| score < b.0) {
-            best = Some((score, state));
+            best = Some((score, state, sigma2, w));
         }
     }
-    let (_, state) = best.expect("at least one start");
-    let (state, weights, passes) = refine(state, &cloud, prior, p0, options, &bounds, free, 2, 12);
+    let (_, state, sigma2, w) = best.expect("at least one start");
+    // The whole cloud's posteriors from the best start's mixture (the rigid fit's would pull a
+    // deformed start back towards the rigid basin).
+    let weights = if robust { inlier_posteriors(&distances(&state, &cloud), sigma2, w, p0) } else { prior };
+    let (state, weights, passes) = refine(state, &cloud, weights, p0, options, &bounds, free, 2, 12);
     evaluations += passes;
     // The information criterion of both models on the same inliers.
     let deformed_d = distances(&state, &cloud);
@@ -312,7 +332,9 @@ fn refine(
                 for (p, &w) in cloud.iter().zip(&weights) {
                     if w > 1e-12 {
                         match s.residual(&solid, p) {
-                            Some((r, g)) => normal.add(w, r, &g),
+                            // The stretch weighs the point as a fixed factor (its own
+                            // derivative is second order at the noise level).
+                            Some((r, g, k)) => normal.add(w * k * k, r, &g),
                             None => normal.cost += w * 1e6,
                         }
                     }
@@ -340,8 +362,9 @@ fn refine(
 /// through the inliers in the cloud's plane of largest spread (the normalised frame's xy plane)
 /// — a least-squares circle (Kåsa) of radius R — gives the bent axis: z along the arc's tangent
 /// at its middle, bending towards the centre with k = 1/R, a3 = R × half the angle the points
-/// span. `None` when the points do not follow an arc (residual over a quarter of R, less than
-/// 60° of it, or R beyond ten times their spread).
+/// span. `None` when the points do not follow an arc (residual over 0.6 R — a thick rod bent
+/// tightly spreads its points by up to its half width, itself below R — less than 60° of it, or
+/// R beyond ten times their spread).
 fn arc_start(cloud: &[Point3<f64>], weights: &[f64]) -> Option<State> {
     let inliers: Vec<&Point3<f64>> = cloud.iter().zip(weights).filter(|(_, &w)| w > 0.5).map(|(p, _)| p).collect();
     if inliers.len() < 10 {
@@ -353,7 +376,7 @@ fn arc_start(cloud: &[Point3<f64>], weights: &[f64]) -> Option<State> {
     let radius = radii.iter().sum::<f64>() / radii.len() as f64;
     let spread = plane.iter().map(|p| p.coords.norm()).fold(0.0, f64::max);
     let misfit = (radii.iter().map(|r| (r - radius).powi(2)).sum::<f64>() / radii.len() as f64).sqrt();
-    if !(radius > 0.0 && radius < 10.0 * spread && misfit < 0.25 * radius) {
+    if !(radius > 0.0 && radius < 10.0 * spread && misfit < 0.6 * radius) {
         return None;
     }
     let (sum_sin, sum_cos) = plane.iter().fold((0.0, 0.0), |(s, c), p| {
@@ -392,53 +415,84 @@ fn arc_start(cloud: &[Point3<f64>], weights: &[f64]) -> Option<State> {
     Some(State { model, warp: [0.0, 0.0, 0.9 / radius, 0.0] })
 }
 
-/// The rigid axes with ε1 = 1 and a3 the inliers' half extent along z, tapers from the slopes
-/// of |x| and |y| against z over the inliers (|x| ≈ c·(1 + Kx·z/a3)), the bend from how the
-/// inliers bow away from the axis. The bend is clamped by the first step.
+/// The rigid axes with ε1 = 1, re-centred on the inliers — along z at the middle of their
+/// extent, a3 half of it (a strongly tapered solid's rigid fit sits off its middle), across z on
+/// their axis (the intercept of x and y against the bow z²/2, or their mean without a bend) —
+/// tapers from the slopes of |x| and |y| (off that bowed axis) against z over the inliers
+/// (|x| ≈ c·(1 + Kx·z/a3)), the bend from how the inliers bow away from the axis, the widths at
+/// the centre with the taper undone. The bend is clamped by the first step.
 fn widths_start(model: &Model, cloud: &[Point3<f64>], weights: &[f64], (taper_free, bend_free): (bool, bool)) -> State {
-    let local: Vec<(Vector3<f64>, f64)> = cloud.iter().zip(weights).filter(|(_, &w)| w > 0.5).map(|(p, &w)| (model.local(p), w)).collect();
-    let (lo, hi) = local.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), (x, _)| (lo.min(x.z), hi.max(x.z)));
+    let mut local: Vec<Vector3<f64>> = cloud.iter().zip(weights).filter(|(_, &w)| w > 0.5).map(|(p, _)| model.local(p)).collect();
+    if local.len() < 10 {
+        return State { model: Model { eps: [1.0, model.eps[1]], ..*model }, warp: [0.0; 4] };
+    }
+    let n = local.len() as f64;
+    // The least-squares line y ≈ intercept + slope·x over the inliers.
+    let regress = |local: &[Vector3<f64>], x: &dyn Fn(&Vector3<f64>) -> f64, y: &dyn Fn(&Vector3<f64>) -> f64| -> (f64, f64) {
+        let (mx, my) = local.iter().fold((0.0, 0.0), |(a, b), v| (a + x(v) / n, b + y(v) / n));
+        let (cov, var) = local.iter().fold((0.0, 0.0), |(c, s), v| (c + (x(v) - mx) * (y(v) - my), s + (x(v) - mx).powi(2)));
+        let slope = if var > 0.0 { cov / var } else { 0.0 };
+        (my - slope * mx, slope)
+    };
+    // The extent between the 1st and 99th percentiles: a few outliers the rigid fit's
+    // posteriors keep do not stretch it.
+    let mut z: Vec<f64> = local.iter().map(|v| v.z).collect();
+    z.sort_by(f64::total_cmp);
+    let (lo, hi) = (z[(0.01 * (z.len() - 1) as f64) as usize], z[(0.99 * (z.len() - 1) as f64).ceil() as usize]);
     let a3 = if hi > lo { 0.5 * (hi - lo) } else { model.scale[2] };
-    let slope = |coordinate: fn(&Vector3<f64>) -> f64| -> f64 {
-        let n = local.len().max(1) as f64;
-        let (mz, mw) = local.iter().fold((0.0, 0.0), |(a, b), (x, _)| (a + x.z / n, b + coordinate(x).abs() / n));
-        let (cov, var) =
-            local.iter().fold((0.0, 0.0), |(c, v), (x, _)| (c + (x.z - mz) * (coordinate(x).abs() - mw), v + (x.z - mz).powi(2)));
-        let beta = if var > 0.0 { cov / var } else { 0.0 };
-        let at_centre = mw - beta * mz;
-        if at_centre > 0.0 {
-            (beta * a3 / at_centre).clamp(-0.9, 0.9)
+    let mid = 0.5 * (lo + hi);
+    local.iter_mut().for_each(|x| x.z -= mid);
+    // A bend moves the axis by about b·z²/2 (b the bend vector): x and y against z²/2.
+    let bow = |v: &Vector3<f64>| v.z * v.z / 2.0;
+    let (along_x, along_y): (fn(&Vector3<f64>) -> f64, fn(&Vector3<f64>) -> f64) = (|v| v.x, |v| v.y);
+    let ((cx, bx), (cy, by)) = if bend_free {
+        (regress(&local, &bow, &along_x), regress(&local, &bow, &along_y))
+    } else {
+        ((local.iter().map(|v| v.x).sum::<f64>() / n, 0.0), (local.iter().map(|v| v.y).sum::<f64>() / n, 0.0))
+    };
+    local.iter_mut().for_each(|x| (x.x, x.y) = (x.x - cx - bx * bow(x), x.y - cy - by * bow(x)));
+    let taper = |coordinate: fn(&Vector3<f64>) -> f64| -> f64 {
+        let (at_centre, slope) = regress(&local, &|v| v.z, &|v| coordinate(v).abs());
+        if taper_free && at_centre > 0.0 {
+            (slope * a3 / at_centre).clamp(-0.9, 0.9)
         } else {
             0.0
         }
     };
-    // A bend moves the axis by about b·z²/2 (b the bend vector): the slopes of x and y
-    // against z²/2.
-    let bow = |coordinate: fn(&Vector3<f64>) -> f64| -> f64 {
-        let n = local.len().max(1) as f64;
-        let (mq, mc) = local.iter().fold((0.0, 0.0), |(a, b), (x, _)| (a + x.z * x.z / 2.0 / n, b + coordinate(x) / n));
-        let (cov, var) = local
-            .iter()
-            .fold((0.0, 0.0), |(c, v), (x, _)| (c + (x.z * x.z / 2.0 - mq) * (coordinate(x) - mc), v + (x.z * x.z / 2.0 - mq).powi(2)));
-        if var > 0.0 {
-            cov / var
-        } else {
-            0.0
-        }
+    let warp = [taper(along_x), taper(along_y), bx, by];
+    // The semi-axes at the centre: the 95th percentile of each coordinate with the taper undone
+    // (the rigid fit's widths average over the tapered extent).
+    let untapered = |coordinate: fn(&Vector3<f64>) -> f64, k: f64| -> Option<f64> {
+        let mut w: Vec<f64> =
+            local.iter().map(|v| (1.0 + k * v.z / a3, v)).filter(|(f, _)| *f > 0.2).map(|(f, v)| coordinate(v).abs() / f).collect();
+        (w.len() >= 10).then(|| {
+            w.sort_by(f64::total_cmp);
+            w[(0.95 * (w.len() - 1) as f64) as usize]
+        })
     };
-    let taper = if taper_free { [slope(|x| x.x), slope(|x| x.y)] } else { [0.0; 2] };
-    let bend = if bend_free { [bow(|x| x.x), bow(|x| x.y)] } else { [0.0; 2] };
-    let warp = [taper[0], taper[1], bend[0], bend[1]];
     let mut scale = model.scale;
     scale[2] = a3;
-    State { model: Model { eps: [1.0, model.eps[1]], scale, ..*model }, warp }
+    for (axis, coordinate) in [(0, along_x), (1, along_y)] {
+        if let Some(a) = untapered(coordinate, warp[axis]).filter(|a| *a > 0.0) {
+            scale[axis] = a;
+        }
+    }
+    let translation = model.translation + model.rotation * Vector3::new(cx, cy, mid);
+    State { model: Model { eps: [1.0, model.eps[1]], scale, translation, ..*model }, warp }
 }
 
-/// The radial distances (undeformed frame) of the cloud to the state's solid.
+/// The radial distances (undeformed frame, times the [`stretch`]) of the cloud to the state's
+/// solid.
 fn distances(state: &State, cloud: &[Point3<f64>]) -> Vec<f64> {
     let solid = state.solid(&state.warp);
     let unposed = Model { rotation: Rotation3::identity(), translation: Vector3::zeros(), ..state.model };
-    cloud.iter().map(|p| unposed.radial_distance(&solid.undeform(&Point3::from(state.model.local(p))))).collect()
+    cloud
+        .iter()
+        .map(|p| {
+            let q = solid.undeform(&Point3::from(state.model.local(p)));
+            unposed.radial_distance(&q) * stretch(&solid.jacobian(&q), &q)
+        })
+        .collect()
 }
 
 /// A step of the 15 parameters: the rigid part as [`Model::stepped`], the taper within
@@ -495,7 +549,7 @@ mod tests {
         let bounds = Bounds { eps: [1e-3, 4.0], scale: [1e-6, 1e6] };
         let residual = |s: &State, p: &Point3<f64>| s.residual(&s.solid(&s.warp), p).unwrap();
         for p in [Point3::new(0.5, 0.4, -0.3), Point3::new(-0.8, 0.9, 0.5), Point3::new(0.1, 0.05, 1.0)] {
-            let (_, g) = residual(&state, &p);
+            let (_, g, _) = residual(&state, &p);
             for k in 0..N {
                 let h = 1e-6;
                 let mut step = [0.0; N];
