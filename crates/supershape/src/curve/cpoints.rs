@@ -17,7 +17,7 @@
 //! general). The closing scales s1, s2 are the nearest factors that make it so — 1 whenever the
 //! mean is whole already (C-points with m = 3 and m = 5 and any symmetric transition: mean 4),
 //! else within 1 ± 1/(2·mean) (two C-points of m = 4 and 5: mean 4.5, scaled by 10/9; a mean too
-//! small for one period is stretched to one);
+//! small for one period is stretched to one; a mean halfway between rounds up);
 //! [`CPointCurve::closing_scales`] reports them, and the measure report lists them.
 //!
 //! Continuity in φ: [`Transition::Step`] jumps at each C-point (the curve joins the two radii
@@ -476,7 +476,12 @@ fn closing_scales(cpoints: &[CPoint], spans: &[Span], transition: Transition) ->
         // The nearest whole number of periods, at least one: a mean symmetry below one
         // period's worth (C-points of m = 2 and 0: mean 1, half a period) is stretched to one
         // rather than refused, so no rounding of the parameters can turn a curve invalid.
-        let periods = (gained.abs() / period).round().max(1.0).copysign(gained);
+        // Halfway (to a relative 1e-6) rounds up, whatever the rounding of the C-point angles:
+        // a tie broken by the last bit would let an f32 code of the curve decode to the other
+        // closing scale, a different curve.
+        let whole = gained.abs() / period;
+        let rounded = if (whole.fract() - 0.5).abs() <= 1e-6 * whole.max(1.0) { whole.floor() + 1.0 } else { whole.round() };
+        let periods = rounded.max(1.0).copysign(gained);
         // Whole periods already (to rounding) keep their exact phases.
         let s = periods * period / gained;
         Ok(if (s - 1.0).abs() < 1e-12 { 1.0 } else { s })
@@ -518,6 +523,25 @@ mod tests {
 
     fn three_to_five_at(transition: Transition, second: f64) -> CPointCurve {
         curve(&[(0.0, params(3.0, 2.0, 4.0, 4.0)), (second, params(5.0, 2.0, 4.0, 4.0))], transition, true)
+    }
+
+    #[test]
+    fn a_halfway_mean_closes_the_same_way_after_rounding() {
+        // m = 14 at 30.713…° and 4 at 105.597…°, linear: the mean symmetry is 9 (4.5 periods
+        // of π) to the last bits, and the f32 rounding of the angles (a code) once flipped the
+        // closing scale from 10/9 to 8/9 — a different curve whose largest radius was nearly
+        // twice the original's. The CI's property test found it.
+        let angles = [30.713002119534806, 105.59673304812421];
+        let build = |angles: [f64; 2]| {
+            curve(&[(angles[0], params(14.0, 15.256, 0.1, 15.153)), (angles[1], params(4.0, 7.97, 3.531, 0.1))], Transition::Linear, true)
+        };
+        let near = |c: &CPointCurve| c.closing_scales().iter().all(|s| (s - 10.0 / 9.0).abs() < 1e-9);
+        assert!(near(&build(angles)), "{:?}", build(angles).closing_scales());
+        for nudge in [-1e-6, -1e-9, 1e-9, 1e-6] {
+            let rounded = build([angles[0] + nudge, angles[1] - nudge]);
+            assert!(near(&rounded), "nudged by {nudge}°: {:?}", rounded.closing_scales());
+        }
+        assert!(near(&build(angles.map(|a| f64::from(a as f32)))));
     }
 
     /// A dense polygon of the curve (the radial segments of a step included as chords).
