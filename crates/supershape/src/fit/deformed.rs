@@ -122,7 +122,8 @@ impl State {
         // Unposed, the translation gradient is −∂d/∂q.
         let d_q = -Vector3::new(g[8], g[9], g[10]);
         let (bend, taper) = solid.jacobians(&q);
-        let d_y = (bend * taper).transpose().lu().solve(&d_q)?;
+        // The 3×3 inverse in closed form (cofactors): a quarter of the cost of an LU.
+        let d_y = (bend * taper).transpose().try_inverse()? * d_q;
         let mut row = [0.0; N];
         row[..5].copy_from_slice(&g[..5]);
         let d_rot = d_y.cross(&y);
@@ -230,20 +231,25 @@ fn fit_deformed_with(
         let taper = if free.0 { taper } else { [0.0; 2] };
         starts.push(State { model: normalised_model(w.base(), &frame), warp: [taper[0], taper[1], k * cos, k * sin] });
     }
+    // The mixture's negative log-likelihood on the subsample, EMS's own criterion: comparable
+    // across starts. Returns it with the mixture's σ² and outlier share.
+    let mixture = |state: &State, weights: &[f64]| {
+        let d = distances(state, &sub);
+        let sigma2 = sigma2_of(&d, weights);
+        let w = (1.0 - weights.iter().sum::<f64>() / weights.len() as f64).clamp(1e-6, 0.99);
+        let norm = (std::f64::consts::TAU * sigma2).powf(-1.5);
+        let score: f64 = -d.iter().map(|d| ((1.0 - w) * norm * (-0.5 * d * d / sigma2).exp() + w * p0).ln()).sum::<f64>();
+        (score, sigma2, w)
+    };
     let mut best: Option<(f64, State, f64, f64)> = None;
     for (k, s) in starts.into_iter().enumerate() {
         // The rigid fit's posteriors suit its own start only: every other start begins from
         // its own E-step (EMS's seeding: σ² from the median) — the rigid posteriors of a
         // strongly tapered solid mark its tip as outliers and pull the start back.
         let seed = if k < 1 || !robust { sub_prior.clone() } else { seed_weights(&s, &sub, p0, options.outlier_ratio) };
-        let (state, weights, passes) = refine(s, &sub, seed, p0, options, &bounds, free, 3, 15);
+        let (state, weights, passes) = refine(s, &sub, seed, p0, options, &bounds, free, 3, 15, START_TOLERANCE);
         evaluations += passes * sub.len() / cloud.len();
-        let d = distances(&state, &sub);
-        // The mixture's negative log-likelihood, EMS's own criterion: comparable across starts.
-        let sigma2 = sigma2_of(&d, &weights);
-        let w = (1.0 - weights.iter().sum::<f64>() / weights.len() as f64).clamp(1e-6, 0.99);
-        let norm = (std::f64::consts::TAU * sigma2).powf(-1.5);
-        let score: f64 = -d.iter().map(|d| ((1.0 - w) * norm * (-0.5 * d * d / sigma2).exp() + w * p0).ln()).sum::<f64>();
+        let (score, sigma2, w) = mixture(&state, &weights);
         if best.as_ref().is_none_or(|b| score < b.0) {
             best = Some((score, state, sigma2, w));
         }
@@ -252,7 +258,7 @@ fn fit_deformed_with(
     // The whole cloud's posteriors from the best start's mixture (the rigid fit's would pull a
     // deformed start back towards the rigid basin).
     let weights = if robust { inlier_posteriors(&distances(&state, &cloud), sigma2, w, p0) } else { prior };
-    let (state, weights, passes) = refine(state, &cloud, weights, p0, options, &bounds, free, 2, 12);
+    let (state, weights, passes) = refine(state, &cloud, weights, p0, options, &bounds, free, 2, 12, DESCENT_TOLERANCE);
     evaluations += passes;
     // The information criterion of both models on the same inliers.
     let deformed_d = distances(&state, &cloud);
@@ -283,9 +289,15 @@ fn fit_deformed_with(
     })
 }
 
-/// Relative cost decrease below which a descent stops: far below the noise of any scan, and
-/// well above where steps stop paying.
-const DESCENT_TOLERANCE: f64 = 1e-7;
+/// Relative cost decrease below which the final descent stops: a step that gains less than
+/// 1e-4 of the cost moves the parameters far less than the noise does (1e-7 took a fifth more
+/// passes for the same recovery).
+const DESCENT_TOLERANCE: f64 = 1e-4;
+
+/// The same for refining the starts, which only need to reach their basin to be compared:
+/// measured on the deformed recipes of seeds 11–18 (480 clouds), the recovery counts are those
+/// of 1e-7 (taper 157, bend 160, taper_bend 154 of 160) for a fifth fewer passes.
+const START_TOLERANCE: f64 = 1e-3;
 
 /// Points of the subsample on which the starts are refined.
 const SUBSAMPLE: usize = 400;
@@ -320,6 +332,7 @@ fn refine(
     free: (bool, bool),
     rounds: usize,
     iterations: usize,
+    tolerance: f64,
 ) -> (State, Vec<f64>, usize) {
     let robust = options.method == FitMethod::Ems;
     let mut passes = 0;
@@ -344,7 +357,7 @@ fn refine(
             },
             |s: &State, step: &[f64; N]| stepped(s, step, bounds, free),
             if robust { iterations } else { 60 },
-            DESCENT_TOLERANCE,
+            tolerance,
         );
         state = next;
         passes += evaluations;
