@@ -168,10 +168,10 @@ fn deformed_clouds_are_recovered_and_rigid_ones_stay_rigid() {
     use supershape::sample::synth::{synthesize_deformed, DeformedSet};
     use supershape::solid::Solid;
     const CLOUDS: u64 = 20;
-    for set in DeformedSet::ALL {
+    for (seed, set) in [11, 12].into_iter().flat_map(|seed| DeformedSet::ALL.map(|set| (seed, set))) {
         let (mut good, mut rigid_good, mut ious) = (0, 0, Vec::new());
         for i in 0..CLOUDS {
-            let cloud = synthesize_deformed(set, 11, i, 1000).unwrap();
+            let cloud = synthesize_deformed(set, seed, i, 1000).unwrap();
             let f = fit_deformed(&cloud.points, &FitOptions::default(), DeformMode::Both).unwrap();
             let Solid::Deformed(fitted) = &f.solid else { panic!("a deformed solid") };
             let iou = volumetric_iou(fitted, &cloud.truth, 40_000, i);
@@ -180,10 +180,13 @@ fn deformed_clouds_are_recovered_and_rigid_ones_stay_rigid() {
             rigid_good += usize::from(rigid > 0.9);
             ious.push((iou * 1000.0).round() / 1000.0);
         }
-        println!("{}: deformed fit IoU > 0.9 on {good}/{CLOUDS}, rigid fit on {rigid_good}/{CLOUDS}; IoUs {ious:?}", set.name());
-        // Measured on this seed: 19, 20 and 19 of 20 (seeds 12–18: 18–20 of 20 each; the
-        // target of issue 18 is 19).
-        assert!(good >= 19, "{}: IoU > 0.9 on only {good}/{CLOUDS}: {ious:?}", set.name());
+        println!(
+            "seed {seed} {}: deformed fit IoU > 0.9 on {good}/{CLOUDS}, rigid fit on {rigid_good}/{CLOUDS}; IoUs {ious:?}",
+            set.name()
+        );
+        // Measured: 19, 20, 19 of 20 on seed 11 and 20, 20, 19 on seed 12 (seeds 13–18: 18–20
+        // each; the target of issue 18 is 19).
+        assert!(good >= 19, "seed {seed} {}: IoU > 0.9 on only {good}/{CLOUDS}: {ious:?}", set.name());
     }
     let mut rigid_kept = 0;
     for i in 0..CLOUDS {

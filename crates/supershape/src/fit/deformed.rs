@@ -6,9 +6,12 @@
 //! is analytic in the shape parameters and, through the inverse function theorem
 //! (∂q/∂y = J⁻¹, ∂q/∂θ = −J⁻¹·∂D/∂θ), in the pose and the deformation: the taper's Kx, Ky
 //! (and a3, to which the taper is relative) and the bend, a vector b = k(cos α, sin α) smooth
-//! through k = 0 — all in closed form, checked against central differences in the tests. With EMS the M-step is this weighted least squares and the E-step the
-//! EMS mixture's posteriors of the deformed distances; the least-squares methods weigh every
-//! point alike.
+//! through k = 0 — all in closed form, checked against central differences in the tests. Each
+//! residual is weighted by the deformation's stretch along its ray (so the cost is about the
+//! world distance: undoing a strong taper would otherwise magnify the residuals at the narrow
+//! end and favour the rigid basin). With EMS the M-step is this weighted least squares and the
+//! E-step the EMS mixture's posteriors of the deformed distances; the least-squares methods
+//! weigh every point alike.
 //!
 //! Tapering and bending act along the shape's z axis: the fit bends and tapers about the rigid
 //! fit's longest axis (turned to z), the axis a banana, a horn or a tapered leg has.
@@ -83,8 +86,7 @@ pub struct DeformedFit {
     pub inlier_posteriors: Vec<f64>,
     /// Share of points with inlier posterior > 1/2.
     pub inlier_ratio: f64,
-    /// RMS radial distance of the inliers, world units (measured in the undeformed frame and
-    /// carried back by the deformation's stretch along the ray).
+    /// RMS radial distance (undeformed frame) of the inliers, world units.
     pub residual: f64,
     /// The information criterion of the rigid and of the deformed model on the same inliers.
     pub bic: [f64; 2],
@@ -221,9 +223,12 @@ fn fit_deformed_with(
     let sub_prior: Vec<f64> = prior.iter().step_by(stride).copied().collect();
     let mut evaluations = rigid.evaluations;
     let mut starts = vec![State { model: start, warp: [0.0; 4] }, widths_start(&start, &cloud, &prior, free)];
-    if free.1 {
-        starts.extend(arc_start(&cloud, &prior));
-    }
+    // The arc start, once past the first two, is a long shot: refined further only while it
+    // beats them (on a straight solid the arc through the points is a poor fit from its first
+    // round on; where the bend is strong the rigid axes lie across it and the arc wins at once).
+    let arc = if free.1 { arc_start(&cloud, &prior) } else { None };
+    let arc_index = arc.is_some().then_some(starts.len());
+    starts.extend(arc);
     if let Some(w) = warm {
         let Deformation { taper, bend } = *w.deformation();
         let (sin, cos) = bend.angle_deg.to_radians().sin_cos();
@@ -247,7 +252,12 @@ fn fit_deformed_with(
         // its own E-step (EMS's seeding: σ² from the median) — the rigid posteriors of a
         // strongly tapered solid mark its tip as outliers and pull the start back.
         let seed = if k < 1 || !robust { sub_prior.clone() } else { seed_weights(&s, &sub, p0, options.outlier_ratio) };
-        let (state, weights, passes) = refine(s, &sub, seed, p0, options, &bounds, free, 3, 15, START_TOLERANCE);
+        let (state, weights, passes) = refine(s, &sub, seed, p0, options, &bounds, free, 1, 15, START_TOLERANCE);
+        evaluations += passes * sub.len() / cloud.len();
+        if Some(k) == arc_index && best.as_ref().is_some_and(|b| mixture(&state, &weights).0 > b.0 + 0.1 * b.0.abs()) {
+            continue;
+        }
+        let (state, weights, passes) = refine(state, &sub, weights, p0, options, &bounds, free, 2, 15, START_TOLERANCE);
         evaluations += passes * sub.len() / cloud.len();
         let (score, sigma2, w) = mixture(&state, &weights);
         if best.as_ref().is_none_or(|b| score < b.0) {
@@ -269,15 +279,17 @@ fn fit_deformed_with(
     let (taper_free, bend_free) = free;
     let bic = [bic(&rigid_d, 11.0), bic(&deformed_d, 11.0 + 2.0 * (f64::from(u8::from(taper_free)) + f64::from(u8::from(bend_free))))];
     let keep_deformed = mode != DeformMode::Auto || bic[1] < bic[0];
-    let (solid, used) = if keep_deformed {
-        (Solid::Deformed(world_solid(&state, &frame)?), &deformed_d)
+    // The reported residual is the radial distance in the undeformed frame (the fit
+    // documents' convention), world units.
+    let (solid, used): (Solid, Vec<f64>) = if keep_deformed {
+        let solid = world_solid(&state, &frame)?;
+        (Solid::Deformed(solid), points.iter().map(|p| solid.radial_distance(p)).collect())
     } else {
-        (Solid::Superellipsoid(rigid.superellipsoid), &rigid_d)
+        (Solid::Superellipsoid(rigid.superellipsoid), rigid_d.iter().map(|d| d * frame.scale).collect())
     };
     let posteriors = if keep_deformed { weights } else { rigid.inlier_posteriors.clone() };
     let kept: Vec<usize> = (0..cloud.len()).filter(|&i| posteriors[i] > 0.5).collect();
-    let residual =
-        if kept.is_empty() { 0.0 } else { (kept.iter().map(|&i| used[i].powi(2)).sum::<f64>() / kept.len() as f64).sqrt() * frame.scale };
+    let residual = if kept.is_empty() { 0.0 } else { (kept.iter().map(|&i| used[i].powi(2)).sum::<f64>() / kept.len() as f64).sqrt() };
     Ok(DeformedFit {
         inlier_ratio: kept.len() as f64 / cloud.len() as f64,
         rigid,
