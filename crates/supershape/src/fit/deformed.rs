@@ -238,8 +238,7 @@ fn fit_deformed_with(
     }
     // The mixture's negative log-likelihood on the subsample, EMS's own criterion: comparable
     // across starts. Returns it with the mixture's σ² and outlier share.
-    let mixture = |state: &State, weights: &[f64]| {
-        let d = distances(state, &sub);
+    let mixture = |d: &[f64], weights: &[f64]| {
         let sigma2 = sigma2_of(&d, weights);
         let w = (1.0 - weights.iter().sum::<f64>() / weights.len() as f64).clamp(1e-6, 0.99);
         let norm = (std::f64::consts::TAU * sigma2).powf(-1.5);
@@ -252,14 +251,14 @@ fn fit_deformed_with(
         // its own E-step (EMS's seeding: σ² from the median) — the rigid posteriors of a
         // strongly tapered solid mark its tip as outliers and pull the start back.
         let seed = if k < 1 || !robust { sub_prior.clone() } else { seed_weights(&s, &sub, p0, options.outlier_ratio) };
-        let (state, weights, passes) = refine(s, &sub, seed, p0, options, &bounds, free, 1, 15, START_TOLERANCE);
+        let (state, weights, d, passes) = refine(s, &sub, seed, p0, options, &bounds, free, 1, 15, START_TOLERANCE);
         evaluations += passes * sub.len() / cloud.len();
-        if Some(k) == arc_index && best.as_ref().is_some_and(|b| mixture(&state, &weights).0 > b.0 + 0.1 * b.0.abs()) {
+        if Some(k) == arc_index && best.as_ref().is_some_and(|b| mixture(&d, &weights).0 > b.0 + 0.1 * b.0.abs()) {
             continue;
         }
-        let (state, weights, passes) = refine(state, &sub, weights, p0, options, &bounds, free, 2, 15, START_TOLERANCE);
+        let (state, weights, d, passes) = refine(state, &sub, weights, p0, options, &bounds, free, 2, 15, START_TOLERANCE);
         evaluations += passes * sub.len() / cloud.len();
-        let (score, sigma2, w) = mixture(&state, &weights);
+        let (score, sigma2, w) = mixture(&d, &weights);
         if best.as_ref().is_none_or(|b| score < b.0) {
             best = Some((score, state, sigma2, w));
         }
@@ -268,10 +267,9 @@ fn fit_deformed_with(
     // The whole cloud's posteriors from the best start's mixture (the rigid fit's would pull a
     // deformed start back towards the rigid basin).
     let weights = if robust { inlier_posteriors(&distances(&state, &cloud), sigma2, w, p0) } else { prior };
-    let (state, weights, passes) = refine(state, &cloud, weights, p0, options, &bounds, free, 2, 12, DESCENT_TOLERANCE);
+    let (state, weights, deformed_d, passes) = refine(state, &cloud, weights, p0, options, &bounds, free, 2, 12, DESCENT_TOLERANCE);
     evaluations += passes;
     // The information criterion of both models on the same inliers.
-    let deformed_d = distances(&state, &cloud);
     let rigid_d = super::ems::radial_distances(&rigid_model, &cloud);
     let inliers: Vec<usize> = (0..cloud.len()).filter(|&i| weights[i] > 0.5).collect();
     let n = inliers.len().max(1) as f64;
@@ -331,8 +329,8 @@ fn sigma2_of(d: &[f64], weights: &[f64]) -> f64 {
 
 /// `rounds` of EM (EMS) or one least-squares descent: Levenberg–Marquardt (at most
 /// `iterations` steps) on the weighted residuals, then the mixture's posteriors of the new
-/// distances. Returns the state, the
-/// weights and the passes over `cloud`.
+/// distances. Returns the state, the weights, the state's distances ([`distances`]) and the
+/// passes over `cloud`.
 #[allow(clippy::too_many_arguments)]
 fn refine(
     mut state: State,
@@ -345,9 +343,10 @@ fn refine(
     rounds: usize,
     iterations: usize,
     tolerance: f64,
-) -> (State, Vec<f64>, usize) {
+) -> (State, Vec<f64>, Vec<f64>, usize) {
     let robust = options.method == FitMethod::Ems;
     let mut passes = 0;
+    let mut d = Vec::new();
     for _ in 0..if robust { rounds } else { 1 } {
         let (next, _, evaluations) = descend(
             state,
@@ -373,14 +372,17 @@ fn refine(
         );
         state = next;
         passes += evaluations;
+        d = distances(&state, cloud);
         if robust {
-            let d = distances(&state, cloud);
             let total: f64 = weights.iter().sum();
             let w = options.outlier_ratio.unwrap_or(1.0 - total / cloud.len() as f64).clamp(0.0, 0.99);
             weights = inlier_posteriors(&d, sigma2_of(&d, &weights), w, p0);
         }
     }
-    (state, weights, passes)
+    if d.is_empty() {
+        d = distances(&state, cloud);
+    }
+    (state, weights, d, passes)
 }
 
 /// A strongly bent solid (a horseshoe) whose rigid fit lays its axes across the bend: the arc
