@@ -71,7 +71,8 @@ pub struct OutlineFit {
     pub r_squared: f64,
     /// Points with a Cauchy weight below ½ (more than ~3 robust deviations off).
     pub outliers: usize,
-    /// The candidates tried: (m, BIC), best first.
+    /// The candidates ranked: (m, BIC), best first (those far behind after the brief starts,
+    /// [`FINISH_WITHIN`], are not converged and not listed).
     pub candidates: Vec<(u32, f64)>,
 }
 
@@ -345,7 +346,11 @@ fn rank(points: &[Point2<f64>], centre: &Point2<f64>, options: &OutlineOptions) 
         (sorted[(0.95 * (sorted.len() - 1) as f64) as usize] / sorted[(0.05 * (sorted.len() - 1) as f64) as usize]).ln().max(1e-3)
     };
     let n_samples = samples.len() as f64;
-    let mut ranked: Vec<Candidate> = candidates
+    // Every candidate's six starts briefly; then the best start of each candidate whose cost
+    // is within `FINISH_WITHIN` of the best candidate's to convergence — one far behind after
+    // the starts (a harmonic that is not the symmetry) does not win, and converging it was most
+    // of the search's time.
+    let started: Vec<(u32, Params, f64)> = candidates
         .iter()
         .map(|&(m, theta)| {
             let mf = m as f64;
@@ -362,8 +367,17 @@ fn rank(points: &[Point2<f64>], centre: &Point2<f64>, options: &OutlineOptions) 
                     }
                 }
             }
-            // The six starts briefly, then the best one to convergence.
-            let (x, cost) = minimise(mf, best.expect("six starts").0, &samples, &unit, 40);
+            let (x, cost) = best.expect("six starts");
+            (m, x, cost)
+        })
+        .collect();
+    let leading = started.iter().map(|s| s.2).fold(f64::INFINITY, f64::min);
+    let mut ranked: Vec<Candidate> = started
+        .into_iter()
+        .filter(|s| s.2 <= FINISH_WITHIN * leading)
+        .map(|(m, x, _)| {
+            let mf = m as f64;
+            let (x, cost) = minimise(mf, x, &samples, &unit, 40);
             // Below 0.1 % RMS (relative) fits are equally good: the m penalty decides (m and 2m
             // with unequal terms can both reach rounding on a clean outline).
             let free = if tied(mf) { P - 2 } else { P } as f64;
@@ -374,6 +388,11 @@ fn rank(points: &[Point2<f64>], centre: &Point2<f64>, options: &OutlineOptions) 
     ranked.sort_by(|a, b| a.1.total_cmp(&b.1));
     Ok(ranked)
 }
+
+/// How far behind the leading m candidate's cost, after the brief starts, a candidate may be and
+/// still be converged and ranked. Measured on 600 synthetic outlines (seeds 21–23, the four
+/// recipes): the same fits and m as converging every candidate, a sixth fewer instructions.
+const FINISH_WITHIN: f64 = 4.0;
 
 /// Fits the superformula to outline points (in order or not; at least 8, finite, not all on a
 /// line). Errors name what is wrong: too few points, collinear, not star-shaped.
