@@ -239,7 +239,7 @@ fn fit_deformed_with(
     // The mixture's negative log-likelihood on the subsample, EMS's own criterion: comparable
     // across starts. Returns it with the mixture's σ² and outlier share.
     let mixture = |d: &[f64], weights: &[f64]| {
-        let sigma2 = sigma2_of(&d, weights);
+        let sigma2 = sigma2_of(d, weights);
         let w = (1.0 - weights.iter().sum::<f64>() / weights.len() as f64).clamp(1e-6, 0.99);
         let norm = (std::f64::consts::TAU * sigma2).powf(-1.5);
         let score: f64 = -d.iter().map(|d| ((1.0 - w) * norm * (-0.5 * d * d / sigma2).exp() + w * p0).ln()).sum::<f64>();
@@ -471,7 +471,8 @@ fn widths_start(model: &Model, cloud: &[Point3<f64>], weights: &[f64], (taper_fr
     local.iter_mut().for_each(|x| x.z -= mid);
     // A bend moves the axis by about b·z²/2 (b the bend vector): x and y against z²/2.
     let bow = |v: &Vector3<f64>| v.z * v.z / 2.0;
-    let (along_x, along_y): (fn(&Vector3<f64>) -> f64, fn(&Vector3<f64>) -> f64) = (|v| v.x, |v| v.y);
+    type Coordinate = fn(&Vector3<f64>) -> f64;
+    let (along_x, along_y): (Coordinate, Coordinate) = (|v| v.x, |v| v.y);
     let ((cx, bx), (cy, by)) = if bend_free {
         (regress(&local, &bow, &along_x), regress(&local, &bow, &along_y))
     } else {
