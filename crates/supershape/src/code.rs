@@ -17,7 +17,8 @@
 //! Then a flags byte (which optional parameters follow), the parameters in [`crate::spec::params`] order,
 //! and a CRC-8 check byte over everything before it, which catches any single corrupted byte
 //! and all but 1/256 of random corruption. Rotations are stored as ZYX Euler angles in degrees
-//! (so 90° stays exact); symmetry numbers m = p/q as two bytes p, q. Compact codes take 12–17
+//! (so 90° stays exact); symmetry numbers m = p/q as two bytes p, q (escapes, with q = 0: p = 0
+//! an f32 irrational m, p = 1 u16 terms, p = 2 u32 terms). Compact codes take 12–17
 //! bytes for a superformula curve, ≤ 27 for a superellipsoid or supertoroid with a pose, and
 //! ≤ 40 for a 3D supershape except the fully general case (posed, toroidal, twisted, a, b ≠ 1
 //! in both factors: 43). A 3D supershape whose factors have m1 ≠ m2, phases, a constant factor
