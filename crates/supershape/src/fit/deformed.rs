@@ -223,9 +223,10 @@ fn fit_deformed_with(
     let sub_prior: Vec<f64> = prior.iter().step_by(stride).copied().collect();
     let mut evaluations = rigid.evaluations;
     let mut starts = vec![State { model: start, warp: [0.0; 4] }, widths_start(&start, &cloud, &prior, free)];
-    // The arc start, once past the first two, is a long shot: refined further only while it
-    // beats them (on a straight solid the arc through the points is a poor fit from its first
-    // round on; where the bend is strong the rigid axes lie across it and the arc wins at once).
+    // The arc start is a long shot: after its first round it goes on only when its score is
+    // within 10 % of the best of the others (on a straight solid the arc through the points is
+    // a poor fit from the first round on; where the bend is strong the rigid axes lie across
+    // it and the arc leads at once).
     let arc = if free.1 { arc_start(&cloud, &prior) } else { None };
     let arc_index = arc.is_some().then_some(starts.len());
     starts.extend(arc);
