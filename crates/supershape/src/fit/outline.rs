@@ -371,10 +371,13 @@ fn rank(points: &[Point2<f64>], centre: &Point2<f64>, options: &OutlineOptions) 
             (m, x, cost)
         })
         .collect();
-    let leading = started.iter().map(|s| s.2).fold(f64::INFINITY, f64::min);
+    // Costs below the BIC's floor (0.1 % RMS) are all equally good: compared at the floor, so a
+    // clean outline's m is not dropped because 2m fits its rounding a little closer.
+    let floored = |cost: f64| cost.max(1e-6 * n_samples);
+    let leading = started.iter().map(|s| floored(s.2)).fold(f64::INFINITY, f64::min);
     let mut ranked: Vec<Candidate> = started
         .into_iter()
-        .filter(|s| s.2 <= FINISH_WITHIN * leading)
+        .filter(|s| floored(s.2) <= FINISH_WITHIN * leading)
         .map(|(m, x, _)| {
             let mf = m as f64;
             let (x, cost) = minimise(mf, x, &samples, &unit, 40);
@@ -390,9 +393,12 @@ fn rank(points: &[Point2<f64>], centre: &Point2<f64>, options: &OutlineOptions) 
 }
 
 /// How far behind the leading m candidate's cost, after the brief starts, a candidate may be and
-/// still be converged and ranked. Measured on 600 synthetic outlines (seeds 21–23, the four
-/// recipes): the same fits and m as converging every candidate, a sixth fewer instructions.
-const FINISH_WITHIN: f64 = 4.0;
+/// still be converged and ranked. The symmetry's own m can trail by 20× there (a clean 5-fold
+/// starfish with equal terms, whose m = 10 twin converges faster); a harmonic that is not the
+/// symmetry trails by 10⁴ and more. Measured on 1 000 synthetic outlines (seeds 31–32, the four
+/// recipes): the same or better recovery than converging every candidate, a sixth fewer
+/// instructions.
+const FINISH_WITHIN: f64 = 100.0;
 
 /// Fits the superformula to outline points (in order or not; at least 8, finite, not all on a
 /// line). Errors name what is wrong: too few points, collinear, not star-shaped.
