@@ -125,7 +125,8 @@ impl State {
         let d_q = -Vector3::new(g[8], g[9], g[10]);
         let (bend, taper) = solid.jacobians(&q);
         // The 3×3 inverse in closed form (cofactors): a quarter of the cost of an LU.
-        let d_y = (bend * taper).transpose().try_inverse()? * d_q;
+        let jacobian = bend * taper;
+        let d_y = jacobian.transpose().try_inverse()? * d_q;
         let mut row = [0.0; N];
         row[..5].copy_from_slice(&g[..5]);
         let d_rot = d_y.cross(&y);
@@ -144,7 +145,7 @@ impl State {
         let d_bend = solid.bend_gradient(&Point3::new(sx * q.x, sy * q.y, q.z)).transpose() * d_y;
         row[13] = -d_bend.x;
         row[14] = -d_bend.y;
-        (d.is_finite() && row.iter().all(|v| v.is_finite())).then_some((d, row, stretch(&(bend * taper), &q)))
+        (d.is_finite() && row.iter().all(|v| v.is_finite())).then_some((d, row, stretch(&jacobian, &q)))
     }
 }
 

@@ -373,7 +373,7 @@ fn rank(points: &[Point2<f64>], centre: &Point2<f64>, options: &OutlineOptions) 
         .collect();
     // Costs below the BIC's floor (0.1 % RMS) are all equally good: compared at the floor, so a
     // clean outline's m is not dropped because 2m fits its rounding a little closer.
-    let floored = |cost: f64| cost.max(1e-6 * n_samples);
+    let floored = |cost: f64| cost.max(EQUAL_FIT * n_samples);
     let leading = started.iter().map(|s| floored(s.2)).fold(f64::INFINITY, f64::min);
     let mut ranked: Vec<Candidate> = started
         .into_iter()
@@ -384,13 +384,17 @@ fn rank(points: &[Point2<f64>], centre: &Point2<f64>, options: &OutlineOptions) 
             // Below 0.1 % RMS (relative) fits are equally good: the m penalty decides (m and 2m
             // with unequal terms can both reach rounding on a clean outline).
             let free = if tied(mf) { P - 2 } else { P } as f64;
-            let bic = n_samples * (cost / n_samples).max(1e-6).ln() + (free + options.m_penalty * mf) * n_samples.ln();
+            let bic = n_samples * (cost / n_samples).max(EQUAL_FIT).ln() + (free + options.m_penalty * mf) * n_samples.ln();
             (m, bic, x)
         })
         .collect();
     ranked.sort_by(|a, b| a.1.total_cmp(&b.1));
     Ok(ranked)
 }
+
+/// The mean squared log-radius residual below which fits count as equally good (0.1 % RMS):
+/// the BIC's floor, where the m penalty decides.
+const EQUAL_FIT: f64 = 1e-6;
 
 /// How far behind the leading m candidate's cost, after the brief starts, a candidate may be and
 /// still be converged and ranked. The symmetry's own m can trail by 20× there (a clean 5-fold
