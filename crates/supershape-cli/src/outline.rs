@@ -48,7 +48,7 @@ fn report(path: &Path, f: &Fitted) -> serde_json::Value {
         "file": path, "points": f.points.len(), "notes": f.notes,
         "m": f.fit.m, "n1": f.fit.n[0], "n2": f.fit.n[1], "n3": f.fit.n[2], "b": f.fit.b, "scale": f.fit.scale,
         "rotation_deg": f.fit.rotation.to_degrees(), "centre": [f.fit.centre.x, f.fit.centre.y],
-        "rms_residual": f.fit.rms_residual, "relative_residual": f.fit.relative_residual, "r_squared": f.fit.r_squared,
+        "rms_residual": f.fit.rms_residual, "relative_residual": f.fit.relative_residual, "relative_residual_all": f.fit.relative_residual_all, "r_squared": f.fit.r_squared,
         "outliers": f.fit.outliers, "candidates": f.fit.candidates.iter().map(|(m, bic)| json!({"m": m, "bic": bic})).collect::<Vec<_>>(),
         "shape": serde_json::to_value(ShapeSpec::from_shape(&shape)).unwrap_or_default(),
         "code": code::encode_text(&shape, Precision::Auto).ok(),
@@ -85,20 +85,21 @@ fn overlay(f: &Fitted) -> String {
     let _ = write!(s, r##"<path d="M{:.1} {cy:.1}h12M{cx:.1} {:.1}v12" stroke="#1f77b4" stroke-width="2"/>"##, cx - 6.0, cy - 6.0);
     let _ = write!(
         s,
-        r##"<text x="24" y="18" font-family="sans-serif" font-size="13">m = {}, n = ({:.3}, {:.3}, {:.3}), b = {:.3}; residual {:.2} % of the radius</text></svg>"##,
+        r##"<text x="24" y="18" font-family="sans-serif" font-size="13">m = {}, n = ({:.3}, {:.3}, {:.3}), b = {:.3}; residual {:.2} % of the radius ({:.2} % over every point)</text></svg>"##,
         f.fit.m,
         f.fit.n[0],
         f.fit.n[1],
         f.fit.n[2],
         f.fit.b,
-        100.0 * f.fit.relative_residual
+        100.0 * f.fit.relative_residual,
+        100.0 * f.fit.relative_residual_all
     );
     s.push('\n');
     s
 }
 
 /// The CSV columns of the batch mode.
-const COLUMNS: &str = "file,points,m,n1,n2,n3,b,scale,rotation_deg,centre_x,centre_y,relative_residual,r_squared,outliers,fit_area,fit_perimeter,fit_Ix,fit_Iy,fit_J,fit_compactness,outline_area,outline_perimeter,outline_Ix,outline_Iy,outline_J,outline_compactness,code,error";
+const COLUMNS: &str = "file,points,m,n1,n2,n3,b,scale,rotation_deg,centre_x,centre_y,relative_residual,relative_residual_all,r_squared,outliers,fit_area,fit_perimeter,fit_Ix,fit_Iy,fit_J,fit_compactness,outline_area,outline_perimeter,outline_Ix,outline_Iy,outline_J,outline_compactness,code,error";
 
 fn csv_row(path: &Path, result: &Result<Fitted>) -> String {
     let file = path.display().to_string().replace(',', ";");
@@ -107,7 +108,7 @@ fn csv_row(path: &Path, result: &Result<Fitted>) -> String {
             let m = |x: &PolygonMeasures| format!("{},{},{},{},{},{}", x.area, x.perimeter, x.ix, x.iy, x.j, x.compactness);
             let code = code::encode_text(&Shape::Superformula(f.fit.superformula), Precision::Auto).unwrap_or_default();
             format!(
-                "{file},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},",
+                "{file},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},",
                 f.points.len(),
                 f.fit.m,
                 f.fit.n[0],
@@ -119,6 +120,7 @@ fn csv_row(path: &Path, result: &Result<Fitted>) -> String {
                 f.fit.centre.x,
                 f.fit.centre.y,
                 f.fit.relative_residual,
+                f.fit.relative_residual_all,
                 f.fit.r_squared,
                 f.fit.outliers,
                 m(&f.fit_measures),
@@ -212,8 +214,9 @@ pub fn run(input: &Path, output: Option<&Path>, csv: Option<&Path>, max_m: u32, 
             f.centre.y
         );
         println!(
-            "residual {:.3} % of the radius, R² {:.5}, {} outliers of {} points ({:.1} ms)",
+            "residual {:.3} % of the radius ({:.3} % over every point), R² {:.5}, {} outliers of {} points ({:.1} ms)",
             100.0 * f.relative_residual,
+            100.0 * f.relative_residual_all,
             f.r_squared,
             f.outliers,
             fitted.points.len(),

@@ -1,6 +1,6 @@
 //! End-to-end tests of the `supershape` binary.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
 fn supershape(args: &[&str]) -> Output {
@@ -698,6 +698,11 @@ fn fit_outline_reads_points_svg_and_images_and_refuses_what_it_cannot_fit() {
     for path in [&empty, &collinear, &garbage, &blank] {
         fails_in_one_line(&["fit-outline", path.to_str().unwrap()]);
     }
+    // A real silhouette that is not star-shaped (legs, head and tail: rays from any centre meet
+    // it more than once) is refused, saying why.
+    let horse = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/outlines/horse.png");
+    let o = supershape(&["fit-outline", horse.to_str().unwrap()]);
+    assert!(!o.status.success() && String::from_utf8_lossy(&o.stderr).contains("not star-shaped"), "{o:?}");
 }
 
 #[test]

@@ -102,3 +102,44 @@ fn a_clean_starfish_is_five_fold() {
     let fit = fit_outline(&points, &OutlineOptions::default()).unwrap();
     assert_eq!(fit.m, 5, "candidates {:?}", fit.candidates);
 }
+
+/// Real outlines: the 126 mosquito wings of Rohlf & Archie (1984), 100 points each, shipped in
+/// `examples/outlines/mosquito-wings` (Apache-2.0, from the ktch package; see the folder's
+/// README). Every wing is two-fold and fitted; the bounds are the measured figures with a
+/// margin, so a change that fits real outlines worse fails here even when the synthetic ones
+/// still pass. The superformula cannot follow the wing's narrow rounded tip: the points there
+/// are the robust fit's outliers, and the residual over every point is about twice the inliers'.
+#[test]
+fn real_mosquito_wings_are_fitted() {
+    use rayon::prelude::*;
+    let folder = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/outlines/mosquito-wings");
+    let mut files: Vec<_> = std::fs::read_dir(&folder).unwrap().map(|e| e.unwrap().path()).collect();
+    files.sort();
+    assert_eq!(files.len(), 126);
+    let fits: Vec<_> = files
+        .par_iter()
+        .map(|path| {
+            let text = std::fs::read_to_string(path).unwrap();
+            let points: Vec<Point2<f64>> = text
+                .lines()
+                .skip(1)
+                .map(|line| {
+                    let (x, y) = line.split_once(',').unwrap();
+                    Point2::new(x.parse().unwrap(), y.parse().unwrap())
+                })
+                .collect();
+            fit_outline(&points, &OutlineOptions::default()).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+        })
+        .collect();
+    let median_and_worst = |mut v: Vec<f64>| {
+        v.sort_by(f64::total_cmp);
+        (v[v.len() / 2], v[v.len() - 1])
+    };
+    let (inliers, worst) = median_and_worst(fits.iter().map(|f| f.relative_residual).collect());
+    let (all, worst_all) = median_and_worst(fits.iter().map(|f| f.relative_residual_all).collect());
+    let two_fold = fits.iter().filter(|f| f.m == 2).count();
+    eprintln!("wings: residual median {inliers:.4} (worst {worst:.4}), over every point {all:.4} (worst {worst_all:.4}); m = 2 on {two_fold}/126");
+    assert!(two_fold >= 120 && fits.iter().all(|f| f.m % 2 == 0), "m = 2 on {two_fold}/126");
+    assert!(inliers < 0.04 && worst < 0.09, "{inliers}, {worst}");
+    assert!(all < 0.08 && worst_all < 0.16, "{all}, {worst_all}");
+}

@@ -67,6 +67,10 @@ pub struct OutlineFit {
     pub rms_residual: f64,
     /// `rms_residual` over the outline's RMS radius.
     pub relative_residual: f64,
+    /// The same over every point, the outliers included: on a real outline where the model
+    /// cannot follow a detail (a wing's tip), the points there are outliers to the robust fit,
+    /// and this is the honest figure of how far the curve is from the whole outline.
+    pub relative_residual_all: f64,
     /// 1 − Σ residual² / Σ (ρ − mean ρ)² over the inlier points.
     pub r_squared: f64,
     /// Points with a Cauchy weight below ½ (more than ~3 robust deviations off).
@@ -469,6 +473,7 @@ pub fn fit_outline(points: &[Point2<f64>], options: &OutlineOptions) -> Result<O
     let superformula = Superformula::new(params)?;
     // Radial residuals in data units over the inliers.
     let (mut ss_res, mut ss_tot, mut count, mut sum_rho) = (0.0, 0.0, 0usize, 0.0);
+    let (mut ss_all, mut rms_radius_all) = (0.0, 0.0);
     let radial: Vec<(f64, f64, bool)> = points
         .iter()
         .zip(&weights)
@@ -486,6 +491,8 @@ pub fn fit_outline(points: &[Point2<f64>], options: &OutlineOptions) -> Result<O
     let mean_rho = sum_rho / count.max(1) as f64;
     let mut rms_radius = 0.0;
     for &(rho, e, inlier) in &radial {
+        ss_all += e * e;
+        rms_radius_all += rho * rho;
         if inlier {
             ss_res += e * e;
             ss_tot += (rho - mean_rho).powi(2);
@@ -511,6 +518,7 @@ pub fn fit_outline(points: &[Point2<f64>], options: &OutlineOptions) -> Result<O
         centre,
         rms_residual,
         relative_residual,
+        relative_residual_all: (ss_all / rms_radius_all).sqrt(),
         r_squared: if ss_tot > 0.0 { 1.0 - ss_res / ss_tot } else { 1.0 },
         outliers: points.len() - count,
         candidates: ranked.iter().map(|(m, bic, _)| (*m, *bic)).collect(),
