@@ -48,7 +48,7 @@ fn report(path: &Path, f: &Fitted) -> serde_json::Value {
         "file": path, "points": f.points.len(), "notes": f.notes,
         "m": f.fit.m, "n1": f.fit.n[0], "n2": f.fit.n[1], "n3": f.fit.n[2], "b": f.fit.b, "scale": f.fit.scale,
         "rotation_deg": f.fit.rotation.to_degrees(), "centre": [f.fit.centre.x, f.fit.centre.y],
-        "rms_residual": f.fit.rms_residual, "relative_residual": f.fit.relative_residual, "relative_residual_all": f.fit.relative_residual_all, "r_squared": f.fit.r_squared,
+        "rms_residual": f.fit.rms_residual, "fold": f.fit.fold, "relative_residual": f.fit.relative_residual, "relative_residual_all": f.fit.relative_residual_all, "r_squared": f.fit.r_squared,
         "outliers": f.fit.outliers, "candidates": f.fit.candidates.iter().map(|(m, bic)| json!({"m": m, "bic": bic})).collect::<Vec<_>>(),
         "shape": serde_json::to_value(ShapeSpec::from_shape(&shape)).unwrap_or_default(),
         "code": code::encode_text(&shape, Precision::Auto).ok(),
@@ -99,7 +99,7 @@ fn overlay(f: &Fitted) -> String {
 }
 
 /// The CSV columns of the batch mode.
-const COLUMNS: &str = "file,points,m,n1,n2,n3,b,scale,rotation_deg,centre_x,centre_y,relative_residual,relative_residual_all,r_squared,outliers,fit_area,fit_perimeter,fit_Ix,fit_Iy,fit_J,fit_compactness,outline_area,outline_perimeter,outline_Ix,outline_Iy,outline_J,outline_compactness,code,error";
+const COLUMNS: &str = "file,points,m,fold,n1,n2,n3,b,scale,rotation_deg,centre_x,centre_y,relative_residual,relative_residual_all,r_squared,outliers,fit_area,fit_perimeter,fit_Ix,fit_Iy,fit_J,fit_compactness,outline_area,outline_perimeter,outline_Ix,outline_Iy,outline_J,outline_compactness,code,error";
 
 fn csv_row(path: &Path, result: &Result<Fitted>) -> String {
     let file = path.display().to_string().replace(',', ";");
@@ -108,9 +108,10 @@ fn csv_row(path: &Path, result: &Result<Fitted>) -> String {
             let m = |x: &PolygonMeasures| format!("{},{},{},{},{},{}", x.area, x.perimeter, x.ix, x.iy, x.j, x.compactness);
             let code = code::encode_text(&Shape::Superformula(f.fit.superformula), Precision::Auto).unwrap_or_default();
             format!(
-                "{file},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},",
+                "{file},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},",
                 f.points.len(),
                 f.fit.m,
+                f.fit.fold,
                 f.fit.n[0],
                 f.fit.n[1],
                 f.fit.n[2],
@@ -202,8 +203,9 @@ pub fn run(input: &Path, output: Option<&Path>, csv: Option<&Path>, max_m: u32, 
     } else {
         let f = &fitted.fit;
         println!(
-            "m = {}, n = ({:.4}, {:.4}, {:.4}), b = {:.4}, scale {:.6}, rotation {:.2}°, centre ({:.4}, {:.4})",
+            "m = {} ({}-fold), n = ({:.4}, {:.4}, {:.4}), b = {:.4}, scale {:.6}, rotation {:.2}°, centre ({:.4}, {:.4})",
             f.m,
+            f.fold,
             f.n[0],
             f.n[1],
             f.n[2],

@@ -671,7 +671,7 @@ fn fit_outline_reads_points_svg_and_images_and_refuses_what_it_cannot_fit() {
     let png = temp("star.png");
     image.save(&png).unwrap();
     let v = json(&["fit-outline", png.to_str().unwrap(), "--json"]);
-    assert_eq!(v["m"], 5, "{v}");
+    assert!(v["m"] == 5 && v["fold"] == 5, "{v}");
     assert!(v["relative_residual"].as_f64().unwrap() < 0.02, "{v}");
     // A folder: one CSV row per outline.
     let dir = temp("outlines");
@@ -683,7 +683,7 @@ fn fit_outline_reads_points_svg_and_images_and_refuses_what_it_cannot_fit() {
     assert!(supershape(&["fit-outline", dir.to_str().unwrap(), "--csv", table.to_str().unwrap()]).status.success());
     let rows = std::fs::read_to_string(&table).unwrap();
     assert_eq!(rows.lines().count(), 4, "{rows}");
-    assert!(rows.lines().skip(1).all(|l| l.split(',').nth(2) == Some("5")), "{rows}");
+    assert!(rows.lines().skip(1).all(|l| l.split(',').nth(3) == Some("5")), "{rows}");
     // Bad input: one line, non-zero exit.
     let write = |name: &str, text: &str| {
         let p = temp(name);

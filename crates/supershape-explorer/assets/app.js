@@ -827,7 +827,7 @@ async function fitOutline(file) {
     clearCloud();
     state.outline = result.points;
     const f = result.fit;
-    const rows = ['m', 'n1', 'n2', 'n3', 'b', 'scale', 'rotation_deg', 'centre', 'relative_residual', 'r_squared', 'outliers', 'points', 'seconds'].map((k) => [k, f[k]]);
+    const rows = ['m', 'fold', 'n1', 'n2', 'n3', 'b', 'scale', 'rotation_deg', 'centre', 'relative_residual', 'r_squared', 'outliers', 'points', 'seconds'].map((k) => [k, f[k]]);
     $('fit').innerHTML = rows.map(([k, v]) => `<tr><td>${k}</td><td>${formatValue(v)}</td></tr>`).join('')
       + result.notes.map((n) => `<tr><td>note</td><td>${n}</td></tr>`).join('');
     $('fit-section').hidden = false;

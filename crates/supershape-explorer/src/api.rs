@@ -521,7 +521,7 @@ async fn fit_outline(State(state): State<AppState>, Query(query): Query<FitQuery
             let shape = Shape::Superformula(fitted.superformula);
             Ok(Json(json!({
                 "points": shown, "shape": Spec::from_shape(&shape), "code": code_of(&shape).ok(), "notes": outline.notes,
-                "fit": {"m": fitted.m, "n1": fitted.n[0], "n2": fitted.n[1], "n3": fitted.n[2], "b": fitted.b, "scale": fitted.scale,
+                "fit": {"m": fitted.m, "fold": fitted.fold, "n1": fitted.n[0], "n2": fitted.n[1], "n3": fitted.n[2], "b": fitted.b, "scale": fitted.scale,
                         "rotation_deg": fitted.rotation.to_degrees(), "centre": [fitted.centre.x, fitted.centre.y],
                         "relative_residual": fitted.relative_residual, "r_squared": fitted.r_squared, "outliers": fitted.outliers,
                         "points": outline.points.len(), "seconds": start.elapsed().as_secs_f64()},

@@ -107,8 +107,9 @@ fn a_clean_starfish_is_five_fold() {
 /// `examples/outlines/mosquito-wings` (Apache-2.0, from the ktch package; see the folder's
 /// README). Every wing is two-fold and fitted; the bounds are the measured figures with a
 /// margin, so a change that fits real outlines worse fails here even when the synthetic ones
-/// still pass. The superformula cannot follow the wing's narrow rounded tip: the points there
-/// are the robust fit's outliers, and the residual over every point is about twice the inliers'.
+/// still pass. The superformula cannot follow the wing's narrow rounded tip; those points lie on
+/// the outline, so they are not outliers and the fit answers for them (a first robust fit set
+/// them aside: inliers 3.3 %, every point 7.2 %, the fitted wing's area 5 % short).
 #[test]
 fn real_mosquito_wings_are_fitted() {
     use rayon::prelude::*;
@@ -138,8 +139,12 @@ fn real_mosquito_wings_are_fitted() {
     let (inliers, worst) = median_and_worst(fits.iter().map(|f| f.relative_residual).collect());
     let (all, worst_all) = median_and_worst(fits.iter().map(|f| f.relative_residual_all).collect());
     let two_fold = fits.iter().filter(|f| f.m == 2).count();
-    eprintln!("wings: residual median {inliers:.4} (worst {worst:.4}), over every point {all:.4} (worst {worst_all:.4}); m = 2 on {two_fold}/126");
+    eprintln!(
+        "wings: residual median {inliers:.4} (worst {worst:.4}), over every point {all:.4} (worst {worst_all:.4}); m = 2 on {two_fold}/126"
+    );
     assert!(two_fold >= 120 && fits.iter().all(|f| f.m % 2 == 0), "m = 2 on {two_fold}/126");
-    assert!(inliers < 0.04 && worst < 0.09, "{inliers}, {worst}");
-    assert!(all < 0.08 && worst_all < 0.16, "{all}, {worst_all}");
+    assert!(inliers < 0.075 && worst < 0.12, "{inliers}, {worst}");
+    assert!(all < 0.08 && worst_all < 0.13, "{all}, {worst_all}");
+    let outliers: usize = fits.iter().map(|f| f.outliers).sum();
+    assert!(outliers < 300, "{outliers} outliers in 12 600 points of clean outlines");
 }

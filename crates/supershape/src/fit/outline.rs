@@ -23,6 +23,7 @@
 use super::lm::Normal;
 use crate::curve::{Modulation, Superformula, SuperformulaParams, Symmetry};
 use crate::Error;
+use kiddo::{ImmutableKdTree, SquaredEuclidean};
 use nalgebra::{Point2, Vector2};
 use std::f64::consts::{PI, TAU};
 
@@ -53,6 +54,10 @@ pub struct OutlineFit {
     pub superformula: Superformula,
     /// Symmetry m.
     pub m: u32,
+    /// The fitted curve's rotational symmetry: m for odd m or equal terms (b = 1, n2 = n3, to
+    /// 1e-3), else m/2 (R then repeats every 4π/m). A 5-fold starfish is m = 5, or m = 10 with
+    /// unequal halves of its lobes: both are 5-fold.
+    pub fold: u32,
     /// Exponents n1, n2, n3.
     pub n: [f64; 3],
     /// Scale b of the sine term (a = 1).
@@ -95,8 +100,7 @@ impl OutlineFit {
 
 /// ln R(ψ) and its derivatives with respect to ψ, ln b, ln n1, ln n2, ln n3.
 fn log_radius(m: f64, psi: f64, b: f64, n: [f64; 3]) -> (f64, [f64; 5]) {
-    let u = m * psi / 4.0;
-    let (sin, cos) = u.sin_cos();
+    let (sin, cos) = (m * psi / 4.0).sin_cos();
     let c = cos.abs().max(1e-12);
     let s = (sin.abs() / b).max(1e-12);
     // Cⁿ² = exp(n2 ln C): the logarithms serve the derivatives too.
@@ -111,31 +115,55 @@ fn log_radius(m: f64, psi: f64, b: f64, n: [f64; 3]) -> (f64, [f64; 5]) {
     (-ln_t / n[0], [d_psi, d_ln_b, ln_t / n[0], -n[1] * cn * ln_c / n1t, -n[2] * sn * ln_s / n1t])
 }
 
-/// The parameters' shape values, computed once per parameter vector: (b, [n1, n2, n3]).
-fn shape_of(x: &Params) -> (f64, [f64; 3]) {
-    (x[4].exp(), [x[5].exp(), x[6].exp(), x[7].exp()])
+/// The parameters' values that every residual uses, computed once per parameter vector.
+struct Shape {
+    b: f64,
+    n: [f64; 3],
+}
+
+fn shape_of(x: &Params) -> Shape {
+    Shape { b: x[4].exp(), n: [x[5].exp(), x[6].exp(), x[7].exp()] }
 }
 
 /// Residual ln ρ − ln s − ln R(φ − θ) of point `p` and its gradient in the parameters.
-fn residual(m: f64, x: &Params, shape: &(f64, [f64; 3]), p: &Point2<f64>) -> Option<(f64, [f64; P])> {
+fn residual(m: f64, x: &Params, shape: &Shape, p: &Point2<f64>) -> Option<(f64, [f64; P])> {
     let d = p - Point2::new(x[0], x[1]);
     let rho2 = d.norm_squared();
     if rho2 == 0.0 {
         return None;
     }
-    let phi = d.y.atan2(d.x);
-    let (b, n) = *shape;
-    let (ln_r, g) = log_radius(m, phi - x[2], b, n);
-    let r = 0.5 * rho2.ln() - x[3] - ln_r;
+    let (r, mut grad, d_psi) = polar_residual(m, x, shape, 0.5 * rho2.ln(), d.y.atan2(d.x));
     // ∂φ/∂c = (dy, −dx)/ρ², ∂ln ρ/∂c = −d/ρ².
-    let mut grad = [(-d.x - g[0] * d.y) / rho2, (-d.y + g[0] * d.x) / rho2, g[0], -1.0, -g[1], -g[2] * n[0], -g[3] * n[1], -g[4] * n[2]];
+    grad[0] = (-d.x - d_psi * d.y) / rho2;
+    grad[1] = (-d.y + d_psi * d.x) / rho2;
+    (r.is_finite() && grad.iter().all(|v| v.is_finite())).then_some((r, grad))
+}
+
+/// The residual of a point at log-radius `ln_rho` and angle `phi` about the centre, its gradient
+/// in every parameter but the centre's (left 0), and ∂ln R/∂ψ, from which the caller makes the
+/// centre's.
+fn polar_residual(m: f64, x: &Params, shape: &Shape, ln_rho: f64, phi: f64) -> (f64, [f64; P], f64) {
+    let n = shape.n;
+    let (ln_r, g) = log_radius(m, phi - x[2], shape.b, n);
+    let mut grad = [0.0, 0.0, g[0], -1.0, -g[1], -g[2] * n[0], -g[3] * n[1], -g[4] * n[2]];
     if tied(m) {
         // One n for both terms and b = 1: the parameters move together (see `tied`).
         grad[6] += grad[7];
         grad[7] = 0.0;
         grad[4] = 0.0;
     }
-    (r.is_finite() && grad.iter().all(|v| v.is_finite())).then_some((r, grad))
+    (ln_rho - x[3] - ln_r, grad, g[0])
+}
+
+/// What a descent fits: points, with the centre free, or the (ln ρ, φ) of points about a fixed
+/// centre — the brief starts of the m search, where a point's logarithm and angle are then
+/// computed once instead of in every iteration (a third of a residual's cost). (Computing the
+/// lobe angle's sine and cosine once too, by the angle-difference formula, saves a fifth more,
+/// but the starts at a symmetric rotation then end elsewhere by rounding alone, and a clean
+/// 5-fold star lost its m = 5 basin: see the README.)
+enum Samples<'a> {
+    Points(&'a [Point2<f64>]),
+    Polar(&'a [(f64, f64)]),
 }
 
 /// For odd m the two terms must be equal (n2 = n3, b = 1): otherwise R has period 4π/m, which
@@ -145,15 +173,24 @@ fn tied(m: f64) -> bool {
 }
 
 /// Weighted Levenberg–Marquardt on the outline residuals; (parameters, weighted cost).
-fn minimise(m: f64, start: Params, points: &[Point2<f64>], weights: &[f64], iterations: usize) -> (Params, f64) {
+fn minimise(m: f64, start: Params, samples: &Samples, weights: &[f64], iterations: usize) -> (Params, f64) {
     let normal = |x: &Params| {
         let mut normal = Normal::<P>::zero();
         let shape = shape_of(x);
-        for (p, &w) in points.iter().zip(weights) {
-            if w > 0.0 {
-                match residual(m, x, &shape, p) {
-                    Some((r, g)) => normal.add(w, r, &g),
-                    None => normal.cost += w * 1e6,
+        let mut add = |w: f64, row: Option<(f64, [f64; P])>| match row {
+            Some((r, g)) => normal.add(w, r, &g),
+            None => normal.cost += w * 1e6,
+        };
+        match samples {
+            Samples::Points(points) => {
+                for (p, &w) in points.iter().zip(weights).filter(|s| *s.1 > 0.0) {
+                    add(w, residual(m, x, &shape, p));
+                }
+            }
+            Samples::Polar(polar) => {
+                for (&(ln_rho, phi), &w) in polar.iter().zip(weights).filter(|s| *s.1 > 0.0) {
+                    let (r, g, _) = polar_residual(m, x, &shape, ln_rho, phi);
+                    add(w, (r.is_finite() && g.iter().all(|v| v.is_finite())).then_some((r, g)));
                 }
             }
         }
@@ -293,6 +330,16 @@ fn rank(points: &[Point2<f64>], centre: &Point2<f64>, options: &OutlineOptions) 
     let angle = |k: usize| -PI + TAU * (k as f64 + 0.5) / BINS as f64;
     let samples: Vec<Point2<f64>> = profiled.iter().flatten().map(|(p, _)| *p).collect();
     let unit = vec![1.0; samples.len()];
+    // The samples about the centre, for the brief starts (which keep the centre fixed). Every
+    // bin: starts that see every other one (a third of the search's time) lose the 5-fold basin
+    // of a pixel-traced starfish to its 10-fold twin.
+    let polar: Vec<(f64, f64)> = samples
+        .iter()
+        .filter_map(|p| {
+            let d = p - centre;
+            (d.norm_squared() > 0.0).then(|| (d.norm().ln(), d.y.atan2(d.x)))
+        })
+        .collect();
     // Harmonics of ln ρ(φ) over the filled bins.
     // ln ρ with empty bins (gaps) filled linearly around the circle, so a gap does not leak
     // into every harmonic.
@@ -365,7 +412,7 @@ fn rank(points: &[Point2<f64>], centre: &Point2<f64>, options: &OutlineOptions) 
                 let deep = (std::f64::consts::LN_2 * 4.0 / depth).clamp(0.2, 40.0);
                 for n in [[2.0f64, 2.0, 2.0], [1.0, 4.0, 4.0], [deep, 10.0, 10.0]] {
                     let start = [centre.x, centre.y, rotation, ln_scale, 0.0, n[0].ln(), n[1].ln(), n[2].ln()];
-                    let (x, cost) = minimise(mf, start, &samples, &unit, 14);
+                    let (x, cost) = minimise(mf, start, &Samples::Polar(&polar), &unit, 14);
                     if best.as_ref().is_none_or(|b| cost < b.1) {
                         best = Some((x, cost));
                     }
@@ -384,7 +431,7 @@ fn rank(points: &[Point2<f64>], centre: &Point2<f64>, options: &OutlineOptions) 
         .filter(|s| floored(s.2) <= FINISH_WITHIN * leading)
         .map(|(m, x, _)| {
             let mf = m as f64;
-            let (x, cost) = minimise(mf, x, &samples, &unit, 40);
+            let (x, cost) = minimise(mf, x, &Samples::Points(&samples), &unit, 40);
             // Below 0.1 % RMS (relative) fits are equally good: the m penalty decides (m and 2m
             // with unequal terms can both reach rounding on a clean outline).
             let free = if tied(mf) { P - 2 } else { P } as f64;
@@ -407,6 +454,30 @@ const EQUAL_FIT: f64 = 1e-6;
 /// recipes): the same or better recovery than converging every candidate, a sixth fewer
 /// instructions.
 const FINISH_WITHIN: f64 = 100.0;
+
+/// Which points stand apart from the rest of the outline: their second-nearest neighbour is
+/// farther than [`ISOLATED`] times the median such distance. Only these can be outliers. A point
+/// the curve cannot follow but that lies among others on the outline (the narrow tip of a wing,
+/// a notch) is part of the shape, and the fit must answer for it: set aside as an outlier, it
+/// would leave a fit that looks close only because it ignores what it misses.
+fn isolated_points(points: &[Point2<f64>]) -> Result<Vec<bool>, Error> {
+    let entries: Vec<[f64; 2]> = points.iter().map(|p| [p.x, p.y]).collect();
+    let tree = ImmutableKdTree::new_from_slice(&entries).map_err(|e| Error::InvalidInput(format!("k-d tree: {e:?}")))?;
+    let three = std::num::NonZero::new(3).expect("3 > 0");
+    // The point itself is its own nearest neighbour (distance 0).
+    let second: Vec<f64> = entries
+        .iter()
+        .map(|e| tree.query(e).nearest_n::<SquaredEuclidean<f64>>(three).execute().last().map_or(0.0, |n| n.distance.sqrt()))
+        .collect();
+    let mut sorted = second.clone();
+    sorted.sort_by(f64::total_cmp);
+    let typical = sorted[sorted.len() / 2];
+    Ok(second.iter().map(|&d| d > ISOLATED * typical).collect())
+}
+
+/// How many typical neighbour distances away from the outline's other points a point must be
+/// to be a candidate outlier (see [`isolated_points`]).
+const ISOLATED: f64 = 4.0;
 
 /// Fits the superformula to outline points (in order or not; at least 8, finite, not all on a
 /// line). Errors name what is wrong: too few points, collinear, not star-shaped.
@@ -440,21 +511,26 @@ pub fn fit_outline(points: &[Point2<f64>], options: &OutlineOptions) -> Result<O
     };
     let (m, _, coarse) = ranked[0];
     let mf = m as f64;
-    // Refinement on every point with Cauchy weights w = 1 / (1 + (r / 2.385σ)²), σ from the MAD.
+    // Refinement on every point with Cauchy weights w = 1 / (1 + (r / 2.385σ)²), σ from the MAD,
+    // for the points away from the rest of the outline; the others keep weight 1.
+    let isolated = isolated_points(points)?;
     let mut weights = vec![1.0; points.len()];
     let mut x = coarse;
     for round in 0..4 {
         // The first weights come from the coarse fit, so outliers never pull unweighted.
         if round > 0 {
-            (x, _) = minimise(mf, x, points, &weights, 15);
+            // The weights change after every round but the last: those rounds need not converge.
+            (x, _) = minimise(mf, x, &Samples::Points(points), &weights, if round < 3 { 5 } else { 15 });
         }
         let shape = shape_of(&x);
         let mut absolute: Vec<f64> = points.iter().map(|p| residual(mf, &x, &shape, p).map_or(f64::INFINITY, |r| r.0.abs())).collect();
         let residuals = absolute.clone();
         absolute.sort_by(f64::total_cmp);
         let sigma = (1.4826 * absolute[absolute.len() / 2]).max(1e-9);
-        for (w, r) in weights.iter_mut().zip(&residuals) {
-            *w = 1.0 / (1.0 + (r / (2.385 * sigma)).powi(2));
+        for ((w, r), &isolated) in weights.iter_mut().zip(&residuals).zip(&isolated) {
+            if isolated {
+                *w = 1.0 / (1.0 + (r / (2.385 * sigma)).powi(2));
+            }
         }
     }
     let centre = Point2::new(x[0], x[1]);
@@ -508,9 +584,11 @@ pub fn fit_outline(points: &[Point2<f64>], options: &OutlineOptions) -> Result<O
             100.0 * relative_residual
         )));
     }
+    let equal_terms = tied(mf) || (b.ln().abs() < 1e-3 && (n[1] / n[2] - 1.0).abs() < 1e-3);
     Ok(OutlineFit {
         superformula,
         m,
+        fold: if equal_terms { m } else { m / 2 },
         n,
         b,
         scale,
