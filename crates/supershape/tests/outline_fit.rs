@@ -109,7 +109,8 @@ fn a_clean_starfish_is_five_fold() {
 /// margin, so a change that fits real outlines worse fails here even when the synthetic ones
 /// still pass. The superformula cannot follow the wing's narrow rounded tip; those points lie on
 /// the outline, so they are not outliers and the fit answers for them (a first robust fit set
-/// them aside: inliers 3.3 %, every point 7.2 %, the fitted wing's area 5 % short).
+/// them aside: inliers 3.3 %, every point 7.2 %, the fitted wing's area 5 % short; measured
+/// now: 5.0 % and 5.4 %, area 1.8 %).
 #[test]
 fn real_mosquito_wings_are_fitted() {
     use rayon::prelude::*;
@@ -142,9 +143,9 @@ fn real_mosquito_wings_are_fitted() {
     eprintln!(
         "wings: residual median {inliers:.4} (worst {worst:.4}), over every point {all:.4} (worst {worst_all:.4}); m = 2 on {two_fold}/126"
     );
-    assert!(two_fold >= 120 && fits.iter().all(|f| f.m % 2 == 0), "m = 2 on {two_fold}/126");
-    assert!(inliers < 0.075 && worst < 0.12, "{inliers}, {worst}");
-    assert!(all < 0.08 && worst_all < 0.13, "{all}, {worst_all}");
+    assert!(two_fold >= 124 && fits.iter().all(|f| f.m % 2 == 0), "m = 2 on {two_fold}/126");
+    assert!(inliers < 0.06 && worst < 0.09, "{inliers}, {worst}");
+    assert!(all < 0.065 && worst_all < 0.1, "{all}, {worst_all}");
     let outliers: usize = fits.iter().map(|f| f.outliers).sum();
     assert!(outliers < 300, "{outliers} outliers in 12 600 points of clean outlines");
 }

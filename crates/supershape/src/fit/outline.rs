@@ -143,9 +143,8 @@ fn residual(m: f64, x: &Params, shape: &Shape, p: &Point2<f64>) -> Option<(f64, 
 /// in every parameter but the centre's (left 0), and ∂ln R/∂ψ, from which the caller makes the
 /// centre's.
 fn polar_residual(m: f64, x: &Params, shape: &Shape, ln_rho: f64, phi: f64) -> (f64, [f64; P], f64) {
-    let n = shape.n;
-    let (ln_r, g) = log_radius(m, phi - x[2], shape.b, n);
-    let mut grad = [0.0, 0.0, g[0], -1.0, -g[1], -g[2] * n[0], -g[3] * n[1], -g[4] * n[2]];
+    let (ln_r, g) = log_radius(m, phi - x[2], shape.b, shape.n);
+    let mut grad = [0.0, 0.0, g[0], -1.0, -g[1], -g[2], -g[3], -g[4]];
     if tied(m) {
         // One n for both terms and b = 1: the parameters move together (see `tied`).
         grad[6] += grad[7];
@@ -165,6 +164,10 @@ enum Samples<'a> {
     Points(&'a [Point2<f64>]),
     Polar(&'a [(f64, f64)]),
 }
+
+/// Bounds of ln n1, ln n2, ln n3 (b stays within [0.05, 20]): the exponents within [0.02, 200];
+/// beyond, the shape no longer changes.
+const EXPONENT_BOUNDS: (f64, f64) = (-3.9, 5.3);
 
 /// For odd m the two terms must be equal (n2 = n3, b = 1): otherwise R has period 4π/m, which
 /// does not divide 2π, and the curve would not close in one turn.
@@ -202,10 +205,9 @@ fn minimise(m: f64, start: Params, samples: &Samples, weights: &[f64], iteration
             x[4] = 0.0;
             x[7] = x[6];
         }
-        // b within [0.05, 20]; exponents within [0.02, 200]: beyond, the shape no longer changes.
         x[4] = x[4].clamp(-3.0, 3.0);
         for v in &mut x[5..] {
-            *v = v.clamp(-3.9, 5.3);
+            *v = v.clamp(EXPONENT_BOUNDS.0, EXPONENT_BOUNDS.1);
         }
         x
     };
@@ -439,7 +441,13 @@ fn rank(points: &[Point2<f64>], centre: &Point2<f64>, options: &OutlineOptions) 
             (m, bic, x)
         })
         .collect();
-    ranked.sort_by(|a, b| a.1.total_cmp(&b.1));
+    // A fit pinned at an exponent's bound is a limit shape, not a superformula the data asks
+    // for: most often m = 2 as a circle (n2 → 0.02) with a spike where a gap leaves the outline
+    // unseen, which fits the seen part of a round outline as closely as its true symmetry. Such
+    // fits rank after every fit that is not pinned (held-out gap + outlier outlines, seeds 21–23:
+    // IoU > 0.95 on 149 of 150 instead of 141).
+    let pinned = |x: &Params| x[5..].iter().any(|v| *v <= EXPONENT_BOUNDS.0 + 1e-9 || *v >= EXPONENT_BOUNDS.1 - 1e-9);
+    ranked.sort_by(|a, b| pinned(&a.2).cmp(&pinned(&b.2)).then(a.1.total_cmp(&b.1)));
     Ok(ranked)
 }
 
@@ -601,4 +609,44 @@ pub fn fit_outline(points: &[Point2<f64>], options: &OutlineOptions) -> Result<O
         outliers: points.len() - count,
         candidates: ranked.iter().map(|(m, bic, _)| (*m, *bic)).collect(),
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The residual's gradient against central differences in every parameter, for an odd
+    /// (tied) and an even m, at points all around the centre. A gradient wrong by a factor in
+    /// one column still converges, slowly: this is what catches it.
+    #[test]
+    fn the_residual_gradient_matches_differences() {
+        for (m, x) in [
+            (5.0, [0.1, -0.2, 0.3, 0.2, 0.0, 0.7, 1.9, 1.9]),
+            (4.0, [-0.3, 0.1, -0.4, -0.1, 0.4, 0.2, 1.1, 2.3]),
+            (2.0, [0.0, 0.05, 1.3, 0.5, -0.2, 1.6, 2.5, 2.2]),
+        ] {
+            for k in 0..24 {
+                let phi = TAU * (k as f64 + 0.37) / 24.0;
+                let p = Point2::new(x[0] + 1.3 * phi.cos(), x[1] + 0.8 * phi.sin());
+                let (_, grad) = residual(m, &x, &shape_of(&x), &p).unwrap();
+                for j in 0..P {
+                    if tied(m) && (j == 4 || j == 7) {
+                        assert_eq!(grad[j], 0.0);
+                        continue;
+                    }
+                    let at = |h: f64| {
+                        let mut y = x;
+                        y[j] += h;
+                        if tied(m) && j == 6 {
+                            y[7] = y[6];
+                        }
+                        residual(m, &y, &shape_of(&y), &p).unwrap().0
+                    };
+                    let h = 1e-6;
+                    let numeric = (at(h) - at(-h)) / (2.0 * h);
+                    assert!((grad[j] - numeric).abs() < 1e-6 * (1.0 + numeric.abs()), "m {m} φ {phi:.3} ∂/∂x{j}: {} vs {numeric}", grad[j]);
+                }
+            }
+        }
+    }
 }
