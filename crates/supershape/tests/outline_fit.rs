@@ -83,24 +83,27 @@ fn bad_outlines_are_clear_errors() {
     assert!(fit_outline(&nan, &options).is_err());
 }
 
-/// A clean 5-fold starfish with equal terms, written to six decimals as the explorer's browser
-/// test drops it, is m = 5: its m = 10 twin fits as closely and converges faster, so a search
-/// that dropped slow candidates too early returned 10. (The same points unrounded still come
-/// out as m = 10, the equivalent, with or without the early drop: m = 5 stops short of the
-/// rounding floor there.)
+/// A clean 5-fold starfish with equal terms, exactly and as written to six decimals (as the
+/// explorer's browser test drops it), is m = 5 and fitted to rounding: its m = 10 twin fits as
+/// closely, and a search that dropped slow candidates too early returned 10; the m = 5 fit then
+/// crawled along its n1–n2 valley under a wrong exponent gradient (fixed).
 #[test]
 fn a_clean_starfish_is_five_fold() {
-    let points: Vec<Point2<f64>> = (0..500)
-        .map(|k| {
-            let phi = TAU * k as f64 / 500.0;
-            let u = 5.0 * phi / 4.0;
-            let r = (u.cos().abs().powi(7) + u.sin().abs().powi(7)).powf(-0.5);
-            let six_decimals = |v: f64| (v * 1e6).round() / 1e6;
-            Point2::new(six_decimals(r * phi.cos() + 1.0), six_decimals(r * phi.sin()))
-        })
-        .collect();
-    let fit = fit_outline(&points, &OutlineOptions::default()).unwrap();
-    assert_eq!(fit.m, 5, "candidates {:?}", fit.candidates);
+    for decimals in [None, Some(1e6)] {
+        let points: Vec<Point2<f64>> = (0..500)
+            .map(|k| {
+                let phi = TAU * k as f64 / 500.0;
+                let u = 5.0 * phi / 4.0;
+                let r = (u.cos().abs().powi(7) + u.sin().abs().powi(7)).powf(-0.5);
+                let written = |v: f64| decimals.map_or(v, |d| (v * d).round() / d);
+                Point2::new(written(r * phi.cos() + 1.0), written(r * phi.sin()))
+            })
+            .collect();
+        let fit = fit_outline(&points, &OutlineOptions::default()).unwrap();
+        assert!(fit.m == 5 && fit.fold == 5, "{decimals:?}: m {} candidates {:?}", fit.m, fit.candidates);
+        let floor = decimals.map_or(1e-12, |d| 1.0 / d);
+        assert!(fit.relative_residual < floor, "{decimals:?}: residual {}", fit.relative_residual);
+    }
 }
 
 /// Real outlines: the 126 mosquito wings of Rohlf & Archie (1984), 100 points each, shipped in
