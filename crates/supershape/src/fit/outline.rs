@@ -17,8 +17,9 @@
 //! harmonics k, as m = k (equal halves) or m = 2k — each fitted to the profile by
 //! Levenberg–Marquardt from four starts (two rotations, round and pointed lobes); the candidates
 //! are ranked by BIC with a penalty growing with m (a 5-fold starfish is not fitted with
-//! m = 35). The best is refined on all points with Cauchy weights (iteratively reweighted), so
-//! a few outliers do not pull it. Deterministic.
+//! m = 35). The best is refined on all points, with Cauchy weights (iteratively reweighted) on
+//! the points that stand apart from the rest of the outline, so a few outliers do not pull it
+//! while every point on the outline counts. Deterministic.
 
 use super::lm::Normal;
 use crate::curve::{Modulation, Superformula, SuperformulaParams, Symmetry};
@@ -78,7 +79,8 @@ pub struct OutlineFit {
     pub relative_residual_all: f64,
     /// 1 − Σ residual² / Σ (ρ − mean ρ)² over the inlier points.
     pub r_squared: f64,
-    /// Points with a Cauchy weight below ½ (more than ~3 robust deviations off).
+    /// Points set aside: away from the rest of the outline (see `isolated_points`) and with a
+    /// Cauchy weight below ½ (more than ~3 robust deviations off).
     pub outliers: usize,
     /// The candidates ranked: (m, BIC), best first (those far behind after the brief starts,
     /// [`FINISH_WITHIN`], are not converged and not listed).
@@ -156,10 +158,7 @@ fn polar_residual(m: f64, x: &Params, shape: &Shape, ln_rho: f64, phi: f64) -> (
 
 /// What a descent fits: points, with the centre free, or the (ln ρ, φ) of points about a fixed
 /// centre — the brief starts of the m search, where a point's logarithm and angle are then
-/// computed once instead of in every iteration (a third of a residual's cost). (Computing the
-/// lobe angle's sine and cosine once too, by the angle-difference formula, saves a fifth more,
-/// but the starts at a symmetric rotation then end elsewhere by rounding alone, and a clean
-/// 5-fold star lost its m = 5 basin: see the README.)
+/// computed once instead of in every iteration (a third of a residual's cost).
 enum Samples<'a> {
     Points(&'a [Point2<f64>]),
     Polar(&'a [(f64, f64)]),
