@@ -138,6 +138,11 @@ fn residual(m: f64, x: &Params, shape: &Shape, p: &Point2<f64>) -> Option<(f64, 
     // ∂φ/∂c = (dy, −dx)/ρ², ∂ln ρ/∂c = −d/ρ².
     grad[0] = (-d.x - d_psi * d.y) / rho2;
     grad[1] = (-d.y + d_psi * d.x) / rho2;
+    finite_row(r, grad)
+}
+
+/// The residual and its gradient, when all are finite.
+fn finite_row(r: f64, grad: [f64; P]) -> Option<(f64, [f64; P])> {
     (r.is_finite() && grad.iter().all(|v| v.is_finite())).then_some((r, grad))
 }
 
@@ -192,7 +197,7 @@ fn minimise(m: f64, start: Params, samples: &Samples, weights: &[f64], iteration
             Samples::Polar(polar) => {
                 for (&(ln_rho, phi), &w) in polar.iter().zip(weights).filter(|s| *s.1 > 0.0) {
                     let (r, g, _) = polar_residual(m, x, &shape, ln_rho, phi);
-                    add(w, (r.is_finite() && g.iter().all(|v| v.is_finite())).then_some((r, g)));
+                    add(w, finite_row(r, g));
                 }
             }
         }
