@@ -421,7 +421,7 @@ enum Command {
     /// an SVG path, or a silhouette image (PNG/JPEG, a dark object on a light ground) — or to
     /// every outline of a folder, in parallel, one CSV row each.
     #[command(
-        after_help = "The outline must be star-shaped from its centre (the superformula is a polar curve r(φ)).\n\nExamples:\n  supershape fit-outline leaf.csv -o overlay.svg\n  supershape fit-outline seed.png --json\n  supershape fit-outline specimens/ --csv table.csv"
+        after_help = "The outline must be star-shaped from its centre (the superformula is a polar curve r(φ)).\n\nExamples:\n  supershape fit-outline leaf.csv -o overlay.svg\n  supershape fit-outline seed.png --json\n  supershape fit-outline specimens/ --csv table.csv\n  supershape fit-outline petiole.png --functions supercircle --json"
     )]
     FitOutline {
         /// An outline file, or a folder of them.
@@ -435,7 +435,11 @@ enum Command {
         /// Largest symmetry m tried.
         #[arg(long, default_value_t = 24)]
         max_m: u32,
-        /// Print JSON: m, n1, n2, n3, b, scale, rotation_deg, centre, residuals, R², shape, code, measures of fit and outline.
+        /// The functions in place of (cos, sin): `cos_sin`, `jacobi:K` (modulus K), `supercircle:N`;
+        /// `jacobi` or `supercircle` alone also fits K or N (some 20 fits).
+        #[arg(long, default_value = "cos_sin")]
+        functions: String,
+        /// Print JSON: m, n1, n2, n3, b, scale, rotation_deg, centre, functions, residuals, R², shape, code, measures of fit and outline.
         #[arg(long)]
         json: bool,
     },
@@ -636,7 +640,10 @@ fn run(cli: Cli) -> Result<()> {
         Command::Stress { shape, code, centre, plate, field, output, json } => {
             design::run_stress(shape, code.as_deref(), &centre, &plate, field, output.as_deref(), json)?
         }
-        Command::FitOutline { input, output, csv, max_m, json } => outline::run(&input, output.as_deref(), csv.as_deref(), max_m, json)?,
+        Command::FitOutline { input, output, csv, max_m, functions, json } => {
+            let options = outline::options(max_m, &functions)?;
+            outline::run(&input, output.as_deref(), csv.as_deref(), &options, json)?
+        }
         Command::Query { kind, a, b, json, resolution } => query::run_query(kind, &a, &b, json, resolution)?,
         Command::Minkowski { a, b, cspace, output, resolution, json } => {
             query::run_minkowski(&a, &b, cspace, required_output(&output)?, resolution, json)?

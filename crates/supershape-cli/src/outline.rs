@@ -9,6 +9,7 @@ use serde_json::json;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use supershape::code::{self, Precision};
+use supershape::curve::FunctionPair;
 use supershape::fit::{fit_outline, OutlineFit, OutlineOptions};
 use supershape::measure::{polygon_measures, PolygonMeasures};
 use supershape::spec::ShapeSpec;
@@ -47,7 +48,7 @@ fn report(path: &Path, f: &Fitted) -> serde_json::Value {
     json!({
         "file": path, "points": f.points.len(), "notes": f.notes,
         "m": f.fit.m, "n1": f.fit.n[0], "n2": f.fit.n[1], "n3": f.fit.n[2], "b": f.fit.b, "scale": f.fit.scale,
-        "rotation_deg": f.fit.rotation.to_degrees(), "centre": [f.fit.centre.x, f.fit.centre.y],
+        "rotation_deg": f.fit.rotation.to_degrees(), "centre": [f.fit.centre.x, f.fit.centre.y], "functions": pair_text(&f.fit),
         "rms_residual": f.fit.rms_residual, "fold": f.fit.fold, "relative_residual": f.fit.relative_residual, "relative_residual_all": f.fit.relative_residual_all, "r_squared": f.fit.r_squared,
         "outliers": f.fit.outliers, "candidates": f.fit.candidates.iter().map(|(m, bic)| json!({"m": m, "bic": bic})).collect::<Vec<_>>(),
         "shape": serde_json::to_value(ShapeSpec::from_shape(&shape)).unwrap_or_default(),
@@ -99,7 +100,7 @@ fn overlay(f: &Fitted) -> String {
 }
 
 /// The CSV columns of the batch mode.
-const COLUMNS: &str = "file,points,m,fold,n1,n2,n3,b,scale,rotation_deg,centre_x,centre_y,relative_residual,relative_residual_all,r_squared,outliers,fit_area,fit_perimeter,fit_Ix,fit_Iy,fit_J,fit_compactness,outline_area,outline_perimeter,outline_Ix,outline_Iy,outline_J,outline_compactness,code,error";
+const COLUMNS: &str = "file,points,m,fold,n1,n2,n3,b,functions,scale,rotation_deg,centre_x,centre_y,relative_residual,relative_residual_all,r_squared,outliers,fit_area,fit_perimeter,fit_Ix,fit_Iy,fit_J,fit_compactness,outline_area,outline_perimeter,outline_Ix,outline_Iy,outline_J,outline_compactness,code,error";
 
 fn csv_row(path: &Path, result: &Result<Fitted>) -> String {
     let file = path.display().to_string().replace(',', ";");
@@ -108,7 +109,7 @@ fn csv_row(path: &Path, result: &Result<Fitted>) -> String {
             let m = |x: &PolygonMeasures| format!("{},{},{},{},{},{}", x.area, x.perimeter, x.ix, x.iy, x.j, x.compactness);
             let code = code::encode_text(&Shape::Superformula(f.fit.superformula), Precision::Auto).unwrap_or_default();
             format!(
-                "{file},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},",
+                "{file},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},",
                 f.points.len(),
                 f.fit.m,
                 f.fit.fold,
@@ -116,6 +117,7 @@ fn csv_row(path: &Path, result: &Result<Fitted>) -> String {
                 f.fit.n[1],
                 f.fit.n[2],
                 f.fit.b,
+                pair_text(&f.fit),
                 f.fit.scale,
                 f.fit.rotation.to_degrees(),
                 f.fit.centre.x,
@@ -133,9 +135,44 @@ fn csv_row(path: &Path, result: &Result<Fitted>) -> String {
     }
 }
 
+/// The fit's options from `--max-m` and `--functions NAME[:VALUE]` (a pair named without its
+/// value has it fitted).
+pub fn options(max_m: u32, functions: &str) -> Result<OutlineOptions> {
+    let (name, value) = match functions.split_once(':') {
+        Some((name, value)) => {
+            (name, Some(value.trim().parse::<f64>().with_context(|| format!("--functions {functions}: {value} is not a number"))?))
+        }
+        None => (functions, None),
+    };
+    let pair = match (name.trim().replace('-', "_").as_str(), value) {
+        ("cos_sin", None) => FunctionPair::CosSin,
+        ("jacobi", modulus) => FunctionPair::Jacobi { modulus: modulus.unwrap_or(0.5) },
+        ("supercircle", n) => FunctionPair::Supercircle { n: n.unwrap_or(2.0) },
+        ("cot_tan" | "polynomial", _) => {
+            bail!("--functions {functions}: its curves never make a closed outline about an inner centre (cos_sin, jacobi or supercircle can)")
+        }
+        _ => bail!("--functions {functions}: expected cos_sin, jacobi[:K] or supercircle[:N]"),
+    };
+    Ok(OutlineOptions {
+        max_m,
+        functions: pair,
+        fit_pair_parameter: value.is_none() && pair != FunctionPair::CosSin,
+        ..OutlineOptions::default()
+    })
+}
+
+/// The pair of a fit as `--functions` takes it (`jacobi:0.9`).
+fn pair_text(fit: &OutlineFit) -> String {
+    match fit.superformula.params().functions {
+        FunctionPair::Jacobi { modulus } => format!("jacobi:{modulus}"),
+        FunctionPair::Supercircle { n } => format!("supercircle:{n}"),
+        pair => pair.name().to_string(),
+    }
+}
+
 /// `supershape fit-outline INPUT`.
-pub fn run(input: &Path, output: Option<&Path>, csv: Option<&Path>, max_m: u32, json_out: bool) -> Result<()> {
-    let options = OutlineOptions { max_m, ..OutlineOptions::default() };
+pub fn run(input: &Path, output: Option<&Path>, csv: Option<&Path>, options: &OutlineOptions, json_out: bool) -> Result<()> {
+    let options = *options;
     if input.is_dir() {
         let mut files: Vec<PathBuf> = std::fs::read_dir(input)
             .with_context(|| format!("reading {}", input.display()))?
@@ -203,13 +240,14 @@ pub fn run(input: &Path, output: Option<&Path>, csv: Option<&Path>, max_m: u32, 
     } else {
         let f = &fitted.fit;
         println!(
-            "m = {} ({}-fold), n = ({:.4}, {:.4}, {:.4}), b = {:.4}, scale {:.6}, rotation {:.2}°, centre ({:.4}, {:.4})",
+            "m = {} ({}-fold), n = ({:.4}, {:.4}, {:.4}), b = {:.4}, functions {}, scale {:.6}, rotation {:.2}°, centre ({:.4}, {:.4})",
             f.m,
             f.fold,
             f.n[0],
             f.n[1],
             f.n[2],
             f.b,
+            pair_text(f),
             f.scale,
             f.rotation.to_degrees(),
             f.centre.x,

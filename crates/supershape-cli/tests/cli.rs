@@ -661,6 +661,20 @@ fn fit_outline_reads_points_svg_and_images_and_refuses_what_it_cannot_fit() {
         .status
         .success());
     assert_eq!(json(&["fit-outline", svg.to_str().unwrap(), "--json"])["m"], 5);
+    // A generalised pair: a curve drawn with the supercircle's (cos, sin) of n = 0.6 is fitted
+    // with that pair given, and with its n found.
+    let pair_csv = temp("pair.csv");
+    let draw =
+        ["curve", "superformula", "--m", "6", "--n1", "1.5", "--n2", "3", "--n3", "3", "--functions", "supercircle", "--pair-n", "0.6"];
+    assert!(supershape(&[&draw[..], &["-o", pair_csv.to_str().unwrap(), "--points", "600"]].concat()).status.success());
+    let v = json(&["fit-outline", pair_csv.to_str().unwrap(), "--functions", "supercircle:0.6", "--json"]);
+    assert!(v["functions"] == "supercircle:0.6" && v["relative_residual"].as_f64().unwrap() < 1e-5, "{v}");
+    let v = json(&["fit-outline", pair_csv.to_str().unwrap(), "--functions", "supercircle", "--json"]);
+    let found: f64 = v["functions"].as_str().unwrap().trim_start_matches("supercircle:").parse().unwrap();
+    assert!((found / 0.6 - 1.0).abs() < 0.02 && v["shape"]["functions"] == "supercircle", "{v}");
+    for bad in ["cot_tan", "jacobi:x", "sine"] {
+        fails_in_one_line(&["fit-outline", pair_csv.to_str().unwrap(), "--functions", bad]);
+    }
     // The silhouette: dark where the polar radius is below the curve's.
     let star = supershape::Superformula::new(supershape::SuperformulaParams::new(supershape::Symmetry::integer(5), 2.0, 7.0, 7.0)).unwrap();
     let image = image::GrayImage::from_fn(240, 240, |x, y| {
@@ -683,7 +697,7 @@ fn fit_outline_reads_points_svg_and_images_and_refuses_what_it_cannot_fit() {
     assert!(supershape(&["fit-outline", dir.to_str().unwrap(), "--csv", table.to_str().unwrap()]).status.success());
     let rows = std::fs::read_to_string(&table).unwrap();
     assert_eq!(rows.lines().count(), 4, "{rows}");
-    assert!(rows.lines().skip(1).all(|l| l.split(',').nth(3) == Some("5")), "{rows}");
+    assert!(rows.lines().skip(1).all(|l| l.split(',').nth(3) == Some("5") && l.split(',').nth(8) == Some("cos_sin")), "{rows}");
     // Bad input: one line, non-zero exit.
     let write = |name: &str, text: &str| {
         let p = temp(name);

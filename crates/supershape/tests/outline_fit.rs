@@ -152,3 +152,59 @@ fn real_mosquito_wings_are_fitted() {
     let outliers: usize = fits.iter().map(|f| f.outliers).sum();
     assert!(outliers < 300, "{outliers} outliers in 12 600 points of clean outlines");
 }
+
+/// The generalised pairs (Gielis seed §3.1) as the fit's model: an outline drawn with Jacobi's
+/// (cn, sn) or the supercircle's pair, moved and turned, is fitted to rounding when the fit is
+/// given its pair, and visibly worse by (cos, sin) — the option changes what is fitted. The pairs
+/// that cannot describe a closed outline about an inner centre are refused in one line.
+#[test]
+fn generalised_function_pairs_are_fitted_when_asked() {
+    use supershape::curve::{FunctionPair, Modulation, Superformula, SuperformulaParams, Symmetry};
+    for (functions, m, n, b) in
+        [(FunctionPair::Jacobi { modulus: 0.9 }, 4, [2.0, 5.0, 5.0], 1.0), (FunctionPair::Supercircle { n: 0.6 }, 6, [1.5, 3.0, 4.0], 1.3)]
+    {
+        let mut params = SuperformulaParams::new(Symmetry::integer(m), n[0], n[1], n[2]);
+        params.b = b;
+        params.alpha = 0.4;
+        params.beta = 0.4;
+        params.functions = functions;
+        params.modulation = Modulation::Constant { scale: 3.0 };
+        let truth = Superformula::new(params).unwrap();
+        let centre = Point2::new(-2.0, 5.0);
+        let points: Vec<Point2<f64>> = (0..600).map(|k| centre + truth.point_at_angle(TAU * k as f64 / 600.0).coords).collect();
+        let fit = fit_outline(&points, &OutlineOptions { functions, ..OutlineOptions::default() }).unwrap();
+        // (cos, sin) fits it far worse, or not at all (refused: residual above 20 %).
+        let plain = fit_outline(&points, &OutlineOptions::default()).map_or(1.0, |f| f.relative_residual);
+        eprintln!(
+            "{functions:?}: m {} n {:?} b {:.4} residual {:.1e}; with (cos, sin): {plain:.1e}",
+            fit.m, fit.n, fit.b, fit.relative_residual
+        );
+        assert_eq!(fit.superformula.params().functions, functions);
+        assert!(fit.relative_residual < 1e-6, "{functions:?}: residual {}", fit.relative_residual);
+        assert!(fit.m == m as u32 || fit.m == 2 * m as u32, "{functions:?}: m {}", fit.m);
+        assert!((fit.centre - centre).norm() < 1e-6, "{functions:?}: centre {}", fit.centre);
+        let iou = polygon_iou(&points, &fit.curve_points(720), 200);
+        assert!(iou > 0.999, "{functions:?}: IoU {iou}");
+        assert!(plain > 1e-3, "{functions:?}: (cos, sin) fits it as well ({plain})");
+        // The pair's own parameter found from a wrong start.
+        let start = match functions {
+            FunctionPair::Jacobi { .. } => FunctionPair::Jacobi { modulus: 0.3 },
+            _ => FunctionPair::Supercircle { n: 3.0 },
+        };
+        let searched =
+            fit_outline(&points, &OutlineOptions { functions: start, fit_pair_parameter: true, ..OutlineOptions::default() }).unwrap();
+        let found = searched.superformula.params().functions;
+        eprintln!("  searched from {start:?}: {found:?}, residual {:.1e}", searched.relative_residual);
+        let close = match (found, functions) {
+            (FunctionPair::Jacobi { modulus: a }, FunctionPair::Jacobi { modulus: b }) => (a - b).abs() < 0.01,
+            (FunctionPair::Supercircle { n: a }, FunctionPair::Supercircle { n: b }) => (a / b).ln().abs() < 0.02,
+            _ => false,
+        };
+        assert!(close && searched.relative_residual < 2e-3, "{functions:?}: searched {found:?}, residual {}", searched.relative_residual);
+    }
+    let square: Vec<Point2<f64>> = (0..100).map(|k| Point2::new((TAU * k as f64 / 100.0).cos(), (TAU * k as f64 / 100.0).sin())).collect();
+    for (functions, says) in [(FunctionPair::CotTan, "centre"), (FunctionPair::Jacobi { modulus: 1.5 }, "modulus")] {
+        let e = fit_outline(&square, &OutlineOptions { functions, ..OutlineOptions::default() }).unwrap_err().to_string();
+        assert!(e.contains(says), "{functions:?}: {e}");
+    }
+}

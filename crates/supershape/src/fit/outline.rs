@@ -22,7 +22,7 @@
 //! while every point on the outline counts. Deterministic.
 
 use super::lm::Normal;
-use crate::curve::{Modulation, Superformula, SuperformulaParams, Symmetry};
+use crate::curve::{FunctionPair, Modulation, Superformula, SuperformulaParams, Symmetry};
 use crate::Error;
 use kiddo::{ImmutableKdTree, SquaredEuclidean};
 use nalgebra::{Point2, Vector2};
@@ -39,11 +39,22 @@ pub struct OutlineOptions {
     pub max_m: u32,
     /// BIC penalty per unit of m, in units of ln(samples).
     pub m_penalty: f64,
+    /// The functions (c, s) in place of (cos, sin) (Gielis seed §3.1), their own parameter
+    /// (Jacobi's modulus, the supercircle's n) as given: the periodic pairs that close about an
+    /// inner centre — (cos, sin), Jacobi's, the supercircle's. With Jacobi's (modulus > 0) only
+    /// even m close.
+    pub functions: FunctionPair,
+    /// Choose the pair's own parameter too (Jacobi's modulus in [0, 0.995], the supercircle's n
+    /// in [0.2, 20]) by the smallest residual: a scan of nine values, then golden-section
+    /// search about the best — some 20 fits, so 20× the time of one. Both ranges hold the
+    /// (cos, sin) pair (modulus 0, n = 2), so the result is never worse than it by more than
+    /// the search's resolution.
+    pub fit_pair_parameter: bool,
 }
 
 impl Default for OutlineOptions {
     fn default() -> Self {
-        OutlineOptions { max_m: 24, m_penalty: 0.5 }
+        OutlineOptions { max_m: 24, m_penalty: 0.5, functions: FunctionPair::CosSin, fit_pair_parameter: false }
     }
 }
 
@@ -100,21 +111,56 @@ impl OutlineFit {
     }
 }
 
-/// ln R(ψ) and its derivatives with respect to ψ, ln b, ln n1, ln n2, ln n3.
-fn log_radius(m: f64, psi: f64, b: f64, n: [f64; 3]) -> (f64, [f64; 5]) {
-    let (sin, cos) = (m * psi / 4.0).sin_cos();
-    let c = cos.abs().max(1e-12);
-    let s = (sin.abs() / b).max(1e-12);
-    // Cⁿ² = exp(n2 ln C): the logarithms serve the derivatives too.
-    let (ln_c, ln_s) = (c.ln(), s.ln());
-    let (cn, sn) = ((n[1] * ln_c).exp(), (n[2] * ln_s).exp());
-    let t = cn + sn;
-    let ln_t = t.ln();
-    let n1t = n[0] * t;
-    let d_psi = -(n[1] * cn / c * -cos.signum() * sin + n[2] * sn / s * sin.signum() * cos / b) * m / 4.0 / n1t;
-    // ∂lnR/∂b = n3·Sⁿ³/(b·n1·T), times b for ln b.
-    let d_ln_b = n[2] * sn / n1t;
-    (-ln_t / n[0], [d_psi, d_ln_b, ln_t / n[0], -n[1] * cn * ln_c / n1t, -n[2] * sn * ln_s / n1t])
+/// The family fitted: the symmetry m and the function pair (c, s) in place of (cos, sin).
+#[derive(Clone, Copy, Debug)]
+struct Model {
+    m: f64,
+    /// For odd m the two terms must be equal (n2 = n3, b = 1): otherwise R has period 4π/m,
+    /// which does not divide 2π, and the curve would not close in one turn.
+    tied: bool,
+    functions: FunctionPair,
+}
+
+impl Model {
+    fn new(m: u32, functions: FunctionPair) -> Model {
+        Model { m: m as f64, tied: m % 2 == 1, functions }
+    }
+
+    /// ln R(ψ) and its derivatives with respect to ψ, ln b, ln n1, ln n2, ln n3.
+    #[inline]
+    fn log_radius(&self, psi: f64, b: f64, n: [f64; 3]) -> (f64, [f64; 5]) {
+        let m = self.m;
+        // C = |c|, S = |s|/b (kept off 0) and d|c|/dψ', d|s|/dψ' at ψ' = mψ/4.
+        let (c, s, dc, ds) = match self.functions {
+            FunctionPair::CosSin => {
+                let (sin, cos) = (m * psi / 4.0).sin_cos();
+                (cos.abs().max(1e-12), (sin.abs() / b).max(1e-12), -cos.signum() * sin, sin.signum() * cos)
+            }
+            pair => pair_terms(&pair, m * psi / 4.0, b),
+        };
+        // Cⁿ² = exp(n2 ln C): the logarithms serve the derivatives too.
+        let (ln_c, ln_s) = (c.ln(), s.ln());
+        let (cn, sn) = ((n[1] * ln_c).exp(), (n[2] * ln_s).exp());
+        let t = cn + sn;
+        let ln_t = t.ln();
+        let n1t = n[0] * t;
+        let d_psi = -(n[1] * cn / c * dc + n[2] * sn / s * ds / b) * m / 4.0 / n1t;
+        // ∂lnR/∂b = n3·Sⁿ³/(b·n1·T), times b for ln b.
+        let d_ln_b = n[2] * sn / n1t;
+        (-ln_t / n[0], [d_psi, d_ln_b, ln_t / n[0], -n[1] * cn * ln_c / n1t, -n[2] * sn * ln_s / n1t])
+    }
+}
+
+/// C = |c(ψ')|, S = |s(ψ')|/b (kept off 0) and d|c|/dψ', d|s|/dψ' of a pair other than
+/// (cos, sin), out of line so that the (cos, sin) path of [`Model::log_radius`] stays small.
+#[inline(never)]
+fn pair_terms(pair: &FunctionPair, psi: f64, b: f64) -> (f64, f64, f64, f64) {
+    let t = pair.at(psi);
+    // Where a term vanishes its logarithmic derivative is infinite and its weight in T zero:
+    // it contributes nothing.
+    let finite = |v: f64| if v.is_finite() { v } else { 0.0 };
+    let (c, s) = (t.c.abs().max(1e-12), t.s.abs().max(1e-12));
+    (c, s / b, finite(t.log_dc) * c, finite(t.log_ds) * s)
 }
 
 /// The parameters' values that every residual uses, computed once per parameter vector.
@@ -128,13 +174,13 @@ fn shape_of(x: &Params) -> Shape {
 }
 
 /// Residual ln ρ − ln s − ln R(φ − θ) of point `p` and its gradient in the parameters.
-fn residual(m: f64, x: &Params, shape: &Shape, p: &Point2<f64>) -> Option<(f64, [f64; P])> {
+fn residual(model: &Model, x: &Params, shape: &Shape, p: &Point2<f64>) -> Option<(f64, [f64; P])> {
     let d = p - Point2::new(x[0], x[1]);
     let rho2 = d.norm_squared();
     if rho2 == 0.0 {
         return None;
     }
-    let (r, mut grad, d_psi) = polar_residual(m, x, shape, 0.5 * rho2.ln(), d.y.atan2(d.x));
+    let (r, mut grad, d_psi) = polar_residual(model, x, shape, 0.5 * rho2.ln(), d.y.atan2(d.x));
     // ∂φ/∂c = (dy, −dx)/ρ², ∂ln ρ/∂c = −d/ρ².
     grad[0] = (-d.x - d_psi * d.y) / rho2;
     grad[1] = (-d.y + d_psi * d.x) / rho2;
@@ -149,10 +195,11 @@ fn finite_row(r: f64, grad: [f64; P]) -> Option<(f64, [f64; P])> {
 /// The residual of a point at log-radius `ln_rho` and angle `phi` about the centre, its gradient
 /// in every parameter but the centre's (left 0), and ∂ln R/∂ψ, from which the caller makes the
 /// centre's.
-fn polar_residual(m: f64, x: &Params, shape: &Shape, ln_rho: f64, phi: f64) -> (f64, [f64; P], f64) {
-    let (ln_r, g) = log_radius(m, phi - x[2], shape.b, shape.n);
+#[inline(always)]
+fn polar_residual(model: &Model, x: &Params, shape: &Shape, ln_rho: f64, phi: f64) -> (f64, [f64; P], f64) {
+    let (ln_r, g) = model.log_radius(phi - x[2], shape.b, shape.n);
     let mut grad = [0.0, 0.0, g[0], -1.0, -g[1], -g[2], -g[3], -g[4]];
-    if tied(m) {
+    if model.tied {
         // One n for both terms and b = 1: the parameters move together (see `tied`).
         grad[6] += grad[7];
         grad[7] = 0.0;
@@ -173,14 +220,8 @@ enum Samples<'a> {
 /// beyond, the shape no longer changes.
 const EXPONENT_BOUNDS: (f64, f64) = (-3.9, 5.3);
 
-/// For odd m the two terms must be equal (n2 = n3, b = 1): otherwise R has period 4π/m, which
-/// does not divide 2π, and the curve would not close in one turn.
-fn tied(m: f64) -> bool {
-    m.rem_euclid(2.0) == 1.0
-}
-
 /// Weighted Levenberg–Marquardt on the outline residuals; (parameters, weighted cost).
-fn minimise(m: f64, start: Params, samples: &Samples, weights: &[f64], iterations: usize) -> (Params, f64) {
+fn minimise(model: &Model, start: Params, samples: &Samples, weights: &[f64], iterations: usize) -> (Params, f64) {
     let normal = |x: &Params| {
         let mut normal = Normal::<P>::zero();
         let shape = shape_of(x);
@@ -191,12 +232,12 @@ fn minimise(m: f64, start: Params, samples: &Samples, weights: &[f64], iteration
         match samples {
             Samples::Points(points) => {
                 for (p, &w) in points.iter().zip(weights).filter(|s| *s.1 > 0.0) {
-                    add(w, residual(m, x, &shape, p));
+                    add(w, residual(model, x, &shape, p));
                 }
             }
             Samples::Polar(polar) => {
                 for (&(ln_rho, phi), &w) in polar.iter().zip(weights).filter(|s| *s.1 > 0.0) {
-                    let (r, g, _) = polar_residual(m, x, &shape, ln_rho, phi);
+                    let (r, g, _) = polar_residual(model, x, &shape, ln_rho, phi);
                     add(w, finite_row(r, g));
                 }
             }
@@ -205,7 +246,7 @@ fn minimise(m: f64, start: Params, samples: &Samples, weights: &[f64], iteration
         normal
     };
     let clamp = |mut x: Params| {
-        if tied(m) {
+        if model.tied {
             x[4] = 0.0;
             x[7] = x[6];
         }
@@ -387,7 +428,10 @@ fn rank(points: &[Point2<f64>], centre: &Point2<f64>, options: &OutlineOptions) 
     // k = 1 is mostly the centre's offset; the strongest five others.
     for &(k, _, phase) in strengths.iter().filter(|s| s.0 >= 2).take(5) {
         for m in [k, 2 * k] {
-            if m <= options.max_m && !candidates.iter().any(|c| c.0 == m) {
+            // With a pair whose terms do not swap at a quarter period (Jacobi's), an odd m
+            // does not close in one turn, tied or not.
+            let closes = m % 2 == 0 || options.functions.swaps_at_quarter();
+            if closes && m <= options.max_m && !candidates.iter().any(|c| c.0 == m) {
                 candidates.push((m, phase / k as f64));
             }
         }
@@ -410,15 +454,19 @@ fn rank(points: &[Point2<f64>], centre: &Point2<f64>, options: &OutlineOptions) 
     let started: Vec<(u32, Params, f64)> = candidates
         .iter()
         .map(|&(m, theta)| {
-            let mf = m as f64;
+            let model = Model::new(m, options.functions);
+            let mf = model.m;
             let mut best: Option<(Params, f64)> = None;
-            for rotation in [theta, theta + PI / mf] {
+            // R repeats every 4π/m, and with a pair whose terms swap at a quarter period its
+            // lobes alternate every π/m: two rotations cover it, else four.
+            let rotations = if options.functions.swaps_at_quarter() { 2 } else { 4 };
+            for rotation in (0..rotations).map(|k| theta + k as f64 * PI / mf) {
                 // Round and pointed lobes, and sharp ones with n1 from the lobes' depth (with
                 // equal terms r(π/m)/r(0) = 2^((n2/2 − 1)/n1)).
                 let deep = (std::f64::consts::LN_2 * 4.0 / depth).clamp(0.2, 40.0);
                 for n in [[2.0f64, 2.0, 2.0], [1.0, 4.0, 4.0], [deep, 10.0, 10.0]] {
                     let start = [centre.x, centre.y, rotation, ln_scale, 0.0, n[0].ln(), n[1].ln(), n[2].ln()];
-                    let (x, cost) = minimise(mf, start, &Samples::Polar(&polar), &unit, 14);
+                    let (x, cost) = minimise(&model, start, &Samples::Polar(&polar), &unit, 14);
                     if best.as_ref().is_none_or(|b| cost < b.1) {
                         best = Some((x, cost));
                     }
@@ -436,12 +484,12 @@ fn rank(points: &[Point2<f64>], centre: &Point2<f64>, options: &OutlineOptions) 
         .into_iter()
         .filter(|s| floored(s.2) <= FINISH_WITHIN * leading)
         .map(|(m, x, _)| {
-            let mf = m as f64;
-            let (x, cost) = minimise(mf, x, &Samples::Points(&samples), &unit, 40);
+            let model = Model::new(m, options.functions);
+            let (x, cost) = minimise(&model, x, &Samples::Points(&samples), &unit, 40);
             // Below 0.1 % RMS (relative) fits are equally good: the m penalty decides (m and 2m
             // with unequal terms can both reach rounding on a clean outline).
-            let free = if tied(mf) { P - 2 } else { P } as f64;
-            let bic = n_samples * (cost / n_samples).max(EQUAL_FIT).ln() + (free + options.m_penalty * mf) * n_samples.ln();
+            let free = if model.tied { P - 2 } else { P } as f64;
+            let bic = n_samples * (cost / n_samples).max(EQUAL_FIT).ln() + (free + options.m_penalty * model.m) * n_samples.ln();
             (m, bic, x)
         })
         .collect();
@@ -494,6 +542,46 @@ const ISOLATED: f64 = 4.0;
 /// Fits the superformula to outline points (in order or not; at least 8, finite, not all on a
 /// line). Errors name what is wrong: too few points, collinear, not star-shaped.
 pub fn fit_outline(points: &[Point2<f64>], options: &OutlineOptions) -> Result<OutlineFit, Error> {
+    // The pair's parameter t and the pair it makes; the scan's range.
+    let (range, pair): ((f64, f64), fn(f64) -> FunctionPair) = match options.functions {
+        FunctionPair::Jacobi { .. } if options.fit_pair_parameter => ((0.0, 0.995), |k| FunctionPair::Jacobi { modulus: k }),
+        // ln n, so that n = 0.5 and n = 2 are as far from 1 as each other.
+        FunctionPair::Supercircle { .. } if options.fit_pair_parameter => {
+            ((0.2f64.ln(), 20f64.ln()), |t| FunctionPair::Supercircle { n: t.exp() })
+        }
+        _ => return fit_with_pair(points, options),
+    };
+    let fit_at = |t: f64| fit_with_pair(points, &OutlineOptions { functions: pair(t), fit_pair_parameter: false, ..*options });
+    let score = |fit: &Result<OutlineFit, Error>| fit.as_ref().map_or(f64::INFINITY, |f| f.relative_residual);
+    let grid: Vec<f64> = (0..9).map(|k| range.0 + (range.1 - range.0) * k as f64 / 8.0).collect();
+    let mut fits: Vec<Result<OutlineFit, Error>> = grid.iter().map(|&t| fit_at(t)).collect();
+    let best = (0..fits.len()).min_by(|&a, &b| score(&fits[a]).total_cmp(&score(&fits[b]))).expect("nine values");
+    if score(&fits[best]).is_finite() {
+        // Golden-section search on the bracket about the best value of the scan.
+        let (mut lo, mut hi) = (grid[best.saturating_sub(1)], grid[(best + 1).min(8)]);
+        let golden = (5f64.sqrt() - 1.0) / 2.0;
+        let (mut a, mut b) = (hi - golden * (hi - lo), lo + golden * (hi - lo));
+        let (mut fa, mut fb) = (fit_at(a), fit_at(b));
+        for _ in 0..10 {
+            if score(&fa) < score(&fb) {
+                (hi, b) = (b, a);
+                a = hi - golden * (hi - lo);
+                fits.push(std::mem::replace(&mut fb, std::mem::replace(&mut fa, fit_at(a))));
+            } else {
+                (lo, a) = (a, b);
+                b = lo + golden * (hi - lo);
+                fits.push(std::mem::replace(&mut fa, std::mem::replace(&mut fb, fit_at(b))));
+            }
+        }
+        fits.push(fa);
+        fits.push(fb);
+    }
+    let best = (0..fits.len()).min_by(|&a, &b| score(&fits[a]).total_cmp(&score(&fits[b]))).expect("nine values");
+    fits.swap_remove(best)
+}
+
+/// [`fit_outline`] with the pair of `options` as given.
+fn fit_with_pair(points: &[Point2<f64>], options: &OutlineOptions) -> Result<OutlineFit, Error> {
     if points.len() < 8 {
         return Err(Error::InvalidInput(format!("an outline needs at least 8 points, got {}", points.len())));
     }
@@ -502,6 +590,19 @@ pub fn fit_outline(points: &[Point2<f64>], options: &OutlineOptions) -> Result<O
     }
     if !(1..=200).contains(&options.max_m) {
         return Err(Error::InvalidInput(format!("max_m must be in 1..=200, got {}", options.max_m)));
+    }
+    options.functions.validate()?;
+    match options.functions {
+        FunctionPair::CotTan => {
+            return Err(Error::InvalidInput(
+                "the (cot, tan) pair's curves pass through their centre (r = 0 at the poles): no outline about an inner centre is one"
+                    .into(),
+            ))
+        }
+        FunctionPair::Polynomial { .. } => {
+            return Err(Error::InvalidInput("a polynomial pair's curve never closes: it cannot be fitted to a closed outline".into()))
+        }
+        _ => {}
     }
     let mean = Point2::from(points.iter().map(|p| p.coords).sum::<Vector2<f64>>() / points.len() as f64);
     let covariance =
@@ -522,7 +623,8 @@ pub fn fit_outline(points: &[Point2<f64>], options: &OutlineOptions) -> Result<O
         _ => first,
     };
     let (m, _, coarse) = ranked[0];
-    let mf = m as f64;
+    let model = Model::new(m, options.functions);
+    let mf = model.m;
     // Refinement on every point with Cauchy weights w = 1 / (1 + (r / 2.385σ)²), σ from the MAD,
     // for the points away from the rest of the outline; the others keep weight 1.
     let isolated = isolated_points(points)?;
@@ -532,10 +634,10 @@ pub fn fit_outline(points: &[Point2<f64>], options: &OutlineOptions) -> Result<O
         // The first weights come from the coarse fit, so outliers never pull unweighted.
         if round > 0 {
             // The weights change after every round but the last: those rounds need not converge.
-            (x, _) = minimise(mf, x, &Samples::Points(points), &weights, if round < 3 { 5 } else { 15 });
+            (x, _) = minimise(&model, x, &Samples::Points(points), &weights, if round < 3 { 5 } else { 15 });
         }
         let shape = shape_of(&x);
-        let mut absolute: Vec<f64> = points.iter().map(|p| residual(mf, &x, &shape, p).map_or(f64::INFINITY, |r| r.0.abs())).collect();
+        let mut absolute: Vec<f64> = points.iter().map(|p| residual(&model, &x, &shape, p).map_or(f64::INFINITY, |r| r.0.abs())).collect();
         let residuals = absolute.clone();
         absolute.sort_by(f64::total_cmp);
         let sigma = (1.4826 * absolute[absolute.len() / 2]).max(1e-9);
@@ -547,10 +649,19 @@ pub fn fit_outline(points: &[Point2<f64>], options: &OutlineOptions) -> Result<O
     }
     let centre = Point2::new(x[0], x[1]);
     let inliers: Vec<Point2<f64>> = points.iter().zip(&weights).filter(|(_, &w)| w >= 0.5).map(|(p, _)| *p).collect();
+    let Some(&first) = inliers.first() else {
+        return Err(Error::InvalidInput("every point of the outline was set aside as an outlier".into()));
+    };
+    let (lo, hi) = inliers.iter().fold((first, first), |(lo, hi), p| (lo.inf(p), hi.sup(p)));
+    if !(lo.x..=hi.x).contains(&centre.x) || !(lo.y..=hi.y).contains(&centre.y) {
+        return Err(Error::InvalidInput(
+            "the fit diverged (its centre left the outline's bounding box): the outline is probably not star-shaped from any centre, or not a superformula".into(),
+        ));
+    }
     star_shaped(&inliers, &centre, large.sqrt())?;
     // R is periodic in θ with period 4π/m (|cos| and |sin| of mθ/4 have period π), 2π/m with
     // equal terms.
-    let period = if tied(mf) { TAU / mf } else { 2.0 * TAU / mf };
+    let period = if model.tied { TAU / mf } else { 2.0 * TAU / mf };
     let (rotation, scale, b) = (x[2].rem_euclid(period), x[3].exp(), x[4].exp());
     let n = [x[5].exp(), x[6].exp(), x[7].exp()];
     let mut params = SuperformulaParams::new(Symmetry::integer(m as u64), n[0], n[1], n[2]);
@@ -558,6 +669,7 @@ pub fn fit_outline(points: &[Point2<f64>], options: &OutlineOptions) -> Result<O
     params.alpha = -mf * rotation / 4.0;
     params.beta = params.alpha;
     params.modulation = Modulation::Constant { scale };
+    params.functions = options.functions;
     let superformula = Superformula::new(params)?;
     // Radial residuals in data units over the inliers.
     let (mut ss_res, mut ss_tot, mut count, mut sum_rho) = (0.0, 0.0, 0usize, 0.0);
@@ -567,7 +679,7 @@ pub fn fit_outline(points: &[Point2<f64>], options: &OutlineOptions) -> Result<O
         .zip(&weights)
         .map(|(p, &w)| {
             let d = p - centre;
-            (d.norm(), d.norm() - scale * log_radius(mf, d.y.atan2(d.x) - rotation, b, n).0.exp(), w >= 0.5)
+            (d.norm(), d.norm() - scale * model.log_radius(d.y.atan2(d.x) - rotation, b, n).0.exp(), w >= 0.5)
         })
         .collect();
     for &(rho, _, inlier) in &radial {
@@ -596,7 +708,7 @@ pub fn fit_outline(points: &[Point2<f64>], options: &OutlineOptions) -> Result<O
             100.0 * relative_residual
         )));
     }
-    let equal_terms = tied(mf) || (b.ln().abs() < 1e-3 && (n[1] / n[2] - 1.0).abs() < 1e-3);
+    let equal_terms = model.tied || (options.functions.swaps_at_quarter() && b.ln().abs() < 1e-3 && (n[1] / n[2] - 1.0).abs() < 1e-3);
     Ok(OutlineFit {
         superformula,
         m,
@@ -624,31 +736,40 @@ mod tests {
     /// one column still converges, slowly: this is what catches it.
     #[test]
     fn the_residual_gradient_matches_differences() {
-        for (m, x) in [
-            (5.0, [0.1, -0.2, 0.3, 0.2, 0.0, 0.7, 1.9, 1.9]),
-            (4.0, [-0.3, 0.1, -0.4, -0.1, 0.4, 0.2, 1.1, 2.3]),
-            (2.0, [0.0, 0.05, 1.3, 0.5, -0.2, 1.6, 2.5, 2.2]),
-        ] {
+        let pairs = [FunctionPair::CosSin, FunctionPair::Jacobi { modulus: 0.8 }, FunctionPair::Supercircle { n: 0.7 }];
+        for ((m, x), functions) in [
+            (5, [0.1, -0.2, 0.3, 0.2, 0.0, 0.7, 1.9, 1.9]),
+            (4, [-0.3, 0.1, -0.4, -0.1, 0.4, 0.2, 1.1, 2.3]),
+            (2, [0.0, 0.05, 1.3, 0.5, -0.2, 1.6, 2.5, 2.2]),
+        ]
+        .into_iter()
+        .flat_map(|c| pairs.map(|f| (c, f)))
+        {
+            let model = Model::new(m, functions);
             for k in 0..24 {
                 let phi = TAU * (k as f64 + 0.37) / 24.0;
                 let p = Point2::new(x[0] + 1.3 * phi.cos(), x[1] + 0.8 * phi.sin());
-                let (_, grad) = residual(m, &x, &shape_of(&x), &p).unwrap();
+                let (_, grad) = residual(&model, &x, &shape_of(&x), &p).unwrap();
                 for j in 0..P {
-                    if tied(m) && (j == 4 || j == 7) {
+                    if model.tied && (j == 4 || j == 7) {
                         assert_eq!(grad[j], 0.0);
                         continue;
                     }
                     let at = |h: f64| {
                         let mut y = x;
                         y[j] += h;
-                        if tied(m) && j == 6 {
+                        if model.tied && j == 6 {
                             y[7] = y[6];
                         }
-                        residual(m, &y, &shape_of(&y), &p).unwrap().0
+                        residual(&model, &y, &shape_of(&y), &p).unwrap().0
                     };
                     let h = 1e-6;
                     let numeric = (at(h) - at(-h)) / (2.0 * h);
-                    assert!((grad[j] - numeric).abs() < 1e-6 * (1.0 + numeric.abs()), "m {m} φ {phi:.3} ∂/∂x{j}: {} vs {numeric}", grad[j]);
+                    assert!(
+                        (grad[j] - numeric).abs() < 1e-6 * (1.0 + numeric.abs()),
+                        "m {m} {functions:?} φ {phi:.3} ∂/∂x{j}: {} vs {numeric}",
+                        grad[j]
+                    );
                 }
             }
         }
