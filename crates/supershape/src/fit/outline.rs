@@ -164,12 +164,12 @@ fn pair_terms(pair: &FunctionPair, psi: f64, b: f64) -> (f64, f64, f64, f64) {
 }
 
 /// The parameters' values that every residual uses, computed once per parameter vector.
-struct Shape {
+pub(super) struct Shape {
     b: f64,
     n: [f64; 3],
 }
 
-fn shape_of(x: &Params) -> Shape {
+fn shape_of(x: &[f64]) -> Shape {
     Shape { b: x[4].exp(), n: [x[5].exp(), x[6].exp(), x[7].exp()] }
 }
 
@@ -188,7 +188,7 @@ fn residual(model: &Model, x: &Params, shape: &Shape, p: &Point2<f64>) -> Option
 }
 
 /// The residual and its gradient, when all are finite.
-fn finite_row(r: f64, grad: [f64; P]) -> Option<(f64, [f64; P])> {
+pub(super) fn finite_row<const N: usize>(r: f64, grad: [f64; N]) -> Option<(f64, [f64; N])> {
     (r.is_finite() && grad.iter().all(|v| v.is_finite())).then_some((r, grad))
 }
 
@@ -245,42 +245,25 @@ fn minimise(model: &Model, start: Params, samples: &Samples, weights: &[f64], it
         normal.mirror();
         normal
     };
-    let clamp = |mut x: Params| {
-        if model.tied {
-            x[4] = 0.0;
-            x[7] = x[6];
-        }
-        x[4] = x[4].clamp(-3.0, 3.0);
-        for v in &mut x[5..] {
-            *v = v.clamp(EXPONENT_BOUNDS.0, EXPONENT_BOUNDS.1);
-        }
+    let stepped = |x: &Params, step: &Params| {
+        let mut x = std::array::from_fn(|k| x[k] + step[k]);
+        bound_shape(&mut x, model.tied);
         x
     };
-    let mut x = start;
-    let mut current = normal(&x);
-    let mut lambda = 1e-3;
-    for _ in 0..iterations {
-        let Some(step) = current.step(lambda) else {
-            lambda *= 4.0;
-            continue;
-        };
-        let candidate = clamp(std::array::from_fn(|k| x[k] + step[k]));
-        let trial = normal(&candidate);
-        if trial.cost.is_finite() && trial.cost < current.cost {
-            let gain = (current.cost - trial.cost) / current.cost.max(f64::MIN_POSITIVE);
-            (x, current) = (candidate, trial);
-            lambda = (lambda / 3.0).max(1e-9);
-            if gain < 1e-10 {
-                break;
-            }
-        } else {
-            lambda *= 4.0;
-            if lambda > 1e8 {
-                break;
-            }
-        }
+    let (x, cost, _) = super::lm::descend(start, normal, stepped, iterations, 1e-10);
+    (x, cost)
+}
+
+/// Keeps the shape parameters x[4..8] (ln b, ln n1, ln n2, ln n3) in range, tied for odd m.
+pub(super) fn bound_shape(x: &mut [f64], tied: bool) {
+    if tied {
+        x[4] = 0.0;
+        x[7] = x[6];
     }
-    (x, current.cost)
+    x[4] = x[4].clamp(-3.0, 3.0);
+    for v in &mut x[5..8] {
+        *v = v.clamp(EXPONENT_BOUNDS.0, EXPONENT_BOUNDS.1);
+    }
 }
 
 /// The radial profile about `centre`: per angular bin (of `bins`) the point of median radius
@@ -478,18 +461,33 @@ fn rank(points: &[Point2<f64>], centre: &Point2<f64>, options: &OutlineOptions) 
         .collect();
     // Costs below the BIC's floor (0.1 % RMS) are all equally good: compared at the floor, so a
     // clean outline's m is not dropped because 2m fits its rounding a little closer.
+    Ok(converge_and_rank(started, n_samples, options.m_penalty, |m, x| {
+        minimise(&Model::new(m, options.functions), x, &Samples::Points(&samples), &unit, 40)
+    }))
+}
+
+/// The candidates after their brief starts, (m, parameters, cost): those within
+/// [`FINISH_WITHIN`] of the leading cost converged by `converge` and ranked by BIC, best first.
+/// Parameters 4..8 are the shape's (ln b, ln n1, ln n2, ln n3); odd m tie two of them.
+pub(super) fn converge_and_rank<const N: usize>(
+    started: Vec<(u32, [f64; N], f64)>,
+    n_samples: f64,
+    m_penalty: f64,
+    converge: impl Fn(u32, [f64; N]) -> ([f64; N], f64),
+) -> Vec<(u32, f64, [f64; N])> {
+    // Costs below the BIC's floor (0.1 % RMS) are all equally good: compared at the floor, so a
+    // clean outline's m is not dropped because 2m fits its rounding a little closer.
     let floored = |cost: f64| cost.max(EQUAL_FIT * n_samples);
     let leading = started.iter().map(|s| floored(s.2)).fold(f64::INFINITY, f64::min);
-    let mut ranked: Vec<Candidate> = started
+    let mut ranked: Vec<(u32, f64, [f64; N])> = started
         .into_iter()
         .filter(|s| floored(s.2) <= FINISH_WITHIN * leading)
         .map(|(m, x, _)| {
-            let model = Model::new(m, options.functions);
-            let (x, cost) = minimise(&model, x, &Samples::Points(&samples), &unit, 40);
+            let (x, cost) = converge(m, x);
             // Below 0.1 % RMS (relative) fits are equally good: the m penalty decides (m and 2m
             // with unequal terms can both reach rounding on a clean outline).
-            let free = if model.tied { P - 2 } else { P } as f64;
-            let bic = n_samples * (cost / n_samples).max(EQUAL_FIT).ln() + (free + options.m_penalty * model.m) * n_samples.ln();
+            let free = if m % 2 == 1 { N - 2 } else { N } as f64;
+            let bic = n_samples * (cost / n_samples).max(EQUAL_FIT).ln() + (free + m_penalty * m as f64) * n_samples.ln();
             (m, bic, x)
         })
         .collect();
@@ -498,9 +496,9 @@ fn rank(points: &[Point2<f64>], centre: &Point2<f64>, options: &OutlineOptions) 
     // unseen, which fits the seen part of a round outline as closely as its true symmetry. Such
     // fits rank after every fit that is not pinned (held-out gap + outlier outlines, seeds 21–23:
     // IoU > 0.95 on 149 of 150 instead of 141).
-    let pinned = |x: &Params| x[5..].iter().any(|v| *v <= EXPONENT_BOUNDS.0 + 1e-9 || *v >= EXPONENT_BOUNDS.1 - 1e-9);
+    let pinned = |x: &[f64; N]| x[5..8].iter().any(|v| *v <= EXPONENT_BOUNDS.0 + 1e-9 || *v >= EXPONENT_BOUNDS.1 - 1e-9);
     ranked.sort_by(|a, b| pinned(&a.2).cmp(&pinned(&b.2)).then(a.1.total_cmp(&b.1)));
-    Ok(ranked)
+    ranked
 }
 
 /// The mean squared log-radius residual below which fits count as equally good (0.1 % RMS):
@@ -625,28 +623,15 @@ fn fit_with_pair(points: &[Point2<f64>], options: &OutlineOptions) -> Result<Out
     let (m, _, coarse) = ranked[0];
     let model = Model::new(m, options.functions);
     let mf = model.m;
-    // Refinement on every point with Cauchy weights w = 1 / (1 + (r / 2.385σ)²), σ from the MAD,
-    // for the points away from the rest of the outline; the others keep weight 1.
-    let isolated = isolated_points(points)?;
-    let mut weights = vec![1.0; points.len()];
-    let mut x = coarse;
-    for round in 0..4 {
-        // The first weights come from the coarse fit, so outliers never pull unweighted.
-        if round > 0 {
-            // The weights change after every round but the last: those rounds need not converge.
-            (x, _) = minimise(&model, x, &Samples::Points(points), &weights, if round < 3 { 5 } else { 15 });
-        }
-        let shape = shape_of(&x);
-        let mut absolute: Vec<f64> = points.iter().map(|p| residual(&model, &x, &shape, p).map_or(f64::INFINITY, |r| r.0.abs())).collect();
-        let residuals = absolute.clone();
-        absolute.sort_by(f64::total_cmp);
-        let sigma = (1.4826 * absolute[absolute.len() / 2]).max(1e-9);
-        for ((w, r), &isolated) in weights.iter_mut().zip(&residuals).zip(&isolated) {
-            if isolated {
-                *w = 1.0 / (1.0 + (r / (2.385 * sigma)).powi(2));
-            }
-        }
-    }
+    let (x, weights) = reweighted(
+        coarse,
+        &isolated_points(points)?,
+        |x, weights, iterations| minimise(&model, x, &Samples::Points(points), weights, iterations).0,
+        |x| {
+            let shape = shape_of(x);
+            points.iter().map(|p| residual(&model, x, &shape, p).map_or(f64::INFINITY, |r| r.0.abs())).collect()
+        },
+    );
     let centre = Point2::new(x[0], x[1]);
     let inliers: Vec<Point2<f64>> = points.iter().zip(&weights).filter(|(_, &w)| w >= 0.5).map(|(p, _)| *p).collect();
     let Some(&first) = inliers.first() else {
@@ -671,9 +656,6 @@ fn fit_with_pair(points: &[Point2<f64>], options: &OutlineOptions) -> Result<Out
     params.modulation = Modulation::Constant { scale };
     params.functions = options.functions;
     let superformula = Superformula::new(params)?;
-    // Radial residuals in data units over the inliers.
-    let (mut ss_res, mut ss_tot, mut count, mut sum_rho) = (0.0, 0.0, 0usize, 0.0);
-    let (mut ss_all, mut rms_radius_all) = (0.0, 0.0);
     let radial: Vec<(f64, f64, bool)> = points
         .iter()
         .zip(&weights)
@@ -682,30 +664,11 @@ fn fit_with_pair(points: &[Point2<f64>], options: &OutlineOptions) -> Result<Out
             (d.norm(), d.norm() - scale * model.log_radius(d.y.atan2(d.x) - rotation, b, n).0.exp(), w >= 0.5)
         })
         .collect();
-    for &(rho, _, inlier) in &radial {
-        if inlier {
-            sum_rho += rho;
-            count += 1;
-        }
-    }
-    let mean_rho = sum_rho / count.max(1) as f64;
-    let mut rms_radius = 0.0;
-    for &(rho, e, inlier) in &radial {
-        ss_all += e * e;
-        rms_radius_all += rho * rho;
-        if inlier {
-            ss_res += e * e;
-            ss_tot += (rho - mean_rho).powi(2);
-            rms_radius += rho * rho;
-        }
-    }
-    let count_f = count.max(1) as f64;
-    let rms_residual = (ss_res / count_f).sqrt();
-    let relative_residual = rms_residual / (rms_radius / count_f).sqrt();
-    if relative_residual > 0.2 {
+    let figures = summarise(&radial);
+    if figures.relative_residual > WORST_RESIDUAL {
         return Err(Error::InvalidInput(format!(
             "the outline does not follow r(φ) about any centre found (residual {:.0} % of its radius): it is not star-shaped, or not a superformula",
-            100.0 * relative_residual
+            100.0 * figures.relative_residual
         )));
     }
     let equal_terms = model.tied || (options.functions.swaps_at_quarter() && b.ln().abs() < 1e-3 && (n[1] / n[2] - 1.0).abs() < 1e-3);
@@ -718,14 +681,85 @@ fn fit_with_pair(points: &[Point2<f64>], options: &OutlineOptions) -> Result<Out
         scale,
         rotation,
         centre,
+        rms_residual: figures.rms_residual,
+        relative_residual: figures.relative_residual,
+        relative_residual_all: figures.relative_residual_all,
+        r_squared: figures.r_squared,
+        outliers: points.len() - figures.inliers,
+        candidates: ranked.iter().map(|(m, bic, _)| (*m, *bic)).collect(),
+    })
+}
+
+/// The robust refinement on every point: four rounds of `fit` (parameters, weights,
+/// iterations), after each the weights from the |residuals| of every point — Cauchy,
+/// w = 1 / (1 + (r / 2.385σ)²) with σ from the MAD, for the `isolated` points; the others keep
+/// weight 1. Returns the parameters and the final weights.
+pub(super) fn reweighted<const N: usize>(
+    start: [f64; N],
+    isolated: &[bool],
+    fit: impl Fn([f64; N], &[f64], usize) -> [f64; N],
+    residuals: impl Fn(&[f64; N]) -> Vec<f64>,
+) -> ([f64; N], Vec<f64>) {
+    let mut weights = vec![1.0; isolated.len()];
+    let mut x = start;
+    for round in 0..4 {
+        // The first weights come from the coarse fit, so outliers never pull unweighted.
+        if round > 0 {
+            // The weights change after every round but the last: those rounds need not converge.
+            x = fit(x, &weights, if round < 3 { 5 } else { 15 });
+        }
+        let residuals = residuals(&x);
+        let mut absolute = residuals.clone();
+        absolute.sort_by(f64::total_cmp);
+        let sigma = (1.4826 * absolute[absolute.len() / 2]).max(1e-9);
+        for ((w, r), &isolated) in weights.iter_mut().zip(&residuals).zip(isolated) {
+            if isolated {
+                *w = 1.0 / (1.0 + (r / (2.385 * sigma)).powi(2));
+            }
+        }
+    }
+    (x, weights)
+}
+
+/// A fit's figures (see [`OutlineFit`]).
+pub(super) struct Figures {
+    pub rms_residual: f64,
+    pub relative_residual: f64,
+    pub relative_residual_all: f64,
+    pub r_squared: f64,
+    pub inliers: usize,
+}
+
+/// The figures from every point's (radius about the centre, radial residual in data units,
+/// inlier).
+pub(super) fn summarise(radial: &[(f64, f64, bool)]) -> Figures {
+    let inliers = radial.iter().filter(|r| r.2).count();
+    let count = inliers.max(1) as f64;
+    let mean_rho = radial.iter().filter(|r| r.2).map(|r| r.0).sum::<f64>() / count;
+    let (mut ss_res, mut ss_tot, mut rms_radius, mut ss_all, mut rms_radius_all) = (0.0, 0.0, 0.0, 0.0, 0.0);
+    for &(rho, e, inlier) in radial {
+        ss_all += e * e;
+        rms_radius_all += rho * rho;
+        if inlier {
+            ss_res += e * e;
+            ss_tot += (rho - mean_rho).powi(2);
+            rms_radius += rho * rho;
+        }
+    }
+    let rms_residual = (ss_res / count).sqrt();
+    let relative_residual = rms_residual / (rms_radius / count).sqrt();
+    Figures {
         rms_residual,
         relative_residual,
         relative_residual_all: (ss_all / rms_radius_all).sqrt(),
         r_squared: if ss_tot > 0.0 { 1.0 - ss_res / ss_tot } else { 1.0 },
-        outliers: points.len() - count,
-        candidates: ranked.iter().map(|(m, bic, _)| (*m, *bic)).collect(),
-    })
+        inliers,
+    }
 }
+
+/// A fit whose residual exceeds this share of the radius is refused: the outline does not
+/// follow the model.
+pub(super) const WORST_RESIDUAL: f64 = 0.2;
 
 #[cfg(test)]
 mod tests {
