@@ -10,7 +10,7 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use supershape::code::{self, Precision};
 use supershape::curve::FunctionPair;
-use supershape::fit::{fit_outline, OutlineFit, OutlineOptions};
+use supershape::fit::{fit_outline, OutlineFit, OutlineOptions, Spiral};
 use supershape::measure::{polygon_measures, PolygonMeasures};
 use supershape::spec::ShapeSpec;
 use supershape::Shape;
@@ -22,8 +22,11 @@ struct Fitted {
     points: Vec<Point2<f64>>,
     notes: Vec<String>,
     fit: OutlineFit,
-    fit_measures: PolygonMeasures,
+    /// The measures of the fitted curve and of the outline as polygons (closed outlines).
+    fit_measures: Option<PolygonMeasures>,
     outline_measures: Option<PolygonMeasures>,
+    /// A spiral's arc lengths: the fitted curve's and the outline's, as traced.
+    arc_lengths: Option<[f64; 2]>,
     seconds: f64,
 }
 
@@ -32,7 +35,20 @@ fn fit_file(path: &Path, options: &OutlineOptions) -> Result<Fitted> {
     let start = std::time::Instant::now();
     let fit = fit_outline(&input.points, options).with_context(|| path.display().to_string())?;
     let seconds = start.elapsed().as_secs_f64();
-    let fit_measures = polygon_measures(&fit.curve_points(4096)).context("the fitted curve encloses no area")?;
+    if fit.spiral.is_some() {
+        let length = |p: &[Point2<f64>]| p.windows(2).map(|w| (w[1] - w[0]).norm()).sum::<f64>();
+        let arc_lengths = Some([length(&fit.curve_points(8192)), length(&input.points)]);
+        return Ok(Fitted {
+            points: input.points,
+            notes: input.notes,
+            fit,
+            fit_measures: None,
+            outline_measures: None,
+            arc_lengths,
+            seconds,
+        });
+    }
+    let fit_measures = Some(polygon_measures(&fit.curve_points(4096)).context("the fitted curve encloses no area")?);
     // The raw outline as a polygon in angular order about the fitted centre (it is star-shaped
     // from there, or the fit would have been refused).
     let mut ordered = input.points.clone();
@@ -40,7 +56,15 @@ fn fit_file(path: &Path, options: &OutlineOptions) -> Result<Fitted> {
         let (da, db) = (a - fit.centre, b - fit.centre);
         da.y.atan2(da.x).total_cmp(&db.y.atan2(db.x))
     });
-    Ok(Fitted { outline_measures: polygon_measures(&ordered), points: input.points, notes: input.notes, fit, fit_measures, seconds })
+    Ok(Fitted {
+        outline_measures: polygon_measures(&ordered),
+        points: input.points,
+        notes: input.notes,
+        fit,
+        fit_measures,
+        arc_lengths: None,
+        seconds,
+    })
 }
 
 fn report(path: &Path, f: &Fitted) -> serde_json::Value {
@@ -54,6 +78,10 @@ fn report(path: &Path, f: &Fitted) -> serde_json::Value {
         "shape": serde_json::to_value(ShapeSpec::from_shape(&shape)).unwrap_or_default(),
         "code": code::encode_text(&shape, Precision::Auto).ok(),
         "measures": {"fit": f.fit_measures, "outline": f.outline_measures},
+        "spiral": f.fit.spiral.map(|(kind, growth)| json!({
+            "kind": spiral_name(kind), "growth": growth, "turns": (f.fit.angles[1] - f.fit.angles[0]) / std::f64::consts::TAU,
+            "angles": f.fit.angles, "arc_length": {"fit": f.arc_lengths.map(|a| a[0]), "outline": f.arc_lengths.map(|a| a[1])},
+        })),
         "seconds": f.seconds,
     })
 }
@@ -81,7 +109,8 @@ fn overlay(f: &Fitted) -> String {
             format!("{x:.1} {y:.1}")
         })
         .collect();
-    let _ = write!(s, r##"<path d="M{}Z" fill="none" stroke="#d62728" stroke-width="2"/>"##, path.join("L"));
+    let close = if f.fit.spiral.is_some() { "" } else { "Z" };
+    let _ = write!(s, r##"<path d="M{}{close}" fill="none" stroke="#d62728" stroke-width="2"/>"##, path.join("L"));
     let (cx, cy) = at(&f.fit.centre);
     let _ = write!(s, r##"<path d="M{:.1} {cy:.1}h12M{cx:.1} {:.1}v12" stroke="#1f77b4" stroke-width="2"/>"##, cx - 6.0, cy - 6.0);
     let _ = write!(
@@ -100,7 +129,7 @@ fn overlay(f: &Fitted) -> String {
 }
 
 /// The CSV columns of the batch mode.
-const COLUMNS: &str = "file,points,m,fold,n1,n2,n3,b,functions,scale,rotation_deg,centre_x,centre_y,relative_residual,relative_residual_all,r_squared,outliers,fit_area,fit_perimeter,fit_Ix,fit_Iy,fit_J,fit_compactness,outline_area,outline_perimeter,outline_Ix,outline_Iy,outline_J,outline_compactness,code,error";
+const COLUMNS: &str = "file,points,m,fold,n1,n2,n3,b,functions,spiral,growth,turns,scale,rotation_deg,centre_x,centre_y,relative_residual,relative_residual_all,r_squared,outliers,fit_area,fit_perimeter,fit_Ix,fit_Iy,fit_J,fit_compactness,outline_area,outline_perimeter,outline_Ix,outline_Iy,outline_J,outline_compactness,code,error";
 
 fn csv_row(path: &Path, result: &Result<Fitted>) -> String {
     let file = path.display().to_string().replace(',', ";");
@@ -109,7 +138,7 @@ fn csv_row(path: &Path, result: &Result<Fitted>) -> String {
             let m = |x: &PolygonMeasures| format!("{},{},{},{},{},{}", x.area, x.perimeter, x.ix, x.iy, x.j, x.compactness);
             let code = code::encode_text(&Shape::Superformula(f.fit.superformula), Precision::Auto).unwrap_or_default();
             format!(
-                "{file},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},",
+                "{file},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},",
                 f.points.len(),
                 f.fit.m,
                 f.fit.fold,
@@ -118,6 +147,9 @@ fn csv_row(path: &Path, result: &Result<Fitted>) -> String {
                 f.fit.n[2],
                 f.fit.b,
                 pair_text(&f.fit),
+                f.fit.spiral.map_or("", |s| spiral_name(s.0)),
+                f.fit.spiral.map_or(String::new(), |s| s.1.to_string()),
+                f.fit.spiral.map_or(String::new(), |_| ((f.fit.angles[1] - f.fit.angles[0]) / std::f64::consts::TAU).to_string()),
                 f.fit.scale,
                 f.fit.rotation.to_degrees(),
                 f.fit.centre.x,
@@ -126,7 +158,7 @@ fn csv_row(path: &Path, result: &Result<Fitted>) -> String {
                 f.fit.relative_residual_all,
                 f.fit.r_squared,
                 f.fit.outliers,
-                m(&f.fit_measures),
+                f.fit_measures.as_ref().map_or(",,,,,".to_string(), m),
                 f.outline_measures.as_ref().map_or(",,,,,".to_string(), m),
                 code
             )
@@ -135,9 +167,15 @@ fn csv_row(path: &Path, result: &Result<Fitted>) -> String {
     }
 }
 
-/// The fit's options from `--max-m` and `--functions NAME[:VALUE]` (a pair named without its
-/// value has it fitted).
-pub fn options(max_m: u32, functions: &str) -> Result<OutlineOptions> {
+/// The fit's options from `--max-m`, `--functions NAME[:VALUE]` (a pair named without its
+/// value has it fitted) and `--spiral KIND`.
+pub fn options(max_m: u32, functions: &str, spiral: Option<&str>) -> Result<OutlineOptions> {
+    let spiral = match spiral {
+        None => None,
+        Some("logarithmic" | "log") => Some(Spiral::Logarithmic),
+        Some("archimedean") => Some(Spiral::Archimedean),
+        Some(other) => bail!("--spiral {other}: expected logarithmic or archimedean"),
+    };
     let (name, value) = match functions.split_once(':') {
         Some((name, value)) => {
             (name, Some(value.trim().parse::<f64>().with_context(|| format!("--functions {functions}: {value} is not a number"))?))
@@ -157,8 +195,17 @@ pub fn options(max_m: u32, functions: &str) -> Result<OutlineOptions> {
         max_m,
         functions: pair,
         fit_pair_parameter: value.is_none() && pair != FunctionPair::CosSin,
+        spiral,
         ..OutlineOptions::default()
     })
+}
+
+/// The name of a spiral as `--spiral` takes it.
+fn spiral_name(spiral: Spiral) -> &'static str {
+    match spiral {
+        Spiral::Logarithmic => "logarithmic",
+        Spiral::Archimedean => "archimedean",
+    }
 }
 
 /// The pair of a fit as `--functions` takes it (`jacobi:0.9`).
@@ -268,7 +315,16 @@ pub fn run(input: &Path, output: Option<&Path>, csv: Option<&Path>, options: &Ou
                 m.area, m.perimeter, m.ix, m.iy, m.j, m.compactness
             )
         };
-        row("fit", &fitted.fit_measures);
+        if let Some(m) = &fitted.fit_measures {
+            row("fit", m);
+        }
+        if let (Some((kind, growth)), Some([fit, outline])) = (f.spiral, fitted.arc_lengths) {
+            let turns = (f.angles[1] - f.angles[0]) / std::f64::consts::TAU;
+            println!(
+                "  {} spiral, growth {growth:.6} per turn over {turns:.3} turns; arc length fit {fit:.6}, outline {outline:.6}",
+                spiral_name(kind)
+            );
+        }
         if let Some(m) = &fitted.outline_measures {
             row("outline", m);
         }

@@ -208,3 +208,110 @@ fn generalised_function_pairs_are_fitted_when_asked() {
         assert!(e.contains(says), "{functions:?}: {e}");
     }
 }
+
+/// A spiral section traced in order: points of ρ = s·f(φ)·R(φ − θ) for φ from 0.3 turns on,
+/// mirrored (clockwise) when asked, moved to (3, −1), with relative noise and stray points
+/// (uniform in the bounding box) inserted along the trace. Returns the points and the clean
+/// curve, both in data coordinates.
+fn spiral_outline(
+    modulation: supershape::curve::Modulation,
+    m: u64,
+    n: [f64; 3],
+    turns: f64,
+    noise: f64,
+    strays: usize,
+    mirrored: bool,
+) -> (Vec<Point2<f64>>, Vec<Point2<f64>>) {
+    use supershape::curve::{Superformula, SuperformulaParams, Symmetry};
+    let mut params = SuperformulaParams::new(Symmetry::integer(m), n[0], n[1], n[2]);
+    params.modulation = modulation;
+    params.turns = Some(turns + 0.3);
+    params.alpha = 0.3;
+    params.beta = 0.3;
+    let truth = Superformula::new(params).unwrap();
+    let mut state = 0x9e37_79b9_7f4a_7c15u64;
+    let mut uniform = move || {
+        state = state.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1_442_695_040_888_963_407);
+        (state >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let place = |p: Point2<f64>| Point2::new(3.0 + if mirrored { -p.x } else { p.x }, -1.0 + p.y);
+    let count = 800;
+    let clean: Vec<Point2<f64>> =
+        (0..count).map(|k| place(truth.point_at_angle(TAU * (0.3 + turns * k as f64 / (count - 1) as f64)))).collect();
+    let mut points: Vec<Point2<f64>> = clean
+        .iter()
+        .map(|p| {
+            let r = (p - Point2::new(3.0, -1.0)).norm();
+            Point2::new(p.x + noise * r * (uniform() - 0.5) * 3f64.sqrt() * 2.0, p.y + noise * r * (uniform() - 0.5) * 3f64.sqrt() * 2.0)
+        })
+        .collect();
+    let (lo, hi) = clean.iter().fold((clean[0], clean[0]), |(lo, hi), p| (lo.inf(p), hi.sup(p)));
+    for k in 0..strays {
+        let at = 1 + (k * 7919) % (points.len() - 2);
+        points.insert(at, Point2::new(lo.x + (hi.x - lo.x) * uniform(), lo.y + (hi.y - lo.y) * uniform()));
+    }
+    (points, clean)
+}
+
+/// The largest distance from any point of `a` to the polyline `b`.
+fn farthest_from(a: &[Point2<f64>], b: &[Point2<f64>]) -> f64 {
+    let to_segment = |p: &Point2<f64>, s: &Point2<f64>, e: &Point2<f64>| {
+        let d = e - s;
+        let t = ((p - s).dot(&d) / d.norm_squared().max(f64::MIN_POSITIVE)).clamp(0.0, 1.0);
+        (p - (s + d * t)).norm()
+    };
+    a.iter().map(|p| b.windows(2).map(|w| to_segment(p, &w[0], &w[1])).fold(f64::INFINITY, f64::min)).fold(0.0, f64::max)
+}
+
+/// Spirals (Gielis seed: f(φ) "spirals … based on observations in botany"): a logarithmic
+/// spiral with a five-lobed section, turning clockwise, with 1 % noise and 3 % stray points, is
+/// recovered — growth, symmetry, pole, and the curve within 1 % of its size of the truth both
+/// ways — and a clean Archimedean one to rounding. Points out of order are refused.
+#[test]
+fn spirals_traced_in_order_are_fitted() {
+    use supershape::curve::Modulation;
+    use supershape::fit::Spiral;
+    let options = |spiral| OutlineOptions { spiral: Some(spiral), ..OutlineOptions::default() };
+    let (points, clean) = spiral_outline(Modulation::Logarithmic { growth: 0.5 }, 5, [3.0, 6.0, 6.0], 2.7, 0.01, 24, true);
+    let fit = fit_outline(&points, &options(Spiral::Logarithmic)).unwrap();
+    let (lo, hi) = clean.iter().fold((clean[0], clean[0]), |(lo, hi), p| (lo.inf(p), hi.sup(p)));
+    let size = (hi - lo).norm();
+    let curve = fit.curve_points(4000);
+    let (off, missed) = (farthest_from(&curve, &clean) / size, farthest_from(&clean, &curve) / size);
+    eprintln!(
+        "logarithmic: m {} growth {:?} centre {} turns {:.3} residual {:.2e} ({:.2e} all) outliers {}; curve off the truth {off:.2e}, truth off the curve {missed:.2e}",
+        fit.m,
+        fit.spiral,
+        fit.centre,
+        (fit.angles[1] - fit.angles[0]) / TAU,
+        fit.relative_residual,
+        fit.relative_residual_all,
+        fit.outliers
+    );
+    // Mirrored, the spiral shrinks as φ grows counter-clockwise: growth −0.5.
+    assert!(matches!(fit.spiral, Some((Spiral::Logarithmic, g)) if (g + 0.5).abs() < 0.01), "{:?}", fit.spiral);
+    assert!(fit.m == 5 || fit.m == 10, "m {}", fit.m);
+    assert!((fit.centre - Point2::new(3.0, -1.0)).norm() < 0.005 * size, "centre {}", fit.centre);
+    assert!(off < 0.01 && missed < 0.01, "{off} {missed}");
+    assert!(fit.outliers >= 20 && fit.outliers <= 40, "outliers {}", fit.outliers);
+    assert!(((fit.angles[1] - fit.angles[0]) / TAU - 2.7).abs() < 0.01);
+
+    let (points, clean) = spiral_outline(Modulation::Archimedean { growth: 1.5 }, 6, [2.0, 5.0, 5.0], 2.5, 0.0, 0, false);
+    let fit = fit_outline(&points, &options(Spiral::Archimedean)).unwrap();
+    eprintln!("Archimedean: m {} growth {:?} residual {:.2e}", fit.m, fit.spiral, fit.relative_residual);
+    assert!(matches!(fit.spiral, Some((Spiral::Archimedean, g)) if (g - 1.5).abs() < 1e-6), "{:?}", fit.spiral);
+    // Fitted to rounding, in the truth's own angle: the same point at every φ.
+    assert!(fit.relative_residual < 1e-9, "{}", fit.relative_residual);
+    for (k, p) in clean.iter().enumerate() {
+        let phi = TAU * (0.3 + 2.5 * k as f64 / (clean.len() - 1) as f64);
+        assert!((fit.point(phi) - p).norm() < 1e-9, "φ {phi}: {} vs {p}", fit.point(phi));
+    }
+
+    // Out of order, the trace's angle cannot be unwrapped.
+    let mut shuffled = points.clone();
+    for k in 0..shuffled.len() {
+        shuffled.swap(k, (k * 7919 + 13) % points.len());
+    }
+    let e = fit_outline(&shuffled, &options(Spiral::Archimedean)).unwrap_err().to_string();
+    assert!(e.contains("in order"), "{e}");
+}

@@ -130,7 +130,7 @@ pub enum Modulation {
     },
     /// Archimedean spiral f = 1 + g·φ/(2π): the radius grows by g per turn.
     Archimedean {
-        /// Growth per turn g (> 0).
+        /// Growth per turn g; f must stay positive over the turns: g > −1/turns.
         growth: f64,
     },
     /// Logarithmic spiral f = exp(g·φ/(2π)): the radius grows by a factor e^g per turn.
@@ -173,7 +173,9 @@ impl Modulation {
     fn validate(&self) -> Result<(), Error> {
         match *self {
             Modulation::Constant { scale } => check_range("scale", scale, 0.0, f64::MAX, true).map(drop),
-            Modulation::Archimedean { growth } => check_range("growth", growth, 0.0, 1e6, true).map(drop),
+            // A negative growth (the radius shrinking as φ grows: a spiral turning clockwise
+            // outwards) is checked against the turns in `Superformula::new`.
+            Modulation::Archimedean { growth } => check_range("growth", growth, -1e6, 1e6, false).map(drop),
             Modulation::Logarithmic { growth } => {
                 check_range("growth", growth, -100.0, 100.0, false)?;
                 if growth == 0.0 {
@@ -355,6 +357,15 @@ impl Superformula {
                 return Err(Error::invalid("turns", "none", "an irrational m or a spiral never closes: give the number of turns"))
             }
         };
+        if let Modulation::Archimedean { growth } = params.modulation {
+            if 1.0 + growth * turns <= 0.0 {
+                return Err(Error::invalid(
+                    "growth",
+                    growth,
+                    format!("f = 1 + g·φ/2π reaches 0 within the {turns} turns: give g > −1/turns"),
+                ));
+            }
+        }
         let curve = Superformula { params, m1, m2, turns, closed };
         curve.check_finite()?;
         Ok(curve)

@@ -13,10 +13,12 @@ pub mod metrics;
 mod model;
 mod outline;
 mod sdf;
+mod spiral;
 
 pub use deformed::{fit_deformed, fit_deformed_from, DeformMode, DeformedFit};
 pub use outline::{fit_outline, OutlineFit, OutlineOptions};
 pub use sdf::{fit_sdf, SdfFit};
+pub use spiral::Spiral;
 
 use crate::solid::Superellipsoid;
 use crate::{Error, Pose};

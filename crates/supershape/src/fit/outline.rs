@@ -22,6 +22,7 @@
 //! while every point on the outline counts. Deterministic.
 
 use super::lm::Normal;
+use super::spiral::{fit_spiral, Spiral};
 use crate::curve::{FunctionPair, Modulation, Superformula, SuperformulaParams, Symmetry};
 use crate::Error;
 use kiddo::{ImmutableKdTree, SquaredEuclidean};
@@ -50,11 +51,14 @@ pub struct OutlineOptions {
     /// (cos, sin) pair (modulus 0, n = 2), so the result is never worse than it by more than
     /// the search's resolution.
     pub fit_pair_parameter: bool,
+    /// Fit a spiral instead of a closed outline: the points must then be in order along it
+    /// (see [`Spiral`]).
+    pub spiral: Option<Spiral>,
 }
 
 impl Default for OutlineOptions {
     fn default() -> Self {
-        OutlineOptions { max_m: 24, m_penalty: 0.5, functions: FunctionPair::CosSin, fit_pair_parameter: false }
+        OutlineOptions { max_m: 24, m_penalty: 0.5, functions: FunctionPair::CosSin, fit_pair_parameter: false, spiral: None }
     }
 }
 
@@ -93,6 +97,11 @@ pub struct OutlineFit {
     /// Points set aside: away from the rest of the outline (see `isolated_points`) and with a
     /// Cauchy weight below ½ (more than ~3 robust deviations off).
     pub outliers: usize,
+    /// The spiral and its growth g per turn, for a spiral fit (see [`OutlineOptions::spiral`]).
+    pub spiral: Option<(Spiral, f64)>,
+    /// The polar angles about `centre` that the fit spans: [0, 2π] for a closed outline; for a
+    /// spiral those of its ends, unwrapped (the first in [0, 2π), the span over 2π its turns).
+    pub angles: [f64; 2],
     /// The candidates ranked: (m, BIC), best first (those far behind after the brief starts,
     /// [`FINISH_WITHIN`], are not converged and not listed).
     pub candidates: Vec<(u32, f64)>,
@@ -105,30 +114,33 @@ impl OutlineFit {
         self.centre + p.coords
     }
 
-    /// `count` points of the fitted curve, evenly in angle.
+    /// `count` points of the fitted curve, evenly in angle over [`OutlineFit::angles`] (a
+    /// closed curve's last point is not its first again; a spiral's run from end to end).
     pub fn curve_points(&self, count: usize) -> Vec<Point2<f64>> {
-        (0..count).map(|k| self.point(TAU * k as f64 / count as f64)).collect()
+        let [lo, hi] = self.angles;
+        let steps = if self.spiral.is_some() { count.saturating_sub(1).max(1) } else { count };
+        (0..count).map(|k| self.point(lo + (hi - lo) * k as f64 / steps as f64)).collect()
     }
 }
 
 /// The family fitted: the symmetry m and the function pair (c, s) in place of (cos, sin).
 #[derive(Clone, Copy, Debug)]
-struct Model {
-    m: f64,
+pub(super) struct Model {
+    pub m: f64,
     /// For odd m the two terms must be equal (n2 = n3, b = 1): otherwise R has period 4π/m,
     /// which does not divide 2π, and the curve would not close in one turn.
-    tied: bool,
-    functions: FunctionPair,
+    pub tied: bool,
+    pub functions: FunctionPair,
 }
 
 impl Model {
-    fn new(m: u32, functions: FunctionPair) -> Model {
+    pub fn new(m: u32, functions: FunctionPair) -> Model {
         Model { m: m as f64, tied: m % 2 == 1, functions }
     }
 
     /// ln R(ψ) and its derivatives with respect to ψ, ln b, ln n1, ln n2, ln n3.
     #[inline]
-    fn log_radius(&self, psi: f64, b: f64, n: [f64; 3]) -> (f64, [f64; 5]) {
+    pub fn log_radius(&self, psi: f64, b: f64, n: [f64; 3]) -> (f64, [f64; 5]) {
         let m = self.m;
         // C = |c|, S = |s|/b (kept off 0) and d|c|/dψ', d|s|/dψ' at ψ' = mψ/4.
         let (c, s, dc, ds) = match self.functions {
@@ -165,11 +177,11 @@ fn pair_terms(pair: &FunctionPair, psi: f64, b: f64) -> (f64, f64, f64, f64) {
 
 /// The parameters' values that every residual uses, computed once per parameter vector.
 pub(super) struct Shape {
-    b: f64,
-    n: [f64; 3],
+    pub b: f64,
+    pub n: [f64; 3],
 }
 
-fn shape_of(x: &[f64]) -> Shape {
+pub(super) fn shape_of(x: &[f64]) -> Shape {
     Shape { b: x[4].exp(), n: [x[5].exp(), x[6].exp(), x[7].exp()] }
 }
 
@@ -218,7 +230,7 @@ enum Samples<'a> {
 
 /// Bounds of ln n1, ln n2, ln n3 (b stays within [0.05, 20]): the exponents within [0.02, 200];
 /// beyond, the shape no longer changes.
-const EXPONENT_BOUNDS: (f64, f64) = (-3.9, 5.3);
+pub(super) const EXPONENT_BOUNDS: (f64, f64) = (-3.9, 5.3);
 
 /// Weighted Levenberg–Marquardt on the outline residuals; (parameters, weighted cost).
 fn minimise(model: &Model, start: Params, samples: &Samples, weights: &[f64], iterations: usize) -> (Params, f64) {
@@ -518,7 +530,7 @@ const FINISH_WITHIN: f64 = 100.0;
 /// the curve cannot follow but that lies among others on the outline (the narrow tip of a wing,
 /// a notch) is part of the shape, and the fit must answer for it: set aside as an outlier, it
 /// would leave a fit that looks close only because it ignores what it misses.
-fn isolated_points(points: &[Point2<f64>]) -> Result<Vec<bool>, Error> {
+pub(super) fn isolated_points(points: &[Point2<f64>]) -> Result<Vec<bool>, Error> {
     let entries: Vec<[f64; 2]> = points.iter().map(|p| [p.x, p.y]).collect();
     let tree = ImmutableKdTree::new_from_slice(&entries).map_err(|e| Error::InvalidInput(format!("k-d tree: {e:?}")))?;
     let three = std::num::NonZero::new(3).expect("3 > 0");
@@ -610,6 +622,9 @@ fn fit_with_pair(points: &[Point2<f64>], options: &OutlineOptions) -> Result<Out
     if large.is_nan() || large <= 0.0 || small <= 1e-10 * large {
         return Err(Error::InvalidInput("the outline's points are all on one line (or one point)".into()));
     }
+    if let Some(spiral) = options.spiral {
+        return fit_spiral(points, options, spiral);
+    }
     // Candidates about the centroid, then again about the best fit's centre (a gap or outliers
     // move the centroid, which blurs the profile's harmonics).
     let start = circle_centre(points).filter(|c| (c - mean).norm() < 3.0 * large.sqrt()).unwrap_or(mean);
@@ -686,6 +701,8 @@ fn fit_with_pair(points: &[Point2<f64>], options: &OutlineOptions) -> Result<Out
         relative_residual_all: figures.relative_residual_all,
         r_squared: figures.r_squared,
         outliers: points.len() - figures.inliers,
+        spiral: None,
+        angles: [0.0, TAU],
         candidates: ranked.iter().map(|(m, bic, _)| (*m, *bic)).collect(),
     })
 }

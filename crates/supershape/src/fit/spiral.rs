@@ -1,0 +1,435 @@
+//! Fitting a spiral superformula to an outline traced in order: a shell's whorl, a horn, a
+//! coiled tendril — the spirals the Gielis seed names among the factors f(φ) of Eq. (4),
+//! "based on observations in botany".
+//!
+//! Model: about its pole c, the outline's polar angle unwrapped along the trace (it keeps
+//! growing through the turns) is φ, and a point lies on ρ = s·f(φ)·R(φ − θ), with f = e^(gφ/2π)
+//! (logarithmic: ×e^g per turn) or 1 + gφ/2π (Archimedean: +g·s per turn), and R the closed
+//! fit's superformula (integer m, b, n1, n2, n3, the pair of the options) for a section that is
+//! not round. The residual is the closed fit's, ln ρ − ln(s·f·R). φ is measured so that the
+//! trace runs counter-clockwise from φ₀ ∈ [0, 2π): the library's curve over [0, φ_end] is then
+//! this one, of which the outline spans [φ₀, φ_end] ([`OutlineFit::angles`]).
+//!
+//! Method: the pole by a grid search over the outline's bounding box — about its own pole a
+//! spiral is a straight line in (φ, ln ρ) (in (φ, ρ) for the Archimedean), about any other point
+//! it wobbles once a turn — refined on finer grids; the symmetry candidates from the harmonics
+//! per turn of what that line leaves, each fitted by Levenberg–Marquardt from several starts and
+//! ranked by BIC with the closed fit's penalty on m; the best refined on every point with the
+//! closed fit's robust weights. Deterministic.
+
+use super::lm::{descend, Normal};
+use super::outline::{bound_shape, converge_and_rank, finite_row, reweighted, shape_of, summarise, Model, Shape, WORST_RESIDUAL};
+use super::{OutlineFit, OutlineOptions};
+use crate::curve::{FunctionPair, Modulation, Superformula, SuperformulaParams, Symmetry};
+use crate::Error;
+use nalgebra::Point2;
+use std::f64::consts::{PI, TAU};
+
+/// Parameters [cx, cy, θ, ln s, ln b, ln n1, ln n2, ln n3, g].
+const N: usize = 9;
+type Params = [f64; N];
+
+/// The spiral factor f(φ) of a spiral outline fit.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Spiral {
+    /// f = e^(gφ/2π): the radius grows by the factor e^g a turn (shells, horns, cochleae).
+    Logarithmic,
+    /// f = 1 + gφ/2π: the radius grows by g·s a turn (a coiled tendril, a rolled sheet).
+    Archimedean,
+}
+
+impl Spiral {
+    /// (ln f, ∂ln f/∂φ, ∂ln f/∂g) at φ, or `None` where f ≤ 0.
+    #[inline]
+    fn log_factor(self, g: f64, phi: f64) -> Option<(f64, f64, f64)> {
+        let turns = phi / TAU;
+        match self {
+            Spiral::Logarithmic => Some((g * turns, g / TAU, turns)),
+            Spiral::Archimedean => {
+                let f = 1.0 + g * turns;
+                (f > 0.0).then(|| (f.ln(), g / TAU / f, turns / f))
+            }
+        }
+    }
+
+    fn modulation(self, growth: f64) -> Modulation {
+        match self {
+            Spiral::Logarithmic => Modulation::Logarithmic { growth },
+            Spiral::Archimedean => Modulation::Archimedean { growth },
+        }
+    }
+}
+
+/// (a + π) mod 2π − π.
+fn wrapped(a: f64) -> f64 {
+    (a + PI).rem_euclid(TAU) - PI
+}
+
+/// The polar angles of the points (in order) about `centre`, unwrapped along the trace, the
+/// first taken within π of `base` (so they move continuously with the centre).
+fn unwrapped_angles(points: &[Point2<f64>], centre: &Point2<f64>, base: f64) -> Vec<f64> {
+    let mut angles = Vec::with_capacity(points.len());
+    let (mut previous, mut phi) = (base, base);
+    for p in points {
+        let d = p - centre;
+        let a = d.y.atan2(d.x);
+        phi += wrapped(a - previous);
+        previous = a;
+        angles.push(phi);
+    }
+    angles
+}
+
+/// Residual ln ρ − ln s − ln f(φ) − ln R(φ − θ) of point `p` at unwrapped angle `phi`, and its
+/// gradient.
+#[inline]
+fn residual(model: &Model, spiral: Spiral, x: &Params, shape: &Shape, p: &Point2<f64>, phi: f64) -> Option<(f64, Params)> {
+    let d = p - Point2::new(x[0], x[1]);
+    let rho2 = d.norm_squared();
+    if rho2 == 0.0 {
+        return None;
+    }
+    let (ln_r, g) = model.log_radius(phi - x[2], shape.b, shape.n);
+    let (ln_f, df_dphi, df_dg) = spiral.log_factor(x[8], phi)?;
+    let mut grad = [0.0, 0.0, g[0], -1.0, -g[1], -g[2], -g[3], -g[4], -df_dg];
+    if model.tied {
+        grad[6] += grad[7];
+        grad[7] = 0.0;
+        grad[4] = 0.0;
+    }
+    // ∂φ/∂c = (dy, −dx)/ρ², ∂ln ρ/∂c = −d/ρ²; φ moves both R and f.
+    let d_phi = g[0] + df_dphi;
+    grad[0] = (-d.x - d_phi * d.y) / rho2;
+    grad[1] = (-d.y + d_phi * d.x) / rho2;
+    finite_row(0.5 * rho2.ln() - x[3] - ln_f - ln_r, grad)
+}
+
+/// Weighted Levenberg–Marquardt on the spiral residuals; (parameters, weighted cost).
+fn minimise(
+    model: &Model,
+    spiral: Spiral,
+    start: Params,
+    points: &[Point2<f64>],
+    base: f64,
+    weights: &[f64],
+    iterations: usize,
+) -> (Params, f64) {
+    let normal = |x: &Params| {
+        let mut normal = Normal::<N>::zero();
+        let shape = shape_of(x);
+        let angles = unwrapped_angles(points, &Point2::new(x[0], x[1]), base);
+        for ((p, &w), &phi) in points.iter().zip(weights).zip(&angles).filter(|s| *s.0 .1 > 0.0) {
+            match residual(model, spiral, x, &shape, p, phi) {
+                Some((r, g)) => normal.add(w, r, &g),
+                None => normal.cost += w * 1e6,
+            }
+        }
+        normal.mirror();
+        normal
+    };
+    let stepped = |x: &Params, step: &Params| {
+        let mut x: Params = std::array::from_fn(|k| x[k] + step[k]);
+        bound_shape(&mut x, model.tied);
+        x[8] = x[8].clamp(-GROWTH_BOUND, GROWTH_BOUND);
+        x
+    };
+    let (x, cost, _) = descend(start, normal, stepped, iterations, 1e-10);
+    (x, cost)
+}
+
+/// Largest |g|: e^50 a turn (logarithmic), 50 radii a turn (Archimedean) — past any shell.
+const GROWTH_BOUND: f64 = 50.0;
+
+/// The straight line y = a + b·φ through (φ, y) by least squares, and the RMS of what it leaves.
+fn line(phi: &[f64], y: &[f64]) -> (f64, f64, f64) {
+    let n = phi.len() as f64;
+    let (mp, my) = (phi.iter().sum::<f64>() / n, y.iter().sum::<f64>() / n);
+    let (mut spp, mut spy) = (0.0, 0.0);
+    for (p, v) in phi.iter().zip(y) {
+        spp += (p - mp) * (p - mp);
+        spy += (p - mp) * (v - my);
+    }
+    let b = if spp > 0.0 { spy / spp } else { 0.0 };
+    let a = my - b * mp;
+    let rms = (phi.iter().zip(y).map(|(p, v)| (v - a - b * p).powi(2)).sum::<f64>() / n).sqrt();
+    (a, b, rms)
+}
+
+/// What the spiral's line is fitted to: ln ρ (logarithmic) or ρ over the mean ρ (Archimedean,
+/// so scores compare across poles).
+fn line_ordinates(spiral: Spiral, rho: &[f64]) -> Vec<f64> {
+    match spiral {
+        Spiral::Logarithmic => rho.iter().map(|r| r.ln()).collect(),
+        Spiral::Archimedean => {
+            let mean = rho.iter().sum::<f64>() / rho.len() as f64;
+            rho.iter().map(|r| r / mean).collect()
+        }
+    }
+}
+
+/// How closely the points are a spiral of this kind about `pole`: the RMS off the straight line
+/// in (φ, ordinate), infinite when the trace does not turn a half turn about it.
+fn pole_score(points: &[Point2<f64>], spiral: Spiral, pole: &Point2<f64>) -> f64 {
+    let d0 = points[0] - pole;
+    let angles = unwrapped_angles(points, pole, d0.y.atan2(d0.x));
+    if (angles[angles.len() - 1] - angles[0]).abs() < PI {
+        return f64::INFINITY;
+    }
+    let rho: Vec<f64> = points.iter().map(|p| (p - pole).norm().max(f64::MIN_POSITIVE)).collect();
+    line(&angles, &line_ordinates(spiral, &rho)).2
+}
+
+/// The pole: the best point of a 16 × 16 grid over the bounding box, refined twice on 9 × 9
+/// grids a cell across, scored by [`pole_score`] on at most 256 points spread along the trace.
+fn find_pole(points: &[Point2<f64>], spiral: Spiral) -> Option<Point2<f64>> {
+    let step = points.len().div_ceil(256);
+    let sample: Vec<Point2<f64>> = points.iter().step_by(step).copied().collect();
+    let (lo, hi) = sample.iter().fold((sample[0], sample[0]), |(lo, hi), p| (lo.inf(p), hi.sup(p)));
+    let best_of = |centre: Point2<f64>, half: nalgebra::Vector2<f64>, cells: usize| {
+        let mut best: Option<(f64, Point2<f64>)> = None;
+        for i in 0..cells {
+            for j in 0..cells {
+                let t = |k: usize| 2.0 * (k as f64 + 0.5) / cells as f64 - 1.0;
+                let pole = centre + nalgebra::Vector2::new(half.x * t(i), half.y * t(j));
+                let score = pole_score(&sample, spiral, &pole);
+                if score.is_finite() && best.is_none_or(|b| score < b.0) {
+                    best = Some((score, pole));
+                }
+            }
+        }
+        best.map(|b| b.1)
+    };
+    let mut half = (hi - lo) / 2.0;
+    let mut pole = best_of(Point2::from((lo.coords + hi.coords) / 2.0), half, 16)?;
+    half /= 16.0;
+    for _ in 0..2 {
+        pole = best_of(pole, half * 1.5, 9).unwrap_or(pole);
+        half /= 6.0;
+    }
+    Some(pole)
+}
+
+/// Which points step off the trace: both their steps, from the point before and to the point
+/// after, are longer than twice the step from the one before to the one after (an end point's
+/// one step than four times the next). Only these can be outliers — the closed fit's test of
+/// nearness to the other points would keep a stray that lands on another whorl, where it is
+/// near points of the outline but a turn away along it.
+fn off_the_trace(points: &[Point2<f64>]) -> Vec<bool> {
+    let n = points.len();
+    let step = |a: usize, b: usize| (points[a] - points[b]).norm();
+    (0..n)
+        .map(|i| match i {
+            0 => step(0, 1) > 4.0 * step(1, 2),
+            i if i == n - 1 => step(i, i - 1) > 4.0 * step(i - 1, i - 2),
+            i => step(i, i - 1).min(step(i, i + 1)) > 2.0 * step(i - 1, i + 1),
+        })
+        .collect()
+}
+
+/// Fits a spiral to outline points in order along it (called by [`super::fit_outline`] with
+/// [`OutlineOptions::spiral`] set, after its checks of the points).
+pub(super) fn fit_spiral(points: &[Point2<f64>], options: &OutlineOptions, spiral: Spiral) -> Result<OutlineFit, Error> {
+    let (lo, hi) = points.iter().fold((points[0], points[0]), |(lo, hi), p| (lo.inf(p), hi.sup(p)));
+    let size = (hi - lo).norm();
+    let mut steps: Vec<f64> = points.windows(2).map(|w| (w[1] - w[0]).norm()).collect();
+    steps.sort_by(f64::total_cmp);
+    if steps[steps.len() / 2] > 0.05 * size {
+        return Err(Error::InvalidInput(
+            "a spiral fit needs the points in order along the outline (consecutive points are far apart here)".into(),
+        ));
+    }
+    let not_a_spiral = || Error::InvalidInput("the outline does not turn half a turn about any point: it is not a spiral".into());
+    // Points off the trace (candidate outliers) sit out the pole search and the starts.
+    let off = off_the_trace(points);
+    let on_trace = |points: &[Point2<f64>], off: &[bool]| -> Vec<Point2<f64>> {
+        points.iter().zip(off).filter(|(_, &o)| !o).map(|(p, _)| *p).collect()
+    };
+    let trace = on_trace(points, &off);
+    if trace.len() < 8 {
+        return Err(not_a_spiral());
+    }
+    let pole = find_pole(&trace, spiral).ok_or_else(not_a_spiral)?;
+    // Counter-clockwise from φ₀ ∈ [0, 2π).
+    let d0 = trace[0] - pole;
+    let angles = unwrapped_angles(&trace, &pole, d0.y.atan2(d0.x));
+    let (mut ordered, mut off) = (points.to_vec(), off);
+    if angles[angles.len() - 1] < angles[0] {
+        ordered.reverse();
+        off.reverse();
+    }
+    let points = &ordered[..];
+    let d0 = points[0] - pole;
+    let base = d0.y.atan2(d0.x).rem_euclid(TAU);
+    let all_angles = unwrapped_angles(points, &pole, base);
+    let angles: Vec<f64> = all_angles.iter().zip(&off).filter(|(_, &o)| !o).map(|(a, _)| *a).collect();
+    let rho: Vec<f64> = on_trace(points, &off).iter().map(|p| (p - pole).norm().max(f64::MIN_POSITIVE)).collect();
+    let mean_rho = rho.iter().sum::<f64>() / rho.len() as f64;
+    let (a, b, _) = line(&angles, &line_ordinates(spiral, &rho));
+    let (ln_scale, growth) = match spiral {
+        Spiral::Logarithmic => (a, TAU * b),
+        // ρ/ρ̄ = a + bφ: s = a·ρ̄, g = 2πb/a (an a near 0 — a spiral from its pole — kept off 0).
+        Spiral::Archimedean => {
+            let a = a.max(0.05);
+            ((a * mean_rho).ln(), TAU * b / a)
+        }
+    };
+    let growth = growth.clamp(-GROWTH_BOUND, GROWTH_BOUND);
+    // Harmonics per turn of what the spiral leaves (trapezoid weights: the points need not be
+    // evenly spread in angle).
+    let left: Vec<f64> =
+        angles.iter().zip(&rho).map(|(&phi, r)| r.ln() - ln_scale - spiral.log_factor(growth, phi).map_or(0.0, |f| f.0)).collect();
+    let harmonic = |k: u32| {
+        let (mut re, mut im) = (0.0, 0.0);
+        for i in 0..angles.len() {
+            let w = (angles[(i + 1).min(angles.len() - 1)] - angles[i.saturating_sub(1)]) / 2.0;
+            let (s, c) = (k as f64 * angles[i]).sin_cos();
+            re += w * left[i] * c;
+            im += w * left[i] * s;
+        }
+        (re.hypot(im), im.atan2(re))
+    };
+    let mut strengths: Vec<(u32, f64, f64)> = (2..=options.max_m.max(2))
+        .map(|k| {
+            let (magnitude, phase) = harmonic(k);
+            (k, magnitude, phase)
+        })
+        .collect();
+    strengths.sort_by(|x, y| y.1.total_cmp(&x.1));
+    let mut candidates: Vec<(u32, f64)> = vec![(4, 0.0)];
+    for &(k, _, phase) in strengths.iter().take(3) {
+        for m in [k, 2 * k] {
+            let closes = m % 2 == 0 || options.functions.swaps_at_quarter();
+            if closes && m <= options.max_m && !candidates.iter().any(|c| c.0 == m) {
+                candidates.push((m, phase / k as f64));
+            }
+        }
+    }
+    let unit: Vec<f64> = off.iter().map(|&o| if o { 0.0 } else { 1.0 }).collect();
+    let started: Vec<(u32, Params, f64)> = candidates
+        .iter()
+        .map(|&(m, theta)| {
+            let model = Model::new(m, options.functions);
+            let rotations = if options.functions.swaps_at_quarter() { 2 } else { 4 };
+            let mut best: Option<(Params, f64)> = None;
+            for rotation in (0..rotations).map(|k| theta + k as f64 * PI / model.m) {
+                for n in [[2.0f64, 2.0, 2.0], [1.0, 4.0, 4.0], [4.0, 10.0, 10.0]] {
+                    let start = [pole.x, pole.y, rotation, ln_scale, 0.0, n[0].ln(), n[1].ln(), n[2].ln(), growth];
+                    let (x, cost) = minimise(&model, spiral, start, points, base, &unit, 14);
+                    if best.as_ref().is_none_or(|b| cost < b.1) {
+                        best = Some((x, cost));
+                    }
+                }
+            }
+            let (x, cost) = best.expect("starts");
+            (m, x, cost)
+        })
+        .collect();
+    let ranked = converge_and_rank(started, points.len() as f64, options.m_penalty, |m, x| {
+        minimise(&Model::new(m, options.functions), spiral, x, points, base, &unit, 40)
+    });
+    let (m, _, coarse) = ranked[0];
+    let model = Model::new(m, options.functions);
+    let (x, weights) = reweighted(
+        coarse,
+        &off,
+        |x, weights, iterations| minimise(&model, spiral, x, points, base, weights, iterations).0,
+        |x| {
+            let shape = shape_of(x);
+            let angles = unwrapped_angles(points, &Point2::new(x[0], x[1]), base);
+            points
+                .iter()
+                .zip(&angles)
+                .map(|(p, &phi)| residual(&model, spiral, x, &shape, p, phi).map_or(f64::INFINITY, |r| r.0.abs()))
+                .collect()
+        },
+    );
+    let centre = Point2::new(x[0], x[1]);
+    let angles = unwrapped_angles(points, &centre, base);
+    let period = if model.tied { TAU / model.m } else { 2.0 * TAU / model.m };
+    let (rotation, scale, b, growth) = (x[2].rem_euclid(period), x[3].exp(), x[4].exp(), x[8]);
+    let n = [x[5].exp(), x[6].exp(), x[7].exp()];
+    let radius = |phi: f64| spiral.log_factor(growth, phi).map_or(0.0, |f| scale * (f.0 + model.log_radius(phi - rotation, b, n).0).exp());
+    let radial: Vec<(f64, f64, bool)> = points
+        .iter()
+        .zip(&angles)
+        .zip(&weights)
+        .map(|((p, &phi), &w)| {
+            let rho = (p - centre).norm();
+            (rho, rho - radius(phi), w >= 0.5)
+        })
+        .collect();
+    let figures = summarise(&radial);
+    if figures.relative_residual > WORST_RESIDUAL {
+        return Err(Error::InvalidInput(format!(
+            "the outline does not follow a {} spiral (residual {:.0} % of its radius)",
+            if spiral == Spiral::Logarithmic { "logarithmic" } else { "Archimedean" },
+            100.0 * figures.relative_residual
+        )));
+    }
+    let inlier_angles = angles.iter().zip(&weights).filter(|(_, &w)| w >= 0.5).map(|(a, _)| *a);
+    let mut span = inlier_angles.fold([f64::INFINITY, f64::NEG_INFINITY], |[lo, hi], a| [lo.min(a), hi.max(a)]);
+    if span[1] - span[0] < PI {
+        return Err(not_a_spiral());
+    }
+    // The pole moved during the fit: the first angle may have left [0, 2π). Whole turns j added
+    // to φ leave R, and f(φ − 2πj) is f(φ) with another s and g.
+    // (A start at −1e-9 rad is taken as 0, not as a whole turn on.)
+    let turns = -((span[0] + 1e-9) / TAU).floor();
+    let (scale, growth) = match spiral {
+        Spiral::Logarithmic => (scale * (-growth * turns).exp(), growth),
+        Spiral::Archimedean => {
+            let at_zero = 1.0 - growth * turns;
+            if at_zero <= 0.0 {
+                return Err(Error::InvalidInput(
+                    "the fitted Archimedean spiral passes its pole before the outline starts: the library's curve cannot begin there"
+                        .into(),
+                ));
+            }
+            (scale * at_zero, growth / at_zero)
+        }
+    };
+    span = span.map(|a| (a + TAU * turns).max(0.0));
+    Ok(OutlineFit {
+        superformula: library_curve(m, n, b, scale, rotation, options.functions, spiral.modulation(growth), span[1] / TAU)?,
+        m,
+        fold: m,
+        n,
+        b,
+        scale,
+        rotation,
+        centre,
+        rms_residual: figures.rms_residual,
+        relative_residual: figures.relative_residual,
+        relative_residual_all: figures.relative_residual_all,
+        r_squared: figures.r_squared,
+        outliers: points.len() - figures.inliers,
+        spiral: Some((spiral, growth)),
+        angles: span,
+        candidates: ranked.iter().map(|(m, bic, _)| (*m, *bic)).collect(),
+    })
+}
+
+/// The library's curve ρ = f(φ)·s·R(φ − θ) over φ ∈ [0, 2π·turns]: the phases carry θ, and a
+/// and b the size s (the modulation holds the spiral), as R(a, b) = s·R(1, b) for
+/// a = s^(n1/n2), b' = b·s^(n1/n3).
+#[allow(clippy::too_many_arguments)]
+fn library_curve(
+    m: u32,
+    n: [f64; 3],
+    b: f64,
+    scale: f64,
+    rotation: f64,
+    functions: FunctionPair,
+    modulation: Modulation,
+    turns: f64,
+) -> Result<Superformula, Error> {
+    let mut params = SuperformulaParams::new(Symmetry::integer(m as u64), n[0], n[1], n[2]);
+    params.a = scale.powf(n[0] / n[1]);
+    params.b = b * scale.powf(n[0] / n[2]);
+    params.alpha = -(m as f64) * rotation / 4.0;
+    params.beta = params.alpha;
+    params.functions = functions;
+    params.modulation = modulation;
+    params.turns = Some(turns);
+    Superformula::new(params)
+}
