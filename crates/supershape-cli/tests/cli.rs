@@ -675,6 +675,38 @@ fn fit_outline_reads_points_svg_and_images_and_refuses_what_it_cannot_fit() {
     for bad in ["cot_tan", "jacobi:x", "sine"] {
         fails_in_one_line(&["fit-outline", pair_csv.to_str().unwrap(), "--functions", bad]);
     }
+    // A shell: a logarithmic spiral with a five-lobed section over three turns, as a point list
+    // in order; its overlay is an open path; a closed outline is no spiral of three turns.
+    let shell = temp("shell.csv");
+    let spiral = [
+        "curve",
+        "superformula",
+        "--m",
+        "5",
+        "--n1",
+        "3",
+        "--n2",
+        "6",
+        "--n3",
+        "6",
+        "--modulation",
+        "logarithmic",
+        "--growth",
+        "0.5",
+        "--turns",
+        "3",
+    ];
+    assert!(supershape(&[&spiral[..], &["-o", shell.to_str().unwrap(), "--points", "900"]].concat()).status.success());
+    let shell_svg = temp("shell.svg");
+    let v = json(&["fit-outline", shell.to_str().unwrap(), "--spiral", "logarithmic", "-o", shell_svg.to_str().unwrap(), "--json"]);
+    let s = &v["spiral"];
+    assert!(v["m"] == 5 && s["kind"] == "logarithmic" && (s["growth"].as_f64().unwrap() - 0.5).abs() < 1e-9, "{v}");
+    assert!((s["turns"].as_f64().unwrap() - 3.0).abs() < 1e-6 && v["relative_residual"].as_f64().unwrap() < 1e-9, "{v}");
+    let (fit, outline) = (s["arc_length"]["fit"].as_f64().unwrap(), s["arc_length"]["outline"].as_f64().unwrap());
+    assert!((fit / outline - 1.0).abs() < 1e-3 && v["measures"]["fit"].is_null(), "{v}");
+    let drawn = std::fs::read_to_string(&shell_svg).unwrap();
+    assert!(drawn.contains("<path d=\"M") && !drawn.contains("Z\" fill=\"none\" stroke=\"#d62728\""), "a spiral's overlay is open");
+    fails_in_one_line(&["fit-outline", shell.to_str().unwrap(), "--spiral", "helical"]);
     // The silhouette: dark where the polar radius is below the curve's.
     let star = supershape::Superformula::new(supershape::SuperformulaParams::new(supershape::Symmetry::integer(5), 2.0, 7.0, 7.0)).unwrap();
     let image = image::GrayImage::from_fn(240, 240, |x, y| {

@@ -209,48 +209,57 @@ fn generalised_function_pairs_are_fitted_when_asked() {
     }
 }
 
-/// A spiral section traced in order: points of ρ = s·f(φ)·R(φ − θ) for φ from 0.3 turns on,
-/// mirrored (clockwise) when asked, moved to (3, −1), with relative noise and stray points
-/// (uniform in the bounding box) inserted along the trace. Returns the points and the clean
-/// curve, both in data coordinates.
-fn spiral_outline(
-    modulation: supershape::curve::Modulation,
-    m: u64,
-    n: [f64; 3],
+/// A deterministic uniform generator on [0, 1) (a 64-bit LCG's high bits).
+fn uniform(state: &mut u64) -> f64 {
+    *state = state.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1_442_695_040_888_963_407);
+    (*state >> 11) as f64 / (1u64 << 53) as f64
+}
+
+/// How a synthetic spiral outline is drawn: over `turns` turns of `truth` from φ = 2π·`start`
+/// (in turns), `count` points evenly in φ, mirrored (clockwise) when asked, moved to `centre`,
+/// with relative noise (standard deviation per coordinate, of the radius) and `strays` points
+/// uniform in the bounding box inserted along the trace.
+struct SpiralDraw {
+    start: f64,
     turns: f64,
+    count: usize,
+    centre: Point2<f64>,
+    mirrored: bool,
     noise: f64,
     strays: usize,
-    mirrored: bool,
-) -> (Vec<Point2<f64>>, Vec<Point2<f64>>) {
-    use supershape::curve::{Superformula, SuperformulaParams, Symmetry};
-    let mut params = SuperformulaParams::new(Symmetry::integer(m), n[0], n[1], n[2]);
-    params.modulation = modulation;
-    params.turns = Some(turns + 0.3);
-    params.alpha = 0.3;
-    params.beta = 0.3;
-    let truth = Superformula::new(params).unwrap();
-    let mut state = 0x9e37_79b9_7f4a_7c15u64;
-    let mut uniform = move || {
-        state = state.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1_442_695_040_888_963_407);
-        (state >> 11) as f64 / (1u64 << 53) as f64
-    };
-    let place = |p: Point2<f64>| Point2::new(3.0 + if mirrored { -p.x } else { p.x }, -1.0 + p.y);
-    let count = 800;
-    let clean: Vec<Point2<f64>> =
-        (0..count).map(|k| place(truth.point_at_angle(TAU * (0.3 + turns * k as f64 / (count - 1) as f64)))).collect();
+}
+
+/// The drawn points and the clean curve, both in data coordinates.
+fn spiral_outline(truth: &supershape::curve::Superformula, draw: &SpiralDraw, state: &mut u64) -> (Vec<Point2<f64>>, Vec<Point2<f64>>) {
+    let place = |p: Point2<f64>| draw.centre + nalgebra::Vector2::new(if draw.mirrored { -p.x } else { p.x }, p.y);
+    let clean: Vec<Point2<f64>> = (0..draw.count)
+        .map(|k| place(truth.point_at_angle(TAU * (draw.start + draw.turns * k as f64 / (draw.count - 1) as f64))))
+        .collect();
+    // Uniform on [−√3, √3): unit variance.
     let mut points: Vec<Point2<f64>> = clean
         .iter()
         .map(|p| {
-            let r = (p - Point2::new(3.0, -1.0)).norm();
-            Point2::new(p.x + noise * r * (uniform() - 0.5) * 3f64.sqrt() * 2.0, p.y + noise * r * (uniform() - 0.5) * 3f64.sqrt() * 2.0)
+            let r = (p - draw.centre).norm() * draw.noise * 2.0 * 3f64.sqrt();
+            Point2::new(p.x + r * (uniform(state) - 0.5), p.y + r * (uniform(state) - 0.5))
         })
         .collect();
     let (lo, hi) = clean.iter().fold((clean[0], clean[0]), |(lo, hi), p| (lo.inf(p), hi.sup(p)));
-    for k in 0..strays {
-        let at = 1 + (k * 7919) % (points.len() - 2);
-        points.insert(at, Point2::new(lo.x + (hi.x - lo.x) * uniform(), lo.y + (hi.y - lo.y) * uniform()));
+    for _ in 0..draw.strays {
+        let at = 1 + (uniform(state) * (points.len() - 2) as f64) as usize;
+        points.insert(at, Point2::new(lo.x + (hi.x - lo.x) * uniform(state), lo.y + (hi.y - lo.y) * uniform(state)));
     }
     (points, clean)
+}
+
+/// A spiral superformula of symmetry m, exponents n, phases 0.3, the modulation and turns given.
+fn spiral_truth(modulation: supershape::curve::Modulation, m: u64, n: [f64; 3], turns: f64) -> supershape::curve::Superformula {
+    use supershape::curve::{Superformula, SuperformulaParams, Symmetry};
+    let mut params = SuperformulaParams::new(Symmetry::integer(m), n[0], n[1], n[2]);
+    params.modulation = modulation;
+    params.turns = Some(turns);
+    params.alpha = 0.3;
+    params.beta = 0.3;
+    Superformula::new(params).unwrap()
 }
 
 /// The largest distance from any point of `a` to the polyline `b`.
@@ -272,7 +281,17 @@ fn spirals_traced_in_order_are_fitted() {
     use supershape::curve::Modulation;
     use supershape::fit::Spiral;
     let options = |spiral| OutlineOptions { spiral: Some(spiral), ..OutlineOptions::default() };
-    let (points, clean) = spiral_outline(Modulation::Logarithmic { growth: 0.5 }, 5, [3.0, 6.0, 6.0], 2.7, 0.01, 24, true);
+    let draw = |turns, noise, strays, mirrored| SpiralDraw {
+        start: 0.3,
+        turns,
+        count: 800,
+        centre: Point2::new(3.0, -1.0),
+        mirrored,
+        noise,
+        strays,
+    };
+    let truth = spiral_truth(Modulation::Logarithmic { growth: 0.5 }, 5, [3.0, 6.0, 6.0], 3.0);
+    let (points, clean) = spiral_outline(&truth, &draw(2.7, 0.01, 24, true), &mut 7);
     let fit = fit_outline(&points, &options(Spiral::Logarithmic)).unwrap();
     let (lo, hi) = clean.iter().fold((clean[0], clean[0]), |(lo, hi), p| (lo.inf(p), hi.sup(p)));
     let size = (hi - lo).norm();
@@ -296,7 +315,8 @@ fn spirals_traced_in_order_are_fitted() {
     assert!(fit.outliers >= 20 && fit.outliers <= 40, "outliers {}", fit.outliers);
     assert!(((fit.angles[1] - fit.angles[0]) / TAU - 2.7).abs() < 0.01);
 
-    let (points, clean) = spiral_outline(Modulation::Archimedean { growth: 1.5 }, 6, [2.0, 5.0, 5.0], 2.5, 0.0, 0, false);
+    let truth = spiral_truth(Modulation::Archimedean { growth: 1.5 }, 6, [2.0, 5.0, 5.0], 2.8);
+    let (points, clean) = spiral_outline(&truth, &draw(2.5, 0.0, 0, false), &mut 7);
     let fit = fit_outline(&points, &options(Spiral::Archimedean)).unwrap();
     eprintln!("Archimedean: m {} growth {:?} residual {:.2e}", fit.m, fit.spiral, fit.relative_residual);
     assert!(matches!(fit.spiral, Some((Spiral::Archimedean, g)) if (g - 1.5).abs() < 1e-6), "{:?}", fit.spiral);
@@ -314,4 +334,56 @@ fn spirals_traced_in_order_are_fitted() {
     }
     let e = fit_outline(&shuffled, &options(Spiral::Archimedean)).unwrap_err().to_string();
     assert!(e.contains("in order"), "{e}");
+}
+
+/// Held-out spirals drawn at random (fixed seed): m from 2 to 8, n1 in [1, 10] and n2 in
+/// [1.5, 10] (log-uniform), growth 0.2 to 1.2 a turn either way (logarithmic) or 0.4 to 2.4
+/// (Archimedean), 1.2 to 4 turns from a random start, 600 to 1 400 points, random pose and
+/// handedness, 1 % noise and 2 % stray points. Scored by the curve's distance from the truth both
+/// ways, within 2 % of the size: measured 19/20 and 20/20; sections with n1 below 1 (spikes
+/// many times their inner radius) are not drawn — the pole search often fails on them.
+#[test]
+fn random_spirals_are_recovered() {
+    use supershape::curve::Modulation;
+    use supershape::fit::Spiral;
+    for (spiral, at_least) in [(Spiral::Logarithmic, 18), (Spiral::Archimedean, 19)] {
+        let mut state = 2026u64;
+        let mut good = 0;
+        for case in 0..20 {
+            let u = &mut state;
+            let m = 2 + (uniform(u) * 7.0) as u64;
+            let n1 = 10f64.powf(uniform(u));
+            let n2 = 1.5 * (10.0f64 / 1.5).powf(uniform(u));
+            let n3 = if m % 2 == 1 { n2 } else { n2 * (0.7 + 0.6 * uniform(u)) };
+            let growth = 0.2 + uniform(u);
+            let modulation = match spiral {
+                Spiral::Logarithmic => Modulation::Logarithmic { growth: if uniform(u) < 0.5 { -growth } else { growth } },
+                Spiral::Archimedean => Modulation::Archimedean { growth: 2.0 * growth },
+            };
+            let (start, turns) = (uniform(u), 1.2 + 2.8 * uniform(u));
+            let truth = spiral_truth(modulation, m, [n1, n2, n3], start + turns);
+            let count = 600 + (uniform(u) * 800.0) as usize;
+            let centre = Point2::new(10.0 * uniform(u) - 5.0, 10.0 * uniform(u) - 5.0);
+            let draw = SpiralDraw { start, turns, count, centre, mirrored: uniform(u) < 0.5, noise: 0.01, strays: count / 50 };
+            let (points, clean) = spiral_outline(&truth, &draw, u);
+            let (lo, hi) = clean.iter().fold((clean[0], clean[0]), |(lo, hi), p| (lo.inf(p), hi.sup(p)));
+            let size = (hi - lo).norm();
+            match fit_outline(&points, &OutlineOptions { spiral: Some(spiral), ..OutlineOptions::default() }) {
+                Ok(fit) => {
+                    let curve = fit.curve_points(3000);
+                    let worst = farthest_from(&curve, &clean).max(farthest_from(&clean, &curve)) / size;
+                    good += usize::from(worst < 0.02);
+                    if worst >= 0.02 {
+                        eprintln!(
+                            "  {spiral:?} {case}: m {m} n ({n1:.2}, {n2:.2}, {n3:.2}) {modulation:?}: fit m {} {:?}, {worst:.3} off",
+                            fit.m, fit.spiral
+                        );
+                    }
+                }
+                Err(e) => eprintln!("  {spiral:?} {case}: m {m} n ({n1:.2}, {n2:.2}, {n3:.2}) {modulation:?}: {e}"),
+            }
+        }
+        eprintln!("{spiral:?}: within 2 % on {good}/20");
+        assert!(good >= at_least, "{spiral:?}: {good}/20");
+    }
 }

@@ -22,7 +22,7 @@ use super::outline::{bound_shape, converge_and_rank, finite_row, reweighted, sha
 use super::{OutlineFit, OutlineOptions};
 use crate::curve::{FunctionPair, Modulation, Superformula, SuperformulaParams, Symmetry};
 use crate::Error;
-use nalgebra::Point2;
+use nalgebra::{Point2, Vector2};
 use std::f64::consts::{PI, TAU};
 
 /// Parameters [cx, cy, θ, ln s, ln b, ln n1, ln n2, ln n3, g].
@@ -66,16 +66,20 @@ fn wrapped(a: f64) -> f64 {
 }
 
 /// The polar angles of the points (in order) about `centre`, unwrapped along the trace, the
-/// first taken within π of `base` (so they move continuously with the centre).
-fn unwrapped_angles(points: &[Point2<f64>], centre: &Point2<f64>, base: f64) -> Vec<f64> {
+/// first taken within π of `base` (so they move continuously with the centre). Each is
+/// unwrapped from the last point not `off` the trace (`off` may be empty: none): a stray point
+/// half a turn away from its neighbours would otherwise add or drop a whole turn after it.
+fn unwrapped_angles(points: &[Point2<f64>], centre: &Point2<f64>, base: f64, off: &[bool]) -> Vec<f64> {
     let mut angles = Vec::with_capacity(points.len());
     let (mut previous, mut phi) = (base, base);
-    for p in points {
+    for (i, p) in points.iter().enumerate() {
         let d = p - centre;
         let a = d.y.atan2(d.x);
-        phi += wrapped(a - previous);
-        previous = a;
-        angles.push(phi);
+        let here = phi + wrapped(a - previous);
+        if !off.get(i).copied().unwrap_or(false) {
+            (previous, phi) = (a, here);
+        }
+        angles.push(here);
     }
     angles
 }
@@ -104,20 +108,24 @@ fn residual(model: &Model, spiral: Spiral, x: &Params, shape: &Shape, p: &Point2
     finite_row(0.5 * rho2.ln() - x[3] - ln_f - ln_r, grad)
 }
 
-/// Weighted Levenberg–Marquardt on the spiral residuals; (parameters, weighted cost).
-fn minimise(
-    model: &Model,
+/// What a spiral descent fits: the kind, the points in order, the angle the first one's is
+/// taken near (see [`unwrapped_angles`]) and the box the pole must stay in.
+struct Trace<'a> {
     spiral: Spiral,
-    start: Params,
-    points: &[Point2<f64>],
+    points: &'a [Point2<f64>],
+    /// The points off the trace (see [`off_the_trace`]).
+    off: &'a [bool],
     base: f64,
-    weights: &[f64],
-    iterations: usize,
-) -> (Params, f64) {
+    bounds: (Point2<f64>, Point2<f64>),
+}
+
+/// Weighted Levenberg–Marquardt on the spiral residuals; (parameters, weighted cost).
+fn minimise(model: &Model, trace: &Trace, start: Params, weights: &[f64], iterations: usize) -> (Params, f64) {
+    let Trace { spiral, points, off, base, bounds: (lo, hi) } = *trace;
     let normal = |x: &Params| {
         let mut normal = Normal::<N>::zero();
         let shape = shape_of(x);
-        let angles = unwrapped_angles(points, &Point2::new(x[0], x[1]), base);
+        let angles = unwrapped_angles(points, &Point2::new(x[0], x[1]), base, off);
         for ((p, &w), &phi) in points.iter().zip(weights).zip(&angles).filter(|s| *s.0 .1 > 0.0) {
             match residual(model, spiral, x, &shape, p, phi) {
                 Some((r, g)) => normal.add(w, r, &g),
@@ -131,6 +139,10 @@ fn minimise(
         let mut x: Params = std::array::from_fn(|k| x[k] + step[k]);
         bound_shape(&mut x, model.tied);
         x[8] = x[8].clamp(-GROWTH_BOUND, GROWTH_BOUND);
+        // The pole lies within the trace's box (it is inside the first whorl): a pole that left
+        // it would explain the trace as a flat arc seen from afar.
+        x[0] = x[0].clamp(lo.x, hi.x);
+        x[1] = x[1].clamp(lo.y, hi.y);
         x
     };
     let (x, cost, _) = descend(start, normal, stepped, iterations, 1e-10);
@@ -167,61 +179,102 @@ fn line_ordinates(spiral: Spiral, rho: &[f64]) -> Vec<f64> {
     }
 }
 
-/// How closely the points are a spiral of this kind about `pole`: the RMS off the straight line
-/// in (φ, ordinate), infinite when the trace does not turn a half turn about it.
-fn pole_score(points: &[Point2<f64>], spiral: Spiral, pole: &Point2<f64>) -> f64 {
+/// How closely the points are a spiral about `pole`: the RMS of what is left of ln ρ after a
+/// parabola in φ (the line of a logarithmic spiral, near enough the logarithm of an
+/// Archimedean's) and the harmonics 2 to 8 per turn (a section's lobes: about its own pole that
+/// is all there is; about any other point the trace wobbles once a turn, which nothing here
+/// absorbs). Infinite when the trace does not turn a half turn about the pole.
+fn pole_score(points: &[Point2<f64>], pole: &Point2<f64>) -> f64 {
+    const TERMS: usize = 17;
     let d0 = points[0] - pole;
-    let angles = unwrapped_angles(points, pole, d0.y.atan2(d0.x));
-    if (angles[angles.len() - 1] - angles[0]).abs() < PI {
+    let angles = unwrapped_angles(points, pole, d0.y.atan2(d0.x), &[]);
+    let (first, last) = (angles[0], angles[angles.len() - 1]);
+    if (last - first).abs() < PI {
         return f64::INFINITY;
     }
-    let rho: Vec<f64> = points.iter().map(|p| (p - pole).norm().max(f64::MIN_POSITIVE)).collect();
-    line(&angles, &line_ordinates(spiral, &rho)).2
+    let ordinates: Vec<f64> = points.iter().map(|p| (p - pole).norm().max(f64::MIN_POSITIVE).ln()).collect();
+    let mean = ordinates.iter().sum::<f64>() / ordinates.len() as f64;
+    let mut normal = Normal::<TERMS>::zero();
+    for (&phi, y) in angles.iter().zip(&ordinates) {
+        let mut basis = [0.0; TERMS];
+        basis[0] = 1.0;
+        let t = (phi - first) / (last - first);
+        basis[1] = t;
+        basis[2] = t * t;
+        for k in 2..=8 {
+            let (s, c) = (k as f64 * phi).sin_cos();
+            basis[2 * k - 1] = c;
+            basis[2 * k] = s;
+        }
+        normal.add(1.0, y - mean, &basis);
+    }
+    normal.mirror();
+    match normal.step(0.0) {
+        // Σ y² − cᵀJᵀy with the least-squares coefficients c = −step.
+        Some(step) => {
+            ((normal.cost + step.iter().zip(normal.jtr.iter()).map(|(a, b)| a * b).sum::<f64>()).max(0.0) / angles.len() as f64).sqrt()
+        }
+        None => f64::INFINITY,
+    }
 }
 
-/// The pole: the best point of a 16 × 16 grid over the bounding box, refined twice on 9 × 9
-/// grids a cell across, scored by [`pole_score`] on at most 256 points spread along the trace.
-fn find_pole(points: &[Point2<f64>], spiral: Spiral) -> Option<Point2<f64>> {
+/// The pole, scored by [`pole_score`] on at most 256 points spread along the trace: the best
+/// point of two 16 × 16 grids — over the trace's box, and over the box of the tenth of the trace
+/// at its tighter end (a fast-growing spiral's inner whorl, around its pole, can be smaller than
+/// a cell of the first) — refined twice on 9 × 9 grids a cell and a half across.
+fn find_pole(points: &[Point2<f64>]) -> Option<Point2<f64>> {
     let step = points.len().div_ceil(256);
     let sample: Vec<Point2<f64>> = points.iter().step_by(step).copied().collect();
-    let (lo, hi) = sample.iter().fold((sample[0], sample[0]), |(lo, hi), p| (lo.inf(p), hi.sup(p)));
-    let best_of = |centre: Point2<f64>, half: nalgebra::Vector2<f64>, cells: usize| {
+    let bounds = |p: &[Point2<f64>]| p.iter().fold((p[0], p[0]), |(lo, hi), q| (lo.inf(q), hi.sup(q)));
+    let best_of = |centre: Point2<f64>, half: Vector2<f64>, cells: usize| {
         let mut best: Option<(f64, Point2<f64>)> = None;
         for i in 0..cells {
             for j in 0..cells {
                 let t = |k: usize| 2.0 * (k as f64 + 0.5) / cells as f64 - 1.0;
-                let pole = centre + nalgebra::Vector2::new(half.x * t(i), half.y * t(j));
-                let score = pole_score(&sample, spiral, &pole);
+                let pole = centre + Vector2::new(half.x * t(i), half.y * t(j));
+                let score = pole_score(&sample, &pole);
                 if score.is_finite() && best.is_none_or(|b| score < b.0) {
                     best = Some((score, pole));
                 }
             }
         }
-        best.map(|b| b.1)
+        best
     };
-    let mut half = (hi - lo) / 2.0;
-    let mut pole = best_of(Point2::from((lo.coords + hi.coords) / 2.0), half, 16)?;
-    half /= 16.0;
+    let tenth = (points.len() / 10).max(2);
+    let ends = [bounds(&points[..tenth]), bounds(&points[points.len() - tenth..])];
+    let (inner_lo, inner_hi) = if (ends[0].1 - ends[0].0).norm() < (ends[1].1 - ends[1].0).norm() { ends[0] } else { ends[1] };
+    let (lo, hi) = bounds(&sample);
+    let boxes =
+        [((lo.coords + hi.coords) / 2.0, (hi - lo) / 2.0), ((inner_lo.coords + inner_hi.coords) / 2.0, (inner_hi - inner_lo) * 1.5)];
+    let (_, mut pole, mut half) = boxes
+        .iter()
+        .filter_map(|&(centre, half)| best_of(Point2::from(centre), half, 16).map(|(score, pole)| (score, pole, half / 16.0)))
+        .min_by(|a, b| a.0.total_cmp(&b.0))?;
     for _ in 0..2 {
-        pole = best_of(pole, half * 1.5, 9).unwrap_or(pole);
+        pole = best_of(pole, half * 1.5, 9).map_or(pole, |b| b.1);
         half /= 6.0;
     }
     Some(pole)
 }
 
 /// Which points step off the trace: both their steps, from the point before and to the point
-/// after, are longer than twice the step from the one before to the one after (an end point's
-/// one step than four times the next). Only these can be outliers — the closed fit's test of
-/// nearness to the other points would keep a stray that lands on another whorl, where it is
-/// near points of the outline but a turn away along it.
+/// after, are longer than four times the median step of the 16 about them (an end point's one
+/// step). Only these can be outliers — the closed fit's test of nearness to the other points
+/// would keep a stray that lands on another whorl, where it is near points of the outline but a
+/// turn away along it. (Two strays in a row are both off: each is far from its other neighbour.)
 fn off_the_trace(points: &[Point2<f64>]) -> Vec<bool> {
-    let n = points.len();
-    let step = |a: usize, b: usize| (points[a] - points[b]).norm();
-    (0..n)
-        .map(|i| match i {
-            0 => step(0, 1) > 4.0 * step(1, 2),
-            i if i == n - 1 => step(i, i - 1) > 4.0 * step(i - 1, i - 2),
-            i => step(i, i - 1).min(step(i, i + 1)) > 2.0 * step(i - 1, i + 1),
+    let steps: Vec<f64> = points.windows(2).map(|w| (w[1] - w[0]).norm()).collect();
+    let local_median = |i: usize| {
+        let mut near: Vec<f64> = steps[i.saturating_sub(8)..(i + 8).min(steps.len())].to_vec();
+        near.sort_by(f64::total_cmp);
+        near[near.len() / 2]
+    };
+    (0..points.len())
+        .map(|i| {
+            let before = i.checked_sub(1).map(|j| steps[j]);
+            let after = steps.get(i).copied();
+            let shortest = before.into_iter().chain(after).fold(f64::INFINITY, f64::min);
+            shortest > 4.0 * local_median(i.min(steps.len() - 1))
         })
         .collect()
 }
@@ -238,7 +291,6 @@ pub(super) fn fit_spiral(points: &[Point2<f64>], options: &OutlineOptions, spira
             "a spiral fit needs the points in order along the outline (consecutive points are far apart here)".into(),
         ));
     }
-    let not_a_spiral = || Error::InvalidInput("the outline does not turn half a turn about any point: it is not a spiral".into());
     // Points off the trace (candidate outliers) sit out the pole search and the starts.
     let off = off_the_trace(points);
     let on_trace = |points: &[Point2<f64>], off: &[bool]| -> Vec<Point2<f64>> {
@@ -248,10 +300,10 @@ pub(super) fn fit_spiral(points: &[Point2<f64>], options: &OutlineOptions, spira
     if trace.len() < 8 {
         return Err(not_a_spiral());
     }
-    let pole = find_pole(&trace, spiral).ok_or_else(not_a_spiral)?;
+    let pole = find_pole(&trace).ok_or_else(not_a_spiral)?;
     // Counter-clockwise from φ₀ ∈ [0, 2π).
     let d0 = trace[0] - pole;
-    let angles = unwrapped_angles(&trace, &pole, d0.y.atan2(d0.x));
+    let angles = unwrapped_angles(&trace, &pole, d0.y.atan2(d0.x), &[]);
     let (mut ordered, mut off) = (points.to_vec(), off);
     if angles[angles.len() - 1] < angles[0] {
         ordered.reverse();
@@ -260,7 +312,7 @@ pub(super) fn fit_spiral(points: &[Point2<f64>], options: &OutlineOptions, spira
     let points = &ordered[..];
     let d0 = points[0] - pole;
     let base = d0.y.atan2(d0.x).rem_euclid(TAU);
-    let all_angles = unwrapped_angles(points, &pole, base);
+    let all_angles = unwrapped_angles(points, &pole, base, &off);
     let angles: Vec<f64> = all_angles.iter().zip(&off).filter(|(_, &o)| !o).map(|(a, _)| *a).collect();
     let rho: Vec<f64> = on_trace(points, &off).iter().map(|p| (p - pole).norm().max(f64::MIN_POSITIVE)).collect();
     let mean_rho = rho.iter().sum::<f64>() / rho.len() as f64;
@@ -304,6 +356,7 @@ pub(super) fn fit_spiral(points: &[Point2<f64>], options: &OutlineOptions, spira
             }
         }
     }
+    let descent = Trace { spiral, points, off: &off, base, bounds: (lo, hi) };
     let unit: Vec<f64> = off.iter().map(|&o| if o { 0.0 } else { 1.0 }).collect();
     let started: Vec<(u32, Params, f64)> = candidates
         .iter()
@@ -314,7 +367,7 @@ pub(super) fn fit_spiral(points: &[Point2<f64>], options: &OutlineOptions, spira
             for rotation in (0..rotations).map(|k| theta + k as f64 * PI / model.m) {
                 for n in [[2.0f64, 2.0, 2.0], [1.0, 4.0, 4.0], [4.0, 10.0, 10.0]] {
                     let start = [pole.x, pole.y, rotation, ln_scale, 0.0, n[0].ln(), n[1].ln(), n[2].ln(), growth];
-                    let (x, cost) = minimise(&model, spiral, start, points, base, &unit, 14);
+                    let (x, cost) = minimise(&model, &descent, start, &unit, 14);
                     if best.as_ref().is_none_or(|b| cost < b.1) {
                         best = Some((x, cost));
                     }
@@ -325,17 +378,35 @@ pub(super) fn fit_spiral(points: &[Point2<f64>], options: &OutlineOptions, spira
         })
         .collect();
     let ranked = converge_and_rank(started, points.len() as f64, options.m_penalty, |m, x| {
-        minimise(&Model::new(m, options.functions), spiral, x, points, base, &unit, 40)
+        minimise(&Model::new(m, options.functions), &descent, x, &unit, 40)
     });
-    let (m, _, coarse) = ranked[0];
-    let model = Model::new(m, options.functions);
+    let candidates: Vec<(u32, f64)> = ranked.iter().map(|(m, bic, _)| (*m, *bic)).collect();
+    // The best candidate refined; when it cannot be (its residual too large, its curve beyond
+    // what the library's numbers hold — a near-circle section whose m is any, fitted with
+    // exponents in the thousands), the next, up to three.
+    let mut first_error = None;
+    for &(m, _, coarse) in ranked.iter().take(3) {
+        match refine(&descent, options.functions, m, coarse) {
+            Ok(fit) => return Ok(OutlineFit { candidates, ..fit }),
+            Err(e) => {
+                first_error.get_or_insert(e);
+            }
+        }
+    }
+    Err(first_error.expect("at least one candidate"))
+}
+
+/// The robust refinement of candidate `m` from its converged `coarse` parameters, and the fit.
+fn refine(descent: &Trace, functions: FunctionPair, m: u32, coarse: Params) -> Result<OutlineFit, Error> {
+    let Trace { spiral, points, off, base, .. } = *descent;
+    let model = Model::new(m, functions);
     let (x, weights) = reweighted(
         coarse,
-        &off,
-        |x, weights, iterations| minimise(&model, spiral, x, points, base, weights, iterations).0,
+        off,
+        |x, weights, iterations| minimise(&model, descent, x, weights, iterations).0,
         |x| {
             let shape = shape_of(x);
-            let angles = unwrapped_angles(points, &Point2::new(x[0], x[1]), base);
+            let angles = unwrapped_angles(points, &Point2::new(x[0], x[1]), base, off);
             points
                 .iter()
                 .zip(&angles)
@@ -344,7 +415,7 @@ pub(super) fn fit_spiral(points: &[Point2<f64>], options: &OutlineOptions, spira
         },
     );
     let centre = Point2::new(x[0], x[1]);
-    let angles = unwrapped_angles(points, &centre, base);
+    let angles = unwrapped_angles(points, &centre, base, off);
     let period = if model.tied { TAU / model.m } else { 2.0 * TAU / model.m };
     let (rotation, scale, b, growth) = (x[2].rem_euclid(period), x[3].exp(), x[4].exp(), x[8]);
     let n = [x[5].exp(), x[6].exp(), x[7].exp()];
@@ -366,8 +437,11 @@ pub(super) fn fit_spiral(points: &[Point2<f64>], options: &OutlineOptions, spira
             100.0 * figures.relative_residual
         )));
     }
-    let inlier_angles = angles.iter().zip(&weights).filter(|(_, &w)| w >= 0.5).map(|(a, _)| *a);
-    let mut span = inlier_angles.fold([f64::INFINITY, f64::NEG_INFINITY], |[lo, hi], a| [lo.min(a), hi.max(a)]);
+    // The ends of the trace: its first and last inliers (a stray between two points can lie
+    // beyond where the trace ends).
+    let mut inlier_angles = angles.iter().zip(&weights).filter(|(_, &w)| w >= 0.5).map(|(a, _)| *a);
+    let first = inlier_angles.next().ok_or_else(not_a_spiral)?;
+    let mut span = [first, inlier_angles.last().unwrap_or(first)];
     if span[1] - span[0] < PI {
         return Err(not_a_spiral());
     }
@@ -390,7 +464,7 @@ pub(super) fn fit_spiral(points: &[Point2<f64>], options: &OutlineOptions, spira
     };
     span = span.map(|a| (a + TAU * turns).max(0.0));
     Ok(OutlineFit {
-        superformula: library_curve(m, n, b, scale, rotation, options.functions, spiral.modulation(growth), span[1] / TAU)?,
+        superformula: library_curve(m, n, b, scale, rotation, functions, spiral.modulation(growth), span[1] / TAU)?,
         m,
         fold: m,
         n,
@@ -405,8 +479,13 @@ pub(super) fn fit_spiral(points: &[Point2<f64>], options: &OutlineOptions, spira
         outliers: points.len() - figures.inliers,
         spiral: Some((spiral, growth)),
         angles: span,
-        candidates: ranked.iter().map(|(m, bic, _)| (*m, *bic)).collect(),
+        candidates: Vec::new(),
     })
+}
+
+/// The refusal of an outline that does not wind about any point.
+fn not_a_spiral() -> Error {
+    Error::InvalidInput("the outline does not turn half a turn about any point: it is not a spiral".into())
 }
 
 /// The library's curve ρ = f(φ)·s·R(φ − θ) over φ ∈ [0, 2π·turns]: the phases carry θ, and a
