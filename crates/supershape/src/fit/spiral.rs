@@ -441,7 +441,7 @@ fn refine(descent: &Trace, functions: FunctionPair, m: u32, coarse: Params) -> R
     // beyond where the trace ends).
     let mut inlier_angles = angles.iter().zip(&weights).filter(|(_, &w)| w >= 0.5).map(|(a, _)| *a);
     let first = inlier_angles.next().ok_or_else(not_a_spiral)?;
-    let mut span = [first, inlier_angles.last().unwrap_or(first)];
+    let mut span = [first, inlier_angles.next_back().unwrap_or(first)];
     if span[1] - span[0] < PI {
         return Err(not_a_spiral());
     }
