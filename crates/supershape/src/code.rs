@@ -47,7 +47,7 @@
 //! A sweep's flags byte holds the pose bits, a helix (bit 2), an end cross-section that differs
 //! from the start (bit 3), sizes other than 1 (bit 4) and a helix's growth (bit 5); then the start
 //! (a superformula's body), the end, the two sizes, the length or the helix's radius, pitch,
-//! turns [growth], and the pose: 14 bytes for a straight sweep of a plain cross-section.
+//! turns \[growth\], and the pose: 14 bytes for a straight sweep of a plain cross-section.
 //!
 //! [`Precision::Auto`] picks compact when every value is exactly representable, so
 //! `decode(encode(s)) == s`; otherwise precise (f32). A decoded code re-encodes to the same

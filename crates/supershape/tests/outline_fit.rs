@@ -298,7 +298,7 @@ fn spirals_traced_in_order_are_fitted() {
     let curve = fit.curve_points(4000);
     let (off, missed) = (farthest_from(&curve, &clean) / size, farthest_from(&clean, &curve) / size);
     eprintln!(
-        "logarithmic: m {} growth {:?} centre {} turns {:.3} residual {:.2e} ({:.2e} all) outliers {}; curve off the truth {off:.2e}, truth off the curve {missed:.2e}",
+        "logarithmic (size {size:.3}): m {} growth {:?} centre {} turns {:.3} residual {:.2e} ({:.2e} all) outliers {}; curve off the truth {off:.2e}, truth off the curve {missed:.2e}",
         fit.m,
         fit.spiral,
         fit.centre,

@@ -486,7 +486,7 @@ pub fn signed_radial_distance(s: &Superellipsoid, p: &Point3<f64>) -> f64 {
 /// The signed radial distance d = |x|(1 − F(x)^(−ε1/2)) of a world point to `s` (x in the
 /// shape frame; negative inside) and its gradient with respect to (ε1, ε2, a1, a2, a3,
 /// δ1, δ2, δ3, t1, t2, t3), where δ is a rotation vector applied on the right of the pose's
-/// rotation (R·exp([δ]×)) and t the translation: the kernel every fit evaluates, exposed for
+/// rotation (R·exp(\[δ\]×)) and t the translation: the kernel every fit evaluates, exposed for
 /// custom optimisers.
 pub fn radial_residual(s: &Superellipsoid, p: &Point3<f64>) -> (f64, [f64; 11]) {
     Model::of(s).radial(p)

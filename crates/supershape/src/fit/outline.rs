@@ -20,6 +20,10 @@
 //! m = 35). The best is refined on all points, with Cauchy weights (iteratively reweighted) on
 //! the points that stand apart from the rest of the outline, so a few outliers do not pull it
 //! while every point on the outline counts. Deterministic.
+//!
+//! Options: a generalised function pair (Gielis seed §3.1; [`OutlineOptions::functions`], its
+//! own parameter fitted too on request) in place of (cos, sin); a spiral instead of a closed
+//! outline ([`OutlineOptions::spiral`], fitted by the `spiral` module).
 
 use super::lm::Normal;
 use super::spiral::{fit_spiral, Spiral};
@@ -103,7 +107,7 @@ pub struct OutlineFit {
     /// spiral those of its ends, unwrapped (the first in [0, 2π), the span over 2π its turns).
     pub angles: [f64; 2],
     /// The candidates ranked: (m, BIC), best first (those far behind after the brief starts,
-    /// [`FINISH_WITHIN`], are not converged and not listed).
+    /// `FINISH_WITHIN`, are not converged and not listed).
     pub candidates: Vec<(u32, f64)>,
 }
 
