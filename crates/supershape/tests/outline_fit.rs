@@ -133,9 +133,11 @@ fn real_mosquito_wings_are_fitted() {
                     Point2::new(x.parse().unwrap(), y.parse().unwrap())
                 })
                 .collect();
-            fit_outline(&points, &OutlineOptions::default()).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+            let fit = |options: OutlineOptions| fit_outline(&points, &options).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+            (fit(OutlineOptions::default()), fit(OutlineOptions { cpoints: 3, ..OutlineOptions::default() }))
         })
         .collect();
+    let (fits, cpoint_fits): (Vec<_>, Vec<_>) = fits.into_iter().unzip();
     let median_and_worst = |mut v: Vec<f64>| {
         v.sort_by(f64::total_cmp);
         (v[v.len() / 2], v[v.len() - 1])
@@ -151,6 +153,15 @@ fn real_mosquito_wings_are_fitted() {
     assert!(all < 0.065 && worst_all < 0.1, "{all}, {worst_all}");
     let outliers: usize = fits.iter().map(|f| f.outliers).sum();
     assert!(outliers < 300, "{outliers} outliers in 12 600 points of clean outlines");
+    // Three C-points, each with its own exponents (the seed's §2): the wing's tip, base and
+    // sides no longer share one superformula. Measured: median 1.36 % (worst 2.25 %), 1.55 % over
+    // every point, from 5.02 % and 5.43 % — with 19 parameters for 100 points instead of 8.
+    let (cp, cp_worst) = median_and_worst(cpoint_fits.iter().map(|f| f.relative_residual).collect());
+    let (cp_all, _) = median_and_worst(cpoint_fits.iter().map(|f| f.relative_residual_all).collect());
+    let better = fits.iter().zip(&cpoint_fits).filter(|(a, b)| b.relative_residual_all < a.relative_residual_all).count();
+    eprintln!("wings with 3 C-points: residual median {cp:.4} (worst {cp_worst:.4}), over every point {cp_all:.4}; closer on {better}/126");
+    assert!(cp < 0.02 && cp_worst < 0.05 && cp_all < 0.025 && better >= 120, "{cp} {cp_worst} {cp_all} {better}");
+    assert!(cpoint_fits.iter().all(|f| f.cpoints.as_ref().is_some_and(|c| c.cpoints().len() == 3)));
 }
 
 /// The generalised pairs (Gielis seed §3.1) as the fit's model: an outline drawn with Jacobi's
@@ -385,5 +396,37 @@ fn random_spirals_are_recovered() {
         }
         eprintln!("{spiral:?}: within 2 % on {good}/20");
         assert!(good >= at_least, "{spiral:?}: {good}/20");
+    }
+}
+
+/// An outline drawn as a C-point curve (two C-points with their own exponents and sizes, the
+/// cosine transition, moved and turned) is recovered to rounding by a two-C-point fit, which is
+/// the library's own curve: every drawn point lies on the fitted C-point curve.
+#[test]
+fn a_cpoint_outline_is_recovered_with_cpoints() {
+    use supershape::curve::{CPoint, CPointCurve, SuperformulaParams, Symmetry, Transition};
+    let cpoint = |angle_deg: f64, n: [f64; 3], size: f64| {
+        let mut params = SuperformulaParams::new(Symmetry::integer(4), n[0], n[1], n[2]);
+        params.a = size;
+        params.b = size;
+        // One phase for both (the lobes turned by 20°): a phase that moved between C-points
+        // would shift the lobes across the span, which the fit does not model.
+        params.alpha = -20f64.to_radians();
+        params.beta = params.alpha;
+        CPoint { angle_deg, params }
+    };
+    let truth =
+        CPointCurve::new(vec![cpoint(20.0, [2.0, 4.0, 4.0], 1.0), cpoint(200.0, [5.0, 9.0, 7.0], 0.8)], Transition::Cosine, true).unwrap();
+    let centre = Point2::new(1.0, 2.0);
+    let points: Vec<Point2<f64>> = (0..720).map(|k| centre + truth.point_at_angle(TAU * k as f64 / 720.0).coords).collect();
+    let plain = fit_outline(&points, &OutlineOptions::default()).unwrap();
+    let fit = fit_outline(&points, &OutlineOptions { cpoints: 2, ..OutlineOptions::default() }).unwrap();
+    eprintln!("C-point truth: one superformula {:.2e}, two C-points {:.2e}", plain.relative_residual, fit.relative_residual);
+    assert!(plain.relative_residual > 1e-3, "one superformula fits it already: {}", plain.relative_residual);
+    assert!(fit.relative_residual < 1e-6, "{}", fit.relative_residual);
+    for (k, p) in points.iter().enumerate().step_by(7) {
+        let d = p - fit.centre;
+        let on = fit.point(d.y.atan2(d.x));
+        assert!((on - p).norm() < 1e-5, "point {k}: {p} vs {on}");
     }
 }

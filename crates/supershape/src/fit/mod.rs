@@ -6,6 +6,7 @@
 //! same at any units, and maps the result back; the fit of a cloud scaled by k or moved rigidly
 //! is the fit of the original scaled or moved likewise, to the last bit in all but freak cases.
 
+mod cpoint_outline;
 mod deformed;
 mod ems;
 mod lm;

@@ -25,9 +25,10 @@
 //! own parameter fitted too on request) in place of (cos, sin); a spiral instead of a closed
 //! outline ([`OutlineOptions::spiral`], fitted by the `spiral` module).
 
+use super::cpoint_outline::fit_cpoints;
 use super::lm::Normal;
 use super::spiral::{fit_spiral, Spiral};
-use crate::curve::{FunctionPair, Modulation, Superformula, SuperformulaParams, Symmetry};
+use crate::curve::{CPointCurve, FunctionPair, Modulation, Superformula, SuperformulaParams, Symmetry};
 use crate::Error;
 use kiddo::{ImmutableKdTree, SquaredEuclidean};
 use nalgebra::{Point2, Vector2};
@@ -58,11 +59,14 @@ pub struct OutlineOptions {
     /// Fit a spiral instead of a closed outline: the points must then be in order along it
     /// (see [`Spiral`]).
     pub spiral: Option<Spiral>,
+    /// Refit the closed outline with this many C-points (2 to 4; 0: none), each with its own
+    /// a, b, n1, n2, n3 — the two ends of a wing or a leaf (see the `cpoint_outline` module).
+    pub cpoints: usize,
 }
 
 impl Default for OutlineOptions {
     fn default() -> Self {
-        OutlineOptions { max_m: 24, m_penalty: 0.5, functions: FunctionPair::CosSin, fit_pair_parameter: false, spiral: None }
+        OutlineOptions { max_m: 24, m_penalty: 0.5, functions: FunctionPair::CosSin, fit_pair_parameter: false, spiral: None, cpoints: 0 }
     }
 }
 
@@ -103,6 +107,10 @@ pub struct OutlineFit {
     pub outliers: usize,
     /// The spiral and its growth g per turn, for a spiral fit (see [`OutlineOptions::spiral`]).
     pub spiral: Option<(Spiral, f64)>,
+    /// With [`OutlineOptions::cpoints`], the C-point curve fitted (about `centre`); the
+    /// superformula and exponents above are then the closed fit it started from, and the
+    /// centre, rotation and figures are the C-point fit's.
+    pub cpoints: Option<CPointCurve>,
     /// The polar angles about `centre` that the fit spans: [0, 2π] for a closed outline; for a
     /// spiral those of its ends, unwrapped (the first in [0, 2π), the span over 2π its turns).
     pub angles: [f64; 2],
@@ -114,7 +122,10 @@ pub struct OutlineFit {
 impl OutlineFit {
     /// The fitted curve's point at polar angle φ about its centre.
     pub fn point(&self, phi: f64) -> Point2<f64> {
-        let p = self.superformula.point_at_angle(phi);
+        let p = match &self.cpoints {
+            Some(curve) => curve.point_at_angle(phi),
+            None => self.superformula.point_at_angle(phi),
+        };
         self.centre + p.coords
     }
 
@@ -556,6 +567,15 @@ const ISOLATED: f64 = 4.0;
 /// Fits the superformula to outline points (in order or not; at least 8, finite, not all on a
 /// line). Errors name what is wrong: too few points, collinear, not star-shaped.
 pub fn fit_outline(points: &[Point2<f64>], options: &OutlineOptions) -> Result<OutlineFit, Error> {
+    match (options.cpoints, options.spiral) {
+        (0, _) => fit_searching_pair(points, options),
+        (_, Some(_)) => Err(Error::InvalidInput("C-points are fitted to closed outlines, not spirals".into())),
+        (cpoints, None) => fit_cpoints(points, fit_searching_pair(points, options)?, cpoints),
+    }
+}
+
+/// [`fit_outline`] without C-points: with the pair's parameter searched when asked.
+fn fit_searching_pair(points: &[Point2<f64>], options: &OutlineOptions) -> Result<OutlineFit, Error> {
     // The pair's parameter t and the pair it makes; the scan's range.
     let (range, pair): ((f64, f64), fn(f64) -> FunctionPair) = match options.functions {
         FunctionPair::Jacobi { .. } if options.fit_pair_parameter => ((0.0, 0.995), |k| FunctionPair::Jacobi { modulus: k }),
@@ -706,6 +726,7 @@ fn fit_with_pair(points: &[Point2<f64>], options: &OutlineOptions) -> Result<Out
         r_squared: figures.r_squared,
         outliers: points.len() - figures.inliers,
         spiral: None,
+        cpoints: None,
         angles: [0.0, TAU],
         candidates: ranked.iter().map(|(m, bic, _)| (*m, *bic)).collect(),
     })

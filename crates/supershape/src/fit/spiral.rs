@@ -478,6 +478,7 @@ fn refine(descent: &Trace, functions: FunctionPair, m: u32, coarse: Params) -> R
         r_squared: figures.r_squared,
         outliers: points.len() - figures.inliers,
         spiral: Some((spiral, growth)),
+        cpoints: None,
         angles: span,
         candidates: Vec::new(),
     })
