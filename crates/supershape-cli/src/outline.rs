@@ -10,7 +10,8 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use supershape::code::{self, Precision};
 use supershape::curve::FunctionPair;
-use supershape::fit::{fit_outline, OutlineFit, OutlineOptions, Spiral};
+pub use supershape::fit::OutlineOptions;
+use supershape::fit::{fit_outline, OutlineFit, Spiral};
 use supershape::measure::{polygon_measures, PolygonMeasures};
 use supershape::spec::ShapeSpec;
 use supershape::Shape;
@@ -67,8 +68,16 @@ fn fit_file(path: &Path, options: &OutlineOptions) -> Result<Fitted> {
     })
 }
 
+/// The fitted curve as a shape: the C-point curve when there is one, else the superformula.
+fn fitted_shape(fit: &OutlineFit) -> Shape {
+    match &fit.cpoints {
+        Some(curve) => Shape::CPoints(curve.clone()),
+        None => Shape::Superformula(fit.superformula),
+    }
+}
+
 fn report(path: &Path, f: &Fitted) -> serde_json::Value {
-    let shape = Shape::Superformula(f.fit.superformula);
+    let shape = fitted_shape(&f.fit);
     json!({
         "file": path, "points": f.points.len(), "notes": f.notes,
         "m": f.fit.m, "n1": f.fit.n[0], "n2": f.fit.n[1], "n3": f.fit.n[2], "b": f.fit.b, "scale": f.fit.scale,
@@ -78,6 +87,9 @@ fn report(path: &Path, f: &Fitted) -> serde_json::Value {
         "shape": serde_json::to_value(ShapeSpec::from_shape(&shape)).unwrap_or_default(),
         "code": code::encode_text(&shape, Precision::Auto).ok(),
         "measures": {"fit": f.fit_measures, "outline": f.outline_measures},
+        "cpoints": f.fit.cpoints.as_ref().map(|c| c.cpoints().iter().map(|c| json!({
+            "angle_deg": c.angle_deg, "n1": c.params.n1, "n2": c.params.n2, "n3": c.params.n3, "a": c.params.a, "b": c.params.b,
+        })).collect::<Vec<_>>()),
         "spiral": f.fit.spiral.map(|(kind, growth)| json!({
             "kind": spiral_name(kind), "growth": growth, "turns": (f.fit.angles[1] - f.fit.angles[0]) / std::f64::consts::TAU,
             "angles": f.fit.angles, "arc_length": {"fit": f.arc_lengths.map(|a| a[0]), "outline": f.arc_lengths.map(|a| a[1])},
@@ -129,16 +141,16 @@ fn overlay(f: &Fitted) -> String {
 }
 
 /// The CSV columns of the batch mode.
-const COLUMNS: &str = "file,points,m,fold,n1,n2,n3,b,functions,spiral,growth,turns,scale,rotation_deg,centre_x,centre_y,relative_residual,relative_residual_all,r_squared,outliers,fit_area,fit_perimeter,fit_Ix,fit_Iy,fit_J,fit_compactness,outline_area,outline_perimeter,outline_Ix,outline_Iy,outline_J,outline_compactness,code,error";
+const COLUMNS: &str = "file,points,m,fold,n1,n2,n3,b,functions,spiral,growth,turns,cpoints,scale,rotation_deg,centre_x,centre_y,relative_residual,relative_residual_all,r_squared,outliers,fit_area,fit_perimeter,fit_Ix,fit_Iy,fit_J,fit_compactness,outline_area,outline_perimeter,outline_Ix,outline_Iy,outline_J,outline_compactness,code,error";
 
 fn csv_row(path: &Path, result: &Result<Fitted>) -> String {
     let file = path.display().to_string().replace(',', ";");
     match result {
         Ok(f) => {
             let m = |x: &PolygonMeasures| format!("{},{},{},{},{},{}", x.area, x.perimeter, x.ix, x.iy, x.j, x.compactness);
-            let code = code::encode_text(&Shape::Superformula(f.fit.superformula), Precision::Auto).unwrap_or_default();
+            let code = code::encode_text(&fitted_shape(&f.fit), Precision::Auto).unwrap_or_default();
             format!(
-                "{file},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},",
+                "{file},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},",
                 f.points.len(),
                 f.fit.m,
                 f.fit.fold,
@@ -150,6 +162,7 @@ fn csv_row(path: &Path, result: &Result<Fitted>) -> String {
                 f.fit.spiral.map_or("", |s| spiral_name(s.0)),
                 f.fit.spiral.map_or(String::new(), |s| s.1.to_string()),
                 f.fit.spiral.map_or(String::new(), |_| ((f.fit.angles[1] - f.fit.angles[0]) / std::f64::consts::TAU).to_string()),
+                f.fit.cpoints.as_ref().map_or(0, |c| c.cpoints().len()),
                 f.fit.scale,
                 f.fit.rotation.to_degrees(),
                 f.fit.centre.x,
@@ -315,6 +328,13 @@ pub fn run(input: &Path, output: Option<&Path>, csv: Option<&Path>, options: &Ou
                 m.area, m.perimeter, m.ix, m.iy, m.j, m.compactness
             )
         };
+        if let Some(curve) = &f.cpoints {
+            println!("  {} C-points (the closed fit above refitted; residuals and measures are theirs):", curve.cpoints().len());
+            for c in curve.cpoints() {
+                let p = &c.params;
+                println!("    at {:.2}°: n = ({:.4}, {:.4}, {:.4}), a = {:.6}, b = {:.6}", c.angle_deg, p.n1, p.n2, p.n3, p.a, p.b);
+            }
+        }
         if let Some(m) = &fitted.fit_measures {
             row("fit", m);
         }
@@ -331,7 +351,7 @@ pub fn run(input: &Path, output: Option<&Path>, csv: Option<&Path>, options: &Ou
         for note in &fitted.notes {
             println!("  note: {note}");
         }
-        if let Ok(code) = code::encode_text(&Shape::Superformula(f.superformula), Precision::Auto) {
+        if let Ok(code) = code::encode_text(&fitted_shape(f), Precision::Auto) {
             println!("code {code}");
         }
     }

@@ -707,6 +707,15 @@ fn fit_outline_reads_points_svg_and_images_and_refuses_what_it_cannot_fit() {
     let drawn = std::fs::read_to_string(&shell_svg).unwrap();
     assert!(drawn.contains("<path d=\"M") && !drawn.contains("Z\" fill=\"none\" stroke=\"#d62728\""), "a spiral's overlay is open");
     fails_in_one_line(&["fit-outline", shell.to_str().unwrap(), "--spiral", "helical"]);
+    fails_in_one_line(&["fit-outline", shell.to_str().unwrap(), "--spiral", "logarithmic", "--cpoints", "2"]);
+    // C-points: a real wing refitted with three, each with its own exponents.
+    let wing = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/outlines/mosquito-wings/wing_000.csv");
+    let plain = json(&["fit-outline", wing.to_str().unwrap(), "--json"]);
+    let v = json(&["fit-outline", wing.to_str().unwrap(), "--cpoints", "3", "--json"]);
+    let (before, after) = (plain["relative_residual"].as_f64().unwrap(), v["relative_residual"].as_f64().unwrap());
+    assert!(after < 0.6 * before && v["cpoints"].as_array().unwrap().len() == 3 && v["shape"]["kind"] == "cpoints", "{before} → {v}");
+    assert!(v["code"].as_str().unwrap().starts_with("cp-") && v["measures"]["fit"]["area"].as_f64().unwrap() > 0.0, "{v}");
+    fails_in_one_line(&["fit-outline", wing.to_str().unwrap(), "--cpoints", "7"]);
     // The silhouette: dark where the polar radius is below the curve's.
     let star = supershape::Superformula::new(supershape::SuperformulaParams::new(supershape::Symmetry::integer(5), 2.0, 7.0, 7.0)).unwrap();
     let image = image::GrayImage::from_fn(240, 240, |x, y| {
