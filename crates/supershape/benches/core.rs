@@ -168,9 +168,11 @@ fn isosurface(c: &mut Criterion) {
 }
 
 /// The superformula fitted to a 1 000-point outline (m = 5 starfish, 1 % noise), m search
-/// included, one core.
+/// included, one core; the same outline refitted with three C-points; a 1 000-point logarithmic
+/// spiral (the same section, growth 0.5 a turn, three turns) fitted as a spiral.
 fn outline(c: &mut Criterion) {
-    use supershape::fit::{fit_outline, OutlineOptions};
+    use supershape::curve::Modulation;
+    use supershape::fit::{fit_outline, OutlineOptions, Spiral};
     let star = supershape::Superformula::new(supershape::SuperformulaParams::new(supershape::Symmetry::integer(5), 3.0, 6.0, 6.0)).unwrap();
     let outline: Vec<nalgebra::Point2<f64>> = (0..1000)
         .map(|k| {
@@ -183,6 +185,20 @@ fn outline(c: &mut Criterion) {
     let mut group = c.benchmark_group("outline");
     group.bench_function("superformula_fit_1k_points_one_core", |b| {
         b.iter(|| pool.install(|| fit_outline(black_box(&outline), &OutlineOptions::default()).unwrap().m))
+    });
+    let three = OutlineOptions { cpoints: 3, ..OutlineOptions::default() };
+    group.bench_function("cpoints_3_fit_1k_points_one_core", |b| {
+        b.iter(|| pool.install(|| fit_outline(black_box(&outline), &three).unwrap().m))
+    });
+    let mut params = *star.params();
+    params.modulation = Modulation::Logarithmic { growth: 0.5 };
+    params.turns = Some(3.0);
+    let shell = supershape::Superformula::new(params).unwrap();
+    let spiral: Vec<nalgebra::Point2<f64>> =
+        (0..1000).map(|k| shell.point_at_angle(std::f64::consts::TAU * 3.0 * k as f64 / 999.0)).collect();
+    let logarithmic = OutlineOptions { spiral: Some(Spiral::Logarithmic), ..OutlineOptions::default() };
+    group.bench_function("spiral_fit_1k_points_one_core", |b| {
+        b.iter(|| pool.install(|| fit_outline(black_box(&spiral), &logarithmic).unwrap().m))
     });
     group.finish();
 }
