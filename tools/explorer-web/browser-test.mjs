@@ -306,6 +306,12 @@ try {
   await page.waitForFunction(() => document.querySelector('#view2d .outline-points') !== null);
   check(Number(await page.inputValue('#param-m')) === 5, 'a dropped outline is fitted: m = 5 and its points are drawn over the curve');
   await page.screenshot({ path: `${out}/outline.png` });
+  // The same outline with three C-points chosen: the current shape becomes a C-point curve.
+  await page.selectOption('#fit-outline-model', 'cpoints=3');
+  await drop(page, 'starfish.xy', star);
+  await page.waitForFunction(() => (new URL(location.href).searchParams.get('code') || '').startsWith('cp-'));
+  check((await page.locator('#fit').textContent()).includes('cpoints'), 'an outline fitted with three C-points becomes a C-point curve');
+  await page.selectOption('#fit-outline-model', 'superformula');
 
   // 12. A new kind starts from its defaults, whatever was edited before.
   const startKind = async (kind, prefix) => {

@@ -821,13 +821,17 @@ const OUTLINE_EXTENSIONS = ['csv', 'txt', 'xy', 'svg', 'png', 'jpg', 'jpeg'];
 async function fitOutline(file) {
   $('status').textContent = `fitting the superformula to ${file.name}…`;
   try {
-    const response = await fetch(`/api/fit-outline?name=${encodeURIComponent(file.name)}`, { method: 'POST', body: file });
+    // The model: `superformula`, `cpoints=K` or `spiral=KIND` (the select's value is the query).
+    const model = $('fit-outline-model').value;
+    const query = model === 'superformula' ? '' : `&${model}`;
+    const response = await fetch(`/api/fit-outline?name=${encodeURIComponent(file.name)}${query}`, { method: 'POST', body: file });
     const result = await response.json();
     if (!response.ok) throw new Error(result.error || response.statusText);
     clearCloud();
     state.outline = result.points;
     const f = result.fit;
-    const rows = ['m', 'fold', 'n1', 'n2', 'n3', 'b', 'scale', 'rotation_deg', 'centre', 'relative_residual', 'r_squared', 'outliers', 'points', 'seconds'].map((k) => [k, f[k]]);
+    const keys = ['m', 'fold', 'n1', 'n2', 'n3', 'b', 'scale', 'rotation_deg', 'centre', 'cpoints', 'growth', 'turns', 'relative_residual', 'r_squared', 'outliers', 'points', 'seconds'];
+    const rows = keys.filter((k) => f[k] !== null && f[k] !== undefined).map((k) => [k, f[k]]);
     $('fit').innerHTML = rows.map(([k, v]) => `<tr><td>${k}</td><td>${formatValue(v)}</td></tr>`).join('')
       + result.notes.map((n) => `<tr><td>note</td><td>${n}</td></tr>`).join('');
     $('fit-section').hidden = false;

@@ -503,27 +503,51 @@ async fn fit_cloud(State(state): State<AppState>, Query(query): Query<FitQuery>,
         .await
 }
 
+/// The query of `/api/fit-outline`: the file's name (its extension names the format) and the
+/// model — `cpoints=2…4` refits with C-points, `spiral=logarithmic|archimedean` fits a spiral
+/// traced in order.
+#[derive(Deserialize)]
+struct OutlineQuery {
+    name: Option<String>,
+    #[serde(default)]
+    cpoints: usize,
+    spiral: Option<String>,
+}
+
 /// The superformula fitted to an uploaded outline (points, SVG or a silhouette image): the fit,
-/// the shape about its centre, and the outline's points (at most 2 000) moved to that centre.
-async fn fit_outline(State(state): State<AppState>, Query(query): Query<FitQuery>, body: Bytes) -> Result<Json<Value>, ExplorerError> {
+/// the shape about its centre (a C-point curve or a spiral when asked), and the outline's points
+/// (at most 2 000) moved to that centre.
+async fn fit_outline(State(state): State<AppState>, Query(query): Query<OutlineQuery>, body: Bytes) -> Result<Json<Value>, ExplorerError> {
     let name = query
         .name
         .ok_or_else(|| ExplorerError::bad("give the file's name: /api/fit-outline?name=leaf.csv (its extension names the format)"))?;
     let extension = name.rsplit_once('.').map(|(_, e)| e.to_string()).unwrap_or_default();
+    let spiral = match query.spiral.as_deref() {
+        None | Some("") => None,
+        Some("logarithmic") => Some(fit::Spiral::Logarithmic),
+        Some("archimedean") => Some(fit::Spiral::Archimedean),
+        Some(other) => return Err(ExplorerError::bad(format!("spiral={other}: expected logarithmic or archimedean"))),
+    };
+    let options = fit::OutlineOptions { cpoints: query.cpoints, spiral, ..fit::OutlineOptions::default() };
     state
         .compute(move || {
             let start = Instant::now();
             let outline = supershape_io::read_outline_from(&body, &extension)?;
-            let fitted = fit::fit_outline(&outline.points, &fit::OutlineOptions::default())?;
+            let fitted = fit::fit_outline(&outline.points, &options)?;
             let step = outline.points.len().div_ceil(2000).max(1);
             let shown: Vec<f64> =
                 outline.points.iter().step_by(step).flat_map(|p| [p.x - fitted.centre.x, p.y - fitted.centre.y]).collect();
-            let shape = Shape::Superformula(fitted.superformula);
+            let shape = match &fitted.cpoints {
+                Some(curve) => Shape::CPoints(curve.clone()),
+                None => Shape::Superformula(fitted.superformula),
+            };
             Ok(Json(json!({
                 "points": shown, "shape": Spec::from_shape(&shape), "code": code_of(&shape).ok(), "notes": outline.notes,
                 "fit": {"m": fitted.m, "fold": fitted.fold, "n1": fitted.n[0], "n2": fitted.n[1], "n3": fitted.n[2], "b": fitted.b, "scale": fitted.scale,
                         "rotation_deg": fitted.rotation.to_degrees(), "centre": [fitted.centre.x, fitted.centre.y],
                         "relative_residual": fitted.relative_residual, "r_squared": fitted.r_squared, "outliers": fitted.outliers,
+                        "cpoints": fitted.cpoints.as_ref().map(|c| c.cpoints().len()), "growth": fitted.spiral.map(|s| s.1),
+                        "turns": fitted.spiral.map(|_| (fitted.angles[1] - fitted.angles[0]) / std::f64::consts::TAU),
                         "points": outline.points.len(), "seconds": start.elapsed().as_secs_f64()},
             })))
         })

@@ -555,6 +555,40 @@ fn a_dropped_outline_becomes_its_superformula() {
 }
 
 #[test]
+fn a_dropped_outline_is_fitted_with_cpoints_or_as_a_spiral() {
+    // The same star with two C-points: the shape comes back as a C-point curve.
+    let star = supershape::Superformula::new(supershape::SuperformulaParams::new(supershape::Symmetry::integer(5), 2.0, 7.0, 7.0)).unwrap();
+    let csv: String = (0..600)
+        .map(|k| {
+            let p = star.point_at_angle(std::f64::consts::TAU * k as f64 / 600.0);
+            format!("{},{}\n", p.x, p.y)
+        })
+        .collect();
+    let answer = request("POST", "/api/fit-outline?name=star.csv&cpoints=2", csv.into_bytes());
+    assert_eq!(answer.status, StatusCode::OK, "{}", answer.error());
+    let v = answer.json();
+    assert!(v["shape"]["kind"] == "cpoints" && v["fit"]["cpoints"] == 2 && v["fit"]["relative_residual"].as_f64().unwrap() < 1e-4, "{v}");
+    // A logarithmic spiral traced in order: growth and turns come back.
+    let mut params = supershape::SuperformulaParams::new(supershape::Symmetry::integer(4), 2.0, 2.0, 2.0);
+    params.modulation = supershape::curve::Modulation::Logarithmic { growth: 0.4 };
+    params.turns = Some(2.5);
+    let shell = supershape::Superformula::new(params).unwrap();
+    let csv: String = (0..500)
+        .map(|k| {
+            let p = shell.point_at_angle(std::f64::consts::TAU * 2.5 * k as f64 / 499.0);
+            format!("{},{}\n", p.x, p.y)
+        })
+        .collect();
+    let answer = request("POST", "/api/fit-outline?name=shell.csv&spiral=logarithmic", csv.into_bytes());
+    assert_eq!(answer.status, StatusCode::OK, "{}", answer.error());
+    let v = answer.json();
+    assert!((v["fit"]["growth"].as_f64().unwrap() - 0.4).abs() < 1e-6 && (v["fit"]["turns"].as_f64().unwrap() - 2.5).abs() < 1e-6, "{v}");
+    assert_eq!(v["shape"]["modulation"], "logarithmic");
+    let bad = request("POST", "/api/fit-outline?name=shell.csv&spiral=conical", b"0,0\n1,0\n".to_vec());
+    assert_eq!(bad.status, StatusCode::BAD_REQUEST);
+}
+
+#[test]
 fn cpoint_curves_are_edited_drawn_and_coded() {
     // The text form and the list form both read; the answer carries every C-point's parameters.
     let shape = json!({"kind": "cpoints", "cpoints": "0:4,100,100,100;180:5,0.4,1.7,1.7", "transition": "hermite"});
