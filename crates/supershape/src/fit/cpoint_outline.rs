@@ -138,6 +138,13 @@ pub(super) fn fit_cpoints(points: &[Point2<f64>], plain: OutlineFit, cpoints: us
 
 fn refit<const N: usize>(points: &[Point2<f64>], plain: OutlineFit) -> Result<OutlineFit, Error> {
     let k_count = cpoint_count(N);
+    if points.len() < 3 * N {
+        return Err(Error::InvalidInput(format!(
+            "{k_count} C-points have {N} parameters: give at least {} outline points, got {}",
+            3 * N,
+            points.len()
+        )));
+    }
     let functions = plain.superformula.params().functions;
     if functions != crate::curve::FunctionPair::CosSin {
         return Err(Error::InvalidInput("C-points are fitted with the (cos, sin) pair only".into()));

@@ -432,8 +432,8 @@ fn refine(descent: &Trace, functions: FunctionPair, m: u32, coarse: Params) -> R
     let figures = summarise(&radial);
     if figures.relative_residual > WORST_RESIDUAL {
         return Err(Error::InvalidInput(format!(
-            "the outline does not follow a {} spiral (residual {:.0} % of its radius)",
-            if spiral == Spiral::Logarithmic { "logarithmic" } else { "Archimedean" },
+            "the outline does not follow {} spiral (residual {:.0} % of its radius)",
+            if spiral == Spiral::Logarithmic { "a logarithmic" } else { "an Archimedean" },
             100.0 * figures.relative_residual
         )));
     }
@@ -464,7 +464,11 @@ fn refine(descent: &Trace, functions: FunctionPair, m: u32, coarse: Params) -> R
     };
     span = span.map(|a| (a + TAU * turns).max(0.0));
     Ok(OutlineFit {
-        superformula: library_curve(m, n, b, scale, rotation, functions, spiral.modulation(growth), span[1] / TAU)?,
+        superformula: library_curve(m, n, b, scale, rotation, functions, spiral.modulation(growth), span[1] / TAU).map_err(|e| {
+            Error::InvalidInput(format!(
+                "the fitted spiral is beyond what the library's curve holds ({e}): its size goes into a = s^(n1/n2) and b, which must lie in (0, 1e12]; rescale the outline's units"
+            ))
+        })?,
         m,
         fold: m,
         n,
