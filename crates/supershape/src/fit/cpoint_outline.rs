@@ -15,7 +15,7 @@
 //! closed fit's robust weights.
 
 use super::lm::{descend, Normal};
-use super::outline::{finite_row, isolated_points, reweighted, summarise, Model, EXPONENT_BOUNDS, WORST_RESIDUAL};
+use super::outline::{finite_row, isolated_points, reweighted, summarise, Model, EXPONENT_BOUNDS};
 use super::OutlineFit;
 use crate::curve::{CPoint, CPointCurve, SuperformulaParams, Symmetry, Transition};
 use crate::Error;
@@ -211,13 +211,8 @@ fn refit<const N: usize>(points: &[Point2<f64>], plain: OutlineFit) -> Result<Ou
             (d.norm(), d.norm() - r, w >= 0.5)
         })
         .collect();
-    let figures = summarise(&radial);
-    if figures.relative_residual > WORST_RESIDUAL {
-        return Err(Error::InvalidInput(format!(
-            "the C-point fit does not follow the outline (residual {:.0} % of its radius)",
-            100.0 * figures.relative_residual
-        )));
-    }
+    let figures =
+        summarise(&radial, |percent| format!("the C-point fit does not follow the outline (residual {percent:.0} % of its radius)"))?;
     Ok(OutlineFit {
         centre,
         rotation,

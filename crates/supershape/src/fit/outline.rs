@@ -703,13 +703,9 @@ fn fit_with_pair(points: &[Point2<f64>], options: &OutlineOptions) -> Result<Out
             (d.norm(), d.norm() - scale * model.log_radius(d.y.atan2(d.x) - rotation, b, n).0.exp(), w >= 0.5)
         })
         .collect();
-    let figures = summarise(&radial);
-    if figures.relative_residual > WORST_RESIDUAL {
-        return Err(Error::InvalidInput(format!(
-            "the outline does not follow r(φ) about any centre found (residual {:.0} % of its radius): it is not star-shaped, or not a superformula",
-            100.0 * figures.relative_residual
-        )));
-    }
+    let figures = summarise(&radial, |percent| {
+        format!("the outline does not follow r(φ) about any centre found (residual {percent:.0} % of its radius): it is not star-shaped, or not a superformula")
+    })?;
     let equal_terms = model.tied || (options.functions.swaps_at_quarter() && b.ln().abs() < 1e-3 && (n[1] / n[2] - 1.0).abs() < 1e-3);
     Ok(OutlineFit {
         superformula,
@@ -773,8 +769,9 @@ pub(super) struct Figures {
 }
 
 /// The figures from every point's (radius about the centre, radial residual in data units,
-/// inlier).
-pub(super) fn summarise(radial: &[(f64, f64, bool)]) -> Figures {
+/// inlier); a fit whose residual exceeds [`WORST_RESIDUAL`] of the radius is refused with the
+/// message `refusal` makes of the residual in percent.
+pub(super) fn summarise(radial: &[(f64, f64, bool)], refusal: impl FnOnce(f64) -> String) -> Result<Figures, Error> {
     let inliers = radial.iter().filter(|r| r.2).count();
     let count = inliers.max(1) as f64;
     let mean_rho = radial.iter().filter(|r| r.2).map(|r| r.0).sum::<f64>() / count;
@@ -790,18 +787,21 @@ pub(super) fn summarise(radial: &[(f64, f64, bool)]) -> Figures {
     }
     let rms_residual = (ss_res / count).sqrt();
     let relative_residual = rms_residual / (rms_radius / count).sqrt();
-    Figures {
+    if relative_residual > WORST_RESIDUAL {
+        return Err(Error::InvalidInput(refusal(100.0 * relative_residual)));
+    }
+    Ok(Figures {
         rms_residual,
         relative_residual,
         relative_residual_all: (ss_all / rms_radius_all).sqrt(),
         r_squared: if ss_tot > 0.0 { 1.0 - ss_res / ss_tot } else { 1.0 },
         inliers,
-    }
+    })
 }
 
 /// A fit whose residual exceeds this share of the radius is refused: the outline does not
 /// follow the model.
-pub(super) const WORST_RESIDUAL: f64 = 0.2;
+const WORST_RESIDUAL: f64 = 0.2;
 
 #[cfg(test)]
 mod tests {

@@ -18,7 +18,7 @@
 //! closed fit's robust weights. Deterministic.
 
 use super::lm::{descend, Normal};
-use super::outline::{bound_shape, converge_and_rank, finite_row, reweighted, shape_of, summarise, Model, Shape, WORST_RESIDUAL};
+use super::outline::{bound_shape, converge_and_rank, finite_row, reweighted, shape_of, summarise, Model, Shape};
 use super::{OutlineFit, OutlineOptions};
 use crate::curve::{FunctionPair, Modulation, Superformula, SuperformulaParams, Symmetry};
 use crate::Error;
@@ -429,14 +429,9 @@ fn refine(descent: &Trace, functions: FunctionPair, m: u32, coarse: Params) -> R
             (rho, rho - radius(phi), w >= 0.5)
         })
         .collect();
-    let figures = summarise(&radial);
-    if figures.relative_residual > WORST_RESIDUAL {
-        return Err(Error::InvalidInput(format!(
-            "the outline does not follow {} spiral (residual {:.0} % of its radius)",
-            if spiral == Spiral::Logarithmic { "a logarithmic" } else { "an Archimedean" },
-            100.0 * figures.relative_residual
-        )));
-    }
+    let kind = if spiral == Spiral::Logarithmic { "a logarithmic" } else { "an Archimedean" };
+    let figures =
+        summarise(&radial, |percent| format!("the outline does not follow {kind} spiral (residual {percent:.0} % of its radius)"))?;
     // The ends of the trace: its first and last inliers (a stray between two points can lie
     // beyond where the trace ends).
     let mut inlier_angles = angles.iter().zip(&weights).filter(|(_, &w)| w >= 0.5).map(|(a, _)| *a);
