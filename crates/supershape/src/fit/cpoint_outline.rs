@@ -187,11 +187,11 @@ fn refit<const N: usize>(points: &[Point2<f64>], plain: OutlineFit) -> Result<Ou
     let centre = Point2::new(x[0], x[1]);
     let rotation = x[2].rem_euclid(TAU);
     let anchor = rotation + x[3].rem_euclid(TAU / k_count as f64);
+    // The model's C-point j sits at θ + χ + 2πj/K; with χ reduced into one span by `shift`
+    // spans, the library's C-point c is the model's c − shift.
+    let shift = (x[3].div_euclid(TAU / k_count as f64) as i64).rem_euclid(k_count as i64) as usize;
     let cpoint_list: Vec<CPoint> = (0..k_count)
         .map(|c| {
-            // The model's C-point j sits at θ + χ + 2πj/K; with χ reduced into one span by
-            // `shift` spans, the library's C-point c is the model's c − shift.
-            let shift = (x[3].div_euclid(TAU / k_count as f64) as i64).rem_euclid(k_count as i64) as usize;
             let o = FIRST + 5 * ((c + k_count - shift) % k_count);
             let mut params = SuperformulaParams::new(Symmetry::integer(plain.m as u64), x[o + 2].exp(), x[o + 3].exp(), x[o + 4].exp());
             params.a = x[o].exp();
