@@ -100,7 +100,7 @@ fn curves() -> Result<Vec<GalleryCurve>> {
     let rational = sf("7/6", 0.3, 0.3, 0.3)?;
     out.push(("rational_m_7_6.svg", "superformula m=7/6 n=(0.3, 0.3, 0.3), closes after 6 turns", sample(&rational, 6000), true));
     let mut rose = *sf("6", 1.0, 7.0, 8.0)?.params();
-    rose.modulation = Modulation::Rhodonea { k: Symmetry::integer(3) };
+    rose.modulation = Modulation::Rhodonea { k: Symmetry::integer(3), phase: 0.0 };
     let rose = Superformula::new(rose)?;
     out.push(("rhodonea.svg", "superformula m=6 n=(1, 7, 8) × cos 3φ", sample(&rose, 3000), true));
     let mut spiral = *sf("5", 2.0, 7.0, 7.0)?.params();

@@ -358,7 +358,7 @@ function showControls() { state.rows.forEach((row) => row.show()); }
 
 /// Superformula parameters a C-point does not hold (a C-point curve has no modulation or turns);
 /// its one function pair is edited once for all C-points ([`PAIR_KEYS`]).
-const NOT_IN_CPOINTS = ['modulation', 'factor', 'k', 'growth', 'turns'];
+const NOT_IN_CPOINTS = ['modulation', 'factor', 'k', 'phase', 'growth', 'turns'];
 const PAIR_KEYS = ['functions', 'modulus', 'pair_n', 'poly1', 'poly2'];
 
 /// The C-point list at `path`: first the function pair every C-point shares (edited on the

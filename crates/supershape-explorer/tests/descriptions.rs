@@ -7,6 +7,7 @@
 
 use proptest::prelude::*;
 use serde_json::json;
+use std::f64::consts::PI;
 use supershape::code::{self, Decoded, Precision};
 use supershape::curve::{CPoint, CPointCurve, FunctionPair, Modulation, PolarCurve, Polynomial, Symmetry, Transition};
 use supershape::implicit::{SceneNode, SceneShape, Solidify};
@@ -40,7 +41,8 @@ fn modulation() -> impl Strategy<Value = Modulation> {
     prop_oneof![
         3 => Just(Modulation::None),
         1 => real(0.2, 3.0).prop_map(|scale| Modulation::Constant { scale }),
-        1 => (1u64..7, 1u64..4).prop_map(|(p, q)| Modulation::Rhodonea { k: Symmetry::rational(p, q).unwrap() }),
+        1 => (1u64..7, 1u64..4, prop_oneof![Just(0.0), real(-PI, PI)])
+            .prop_map(|(p, q, phase)| Modulation::Rhodonea { k: Symmetry::rational(p, q).unwrap(), phase }),
         1 => real(0.1, 2.0).prop_map(|growth| Modulation::Archimedean { growth }),
         1 => real(-1.0, 1.0).prop_map(|growth| Modulation::Logarithmic { growth }),
     ]

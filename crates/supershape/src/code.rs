@@ -25,9 +25,11 @@
 //! or explicit turns sets bit 6 of its flags and writes each factor as a superformula's body
 //! (its own flags byte, then its parameters), so every parameter of every kind has a code.
 //!
-//! A superformula's flags bit 7 announces an extras byte: the modulation (bits 0–2), the
+//! A superformula's flags bit 7 announces an extras byte: the modulation (bits 0–2: 0 none,
+//! 1 constant, 2 rhodonea, 3 Archimedean, 4 logarithmic, 5 rhodonea with a phase), the
 //! function pair in place of (cos, sin) (bits 3–5: 0 cos/sin, 1 cot/tan, 2 Jacobi, 3
-//! supercircle, 4 polynomials) and explicit turns (bit 7), followed by the modulation's value,
+//! supercircle, 4 polynomials) and explicit turns (bit 7), followed by the modulation's value
+//! (a rhodonea's k, then its phase when not 0),
 //! the turns, and the pair's modulus or exponent (one real) or its two polynomials (a byte with
 //! their lengths in the low and high nibble, then the coefficients): +3 bytes for Jacobi's pair.
 //!
@@ -506,7 +508,7 @@ impl Writer {
 
     /// A superformula's body: its flags byte (`low` in bits 0–3, which optional parts follow
     /// in bits 4–7), m1 [m2], n1 n2 n3 [a b] [α β] [extras byte: modulation tag in bits 0–2,
-    /// function pair in bits 3–5, turns in bit 7; then k or the modulation's value, turns, and
+    /// function pair in bits 3–5, turns in bit 7; then k [phase] or the modulation's value, turns, and
     /// the pair's modulus, exponent or polynomials].
     fn formula(&mut self, p: &SuperformulaParams, low: u8) -> Result<(), Error> {
         self.bytes.push(
@@ -530,12 +532,14 @@ impl Writer {
             let (tag, value) = match p.modulation {
                 Modulation::None => (0, None),
                 Modulation::Constant { scale } => (1, Some(scale)),
-                Modulation::Rhodonea { .. } => (2, None),
+                // A phase takes its own tag so that codes written before it existed still read.
+                Modulation::Rhodonea { phase, .. } if phase == 0.0 => (2, None),
+                Modulation::Rhodonea { phase, .. } => (5, Some(phase)),
                 Modulation::Archimedean { growth } => (3, Some(growth)),
                 Modulation::Logarithmic { growth } => (4, Some(growth)),
             };
             self.bytes.push(tag | (p.functions.index() as u8) << 3 | u8::from(p.turns.is_some()) << 7);
-            if let Modulation::Rhodonea { k } = p.modulation {
+            if let Modulation::Rhodonea { k, .. } = p.modulation {
                 self.symmetry(k)?;
             }
             if let Some(v) = value {
@@ -716,9 +720,10 @@ impl Reader<'_> {
             p.modulation = match tag & 7 {
                 0 => Modulation::None,
                 1 => Modulation::Constant { scale: self.real()? },
-                2 => Modulation::Rhodonea { k: self.symmetry()? },
+                2 => Modulation::Rhodonea { k: self.symmetry()?, phase: 0.0 },
                 3 => Modulation::Archimedean { growth: self.real()? },
                 4 => Modulation::Logarithmic { growth: self.real()? },
+                5 => Modulation::Rhodonea { k: self.symmetry()?, phase: self.real()? },
                 t => return Err(bad(&format!("unknown modulation {t}"))),
             };
             if tag & 0x80 != 0 {

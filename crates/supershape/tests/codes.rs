@@ -375,3 +375,23 @@ fn deformed_superellipsoids_round_trip_in_a_few_more_bytes() {
     bytes[last] = crc8(&bytes[..last]);
     assert!(code::decode(&bytes).is_err());
 }
+
+/// A rhodonea's phase has its own modulation tag: a rose without one keeps the code it had
+/// before phases existed (the text below was written then), and a phased rose round-trips.
+#[test]
+fn rhodonea_phases_round_trip_and_old_rose_codes_still_read() {
+    use supershape::curve::Modulation;
+    let rose = |phase: f64| {
+        let mut p = SuperformulaParams::new(Symmetry::integer(4), 2.0, 2.0, 2.0);
+        p.modulation = Modulation::Rhodonea { k: Symmetry::rational(5, 2).unwrap(), phase };
+        Shape::Superformula(Superformula::new(p).unwrap())
+    };
+    let written_before_phases = "sf-BIAEAdAH0AfQBwIFAoc";
+    assert_eq!(code::to_text(&code::encode(&rose(0.0), Precision::Auto).unwrap()).unwrap(), written_before_phases);
+    assert_eq!(code::decode_text(written_before_phases).unwrap(), Decoded::Shape(rose(0.0)));
+    for phase in [0.75, -2.5, 1e-3] {
+        let bytes = code::encode(&rose(phase), Precision::Auto).unwrap();
+        assert_eq!(code::decode(&bytes).unwrap(), Decoded::Shape(rose(phase)), "phase {phase}");
+        assert_eq!(bytes.len(), code::encode(&rose(0.0), Precision::Auto).unwrap().len() + 2, "a compact real more");
+    }
+}

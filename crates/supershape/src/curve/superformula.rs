@@ -123,10 +123,13 @@ pub enum Modulation {
         /// The constant factor (> 0).
         scale: f64,
     },
-    /// Rhodonea f = cos(kφ): the radius changes sign, giving rose-like petals.
+    /// Rhodonea f = cos(kφ + δ): the radius changes sign, giving rose-like petals.
     Rhodonea {
         /// The petal number k.
         k: Symmetry,
+        /// The phase δ, radians (turns the petals by −δ/k).
+        #[serde(default)]
+        phase: f64,
     },
     /// Archimedean spiral f = 1 + g·φ/(2π): the radius grows by g per turn.
     Archimedean {
@@ -147,9 +150,9 @@ impl Modulation {
         match *self {
             Modulation::None => (1.0, 0.0),
             Modulation::Constant { scale } => (scale, 0.0),
-            Modulation::Rhodonea { k } => {
+            Modulation::Rhodonea { k, phase } => {
                 let k = k.value();
-                let (s, c) = (k * phi).sin_cos();
+                let (s, c) = (k * phi + phase).sin_cos();
                 (c, -k * s)
             }
             Modulation::Archimedean { growth } => (1.0 + growth * phi / TAU, growth / TAU),
@@ -165,7 +168,7 @@ impl Modulation {
     fn closing_turns(&self) -> Option<u64> {
         match *self {
             Modulation::None | Modulation::Constant { .. } => Some(1),
-            Modulation::Rhodonea { k: Symmetry::Rational { q, .. } } => Some(q),
+            Modulation::Rhodonea { k: Symmetry::Rational { q, .. }, .. } => Some(q),
             _ => None,
         }
     }
@@ -183,7 +186,10 @@ impl Modulation {
                 }
                 Ok(())
             }
-            Modulation::Rhodonea { k } => check_range("k", k.value(), 0.0, 1e6, false).map(drop),
+            Modulation::Rhodonea { k, phase } => {
+                check_range("k", k.value(), 0.0, 1e6, false)?;
+                check_range("phase", phase, -1e6, 1e6, false).map(drop)
+            }
             Modulation::None => Ok(()),
         }
     }
@@ -307,8 +313,8 @@ impl Superformula {
     pub fn new(mut params: SuperformulaParams) -> Result<Self, Error> {
         params.m1 = params.m1.canonical("m1")?;
         params.m2 = params.m2.canonical("m2")?;
-        if let Modulation::Rhodonea { k } = params.modulation {
-            params.modulation = Modulation::Rhodonea { k: k.canonical("k")? };
+        if let Modulation::Rhodonea { k, phase } = params.modulation {
+            params.modulation = Modulation::Rhodonea { k: k.canonical("k")?, phase };
         }
         let p = &params;
         let n1 = check_range("n1", p.n1, -1000.0, 1000.0, false)?;
@@ -634,7 +640,7 @@ mod tests {
         let mut p = SuperformulaParams::new(Symmetry::integer(5), 0.8, 1.7, 2.3);
         p.a = 1.3;
         p.alpha = 0.2;
-        p.modulation = Modulation::Rhodonea { k: Symmetry::integer(2) };
+        p.modulation = Modulation::Rhodonea { k: Symmetry::integer(2), phase: 0.0 };
         let s = Superformula::new(p).unwrap();
         for i in 0..40 {
             let phi = 0.123 + 0.157 * i as f64;

@@ -553,7 +553,7 @@ impl ShapeSpec {
         (p.a, p.b, p.alpha, p.beta) = (self.number("a")?, self.number("b")?, self.number("alpha")?, self.number("beta")?);
         p.modulation = match self.value("modulation") {
             Some(ParamValue::Word("constant")) => Modulation::Constant { scale: self.number("factor")? },
-            Some(ParamValue::Word("rhodonea")) => Modulation::Rhodonea { k: self.symmetry("k")? },
+            Some(ParamValue::Word("rhodonea")) => Modulation::Rhodonea { k: self.symmetry("k")?, phase: self.number("phase")? },
             Some(ParamValue::Word("archimedean")) => Modulation::Archimedean { growth: self.number("growth")? },
             Some(ParamValue::Word("logarithmic")) => Modulation::Logarithmic { growth: self.number("growth")? },
             _ => Modulation::None,
@@ -662,7 +662,10 @@ impl ShapeSpec {
         let (word, value) = match p.modulation {
             Modulation::None => ("none", None),
             Modulation::Constant { scale } => ("constant", Some(("factor", n(scale)))),
-            Modulation::Rhodonea { k } => ("rhodonea", Some(("k", ParamValue::Symmetry(k)))),
+            Modulation::Rhodonea { k, phase } => {
+                spec.put("phase", n(phase));
+                ("rhodonea", Some(("k", ParamValue::Symmetry(k))))
+            }
             Modulation::Archimedean { growth } => ("archimedean", Some(("growth", n(growth)))),
             Modulation::Logarithmic { growth } => ("logarithmic", Some(("growth", n(growth)))),
         };
@@ -822,6 +825,6 @@ mod tests {
             serde_json::from_str(r#"{"kind": "superformula", "m": 6, "n1": 1, "n2": 7, "n3": 8, "modulation": "rhodonea", "k": "3/2"}"#)
                 .unwrap();
         let Shape::Superformula(f) = rose.to_shape().unwrap() else { panic!("a superformula") };
-        assert_eq!(f.params().modulation, Modulation::Rhodonea { k: Symmetry::rational(3, 2).unwrap() });
+        assert_eq!(f.params().modulation, Modulation::Rhodonea { k: Symmetry::rational(3, 2).unwrap(), phase: 0.0 });
     }
 }

@@ -142,7 +142,7 @@ fn superformula() -> Vec<Param> {
             choices: MODULATIONS,
             ..Param::new(
                 "modulation",
-                "factor f(φ) on r: constant c, rhodonea cos(kφ), Archimedean 1 + g·φ/2π, logarithmic exp(g·φ/2π)",
+                "factor f(φ) on r: constant c, rhodonea cos(kφ + δ), Archimedean 1 + g·φ/2π, logarithmic exp(g·φ/2π)",
                 ParamType::Choice,
             )
         }
@@ -150,6 +150,10 @@ fn superformula() -> Vec<Param> {
         .fixed(),
         number("factor", "the constant factor c (> 0)").required(num(1.0)).typical(0.05, 5.0, true).when("modulation", &["constant"]),
         symmetry("k", "rhodonea petal number k: integer, p/q or decimal").required(int(2)).when("modulation", &["rhodonea"]),
+        number("phase", "rhodonea phase δ in cos(kφ + δ), radians (turns the petals by −δ/k)")
+            .default(num(0.0))
+            .typical(-PI, PI, false)
+            .when("modulation", &["rhodonea"]),
         number("growth", "spiral growth g per turn")
             .required(num(0.5))
             .typical(-2.0, 2.0, false)
