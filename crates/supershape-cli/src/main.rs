@@ -421,7 +421,7 @@ enum Command {
     /// an SVG path, or a silhouette image (PNG/JPEG, a dark object on a light ground) — or to
     /// every outline of a folder, in parallel, one CSV row each.
     #[command(
-        after_help = "The outline must be star-shaped from its centre (the superformula is a polar curve r(φ)).\n\nExamples:\n  supershape fit-outline leaf.csv -o overlay.svg\n  supershape fit-outline seed.png --json\n  supershape fit-outline specimens/ --csv table.csv\n  supershape fit-outline petiole.png --functions supercircle --json\n  supershape fit-outline shell.csv --spiral logarithmic -o shell.svg\n  supershape fit-outline wing.csv --cpoints 3 --json"
+        after_help = "The outline must be star-shaped from its centre (the superformula is a polar curve r(φ)).\n\nExamples:\n  supershape fit-outline leaf.csv -o overlay.svg\n  supershape fit-outline seed.png --json\n  supershape fit-outline specimens/ --csv table.csv\n  supershape fit-outline petiole.png --functions supercircle --json\n  supershape fit-outline shell.csv --spiral logarithmic -o shell.svg\n  supershape fit-outline wing.csv --cpoints 3 --json\n  supershape fit-outline flower.csv --rose -o rose.svg"
     )]
     FitOutline {
         /// An outline file, or a folder of them.
@@ -445,6 +445,9 @@ enum Command {
         /// Refit with 2 to 4 C-points, each with its own a, b, n1, n2, n3 (a leaf's or wing's ends and sides).
         #[arg(long, default_value_t = 0)]
         cpoints: usize,
+        /// Fit a rose: the rhodonea factor cos(k(φ − θ)) times the superformula, k = p/q searched (q ≤ 3, k ≤ 12); the curve passes through its centre (about 1 s an outline).
+        #[arg(long)]
+        rose: bool,
         /// Print JSON: m, n1, n2, n3, b, scale, rotation_deg, centre, functions, residuals, R², shape, code, measures of fit and outline.
         #[arg(long)]
         json: bool,
@@ -646,8 +649,8 @@ fn run(cli: Cli) -> Result<()> {
         Command::Stress { shape, code, centre, plate, field, output, json } => {
             design::run_stress(shape, code.as_deref(), &centre, &plate, field, output.as_deref(), json)?
         }
-        Command::FitOutline { input, output, csv, max_m, functions, spiral, cpoints, json } => {
-            let options = outline::OutlineOptions { cpoints, ..outline::options(max_m, &functions, spiral.as_deref())? };
+        Command::FitOutline { input, output, csv, max_m, functions, spiral, cpoints, rose, json } => {
+            let options = outline::OutlineOptions { cpoints, rose, ..outline::options(max_m, &functions, spiral.as_deref())? };
             outline::run(&input, output.as_deref(), csv.as_deref(), &options, json)?
         }
         Command::Query { kind, a, b, json, resolution } => query::run_query(kind, &a, &b, json, resolution)?,

@@ -36,9 +36,11 @@ fn fit_file(path: &Path, options: &OutlineOptions) -> Result<Fitted> {
     let start = std::time::Instant::now();
     let fit = fit_outline(&input.points, options).with_context(|| path.display().to_string())?;
     let seconds = start.elapsed().as_secs_f64();
-    if fit.spiral.is_some() {
+    // A spiral and a rose enclose no area of their own (a rose's petals are traced twice when
+    // p·q is odd, and meet at its centre): no polygon measures.
+    if fit.spiral.is_some() || fit.rose.is_some() {
         let length = |p: &[Point2<f64>]| p.windows(2).map(|w| (w[1] - w[0]).norm()).sum::<f64>();
-        let arc_lengths = Some([length(&fit.curve_points(8192)), length(&input.points)]);
+        let arc_lengths = fit.spiral.map(|_| [length(&fit.curve_points(8192)), length(&input.points)]);
         return Ok(Fitted {
             points: input.points,
             notes: input.notes,
@@ -68,6 +70,14 @@ fn fit_file(path: &Path, options: &OutlineOptions) -> Result<Fitted> {
     })
 }
 
+/// The phase δ of a fitted rose's factor cos(kφ + δ).
+fn rose_phase(fit: &OutlineFit) -> Option<f64> {
+    match fit.superformula.params().modulation {
+        supershape::curve::Modulation::Rhodonea { phase, .. } => Some(phase),
+        _ => None,
+    }
+}
+
 /// The fitted curve as a shape: the C-point curve when there is one, else the superformula.
 fn fitted_shape(fit: &OutlineFit) -> Shape {
     match &fit.cpoints {
@@ -94,6 +104,7 @@ fn report(path: &Path, f: &Fitted) -> serde_json::Value {
             "kind": spiral_name(kind), "growth": growth, "turns": (f.fit.angles[1] - f.fit.angles[0]) / std::f64::consts::TAU,
             "angles": f.fit.angles, "arc_length": {"fit": f.arc_lengths.map(|a| a[0]), "outline": f.arc_lengths.map(|a| a[1])},
         })),
+        "rose": f.fit.rose.map(|k| json!({"k": k.to_string(), "phase": rose_phase(&f.fit)})),
         "seconds": f.seconds,
     })
 }
@@ -141,7 +152,7 @@ fn overlay(f: &Fitted) -> String {
 }
 
 /// The CSV columns of the batch mode.
-const COLUMNS: &str = "file,points,m,fold,n1,n2,n3,b,functions,spiral,growth,turns,cpoints,scale,rotation_deg,centre_x,centre_y,relative_residual,relative_residual_all,r_squared,outliers,fit_area,fit_perimeter,fit_Ix,fit_Iy,fit_J,fit_compactness,outline_area,outline_perimeter,outline_Ix,outline_Iy,outline_J,outline_compactness,code,error";
+const COLUMNS: &str = "file,points,m,fold,n1,n2,n3,b,functions,spiral,growth,turns,cpoints,rose,scale,rotation_deg,centre_x,centre_y,relative_residual,relative_residual_all,r_squared,outliers,fit_area,fit_perimeter,fit_Ix,fit_Iy,fit_J,fit_compactness,outline_area,outline_perimeter,outline_Ix,outline_Iy,outline_J,outline_compactness,code,error";
 
 fn csv_row(path: &Path, result: &Result<Fitted>) -> String {
     let file = path.display().to_string().replace(',', ";");
@@ -150,7 +161,7 @@ fn csv_row(path: &Path, result: &Result<Fitted>) -> String {
             let m = |x: &PolygonMeasures| format!("{},{},{},{},{},{}", x.area, x.perimeter, x.ix, x.iy, x.j, x.compactness);
             let code = code::encode_text(&fitted_shape(&f.fit), Precision::Auto).unwrap_or_default();
             format!(
-                "{file},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},",
+                "{file},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},",
                 f.points.len(),
                 f.fit.m,
                 f.fit.fold,
@@ -163,6 +174,7 @@ fn csv_row(path: &Path, result: &Result<Fitted>) -> String {
                 f.fit.spiral.map_or(String::new(), |s| s.1.to_string()),
                 f.fit.spiral.map_or(String::new(), |_| ((f.fit.angles[1] - f.fit.angles[0]) / std::f64::consts::TAU).to_string()),
                 f.fit.cpoints.as_ref().map_or(0, |c| c.cpoints().len()),
+                f.fit.rose.map_or(String::new(), |k| k.to_string()),
                 f.fit.scale,
                 f.fit.rotation.to_degrees(),
                 f.fit.centre.x,
@@ -334,6 +346,9 @@ pub fn run(input: &Path, output: Option<&Path>, csv: Option<&Path>, options: &Ou
                 let p = &c.params;
                 println!("    at {:.2}°: n = ({:.4}, {:.4}, {:.4}), a = {:.6}, b = {:.6}", c.angle_deg, p.n1, p.n2, p.n3, p.a, p.b);
             }
+        }
+        if let (Some(k), Some(phase)) = (f.rose, rose_phase(f)) {
+            println!("  rose: cos(kφ + δ) with k = {k}, δ = {phase:.6} (m = 0: the classical rose); no area measures");
         }
         if let Some(m) = &fitted.fit_measures {
             row("fit", m);

@@ -533,7 +533,7 @@ impl Writer {
                 Modulation::None => (0, None),
                 Modulation::Constant { scale } => (1, Some(scale)),
                 // A phase takes its own tag so that codes written before it existed still read.
-                Modulation::Rhodonea { phase, .. } if phase == 0.0 => (2, None),
+                Modulation::Rhodonea { phase: 0.0, .. } => (2, None),
                 Modulation::Rhodonea { phase, .. } => (5, Some(phase)),
                 Modulation::Archimedean { growth } => (3, Some(growth)),
                 Modulation::Logarithmic { growth } => (4, Some(growth)),

@@ -430,3 +430,66 @@ fn a_cpoint_outline_is_recovered_with_cpoints() {
         assert!((on - p).norm() < 1e-5, "point {k}: {p} vs {on}");
     }
 }
+
+/// Roses (the rhodonea factor of the Gielis seed, f = cos(kφ + δ)) drawn at random (fixed seed):
+/// k from 2, 3, 4, 5, 6, 7, 3/2, 5/2, 7/2, 2/3; half of them classical (R = 1), half times a
+/// superformula R of m 2 to 8 (n1 in [0.9, 4.5], n2 in [1, 4]) at its own phase; random size,
+/// centre and phase, 400 to 1 200 points at random along the curve (so in no order), noise of
+/// 1 % of the size per coordinate. k must come back exactly, and the curve lie within 3 % of
+/// the size of the truth both ways.
+#[test]
+fn random_roses_are_recovered() {
+    use supershape::curve::{Modulation, Superformula, SuperformulaParams, Symmetry};
+    let mut state = 1917u64;
+    let (mut right_k, mut close) = (0, 0);
+    for case in 0..12 {
+        let u = &mut state;
+        let petals: [(u64, u64); 10] = [(2, 1), (3, 1), (4, 1), (5, 1), (6, 1), (7, 1), (3, 2), (5, 2), (7, 2), (2, 3)];
+        let (p, q) = petals[(uniform(u) * petals.len() as f64) as usize];
+        let m = if case % 2 == 0 { 0 } else { 2 + (uniform(u) * 7.0) as u64 };
+        let n1 = 2.0 * 5f64.powf(uniform(u) - 0.5);
+        let n2 = 2.0 * 4f64.powf(uniform(u) - 0.5);
+        let n3 = if m % 2 == 1 { n2 } else { n2 * (0.8 + 0.4 * uniform(u)) };
+        let mut params = SuperformulaParams::new(Symmetry::integer(m), n1, n2, n3);
+        params.alpha = TAU * uniform(u);
+        params.beta = params.alpha;
+        params.modulation = Modulation::Rhodonea { k: Symmetry::rational(p, q).unwrap(), phase: TAU * uniform(u) };
+        let truth = Superformula::new(params).unwrap();
+        let turns = truth.turns();
+        let count = 400 + (uniform(u) * 800.0) as usize;
+        let centre = Point2::new(10.0 * uniform(u) - 5.0, 10.0 * uniform(u) - 5.0);
+        let scale = 0.5 + 3.0 * uniform(u);
+        let at = |t: f64| centre + scale * truth.point_at_angle(TAU * turns * t).coords;
+        let clean: Vec<Point2<f64>> = (0..=4000).map(|i| at(i as f64 / 4000.0)).collect();
+        let (lo, hi) = clean.iter().fold((clean[0], clean[0]), |(lo, hi), p| (lo.inf(p), hi.sup(p)));
+        let size = (hi - lo).norm();
+        let points: Vec<Point2<f64>> = (0..count)
+            .map(|_| {
+                let p = at(uniform(u));
+                let noise = 0.01 * size * 2.0 * 3f64.sqrt();
+                Point2::new(p.x + noise * (uniform(u) - 0.5), p.y + noise * (uniform(u) - 0.5))
+            })
+            .collect();
+        match fit_outline(&points, &OutlineOptions { rose: true, ..OutlineOptions::default() }) {
+            Ok(fit) => {
+                let curve = fit.curve_points(4000);
+                let worst = farthest_from(&curve, &clean).max(farthest_from(&clean, &curve)) / size;
+                let k = fit.rose.expect("a rose");
+                right_k += usize::from(k == Symmetry::rational(p, q).unwrap());
+                close += usize::from(worst < 0.03);
+                eprintln!("  {case}: k {p}/{q} m {m}: fit k {k} m {}, residual {:.4}, {worst:.3} off", fit.m, fit.relative_residual);
+            }
+            Err(e) => eprintln!("  {case}: k {p}/{q} m {m}: {e}"),
+        }
+    }
+    eprintln!("roses: k exact {right_k}/12, within 3 % {close}/12");
+    assert!(right_k >= 11 && close >= 10, "k {right_k}/12, close {close}/12");
+    // A rose is a closed curve through its centre: not a spiral, and C-points are not fitted to it.
+    let circle: Vec<Point2<f64>> = (0..50).map(|i| Point2::new((i as f64 * 0.3).cos(), (i as f64 * 0.3).sin())).collect();
+    for options in [
+        OutlineOptions { rose: true, spiral: Some(supershape::fit::Spiral::Logarithmic), ..OutlineOptions::default() },
+        OutlineOptions { rose: true, cpoints: 2, ..OutlineOptions::default() },
+    ] {
+        assert!(fit_outline(&circle, &options).unwrap_err().to_string().contains("rose"));
+    }
+}

@@ -13,11 +13,13 @@ mod lm;
 pub mod metrics;
 mod model;
 mod outline;
+mod rose;
 mod sdf;
 mod spiral;
 
 pub use deformed::{fit_deformed, fit_deformed_from, DeformMode, DeformedFit};
 pub use outline::{fit_outline, OutlineFit, OutlineOptions};
+pub use rose::{MAX_K as ROSE_MAX_K, MAX_Q as ROSE_MAX_Q};
 pub use sdf::{fit_sdf, SdfFit};
 pub use spiral::Spiral;
 

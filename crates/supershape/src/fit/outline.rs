@@ -27,6 +27,7 @@
 
 use super::cpoint_outline::fit_cpoints;
 use super::lm::Normal;
+use super::rose::fit_rose;
 use super::spiral::{fit_spiral, Spiral};
 use crate::curve::{CPointCurve, FunctionPair, Modulation, Superformula, SuperformulaParams, Symmetry};
 use crate::Error;
@@ -62,11 +63,23 @@ pub struct OutlineOptions {
     /// Refit the closed outline with this many C-points (2 to 4; 0: none), each with its own
     /// a, b, n1, n2, n3 — the two ends of a wing or a leaf (see the `cpoint_outline` module).
     pub cpoints: usize,
+    /// Fit a rose instead: the rhodonea factor cos(k(φ − θ)) times the superformula, k = p/q
+    /// searched (q ≤ [`ROSE_MAX_Q`](crate::fit::ROSE_MAX_Q), k ≤ [`ROSE_MAX_K`](crate::fit::ROSE_MAX_K)),
+    /// the curve through its centre (see the `rose` module).
+    pub rose: bool,
 }
 
 impl Default for OutlineOptions {
     fn default() -> Self {
-        OutlineOptions { max_m: 24, m_penalty: 0.5, functions: FunctionPair::CosSin, fit_pair_parameter: false, spiral: None, cpoints: 0 }
+        OutlineOptions {
+            max_m: 24,
+            m_penalty: 0.5,
+            functions: FunctionPair::CosSin,
+            fit_pair_parameter: false,
+            spiral: None,
+            cpoints: 0,
+            rose: false,
+        }
     }
 }
 
@@ -111,6 +124,9 @@ pub struct OutlineFit {
     /// superformula and exponents above are then the closed fit it started from, and the
     /// centre, rotation and figures are the C-point fit's.
     pub cpoints: Option<CPointCurve>,
+    /// With [`OutlineOptions::rose`], the fitted petal number k (the phase is the superformula's
+    /// rhodonea factor's, δ = −k·`rotation`; m = 0 is the classical rose, R = 1).
+    pub rose: Option<Symmetry>,
     /// The polar angles about `centre` that the fit spans: [0, 2π] for a closed outline; for a
     /// spiral those of its ends, unwrapped (the first in [0, 2π), the span over 2π its turns).
     pub angles: [f64; 2],
@@ -568,8 +584,10 @@ const ISOLATED: f64 = 4.0;
 /// line). Errors name what is wrong: too few points, collinear, not star-shaped.
 pub fn fit_outline(points: &[Point2<f64>], options: &OutlineOptions) -> Result<OutlineFit, Error> {
     match (options.cpoints, options.spiral) {
+        (0, Some(_)) if options.rose => Err(Error::InvalidInput("a rose is a closed curve, not a spiral: choose one".into())),
         (0, _) => fit_searching_pair(points, options),
         (_, Some(_)) => Err(Error::InvalidInput("C-points are fitted to closed outlines, not spirals".into())),
+        _ if options.rose => Err(Error::InvalidInput("C-points are fitted to outlines about an inner centre, not roses".into())),
         (cpoints, None) => fit_cpoints(points, fit_searching_pair(points, options)?, cpoints),
     }
 }
@@ -649,6 +667,9 @@ fn fit_with_pair(points: &[Point2<f64>], options: &OutlineOptions) -> Result<Out
     if let Some(spiral) = options.spiral {
         return fit_spiral(points, options, spiral);
     }
+    if options.rose {
+        return fit_rose(points, options);
+    }
     // Candidates about the centroid, then again about the best fit's centre (a gap or outliers
     // move the centroid, which blurs the profile's harmonics).
     let start = circle_centre(points).filter(|c| (c - mean).norm() < 3.0 * large.sqrt()).unwrap_or(mean);
@@ -723,6 +744,7 @@ fn fit_with_pair(points: &[Point2<f64>], options: &OutlineOptions) -> Result<Out
         outliers: points.len() - figures.inliers,
         spiral: None,
         cpoints: None,
+        rose: None,
         angles: [0.0, TAU],
         candidates: ranked.iter().map(|(m, bic, _)| (*m, *bic)).collect(),
     })
@@ -802,6 +824,31 @@ pub(super) fn summarise(radial: &[(f64, f64, bool)], refusal: impl FnOnce(f64) -
 /// A fit whose residual exceeds this share of the radius is refused: the outline does not
 /// follow the model.
 const WORST_RESIDUAL: f64 = 0.2;
+
+/// The library's curve ρ = f(φ)·s·R(φ − θ) over φ ∈ [0, 2π·turns] (`None`: its closing period):
+/// the phases carry θ, and a and b the size s (the modulation holds a spiral's or a rose's
+/// factor), as R(a, b) = s·R(1, b) for a = s^(n1/n2), b' = b·s^(n1/n3).
+#[allow(clippy::too_many_arguments)]
+pub(super) fn library_curve(
+    m: u32,
+    n: [f64; 3],
+    b: f64,
+    scale: f64,
+    rotation: f64,
+    functions: FunctionPair,
+    modulation: Modulation,
+    turns: Option<f64>,
+) -> Result<Superformula, Error> {
+    let mut params = SuperformulaParams::new(Symmetry::integer(m as u64), n[0], n[1], n[2]);
+    params.a = scale.powf(n[0] / n[1]);
+    params.b = b * scale.powf(n[0] / n[2]);
+    params.alpha = -(m as f64) * rotation / 4.0;
+    params.beta = params.alpha;
+    params.functions = functions;
+    params.modulation = modulation;
+    params.turns = turns;
+    Superformula::new(params)
+}
 
 #[cfg(test)]
 mod tests {

@@ -18,9 +18,9 @@
 //! closed fit's robust weights. Deterministic.
 
 use super::lm::{descend, Normal};
-use super::outline::{bound_shape, converge_and_rank, finite_row, reweighted, shape_of, summarise, Model, Shape};
+use super::outline::{bound_shape, converge_and_rank, finite_row, library_curve, reweighted, shape_of, summarise, Model, Shape};
 use super::{OutlineFit, OutlineOptions};
-use crate::curve::{FunctionPair, Modulation, Superformula, SuperformulaParams, Symmetry};
+use crate::curve::{FunctionPair, Modulation};
 use crate::Error;
 use nalgebra::{Point2, Vector2};
 use std::f64::consts::{PI, TAU};
@@ -459,7 +459,7 @@ fn refine(descent: &Trace, functions: FunctionPair, m: u32, coarse: Params) -> R
     };
     span = span.map(|a| (a + TAU * turns).max(0.0));
     Ok(OutlineFit {
-        superformula: library_curve(m, n, b, scale, rotation, functions, spiral.modulation(growth), span[1] / TAU).map_err(|e| {
+        superformula: library_curve(m, n, b, scale, rotation, functions, spiral.modulation(growth), Some(span[1] / TAU)).map_err(|e| {
             Error::InvalidInput(format!(
                 "the fitted spiral is beyond what the library's curve holds ({e}): its size goes into a = s^(n1/n2) and b, which must lie in (0, 1e12]; rescale the outline's units"
             ))
@@ -478,6 +478,7 @@ fn refine(descent: &Trace, functions: FunctionPair, m: u32, coarse: Params) -> R
         outliers: points.len() - figures.inliers,
         spiral: Some((spiral, growth)),
         cpoints: None,
+        rose: None,
         angles: span,
         candidates: Vec::new(),
     })
@@ -486,29 +487,4 @@ fn refine(descent: &Trace, functions: FunctionPair, m: u32, coarse: Params) -> R
 /// The refusal of an outline that does not wind about any point.
 fn not_a_spiral() -> Error {
     Error::InvalidInput("the outline does not turn half a turn about any point: it is not a spiral".into())
-}
-
-/// The library's curve ρ = f(φ)·s·R(φ − θ) over φ ∈ [0, 2π·turns]: the phases carry θ, and a
-/// and b the size s (the modulation holds the spiral), as R(a, b) = s·R(1, b) for
-/// a = s^(n1/n2), b' = b·s^(n1/n3).
-#[allow(clippy::too_many_arguments)]
-fn library_curve(
-    m: u32,
-    n: [f64; 3],
-    b: f64,
-    scale: f64,
-    rotation: f64,
-    functions: FunctionPair,
-    modulation: Modulation,
-    turns: f64,
-) -> Result<Superformula, Error> {
-    let mut params = SuperformulaParams::new(Symmetry::integer(m as u64), n[0], n[1], n[2]);
-    params.a = scale.powf(n[0] / n[1]);
-    params.b = b * scale.powf(n[0] / n[2]);
-    params.alpha = -(m as f64) * rotation / 4.0;
-    params.beta = params.alpha;
-    params.functions = functions;
-    params.modulation = modulation;
-    params.turns = Some(turns);
-    Superformula::new(params)
 }
