@@ -200,6 +200,14 @@ fn outline(c: &mut Criterion) {
     group.bench_function("spiral_fit_1k_points_one_core", |b| {
         b.iter(|| pool.install(|| fit_outline(black_box(&spiral), &logarithmic).unwrap().m))
     });
+    // A five-petal rose times the starfish's R, 1 000 points.
+    let mut params = *star.params();
+    params.modulation = Modulation::Rhodonea { k: supershape::Symmetry::integer(5), phase: 0.4 };
+    let rose = supershape::Superformula::new(params).unwrap();
+    let flower: Vec<nalgebra::Point2<f64>> =
+        (0..1000).map(|k| rose.point_at_angle(std::f64::consts::TAU * rose.turns() * k as f64 / 1000.0)).collect();
+    let roses = OutlineOptions { rose: true, ..OutlineOptions::default() };
+    group.bench_function("rose_fit_1k_points_one_core", |b| b.iter(|| pool.install(|| fit_outline(black_box(&flower), &roses).unwrap().m)));
     group.finish();
 }
 
