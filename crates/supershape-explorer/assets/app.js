@@ -821,7 +821,7 @@ const OUTLINE_EXTENSIONS = ['csv', 'txt', 'xy', 'svg', 'png', 'jpg', 'jpeg'];
 async function fitOutline(file) {
   $('status').textContent = `fitting the superformula to ${file.name}…`;
   try {
-    // The model: `superformula`, `cpoints=K` or `spiral=KIND` (the select's value is the query).
+    // The model: `superformula`, `cpoints=K`, `spiral=KIND` or `rose=true` (the select's value is the query).
     const model = $('fit-outline-model').value;
     const query = model === 'superformula' ? '' : `&${model}`;
     const response = await fetch(`/api/fit-outline?name=${encodeURIComponent(file.name)}${query}`, { method: 'POST', body: file });
@@ -830,7 +830,7 @@ async function fitOutline(file) {
     clearCloud();
     state.outline = result.points;
     const f = result.fit;
-    const keys = ['m', 'fold', 'n1', 'n2', 'n3', 'b', 'scale', 'rotation_deg', 'centre', 'cpoints', 'growth', 'turns', 'relative_residual', 'r_squared', 'outliers', 'points', 'seconds'];
+    const keys = ['m', 'fold', 'n1', 'n2', 'n3', 'b', 'scale', 'rotation_deg', 'centre', 'cpoints', 'growth', 'turns', 'rose_k', 'relative_residual', 'r_squared', 'outliers', 'points', 'seconds'];
     const rows = keys.filter((k) => f[k] !== null && f[k] !== undefined).map((k) => [k, f[k]]);
     $('fit').innerHTML = rows.map(([k, v]) => `<tr><td>${k}</td><td>${formatValue(v)}</td></tr>`).join('')
       + result.notes.map((n) => `<tr><td>note</td><td>${n}</td></tr>`).join('');

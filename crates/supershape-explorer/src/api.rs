@@ -505,13 +505,15 @@ async fn fit_cloud(State(state): State<AppState>, Query(query): Query<FitQuery>,
 
 /// The query of `/api/fit-outline`: the file's name (its extension names the format) and the
 /// model — `cpoints=2…4` refits with C-points, `spiral=logarithmic|archimedean` fits a spiral
-/// traced in order.
+/// traced in order, `rose=true` a rose (the rhodonea factor times the superformula).
 #[derive(Deserialize)]
 struct OutlineQuery {
     name: Option<String>,
     #[serde(default)]
     cpoints: usize,
     spiral: Option<String>,
+    #[serde(default)]
+    rose: bool,
 }
 
 /// The superformula fitted to an uploaded outline (points, SVG or a silhouette image): the fit,
@@ -528,7 +530,7 @@ async fn fit_outline(State(state): State<AppState>, Query(query): Query<OutlineQ
         Some("archimedean") => Some(fit::Spiral::Archimedean),
         Some(other) => return Err(ExplorerError::bad(format!("spiral={other}: expected logarithmic or archimedean"))),
     };
-    let options = fit::OutlineOptions { cpoints: query.cpoints, spiral, ..fit::OutlineOptions::default() };
+    let options = fit::OutlineOptions { cpoints: query.cpoints, spiral, rose: query.rose, ..fit::OutlineOptions::default() };
     state
         .compute(move || {
             let start = Instant::now();
@@ -548,6 +550,7 @@ async fn fit_outline(State(state): State<AppState>, Query(query): Query<OutlineQ
                         "relative_residual": fitted.relative_residual, "r_squared": fitted.r_squared, "outliers": fitted.outliers,
                         "cpoints": fitted.cpoints.as_ref().map(|c| c.cpoints().len()), "growth": fitted.spiral.map(|s| s.1),
                         "turns": fitted.spiral.map(|_| (fitted.angles[1] - fitted.angles[0]) / std::f64::consts::TAU),
+                        "rose_k": fitted.rose.map(|k| k.to_string()),
                         "points": outline.points.len(), "seconds": start.elapsed().as_secs_f64()},
             })))
         })

@@ -555,7 +555,7 @@ fn a_dropped_outline_becomes_its_superformula() {
 }
 
 #[test]
-fn a_dropped_outline_is_fitted_with_cpoints_or_as_a_spiral() {
+fn a_dropped_outline_is_fitted_with_cpoints_as_a_spiral_or_as_a_rose() {
     // The same star with two C-points: the shape comes back as a C-point curve.
     let star = supershape::Superformula::new(supershape::SuperformulaParams::new(supershape::Symmetry::integer(5), 2.0, 7.0, 7.0)).unwrap();
     let csv: String = (0..600)
@@ -586,6 +586,26 @@ fn a_dropped_outline_is_fitted_with_cpoints_or_as_a_spiral() {
     assert_eq!(v["shape"]["modulation"], "logarithmic");
     let bad = request("POST", "/api/fit-outline?name=shell.csv&spiral=conical", b"0,0\n1,0\n".to_vec());
     assert_eq!(bad.status, StatusCode::BAD_REQUEST);
+    // A four-petal rose (k = 2), turned by its phase: k and the phase come back in the shape.
+    let mut params = supershape::SuperformulaParams::new(supershape::Symmetry::integer(0), 2.0, 2.0, 2.0);
+    params.modulation = supershape::curve::Modulation::Rhodonea { k: supershape::Symmetry::integer(2), phase: 0.5 };
+    let rose = supershape::Superformula::new(params).unwrap();
+    let csv: String = (0..400)
+        .map(|k| {
+            let p = rose.point_at_angle(std::f64::consts::TAU * k as f64 / 400.0);
+            format!("{},{}\n", p.x, p.y)
+        })
+        .collect();
+    let answer = request("POST", "/api/fit-outline?name=rose.csv&rose=true", csv.into_bytes());
+    assert_eq!(answer.status, StatusCode::OK, "{}", answer.error());
+    let v = answer.json();
+    assert!(
+        v["fit"]["rose_k"] == "2" && v["shape"]["modulation"] == "rhodonea" && v["fit"]["relative_residual"].as_f64().unwrap() < 1e-6,
+        "{v}"
+    );
+    // cos(2φ + δ + π) draws the same curve (the petals change branch): the phase is δ modulo π.
+    let off = (v["shape"]["phase"].as_f64().unwrap() - 0.5).rem_euclid(std::f64::consts::PI);
+    assert!(off.min(std::f64::consts::PI - off) < 1e-6, "{v}");
 }
 
 #[test]

@@ -144,9 +144,13 @@ fn value_gradient(rose: &Rose, x: &Params, shape: &Shape, t: f64) -> Params {
 
 /// The curve's parameter t nearest the point `d` (about the centre): from the two likeliest of
 /// the 2q rays' parameters t = φ + πj — the least radial error, and the least distance from
-/// the curve's tangent there — Gauss–Newton steps on (C(t) − d)·C′(t) = 0 (at most eight, to 1e-9) each, the
+/// the curve's tangent there — Gauss–Newton steps on (C(t) − d)·C′(t) = 0 (at most eight, to 1e-12) each, the
 /// closer kept. (t, C(t) − d's signed distance along the curve's normal, the unit normal.)
-fn foot_point(rose: &Rose, x: &Params, shape: &Shape, d: &Vector2<f64>) -> (f64, f64, Vector2<f64>) {
+fn foot_point(rose: &Rose, x: &Params, shape: &Shape, d: &Vector2<f64>, start: Option<f64>) -> (f64, f64, Vector2<f64>) {
+    let step = 0.25 / rose.k().max(1.0);
+    if let Some(t) = start {
+        return descend_to_foot(rose, x, shape, d, t, step);
+    }
     let (rho, phi) = (d.norm(), d.y.atan2(d.x));
     let (mut radial, mut tangent) = ((f64::INFINITY, phi), (f64::INFINITY, phi));
     for j in 0..2 * rose.q {
@@ -161,29 +165,11 @@ fn foot_point(rose: &Rose, x: &Params, shape: &Shape, d: &Vector2<f64>) -> (f64,
             tangent = (to_tangent, t);
         }
     }
-    let step = 0.25 / rose.k().max(1.0);
-    let descend = |mut t: f64| {
-        for _ in 0..8 {
-            let (value, d_t) = value_at(rose, x, shape, t);
-            let (sin, cos) = t.sin_cos();
-            let (c, dc) = (Vector2::new(cos, sin) * value, Vector2::new(cos, sin) * d_t + Vector2::new(-sin, cos) * value);
-            let delta = ((c - d).dot(&dc) / dc.norm_squared().max(f64::MIN_POSITIVE)).clamp(-step, step);
-            t -= delta;
-            if delta.abs() < 1e-9 {
-                break;
-            }
-        }
-        let (value, d_t) = value_at(rose, x, shape, t);
-        let (sin, cos) = t.sin_cos();
-        let (c, dc) = (Vector2::new(cos, sin) * value, Vector2::new(cos, sin) * d_t + Vector2::new(-sin, cos) * value);
-        let normal = Vector2::new(dc.y, -dc.x) / dc.norm();
-        (t, (d - c).dot(&normal), normal)
-    };
-    let first = descend(radial.1);
+    let first = descend_to_foot(rose, x, shape, d, radial.1, step);
     if tangent.1 == radial.1 {
         return first;
     }
-    let second = descend(tangent.1);
+    let second = descend_to_foot(rose, x, shape, d, tangent.1, step);
     if second.1.abs() < first.1.abs() {
         second
     } else {
@@ -191,31 +177,70 @@ fn foot_point(rose: &Rose, x: &Params, shape: &Shape, d: &Vector2<f64>) -> (f64,
     }
 }
 
+/// Gauss–Newton on (C(t) − d)·C′(t) = 0 from `t`, steps of at most `step` (see [`foot_point`]).
+fn descend_to_foot(rose: &Rose, x: &Params, shape: &Shape, d: &Vector2<f64>, mut t: f64, step: f64) -> (f64, f64, Vector2<f64>) {
+    // C(t) and C′(t) about the centre.
+    let curve = |t: f64| {
+        let (value, d_t) = value_at(rose, x, shape, t);
+        let ray = Vector2::new(t.cos(), t.sin());
+        (ray * value, ray * d_t + Vector2::new(-ray.y, ray.x) * value)
+    };
+    for _ in 0..8 {
+        let (c, dc) = curve(t);
+        let delta = ((c - d).dot(&dc) / dc.norm_squared().max(f64::MIN_POSITIVE)).clamp(-step, step);
+        t -= delta;
+        if delta.abs() < 1e-12 {
+            break;
+        }
+    }
+    let (c, dc) = curve(t);
+    let normal = Vector2::new(dc.y, -dc.x) / dc.norm();
+    (t, (d - c).dot(&normal), normal)
+}
+
 /// The residual of point `p` — its signed distance from the curve at its foot point t — and
 /// the residual's gradient in the parameters: at the foot point ∂/∂t vanishes (the distance is
 /// least there), so ∂r/∂x = −n·∂C/∂x at fixed t, n the unit normal.
 fn residual(rose: &Rose, x: &Params, shape: &Shape, p: &Point2<f64>) -> Option<(f64, Params)> {
+    residual_from(rose, x, shape, p, None).map(|r| (r.0, r.1))
+}
+
+/// [`residual`] with the foot point sought from `start` only (when given), and the foot
+/// point's t.
+fn residual_from(rose: &Rose, x: &Params, shape: &Shape, p: &Point2<f64>, start: Option<f64>) -> Option<(f64, Params, f64)> {
     let d = p - Point2::new(x[0], x[1]);
     if d.norm_squared() == 0.0 {
         // The curve passes through its centre: a point there is on it.
-        return Some((0.0, [0.0; P]));
+        return Some((0.0, [0.0; P], 0.0));
     }
-    let (t, r, normal) = foot_point(rose, x, shape, &d);
+    let (t, r, normal) = foot_point(rose, x, shape, &d, start);
     let along_ray = normal.dot(&Vector2::new(t.cos(), t.sin()));
     let mut grad = value_gradient(rose, x, shape, t).map(|g| -along_ray * g);
     grad[0] = -normal.x;
     grad[1] = -normal.y;
-    finite_row(r, grad)
+    finite_row(r, grad).map(|(r, g)| (r, g, t))
 }
 
 /// Weighted Levenberg–Marquardt on the rose residuals; (parameters, weighted cost).
+///
+/// Between steps a point's foot point moves little: every fourth evaluation seeks it afresh
+/// (from the 2q rays), the others from where it was (a third of the time), so a point that
+/// changes petal as the curve moves is reassigned within four evaluations.
 fn minimise(rose: &Rose, start: Params, points: &[Point2<f64>], weights: &[f64], iterations: usize) -> (Params, f64) {
+    let feet = std::cell::RefCell::new(vec![None; points.len()]);
+    let evaluations = std::cell::Cell::new(0usize);
     let normal = |x: &Params| {
         let mut normal = Normal::<P>::zero();
         let shape = shape_of(x);
-        for (p, &w) in points.iter().zip(weights).filter(|s| *s.1 > 0.0) {
-            match residual(rose, x, &shape, p) {
-                Some((r, g)) => normal.add(w, r, &g),
+        let afresh = evaluations.get() % 4 == 0;
+        evaluations.set(evaluations.get() + 1);
+        let mut feet = feet.borrow_mut();
+        for ((p, &w), foot) in points.iter().zip(weights).zip(feet.iter_mut()).filter(|s| *s.0 .1 > 0.0) {
+            match residual_from(rose, x, &shape, p, if afresh { None } else { *foot }) {
+                Some((r, g, t)) => {
+                    normal.add(w, r, &g);
+                    *foot = Some(t);
+                }
                 None => normal.cost += w * 1e6,
             }
         }
@@ -328,12 +353,12 @@ fn harmonics(rose: &Rose, x: &Params, points: &[Point2<f64>], max_m: u32) -> Vec
 }
 
 /// The screen's score of a pure rose (R = 1) of size `s` turned by θ: both ways between the
-/// points and 64·p·q samples of the curve, each squared distance capped at [`CAP`] and the
+/// points and 32·p·q samples of the curve, each squared distance capped at [`CAP`] and the
 /// curve's weighted by arc length to as many points (see [`two_sided_cost`]) — nearest
 /// samples, not foot points, which is what makes it cheap enough for every k.
 fn chamfer(rose: &Rose, theta: f64, s: f64, points: &[Point2<f64>], tree: &ImmutableKdTree<f64, 2>) -> Result<f64, Error> {
     let x = [0.0, 0.0, theta, s.ln(), 0.0, 0.0, 0.0, 0.0, 0.0];
-    let curve = curve_samples(rose, &x, &shape_of(&x));
+    let curve = curve_samples(rose, &x, &shape_of(&x), 32);
     let entries: Vec<[f64; 2]> = curve.iter().map(|p| [p.x, p.y]).collect();
     let curve_tree = ImmutableKdTree::new_from_slice(&entries).map_err(|e| Error::InvalidInput(format!("k-d tree: {e:?}")))?;
     let to_curve: f64 =
@@ -341,10 +366,10 @@ fn chamfer(rose: &Rose, theta: f64, s: f64, points: &[Point2<f64>], tree: &Immut
     Ok(to_curve + points.len() as f64 * from_curve(&curve, tree))
 }
 
-/// (64·p + 32·m)·q points of the curve evenly in t over its q turns, the last the first again.
-fn curve_samples(rose: &Rose, x: &Params, shape: &Shape) -> Vec<Point2<f64>> {
-    // Enough for every petal and every lobe of R: 64 a petal, 32 a lobe, per turn.
-    let samples = (64 * rose.p as usize + 32 * rose.model.m as usize) * rose.q as usize;
+/// (`per_petal`·p + 32·m)·q points of the curve evenly in t over its q turns, the last the
+/// first again: enough for every petal and every lobe of R.
+fn curve_samples(rose: &Rose, x: &Params, shape: &Shape, per_petal: usize) -> Vec<Point2<f64>> {
+    let samples = (per_petal * rose.p as usize + 32 * rose.model.m as usize) * rose.q as usize;
     (0..=samples)
         .map(|j| {
             let t = TAU * rose.q as f64 * j as f64 / samples as f64;
@@ -383,7 +408,7 @@ const CAP: f64 = 0.04;
 fn two_sided_cost(rose: &Rose, x: &Params, points: &[Point2<f64>], tree: &ImmutableKdTree<f64, 2>) -> f64 {
     let shape = shape_of(x);
     let to_curve: f64 = points.iter().map(|p| residual(rose, x, &shape, p).map_or(CAP, |r| (r.0 * r.0).min(CAP))).sum();
-    to_curve + points.len() as f64 * from_curve(&curve_samples(rose, x, &shape), tree)
+    to_curve + points.len() as f64 * from_curve(&curve_samples(rose, x, &shape, 64), tree)
 }
 
 /// Fits a rose (see the module's notes) to outline points, in order or not.
@@ -414,7 +439,8 @@ pub(super) fn fit_rose(points: &[Point2<f64>], options: &OutlineOptions) -> Resu
         bic(rose, two_sided_cost(rose, x, points, tree), points.len() as f64, penalty)
     };
     let pure_start = |theta: f64, ln_s: f64| [0.0, 0.0, theta, ln_s, 0.0, 2f64.ln(), 2f64.ln(), 2f64.ln(), 0.0];
-    // (1), (2): the petal number, screened one-sided (cheap), the best 15 scored both ways.
+    // (1), (2): the petal number: every k's rotation by the cheap radial screen, then every k
+    // scored both ways there.
     let mut screened: Vec<(Rose, f64, f64)> = petal_numbers()
         .into_iter()
         .map(|pq| {
@@ -439,7 +465,13 @@ pub(super) fn fit_rose(points: &[Point2<f64>], options: &OutlineOptions) -> Resu
     let mut ranked: Vec<(Rose, Params, f64)> = Vec::new();
     for &(rose, x, _) in fitted.iter().take(2) {
         let (x, _) = minimise(&rose, x, &unit, &ones, 40);
-        ranked.push((rose, x, scored(&rose, &x, &unit, &tree)));
+        let pure_bic = scored(&rose, &x, &unit, &tree);
+        // The runner-up k only while its pure rose is within a factor 4 in cost of the best:
+        // R reshapes the petals, it does not move them.
+        if ranked.first().is_some_and(|best: &(Rose, Params, f64)| pure_bic > best.2 + unit.len() as f64 * 4f64.ln()) {
+            break;
+        }
+        ranked.push((rose, x, pure_bic));
         // (3): R's symmetry, from the harmonics of ln R along the rose.
         let mut ms: Vec<(u32, f64)> = Vec::new();
         for (h, phase) in harmonics(&rose, &x, &unit, options.max_m).into_iter().take(3) {
@@ -515,7 +547,7 @@ pub(super) fn fit_rose(points: &[Point2<f64>], options: &OutlineOptions) -> Resu
     let (n, b, rotation_r) = if m == 0 { ([2.0; 3], 1.0, 0.0) } else { ([x[5].exp(), x[6].exp(), x[7].exp()], x[4].exp(), x[8]) };
     let k = Symmetry::rational(rose.p, rose.q)?;
     let rotation = x[2].rem_euclid(TAU / rose.fold() as f64);
-    let modulation = Modulation::Rhodonea { k, phase: -rose.k() * rotation };
+    let modulation = Modulation::Rhodonea { k, phase: (-rose.k() * rotation).rem_euclid(TAU) };
     let superformula = library_curve(m, n, b, scale, rotation_r, FunctionPair::CosSin, modulation, None).map_err(|e| {
         Error::InvalidInput(format!("the fitted rose is beyond what the library's curve holds ({e}); rescale the outline's units"))
     })?;
