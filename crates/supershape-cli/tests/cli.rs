@@ -708,6 +708,34 @@ fn fit_outline_reads_points_svg_and_images_and_refuses_what_it_cannot_fit() {
     assert!(drawn.contains("<path d=\"M") && !drawn.contains("Z\" fill=\"none\" stroke=\"#d62728\""), "a spiral's overlay is open");
     fails_in_one_line(&["fit-outline", shell.to_str().unwrap(), "--spiral", "helical"]);
     fails_in_one_line(&["fit-outline", shell.to_str().unwrap(), "--spiral", "logarithmic", "--cpoints", "2"]);
+    // A rose drawn by `curve` with a phase (k = 3, three petals traced twice) comes back exactly.
+    let rose = temp("rose.csv");
+    let drawn = [
+        "curve",
+        "superformula",
+        "--m",
+        "0",
+        "--n1",
+        "2",
+        "--n2",
+        "2",
+        "--n3",
+        "2",
+        "--modulation",
+        "rhodonea",
+        "--k",
+        "3",
+        "--phase",
+        "0.7",
+    ];
+    assert!(supershape(&[&drawn[..], &["-o", rose.to_str().unwrap(), "--points", "600"]].concat()).status.success());
+    let v = json(&["fit-outline", rose.to_str().unwrap(), "--rose", "--json"]);
+    assert!(v["rose"]["k"] == "3" && (v["rose"]["phase"].as_f64().unwrap() - 0.7).abs() < 1e-9, "{v}");
+    assert!(
+        v["relative_residual"].as_f64().unwrap() < 1e-9 && v["measures"]["fit"].is_null() && v["shape"]["modulation"] == "rhodonea",
+        "{v}"
+    );
+    fails_in_one_line(&["fit-outline", rose.to_str().unwrap(), "--rose", "--spiral", "logarithmic"]);
     // C-points: a real wing refitted with three, each with its own exponents.
     let wing = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/outlines/mosquito-wings/wing_000.csv");
     let plain = json(&["fit-outline", wing.to_str().unwrap(), "--json"]);
