@@ -352,12 +352,12 @@ fn harmonics(rose: &Rose, x: &Params, points: &[Point2<f64>], max_m: u32) -> Vec
     strengths.into_iter().map(|(h, _, phase)| (h, phase)).collect()
 }
 
-/// The screen's score of a pure rose (R = 1) of size `s` turned by θ: both ways between the
+/// The screen's score of a pure rose (R = 1) `start`: both ways between the
 /// points and 32·p·q samples of the curve, each squared distance capped at [`CAP`] and the
 /// curve's weighted by arc length to as many points (see [`two_sided_cost`]) — nearest
 /// samples, not foot points, which is what makes it cheap enough for every k.
-fn chamfer(rose: &Rose, theta: f64, s: f64, points: &[Point2<f64>], tree: &ImmutableKdTree<f64, 2>) -> Result<f64, Error> {
-    let x = [0.0, 0.0, theta, s.ln(), 0.0, 0.0, 0.0, 0.0, 0.0];
+fn chamfer(rose: &Rose, start: &Params, points: &[Point2<f64>], tree: &ImmutableKdTree<f64, 2>) -> Result<f64, Error> {
+    let x = *start;
     let curve = curve_samples(rose, &x, &shape_of(&x), 32);
     let entries: Vec<[f64; 2]> = curve.iter().map(|p| [p.x, p.y]).collect();
     let curve_tree = ImmutableKdTree::new_from_slice(&entries).map_err(|e| Error::InvalidInput(format!("k-d tree: {e:?}")))?;
@@ -397,6 +397,17 @@ fn from_curve(curve: &[Point2<f64>], tree: &ImmutableKdTree<f64, 2>) -> f64 {
     }
 }
 
+/// Where the points crowd most — a rose's petals all meet at its centre — as the mean of the
+/// points within 0.15 (of the RMS radius) of the point with the most such neighbours: the
+/// centre when a gap has moved the centroid off it.
+fn densest(points: &[Point2<f64>], tree: &ImmutableKdTree<f64, 2>) -> Point2<f64> {
+    let near = |p: &Point2<f64>| tree.query(&[p.x, p.y]).within::<SquaredEuclidean<f64>>(0.15 * 0.15).unsorted().execute();
+    let crowded = points.iter().max_by_key(|p| near(p).len()).copied().unwrap_or_else(Point2::origin);
+    let neighbours = near(&crowded);
+    let sum = neighbours.iter().fold(Vector2::zeros(), |acc, n| acc + points[n.item as usize].coords);
+    Point2::from(sum / neighbours.len().max(1) as f64)
+}
+
 /// Each squared distance in [`two_sided_cost`] counts at most this much (relative to the RMS
 /// radius, 0.2²): outliers and a gap's unseen curve weigh alike for every candidate.
 const CAP: f64 = 0.04;
@@ -411,6 +422,9 @@ fn two_sided_cost(rose: &Rose, x: &Params, points: &[Point2<f64>], tree: &Immuta
     to_curve + points.len() as f64 * from_curve(&curve_samples(rose, x, &shape, 64), tree)
 }
 
+/// A centre the screen tries: itself, the points' (ρ, φ) about it, and the rose's size there.
+type ScreenCentre = (Point2<f64>, Vec<(f64, f64)>, f64);
+
 /// Fits a rose (see the module's notes) to outline points, in order or not.
 pub(super) fn fit_rose(points: &[Point2<f64>], options: &OutlineOptions) -> Result<OutlineFit, Error> {
     if options.functions != FunctionPair::CosSin {
@@ -421,12 +435,6 @@ pub(super) fn fit_rose(points: &[Point2<f64>], options: &OutlineOptions) -> Resu
     let unit: Vec<Point2<f64>> = points.iter().map(|p| Point2::from((p - centroid) / size)).collect();
     let stride = (unit.len() / 240).max(1);
     let subsample: Vec<Point2<f64>> = unit.iter().step_by(stride).copied().collect();
-    let polar: Vec<(f64, f64)> = subsample.iter().map(|p| (p.coords.norm(), p.y.atan2(p.x))).collect();
-    let outer = {
-        let mut radii: Vec<f64> = polar.iter().map(|p| p.0).collect();
-        radii.sort_by(f64::total_cmp);
-        radii[(0.97 * (radii.len() - 1) as f64) as usize]
-    };
     let penalty = options.m_penalty;
     let pure = |(p, q): (u64, u64)| Rose { p, q, model: Model::new(0, FunctionPair::CosSin) };
     let ones = vec![1.0; unit.len()];
@@ -435,29 +443,45 @@ pub(super) fn fit_rose(points: &[Point2<f64>], options: &OutlineOptions) -> Resu
         ImmutableKdTree::new_from_slice(&entries).map_err(|e| Error::InvalidInput(format!("k-d tree: {e:?}")))
     };
     let (sub_tree, tree) = (tree_of(&subsample)?, tree_of(&unit)?);
+    // The screen's centres: the centroid, and where the points crowd when that is elsewhere;
+    // about each the points' polar coordinates and the rose's size, their 97th percentile radius.
+    let peak = densest(&subsample, &sub_tree);
+    let centres: Vec<ScreenCentre> = [Point2::origin(), peak]
+        .into_iter()
+        .take(if peak.coords.norm() > 0.05 { 2 } else { 1 })
+        .map(|c| {
+            let polar: Vec<(f64, f64)> = subsample.iter().map(|p| ((p - c).norm(), (p.y - c.y).atan2(p.x - c.x))).collect();
+            let mut radii: Vec<f64> = polar.iter().map(|p| p.0).collect();
+            radii.sort_by(f64::total_cmp);
+            let outer = radii[(0.97 * (radii.len() - 1) as f64) as usize];
+            (c, polar, outer)
+        })
+        .collect();
     let scored = |rose: &Rose, x: &Params, points: &[Point2<f64>], tree: &ImmutableKdTree<f64, 2>| {
         bic(rose, two_sided_cost(rose, x, points, tree), points.len() as f64, penalty)
     };
-    let pure_start = |theta: f64, ln_s: f64| [0.0, 0.0, theta, ln_s, 0.0, 2f64.ln(), 2f64.ln(), 2f64.ln(), 0.0];
+    let pure_start = |c: &Point2<f64>, theta: f64, s: f64| [c.x, c.y, theta, s.ln(), 0.0, 2f64.ln(), 2f64.ln(), 2f64.ln(), 0.0];
     // (1), (2): the petal number: every k's rotation by the cheap radial screen, then every k
     // scored both ways there.
-    let mut screened: Vec<(Rose, f64, f64)> = petal_numbers()
-        .into_iter()
-        .map(|pq| {
-            let rose = pure(pq);
-            let (theta, cost) = screen(&rose, &polar, outer);
-            (rose, theta, cost)
-        })
-        .collect();
-    for s in &mut screened {
-        s.2 = bic(&s.0, chamfer(&s.0, s.1, outer, &subsample, &sub_tree)?, subsample.len() as f64, penalty);
+    let mut screened: Vec<(Rose, Params, f64)> = Vec::new();
+    for rose in petal_numbers().into_iter().map(pure) {
+        let mut best: Option<(Params, f64)> = None;
+        for (c, polar, outer) in &centres {
+            let start = pure_start(c, screen(&rose, polar, *outer).0, *outer);
+            let score = bic(&rose, chamfer(&rose, &start, &subsample, &sub_tree)?, subsample.len() as f64, penalty);
+            if best.is_none_or(|b| score < b.1) {
+                best = Some((start, score));
+            }
+        }
+        let (start, score) = best.expect("a centre");
+        screened.push((rose, start, score));
     }
     screened.sort_by(|a, b| a.2.total_cmp(&b.2));
     let mut fitted: Vec<(Rose, Params, f64)> = screened
         .iter()
         .take(5)
-        .map(|&(rose, theta, _)| {
-            let (x, _) = minimise(&rose, pure_start(theta, outer.ln()), &subsample, &ones[..subsample.len()], 20);
+        .map(|&(rose, start, _)| {
+            let (x, _) = minimise(&rose, start, &subsample, &ones[..subsample.len()], 20);
             (rose, x, scored(&rose, &x, &subsample, &sub_tree))
         })
         .collect();
