@@ -4,20 +4,25 @@
 //!
 //! A rose passes through its centre and ρ changes sign: a point at polar angle φ and radius ρ
 //! about the centre lies on the curve at t = φ + πj for one of the 2q half-turns j of the
-//! curve's q turns (j odd on the negative branch, where ρ(t) = −ρ). The residual is radial and
-//! in the outline's units — the closed fit's log-radius has no meaning where ρ → 0 —
-//! e = ρ − (−1)^j·ρ(φ + πj) with the branch j nearest the point, chosen anew at every
-//! evaluation (so a step may move a point to another petal, as closest-point fits do).
+//! curve's q turns (j odd on the negative branch, where ρ(t) = −ρ). Neither the closed fit's
+//! log-radius (no meaning where ρ → 0) nor a radial residual (near the centre the petals are
+//! almost radial, so a point just beside one is far from it along its ray) will do: the
+//! residual is the signed distance from the point's foot point on the curve, found by
+//! Gauss–Newton on t from the likeliest rays' t — afresh every fourth LM evaluation, else from
+//! the last foot point (so a point may move to another petal as the curve moves).
 //!
-//! Method, in coordinates about the centroid scaled to unit RMS radius (so every figure is
-//! relative): (1) every k = p/q with q ≤ 3 and k ≤ [`MAX_K`] whose rose has at least two-fold
-//! symmetry (the centroid is then its centre; k = 1 is a circle through its centre) is screened
-//! over a grid of rotations θ with R = 1 and s the outline's outer radius; (2) the best five by
-//! BIC are fitted (centre, θ, s) on a subsample, the best two on every point; (3) for each of
-//! those two, the symmetry m of R is sought in the harmonics of ln R = ln(ρ/(s·cos k(t − θ)))
-//! along t (as the closed fit finds m in ln ρ), each candidate m from four starts; (4) every
-//! (k, m) is ranked by BIC with a penalty growing with p + q + m, and the best refined on every
-//! point with the closed fit's robust weights.
+//! One-sided, a rose of many petals (k = 10/3 has twenty) passes near any point; candidates are
+//! therefore ranked by a two-sided score (see [`two_sided_cost`]) with BIC and a penalty on
+//! p + q + m. Method, in coordinates about the centroid scaled to unit RMS radius (so every
+//! figure is relative): (1) every k = p/q with q ≤ 3 and k ≤ [`MAX_K`] whose rose has at least
+//! two-fold symmetry (k = 1 is a circle through its centre) is screened with R = 1 — its
+//! rotation by a radial grid, then scored both ways on a sampled curve — about the centroid and
+//! about where the points crowd (the petals meet at the centre; a gap moves the centroid);
+//! (2) the best five are fitted (centre, θ, s) on a subsample, the best two on every point (the
+//! second only when close); (3) for each, the symmetry m of R is sought in the harmonics of
+//! ln R = ln(ρ/(s·cos k(t − θ))) along t (as the closed fit finds m in ln ρ), each candidate m
+//! from four starts on the subsample, the best two on every point; (4) every (k, m) is ranked,
+//! and the best refined on every point with the closed fit's robust weights.
 
 use super::lm::{descend, Normal};
 use super::outline::{
