@@ -358,7 +358,7 @@ fn harmonics(rose: &Rose, x: &Params, points: &[Point2<f64>], max_m: u32) -> Vec
 }
 
 /// The screen's score of a pure rose (R = 1) `start`: both ways between the
-/// points and 32·p·q samples of the curve, each squared distance capped at [`CAP`] and the
+/// points and 64·p samples of the curve, each squared distance capped at [`CAP`] and the
 /// curve's weighted by arc length to as many points (see [`two_sided_cost`]) — nearest
 /// samples, not foot points, which is what makes it cheap enough for every k.
 fn chamfer(rose: &Rose, start: &Params, points: &[Point2<f64>], tree: &ImmutableKdTree<f64, 2>) -> Result<f64, Error> {
@@ -371,10 +371,11 @@ fn chamfer(rose: &Rose, start: &Params, points: &[Point2<f64>], tree: &Immutable
     Ok(to_curve + points.len() as f64 * from_curve(&curve, tree))
 }
 
-/// (`per_petal`·p + 32·m)·q points of the curve evenly in t over its q turns, the last the
-/// first again: enough for every petal and every lobe of R.
-fn curve_samples(rose: &Rose, x: &Params, shape: &Shape, per_petal: usize) -> Vec<Point2<f64>> {
-    let samples = (per_petal * rose.p as usize + 32 * rose.model.m as usize) * rose.q as usize;
+/// Points of the curve evenly in t over its q turns, the last the first again: `per_pass` for
+/// each of its 2p passes through a petal and 32 for each lobe of R a turn — the same density
+/// along every candidate's curve, so none is scored closer for being sampled finer.
+fn curve_samples(rose: &Rose, x: &Params, shape: &Shape, per_pass: usize) -> Vec<Point2<f64>> {
+    let samples = per_pass * 2 * rose.p as usize + 32 * rose.model.m as usize * rose.q as usize;
     (0..=samples)
         .map(|j| {
             let t = TAU * rose.q as f64 * j as f64 / samples as f64;
