@@ -82,25 +82,39 @@ impl Rose {
     }
 }
 
-/// ρ(t) on the branch nearest a point at polar (ρ, φ) about the centre: (the branch's ρ(t)·(−1)^j,
-/// t, cos k(t − θ), sin k(t − θ), R, ∂ ln R) — R's derivatives as [`Model::log_radius`] gives them.
+/// The factors of ρ(t) = s·cos k(t − θ)·R(t − θ_R): sin and cos of k(t − θ), R, and R's
+/// derivatives as [`Model::log_radius`] gives them (R = 1 for m = 0).
+struct Factors {
+    sin_k: f64,
+    cos_k: f64,
+    r: f64,
+    g: [f64; 5],
+}
+
 #[inline]
-fn nearest_branch(rose: &Rose, x: &Params, shape: &Shape, rho: f64, phi: f64) -> (f64, f64, f64, f64, f64, [f64; 5]) {
-    let (k, s) = (rose.k(), x[3].exp());
-    let mut best = (f64::INFINITY, (0.0, 0.0, 0.0, 0.0, 0.0, [0.0; 5]));
+fn factors(rose: &Rose, x: &Params, shape: &Shape, t: f64) -> Factors {
+    let (sin_k, cos_k) = (rose.k() * (t - x[2])).sin_cos();
+    let (r, g) = if rose.model.m == 0.0 {
+        (1.0, [0.0; 5])
+    } else {
+        let (ln_r, g) = rose.model.log_radius(t - x[8], shape.b, shape.n);
+        (ln_r.exp(), g)
+    };
+    Factors { sin_k, cos_k, r, g }
+}
+
+/// The ray's parameter t = φ + πj nearest in radius a point at polar (ρ, φ) about the centre,
+/// and the rose's factor cos k(t − θ) there, signed for the branch ((−1)^j).
+fn nearest_branch(rose: &Rose, x: &Params, shape: &Shape, rho: f64, phi: f64) -> (f64, f64) {
+    let s = x[3].exp();
+    let mut best = (f64::INFINITY, (phi, 0.0));
     for j in 0..2 * rose.q {
         let t = phi + PI * j as f64;
-        let (sin_k, cos_k) = (k * (t - x[2])).sin_cos();
-        let (r, g) = if rose.model.m == 0.0 {
-            (1.0, [0.0; 5])
-        } else {
-            let (ln_r, g) = rose.model.log_radius(t - x[8], shape.b, shape.n);
-            (ln_r.exp(), g)
-        };
-        let sign = if j % 2 == 0 { 1.0 } else { -1.0 };
-        let value = sign * s * cos_k * r;
-        if (rho - value).abs() < best.0 {
-            best = ((rho - value).abs(), (value, t, sign * cos_k, sign * sin_k, r, g));
+        let f = factors(rose, x, shape, t);
+        let signed = if j % 2 == 0 { f.cos_k } else { -f.cos_k };
+        let e = (rho - s * signed * f.r).abs();
+        if e < best.0 {
+            best = (e, (t, signed));
         }
     }
     best.1
@@ -110,27 +124,15 @@ fn nearest_branch(rose: &Rose, x: &Params, shape: &Shape, rho: f64, phi: f64) ->
 #[inline]
 fn value_at(rose: &Rose, x: &Params, shape: &Shape, t: f64) -> (f64, f64) {
     let (k, s) = (rose.k(), x[3].exp());
-    let (sin_k, cos_k) = (k * (t - x[2])).sin_cos();
-    let (r, d_ln_r) = if rose.model.m == 0.0 {
-        (1.0, 0.0)
-    } else {
-        let (ln_r, g) = rose.model.log_radius(t - x[8], shape.b, shape.n);
-        (ln_r.exp(), g[0])
-    };
-    let value = s * cos_k * r;
-    (value, -k * s * sin_k * r + value * d_ln_r)
+    let f = factors(rose, x, shape, t);
+    let value = s * f.cos_k * f.r;
+    (value, -k * s * f.sin_k * f.r + value * f.g[0])
 }
 
 /// ∂ρ(t)/∂x at fixed t (0 for the centre's two), tied for odd m.
 fn value_gradient(rose: &Rose, x: &Params, shape: &Shape, t: f64) -> Params {
     let (k, s) = (rose.k(), x[3].exp());
-    let (sin_k, cos_k) = (k * (t - x[2])).sin_cos();
-    let (r, g) = if rose.model.m == 0.0 {
-        (1.0, [0.0; 5])
-    } else {
-        let (ln_r, g) = rose.model.log_radius(t - x[8], shape.b, shape.n);
-        (ln_r.exp(), g)
-    };
+    let Factors { sin_k, cos_k, r, g } = factors(rose, x, shape, t);
     let value = s * cos_k * r;
     let mut d_x = [0.0; P];
     d_x[2] = k * s * sin_k * r;
@@ -323,7 +325,7 @@ fn harmonics(rose: &Rose, x: &Params, points: &[Point2<f64>], max_m: u32) -> Vec
     for p in points {
         let d = p - Point2::new(x[0], x[1]);
         let rho = d.norm();
-        let (_, t, cos_k, ..) = nearest_branch(rose, x, &shape, rho, d.y.atan2(d.x));
+        let (t, cos_k) = nearest_branch(rose, x, &shape, rho, d.y.atan2(d.x));
         if cos_k > 0.4 {
             let bin = ((t.rem_euclid(TAU) / TAU * BINS as f64) as usize).min(BINS - 1);
             binned[bin].push((rho / (s * cos_k)).ln());
