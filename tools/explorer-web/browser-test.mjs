@@ -311,6 +311,17 @@ try {
   await drop(page, 'starfish.xy', star);
   await page.waitForFunction(() => (new URL(location.href).searchParams.get('code') || '').startsWith('cp-'));
   check((await page.locator('#fit').textContent()).includes('cpoints'), 'an outline fitted with three C-points becomes a C-point curve');
+  // A rose (k = 3, turned by its phase δ = 0.7) with the rose model chosen: k and δ are set.
+  let rose = '';
+  for (let k = 0; k < 600; k++) {
+    const t = 2 * Math.PI * k / 600, r = Math.cos(3 * t + 0.7);
+    rose += `${(r * Math.cos(t)).toFixed(6)} ${(r * Math.sin(t)).toFixed(6)}\n`;
+  }
+  await page.selectOption('#fit-outline-model', 'rose=true');
+  await drop(page, 'rose.xy', rose);
+  await page.waitForFunction(() => document.getElementById('fit').textContent.includes('rose_k'));
+  const [roseK, rosePhase] = [await page.inputValue('#param-k'), Number(await page.inputValue('#param-phase'))];
+  check(roseK === '3' && Math.abs(rosePhase - 0.7) < 1e-3, `a dropped rose is fitted: k ${roseK}, phase ${rosePhase} (truth 3, 0.7)`);
   await page.selectOption('#fit-outline-model', 'superformula');
 
   // 12. A new kind starts from its defaults, whatever was edited before.
