@@ -348,7 +348,8 @@ pub fn run(input: &Path, output: Option<&Path>, csv: Option<&Path>, options: &Ou
             }
         }
         if let (Some(k), Some(phase)) = (f.rose, rose_phase(f)) {
-            println!("  rose: cos(kφ + δ) with k = {k}, δ = {phase:.6} (m = 0: the classical rose); no area measures");
+            let classical = if f.m == 0 { " (m = 0: the classical rose, r = 1)" } else { "" };
+            println!("  rose: cos(kφ + δ) with k = {k}, δ = {phase:.6}{classical}; no area measures");
         }
         if let Some(m) = &fitted.fit_measures {
             row("fit", m);

@@ -492,4 +492,7 @@ fn random_roses_are_recovered() {
     ] {
         assert!(fit_outline(&circle, &options).unwrap_err().to_string().contains("rose"));
     }
+    // A circle is near some rose of many turns everywhere, but most of that rose is far from it.
+    let e = fit_outline(&circle, &OutlineOptions { rose: true, ..OutlineOptions::default() }).unwrap_err().to_string();
+    assert!(e.contains("not a rose"), "{e}");
 }

@@ -264,9 +264,29 @@ fn minimise(rose: &Rose, start: Params, points: &[Point2<f64>], weights: &[f64],
 }
 
 /// BIC of a fit of cost `cost` (squared residuals relative to the outline's RMS radius) to
-/// `n` points, costs below a 0.1 % RMS residual counted as equal (the penalty then decides).
-fn bic(rose: &Rose, cost: f64, n: f64, penalty: f64) -> f64 {
-    n * (cost / n).max(1e-6).ln() + (rose.free() + penalty * rose.complexity()) * n.ln()
+/// `n` points, costs per point below `floor` counted as equal (the penalty then decides).
+fn bic(rose: &Rose, cost: f64, n: f64, penalty: f64, floor: f64) -> f64 {
+    n * (cost / n).max(floor).ln() + (rose.free() + penalty * rose.complexity()) * n.ln()
+}
+
+/// The cost per point below which fits count as equal: a 0.1 % RMS residual, or twice what
+/// the curve's distance to the nearest point costs on a perfect fit — between points h apart
+/// its mean square is h²/12, so by arc length Σh³ / (12·Σh), h each point's distance to its
+/// nearest neighbour (points dense where the curve is fast, as at a rose's centre, count
+/// alike).
+fn cost_floor(points: &[Point2<f64>], tree: &ImmutableKdTree<f64, 2>) -> f64 {
+    let two = std::num::NonZero::new(2).expect("2 > 0");
+    let (mut cubes, mut lengths) = (0.0, 0.0);
+    for p in points {
+        let h = tree.query(&[p.x, p.y]).nearest_n::<SquaredEuclidean<f64>>(two).execute().last().map_or(0.0, |n| n.distance.sqrt());
+        cubes += h * h * h;
+        lengths += h;
+    }
+    if lengths > 0.0 {
+        (2.0 * cubes / (12.0 * lengths)).max(1e-6)
+    } else {
+        1e-6
+    }
 }
 
 /// Every k = p/q searched, p and q coprime, whose rose has at least two-fold symmetry.
@@ -390,19 +410,25 @@ fn curve_samples(rose: &Rose, x: &Params, shape: &Shape, per_pass: usize) -> Vec
 /// The mean over the curve `curve`, by arc length, of min(d², CAP), d the distance to the
 /// nearest point of `tree`.
 fn from_curve(curve: &[Point2<f64>], tree: &ImmutableKdTree<f64, 2>) -> f64 {
+    by_arc_length(curve, tree, |d2| d2.min(CAP)).unwrap_or(CAP)
+}
+
+/// The mean over the curve through the samples `curve`, by arc length (the trapezoid rule), of
+/// `f` of each sample's squared distance to the nearest point of `tree` (`None` for a curve of
+/// no length). The samples lie on the curve — chords' midpoints would not, and would score a
+/// curve sampled finer closer.
+fn by_arc_length(curve: &[Point2<f64>], tree: &ImmutableKdTree<f64, 2>, f: impl Fn(f64) -> f64) -> Option<f64> {
     let (mut length, mut weighted) = (0.0, 0.0);
+    let at = |p: &Point2<f64>| f(tree.query(&[p.x, p.y]).nearest_one::<SquaredEuclidean<f64>>().execute().distance);
+    let mut previous = at(&curve[0]);
     for pair in curve.windows(2) {
-        let mid = Point2::from((pair[0].coords + pair[1].coords) / 2.0);
-        let d2 = tree.query(&[mid.x, mid.y]).nearest_one::<SquaredEuclidean<f64>>().execute().distance;
+        let next = at(&pair[1]);
         let piece = (pair[1] - pair[0]).norm();
         length += piece;
-        weighted += piece * d2.min(CAP);
+        weighted += piece * (previous + next) / 2.0;
+        previous = next;
     }
-    if length > 0.0 && length.is_finite() {
-        weighted / length
-    } else {
-        CAP
-    }
+    (length > 0.0 && length.is_finite()).then(|| weighted / length)
 }
 
 /// Where the points crowd most — a rose's petals all meet at its centre — as the mean of the
@@ -430,6 +456,9 @@ fn two_sided_cost(rose: &Rose, x: &Params, points: &[Point2<f64>], tree: &Immuta
     to_curve + points.len() as f64 * from_curve(&curve_samples(rose, x, &shape, 64), tree)
 }
 
+/// The share of a fitted rose's length that may lie away from the points (a gap in the outline).
+const UNSEEN: f64 = 0.4;
+
 /// A centre the screen tries: itself, the points' (ρ, φ) about it, and the rose's size there.
 type ScreenCentre = (Point2<f64>, Vec<(f64, f64)>, f64);
 
@@ -451,6 +480,7 @@ pub(super) fn fit_rose(points: &[Point2<f64>], options: &OutlineOptions) -> Resu
         ImmutableKdTree::new_from_slice(&entries).map_err(|e| Error::InvalidInput(format!("k-d tree: {e:?}")))
     };
     let (sub_tree, tree) = (tree_of(&subsample)?, tree_of(&unit)?);
+    let (sub_floor, floor) = (cost_floor(&subsample, &sub_tree), cost_floor(&unit, &tree));
     // The screen's centres: the centroid, and where the points crowd when that is elsewhere;
     // about each the points' polar coordinates and the rose's size, their 97th percentile radius.
     let peak = densest(&subsample, &sub_tree);
@@ -466,7 +496,8 @@ pub(super) fn fit_rose(points: &[Point2<f64>], options: &OutlineOptions) -> Resu
         })
         .collect();
     let scored = |rose: &Rose, x: &Params, points: &[Point2<f64>], tree: &ImmutableKdTree<f64, 2>| {
-        bic(rose, two_sided_cost(rose, x, points, tree), points.len() as f64, penalty)
+        let floor = if points.len() == unit.len() { floor } else { sub_floor };
+        bic(rose, two_sided_cost(rose, x, points, tree), points.len() as f64, penalty, floor)
     };
     let pure_start = |c: &Point2<f64>, theta: f64, s: f64| [c.x, c.y, theta, s.ln(), 0.0, 2f64.ln(), 2f64.ln(), 2f64.ln(), 0.0];
     // (1), (2): the petal number: every k's rotation by the cheap radial screen, then every k
@@ -476,7 +507,7 @@ pub(super) fn fit_rose(points: &[Point2<f64>], options: &OutlineOptions) -> Resu
         let mut best: Option<(Params, f64)> = None;
         for (c, polar, outer) in &centres {
             let start = pure_start(c, screen(&rose, polar, *outer).0, *outer);
-            let score = bic(&rose, chamfer(&rose, &start, &subsample, &sub_tree)?, subsample.len() as f64, penalty);
+            let score = bic(&rose, chamfer(&rose, &start, &subsample, &sub_tree)?, subsample.len() as f64, penalty, sub_floor);
             if best.is_none_or(|b| score < b.1) {
                 best = Some((start, score));
             }
@@ -573,12 +604,27 @@ pub(super) fn fit_rose(points: &[Point2<f64>], options: &OutlineOptions) -> Resu
     let figures = summarise(&radial, |percent| {
         format!("the outline does not follow a rose ρ = s·cos(kφ)·r(φ) about any centre found (residual {percent:.0} % of its radius)")
     })?;
+    // Every point near the curve is not enough: a rose of many turns passes near any outline
+    // (a circle). Refused when more of the curve than `UNSEEN` lies away from every point —
+    // farther than 5 % of the RMS radius and three times the residual.
+    let away = (0.05f64.max(3.0 * figures.relative_residual)).powi(2);
+    let unseen = by_arc_length(&curve_samples(&rose, &x, &shape, 64), &tree, |d2| f64::from(u8::from(d2 > away))).unwrap_or(1.0);
+    if unseen > UNSEEN {
+        return Err(Error::InvalidInput(format!(
+            "{:.0} % of the best rose found (k = {}/{}) lies away from the outline's points: the outline is not a rose, or too little of it is seen",
+            100.0 * unseen,
+            rose.p,
+            rose.q
+        )));
+    }
     let centre = centroid + size * Vector2::new(x[0], x[1]);
     let m = rose.model.m as u32;
     let scale = size * x[3].exp();
     let (n, b, rotation_r) = if m == 0 { ([2.0; 3], 1.0, 0.0) } else { ([x[5].exp(), x[6].exp(), x[7].exp()], x[4].exp(), x[8]) };
     let k = Symmetry::rational(rose.p, rose.q)?;
-    let rotation = x[2].rem_euclid(TAU / rose.fold() as f64);
+    let period = TAU / rose.fold() as f64;
+    // (A rotation a rounding short of the period is 0.)
+    let rotation = Some(x[2].rem_euclid(period)).filter(|r| period - r > 1e-9 * period).unwrap_or(0.0);
     let modulation = Modulation::Rhodonea { k, phase: (-rose.k() * rotation).rem_euclid(TAU) };
     let superformula = library_curve(m, n, b, scale, rotation_r, FunctionPair::CosSin, modulation, None).map_err(|e| {
         Error::InvalidInput(format!("the fitted rose is beyond what the library's curve holds ({e}); rescale the outline's units"))
