@@ -30,6 +30,7 @@ use super::outline::{
 };
 use super::{OutlineFit, OutlineOptions};
 use crate::curve::{FunctionPair, Modulation, Symmetry};
+use crate::math::gcd;
 use crate::Error;
 use kiddo::{ImmutableKdTree, SquaredEuclidean};
 use nalgebra::{Point2, Vector2};
@@ -291,12 +292,6 @@ fn cost_floor(points: &[Point2<f64>], tree: &ImmutableKdTree<f64, 2>) -> f64 {
 
 /// Every k = p/q searched, p and q coprime, whose rose has at least two-fold symmetry.
 fn petal_numbers() -> Vec<(u64, u64)> {
-    let gcd = |mut a: u64, mut b: u64| {
-        while b != 0 {
-            (a, b) = (b, a % b);
-        }
-        a
-    };
     (1..=MAX_Q).flat_map(|q| (1..=MAX_K * q).map(move |p| (p, q))).filter(|&(p, q)| gcd(p, q) == 1 && !(p == 1 && q % 2 == 1)).collect()
 }
 
@@ -631,12 +626,6 @@ pub(super) fn fit_rose(points: &[Point2<f64>], options: &OutlineOptions) -> Resu
     })?;
     let equal_terms = rose.model.tied || (b.ln().abs() < 1e-3 && (n[1] / n[2] - 1.0).abs() < 1e-3);
     let r_fold = if equal_terms { m } else { m / 2 };
-    let gcd = |mut a: u64, mut b: u64| {
-        while b != 0 {
-            (a, b) = (b, a % b);
-        }
-        a
-    };
     let fold = if m == 0 { rose.fold() } else { gcd(rose.fold(), r_fold.max(1) as u64) };
     Ok(OutlineFit {
         angles: [0.0, TAU * superformula.turns()],
