@@ -118,12 +118,12 @@ impl State {
     /// the deformation's stretch along the ray ([`stretch`]).
     fn residual(&self, solid: &DeformedSuperellipsoid, p: &Point3<f64>) -> Option<(f64, [f64; N], f64)> {
         let y = self.model.local(p);
-        let q = solid.undeform(&Point3::from(y));
+        let (q, angle) = solid.undeform_with_angle(&Point3::from(y));
         let unposed = Model { rotation: Rotation3::identity(), translation: Vector3::zeros(), ..self.model };
         let (d, g) = unposed.radial(&q);
         // Unposed, the translation gradient is −∂d/∂q.
         let d_q = -Vector3::new(g[8], g[9], g[10]);
-        let (bend, taper) = solid.jacobians(&q);
+        let (bend, taper) = solid.jacobians_at(&q, angle);
         // The 3×3 inverse in closed form (cofactors): a quarter of the cost of an LU.
         let jacobian = bend * taper;
         let d_y = jacobian.transpose().try_inverse()? * d_q;
@@ -142,7 +142,7 @@ impl State {
         row[12] = pull.y * zy;
         row[4] -= (pull.x * self.warp[0] * zx + pull.y * self.warp[1] * zy) / a3;
         let (sx, sy) = solid.taper_at(q.z);
-        let d_bend = solid.bend_gradient(&Point3::new(sx * q.x, sy * q.y, q.z)).transpose() * d_y;
+        let d_bend = solid.bend_gradient_at(&Point3::new(sx * q.x, sy * q.y, q.z), angle).transpose() * d_y;
         row[13] = -d_bend.x;
         row[14] = -d_bend.y;
         (d.is_finite() && row.iter().all(|v| v.is_finite())).then_some((d, row, stretch(&jacobian, &q)))
@@ -519,8 +519,9 @@ fn distances(state: &State, cloud: &[Point3<f64>]) -> Vec<f64> {
     cloud
         .iter()
         .map(|p| {
-            let q = solid.undeform(&Point3::from(state.model.local(p)));
-            unposed.radial_distance(&q) * stretch(&solid.jacobian(&q), &q)
+            let (q, angle) = solid.undeform_with_angle(&Point3::from(state.model.local(p)));
+            let (bend, taper) = solid.jacobians_at(&q, angle);
+            unposed.radial_distance(&q) * stretch(&(bend * taper), &q)
         })
         .collect()
 }

@@ -171,30 +171,41 @@ impl DeformedSuperellipsoid {
     /// T⁻¹(B⁻¹(p)): a shape-frame point of the deformed shape back to the superellipsoid.
     /// Points past the taper's pinch (1 + K·z/a3 = 0) map to infinity.
     pub fn undeform(&self, p: &Point3<f64>) -> Point3<f64> {
+        self.undeform_with_angle(p).0
+    }
+
+    /// [`Self::undeform`] and the bend angle γ = k·z there as (sin γ, cos γ) — (0, 1) without a
+    /// bend: the inverse bend finds γ as an angle, so the Jacobians at the point need no
+    /// further trigonometry ([`Self::jacobians_at`], [`Self::bend_gradient_at`]).
+    pub(crate) fn undeform_with_angle(&self, p: &Point3<f64>) -> (Point3<f64>, (f64, f64)) {
         let k = self.deformation.bend.curvature;
-        let (x, y, z) = if k == 0.0 {
-            (p.x, p.y, p.z)
+        let (x, y, z, angle) = if k == 0.0 {
+            (p.x, p.y, p.z, (0.0, 1.0))
         } else {
             let (c, s) = self.direction;
             let (big_u, v, w) = (c * p.x + s * p.y, -s * p.x + c * p.y, p.z);
             // u = R − √((R − U)² + W²) and γ = atan2(W, R − U), multiplied through by k.
             let (du, dw) = (1.0 - k * big_u, k * w);
-            let u = (2.0 * big_u - k * (big_u * big_u + w * w)) / (1.0 + du.hypot(dw));
+            let hypot = du.hypot(dw);
+            let u = (2.0 * big_u - k * (big_u * big_u + w * w)) / (1.0 + hypot);
             let z = dw.atan2(du) / k;
-            (c * u - s * v, s * u + c * v, z)
+            // On the bend's axis (hypot = 0) γ is undefined; the atan2 above takes 0 there.
+            let angle = if hypot > 0.0 { (dw / hypot, du / hypot) } else { (0.0, 1.0) };
+            (c * u - s * v, s * u + c * v, z, angle)
         };
         let (sx, sy) = self.taper_at(z);
-        Point3::new(x / sx, y / sy, z)
+        (Point3::new(x / sx, y / sy, z), angle)
     }
 
     /// The Jacobian ∂(B∘T)/∂q at a shape-frame point q of the superellipsoid.
     pub fn jacobian(&self, q: &Point3<f64>) -> Matrix3<f64> {
-        let (bend, taper) = self.jacobians(q);
+        let (bend, taper) = self.jacobians_at(q, (self.deformation.bend.curvature * q.z).sin_cos());
         bend * taper
     }
 
-    /// (∂B/∂p at p = T(q), ∂T/∂q): the bend's and the taper's Jacobians.
-    pub(crate) fn jacobians(&self, q: &Point3<f64>) -> (Matrix3<f64>, Matrix3<f64>) {
+    /// (∂B/∂p at p = T(q), ∂T/∂q): the bend's and the taper's Jacobians at q, whose bend angle
+    /// γ = k·z has the sine and cosine given.
+    pub(crate) fn jacobians_at(&self, q: &Point3<f64>, (sg, cg): (f64, f64)) -> (Matrix3<f64>, Matrix3<f64>) {
         let a3 = self.base.scale()[2];
         let [kx, ky] = self.deformation.taper;
         let (sx, sy) = self.taper_at(q.z);
@@ -205,7 +216,6 @@ impl DeformedSuperellipsoid {
         }
         let (c, s) = self.direction;
         let u = c * sx * q.x + s * sy * q.y;
-        let (sg, cg) = (k * q.z).sin_cos();
         let stretch = 1.0 - k * u;
         // In (u, v, z) coordinates the bend is [[cos γ, 0, (1 − ku) sin γ], [0, 1, 0],
         // [−sin γ, 0, (1 − ku) cos γ]]; R_α turns those coordinates back to (x, y, z).
@@ -219,7 +229,9 @@ impl DeformedSuperellipsoid {
     /// v = ê⊥·p, ρ = 1/k − u, γ = kz: the bent point is p + ê·ρ(1 − cos γ) in the plane and
     /// ρ sin γ along z, and ∂k/∂b = ê, ∂ê/∂b = ê⊥ê⊥ᵀ/k, ∂u/∂b = (v/k)ê⊥, ∂γ/∂b = z·ê. At
     /// k → 0 the limit is (z²/2)·I in the plane and −z·p along z.
-    pub(crate) fn bend_gradient(&self, p: &Point3<f64>) -> nalgebra::Matrix3x2<f64> {
+    ///
+    /// The bend angle's (sin γ, cos γ) at p are given (see [`Self::undeform_with_angle`]).
+    pub(crate) fn bend_gradient_at(&self, p: &Point3<f64>, (sg, cg): (f64, f64)) -> nalgebra::Matrix3x2<f64> {
         use nalgebra::{Matrix3x2, RowVector2, Vector2};
         let k = self.deformation.bend.curvature;
         let plane = Vector2::new(p.x, p.y);
@@ -230,9 +242,8 @@ impl DeformedSuperellipsoid {
         let (c, s) = self.direction;
         let (e, normal) = (Vector2::new(c, s), Vector2::new(-s, c));
         let (u, v) = (e.dot(&plane), normal.dot(&plane));
-        let gamma = k * p.z;
-        let (sg, cg) = gamma.sin_cos();
-        let one_minus_cos = 2.0 * (gamma / 2.0).sin().powi(2);
+        // 1 − cos γ without cancellation: sin²γ / (1 + cos γ) while cos γ is not near −1.
+        let one_minus_cos = if cg > -0.5 { sg * sg / (1.0 + cg) } else { 1.0 - cg };
         let rho = 1.0 / k - u;
         let d_rho = -e / (k * k) - normal * (v / k);
         let d_gamma = e * p.z;
@@ -326,7 +337,11 @@ mod tests {
                 let t = i as f64 * 0.37;
                 let q = Point3::new(0.7 * t.sin(), 0.4 * (1.3 * t).cos(), 1.9 * (0.7 * t).sin());
                 let p = s.deform(&q);
-                assert!((s.undeform(&p) - q).norm() < 1e-12, "{:?}", s.deformation());
+                let (back, (sin, cos)) = s.undeform_with_angle(&p);
+                assert!((back - q).norm() < 1e-12, "{:?}", s.deformation());
+                // The angle the inverse bend reports is the bend's own, γ = k·z.
+                let gamma = s.deformation().bend.curvature * q.z;
+                assert!((sin - gamma.sin()).abs() < 1e-12 && (cos - gamma.cos()).abs() < 1e-12, "γ {gamma}: ({sin}, {cos})");
                 let j = s.jacobian(&q);
                 let h = 1e-6;
                 for k in 0..3 {
@@ -349,7 +364,7 @@ mod tests {
                 DeformedSuperellipsoid::unchecked(base, Deformation { taper: [0.0, 0.0], bend: Bend { curvature, angle_deg } })
             };
             for p in [Point3::new(0.4, -0.3, 1.2), Point3::new(-0.2, 0.1, -1.7)] {
-                let g = at(b).bend_gradient(&p);
+                let g = at(b).bend_gradient_at(&p, (at(b).deformation.bend.curvature * p.z).sin_cos());
                 for k in 0..2 {
                     let h = 1e-6;
                     let (mut plus, mut minus) = (b, b);
