@@ -9,9 +9,11 @@
 //! through k = 0 — all in closed form, checked against central differences in the tests. Each
 //! residual is weighted by the deformation's stretch along its ray (so the cost is about the
 //! world distance: undoing a strong taper would otherwise magnify the residuals at the narrow
-//! end and favour the rigid basin). With EMS the M-step is this weighted least squares and the
-//! E-step the EMS mixture's posteriors of the deformed distances; the least-squares methods
-//! weigh every point alike.
+//! end and favour the rigid basin). With EMS each start's first round takes the M-step (this
+//! weighted least squares) to convergence at the posteriors of its seeding, and the later
+//! rounds are the rigid fit's own EM ([`super::ems::Mixture`]: one pass per round computes the
+//! posteriors, σ², the outlier share and a damped Gauss–Newton step together); the
+//! least-squares methods weigh every point alike.
 //!
 //! Tapering and bending act along the shape's z axis: the fit bends and tapers about the rigid
 //! fit's longest axis (turned to z), the axis a banana, a horn or a tapered leg has.
@@ -19,7 +21,7 @@
 //! [`DeformMode::Auto`] keeps a deformation only when it pays by the Bayesian information
 //! criterion on the inliers: n·ln(Σd²/n) + k·ln n with k = 11 rigid parameters, 15 deformed.
 
-use super::ems::{inlier_posteriors, outlier_density};
+use super::ems::{inlier_posteriors, outlier_density, Distance, Mixture};
 use super::lm::{descend, Normal};
 use super::model::{Bounds, Model};
 use super::{normalise, normalised_model, world_superellipsoid, Fit, FitMethod, FitOptions, Frame};
@@ -238,39 +240,31 @@ fn fit_deformed_with(
         let taper = if free.0 { taper } else { [0.0; 2] };
         starts.push(State { model: normalised_model(w.base(), &frame), warp: [taper[0], taper[1], k * cos, k * sin] });
     }
-    // The mixture's negative log-likelihood on the subsample, EMS's own criterion: comparable
-    // across starts. Returns it with the mixture's σ² and outlier share.
-    let mixture = |d: &[f64], weights: &[f64]| {
-        let sigma2 = sigma2_of(d, weights);
-        let w = (1.0 - weights.iter().sum::<f64>() / weights.len() as f64).clamp(1e-6, 0.99);
-        let norm = (std::f64::consts::TAU * sigma2).powf(-1.5);
-        let score: f64 = -d.iter().map(|d| ((1.0 - w) * norm * (-0.5 * d * d / sigma2).exp() + w * p0).ln()).sum::<f64>();
-        (score, sigma2, w)
-    };
-    let mut best: Option<(f64, State, f64, f64)> = None;
+    let improve = |cloud| Improve { cloud, p0, outlier_ratio: options.outlier_ratio, bounds: &bounds, robust, whole: points.len() };
+    let (sub_fit, full_fit) = (improve(&sub[..]), improve(&cloud[..]));
+    let mut best: Option<EmState> = None;
     for (k, s) in starts.into_iter().enumerate() {
         // The rigid fit's posteriors suit its own start only: every other start begins from
         // its own E-step (EMS's seeding: σ² from the median) — the rigid posteriors of a
         // strongly tapered solid mark its tip as outliers and pull the start back.
-        let seed = if k < 1 || !robust { sub_prior.clone() } else { seed_weights(&s, &sub, p0, options.outlier_ratio) };
-        let (state, weights, d, passes) = refine(s, &sub, seed, p0, options, &bounds, free, 1, 15, START_TOLERANCE);
-        evaluations += passes * sub.len() / cloud.len();
-        if Some(k) == arc_index && best.as_ref().is_some_and(|b| mixture(&d, &weights).0 > b.0 + 0.1 * b.0.abs()) {
+        let model = Warped::new(s, free);
+        let seeded =
+            if k == 0 { mixture_of(model, &sub, &sub_prior, options.outlier_ratio) } else { seeded(model, &sub, options.outlier_ratio) };
+        let screened = sub_fit.leap(seeded, &mut evaluations);
+        if Some(k) == arc_index && best.as_ref().is_some_and(|b| screened.nll > b.nll + 0.1 * b.nll.abs()) {
             continue;
         }
-        let (state, weights, d, passes) = refine(state, &sub, weights, p0, options, &bounds, free, 2, 15, START_TOLERANCE);
-        evaluations += passes * sub.len() / cloud.len();
-        let (score, sigma2, w) = mixture(&d, &weights);
-        if best.as_ref().is_none_or(|b| score < b.0) {
-            best = Some((score, state, sigma2, w));
+        let refined = sub_fit.run(screened, START_ITERATIONS, &mut evaluations);
+        if best.as_ref().is_none_or(|b| refined.nll < b.nll) {
+            best = Some(refined);
         }
     }
-    let (_, state, sigma2, w) = best.expect("at least one start");
-    // The whole cloud's posteriors from the best start's mixture (the rigid fit's would pull a
+    // The whole cloud from the best start's mixture (the rigid fit's posteriors would pull a
     // deformed start back towards the rigid basin).
-    let weights = if robust { inlier_posteriors(&distances(&state, &cloud), sigma2, w, p0) } else { prior };
-    let (state, weights, deformed_d, passes) = refine(state, &cloud, weights, p0, options, &bounds, free, 2, 12, DESCENT_TOLERANCE);
-    evaluations += passes;
+    let fitted = full_fit.run(best.expect("at least one start"), FINAL_ITERATIONS, &mut evaluations);
+    let state = fitted.model.state;
+    let deformed_d: Vec<f64> = cloud.iter().map(|p| fitted.model.distance(p)).collect();
+    let weights = if robust { inlier_posteriors(&deformed_d, fitted.sigma2, fitted.w, p0) } else { prior };
     // The information criterion of both models on the same inliers.
     let rigid_d = super::ems::radial_distances(&rigid_model, &cloud);
     let inliers: Vec<usize> = (0..cloud.len()).filter(|&i| weights[i] > 0.5).collect();
@@ -301,90 +295,143 @@ fn fit_deformed_with(
     })
 }
 
-/// Relative cost decrease below which the final descent stops: a step that gains less than
-/// 1e-4 of the cost moves the parameters far less than the noise does (1e-7 took a fifth more
-/// passes for the same recovery).
-const DESCENT_TOLERANCE: f64 = 1e-4;
-
-/// The same for refining the starts, which only need to reach their basin to be compared:
-/// measured on the deformed recipes of seeds 11–18 (480 clouds), the recovery counts are those
-/// of 1e-7 (taper 157, bend 160, taper_bend 154 of 160) for a fifth fewer passes.
-const START_TOLERANCE: f64 = 1e-3;
-
 /// Points of the subsample on which the starts are refined.
 const SUBSAMPLE: usize = 400;
+/// EM rounds (one Gauss–Newton step each) of a start after its first round, and of the best
+/// start on the whole cloud; each run stops earlier when the likelihood settles to 1e-5.
+const START_ITERATIONS: usize = 30;
+const FINAL_ITERATIONS: usize = 20;
 
-/// The inlier posteriors of a start, as EMS seeds them: σ² a third of the median squared
-/// distance, the outlier prior the caller's or 0.3.
-fn seed_weights(state: &State, cloud: &[Point3<f64>], p0: f64, outlier_ratio: Option<f64>) -> Vec<f64> {
-    let d = distances(state, cloud);
-    let mut d2: Vec<f64> = d.iter().map(|d| d * d).collect();
-    d2.sort_by(f64::total_cmp);
-    inlier_posteriors(&d, (d2[d2.len() / 2] / 3.0).max(1e-4), outlier_ratio.unwrap_or(0.3), p0)
-}
-
-/// σ² of the weighted distances: Σw·d² / (3Σw).
-fn sigma2_of(d: &[f64], weights: &[f64]) -> f64 {
-    let total: f64 = weights.iter().sum();
-    (weights.iter().zip(d).map(|(w, d)| w * d * d).sum::<f64>() / (3.0 * total.max(1e-12))).max(1e-8)
-}
-
-/// `rounds` of EM (EMS) or one least-squares descent: Levenberg–Marquardt (at most
-/// `iterations` steps) on the weighted residuals, then the mixture's posteriors of the new
-/// distances. Returns the state, the weights, the state's distances ([`distances`]) and the
-/// passes over `cloud`.
-#[allow(clippy::too_many_arguments)]
-fn refine(
-    mut state: State,
-    cloud: &[Point3<f64>],
-    mut weights: Vec<f64>,
-    p0: f64,
-    options: &FitOptions,
-    bounds: &Bounds,
+/// A state with its solid and the deformations it may use: what EM fits. Its distance is the
+/// radial distance in the undeformed frame times the [`stretch`] (about the world distance),
+/// its gradient the radial gradient times the stretch (whose own derivative is second order
+/// at the noise level).
+#[derive(Clone, Copy, Debug)]
+struct Warped {
+    state: State,
+    solid: DeformedSuperellipsoid,
     free: (bool, bool),
-    rounds: usize,
-    iterations: usize,
-    tolerance: f64,
-) -> (State, Vec<f64>, Vec<f64>, usize) {
-    let robust = options.method == FitMethod::Ems;
-    let mut passes = 0;
-    let mut d = Vec::new();
-    for _ in 0..if robust { rounds } else { 1 } {
-        let (next, _, evaluations) = descend(
-            state,
-            |s: &State| {
-                let solid = s.solid(&s.warp);
-                let mut normal = Normal::<N>::zero();
-                for (p, &w) in cloud.iter().zip(&weights) {
-                    if w > 1e-12 {
-                        match s.residual(&solid, p) {
-                            // The stretch weighs the point as a fixed factor (its own
-                            // derivative is second order at the noise level).
-                            Some((r, g, k)) => normal.add(w * k * k, r, &g),
-                            None => normal.cost += w * 1e6,
-                        }
-                    }
-                }
-                normal.mirror();
-                normal
-            },
-            |s: &State, step: &[f64; N]| stepped(s, step, bounds, free),
-            if robust { iterations } else { 60 },
-            tolerance,
-        );
-        state = next;
-        passes += evaluations;
-        d = distances(&state, cloud);
-        if robust {
-            let total: f64 = weights.iter().sum();
-            let w = options.outlier_ratio.unwrap_or(1.0 - total / cloud.len() as f64).clamp(0.0, 0.99);
-            weights = inlier_posteriors(&d, sigma2_of(&d, &weights), w, p0);
+}
+
+impl Warped {
+    fn new(state: State, free: (bool, bool)) -> Warped {
+        Warped { solid: state.solid(&state.warp), state, free }
+    }
+}
+
+impl Distance<N> for Warped {
+    #[inline]
+    fn distance_lazy(&self, p: &Point3<f64>, want: impl FnOnce(f64) -> bool) -> (f64, Option<[f64; N]>) {
+        match self.state.residual(&self.solid, p) {
+            Some((d, row, stretch)) => {
+                let distance = d * stretch;
+                (distance, want(distance).then(|| row.map(|g| g * stretch)))
+            }
+            None => (self.distance(p), None),
         }
     }
-    if d.is_empty() {
-        d = distances(&state, cloud);
+
+    fn distance(&self, p: &Point3<f64>) -> f64 {
+        let (q, angle) = self.solid.undeform_with_angle(&Point3::from(self.state.model.local(p)));
+        let (bend, taper) = self.solid.jacobians_at(&q, angle);
+        let unposed = Model { rotation: Rotation3::identity(), translation: Vector3::zeros(), ..self.state.model };
+        unposed.radial_distance(&q) * stretch(&(bend * taper), &q)
     }
-    (state, weights, d, passes)
+
+    fn stepped(&self, step: &[f64; N], bounds: &Bounds) -> Warped {
+        Warped::new(stepped(&self.state, step, bounds, self.free), self.free)
+    }
+}
+
+type EmState = super::ems::State<Warped>;
+
+/// The mixture of `model` with the posteriors `prior` of its points: σ² = Σz·d²/(3Σz), the
+/// outlier share 1 − mean(z) (or the caller's).
+fn mixture_of(model: Warped, cloud: &[Point3<f64>], prior: &[f64], outlier_ratio: Option<f64>) -> EmState {
+    let total: f64 = prior.iter().sum();
+    let weighted: f64 = cloud.iter().zip(prior).map(|(p, z)| z * model.distance(p).powi(2)).sum();
+    let sigma2 = (weighted / (3.0 * total.max(1e-12))).max(1e-8);
+    let w = outlier_ratio.unwrap_or((1.0 - total / prior.len() as f64).clamp(1e-3, 0.95));
+    EmState { model, sigma2, w, nll: f64::INFINITY }
+}
+
+/// The mixture EMS seeds a start with: σ² a third of the median squared distance, the outlier
+/// share the caller's or 0.3.
+fn seeded(model: Warped, cloud: &[Point3<f64>], outlier_ratio: Option<f64>) -> EmState {
+    let mut d2: Vec<f64> = cloud.iter().map(|p| model.distance(p).powi(2)).collect();
+    d2.sort_by(f64::total_cmp);
+    EmState { model, sigma2: (d2[d2.len() / 2] / 3.0).max(1e-4), w: outlier_ratio.unwrap_or(0.3), nll: f64::INFINITY }
+}
+
+/// Refinement of a state on one cloud: EMS's EM (one pass per round: posteriors, σ², w and a
+/// damped Gauss–Newton step together), or, for the least-squares methods, Levenberg–Marquardt
+/// on every point alike, its score the sum of squares.
+struct Improve<'a> {
+    cloud: &'a [Point3<f64>],
+    p0: f64,
+    outlier_ratio: Option<f64>,
+    bounds: &'a Bounds,
+    robust: bool,
+    /// Points of the whole cloud, the unit of the passes counted.
+    whole: usize,
+}
+
+impl Improve<'_> {
+    /// Refines `state` for at most `iterations` rounds, adding the passes over the whole cloud
+    /// to `passes`.
+    fn run(&self, state: EmState, iterations: usize, passes: &mut usize) -> EmState {
+        if !self.robust {
+            return self.leap(state, passes);
+        }
+        let mut mixture = Mixture { cloud: self.cloud, p0: self.p0, fixed_w: self.outlier_ratio, bounds: self.bounds, evaluations: 0 };
+        let out = mixture.run(EmState { nll: f64::INFINITY, ..state }, iterations);
+        *passes += (mixture.evaluations * self.cloud.len()).div_ceil(self.whole);
+        out
+    }
+
+    /// Levenberg–Marquardt to convergence with the points weighted by their posteriors under
+    /// `state`'s mixture (EMS's own M-step) and held there, then the mixture of the new
+    /// distances. A start's first round decides its basin, and this one carries it much further
+    /// than one-step rounds, whose posteriors follow the model into the nearest basin: two
+    /// clouds of seed 12 whose rigid fit is a fat shell (IoU 0.13 and 0.002 from one-step
+    /// rounds) are recovered (0.97, 0.99), at the same count over the 960 clouds of seeds
+    /// 11–26. Without the mixture (least squares) every point weighs alike and the score is
+    /// the sum of squares.
+    fn leap(&self, state: EmState, passes: &mut usize) -> EmState {
+        let weights: Vec<f64> = if self.robust {
+            let distances: Vec<f64> = self.cloud.iter().map(|p| state.model.distance(p)).collect();
+            inlier_posteriors(&distances, state.sigma2, state.w, self.p0)
+        } else {
+            vec![1.0; self.cloud.len()]
+        };
+        let normal = |m: &Warped| {
+            let mut normal = Normal::<N>::zero();
+            for (p, &z) in self.cloud.iter().zip(&weights).filter(|(_, &z)| z > 1e-12) {
+                match m.distance_lazy(p, |_| true) {
+                    (d, Some(g)) if d.is_finite() && g.iter().all(|v| v.is_finite()) => normal.add(z, d, &g),
+                    _ => normal.cost += z * 1e6,
+                }
+            }
+            normal.mirror();
+            normal
+        };
+        let (iterations, tolerance) = if self.robust { (15, 1e-3) } else { (60, 1e-4) };
+        let (model, cost, evaluations) =
+            descend(state.model, normal, |m: &Warped, step: &[f64; N]| m.stepped(step, self.bounds), iterations, tolerance);
+        *passes += ((evaluations + 1) * self.cloud.len()).div_ceil(self.whole);
+        if !self.robust {
+            return EmState { model, sigma2: cost / (3.0 * self.cloud.len() as f64), w: 0.0, nll: cost };
+        }
+        let total: f64 = weights.iter().sum();
+        let distances: Vec<f64> = self.cloud.iter().map(|p| model.distance(p)).collect();
+        let weighted: f64 = weights.iter().zip(&distances).map(|(z, d)| z * d * d).sum();
+        let sigma2 = (weighted / (3.0 * total.max(1e-12))).max(1e-8);
+        let w = self.outlier_ratio.unwrap_or((1.0 - total / weights.len() as f64).clamp(1e-3, 0.95));
+        let mut mixture = Mixture { cloud: self.cloud, p0: self.p0, fixed_w: self.outlier_ratio, bounds: self.bounds, evaluations: 0 };
+        let mut state = EmState { model, sigma2, w, nll: f64::INFINITY };
+        state.nll = mixture.e_step(&state, &mut Vec::new());
+        state
+    }
 }
 
 /// A strongly bent solid (a horseshoe) whose rigid fit lays its axes across the bend: the arc
@@ -509,21 +556,6 @@ fn widths_start(model: &Model, cloud: &[Point3<f64>], weights: &[f64], (taper_fr
     }
     let translation = model.translation + model.rotation * Vector3::new(cx, cy, mid);
     State { model: Model { eps: [1.0, model.eps[1]], scale, translation, ..*model }, warp }
-}
-
-/// The radial distances (undeformed frame, times the [`stretch`]) of the cloud to the state's
-/// solid.
-fn distances(state: &State, cloud: &[Point3<f64>]) -> Vec<f64> {
-    let solid = state.solid(&state.warp);
-    let unposed = Model { rotation: Rotation3::identity(), translation: Vector3::zeros(), ..state.model };
-    cloud
-        .iter()
-        .map(|p| {
-            let (q, angle) = solid.undeform_with_angle(&Point3::from(state.model.local(p)));
-            let (bend, taper) = solid.jacobians_at(&q, angle);
-            unposed.radial_distance(&q) * stretch(&(bend * taper), &q)
-        })
-        .collect()
 }
 
 /// A step of the 15 parameters: the rigid part as [`Model::stepped`], the taper within

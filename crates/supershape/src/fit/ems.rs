@@ -13,7 +13,7 @@
 //! squareness ambiguities.
 
 use super::lm::Normal;
-use super::model::{Bounds, Model};
+use super::model::{Bounds, Model, N_PARAMS};
 use nalgebra::{Point3, Rotation3, Vector3};
 use rayon::prelude::*;
 
@@ -23,23 +23,49 @@ const MAX_EM_ITERATIONS: usize = 40;
 const SIGMA2_FLOOR: f64 = 1e-8;
 const MAX_SWITCHES: usize = 3;
 
-/// EM state.
-#[derive(Clone, Copy, Debug)]
-struct State {
-    model: Model,
-    sigma2: f64,
-    w: f64,
-    nll: f64,
+/// What EM fits: a model of `N` parameters with a signed distance to a point and its gradient.
+pub(crate) trait Distance<const N: usize>: Copy {
+    /// The distance of `p`, and its gradient only if `want(distance)`.
+    fn distance_lazy(&self, p: &Point3<f64>, want: impl FnOnce(f64) -> bool) -> (f64, Option<[f64; N]>);
+    /// The distance alone.
+    fn distance(&self, p: &Point3<f64>) -> f64;
+    /// The model after a parameter step, within `bounds`.
+    fn stepped(&self, step: &[f64; N], bounds: &Bounds) -> Self;
 }
 
-struct Mixture<'a> {
-    cloud: &'a [Point3<f64>],
+impl Distance<N_PARAMS> for Model {
+    #[inline]
+    fn distance_lazy(&self, p: &Point3<f64>, want: impl FnOnce(f64) -> bool) -> (f64, Option<[f64; N_PARAMS]>) {
+        self.radial_lazy(p, want)
+    }
+    #[inline]
+    fn distance(&self, p: &Point3<f64>) -> f64 {
+        self.radial_distance(p)
+    }
+    fn stepped(&self, step: &[f64; N_PARAMS], bounds: &Bounds) -> Self {
+        Model::stepped(self, step, bounds)
+    }
+}
+
+/// EM state: the model, the mixture's σ² and outlier share w, and its negative log-likelihood.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct State<M = Model> {
+    pub model: M,
+    pub sigma2: f64,
+    pub w: f64,
+    pub nll: f64,
+}
+
+/// The EMS mixture over one cloud.
+pub(crate) struct Mixture<'a> {
+    pub cloud: &'a [Point3<f64>],
     /// Uniform outlier density.
-    p0: f64,
+    pub p0: f64,
     /// The caller's fixed outlier prior, if any.
-    fixed_w: Option<f64>,
-    bounds: &'a Bounds,
-    evaluations: usize,
+    pub fixed_w: Option<f64>,
+    pub bounds: &'a Bounds,
+    /// Passes over `cloud` so far.
+    pub evaluations: usize,
 }
 
 impl Mixture<'_> {
@@ -57,14 +83,14 @@ impl Mixture<'_> {
     }
 
     /// Posteriors and the negative log-likelihood at `state` (distances only).
-    fn e_step(&mut self, state: &State, z: &mut Vec<f64>) -> f64 {
+    pub fn e_step<M: Distance<N>, const N: usize>(&mut self, state: &State<M>, z: &mut Vec<f64>) -> f64 {
         self.evaluations += 1;
         z.clear();
         let norm = Self::gaussian_norm(state.sigma2);
         let outlier = state.w * self.p0;
         let mut nll = 0.0;
         for p in self.cloud {
-            let d = state.model.radial_distance(p);
+            let d = state.model.distance(p);
             let (zi, total) = Self::posterior((state.w, state.sigma2), norm, outlier, if d.is_finite() { d * d } else { f64::INFINITY });
             z.push(zi);
             nll -= total.max(f64::MIN_POSITIVE).ln();
@@ -76,14 +102,14 @@ impl Mixture<'_> {
     /// computes the residuals, the posteriors (E) and the weighted normal equations together,
     /// updates σ² and w, and takes one damped Gauss–Newton step on Σ zᵢdᵢ² (M), checked by a
     /// distance-only pass and retried with more damping if it does not lower the cost.
-    fn run(&mut self, mut state: State, iterations: usize) -> State {
+    pub fn run<M: Distance<N>, const N: usize>(&mut self, mut state: State<M>, iterations: usize) -> State<M> {
         let mut z = Vec::with_capacity(self.cloud.len());
         let mut lambda: f64 = 1e-3;
         // σ² may shrink but not grow past where the run started: growing σ² is how EM drifts
         // into the degenerate optimum where one fat shell explains inliers and outliers alike.
         let sigma2_cap = state.sigma2;
         // The last state whose pass lowered the likelihood's negative, with its normal equations.
-        let mut accepted: Option<(State, Normal)> = None;
+        let mut accepted: Option<(State<M>, Normal<N>)> = None;
         for _ in 0..iterations {
             self.evaluations += 1;
             let norm = Self::gaussian_norm(state.sigma2);
@@ -93,7 +119,7 @@ impl Mixture<'_> {
             z.clear();
             for p in self.cloud {
                 let mut posterior = (0.0, 0.0);
-                let (d, g) = state.model.radial_lazy(p, |d| {
+                let (d, g) = state.model.distance_lazy(p, |d| {
                     let d_sq = if d.is_finite() { d * d } else { f64::INFINITY };
                     posterior = Self::posterior((state.w, state.sigma2), norm, outlier, d_sq);
                     posterior.0 > 1e-12
