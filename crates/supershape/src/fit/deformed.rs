@@ -418,7 +418,9 @@ impl Improve<'_> {
         let (iterations, tolerance) = if self.robust { (15, 1e-3) } else { (60, 1e-4) };
         let (model, cost, evaluations) =
             descend(state.model, normal, |m: &Warped, step: &[f64; N]| m.stepped(step, self.bounds), iterations, tolerance);
-        *passes += ((evaluations + 1) * self.cloud.len()).div_ceil(self.whole);
+        // With the mixture, three distance passes besides the descent's: the posteriors, σ² and
+        // the likelihood.
+        *passes += ((evaluations + if self.robust { 3 } else { 0 }) * self.cloud.len()).div_ceil(self.whole);
         if !self.robust {
             return EmState { model, sigma2: cost / (3.0 * self.cloud.len() as f64), w: 0.0, nll: cost };
         }
