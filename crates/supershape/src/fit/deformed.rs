@@ -424,13 +424,8 @@ impl Improve<'_> {
         if !self.robust {
             return EmState { model, sigma2: cost / (3.0 * self.cloud.len() as f64), w: 0.0, nll: cost };
         }
-        let total: f64 = weights.iter().sum();
-        let distances: Vec<f64> = self.cloud.iter().map(|p| model.distance(p)).collect();
-        let weighted: f64 = weights.iter().zip(&distances).map(|(z, d)| z * d * d).sum();
-        let sigma2 = (weighted / (3.0 * total.max(1e-12))).max(1e-8);
-        let w = self.outlier_ratio.unwrap_or((1.0 - total / weights.len() as f64).clamp(1e-3, 0.95));
+        let mut state = mixture_of(model, self.cloud, &weights, self.outlier_ratio);
         let mut mixture = Mixture { cloud: self.cloud, p0: self.p0, fixed_w: self.outlier_ratio, bounds: self.bounds, evaluations: 0 };
-        let mut state = EmState { model, sigma2, w, nll: f64::INFINITY };
         state.nll = mixture.e_step(&state, &mut Vec::new());
         state
     }
