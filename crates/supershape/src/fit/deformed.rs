@@ -377,13 +377,18 @@ struct Improve<'a> {
 }
 
 impl Improve<'_> {
+    /// EMS's mixture over this cloud.
+    fn mixture(&self) -> Mixture<'_> {
+        Mixture { cloud: self.cloud, p0: self.p0, fixed_w: self.outlier_ratio, bounds: self.bounds, evaluations: 0 }
+    }
+
     /// Refines `state` for at most `iterations` rounds, adding the passes over the whole cloud
     /// to `passes`.
     fn run(&self, state: EmState, iterations: usize, passes: &mut usize) -> EmState {
         if !self.robust {
             return self.leap(state, passes);
         }
-        let mut mixture = Mixture { cloud: self.cloud, p0: self.p0, fixed_w: self.outlier_ratio, bounds: self.bounds, evaluations: 0 };
+        let mut mixture = self.mixture();
         let out = mixture.run(EmState { nll: f64::INFINITY, ..state }, iterations);
         *passes += (mixture.evaluations * self.cloud.len()).div_ceil(self.whole);
         out
@@ -425,7 +430,7 @@ impl Improve<'_> {
             return EmState { model, sigma2: cost / (3.0 * self.cloud.len() as f64), w: 0.0, nll: cost };
         }
         let mut state = mixture_of(model, self.cloud, &weights, self.outlier_ratio);
-        let mut mixture = Mixture { cloud: self.cloud, p0: self.p0, fixed_w: self.outlier_ratio, bounds: self.bounds, evaluations: 0 };
+        let mut mixture = self.mixture();
         state.nll = mixture.e_step(&state, &mut Vec::new());
         state
     }
