@@ -37,14 +37,19 @@ type Mask = std::sync::Arc<Vec<bool>>;
 /// One primitive with what the cost needs of it.
 pub(crate) struct Part {
     /// Unique within a run (keys the exposure cache).
-    id: u64,
+    pub id: u64,
     pub surface: PartSurface,
     /// Distance from every point to this surface, capped at 3τ.
     pub column: Vec<f64>,
     /// A subsample of the surface for the exposed-surface term ...
-    probes: Vec<Point3<f64>>,
+    pub probes: Vec<Point3<f64>>,
     /// ... and the cost of each probe were it exposed: δ·ΔA·min(e, τ)².
-    probe_cost: Vec<f64>,
+    pub probe_cost: Vec<f64>,
+}
+
+/// Probe k of a part is its sample k × this.
+pub(crate) fn probe_stride(surface: &PartSurface) -> usize {
+    surface.sampled.points.len().div_ceil(PROBES).max(1)
 }
 
 /// Settings of one run (normalised units).
@@ -63,7 +68,7 @@ pub(crate) struct Cloud<'a> {
     pub progress: &'a (dyn Fn(&str) + Sync),
     /// Whether refits and merges may also try tapered and bent parts.
     pub deform: bool,
-    tree: ImmutableKdTree<f64, 3>,
+    pub tree: ImmutableKdTree<f64, 3>,
     /// For parts (a, b): which of a's probes lie inside b.
     inside: Mutex<HashMap<(u64, u64), Mask>>,
     next_id: std::sync::atomic::AtomicU64,
@@ -102,15 +107,15 @@ impl<'a> Cloud<'a> {
     }
 
     /// The clustering link radius at point `i`.
-    fn link_radius(&self, i: usize) -> f64 {
+    pub fn link_radius(&self, i: usize) -> f64 {
         self.link.max(3.0 * self.spacing[i])
     }
 
-    fn cap(&self) -> f64 {
+    pub fn cap(&self) -> f64 {
         3.0 * self.tau
     }
 
-    fn lambda(&self) -> f64 {
+    pub fn lambda(&self) -> f64 {
         LAMBDA_POINTS * self.min_points as f64 * self.tau * self.tau
     }
 
@@ -128,8 +133,8 @@ impl<'a> Cloud<'a> {
         let surface = PartSurface::new(*shape, self.tau, seed).ok()?;
         let cap = self.cap();
         let column = self.points.par_iter().map(|p| surface.distance(p, cap)).collect();
-        let stride = surface.samples.len().div_ceil(PROBES).max(1);
-        let probes: Vec<Point3<f64>> = surface.samples.iter().step_by(stride).copied().collect();
+        let stride = probe_stride(&surface);
+        let probes: Vec<Point3<f64>> = surface.sampled.points.iter().step_by(stride).copied().collect();
         let area = surface.area / probes.len() as f64;
         let probe_cost = probes
             .par_iter()
@@ -145,7 +150,7 @@ impl<'a> Cloud<'a> {
     }
 
     /// Which of `a`'s probes lie inside `b` (cached).
-    fn inside_mask(&self, a: &Part, b: &Part) -> Mask {
+    pub fn inside_mask(&self, a: &Part, b: &Part) -> Mask {
         if let Some(mask) = self.inside.lock().expect("not poisoned").get(&(a.id, b.id)) {
             return mask.clone();
         }
@@ -186,7 +191,7 @@ impl<'a> Cloud<'a> {
     }
 
     /// The EMS fit to `indices` (from `warm` too, if given) as a part.
-    fn fit_part(&self, indices: &[usize], warm: Option<&Superellipsoid>) -> Option<Part> {
+    pub fn fit_part(&self, indices: &[usize], warm: Option<&Superellipsoid>) -> Option<Part> {
         let points: Vec<Point3<f64>> = indices.iter().map(|&i| self.points[i]).collect();
         let options = FitOptions { screening: Screening::Quick, ..FitOptions::default() };
         let fitted = match warm {

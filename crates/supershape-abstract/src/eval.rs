@@ -10,7 +10,7 @@ use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
 use supershape::fit::metrics::Solid3;
 use supershape::mesh::TriMesh;
-use supershape::sample::synth::union_surface_samples;
+use supershape::sample::synth::carved_surface_samples;
 use supershape::solid::DeformedSuperellipsoid;
 use supershape::Error;
 
@@ -31,12 +31,23 @@ fn mean_nearest(from: &[Point3<f64>], to: &ImmutableKdTree<f64, 3>) -> f64 {
 /// so the estimate of two identical surfaces is a fraction of the input's point spacing. Parts
 /// may be superellipsoids or tapered and bent ones.
 pub fn chamfer_l1<P: Copy + Into<DeformedSuperellipsoid>>(surface: &[Point3<f64>], parts: &[P], seed: u64) -> Result<f64, Error> {
+    carved_chamfer_l1(surface, parts, &[], seed)
+}
+
+/// [`chamfer_l1`] to the surface of the union of `parts` less the union of `subtracted`
+/// ([`crate::Abstraction::subtracted`]).
+pub fn carved_chamfer_l1<P: Copy + Into<DeformedSuperellipsoid>>(
+    surface: &[Point3<f64>],
+    parts: &[P],
+    subtracted: &[DeformedSuperellipsoid],
+    seed: u64,
+) -> Result<f64, Error> {
     let frame = Frame::of(surface)?;
     if parts.is_empty() {
         return Err(Error::InvalidInput("no primitives".into()));
     }
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let (union, _) = union_surface_samples(parts, (4 * surface.len()).clamp(20_000, 200_000), 0.0, &mut rng)?;
+    let (union, _) = carved_surface_samples(parts, subtracted, (4 * surface.len()).clamp(20_000, 200_000), 0.0, &mut rng)?;
     let forward = mean_nearest(surface, &tree(&union)?);
     let backward = mean_nearest(&union, &tree(surface)?);
     Ok(0.5 * (forward + backward) / frame.scale)
@@ -46,6 +57,18 @@ pub fn chamfer_l1<P: Copy + Into<DeformedSuperellipsoid>>(surface: &[Point3<f64>
 /// over `samples` points uniform in the box around both (standard error ≈ √(IoU(1−IoU)/n_inside)).
 pub fn iou<P: Solid3 + Sync>(
     parts: &[P],
+    inside: impl Fn(&Point3<f64>) -> bool + Sync,
+    solid_box: (Point3<f64>, Point3<f64>),
+    samples: usize,
+    seed: u64,
+) -> f64 {
+    carved_iou(parts, &[], inside, solid_box, samples, seed)
+}
+
+/// [`iou`] of the union of `parts` less the union of `subtracted`.
+pub fn carved_iou<P: Solid3 + Sync>(
+    parts: &[P],
+    subtracted: &[DeformedSuperellipsoid],
     inside: impl Fn(&Point3<f64>) -> bool + Sync,
     solid_box: (Point3<f64>, Point3<f64>),
     samples: usize,
@@ -66,7 +89,7 @@ pub fn iou<P: Solid3 + Sync>(
             let (mut both, mut either) = (0usize, 0usize);
             for _ in 0..per {
                 let p = Point3::from(Vector3::from_fn(|k, _| rng.random_range(lo[k]..=hi[k])));
-                let a = parts.iter().any(|s| s.contains(&p));
+                let a = parts.iter().any(|s| s.contains(&p)) && !subtracted.iter().any(|s| s.inside_outside(&p) < 1.0);
                 let b = inside(&p);
                 both += usize::from(a && b);
                 either += usize::from(a || b);

@@ -21,6 +21,7 @@
 //! # Ok::<(), supershape::Error>(())
 //! ```
 
+mod carve;
 mod cloud;
 mod cluster;
 pub mod eval;
@@ -31,8 +32,9 @@ mod surface;
 pub use grid::{MeshSolid, SdfGrid};
 
 use nalgebra::{Point3, Vector3};
+use supershape::implicit::{Blend, Csg, Primitive};
 use supershape::mesh::TriMesh;
-use supershape::solid::{Bend, Deformation, DeformedSuperellipsoid};
+use supershape::solid::{Bend, Deformation, DeformedSuperellipsoid, Solid};
 use supershape::{Error, Pose, Superellipsoid};
 
 /// How to abstract.
@@ -118,8 +120,13 @@ pub struct Abstraction {
     pub primitives: Vec<Superellipsoid>,
     /// Per primitive, its taper and bend in its own frame ([`Deformation::NONE`] for a rigid one).
     pub deformations: Vec<Deformation>,
-    /// Per input point (clouds) the primitive that explains it, `None` for points farther than
-    /// twice the tolerance from every primitive (outliers); empty for mesh input.
+    /// Parts subtracted from the union of the primitives, world frame: the object is
+    /// ⋃ primitives − ⋃ subtracted. Cavities — the inside of a mug, a bore — whose walls the
+    /// points show (hierarchical method); empty when there are none.
+    pub subtracted: Vec<DeformedSuperellipsoid>,
+    /// Per input point (clouds) the part that explains it — an index into `primitives`, or
+    /// `primitives.len() + j` for `subtracted[j]` — `None` for points farther than twice the
+    /// tolerance from every part's exposed surface (outliers); empty for mesh input.
     pub labels: Vec<Option<usize>>,
     /// The method used.
     pub method: Method,
@@ -133,6 +140,20 @@ impl Abstraction {
     /// The parts as they are: each primitive with its deformation.
     pub fn parts(&self) -> Result<Vec<DeformedSuperellipsoid>, Error> {
         self.primitives.iter().zip(&self.deformations).map(|(&s, &d)| DeformedSuperellipsoid::new(s, d)).collect()
+    }
+
+    /// The object as one solid: the union of the parts less the union of the subtracted parts,
+    /// an R-function field with min/max blends (exact zero set), to mesh with
+    /// [`supershape::mesh::isosurface::mesh_field`] or query inside/outside.
+    pub fn csg(&self) -> Result<Csg, Error> {
+        let field = |parts: &[DeformedSuperellipsoid]| -> Result<Vec<Csg>, Error> {
+            parts.iter().map(|&p| Ok(Csg::primitive(Primitive::solid(Solid::Deformed(p))?))).collect()
+        };
+        let union = Csg::union(field(&self.parts()?)?, Blend::MinMax)?;
+        if self.subtracted.is_empty() {
+            return Ok(union);
+        }
+        Csg::difference(union, field(&self.subtracted)?, Blend::MinMax)
     }
 
     /// How many parts are tapered or bent.
@@ -235,20 +256,42 @@ pub fn abstract_points(points: &[Point3<f64>], options: &AbstractOptions, progre
     if hierarchy.is_empty() {
         return Err(Error::InvalidInput("no superquadric explains enough of the points".into()));
     }
-    let mut parts = run.refine(hierarchy);
+    let parts = run.refine(hierarchy);
+    progress("cavities");
+    let carve::Carved { mut kept, mut subtracted, nearest } = run.carve(parts);
+    let mut nearest = nearest.unwrap_or_else(|| run.nearest(&kept));
     if normalised.len() < all.len() {
         progress("labelling every point");
-        let shapes: Vec<DeformedSuperellipsoid> = parts.iter().map(|p| p.surface.shape).collect();
+        let shapes = |parts: &[cloud::Part]| parts.iter().map(|p| p.surface.shape).collect::<Vec<DeformedSuperellipsoid>>();
+        let (kept_shapes, subtracted_shapes) = (shapes(&kept), shapes(&subtracted));
         // Labelling needs only distances to the parts, not the data's spacing.
         run = cloud::Cloud::new(&all, run.tau, min_points, link, vec![median; all.len()], options.max_primitives, progress);
-        parts = shapes.iter().filter_map(|s| run.part(s)).collect();
+        kept = kept_shapes.iter().filter_map(|s| run.part(s)).collect();
+        subtracted = subtracted_shapes.iter().filter_map(|s| run.part(s)).collect();
+        nearest = if subtracted.is_empty() {
+            run.nearest(&kept)
+        } else {
+            run.exposed_cost(&kept.iter().collect::<Vec<_>>(), &subtracted.iter().collect::<Vec<_>>(), &mut Default::default()).1
+        };
     }
-    let nearest = run.nearest(&parts);
+    let parts = kept;
     let labels = nearest.iter().map(|&(k, d)| (d < 2.0 * run.tau).then_some(k)).collect();
     let coverage = nearest.iter().filter(|n| n.1 < run.tau).count() as f64 / points.len() as f64;
     let primitives = parts.iter().map(|p| frame.world(p.surface.shape.base())).collect::<Result<Vec<_>, _>>()?;
     let deformations = parts.iter().map(|p| frame.world_deformation(p.surface.shape.deformation())).collect();
-    Ok(Abstraction { primitives, deformations, labels, method: Method::Hierarchical, coverage, tolerance: run.tau * frame.scale })
+    let subtracted = subtracted
+        .iter()
+        .map(|p| DeformedSuperellipsoid::new(frame.world(p.surface.shape.base())?, frame.world_deformation(p.surface.shape.deformation())))
+        .collect::<Result<Vec<_>, _>>()?;
+    Ok(Abstraction {
+        primitives,
+        deformations,
+        subtracted,
+        labels,
+        method: Method::Hierarchical,
+        coverage,
+        tolerance: run.tau * frame.scale,
+    })
 }
 
 /// Abstracts a triangle mesh: Marching-Primitives on its signed distance grid when it is a

@@ -83,6 +83,7 @@ pub(crate) fn abstract_grid(grid: &SdfGrid, options: &AbstractOptions, progress:
     Ok(Abstraction {
         deformations: vec![supershape::solid::Deformation::NONE; primitives.len()],
         primitives,
+        subtracted: Vec::new(),
         labels: Vec::new(),
         method: Method::Marching,
         coverage: f64::NAN,

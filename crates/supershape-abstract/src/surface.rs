@@ -18,14 +18,20 @@ use supershape::Error;
 pub(crate) struct PartSurface {
     /// The part ([`supershape::solid::Deformation::NONE`] for a rigid one).
     pub shape: DeformedSuperellipsoid,
-    pub samples: Vec<Point3<f64>>,
+    pub sampled: Samples,
+    /// Surface area.
+    pub area: f64,
+}
+
+/// Points of a surface with their unit normals, searchable by a k-d tree.
+pub(crate) struct Samples {
+    pub points: Vec<Point3<f64>>,
     normals: Vec<Vector3<f64>>,
     tree: ImmutableKdTree<f64, 3>,
     lo: Point3<f64>,
     hi: Point3<f64>,
+    /// Typical distance between neighbouring samples.
     spacing: f64,
-    /// Surface area.
-    pub area: f64,
 }
 
 /// Most samples per part: a part far larger than the spacing gets a coarser sample.
@@ -51,10 +57,37 @@ impl PartSurface {
                 }
             })
             .collect();
-        let entries: Vec<[f64; 3]> = samples.iter().map(|p| [p.x, p.y, p.z]).collect();
-        let tree = ImmutableKdTree::new_from_slice(&entries).map_err(|e| Error::InvalidInput(format!("k-d tree: {e:?}")))?;
-        let (lo, hi) = samples.iter().fold((samples[0], samples[0]), |(lo, hi), p| (lo.inf(p), hi.sup(p)));
-        Ok(PartSurface { shape, samples, normals, tree, lo, hi, spacing: (area / count as f64).sqrt(), area })
+        let spacing = (area / count as f64).sqrt();
+        let sampled = Samples::new(samples, normals, spacing).ok_or_else(|| Error::InvalidInput("no surface samples".into()))?;
+        Ok(PartSurface { shape, sampled, area })
+    }
+
+    /// Unsigned distance from `p` to the surface, or `cap` if it is at least that far.
+    pub fn distance(&self, p: &Point3<f64>, cap: f64) -> f64 {
+        self.sampled.distance(p, cap)
+    }
+}
+
+impl Samples {
+    /// `None` without points.
+    fn new(points: Vec<Point3<f64>>, normals: Vec<Vector3<f64>>, spacing: f64) -> Option<Samples> {
+        let first = *points.first()?;
+        let entries: Vec<[f64; 3]> = points.iter().map(|p| [p.x, p.y, p.z]).collect();
+        let tree = ImmutableKdTree::new_from_slice(&entries).ok()?;
+        let (lo, hi) = points.iter().fold((first, first), |(lo, hi), p| (lo.inf(p), hi.sup(p)));
+        Some(Samples { points, normals, tree, lo, hi, spacing })
+    }
+
+    /// The samples where `keep` holds (`None` if none does): the exposed part of a surface.
+    pub fn subset(&self, keep: &[bool]) -> Option<Samples> {
+        let chosen = (0..self.points.len()).filter(|&j| keep[j]);
+        let (points, normals) = chosen.map(|j| (self.points[j], self.normals[j])).unzip();
+        Samples::new(points, normals, self.spacing)
+    }
+
+    /// The box of the samples.
+    pub fn bounds(&self) -> (Point3<f64>, Point3<f64>) {
+        (self.lo, self.hi)
     }
 
     /// Unsigned distance from `p` to the surface, or `cap` if it is at least that far.
@@ -64,7 +97,7 @@ impl PartSurface {
             return cap;
         }
         let k = self.tree.query(&[p.x, p.y, p.z]).nearest_one::<SquaredEuclidean<f64>>().execute().item as usize;
-        let offset = p - self.samples[k];
+        let offset = p - self.points[k];
         let d = offset.norm();
         let n = &self.normals[k];
         let d = if d < 3.0 * self.spacing && n.norm_squared() > 0.0 { offset.dot(n).abs().min(d) } else { d };

@@ -4,10 +4,10 @@
 use nalgebra::{Point3, Translation3, UnitQuaternion, Vector3};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
-use supershape::implicit::{Csg, Primitive};
+use supershape::implicit::{Csg, Field, Primitive};
 use supershape::mesh::isosurface::{mesh_field, IsosurfaceOptions};
-use supershape::sample::synth::{synthesize_multi, synthesize_multi_deformed, table_parts, union_surface_samples};
-use supershape::solid::Solid;
+use supershape::sample::synth::{carved_surface_samples, synthesize_multi, synthesize_multi_deformed, table_parts, union_surface_samples};
+use supershape::solid::{DeformedSuperellipsoid, Solid};
 use supershape::{Pose, Superellipsoid};
 use supershape_abstract::{abstract_mesh, abstract_points, eval, AbstractOptions, MeshSolid, Method, SdfGrid};
 
@@ -38,6 +38,54 @@ fn synthetic_multi_part_objects_are_recovered() {
         assert!(result.primitives.len() <= object.parts.len() + 2, "object {index}: {} primitives", result.primitives.len());
         assert_eq!(result.labels.len(), object.points.len());
         assert!(result.coverage > 0.95, "object {index}: coverage {}", result.coverage);
+        // Overlapping parts are not cavities.
+        assert!(result.subtracted.is_empty(), "object {index}: {} subtracted parts", result.subtracted.len());
+    }
+}
+
+fn posed(eps: [f64; 2], scale: [f64; 3], centre: [f64; 3], turn: &UnitQuaternion<f64>) -> DeformedSuperellipsoid {
+    let t = turn * Vector3::from(centre);
+    Superellipsoid::new(eps[0], eps[1], scale).unwrap().with_pose(Pose::from_parts(Translation3::from(t), *turn)).unwrap().into()
+}
+
+#[test]
+fn hollows_and_bores_become_subtracted_parts() {
+    let turn = UnitQuaternion::from_euler_angles(0.4, -0.3, 1.1);
+    // A mug (a round-edged cylinder less a narrower one open at the top, and a handle) and a
+    // flange with three bores through it, both turned off the axes.
+    let mug = (
+        vec![posed([0.1, 1.0], [0.4, 0.4, 0.5], [0.0, 0.0, 0.5], &turn), posed([0.5, 1.0], [0.06, 0.05, 0.25], [0.45, 0.0, 0.5], &turn)],
+        vec![posed([0.1, 1.0], [0.35, 0.35, 0.5], [0.0, 0.0, 0.58], &turn)],
+    );
+    let bore = |x: f64, y: f64| posed([0.1, 1.0], [0.08, 0.08, 0.3], [x, y, 0.0], &turn);
+    let flange = (vec![posed([0.1, 1.0], [0.5, 0.5, 0.15], [0.0; 3], &turn)], vec![bore(0.0, 0.0), bore(0.3, 0.1), bore(-0.2, -0.28)]);
+    // A point of each solid's wall.
+    let walls = [turn * Point3::new(0.0, 0.0, 0.04), turn * Point3::new(0.4, -0.1, 0.0)];
+    for ((name, (solid, cavities)), wall) in [("mug", mug), ("flange", flange)].into_iter().zip(walls) {
+        let points = carved_surface_samples(&solid, &cavities, 5000, 0.002, &mut ChaCha8Rng::seed_from_u64(5)).unwrap().0;
+        let result = abstract_points(&points, &AbstractOptions::default(), &quiet).unwrap();
+        let parts = result.parts().unwrap();
+        let inside =
+            |p: &Point3<f64>| solid.iter().any(|s| s.inside_outside(p) <= 1.0) && !cavities.iter().any(|s| s.inside_outside(p) < 1.0);
+        let iou = eval::carved_iou(&parts, &result.subtracted, inside, box_of(&points), 200_000, 9);
+        let filled = eval::iou(&parts, inside, box_of(&points), 200_000, 9);
+        let chamfer = eval::carved_chamfer_l1(&points, &parts, &result.subtracted, 1).unwrap();
+        let chamfer_filled = eval::chamfer_l1(&points, &parts, 1).unwrap();
+        let summary = format!(
+            "{name}: {} parts less {} subtracted, IoU {iou:.3} (without subtracting {filled:.3}), Chamfer-L1 {chamfer:.4} ({chamfer_filled:.4})",
+            parts.len(),
+            result.subtracted.len()
+        );
+        assert!(result.subtracted.len() >= cavities.len().min(2), "{summary}");
+        assert!(iou > 0.95 && iou > filled + 0.03, "{summary}");
+        assert!(chamfer < 0.01 && chamfer < 0.8 * chamfer_filled, "{summary}");
+        // Labels number the subtracted parts after the others, and some points are on them.
+        assert!(result.labels.iter().flatten().any(|&k| k >= parts.len()), "{summary}");
+        assert!(result.labels.iter().flatten().all(|&k| k < parts.len() + result.subtracted.len()), "{summary}");
+        // The carved solid as one field (f ≥ 0 inside): the wall in, the hollow out.
+        let csg = result.csg().unwrap();
+        let hollow = cavities[0].base().pose() * Point3::origin();
+        assert!(Field::value(&csg, &hollow) < 0.0 && Field::value(&csg, &wall) > 0.0, "{summary}: carved field");
     }
 }
 

@@ -2,7 +2,7 @@
 
 use nalgebra::Point3;
 use supershape::fit::{signed_radial_distance, DeformedFit, Fit, FitMethod};
-use supershape::solid::Solid;
+use supershape::solid::{DeformedSuperellipsoid, Solid};
 use supershape_abstract::Abstraction;
 use supershape_io::{FitDocument, SuperquadricEntry};
 
@@ -38,29 +38,29 @@ pub fn abstraction_document(
     seconds: f64,
     with_labels: bool,
 ) -> Result<FitDocument, supershape::Error> {
-    let entries: Vec<SuperquadricEntry> = result
-        .parts()?
-        .iter()
-        .enumerate()
-        .map(|(k, part)| {
-            let own: Vec<f64> = points
-                .iter()
-                .zip(&result.labels)
-                .filter(|(_, l)| **l == Some(k))
-                .map(|(p, _)| {
-                    if part.deformation().is_none() { signed_radial_distance(part.base(), p) } else { part.radial_distance(p) }.powi(2)
-                })
-                .collect();
-            let ratio = if points.is_empty() { 0.0 } else { own.len() as f64 / points.len() as f64 };
-            let rms = if own.is_empty() { 0.0 } else { (own.iter().sum::<f64>() / own.len() as f64).sqrt() };
-            if part.deformation().is_none() {
-                SuperquadricEntry::new(part.base(), ratio, rms)
-            } else {
-                SuperquadricEntry::deformed(part, ratio, rms)
-            }
-        })
-        .collect();
+    let entry = |k: usize, part: &DeformedSuperellipsoid| {
+        let own: Vec<f64> = points
+            .iter()
+            .zip(&result.labels)
+            .filter(|(_, l)| **l == Some(k))
+            .map(|(p, _)| {
+                if part.deformation().is_none() { signed_radial_distance(part.base(), p) } else { part.radial_distance(p) }.powi(2)
+            })
+            .collect();
+        let ratio = if points.is_empty() { 0.0 } else { own.len() as f64 / points.len() as f64 };
+        let rms = if own.is_empty() { 0.0 } else { (own.iter().sum::<f64>() / own.len() as f64).sqrt() };
+        if part.deformation().is_none() {
+            SuperquadricEntry::new(part.base(), ratio, rms)
+        } else {
+            SuperquadricEntry::deformed(part, ratio, rms)
+        }
+    };
+    let parts = result.parts()?;
+    let entries: Vec<SuperquadricEntry> = parts.iter().enumerate().map(|(k, part)| entry(k, part)).collect();
+    // Labels number the subtracted parts after the others.
+    let subtracted = result.subtracted.iter().enumerate().map(|(j, part)| entry(parts.len() + j, part)).collect();
     Ok(FitDocument {
+        subtracted,
         coverage: Some(result.coverage),
         tolerance: Some(result.tolerance),
         labels: with_labels.then(|| result.labels.clone()),

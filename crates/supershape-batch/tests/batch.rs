@@ -152,19 +152,25 @@ fn abstraction_documents_keep_deformed_parts() {
             supershape::Superellipsoid::new(1.0, 1.0, [0.5; 3]).unwrap(),
         ],
         deformations: vec![bent, Deformation::NONE],
-        labels: vec![Some(0), Some(1), None],
+        subtracted: vec![supershape::Superellipsoid::new(0.1, 1.0, [0.2, 0.2, 0.8]).unwrap().into()],
+        labels: vec![Some(0), Some(1), None, Some(2)],
         method: Method::Hierarchical,
         coverage: 2.0 / 3.0,
         tolerance: 0.01,
     };
     let parts = result.parts().unwrap();
     // Points on each part: the deformed one's residual is measured through its deformation.
-    let points = [parts[0].point(0.3, 1.0), parts[1].point(-0.2, 2.0), Point3::new(5.0, 5.0, 5.0)];
+    // and one on the subtracted part, labelled after the others.
+    let points = [parts[0].point(0.3, 1.0), parts[1].point(-0.2, 2.0), Point3::new(5.0, 5.0, 5.0), result.subtracted[0].point(0.1, 0.5)];
     let doc = supershape_batch::abstraction_document(&result, &points, 0.5, true).unwrap();
     assert!(doc.superquadrics[0].deformation.is_some() && doc.superquadrics[1].deformation.is_none());
     assert!(doc.superquadrics.iter().all(|e| e.residual < 1e-12), "{:?}", doc.superquadrics);
     let back = supershape_io::FitDocument::from_json(&serde_json::to_string(&doc).unwrap()).unwrap();
     let read: Vec<DeformedSuperellipsoid> = back.parts().unwrap();
+    let subtracted = back.subtracted_parts().unwrap();
+    assert_eq!(subtracted.len(), 1);
+    assert!(back.subtracted[0].residual < 1e-12 && (back.subtracted[0].inlier_ratio - 0.25).abs() < 1e-12, "{:?}", back.subtracted);
+    assert_eq!(subtracted[0].base().scale(), result.subtracted[0].base().scale());
     for (a, b) in read.iter().zip(&parts) {
         assert_eq!(a.deformation(), b.deformation());
         let q = Point3::new(0.2, -0.1, 0.4);

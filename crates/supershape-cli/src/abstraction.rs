@@ -6,9 +6,10 @@ use serde_json::json;
 use std::path::Path;
 use std::time::Instant;
 use supershape::fit::metrics;
+use supershape::mesh::isosurface::{mesh_field, IsosurfaceOptions};
 use supershape::mesh::{MeshOptions, TriMesh};
 use supershape::solid::DeformedSuperellipsoid;
-use supershape_abstract::{abstract_mesh, abstract_points, eval, AbstractOptions, MeshSolid};
+use supershape_abstract::{abstract_mesh, abstract_points, eval, AbstractOptions, Abstraction, MeshSolid};
 use supershape_batch::abstraction_document;
 use supershape_io::{read_surface, read_surface_at_most, FitDocument, GlbNode, Surface};
 
@@ -22,10 +23,18 @@ fn part_colour(k: usize) -> [f32; 4] {
     [f(5.0), f(3.0), f(1.0), 1.0]
 }
 
+/// Cells along the longest side of the isosurface of a carved abstraction.
+const CARVED_CELLS: usize = 160;
+
 /// Writes the primitives (deformed ones as they are): one coloured node per primitive (.glb) or
-/// one merged mesh.
-pub fn write_parts(path: &Path, parts: &[DeformedSuperellipsoid]) -> Result<()> {
-    let meshes = parts.iter().map(|p| p.mesh(&MeshOptions::with_resolution(64))).collect::<Result<Vec<TriMesh>, _>>()?;
+/// one merged mesh. With subtracted parts, the carved solid (the union less them) as one
+/// isosurface mesh instead: overlapping meshes cannot show a hollow.
+pub fn write_parts(path: &Path, abstraction: &Abstraction) -> Result<()> {
+    let meshes = if abstraction.subtracted.is_empty() {
+        abstraction.parts()?.iter().map(|p| p.mesh(&MeshOptions::with_resolution(64))).collect::<Result<Vec<TriMesh>, _>>()?
+    } else {
+        vec![mesh_field(&abstraction.csg()?, &IsosurfaceOptions::cells(CARVED_CELLS))?]
+    };
     let is_glb = path.extension().and_then(|e| e.to_str()).is_some_and(|e| e.eq_ignore_ascii_case("glb"));
     if is_glb {
         let names: Vec<String> = (0..meshes.len()).map(|k| format!("primitive_{k}")).collect();
@@ -92,7 +101,7 @@ pub fn run_abstract(input: &Path, args: &AbstractArgs) -> Result<()> {
     let result = result?;
     let seconds = start.elapsed().as_secs_f64();
     if let Some(out) = args.output {
-        write_parts(out, &result.parts()?)?;
+        write_parts(out, &result)?;
     }
     let mut doc = abstraction_document(&result, &points, seconds, args.labels)?;
     doc.input = Some(input.to_path_buf());
@@ -104,12 +113,16 @@ pub fn run_abstract(input: &Path, args: &AbstractArgs) -> Result<()> {
         println!("{}", serde_json::to_string_pretty(&doc)?);
     } else {
         println!(
-            "{}: {} primitives{} by {} in {:.2} s; {:.1} % of the surface within {:.4} of a primitive{}",
+            "{}: {} primitives{}{} by {} in {:.2} s; {:.1} % of the surface within {:.4} of a primitive{}",
             input.display(),
             result.primitives.len(),
             match result.deformed_count() {
                 0 => String::new(),
                 n => format!(" ({n} tapered or bent)"),
+            },
+            match result.subtracted.len() {
+                0 => String::new(),
+                n => format!(" less {n} subtracted (hollows, bores)"),
             },
             result.method.name(),
             seconds,
@@ -117,7 +130,8 @@ pub fn run_abstract(input: &Path, args: &AbstractArgs) -> Result<()> {
             result.tolerance,
             args.output.map_or(String::new(), |o| format!("; written to {}", o.display()))
         );
-        for (k, (s, d)) in result.primitives.iter().zip(&result.deformations).enumerate() {
+        let subtracted = result.subtracted.iter().map(|p| (p.base(), p.deformation()));
+        for (k, (s, d)) in result.primitives.iter().zip(&result.deformations).chain(subtracted).enumerate() {
             let t = s.pose().translation.vector;
             let deformation = if d.is_none() {
                 String::new()
@@ -125,7 +139,8 @@ pub fn run_abstract(input: &Path, args: &AbstractArgs) -> Result<()> {
                 format!(", taper = ({:.3}, {:.3}), bend = {:.4} at {:.1}°", d.taper[0], d.taper[1], d.bend.curvature, d.bend.angle_deg)
             };
             println!(
-                "  {k:2}: eps = ({:.3}, {:.3}), scale = ({:.4}, {:.4}, {:.4}), centre = ({:.4}, {:.4}, {:.4}){deformation}",
+                "  {k:2}: {}eps = ({:.3}, {:.3}), scale = ({:.4}, {:.4}, {:.4}), centre = ({:.4}, {:.4}, {:.4}){deformation}",
+                if k >= result.primitives.len() { "subtracted, " } else { "" },
                 s.eps1(),
                 s.eps2(),
                 s.scale()[0],
@@ -146,9 +161,13 @@ pub struct Measures {
     pub iou: Option<f64>,
 }
 
-/// Chamfer-L1 against the input's points (a cloud, or 20 000 samples of a mesh) and, for a
-/// closed mesh or given ground-truth parts, volumetric IoU.
-pub fn measure(surface: &Surface, parts: &[DeformedSuperellipsoid], truth: Option<&[DeformedSuperellipsoid]>) -> Result<Measures> {
+/// Chamfer-L1 of the parts less the `subtracted` ones against the input's points (a cloud, or
+/// 20 000 samples of a mesh) and, for a closed mesh or given ground-truth parts, volumetric IoU.
+pub fn measure(
+    surface: &Surface,
+    (parts, subtracted): (&[DeformedSuperellipsoid], &[DeformedSuperellipsoid]),
+    truth: Option<&[DeformedSuperellipsoid]>,
+) -> Result<Measures> {
     let points = match surface {
         Surface::Points(p) => p.clone(),
         Surface::Mesh(mesh) => {
@@ -156,33 +175,39 @@ pub fn measure(surface: &Surface, parts: &[DeformedSuperellipsoid], truth: Optio
             supershape::sample::mesh_surface_samples(mesh, 20_000, &mut rng)?
         }
     };
-    let chamfer = eval::chamfer_l1(&points, parts, 5)?;
+    let chamfer = eval::carved_chamfer_l1(&points, parts, subtracted, 5)?;
     let (lo, hi) = points.iter().fold((points[0], points[0]), |(lo, hi), p| (lo.inf(p), hi.sup(p)));
     let iou = match (truth, surface) {
-        (Some(truth), _) => Some(eval::iou(parts, |p| truth.iter().any(|s| s.inside_outside(p) <= 1.0), (lo, hi), 400_000, 3)),
+        (Some(truth), _) => {
+            Some(eval::carved_iou(parts, subtracted, |p| truth.iter().any(|s| s.inside_outside(p) <= 1.0), (lo, hi), 400_000, 3))
+        }
         (None, Surface::Mesh(mesh)) if mesh.is_closed_manifold() => {
             let solid = MeshSolid::new(mesh)?;
-            Some(eval::iou(parts, |p| solid.signed_distance(p) < 0.0, (lo, hi), 200_000, 3))
+            Some(eval::carved_iou(parts, subtracted, |p| solid.signed_distance(p) < 0.0, (lo, hi), 200_000, 3))
         }
         _ => None,
     };
     Ok(Measures { chamfer, iou })
 }
 
-fn read_parts(path: &Path) -> Result<(Vec<DeformedSuperellipsoid>, FitDocument)> {
+/// The parts and subtracted parts of a parts file, and the document.
+fn read_parts(path: &Path) -> Result<(Vec<DeformedSuperellipsoid>, Vec<DeformedSuperellipsoid>, FitDocument)> {
     let text = std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
     let doc = FitDocument::from_json(&text).with_context(|| path.display().to_string())?;
-    Ok((doc.parts().with_context(|| path.display().to_string())?, doc))
+    let parts = doc.parts().with_context(|| path.display().to_string())?;
+    let subtracted = doc.subtracted_parts().with_context(|| path.display().to_string())?;
+    Ok((parts, subtracted, doc))
 }
 
 pub fn run_eval_abstraction(input: &Path, parts_path: &Path, truth: Option<&Path>, json: bool) -> Result<()> {
     let surface = read_surface(input).with_context(|| format!("reading {}", input.display()))?;
-    let (parts, doc) = read_parts(parts_path)?;
+    let (parts, subtracted, doc) = read_parts(parts_path)?;
     if parts.is_empty() {
         bail!("{}: no superquadrics", parts_path.display());
     }
+    // Ground truth is a union of parts (`synth --multi`).
     let truth = truth.map(read_parts).transpose()?.map(|t| t.0);
-    let m = measure(&surface, &parts, truth.as_deref())?;
+    let m = measure(&surface, (&parts, &subtracted), truth.as_deref())?;
     let report = json!({"input": input, "parts": parts_path, "primitives": parts.len(), "chamfer_l1_over_diagonal": m.chamfer,
         "iou": m.iou, "seconds": doc.seconds, "truth_primitives": truth.as_ref().map(Vec::len)});
     if json {
@@ -245,7 +270,7 @@ pub fn run_synthetic_benchmark(objects: usize, points: usize, noise: f64, seed: 
             let start = Instant::now();
             let result = abstract_points(&cloud, &AbstractOptions { deform, ..AbstractOptions::default() }, &|_| {})?;
             let seconds = start.elapsed().as_secs_f64();
-            let m = measure(&surface, &result.parts()?, Some(&truth))?;
+            let m = measure(&surface, (&result.parts()?, &result.subtracted), Some(&truth))?;
             Ok((result, m, seconds))
         };
         let (result, m, seconds) = run(deformed)?;

@@ -384,8 +384,8 @@ fn abstraction(out: &Path) -> Result<(serde_json::Value, Vec<Superellipsoid>)> {
     let parts_path = out.join("table_parts.glb");
     let parts = result.parts()?;
     let truth_parts: Vec<_> = truth.iter().map(|&s| s.into()).collect();
-    crate::abstraction::write_parts(&parts_path, &parts)?;
-    let m = crate::abstraction::measure(&supershape_io::Surface::Points(points.clone()), &parts, Some(&truth_parts))?;
+    crate::abstraction::write_parts(&parts_path, &result)?;
+    let m = crate::abstraction::measure(&supershape_io::Surface::Points(points.clone()), (&parts, &result.subtracted), Some(&truth_parts))?;
     let list = |parts: &[Superellipsoid]| parts.iter().map(|s| supershape_io::SuperquadricEntry::new(s, 0.0, 0.0)).collect::<Vec<_>>();
     let summary = json!({"cloud": cloud_path, "parts": parts_path, "points": points.len(), "truth": list(&truth), "found": list(&result.primitives),
         "iou": m.iou, "chamfer_l1_over_diagonal": m.chamfer, "seconds": seconds});

@@ -192,7 +192,7 @@ fn scene_path(name: &str) -> String {
 
 #[test]
 fn every_example_scene_meshes_to_a_closed_solid() {
-    for name in ["bracket", "gear", "vase", "ten-parts"] {
+    for name in ["bracket", "gear", "vase", "ten-parts", "mug"] {
         let out = temp(&format!("{name}.glb"));
         let v = json(&["csg", &scene_path(name), "-o", out.to_str().unwrap(), "--resolution", "96", "--json"]);
         assert_eq!(v["closed_manifold"], true, "{name}: {v}");
@@ -379,6 +379,31 @@ fn synth_multi_writes_parts_and_labels() {
     assert_eq!(truth["labels"].as_array().unwrap().len(), 400);
     assert!(dir.join("multi_001.ply").exists());
     assert!(!supershape(&["synth", "--multi", "--set", "clean", "--out", dir.to_str().unwrap()]).status.success());
+}
+
+#[test]
+fn a_hollow_object_is_abstracted_as_parts_less_a_subtracted_one() {
+    // The mug scene meshed, its surface abstracted as points: body and handle, less the hollow.
+    let mesh = temp("mug.stl");
+    json(&["csg", &scene_path("mug"), "-o", mesh.to_str().unwrap(), "--resolution", "96", "--json"]);
+    let carved = temp("mug_parts.ply");
+    let doc = json(&["abstract", mesh.to_str().unwrap(), "--method", "hierarchical", "--json", "-o", carved.to_str().unwrap()]);
+    let subtracted = doc["subtracted"].as_array().expect("a subtracted part");
+    assert!(!subtracted.is_empty() && doc["superquadrics"].as_array().unwrap().len() <= 4, "{doc}");
+    let parts = temp("mug_parts.json");
+    std::fs::write(&parts, serde_json::to_string(&doc).unwrap()).unwrap();
+    let eval = json(&["eval-abstraction", mesh.to_str().unwrap(), parts.to_str().unwrap(), "--json"]);
+    assert!(eval["chamfer_l1_over_diagonal"].as_f64().unwrap() < 0.01 && eval["iou"].as_f64().unwrap() > 0.85, "{eval}");
+    // The written solid is the carved one: closed, with the volume of a hollow mug.
+    let read = |path: &std::path::Path| match supershape_io::read_surface(path).unwrap() {
+        supershape_io::Surface::Mesh(mesh) => mesh,
+        supershape_io::Surface::Points(_) => panic!("{} is not a mesh", path.display()),
+    };
+    let (written, solid) = (read(&carved), read(&mesh));
+    assert!(written.is_closed_manifold());
+    assert!((written.volume() / solid.volume() - 1.0).abs() < 0.15, "{} vs {}", written.volume(), solid.volume());
+    let text = String::from_utf8(supershape(&["abstract", mesh.to_str().unwrap(), "--method", "hierarchical"]).stdout).unwrap();
+    assert!(text.contains("subtracted"), "{text}");
 }
 
 #[test]

@@ -483,7 +483,8 @@ async fn fit_cloud(State(state): State<AppState>, Query(query): Query<FitQuery>,
                     // The abstraction subsamples large clouds itself and labels every point.
                     let options = AbstractOptions { deform: matches!(query.parts, Parts::ManyDeformed), ..AbstractOptions::default() };
                     let abstraction = supershape_abstract::abstract_points(&points, &options, &|_| {})?;
-                    let mut counts = vec![0usize; abstraction.primitives.len()];
+                    // Labels count the subtracted parts after the primitives.
+                    let mut counts = vec![0usize; abstraction.primitives.len() + abstraction.subtracted.len()];
                     abstraction.labels.iter().flatten().for_each(|&i| counts[i] += 1);
                     let found = abstraction.parts()?;
                     let mut parts: Vec<(f64, &DeformedSuperellipsoid)> =

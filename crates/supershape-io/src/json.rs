@@ -117,6 +117,10 @@ impl SuperquadricEntry {
 pub struct FitDocument {
     /// The superquadrics.
     pub superquadrics: Vec<SuperquadricEntry>,
+    /// Abstraction: superquadrics subtracted from the union of `superquadrics` (hollows, bores);
+    /// the object is ⋃ superquadrics − ⋃ subtracted. Absent when there are none.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub subtracted: Vec<SuperquadricEntry>,
     /// The method's name (`ems`, `radial`, `lsq`, an abstraction method, `ground_truth`).
     #[serde(default)]
     pub method: String,
@@ -181,12 +185,17 @@ impl FitDocument {
     /// The superquadrics with their deformations ([`Deformation::NONE`] for a rigid entry); an
     /// invalid entry is an error naming its index.
     pub fn parts(&self) -> Result<Vec<DeformedSuperellipsoid>, IoError> {
-        self.superquadrics
-            .iter()
-            .enumerate()
-            .map(|(i, e)| e.part().map_err(|err| IoError::malformed("fit JSON", format!("superquadric {i}: {err}"))))
-            .collect()
+        entries_as_parts(&self.superquadrics, "superquadric")
     }
+
+    /// The subtracted superquadrics with their deformations, as [`FitDocument::parts`].
+    pub fn subtracted_parts(&self) -> Result<Vec<DeformedSuperellipsoid>, IoError> {
+        entries_as_parts(&self.subtracted, "subtracted superquadric")
+    }
+}
+
+fn entries_as_parts(entries: &[SuperquadricEntry], what: &str) -> Result<Vec<DeformedSuperellipsoid>, IoError> {
+    entries.iter().enumerate().map(|(i, e)| e.part().map_err(|err| IoError::malformed("fit JSON", format!("{what} {i}: {err}")))).collect()
 }
 
 /// One input of a batch fit (`fit DIR --json`): its file and its document, or why it failed.

@@ -379,11 +379,26 @@ pub fn union_surface_samples<P: Copy + Into<DeformedSuperellipsoid>>(
     noise: f64,
     rng: &mut impl Rng,
 ) -> Result<(Vec<Point3<f64>>, Vec<usize>), Error> {
+    carved_surface_samples(parts, &[], points, noise, rng)
+}
+
+/// [`union_surface_samples`] of the union of `parts` less the union of `subtracted`: a part's
+/// surface where it is inside no other part and no subtracted one, and a subtracted part's where
+/// it is inside some part and no other subtracted one (the wall of a hollow). The label of a
+/// point on `subtracted[j]` is `parts.len() + j`.
+pub fn carved_surface_samples<P: Copy + Into<DeformedSuperellipsoid>>(
+    parts: &[P],
+    subtracted: &[DeformedSuperellipsoid],
+    points: usize,
+    noise: f64,
+    rng: &mut impl Rng,
+) -> Result<(Vec<Point3<f64>>, Vec<usize>), Error> {
     if parts.is_empty() || points == 0 {
         return Err(Error::InvalidInput("need at least one part and one point".into()));
     }
     crate::check_range("noise", noise, 0.0, 0.1, false)?;
-    let parts: Vec<DeformedSuperellipsoid> = parts.iter().map(|&p| p.into()).collect();
+    let kept = parts.len();
+    let parts: Vec<DeformedSuperellipsoid> = parts.iter().map(|&p| p.into()).chain(subtracted.iter().copied()).collect();
     let areas = parts
         .iter()
         .map(|p| {
@@ -392,7 +407,11 @@ pub fn union_surface_samples<P: Copy + Into<DeformedSuperellipsoid>>(
         })
         .collect::<Result<Vec<f64>, Error>>()?;
     let total: f64 = areas.iter().sum();
-    let hidden = |p: &Point3<f64>, own: usize| parts.iter().enumerate().any(|(j, q)| j != own && q.inside_outside(p) < 1.0);
+    let inside =
+        |p: &Point3<f64>, own: usize, range: std::ops::Range<usize>| range.filter(|&j| j != own).any(|j| parts[j].inside_outside(p) < 1.0);
+    let hidden = |p: &Point3<f64>, own: usize| {
+        inside(p, own, kept..parts.len()) || if own < kept { inside(p, own, 0..kept) } else { !inside(p, own, 0..kept) }
+    };
     let (mut surface, mut labels) = (Vec::with_capacity(points), Vec::with_capacity(points));
     // Area-proportional batches over all parts, keeping the visible points: the kept points are
     // area-uniform on the union's surface, and truncation keeps them so.
@@ -416,7 +435,7 @@ pub fn union_surface_samples<P: Copy + Into<DeformedSuperellipsoid>>(
         }
     }
     if surface.len() < points {
-        return Err(Error::InvalidInput("the union hides almost all of its parts' surfaces".into()));
+        return Err(Error::InvalidInput("the union hides almost all of its parts' surfaces (or the subtracted parts remove it)".into()));
     }
     if noise > 0.0 {
         let (lo, hi) = surface.iter().fold((surface[0], surface[0]), |(lo, hi), p| (lo.inf(p), hi.sup(p)));
