@@ -249,20 +249,39 @@ class Abstraction:
 
     parts: List[Superquadric]
     labels: np.ndarray
-    """Per input point (clouds), the index of the part that explains it, or -1."""
+    """Per input point (clouds), the index of the part that explains it — ``len(parts) + j``
+    for ``subtracted[j]`` — or -1."""
     coverage: float
     """Share of the surface within ``tolerance`` of a part."""
     tolerance: float
     method: str
     seconds: float
     document: Dict[str, Any] = field(repr=False)
+    subtracted: List[Superquadric] = field(default_factory=list)
+    """Parts subtracted from the union of ``parts``: the hollow of a mug, a bore. The object is
+    the union of ``parts`` less the union of these."""
 
     def to_dict(self) -> Dict[str, Any]:
         """The fit document with one entry per part (``supershape abstract --json``)."""
         return json.loads(json.dumps(self.document))
 
+    def scene(self) -> Dict[str, Any]:
+        """The object as a CSG scene (what :func:`scene_mesh` and ``supershape csg`` take): the
+        union of the parts less the subtracted ones, min/max blends (the exact solid)."""
+        def leaf(part: Superquadric) -> Dict[str, Any]:
+            return {"op": "shape", **part.shape}
+
+        root: Dict[str, Any] = {"op": "union", "blend": {"type": "min_max"}, "children": [leaf(p) for p in self.parts]}
+        if self.subtracted:
+            root = {"op": "difference", "blend": {"type": "min_max"}, "children": [root] + [leaf(p) for p in self.subtracted]}
+        return {"root": root}
+
     def mesh(self, resolution: int = 64) -> MeshArrays:
-        """Every part meshed and merged into one array triple."""
+        """Every part meshed and merged into one array triple; with subtracted parts, the
+        carved solid as one closed isosurface of :meth:`scene` (``2.5 × resolution`` cells
+        along its longest side), since overlapping meshes cannot show a hollow."""
+        if self.subtracted:
+            return scene_mesh(self.scene(), int(2.5 * resolution))
         meshes = [part.mesh(resolution) for part in self.parts]
         offsets = np.cumsum([0] + [len(v) for v, _, _ in meshes[:-1]])
         return (
@@ -334,6 +353,7 @@ def abstract(
         method=doc["method"],
         seconds=float(doc["seconds"]),
         document=doc,
+        subtracted=[Superquadric.from_entry(e) for e in doc.get("subtracted", [])],
     )
 
 

@@ -80,6 +80,26 @@ def test_abstraction_of_a_cloud_and_of_a_mesh():
     assert on_mesh.method == "marching" and len(on_mesh.parts) >= 1 and on_mesh.labels.size == 0
 
 
+def test_a_hollow_cloud_is_abstracted_with_a_subtracted_part():
+    # A cup: a round-edged cylinder less a narrower one open at the top, sampled on its surface.
+    body = supershape.Superquadric(0.1, 1.0, np.array([0.4, 0.4, 0.5]), np.eye(3), np.array([0.0, 0.0, 0.5]))
+    hollow = supershape.Superquadric(0.1, 1.0, np.array([0.35, 0.35, 0.5]), np.eye(3), np.array([0.0, 0.0, 0.58]))
+    outer, inner = supershape.sample(body, 6000, seed=1), supershape.sample(hollow, 6000, seed=2)
+    cloud = np.concatenate([outer[hollow.inside_outside(outer) >= 1.0], inner[body.inside_outside(inner) < 1.0]])
+    result = supershape.abstract(cloud)
+    assert len(result.subtracted) == 1 and len(result.parts) >= 1, result.to_dict()
+    assert len(result.to_dict()["subtracted"]) == 1
+    assert result.labels.max() == len(result.parts), "the wall's points belong to the subtracted part"
+    v, f, _ = result.mesh(32)
+    edges = np.concatenate([f[:, [0, 1]], f[:, [1, 2]], f[:, [2, 0]]])
+    assert len({tuple(e) for e in edges.tolist()}) == len(edges), "closed and consistently oriented"
+    # The carved mesh's volume is the cup's, not the full cylinder's.
+    a, b, c = v[f[:, 0]], v[f[:, 1]], v[f[:, 2]]
+    volume = np.einsum("ij,ij->i", a, np.cross(b, c)).sum() / 6
+    full = supershape.measure(body.shape)["volume"]
+    assert volume < 0.5 * full, (volume, full)
+
+
 def test_meshes_are_arrays_other_tools_take():
     v, f, n = supershape.mesh({"kind": "supershape3d", "r1": "6,1,1,1", "r2": "4,2,2,2"}, 64)
     assert v.dtype == np.float64 and f.dtype == np.uint32 and n.shape == v.shape

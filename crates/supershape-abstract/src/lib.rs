@@ -296,7 +296,10 @@ pub fn abstract_points(points: &[Point3<f64>], options: &AbstractOptions, progre
 
 /// Abstracts a triangle mesh: Marching-Primitives on its signed distance grid when it is a
 /// closed manifold (or when `options.method` asks for it), otherwise the hierarchical method
-/// on 10 000 area-uniform surface samples (labels are then left empty).
+/// on 10 000 area-uniform surface samples (labels are then left empty). When the method is
+/// chosen here and the marching result agrees with the mesh's volume on less than 90 % of the
+/// grid (IoU) or uses every part allowed — hollow and holed objects — the hierarchical one,
+/// which subtracts cavities, is computed too and the one of higher IoU returned.
 pub fn abstract_mesh(mesh: &TriMesh, options: &AbstractOptions, progress: &(dyn Fn(&str) + Sync)) -> Result<Abstraction, Error> {
     options.check()?;
     let closed = mesh.is_closed_manifold();
@@ -318,14 +321,51 @@ pub fn abstract_mesh(mesh: &TriMesh, options: &AbstractOptions, progress: &(dyn 
             let grid = SdfGrid::from_mesh(mesh, options.resolution)?;
             let mut result = marching::abstract_grid(&grid, options, progress)?;
             result.coverage = eval::mesh_coverage(mesh, &result.primitives, result.tolerance, 20_000)?;
+            if options.method.is_none() {
+                // Marching-Primitives fills hollows and bores with chains of parts (a mug: 20
+                // parts, IoU 0.40): where it fits poorly, or needs every part it may use, the
+                // surface is abstracted as points too — with cavities — and the better kept.
+                let marched = grid_iou(&grid, &result)?;
+                if marched < MARCHING_IOU || result.primitives.len() >= options.max_primitives {
+                    progress("the marching fit is poor: hierarchical abstraction of the surface");
+                    let surface = abstract_surface(mesh, options, progress)?;
+                    if grid_iou(&grid, &surface)? > marched {
+                        result = surface;
+                    }
+                }
+            }
             Ok(result)
         }
-        Method::Hierarchical => {
-            let mut rng = <rand_chacha::ChaCha8Rng as rand::SeedableRng>::seed_from_u64(7);
-            let points = supershape::sample::mesh_surface_samples(mesh, 10_000, &mut rng)?;
-            let mut result = abstract_points(&points, options, progress)?;
-            result.labels.clear();
-            Ok(result)
-        }
+        Method::Hierarchical => abstract_surface(mesh, options, progress),
     }
+}
+
+/// A marching abstraction whose volume agrees with the mesh's less than this (IoU over the
+/// grid's nodes) is compared with the hierarchical one.
+const MARCHING_IOU: f64 = 0.9;
+
+/// The hierarchical method on 10 000 area-uniform samples of `mesh` (no labels).
+fn abstract_surface(mesh: &TriMesh, options: &AbstractOptions, progress: &(dyn Fn(&str) + Sync)) -> Result<Abstraction, Error> {
+    let mut rng = <rand_chacha::ChaCha8Rng as rand::SeedableRng>::seed_from_u64(7);
+    let points = supershape::sample::mesh_surface_samples(mesh, 10_000, &mut rng)?;
+    let mut result = abstract_points(&points, &AbstractOptions { method: Some(Method::Hierarchical), ..*options }, progress)?;
+    result.labels.clear();
+    Ok(result)
+}
+
+/// IoU of an abstraction's solid and the grid's interior (d < 0), counted over the nodes.
+fn grid_iou(grid: &SdfGrid, abstraction: &Abstraction) -> Result<f64, Error> {
+    use rayon::prelude::*;
+    let parts = abstraction.parts()?;
+    let inside = |p: &Point3<f64>| {
+        parts.iter().any(|s| s.inside_outside(p) < 1.0) && !abstraction.subtracted.iter().any(|s| s.inside_outside(p) < 1.0)
+    };
+    let (both, either) = (0..grid.values.len())
+        .into_par_iter()
+        .map(|n| {
+            let (a, b) = (inside(&grid.node(n)), grid.values[n] < 0.0);
+            (usize::from(a && b), usize::from(a || b))
+        })
+        .reduce(|| (0, 0), |x, y| (x.0 + y.0, x.1 + y.1));
+    Ok(if either == 0 { 0.0 } else { both as f64 / either as f64 })
 }

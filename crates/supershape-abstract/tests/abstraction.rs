@@ -220,13 +220,20 @@ fn marching_primitives_abstracts_a_closed_mesh() {
     let mesh = mesh_field(&csg, &IsosurfaceOptions::cells(96)).unwrap();
     assert!(mesh.is_closed_manifold());
     let options = AbstractOptions { resolution: 80, ..AbstractOptions::default() };
-    let result = abstract_mesh(&mesh, &options, &quiet).unwrap();
+    let result = abstract_mesh(&mesh, &AbstractOptions { method: Some(Method::Marching), ..options }, &quiet).unwrap();
     assert_eq!(result.method, Method::Marching);
     let solid = MeshSolid::new(&mesh).unwrap();
-    let iou = eval::iou(&result.primitives, |p| solid.signed_distance(p) < 0.0, box_of(&mesh.positions), 200_000, 2);
+    let mesh_iou = |a: &supershape_abstract::Abstraction| {
+        eval::carved_iou(&a.parts().unwrap(), &a.subtracted, |p| solid.signed_distance(p) < 0.0, box_of(&mesh.positions), 200_000, 2)
+    };
+    let iou = mesh_iou(&result);
     assert!(iou > 0.8, "IoU {iou} with {} primitives", result.primitives.len());
     assert!((5..=10).contains(&result.primitives.len()), "{} primitives", result.primitives.len());
     assert!(result.coverage > 0.9, "coverage {}", result.coverage);
+    // Left to choose, the abstraction compares the methods where marching fits poorly (the
+    // thin legs at 80 cells): never worse than marching.
+    let chosen = abstract_mesh(&mesh, &options, &quiet).unwrap();
+    assert!(mesh_iou(&chosen) >= iou - 0.01, "chosen {:?}: IoU {} against marching's {iou}", chosen.method, mesh_iou(&chosen));
     // The hierarchical method on the same mesh's surface samples works too.
     let hierarchical = abstract_mesh(&mesh, &AbstractOptions { method: Some(Method::Hierarchical), ..options }, &quiet).unwrap();
     assert!(!hierarchical.primitives.is_empty() && hierarchical.labels.is_empty());
