@@ -491,13 +491,19 @@ async fn fit_cloud(State(state): State<AppState>, Query(query): Query<FitQuery>,
                         found.iter().zip(&counts).map(|(s, &c)| (c as f64 / points.len() as f64, s)).collect();
                     parts.sort_by(|a, b| b.0.total_cmp(&a.0));
                     let entries = parts.iter().map(|(share, s)| entry_of(s, *share, 0.0)).collect();
+                    let share = |j: usize| counts[abstraction.primitives.len() + j] as f64 / points.len() as f64;
+                    let subtracted: Vec<(f64, &DeformedSuperellipsoid)> =
+                        abstraction.subtracted.iter().enumerate().map(|(j, s)| (share(j), s)).collect();
                     let fit_json = FitDocument {
+                        subtracted: subtracted.iter().map(|(share, s)| entry_of(s, *share, 0.0)).collect(),
                         coverage: Some(abstraction.coverage),
                         tolerance: Some(abstraction.tolerance),
                         ..FitDocument::new(entries, abstraction.method.name(), points.len(), start.elapsed().as_secs_f64())
                     };
                     let parts: Vec<Value> = parts.iter().map(|(share, s)| part(s, *share)).collect();
-                    Ok(Json(json!({ "points": shown, "fit": fit_json, "parts": parts })))
+                    // Cavities (the inside of a mug, bores), shown apart: the solid is the parts less these.
+                    let subtracted: Vec<Value> = subtracted.iter().map(|(share, s)| part(s, *share)).collect();
+                    Ok(Json(json!({ "points": shown, "fit": fit_json, "parts": parts, "subtracted": subtracted })))
                 }
             }
         })

@@ -15,7 +15,7 @@
 //! | `/api/encode` | `{shape}` | `{code}` |
 //! | `/api/decode` | `{code}` | `{shape, code}` |
 //! | `/api/variations` | `{shape, seed, strength}` | nine `{shape, code, changed}` near it |
-//! | `/api/fit?name=F.ply[&parts=many]` | the file's bytes | `{points, fit, parts: [{shape, code, share}]}`: EMS on the cloud, or its abstraction into several superquadrics |
+//! | `/api/fit?name=F.ply[&parts=many]` | the file's bytes | `{points, fit, parts: [{shape, code, share}]}`: EMS on the cloud, or its abstraction into several superquadrics (then also `subtracted`, the parts removed from their union: hollows, bores) |
 //! | `/api/fit-outline?name=F.csv[&cpoints=2…4 \| &spiral=logarithmic\|archimedean \| &rose=true]` | the file's bytes (.csv/.txt/.xy points, .svg, .png/.jpg silhouette) | `{points (x, y about the centre), shape, code, notes, fit: {m, fold, n1, n2, n3, b, scale, rotation_deg, centre, relative_residual, r_squared, outliers, cpoints, growth, turns, rose_k, points, seconds}}` (`cpoints`, `growth` and `turns`, `rose_k` null unless that model was asked for) |
 //!
 //! A `shape` is a [`Spec`]. Bounded: resolution ≤ [`MAX_RESOLUTION`], curve points ≤
