@@ -23,8 +23,9 @@ fn part_colour(k: usize) -> [f32; 4] {
     [f(5.0), f(3.0), f(1.0), 1.0]
 }
 
-/// Cells along the longest side of the isosurface of a carved abstraction.
-const CARVED_CELLS: usize = 160;
+/// Cells along the longest side of the isosurface of a carved abstraction (a 0.4-radius mug's
+/// 0.05 wall spans five; about 6 MB of GLB with its handle).
+const CARVED_CELLS: usize = 96;
 
 /// Writes the primitives (deformed ones as they are): one coloured node per primitive (.glb) or
 /// one merged mesh. With subtracted parts, the carved solid (the union less them) as one

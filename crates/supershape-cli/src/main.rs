@@ -222,9 +222,12 @@ enum Command {
     /// Abstract an object — a point cloud or a mesh — as a handful of superquadrics.
     ///
     /// Point clouds (and open meshes) go through hierarchical EMS with split/merge/prune
-    /// refinement; closed meshes through Marching-Primitives on a signed distance grid.
+    /// refinement; closed meshes through Marching-Primitives on a signed distance grid (and
+    /// from their surface too where that fits poorly). Hollows and bores whose walls the points
+    /// show become subtracted parts: the object is the union of the parts less them (listed as
+    /// `subtracted` in the JSON; -o writes the carved solid).
     #[command(
-        after_help = "Examples:\n  supershape synth --multi --count 1 --out multi && supershape abstract multi/multi_000.ply -o parts.glb\n  supershape abstract scan.pcd --max-primitives 10 --json --labels > parts.json\n  supershape abstract chair.obj --method marching --resolution 96 -o chair_parts.glb\n  supershape abstract horn_and_handle.ply --deform -o parts.glb\n  supershape abstract --manifest scans.txt --shard 0/8 --out parts_0.jsonl"
+        after_help = "Examples:\n  supershape synth --multi --count 1 --out multi && supershape abstract multi/multi_000.ply -o parts.glb\n  supershape csg examples/scenes/mug.json -o mug.stl && supershape abstract mug.stl -o mug_parts.glb   # body and handle less the hollow\n  supershape abstract scan.pcd --max-primitives 10 --json --labels > parts.json\n  supershape abstract chair.obj --method marching --resolution 96 -o chair_parts.glb\n  supershape abstract horn_and_handle.ply --deform -o parts.glb\n  supershape abstract --manifest scans.txt --shard 0/8 --out parts_0.jsonl"
     )]
     Abstract {
         /// A point cloud (.ply, .pcd, .xyz, .csv, .txt, .pts) or a mesh (.obj, .stl, .off, .ply
@@ -250,14 +253,16 @@ enum Command {
         /// only as a chain (hierarchical method; slower).
         #[arg(long)]
         deform: bool,
-        /// Include per-point labels (primitive index or null) in the JSON.
+        /// Include per-point labels (primitive index — subtracted parts numbered after the
+        /// others — or null) in the JSON.
         #[arg(long)]
         labels: bool,
         /// Keep at most N points of a larger cloud, every k-th, read as a stream (PLY, PCD);
         /// meshes are read whole. 0 keeps every point.
         #[arg(long, value_name = "N", default_value_t = 4_000_000)]
         max_points: usize,
-        /// Output mesh: .glb (one coloured node per primitive) or .obj, .stl, .ply (merged).
+        /// Output mesh: .glb (one coloured node per primitive) or .obj, .stl, .ply (merged); with
+        /// subtracted parts, the carved solid as one closed isosurface.
         #[arg(short, long)]
         output: Option<PathBuf>,
         /// Print the fit document (one entry per primitive).
