@@ -63,8 +63,10 @@ impl Cloud<'_> {
             })
             .filter(|&(share, _)| share > HIDDEN_SHARE)
             .collect();
-        let column_nearest = self.nearest(&parts);
-        if hidden.is_empty() && self.enclosed_clusters(&parts.iter().collect::<Vec<_>>(), &[], &column_nearest).is_empty() {
+        // Enclosed points by the distances to whole surfaces; once a cost is computed, by those
+        // to the exposed ones (which a hidden part's points may lack).
+        let mut enclosed = Some(self.enclosed_clusters(&parts.iter().collect::<Vec<_>>(), &[], &self.nearest(&parts)));
+        if hidden.is_empty() && enclosed.as_ref().is_some_and(Vec::is_empty) {
             return Carved { kept: parts, subtracted: Vec::new(), nearest: None };
         }
         hidden.sort_by(|a, b| b.0.total_cmp(&a.0));
@@ -97,12 +99,13 @@ impl Cloud<'_> {
         for _ in 0..MAX_NEW_ROUNDS {
             let kept_refs: Vec<&Part> = kept.iter().collect();
             let subtracted_refs: Vec<&Part> = subtracted.iter().collect();
-            let nearest = match &best {
-                Some(b) => b.1.clone(),
-                None => column_nearest.clone(),
+            let clusters = match (&best, enclosed.take()) {
+                (None, Some(clusters)) => clusters,
+                (Some(b), _) => self.enclosed_clusters(&kept_refs, &subtracted_refs, &b.1),
+                (None, None) => break,
             };
             let mut added = false;
-            for cluster in self.enclosed_clusters(&kept_refs, &subtracted_refs, &nearest) {
+            for cluster in clusters {
                 if kept.len() + subtracted.len() >= self.max_primitives {
                     break;
                 }
