@@ -328,9 +328,11 @@ pub fn abstract_mesh(mesh: &TriMesh, options: &AbstractOptions, progress: &(dyn 
                 let marched = grid_iou(&grid, &result)?;
                 if marched < MARCHING_IOU || result.primitives.len() >= options.max_primitives {
                     progress("the marching fit is poor: hierarchical abstraction of the surface");
-                    let surface = abstract_surface(mesh, options, progress)?;
-                    if grid_iou(&grid, &surface)? > marched {
-                        result = surface;
+                    // A surface the hierarchical method cannot abstract leaves the marching result.
+                    if let Ok(surface) = abstract_surface(mesh, options, progress) {
+                        if grid_iou(&grid, &surface)? > marched {
+                            result = surface;
+                        }
                     }
                 }
             }
