@@ -37,12 +37,12 @@ const WALL_SUPPORT: f64 = 0.75;
 const UNOPENED_WALL_SUPPORT: f64 = 0.6;
 
 /// The parts split into kept and subtracted ones, and per point its nearest exposed surface
-/// (an index into kept then subtracted parts) and the distance to it — `None` when nothing was
-/// subtracted, the caller's nearest parts then standing.
+/// (an index into kept then subtracted parts) and the distance to it ([`Cloud::nearest`]'s
+/// when nothing is subtracted).
 pub(crate) struct Carved {
     pub kept: Vec<Part>,
     pub subtracted: Vec<Part>,
-    pub nearest: Option<Vec<(usize, f64)>>,
+    pub nearest: Vec<(usize, f64)>,
 }
 
 /// Which samples of one part lie inside another, by part ids.
@@ -54,20 +54,22 @@ impl Cloud<'_> {
     /// Turns the cavities among `parts` into subtracted parts, and fits cavities to the points
     /// left inside the solid (see the module documentation).
     pub fn carve(&self, parts: Vec<Part>) -> Carved {
-        let mut hidden: Vec<(f64, usize)> = (0..parts.len())
-            .map(|k| {
-                let masks: Vec<_> = parts.iter().filter(|b| b.id != parts[k].id).map(|b| self.inside_mask(&parts[k], b)).collect();
-                let probes = masks.first().map_or(0, |m| m.len()).max(1);
-                let inside = (0..probes).filter(|&j| masks.iter().any(|m| m.get(j).copied().unwrap_or(false))).count();
-                (inside as f64 / probes as f64, k)
+        let refs: Vec<&Part> = parts.iter().collect();
+        let mut hidden: Vec<(f64, usize)> = refs
+            .iter()
+            .enumerate()
+            .map(|(k, part)| {
+                let hidden = self.hidden_probes(part, &refs);
+                (hidden.iter().filter(|&&h| h).count() as f64 / hidden.len().max(1) as f64, k)
             })
             .filter(|&(share, _)| share > HIDDEN_SHARE)
             .collect();
         // Enclosed points by the distances to whole surfaces; once a cost is computed, by those
         // to the exposed ones (which a hidden part's points may lack).
-        let mut enclosed = Some(self.enclosed_clusters(&parts.iter().collect::<Vec<_>>(), &[], &self.nearest(&parts)));
+        let whole_nearest = self.nearest(&parts);
+        let mut enclosed = Some(self.enclosed_clusters(&refs, &[], &whole_nearest));
         if hidden.is_empty() && enclosed.as_ref().is_some_and(Vec::is_empty) {
-            return Carved { kept: parts, subtracted: Vec::new(), nearest: None };
+            return Carved { kept: parts, subtracted: Vec::new(), nearest: whole_nearest };
         }
         hidden.sort_by(|a, b| b.0.total_cmp(&a.0));
         let mut masks = Masks::new();
@@ -123,7 +125,11 @@ impl Cloud<'_> {
                 break;
             }
         }
-        let nearest = if subtracted.is_empty() { None } else { best.map(|b| b.1) };
+        // With nothing subtracted the kept parts are the parts, in order.
+        let nearest = match best {
+            Some(b) if !subtracted.is_empty() => b.1,
+            _ => whole_nearest,
+        };
         Carved { kept, subtracted, nearest }
     }
 

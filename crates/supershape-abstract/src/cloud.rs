@@ -150,13 +150,19 @@ impl<'a> Cloud<'a> {
     }
 
     /// Which of `a`'s probes lie inside `b` (cached).
-    pub fn inside_mask(&self, a: &Part, b: &Part) -> Mask {
+    fn inside_mask(&self, a: &Part, b: &Part) -> Mask {
         if let Some(mask) = self.inside.lock().expect("not poisoned").get(&(a.id, b.id)) {
             return mask.clone();
         }
         let mask = std::sync::Arc::new(a.probes.iter().map(|q| b.surface.shape.inside_outside(q) < 1.0).collect::<Vec<bool>>());
         self.inside.lock().expect("not poisoned").insert((a.id, b.id), mask.clone());
         mask
+    }
+
+    /// Per probe of `a`, whether it lies inside another of `parts`.
+    pub fn hidden_probes(&self, a: &Part, parts: &[&Part]) -> Vec<bool> {
+        let masks: Vec<_> = parts.iter().filter(|b| b.id != a.id).map(|b| self.inside_mask(a, b)).collect();
+        (0..a.probes.len()).map(|j| masks.iter().any(|m| m[j])).collect()
     }
 
     /// C for a set of parts.
@@ -168,10 +174,7 @@ impl<'a> Cloud<'a> {
             (0..self.points.len()).into_par_iter().map(|i| parts.iter().fold(tau, |m, p| m.min(p.column[i])).powi(2)).collect();
         let exposed: Vec<f64> = parts
             .par_iter()
-            .map(|a| {
-                let masks: Vec<_> = parts.iter().filter(|b| b.id != a.id).map(|b| self.inside_mask(a, b)).collect();
-                (0..a.probes.len()).filter(|&j| masks.iter().all(|m| !m[j])).map(|j| a.probe_cost[j]).sum::<f64>()
-            })
+            .map(|a| self.hidden_probes(a, parts).iter().zip(&a.probe_cost).filter(|(hidden, _)| !**hidden).map(|(_, c)| c).sum::<f64>())
             .collect();
         let (data, exposed): (f64, f64) = (data.iter().sum(), exposed.iter().sum());
         data + exposed + self.lambda() * parts.len() as f64

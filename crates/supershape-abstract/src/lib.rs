@@ -258,8 +258,7 @@ pub fn abstract_points(points: &[Point3<f64>], options: &AbstractOptions, progre
     }
     let parts = run.refine(hierarchy);
     progress("cavities");
-    let carve::Carved { mut kept, mut subtracted, nearest } = run.carve(parts);
-    let mut nearest = nearest.unwrap_or_else(|| run.nearest(&kept));
+    let carve::Carved { mut kept, mut subtracted, mut nearest } = run.carve(parts);
     if normalised.len() < all.len() {
         progress("labelling every point");
         let shapes = |parts: &[cloud::Part]| parts.iter().map(|p| p.surface.shape).collect::<Vec<DeformedSuperellipsoid>>();
