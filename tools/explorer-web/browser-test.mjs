@@ -67,6 +67,30 @@ function superellipsoidPoints(a, dx) {
   return text;
 }
 
+/// Points on a cup: a closed bottom, walls 0.2 thick, open at the top (outer radius 1, height 2).
+function cupPoints() {
+  let seed = 7; // mulberry32
+  const random = () => {
+    seed = (seed + 0x6d2b79f5) | 0;
+    let t = Math.imul(seed ^ (seed >>> 15), 1 | seed);
+    t = (t + Math.imul(t ^ (t >>> 7), 61 | t)) ^ t;
+    return ((t ^ (t >>> 14)) >>> 0) / 4294967296;
+  };
+  const surfaces = [ // [area, sample(u, v) -> [x, y, z]]
+    [2 * Math.PI * 2, (u, v) => [Math.cos(2 * Math.PI * u), Math.sin(2 * Math.PI * u), -1 + 2 * v]],
+    [2 * Math.PI * 0.8 * 1.8, (u, v) => [0.8 * Math.cos(2 * Math.PI * u), 0.8 * Math.sin(2 * Math.PI * u), -0.8 + 1.8 * v]],
+    [Math.PI, (u, v) => [Math.sqrt(v) * Math.cos(2 * Math.PI * u), Math.sqrt(v) * Math.sin(2 * Math.PI * u), -1]],
+    [Math.PI * 0.64, (u, v) => [0.8 * Math.sqrt(v) * Math.cos(2 * Math.PI * u), 0.8 * Math.sqrt(v) * Math.sin(2 * Math.PI * u), -0.8]],
+    [Math.PI * 0.36, (u, v) => { const r = Math.sqrt(0.64 + 0.36 * v); return [r * Math.cos(2 * Math.PI * u), r * Math.sin(2 * Math.PI * u), 1]; }],
+  ];
+  const total = surfaces.reduce((a, [area]) => a + area, 0);
+  let text = '';
+  for (const [area, at] of surfaces) {
+    for (let k = 0; k < Math.round(4000 * area / total); k++) text += at(random(), random()).join(' ') + '\n';
+  }
+  return text;
+}
+
 /// Drops a file of `text` named `name` on the view.
 async function drop(page, name, text) {
   const dataTransfer = await page.evaluateHandle(([n, t]) => {
@@ -280,6 +304,14 @@ try {
   await page.goto(setLink);
   await page.waitForFunction(() => document.querySelectorAll('#fit tr.part').length === 2);
   check(true, 'the scene code link reopens both parts');
+
+  // A cup's cloud, abstracted: its hollow is listed (and drawn) as a subtracted part.
+  await page.selectOption('#fit-parts', 'many');
+  await drop(page, 'cup.xyz', cupPoints());
+  await page.waitForFunction(() => [...document.querySelectorAll('#fit tr.part td:first-child')].some((td) => td.textContent.startsWith('subtracted')), null, { timeout: 60000 });
+  const cupRows = await page.locator('#fit tr.part td:first-child').allTextContents();
+  check(cupRows.join(',') === 'part 1,subtracted 1', `a cup is abstracted as its body less its hollow: ${cupRows.join(', ')}`);
+  await page.screenshot({ path: `${out}/cup.png` });
 
   // 11a. A bent cloud fitted as one tapered or bent superquadric: its bend is shown and set.
   const bent = superellipsoidPoints([0.3, 0.3, 1.2], 0).trim().split('\n').map((line) => {

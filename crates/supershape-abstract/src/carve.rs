@@ -13,7 +13,10 @@
 //! (a bore the refinement left unfitted, its cost seeing no difference between points inside
 //! and outside) are clustered, and each cluster's fit is tried as a cavity the same way.
 //! A cavity must show most of its wall: at least 75 % of its surface inside the solid within
-//! 1.5 spacings of a point (60 % before its ends are opened).
+//! 1.5 spacings of a point (60 % before its ends are opened); the parts around it must show as
+//! much of their own exposed surface (a solid part nested in bloated ones that contain it shows
+//! its whole surface, as a cavity does, while theirs floats off the data: 54–59 % supported
+//! against 82–91 % around true cavities); and its inside must be void of points.
 
 use crate::cloud::{probe_stride, Cloud, Part};
 use crate::cluster::euclidean_clusters;
@@ -137,8 +140,36 @@ impl Cloud<'_> {
     /// are still closed. Overlapping parts of an organic shape show little of it (at most 60 %
     /// on the real scans tried): refused before the costlier trials.
     fn plausible_cavity(&self, part: &Part, solid: &[&Part], masks: &mut Masks) -> bool {
+        if !self.empty_inside(part) {
+            return false;
+        }
         cache_masks(&[part], solid, masks);
         self.wall_support(part, solid, masks) >= UNOPENED_WALL_SUPPORT
+    }
+
+    /// Whether a cavity's inside is void: fewer points deeper than τ inside it than a tenth of
+    /// those within τ of its surface (its wall; noise puts 0.1 % of them that deep). A part
+    /// where several thin plates cross has its surface near data everywhere — as a cavity's
+    /// is — but the plates run through it.
+    fn empty_inside(&self, part: &Part) -> bool {
+        let (wall, deep) = self
+            .points
+            .par_iter()
+            .zip(&part.column)
+            .fold(
+                || (0usize, 0usize),
+                |(wall, deep), (p, &d)| {
+                    if d < self.tau {
+                        (wall + 1, deep)
+                    } else if part.surface.shape.inside_outside(p) < 1.0 {
+                        (wall, deep + 1)
+                    } else {
+                        (wall, deep)
+                    }
+                },
+            )
+            .reduce(|| (0, 0), |a, b| (a.0 + b.0, a.1 + b.1));
+        10 * deep < wall
     }
 
     /// `part` subtracted from `solid` besides `subtracted` — each of its ends that lies inside
@@ -160,7 +191,10 @@ impl Cloud<'_> {
                 }
             }
         }
-        (costed.0 < cost && self.wall_support(opened.as_ref().unwrap_or(part), solid, masks) >= WALL_SUPPORT).then_some((opened, costed))
+        let cavity = opened.as_ref().unwrap_or(part);
+        let supported =
+            self.wall_support(cavity, solid, masks) >= WALL_SUPPORT && self.host_support(cavity, solid, subtracted, masks) >= WALL_SUPPORT;
+        (costed.0 < cost && supported).then_some((opened, costed))
     }
 
     /// Clusters (of at least m points) of the points farther than τ from every surface by
@@ -216,17 +250,38 @@ impl Cloud<'_> {
             .zip(&exposed)
             .map(|(a, keep)| {
                 let stride = probe_stride(&a.surface);
-                a.probe_cost.iter().enumerate().filter(|(j, _)| keep[j * stride]).map(|(_, c)| c).sum::<f64>()
+                (0..a.probes.len()).filter(|&j| keep[j * stride]).map(|j| a.probe_cost(j, self.exposure_cap)).sum::<f64>()
             })
             .sum();
         (data + surface + self.lambda() * all.len() as f64, nearest)
+    }
+
+    /// The share of the exposed surface of the parts of `solid` around `cavity` (those some of
+    /// its samples lie in; their surface outside the other parts, `subtracted` and `cavity`)
+    /// that data supports.
+    fn host_support(&self, cavity: &Part, solid: &[&Part], subtracted: &[Part], masks: &Masks) -> f64 {
+        let cavity_stride = probe_stride(&cavity.surface);
+        let (mut exposed, mut supported) = (0usize, 0usize);
+        for host in solid.iter().filter(|h| (0..cavity.probes.len()).any(|j| masks[&(cavity.id, h.id)][j * cavity_stride])) {
+            let stride = probe_stride(&host.surface);
+            let removed: Vec<&Part> = subtracted.iter().chain([cavity]).collect();
+            for j in 0..host.probes.len() {
+                let inside = |b: &&Part| b.id != host.id && masks[&(host.id, b.id)][j * stride];
+                if solid.iter().any(inside) || removed.iter().any(inside) {
+                    continue;
+                }
+                exposed += 1;
+                supported += usize::from(host.probe_gap[j] == 0.0);
+            }
+        }
+        supported as f64 / exposed.max(1) as f64
     }
 
     /// The share of `cavity`'s probes inside `solid` that data supports.
     fn wall_support(&self, cavity: &Part, solid: &[&Part], masks: &Masks) -> f64 {
         let stride = probe_stride(&cavity.surface);
         let wall: Vec<usize> = (0..cavity.probes.len()).filter(|&j| solid.iter().any(|b| masks[&(cavity.id, b.id)][j * stride])).collect();
-        let supported = wall.iter().filter(|&&j| cavity.probe_cost[j] == 0.0).count();
+        let supported = wall.iter().filter(|&&j| cavity.probe_gap[j] == 0.0).count();
         supported as f64 / wall.len().max(1) as f64
     }
 

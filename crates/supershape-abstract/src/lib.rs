@@ -258,7 +258,15 @@ pub fn abstract_points(points: &[Point3<f64>], options: &AbstractOptions, progre
     }
     let parts = run.refine(hierarchy);
     progress("cavities");
-    let carve::Carved { mut kept, mut subtracted, mut nearest } = run.carve(parts);
+    let mut carved = run.carve(parts);
+    if carved.subtracted.is_empty() {
+        // No hollow to keep: bulges past the data cost up to 2τ (the `cloud` module's stage 3).
+        run.exposure_cap = cloud::BULGE_CAP * tau;
+        progress("refinement against bulges");
+        let parts = run.refine(carved.kept);
+        carved = run.carve(parts);
+    }
+    let carve::Carved { mut kept, mut subtracted, mut nearest } = carved;
     if normalised.len() < all.len() {
         progress("labelling every point");
         let shapes = |parts: &[cloud::Part]| parts.iter().map(|p| p.surface.shape).collect::<Vec<DeformedSuperellipsoid>>();

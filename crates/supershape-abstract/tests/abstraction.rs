@@ -43,6 +43,32 @@ fn synthetic_multi_part_objects_are_recovered() {
     }
 }
 
+#[test]
+fn parts_bulging_past_the_data_are_refined_away() {
+    // Object 12 of seed 1 at 0.5 % noise: 5 parts. Charging surface only up to τ from the data
+    // left 7 parts, swollen past it, at IoU 0.85; the second refinement, charging up to 2τ,
+    // finds the 5 (IoU 0.975).
+    let object = synthesize_multi(1, 12, 5000, 0.005).unwrap();
+    let result = abstract_points(&object.points, &AbstractOptions::default(), &quiet).unwrap();
+    let iou = union_iou(&result.primitives, &object.parts, &object.points);
+    assert!(iou > 0.95, "IoU {iou}");
+    assert!(result.primitives.len() <= 6, "{} primitives", result.primitives.len());
+    assert!(result.coverage > 0.9, "coverage {}", result.coverage);
+}
+
+#[test]
+fn a_solid_part_inside_bloated_ones_is_not_a_cavity() {
+    // Object 45 of seed 1 at 0.5 % noise (thin plates crossing a solid): the refinement's
+    // bloated parts contained the true solid part, whose surface is all on the data and its
+    // inside void — as a cavity's — so it was subtracted, and the IoU fell to 0.13. The parts
+    // around a cavity must show their own surface too.
+    let object = synthesize_multi(1, 45, 5000, 0.005).unwrap();
+    let result = abstract_points(&object.points, &AbstractOptions::default(), &quiet).unwrap();
+    assert!(result.subtracted.is_empty(), "{} subtracted parts", result.subtracted.len());
+    let iou = union_iou(&result.primitives, &object.parts, &object.points);
+    assert!(iou > 0.8, "IoU {iou}");
+}
+
 fn posed(eps: [f64; 2], scale: [f64; 3], centre: [f64; 3], turn: &UnitQuaternion<f64>) -> DeformedSuperellipsoid {
     let t = turn * Vector3::from(centre);
     Superellipsoid::new(eps[0], eps[1], scale).unwrap().with_pose(Pose::from_parts(Translation3::from(t), *turn)).unwrap().into()

@@ -761,36 +761,41 @@ async function fitCloud(file) {
     material.transparent = true; material.opacity = 0.55;
     const f = result.fit;
     const deformed = f.superquadrics.filter((s) => s.deformation).length;
+    const subtracted = result.subtracted || [];
     const rows = many
       ? [['method', f.method], ['points', f.points], ['primitives', f.superquadrics.length], ...(deformed ? [['tapered or bent', deformed]] : []),
+        ...(subtracted.length ? [['subtracted', subtracted.length]] : []),
         ['coverage', f.coverage], ['tolerance', f.tolerance], ['seconds', f.seconds]]
       : [['method', f.method], ['points', f.points], ...['eps1', 'eps2', 'scale', 'translation', 'rotation', 'deformation', 'inlier_ratio', 'residual']
         .filter((k) => f.superquadrics[0][k] !== undefined).map((k) => [k, f.superquadrics[0][k]]), ['seconds', f.seconds]];
-    await listParts(result.parts, rows);
+    await listParts(result.parts, rows, subtracted);
   } catch (error) {
     showError(`${file.name}: ${error.message}`);
   }
 }
 
-/// Shows a fit's `rows` and, for several parts, one row per part (a click makes it current) and
-/// the set's exports: a GLB with one node per part, and the code of their union as a scene (a
-/// link to it reopens the whole set). The first part becomes the current shape.
-async function listParts(parts, rows) {
-  const partRows = parts.length > 1
-    ? parts.map((p, i) => `<tr class="part" data-index="${i}" title="make it the current shape"><td>part ${i + 1}</td><td>${p.share === undefined ? '' : `${(100 * p.share).toFixed(1)} % · `}${p.code || ''}</td></tr>`)
+/// Shows a fit's `rows` and, for several parts or any `subtracted` ones (hollows and bores: the
+/// object is the parts less these), one row per part (a click makes it current) and the set's
+/// exports: a GLB with one node per kept part, and the code of their union as a scene (a link
+/// to it reopens the whole set). The first part becomes the current shape.
+async function listParts(parts, rows, subtracted = []) {
+  const every = parts.concat(subtracted);
+  const row = (p, i, name) => `<tr class="part" data-index="${i}" title="make it the current shape"><td>${name}</td><td>${p.share === undefined ? '' : `${(100 * p.share).toFixed(1)} % · `}${p.code || ''}</td></tr>`;
+  const partRows = every.length > 1
+    ? parts.map((p, i) => row(p, i, `part ${i + 1}`)).concat(subtracted.map((p, j) => row(p, parts.length + j, `subtracted ${j + 1}`)))
     : [];
   const exports = parts.length > 1
     ? `<tr><td>all parts</td><td><button type="button" id="parts-glb">GLB</button> <button type="button" id="parts-scene">scene code</button> <a id="parts-link" hidden></a></td></tr>`
     : '';
   $('fit').innerHTML = rows.map(([k, v]) => `<tr><td>${k}</td><td>${formatValue(v)}</td></tr>`).join('') + partRows.join('') + exports;
-  $('fit').querySelectorAll('tr.part').forEach((row) => row.addEventListener('click', () => setSpec(structuredClone(parts[row.dataset.index].shape), { reframe: false })));
+  $('fit').querySelectorAll('tr.part').forEach((tr) => tr.addEventListener('click', () => setSpec(structuredClone(every[tr.dataset.index].shape), { reframe: false })));
   $('fit-section').hidden = false;
   if (parts.length > 1) {
     const shapes = parts.map((p) => p.shape);
     $('parts-glb').addEventListener('click', () => downloadParts(shapes));
     $('parts-scene').addEventListener('click', () => linkParts(shapes).catch((error) => showError(error.message)));
-    await showParts(parts);
   }
+  if (every.length > 1) await showParts(parts, subtracted);
   setSpec(parts[0].shape);
 }
 
@@ -850,12 +855,15 @@ function fitFile(file) {
   return outline ? fitOutline(file) : fitCloud(file);
 }
 
-/// Every part of an abstraction, each in its own translucent colour, around the current shape.
-async function showParts(parts) {
-  const meshes = await Promise.all(parts.map((p) => fetchMesh(p.shape, 64)));
+/// Every part of an abstraction, each in its own translucent colour, around the current shape;
+/// subtracted parts as dark red wireframes.
+async function showParts(parts, subtracted) {
+  const meshes = await Promise.all(parts.concat(subtracted).map((p) => fetchMesh(p.shape, 64)));
   meshes.forEach(({ geometry }, i) => {
-    const color = new THREE.Color().setHSL((i * 0.618) % 1, 0.55, 0.55);
-    const part = new THREE.Mesh(geometry, new THREE.MeshStandardMaterial({ color, transparent: true, opacity: 0.4, depthWrite: false, side: THREE.DoubleSide }));
+    const material = i < parts.length
+      ? new THREE.MeshStandardMaterial({ color: new THREE.Color().setHSL((i * 0.618) % 1, 0.55, 0.55), transparent: true, opacity: 0.4, depthWrite: false, side: THREE.DoubleSide })
+      : new THREE.MeshBasicMaterial({ color: 0x8c1f1f, wireframe: true, transparent: true, opacity: 0.5 });
+    const part = new THREE.Mesh(geometry, material);
     state.parts.push(part);
     scene.add(part);
   });

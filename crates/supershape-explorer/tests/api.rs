@@ -487,6 +487,8 @@ fn an_uploaded_cloud_of_two_parts_is_abstracted_into_two() {
     let parts = result["parts"].as_array().unwrap();
     assert_eq!(parts.len(), 2, "{}", result["fit"]);
     assert!(result["fit"]["coverage"].as_f64().unwrap() > 0.95);
+    // Two overlapping solids, no hollow: nothing subtracted (the browser test drops a cup).
+    assert_eq!(result["subtracted"].as_array().map(Vec::len), Some(0));
     for t in &truth {
         let best = parts
             .iter()
