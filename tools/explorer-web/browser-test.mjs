@@ -311,6 +311,7 @@ try {
   await page.waitForFunction(() => [...document.querySelectorAll('#fit tr.part td:first-child')].some((td) => td.textContent.startsWith('subtracted')), null, { timeout: 60000 });
   const cupRows = await page.locator('#fit tr.part td:first-child').allTextContents();
   check(cupRows.join(',') === 'part 1,subtracted 1', `a cup is abstracted as its body less its hollow: ${cupRows.join(', ')}`);
+  check(await page.locator('#error').isHidden(), 'no error after drawing the parts and the subtracted one');
   await page.screenshot({ path: `${out}/cup.png` });
 
   // 11a. A bent cloud fitted as one tapered or bent superquadric: its bend is shown and set.

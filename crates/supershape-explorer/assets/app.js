@@ -862,7 +862,7 @@ async function showParts(parts, subtracted) {
   meshes.forEach(({ geometry }, i) => {
     const material = i < parts.length
       ? new THREE.MeshStandardMaterial({ color: new THREE.Color().setHSL((i * 0.618) % 1, 0.55, 0.55), transparent: true, opacity: 0.4, depthWrite: false, side: THREE.DoubleSide })
-      : new THREE.MeshBasicMaterial({ color: 0x8c1f1f, wireframe: true, transparent: true, opacity: 0.5 });
+      : new THREE.MeshStandardMaterial({ color: 0x8c1f1f, wireframe: true, transparent: true, opacity: 0.5 });
     const part = new THREE.Mesh(geometry, material);
     state.parts.push(part);
     scene.add(part);
