@@ -21,8 +21,8 @@ fn union_iou(a: &[Superellipsoid], b: &[Superellipsoid], around: &[Point3<f64>])
     eval::iou(a, |p| b.iter().any(|s| s.inside_outside(p) <= 1.0), box_of(around), 200_000, 9)
 }
 
-fn table_cloud(points: usize, noise: f64) -> Vec<Point3<f64>> {
-    union_surface_samples(&table_parts(), points, noise, &mut ChaCha8Rng::seed_from_u64(4)).unwrap().0
+fn table_cloud(points: usize, noise: f64, seed: u64) -> Vec<Point3<f64>> {
+    union_surface_samples(&table_parts(), points, noise, &mut ChaCha8Rng::seed_from_u64(seed)).unwrap().0
 }
 
 #[test]
@@ -199,15 +199,20 @@ fn repeated_points_are_one_point() {
 
 #[test]
 fn thin_table_legs_each_get_a_primitive() {
-    let cloud = table_cloud(5000, 0.002);
-    let result = abstract_points(&cloud, &AbstractOptions::default(), &quiet).unwrap();
-    let truth = table_parts();
-    for (k, leg) in truth.iter().enumerate().skip(1) {
-        let best = result.primitives.iter().map(|p| supershape::fit::metrics::volumetric_iou(p, leg, 20_000, 1)).fold(0.0, f64::max);
-        assert!(best > 0.5, "leg {k}: best IoU of one primitive with it {best}; found {:?}", result.primitives);
+    // Seed 1 at 10 000 points is the benchmark's table, which a prune cascade once reduced to
+    // one primitive explaining 2 % of it.
+    for (points, seed) in [(5000, 4), (10_000, 1)] {
+        let cloud = table_cloud(points, 0.002, seed);
+        let result = abstract_points(&cloud, &AbstractOptions::default(), &quiet).unwrap();
+        let truth = table_parts();
+        for (k, leg) in truth.iter().enumerate().skip(1) {
+            let best = result.primitives.iter().map(|p| supershape::fit::metrics::volumetric_iou(p, leg, 20_000, 1)).fold(0.0, f64::max);
+            assert!(best > 0.5, "seed {seed}, leg {k}: best IoU of one primitive with it {best}; found {:?}", result.primitives);
+        }
+        let iou = union_iou(&result.primitives, &truth, &cloud);
+        assert!(iou > 0.85, "seed {seed}: table IoU {iou}");
+        assert!(result.coverage > 0.95, "seed {seed}: coverage {}", result.coverage);
     }
-    let iou = union_iou(&result.primitives, &truth, &cloud);
-    assert!(iou > 0.85, "table IoU {iou}");
 }
 
 #[test]
@@ -304,7 +309,7 @@ fn bad_input_is_a_clear_error() {
     assert!(abstract_points(&[], &options, &quiet).is_err());
     let few: Vec<Point3<f64>> = (0..10).map(|i| Point3::new(i as f64, 0.0, 1.0)).collect();
     assert!(abstract_points(&few, &options, &quiet).is_err());
-    let mut cloud = table_cloud(500, 0.0);
+    let mut cloud = table_cloud(500, 0.0, 4);
     assert!(abstract_points(&vec![Point3::new(1.0, 2.0, 3.0); 100], &options, &quiet).is_err());
     for bad in [
         AbstractOptions { max_primitives: 0, ..options },
