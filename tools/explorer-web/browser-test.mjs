@@ -312,6 +312,18 @@ try {
   const cupRows = await page.locator('#fit tr.part td:first-child').allTextContents();
   check(cupRows.join(',') === 'part 1,subtracted 1', `a cup is abstracted as its body less its hollow: ${cupRows.join(', ')}`);
   check(await page.locator('#error').isHidden(), 'no error after drawing the parts and the subtracted one');
+  // The carved set exports as one solid and as a scene code whose link reopens both lists.
+  const [carvedDownload] = await Promise.all([page.waitForEvent('download'), page.click('#parts-glb')]);
+  await carvedDownload.saveAs(`${out}/carved.glb`); // validated by .ci/run too
+  const carvedGlb = readFileSync(`${out}/carved.glb`);
+  const carvedGltf = JSON.parse(carvedGlb.subarray(20, 20 + carvedGlb.readUInt32LE(12)).toString());
+  check(carvedGltf.nodes.length === 1 && carvedGltf.nodes[0].name === 'carved solid', 'the cup exports as one carved solid');
+  await page.click('#parts-scene');
+  await page.waitForFunction(() => !document.getElementById('parts-link').hidden);
+  await page.goto(await page.getAttribute('#parts-link', 'href'));
+  await page.waitForFunction(() => document.querySelectorAll('#fit tr.part').length === 2);
+  const reopenedRows = await page.locator('#fit tr.part td:first-child').allTextContents();
+  check(reopenedRows.join(',') === 'part 1,subtracted 1', `the cup's scene code link reopens its part and hollow: ${reopenedRows.join(', ')}`);
   await page.screenshot({ path: `${out}/cup.png` });
 
   // 11a. A bent cloud fitted as one tapered or bent superquadric: its bend is shown and set.

@@ -729,12 +729,12 @@ function showGallery() {
 /// browser entry shown.
 async function openCode(code, { fresh = false } = {}) {
   try {
-    const { shape, parts } = await api('/api/decode', { code });
+    const { shape, parts, subtracted } = await api('/api/decode', { code });
     if (fresh) [state.history, state.at] = [[], -1];
     if (parts) {
       // A set of parts (a scene code): each drawn, the first current.
       clearCloud();
-      await listParts(parts, [['parts', parts.length], ['set', code]]);
+      await listParts(parts, [['parts', parts.length], ...(subtracted.length ? [['subtracted', subtracted.length]] : []), ['set', code]], subtracted);
       return;
     }
     setSpec(shape);
@@ -776,32 +776,32 @@ async function fitCloud(file) {
 
 /// Shows a fit's `rows` and, for several parts or any `subtracted` ones (hollows and bores: the
 /// object is the parts less these), one row per part (a click makes it current) and the set's
-/// exports: a GLB with one node per kept part, and the code of their union as a scene (a link
-/// to it reopens the whole set). The first part becomes the current shape.
+/// exports: a GLB (a node per part, or the carved solid), and the code of the set as a scene (a
+/// link to it reopens the whole set). The first part becomes the current shape.
 async function listParts(parts, rows, subtracted = []) {
   const every = parts.concat(subtracted);
   const row = (p, i, name) => `<tr class="part" data-index="${i}" title="make it the current shape"><td>${name}</td><td>${p.share === undefined ? '' : `${(100 * p.share).toFixed(1)} % · `}${p.code || ''}</td></tr>`;
   const partRows = every.length > 1
     ? parts.map((p, i) => row(p, i, `part ${i + 1}`)).concat(subtracted.map((p, j) => row(p, parts.length + j, `subtracted ${j + 1}`)))
     : [];
-  const exports = parts.length > 1
+  const exports = every.length > 1
     ? `<tr><td>all parts</td><td><button type="button" id="parts-glb">GLB</button> <button type="button" id="parts-scene">scene code</button> <a id="parts-link" hidden></a></td></tr>`
     : '';
   $('fit').innerHTML = rows.map(([k, v]) => `<tr><td>${k}</td><td>${formatValue(v)}</td></tr>`).join('') + partRows.join('') + exports;
   $('fit').querySelectorAll('tr.part').forEach((tr) => tr.addEventListener('click', () => setSpec(structuredClone(every[tr.dataset.index].shape), { reframe: false })));
   $('fit-section').hidden = false;
-  if (parts.length > 1) {
-    const shapes = parts.map((p) => p.shape);
-    $('parts-glb').addEventListener('click', () => downloadParts(shapes));
-    $('parts-scene').addEventListener('click', () => linkParts(shapes).catch((error) => showError(error.message)));
+  if (every.length > 1) {
+    const set = { parts: parts.map((p) => p.shape), subtracted: subtracted.map((p) => p.shape) };
+    $('parts-glb').addEventListener('click', () => downloadParts(set));
+    $('parts-scene').addEventListener('click', () => linkParts(set).catch((error) => showError(error.message)));
+    await showParts(parts, subtracted);
   }
-  if (every.length > 1) await showParts(parts, subtracted);
   setSpec(parts[0].shape);
 }
 
-async function downloadParts(shapes) {
+async function downloadParts(set) {
   try {
-    const response = await api('/api/export-parts', { parts: shapes, format: 'glb', resolution: Math.max(128, Number($('resolution').value)) }, true);
+    const response = await api('/api/export-parts', { ...set, format: 'glb', resolution: Math.max(128, Number($('resolution').value)) }, true);
     saveBlob(await response.blob(), /filename="([^"]+)"/.exec(response.headers.get('content-disposition') || '')?.[1] || 'parts.glb');
   } catch (error) {
     showError(error.message);
@@ -809,8 +809,8 @@ async function downloadParts(shapes) {
 }
 
 /// The set's scene code, as a link that reopens every part.
-async function linkParts(shapes) {
-  const { code } = await api('/api/export-parts', { parts: shapes, format: 'scene' });
+async function linkParts(set) {
+  const { code } = await api('/api/export-parts', { ...set, format: 'scene' });
   const link = $('parts-link');
   const url = new URL(location.href);
   url.searchParams.set('code', code);

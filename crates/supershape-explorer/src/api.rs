@@ -270,6 +270,9 @@ async fn export(State(state): State<AppState>, body: Bytes) -> Result<Response, 
 #[serde(deny_unknown_fields)]
 struct PartsRequest {
     parts: Vec<Value>,
+    /// Parts removed from the union of `parts` (an abstraction's hollows and bores).
+    #[serde(default)]
+    subtracted: Vec<Value>,
     format: String,
     #[serde(default = "default_export_resolution")]
     resolution: usize,
@@ -286,23 +289,53 @@ fn union_of(parts: &[Shape]) -> SceneNode {
     SceneNode::Union(SceneOp { children, ..SceneOp::default() })
 }
 
-/// A set of solids (an abstraction's parts) as one file: `glb` with one node per part, or
-/// `scene`: the scene JSON of their union and its code.
+/// The union of `parts` less the union of `subtracted` (if any) as a scene.
+fn carved_of(parts: &[Shape], subtracted: &[Shape]) -> SceneNode {
+    if subtracted.is_empty() {
+        return union_of(parts);
+    }
+    SceneNode::Difference(SceneOp { children: vec![union_of(parts), union_of(subtracted)], ..SceneOp::default() })
+}
+
+/// A set of solids (an abstraction's parts, less its `subtracted` ones) as one file: `glb` with
+/// one node per part — or, when parts are subtracted, one node of the carved solid's
+/// isosurface at `resolution` cells — or `scene`: the scene JSON of the set and its code.
 async fn export_parts(State(state): State<AppState>, body: Bytes) -> Result<Response, ExplorerError> {
     let request: PartsRequest = parse(&body)?;
-    if !(1..=MAX_PARTS).contains(&request.parts.len()) {
-        return Err(ExplorerError::bad(format!("{} parts: give 1 to {MAX_PARTS}", request.parts.len())));
+    if !(1..=MAX_PARTS).contains(&request.parts.len()) || request.subtracted.len() > MAX_PARTS {
+        return Err(ExplorerError::bad(format!(
+            "{} parts less {}: give 1 to {MAX_PARTS}, less at most as many",
+            request.parts.len(),
+            request.subtracted.len()
+        )));
     }
-    let specs = request.parts.iter().map(Spec::parse).collect::<Result<Vec<_>, _>>()?;
+    let specs = request.parts.iter().chain(&request.subtracted).map(Spec::parse).collect::<Result<Vec<_>, _>>()?;
     let resolution = check_resolution(request.resolution)?;
-    let format = request.format;
+    let (format, kept) = (request.format, request.parts.len());
     state
         .compute(move || {
-            let shapes = specs.iter().map(|s| s.to_shape()).collect::<Result<Vec<_>, _>>()?;
-            for (i, shape) in shapes.iter().enumerate() {
-                solid_of(shape).map_err(|e| ExplorerError::bad(format!("part {}: {e}", i + 1)))?;
+            let every = specs.iter().map(|s| s.to_shape()).collect::<Result<Vec<_>, _>>()?;
+            for (i, shape) in every.iter().enumerate() {
+                let name = if i < kept { format!("part {}", i + 1) } else { format!("subtracted part {}", i - kept + 1) };
+                solid_of(shape).map_err(|e| ExplorerError::bad(format!("{name}: {e}")))?;
             }
+            let (shapes, subtracted) = every.split_at(kept);
             match format.as_str() {
+                "glb" if !subtracted.is_empty() => {
+                    let field = carved_of(shapes, subtracted).to_csg()?;
+                    let mesh = supershape::mesh::isosurface::mesh_field(
+                        &field,
+                        &supershape::mesh::isosurface::IsosurfaceOptions::cells(resolution),
+                    )?;
+                    let mut out = Vec::new();
+                    supershape_io::write_glb(
+                        &mut out,
+                        &[GlbNode { name: "carved solid", mesh: &mesh, color: part_color(0), vertex_colors: None }],
+                    )?;
+                    let disposition = format!("attachment; filename=\"parts-{}-less-{}.glb\"", shapes.len(), subtracted.len());
+                    Ok(([(header::CONTENT_TYPE, "model/gltf-binary".to_string()), (header::CONTENT_DISPOSITION, disposition)], out)
+                        .into_response())
+                }
                 "glb" => {
                     let meshes = shapes
                         .iter()
@@ -322,15 +355,33 @@ async fn export_parts(State(state): State<AppState>, body: Bytes) -> Result<Resp
                         .into_response())
                 }
                 "scene" => {
-                    let root = union_of(&shapes);
+                    let root = carved_of(shapes, subtracted);
                     let code = code::to_text(&code::encode_scene(&root, Precision::Auto)?)?;
-                    let scene = Scene { name: Some(format!("{} parts", shapes.len())), root };
+                    let name = match subtracted.len() {
+                        0 => format!("{} parts", shapes.len()),
+                        k => format!("{} parts less {k}", shapes.len()),
+                    };
+                    let scene = Scene { name: Some(name), root };
                     Ok(Json(json!({ "scene": scene, "code": code })).into_response())
                 }
                 other => Err(ExplorerError::bad(format!("format {other:?}: expected glb or scene"))),
             }
         })
         .await
+}
+
+/// A set of parts as [`carved_of`] writes it: the leaves of a plain union, or of a difference
+/// of two plain unions (the parts, the subtracted ones).
+fn carved_parts_of(root: &SceneNode) -> Option<(Vec<&SceneShape>, Vec<&SceneShape>)> {
+    if let SceneNode::Difference(op) = root {
+        let plain = SceneOp { children: Vec::new(), ..SceneOp::default() };
+        if op.blend != plain.blend || op.placement != plain.placement || op.scale_by.is_some() {
+            return None;
+        }
+        let [kept, subtracted] = &op.children[..] else { return None };
+        return Some((parts_of(kept)?, parts_of(subtracted)?));
+    }
+    Some((parts_of(root)?, Vec::new()))
 }
 
 /// The leaves of a union of solids without blend, placement or stretch (at least one).
@@ -372,17 +423,21 @@ async fn decode(body: Bytes) -> Result<Json<Value>, ExplorerError> {
     let request: DecodeRequest = parse(&body)?;
     match code::decode_text(&request.code)? {
         Decoded::Shape(shape) => Ok(Json(json!({ "shape": Spec::from_shape(&shape), "code": code_of(&shape)? }))),
-        // A plain union of solids (a set of parts, as `export-parts` writes it) opens as its parts.
-        Decoded::Scene(root) if parts_of(&root).is_some() => {
-            let parts = parts_of(&root)
-                .expect("checked by the guard")
-                .into_iter()
-                .map(|leaf| {
-                    let (shape, _) = leaf.to_shape()?;
-                    Ok(json!({ "shape": Spec::from_shape(&shape), "code": code_of(&shape).ok() }))
-                })
-                .collect::<Result<Vec<_>, ExplorerError>>()?;
-            Ok(Json(json!({ "shape": parts[0]["shape"], "parts": parts, "code": request.code })))
+        // A set of parts as `export-parts` writes it (a plain union of solids, less another)
+        // opens as its parts and subtracted parts.
+        Decoded::Scene(root) if carved_parts_of(&root).is_some() => {
+            let (kept, subtracted) = carved_parts_of(&root).expect("checked by the guard");
+            let entries = |leaves: Vec<&SceneShape>| {
+                leaves
+                    .into_iter()
+                    .map(|leaf| {
+                        let (shape, _) = leaf.to_shape()?;
+                        Ok(json!({ "shape": Spec::from_shape(&shape), "code": code_of(&shape).ok() }))
+                    })
+                    .collect::<Result<Vec<_>, ExplorerError>>()
+            };
+            let (parts, subtracted) = (entries(kept)?, entries(subtracted)?);
+            Ok(Json(json!({ "shape": parts[0]["shape"], "parts": parts, "subtracted": subtracted, "code": request.code })))
         }
         Decoded::Scene(_) => Err(ExplorerError::bad("this is a CSG scene code: mesh it with `supershape csg --code`")),
     }

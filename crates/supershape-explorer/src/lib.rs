@@ -13,7 +13,8 @@
 //! | `/api/measures` | `{shape}` | the library's measure report (ARCHITECTURE.md §5 keys) |
 //! | `/api/export` | `{shape, format, resolution}` | a GLB, STL, OBJ, PLY or SVG file |
 //! | `/api/encode` | `{shape}` | `{code}` |
-//! | `/api/decode` | `{code}` | `{shape, code}` |
+//! | `/api/export-parts` | `{parts, subtracted, format, resolution}` | `glb`: one node per part, or the carved solid's isosurface when parts are subtracted; `scene`: `{scene, code}` of their union (less the union of `subtracted`) |
+//! | `/api/decode` | `{code}` | `{shape, code}`; for a set of parts as `export-parts` writes it, also `parts` and `subtracted` |
 //! | `/api/variations` | `{shape, seed, strength}` | nine `{shape, code, changed}` near it |
 //! | `/api/fit?name=F.ply[&parts=many]` | the file's bytes | `{points, fit, parts: [{shape, code, share}]}`: EMS on the cloud, or its abstraction into several superquadrics (then also `subtracted`, the parts removed from their union: hollows, bores) |
 //! | `/api/fit-outline?name=F.csv[&cpoints=2…4 \| &spiral=logarithmic\|archimedean \| &rose=true]` | the file's bytes (.csv/.txt/.xy points, .svg, .png/.jpg silhouette) | `{points (x, y about the centre), shape, code, notes, fit: {m, fold, n1, n2, n3, b, scale, rotation_deg, centre, relative_residual, r_squared, outliers, cpoints, growth, turns, rose_k, points, seconds}}` (`cpoints`, `growth` and `turns`, `rose_k` null unless that model was asked for) |

@@ -414,6 +414,24 @@ fn a_set_of_parts_exports_as_one_file() {
     for (part, given) in reopened.iter().zip(parts.as_array().unwrap()) {
         assert_eq!(Spec::parse(&part["shape"]).unwrap(), Spec::parse(given).unwrap());
     }
+    // A set with a subtracted part (a cup: a block less a bore): the GLB is the carved solid,
+    // one mesh; the scene is the difference, and decodes into both lists.
+    let cup = json!([{"kind": "superellipsoid", "eps1": 0.1, "scale": [1, 1, 1]}]);
+    let hollow = json!([{"kind": "superellipsoid", "eps1": 0.1, "scale": [0.8, 0.8, 1], "translation": [0, 0, 0.3]}]);
+    let glb = post("/api/export-parts", json!({ "parts": cup, "subtracted": hollow, "format": "glb", "resolution": 48 }));
+    assert_eq!(glb.status, StatusCode::OK, "{}", String::from_utf8_lossy(&glb.body));
+    let json_length = u32_at(&glb.body, 12) as usize;
+    let gltf: Value = serde_json::from_slice(&glb.body[20..20 + json_length]).unwrap();
+    assert_eq!(gltf["nodes"].as_array().unwrap().len(), 1);
+    assert_eq!(gltf["nodes"][0]["name"], "carved solid");
+    let scene = post("/api/export-parts", json!({ "parts": cup, "subtracted": hollow, "format": "scene" })).json();
+    assert_eq!(scene["scene"]["root"]["op"], "difference", "{scene}");
+    let decoded = post("/api/decode", json!({ "code": scene["code"] })).json();
+    assert_eq!(Spec::parse(&decoded["parts"][0]["shape"]).unwrap(), Spec::parse(&cup[0]).unwrap());
+    assert_eq!(decoded["subtracted"].as_array().unwrap().len(), 1);
+    assert_eq!(Spec::parse(&decoded["subtracted"][0]["shape"]).unwrap(), Spec::parse(&hollow[0]).unwrap());
+    let bad = post("/api/export-parts", json!({ "parts": cup, "subtracted": [{"kind": "superformula"}], "format": "glb" }));
+    assert!(bad.json()["error"].as_str().unwrap().contains("subtracted part 1"), "{}", bad.json());
     // A curve is not a part; nor is an empty set.
     let curve = post("/api/export-parts", json!({ "parts": [{"kind": "superformula"}], "format": "glb" }));
     assert_eq!(curve.status, StatusCode::BAD_REQUEST);
