@@ -7,7 +7,9 @@
 //! the origin, diagonal 1), so every default means the same at any units and the result of a
 //! scaled or rigidly moved input is the original result scaled or moved likewise:
 //! - [`Method::Hierarchical`] (point clouds; the default for them): hierarchical EMS followed
-//!   by a joint refinement with split, merge and prune moves on one cost (see `cloud.rs`).
+//!   by a joint refinement with split, merge and prune moves on one cost, the carving of hollows
+//!   and bores into subtracted parts, and — when there are none — a refinement that charges
+//!   bulges past the data more (see `cloud.rs`, `carve.rs`).
 //! - [`Method::Marching`] (closed meshes; the default for them): Marching-Primitives on a signed
 //!   distance grid of the mesh (see `marching.rs`).
 //!
