@@ -261,10 +261,10 @@ impl Cloud<'_> {
     /// that data supports.
     fn host_support(&self, cavity: &Part, solid: &[&Part], subtracted: &[Part], masks: &Masks) -> f64 {
         let cavity_stride = probe_stride(&cavity.surface);
+        let removed: Vec<&Part> = subtracted.iter().chain([cavity]).collect();
         let (mut exposed, mut supported) = (0usize, 0usize);
         for host in solid.iter().filter(|h| (0..cavity.probes.len()).any(|j| masks[&(cavity.id, h.id)][j * cavity_stride])) {
             let stride = probe_stride(&host.surface);
-            let removed: Vec<&Part> = subtracted.iter().chain([cavity]).collect();
             for j in 0..host.probes.len() {
                 let inside = |b: &&Part| b.id != host.id && masks[&(host.id, b.id)][j * stride];
                 if solid.iter().any(inside) || removed.iter().any(inside) {

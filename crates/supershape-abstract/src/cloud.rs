@@ -25,8 +25,8 @@
 //!    cap that costs more than the points of the inner wall it explains — the refinement would
 //!    replace it by bloated solid parts. When no cavity is found the refinement goes on with
 //!    c = 2τ and the result is carved again: a part bulging 2τ past the data then costs four
-//!    times a missing point per unit area, not one (the EMS dog 2.09 % → 1.24 % Chamfer-L1,
-//!    0.5 %-noise synthetic objects 85 % → 90 % above IoU 0.9).
+//!    times a missing point per unit area, not one (measured: the EMS dog 2.09 % → 1.24 %
+//!    Chamfer-L1).
 
 use crate::cluster::euclidean_clusters;
 use crate::surface::PartSurface;
@@ -82,8 +82,8 @@ pub(crate) struct Cloud<'a> {
     pub spacing: Vec<f64>,
     /// Most primitives kept.
     pub max_primitives: usize,
-    /// Unsupported distance beyond which exposed surface costs no more (τ or 2τ, see
-    /// [`Cloud::refine`]).
+    /// Unsupported distance beyond which exposed surface costs no more: τ, or 2τ once carving
+    /// found no hollow (see the module documentation).
     pub exposure_cap: f64,
     pub progress: &'a (dyn Fn(&str) + Sync),
     /// Whether refits and merges may also try tapered and bent parts.
