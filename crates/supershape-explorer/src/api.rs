@@ -374,21 +374,25 @@ async fn export_parts(State(state): State<AppState>, body: Bytes) -> Result<Resp
 /// of two plain unions (the parts, the subtracted ones).
 fn carved_parts_of(root: &SceneNode) -> Option<(Vec<&SceneShape>, Vec<&SceneShape>)> {
     if let SceneNode::Difference(op) = root {
-        let plain = SceneOp { children: Vec::new(), ..SceneOp::default() };
-        if op.blend != plain.blend || op.placement != plain.placement || op.scale_by.is_some() {
+        let [kept, subtracted] = &op.children[..] else { return None };
+        if !is_plain(op) {
             return None;
         }
-        let [kept, subtracted] = &op.children[..] else { return None };
         return Some((parts_of(kept)?, parts_of(subtracted)?));
     }
     Some((parts_of(root)?, Vec::new()))
 }
 
+/// Whether an operation has the default blend and no placement or stretch.
+fn is_plain(op: &SceneOp) -> bool {
+    let plain = SceneOp::default();
+    op.blend == plain.blend && op.placement == plain.placement && op.scale_by.is_none()
+}
+
 /// The leaves of a union of solids without blend, placement or stretch (at least one).
 fn parts_of(root: &SceneNode) -> Option<Vec<&SceneShape>> {
     let SceneNode::Union(op) = root else { return None };
-    let plain = SceneOp { children: Vec::new(), ..SceneOp::default() };
-    if op.children.is_empty() || op.blend != plain.blend || op.placement != plain.placement || op.scale_by.is_some() {
+    if op.children.is_empty() || !is_plain(op) {
         return None;
     }
     op.children
