@@ -275,9 +275,12 @@ fn mesh_sdf_grid_is_the_signed_distance() {
     let sphere = Superellipsoid::new(1.0, 1.0, [1.0; 3]).unwrap();
     let mesh = sphere.mesh(&supershape::mesh::MeshOptions::with_resolution(128)).unwrap();
     let grid = SdfGrid::from_mesh(&mesh, 24).unwrap();
+    // The row-by-row bounded search finds what the unbounded one does.
+    let solid = MeshSolid::new(&mesh).unwrap();
     for (n, v) in grid.values.iter().enumerate() {
         let exact = grid.node(n).coords.norm() - 1.0;
         assert!((v - exact).abs() < 2e-3, "node {n}: {v} vs {exact}");
+        assert_eq!(*v, solid.signed_distance(&grid.node(n)), "node {n}");
     }
     // An inward-facing copy gives the same field.
     let mut flipped = mesh.clone();
