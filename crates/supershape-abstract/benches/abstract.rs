@@ -43,6 +43,10 @@ fn benches(c: &mut Criterion) {
     .expect("union");
     let mesh = mesh_field(&csg, &IsosurfaceOptions::cells(128)).expect("mesh");
     group.bench_function("sdf_grid_100_cells_table_mesh", |b| b.iter(|| SdfGrid::from_mesh(black_box(&mesh), 100).expect("grid")));
+    // What the marching method builds: the field capped four cells outside.
+    group.bench_function("sdf_grid_capped_100_cells_table_mesh", |b| {
+        b.iter(|| SdfGrid::from_mesh_capped(black_box(&mesh), 100, 4.0).expect("grid"))
+    });
     group.bench_function("marching_100_cells_table_mesh", |b| {
         let marching = AbstractOptions { method: Some(Method::Marching), ..AbstractOptions::default() };
         b.iter(|| abstract_mesh(black_box(&mesh), &marching, &|_| {}).expect("abstraction"))

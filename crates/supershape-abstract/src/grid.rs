@@ -51,28 +51,65 @@ impl SdfGrid {
     }
 
     /// The signed distance grid of a closed, consistently oriented triangle mesh (see
-    /// [`MeshSolid::signed_distance`]), the same values to the bit. Nodes go a row of x at a
-    /// time: the nearest surface point of a node's predecessor bounds its own distance, and the
-    /// bounded search skips most of the mesh's hierarchy (1.5× faster on 1 M-triangle meshes).
+    /// [`MeshSolid::signed_distance`]).
     pub fn from_mesh(mesh: &TriMesh, resolution: usize) -> Result<Self, Error> {
+        SdfGrid::from_mesh_capped(mesh, resolution, f64::INFINITY)
+    }
+
+    /// The signed distance grid of a closed, consistently oriented triangle mesh, exact inside
+    /// the mesh and up to `cap_cells` cells outside it; nodes farther outside hold `cap_cells`
+    /// cells (a truncated field: all that fitting to a truncated distance needs, and what makes
+    /// a hollow mesh cheap — a node's search costs about its distance from the surface, and
+    /// most of a mug's grid is air). Values not capped are those of
+    /// [`MeshSolid::signed_distance`] to the bit.
+    ///
+    /// Nodes go a row of x at a time, each search bounded by the cap and by the distance to the
+    /// predecessor's nearest surface point (≥ the node's own distance). The nodes with no
+    /// surface within the cap form 6-connected regions that no surface crosses (two neighbours
+    /// farther than a cell from it have none between them), so one search per region gives its
+    /// sign; the inside regions are then searched in full.
+    pub fn from_mesh_capped(mesh: &TriMesh, resolution: usize, cap_cells: f64) -> Result<Self, Error> {
+        if cap_cells.is_nan() || cap_cells < 1.0 {
+            return Err(Error::invalid("cap_cells", cap_cells, "expected at least one cell"));
+        }
         let solid = MeshSolid::new(mesh)?;
         let (lo, hi) = mesh.positions.iter().fold((mesh.positions[0], mesh.positions[0]), |(lo, hi), p| (lo.inf(p), hi.sup(p)));
-        let grid = SdfGrid::layout(lo, hi, resolution)?;
-        let [nx, ny, nz] = grid.dims;
-        let rows: Vec<Vec<f64>> = (0..ny * nz)
-            .into_par_iter()
-            .map(|row| {
-                let mut nearest = None;
-                (0..nx)
-                    .map(|i| {
-                        let (d, point) = solid.signed_distance_within(&grid.node(i + nx * row), nearest);
-                        nearest = Some(point);
-                        d
-                    })
-                    .collect()
-            })
-            .collect();
-        SdfGrid::new(grid.origin, grid.cell, grid.dims, rows.concat())
+        let mut grid = SdfGrid::layout(lo, hi, resolution)?;
+        let cap = cap_cells * grid.cell;
+        let nx = grid.dims[0];
+        // Runs of consecutive nodes along x, each searched in order with its predecessor's hint;
+        // a node with no surface within the cap is NaN for now.
+        let search = |run: &[usize], cap: f64| -> Vec<f64> {
+            let mut nearest: Option<Point3<f64>> = None;
+            run.iter()
+                .map(|&n| {
+                    let p = grid.node(n);
+                    let hint = nearest.map_or(f64::INFINITY, |s| (s - p).norm() * (1.0 + 1e-9) + f64::MIN_POSITIVE);
+                    // The hint's point lies within its bound; should rounding lose it, the cap
+                    // still decides.
+                    let found = solid
+                        .signed_distance_within(&p, hint.min(cap))
+                        .or_else(|| (hint < cap).then(|| solid.signed_distance_within(&p, cap)).flatten());
+                    nearest = found.map(|(_, s)| s);
+                    found.map_or(f64::NAN, |(d, _)| d)
+                })
+                .collect()
+        };
+        let all: Vec<usize> = (0..grid.dims.iter().product::<usize>()).collect();
+        let mut values: Vec<f64> = all.par_chunks(nx).flat_map_iter(|row| search(row, cap)).collect();
+        for region in components(&grid.dims, |n| values[n].is_nan()) {
+            if solid.signed_distance(&grid.node(region[0])) > 0.0 {
+                region.iter().for_each(|&n| values[n] = cap);
+            } else {
+                let runs: Vec<&[usize]> = region.chunk_by(|&a, &b| b == a + 1 && b % nx != 0).collect();
+                let found: Vec<Vec<f64>> = runs.par_iter().map(|run| search(run, f64::INFINITY)).collect();
+                for (run, found) in runs.iter().zip(found) {
+                    run.iter().zip(found).for_each(|(&n, d)| values[n] = d);
+                }
+            }
+        }
+        grid.values = values;
+        SdfGrid::new(grid.origin, grid.cell, grid.dims, grid.values)
     }
 
     /// The nodes (no values) of a grid over the box `lo`–`hi` padded by two cells, `resolution`
@@ -126,23 +163,57 @@ impl MeshSolid {
     /// point projection, the sign from its angle-weighted pseudo-normal test (Bærentzen &
     /// Aanæs 2005), exact for closed oriented meshes.
     pub fn signed_distance(&self, p: &Point3<f64>) -> f64 {
-        self.signed_distance_within(p, None).0
+        self.signed_distance_within(p, f64::INFINITY).map_or(0.0, |(d, _)| d)
     }
 
-    /// The signed distance of `p` and its nearest surface point. A known `surface` point (say,
-    /// a neighbour's nearest) bounds the search by its distance, which leaves the answer as it is:
-    /// the nearest point is no farther than any surface point.
-    fn signed_distance_within(&self, p: &Point3<f64>, surface: Option<Point3<f64>>) -> (f64, Point3<f64>) {
+    /// The signed distance of `p` and its nearest surface point, if that lies within
+    /// `max_distance` (which bounds the search: a known surface point's distance, say a
+    /// neighbour's nearest, leaves the answer as it is and skips most of the hierarchy).
+    fn signed_distance_within(&self, p: &Point3<f64>, max_distance: f64) -> Option<(f64, Point3<f64>)> {
         let q = ParryVector::new(p.x, p.y, p.z);
-        // A hair above the bound, so that rounding in the search's own distances cannot lose the
-        // point that attains it.
-        let bounded = surface.and_then(|s| {
-            let bound = (s - p).norm() * (1.0 + 1e-9) + f64::MIN_POSITIVE;
-            self.shape.project_local_point_with_max_dist(q, false, bound)
-        });
-        let projection = bounded.unwrap_or_else(|| self.shape.project_local_point(q, false));
+        let projection = if max_distance.is_finite() {
+            self.shape.project_local_point_with_max_dist(q, false, max_distance)?
+        } else {
+            self.shape.project_local_point(q, false)
+        };
         let d = (projection.point - q).length();
         let nearest = Point3::new(projection.point.x, projection.point.y, projection.point.z);
-        (self.orientation * if projection.is_inside { -d } else { d }, nearest)
+        Some((self.orientation * if projection.is_inside { -d } else { d }, nearest))
     }
+}
+
+/// Connected components (6-neighbour) of the nodes of a grid of `dims` where `inside`, each
+/// sorted.
+pub(crate) fn components(dims: &[usize; 3], inside: impl Fn(usize) -> bool) -> Vec<Vec<usize>> {
+    let [nx, ny, nz] = dims.map(|d| d as isize);
+    let total = (nx * ny * nz) as usize;
+    let mut seen = vec![false; total];
+    let mut out = Vec::new();
+    for start in 0..total {
+        if seen[start] || !inside(start) {
+            continue;
+        }
+        seen[start] = true;
+        let mut members = vec![start];
+        let mut next = 0;
+        while next < members.len() {
+            let n = members[next] as isize;
+            next += 1;
+            let (i, j, k) = (n % nx, (n / nx) % ny, n / (nx * ny));
+            for (di, dj, dk) in [(1, 0, 0), (-1, 0, 0), (0, 1, 0), (0, -1, 0), (0, 0, 1), (0, 0, -1)] {
+                let (a, b, c) = (i + di, j + dj, k + dk);
+                if a < 0 || b < 0 || c < 0 || a >= nx || b >= ny || c >= nz {
+                    continue;
+                }
+                let m = (a + nx * (b + ny * c)) as usize;
+                if !seen[m] && inside(m) {
+                    seen[m] = true;
+                    members.push(m);
+                }
+            }
+        }
+        members.sort_unstable();
+        out.push(members);
+    }
+    out
 }

@@ -327,7 +327,8 @@ pub fn abstract_mesh(mesh: &TriMesh, options: &AbstractOptions, progress: &(dyn 
                 ));
             }
             progress("signed distance grid");
-            let grid = SdfGrid::from_mesh(mesh, options.resolution)?;
+            // Outside, the fit sees the field truncated: past a cell beyond that it is capped.
+            let grid = SdfGrid::from_mesh_capped(mesh, options.resolution, marching::TRUNCATION_CELLS + 1.0)?;
             let mut result = marching::abstract_grid(&grid, options, progress)?;
             result.coverage = eval::mesh_coverage(mesh, &result.primitives, result.tolerance, 20_000)?;
             if options.method.is_none() {

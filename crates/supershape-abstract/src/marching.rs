@@ -11,6 +11,7 @@
 //! cell. Last, primitives that cover almost no interior node that no other primitive covers
 //! are pruned, and the K that cover the most are kept.
 
+use crate::grid::components;
 use crate::{AbstractOptions, Abstraction, Frame, Method, SdfGrid};
 use nalgebra::{Matrix3, Point3, Rotation3, UnitQuaternion, Vector3};
 use rayon::prelude::*;
@@ -20,6 +21,8 @@ use supershape::{Error, Pose, Superellipsoid};
 /// Most field samples per fit (a regular subsample of the dilated box).
 const MAX_SAMPLES: usize = 6000;
 const LEVEL_FACTOR: f64 = 0.7;
+/// The fitted field is the distance truncated at this many cells.
+pub(crate) const TRUNCATION_CELLS: f64 = 3.0;
 /// Far-outside nodes added to every fit.
 const FAR_SAMPLES: usize = 2000;
 
@@ -34,7 +37,7 @@ pub(crate) fn abstract_grid(grid: &SdfGrid, options: &AbstractOptions, progress:
     if interior == 0 {
         return Err(Error::InvalidInput("the distance field has no interior".into()));
     }
-    let truncation = 3.0 * h;
+    let truncation = TRUNCATION_CELLS * h;
     let min_voxels = 8;
     let deepest = -sdf.iter().cloned().fold(f64::INFINITY, f64::min);
     // Nodes well outside the object, from the whole grid: with every fit, so that no primitive
@@ -89,41 +92,6 @@ pub(crate) fn abstract_grid(grid: &SdfGrid, options: &AbstractOptions, progress:
         coverage: f64::NAN,
         tolerance: options.tolerance * frame.scale,
     })
-}
-
-/// Connected components (6-neighbour) of the nodes where `inside`, each sorted.
-fn components(dims: &[usize; 3], inside: impl Fn(usize) -> bool) -> Vec<Vec<usize>> {
-    let [nx, ny, nz] = dims.map(|d| d as isize);
-    let total = (nx * ny * nz) as usize;
-    let mut seen = vec![false; total];
-    let mut out = Vec::new();
-    for start in 0..total {
-        if seen[start] || !inside(start) {
-            continue;
-        }
-        seen[start] = true;
-        let mut members = vec![start];
-        let mut next = 0;
-        while next < members.len() {
-            let n = members[next] as isize;
-            next += 1;
-            let (i, j, k) = (n % nx, (n / nx) % ny, n / (nx * ny));
-            for (di, dj, dk) in [(1, 0, 0), (-1, 0, 0), (0, 1, 0), (0, -1, 0), (0, 0, 1), (0, 0, -1)] {
-                let (a, b, c) = (i + di, j + dj, k + dk);
-                if a < 0 || b < 0 || c < 0 || a >= nx || b >= ny || c >= nz {
-                    continue;
-                }
-                let m = (a + nx * (b + ny * c)) as usize;
-                if !seen[m] && inside(m) {
-                    seen[m] = true;
-                    members.push(m);
-                }
-            }
-        }
-        members.sort_unstable();
-        out.push(members);
-    }
-    out
 }
 
 /// The box of some nodes, dilated by `margin`.

@@ -290,6 +290,29 @@ fn mesh_sdf_grid_is_the_signed_distance() {
 }
 
 #[test]
+fn capped_sdf_grid_is_the_distance_up_to_its_cap() {
+    // A hollow shell (an enclosed cavity far from its walls, which must come out outside) and
+    // a solid (an interior far from the surface, which must stay exact).
+    let sphere = |r: f64| Superellipsoid::new(1.0, 1.0, [r; 3]).unwrap().mesh(&supershape::mesh::MeshOptions::with_resolution(64)).unwrap();
+    let mut shell = sphere(1.0);
+    let mut inner = sphere(0.6);
+    inner.triangles.iter_mut().for_each(|t| t.swap(1, 2));
+    shell.append(&inner);
+    for (mesh, cap_cells) in [(shell, 2.0), (sphere(1.0), 1.5)] {
+        let full = SdfGrid::from_mesh(&mesh, 32).unwrap();
+        let capped = SdfGrid::from_mesh_capped(&mesh, 32, cap_cells).unwrap();
+        let cap = cap_cells * full.cell;
+        assert!(full.values.iter().any(|&v| v > cap) && full.values.iter().any(|&v| v < -cap));
+        for (n, (f, c)) in full.values.iter().zip(&capped.values).enumerate() {
+            assert_eq!(f.min(cap), *c, "node {n}");
+        }
+    }
+    let sphere_mesh = sphere(1.0);
+    assert!(SdfGrid::from_mesh_capped(&sphere_mesh, 32, 0.5).is_err());
+    assert!(SdfGrid::from_mesh_capped(&sphere_mesh, 32, f64::NAN).is_err());
+}
+
+#[test]
 fn union_chamfer_of_exact_samples_is_small() {
     let parts = table_parts();
     let (points, _) = union_surface_samples(&parts, 20_000, 0.0, &mut ChaCha8Rng::seed_from_u64(1)).unwrap();
