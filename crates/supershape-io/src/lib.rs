@@ -102,7 +102,8 @@ pub fn write_mesh<W: Write>(out: &mut W, mesh: &TriMesh, format: MeshFormat) -> 
 }
 
 /// Reads a mesh in `format`. STL vertices are merged by exact position (STL stores triangles
-/// only); its normals are recomputed from the faces.
+/// only) and the triangles left with a repeated corner, which have no area, dropped; its
+/// normals are recomputed from the faces.
 pub fn read_mesh<R: Read + Seek + BufRead>(input: &mut R, format: MeshFormat) -> Result<TriMesh, IoError> {
     match format {
         MeshFormat::Obj => obj::read(input),

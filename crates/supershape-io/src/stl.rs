@@ -42,7 +42,10 @@ pub(crate) fn read<R: Read + Seek>(input: &mut R) -> Result<TriMesh, IoError> {
     let mesh = TriMesh {
         positions: indexed.vertices.iter().map(|v| Point3::new(f64::from(v[0]), f64::from(v[1]), f64::from(v[2]))).collect(),
         normals: Vec::new(),
-        triangles: indexed.faces.iter().map(|f| f.vertices.map(|i| i as u32)).collect(),
+        // Corners a hair apart in the writer's mesh (finer than f32) are one vertex here: their
+        // triangles have no area, and dropping them is the edge collapse that keeps the surface
+        // closed (an isosurface through a grid node makes such slivers).
+        triangles: indexed.faces.iter().map(|f| f.vertices.map(|i| i as u32)).filter(|[a, b, c]| a != b && b != c && a != c).collect(),
     };
     validated(mesh, "STL")
 }

@@ -65,6 +65,22 @@ fn stl_keeps_the_closed_surface() {
 }
 
 #[test]
+fn stl_collapses_corners_finer_than_f32() {
+    // Two corners of one edge 1e-12 apart are distinct in the mesh and one vertex in the file:
+    // the two triangles on that edge have no area there, and the surface read back is closed.
+    let mut mesh = Superellipsoid::new(1.0, 1.0, [1.0; 3]).unwrap().mesh(&MeshOptions::with_resolution(32)).unwrap();
+    let [a, b, _] = mesh.triangles[mesh.triangles.len() / 3];
+    mesh.positions[b as usize] = mesh.positions[a as usize] + nalgebra::Vector3::new(1e-12, 0.0, 0.0);
+    assert!(mesh.is_closed_manifold());
+    for format in [MeshFormat::StlBinary, MeshFormat::StlAscii] {
+        let back = roundtrip(&mesh, format);
+        assert_eq!(back.positions.len(), mesh.positions.len() - 1, "{format:?}");
+        assert_eq!(back.triangles.len(), mesh.triangles.len() - 2, "{format:?}");
+        assert!(back.is_closed_manifold(), "{format:?}");
+    }
+}
+
+#[test]
 fn format_from_extension() {
     use std::path::Path;
     assert_eq!(MeshFormat::from_path(Path::new("a.GLB"), false).unwrap(), MeshFormat::Glb);
