@@ -74,7 +74,7 @@ impl SdfGrid {
         }
         let solid = MeshSolid::new(mesh)?;
         let (lo, hi) = mesh.positions.iter().fold((mesh.positions[0], mesh.positions[0]), |(lo, hi), p| (lo.inf(p), hi.sup(p)));
-        let mut grid = SdfGrid::layout(lo, hi, resolution)?;
+        let grid = SdfGrid::layout(lo, hi, resolution)?;
         let cap = cap_cells * grid.cell;
         let nx = grid.dims[0];
         // Runs of consecutive nodes along x, each searched in order with its predecessor's hint;
@@ -108,8 +108,7 @@ impl SdfGrid {
                 }
             }
         }
-        grid.values = values;
-        SdfGrid::new(grid.origin, grid.cell, grid.dims, grid.values)
+        SdfGrid::new(grid.origin, grid.cell, grid.dims, values)
     }
 
     /// The nodes (no values) of a grid over the box `lo`–`hi` padded by two cells, `resolution`
