@@ -116,38 +116,43 @@ impl State {
         DeformedSuperellipsoid::unchecked(base, deformation(warp))
     }
 
-    /// The radial residual of a normalised point and its gradient in the 15 parameters, and
-    /// the deformation's stretch along the ray ([`stretch`]).
-    fn residual(&self, solid: &DeformedSuperellipsoid, p: &Point3<f64>) -> Option<(f64, [f64; N], f64)> {
+    /// The radial residual d of a normalised point, the deformation's stretch s along the ray
+    /// ([`stretch`]) and — only if `want(d·s)`, and where it is finite — the gradient of d in
+    /// the 15 parameters (EMS skips the gradients of the points it takes for outliers).
+    fn residual(&self, solid: &DeformedSuperellipsoid, p: &Point3<f64>, want: impl FnOnce(f64) -> bool) -> (f64, Option<[f64; N]>, f64) {
         let y = self.model.local(p);
         let (q, angle) = solid.undeform_with_angle(&Point3::from(y));
         let unposed = Model { rotation: Rotation3::identity(), translation: Vector3::zeros(), ..self.model };
-        let (d, g) = unposed.radial(&q);
-        // Unposed, the translation gradient is −∂d/∂q.
-        let d_q = -Vector3::new(g[8], g[9], g[10]);
         let (bend, taper) = solid.jacobians_at(&q, angle);
-        // The 3×3 inverse in closed form (cofactors): a quarter of the cost of an LU.
         let jacobian = bend * taper;
-        let d_y = jacobian.transpose().try_inverse()? * d_q;
-        let mut row = [0.0; N];
-        row[..5].copy_from_slice(&g[..5]);
-        let d_rot = d_y.cross(&y);
-        let d_t = -(self.model.rotation * d_y);
-        row[5..8].copy_from_slice(d_rot.as_slice());
-        row[8..11].copy_from_slice(d_t.as_slice());
-        // ∂d/∂θ = −(∂d/∂y)ᵀ·∂D/∂θ at fixed q: the taper's through the bend's Jacobian, the bend
-        // vector's from its own gradient.
-        let a3 = self.model.scale[2];
-        let pull = -(bend.transpose() * d_y);
-        let (zx, zy) = (q.x * q.z / a3, q.y * q.z / a3);
-        row[11] = pull.x * zx;
-        row[12] = pull.y * zy;
-        row[4] -= (pull.x * self.warp[0] * zx + pull.y * self.warp[1] * zy) / a3;
-        let (sx, sy) = solid.taper_at(q.z);
-        let d_bend = solid.bend_gradient_at(&Point3::new(sx * q.x, sy * q.y, q.z), angle).transpose() * d_y;
-        row[13] = -d_bend.x;
-        row[14] = -d_bend.y;
-        (d.is_finite() && row.iter().all(|v| v.is_finite())).then_some((d, row, stretch(&jacobian, &q)))
+        let stretch = stretch(&jacobian, &q);
+        let (d, g) = unposed.radial_lazy(&q, |d| want(d * stretch));
+        let row = g.and_then(|g| {
+            // Unposed, the translation gradient is −∂d/∂q.
+            let d_q = -Vector3::new(g[8], g[9], g[10]);
+            // The 3×3 inverse in closed form (cofactors): a quarter of the cost of an LU.
+            let d_y = jacobian.transpose().try_inverse()? * d_q;
+            let mut row = [0.0; N];
+            row[..5].copy_from_slice(&g[..5]);
+            let d_rot = d_y.cross(&y);
+            let d_t = -(self.model.rotation * d_y);
+            row[5..8].copy_from_slice(d_rot.as_slice());
+            row[8..11].copy_from_slice(d_t.as_slice());
+            // ∂d/∂θ = −(∂d/∂y)ᵀ·∂D/∂θ at fixed q: the taper's through the bend's Jacobian, the
+            // bend vector's from its own gradient.
+            let a3 = self.model.scale[2];
+            let pull = -(bend.transpose() * d_y);
+            let (zx, zy) = (q.x * q.z / a3, q.y * q.z / a3);
+            row[11] = pull.x * zx;
+            row[12] = pull.y * zy;
+            row[4] -= (pull.x * self.warp[0] * zx + pull.y * self.warp[1] * zy) / a3;
+            let (sx, sy) = solid.taper_at(q.z);
+            let d_bend = solid.bend_gradient_at(&Point3::new(sx * q.x, sy * q.y, q.z), angle).transpose() * d_y;
+            row[13] = -d_bend.x;
+            row[14] = -d_bend.y;
+            (d.is_finite() && row.iter().all(|v| v.is_finite())).then_some(row)
+        });
+        (d, row, stretch)
     }
 }
 
@@ -322,13 +327,8 @@ impl Warped {
 impl Distance<N> for Warped {
     #[inline]
     fn distance_lazy(&self, p: &Point3<f64>, want: impl FnOnce(f64) -> bool) -> (f64, Option<[f64; N]>) {
-        match self.state.residual(&self.solid, p) {
-            Some((d, row, stretch)) => {
-                let distance = d * stretch;
-                (distance, want(distance).then(|| row.map(|g| g * stretch)))
-            }
-            None => (self.distance(p), None),
-        }
+        let (d, row, stretch) = self.state.residual(&self.solid, p, want);
+        (d * stretch, row.map(|row| row.map(|g| g * stretch)))
     }
 
     fn distance(&self, p: &Point3<f64>) -> f64 {
@@ -612,9 +612,12 @@ mod tests {
             warp: [0.3, -0.2, 0.25, -0.15],
         };
         let bounds = Bounds { eps: [1e-3, 4.0], scale: [1e-6, 1e6] };
-        let residual = |s: &State, p: &Point3<f64>| s.residual(&s.solid(&s.warp), p).unwrap();
+        let residual = |s: &State, p: &Point3<f64>| {
+            let (d, g, _) = s.residual(&s.solid(&s.warp), p, |_| true);
+            (d, g.expect("a finite gradient"))
+        };
         for p in [Point3::new(0.5, 0.4, -0.3), Point3::new(-0.8, 0.9, 0.5), Point3::new(0.1, 0.05, 1.0)] {
-            let (_, g, _) = residual(&state, &p);
+            let (_, g) = residual(&state, &p);
             for k in 0..N {
                 let h = 1e-6;
                 let mut step = [0.0; N];
