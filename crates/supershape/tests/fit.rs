@@ -95,6 +95,18 @@ fn partial_views_are_not_explained_by_larger_solids() {
 }
 
 #[test]
+fn a_patch_is_not_a_sliver_of_a_far_larger_solid() {
+    // Cloud 77 of seed 2: a 30 % view of a flat-faced solid (ε ≈ (1.5, 1.9)) that the likeliest
+    // start explained as a sliver of a solid 21 times its volume, fitting the clean patch to
+    // σ ≈ 1e-3 while spanning under 30 % of each axis (IoU 0.04). A screened start that spans
+    // the patch reaches the true, likelier fit.
+    let c = synthesize(SynthSet::Partial30, 2, 77, 1000).unwrap();
+    let f = fit(&c.points, &opts(FitMethod::Ems)).unwrap();
+    let iou = metrics::volumetric_iou(&f.superellipsoid, &c.truth, 20_000, 5);
+    assert!(iou > 0.95, "IoU {iou}, volume {} of the truth", f.superellipsoid.volume() / c.truth.volume());
+}
+
+#[test]
 fn fit_is_deterministic() {
     let c = synthesize(SynthSet::Demo, 2, 1, 500).unwrap();
     let a = fit(&c.points, &opts(FitMethod::Ems)).unwrap();

@@ -223,6 +223,16 @@ const POLISH_POINTS: usize = 50_000;
 const POLISH_EM_ITERATIONS: usize = 6;
 /// Points of the screening of all starts (`Screening` says how many rounds).
 const SCREEN_POINTS: usize = 100;
+/// How many starts EMS screens and refines (see [`super::Screening`]).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Search {
+    /// EM rounds of every start on the screening points.
+    pub rounds: usize,
+    /// The likeliest screened starts refined further.
+    pub survivors: usize,
+    /// Screened starts run to convergence when the fit spans little of two or more of its axes.
+    pub rescues: usize,
+}
 
 /// EMS from `starts`. Returns the model, the inlier posteriors, the points' radial distances and
 /// the number of passes.
@@ -236,7 +246,7 @@ pub(crate) fn ems(
     screen_points: Option<&[Point3<f64>]>,
     starts: &[Model],
     outlier_ratio: Option<f64>,
-    (screen_rounds, survivors): (usize, usize),
+    search: Search,
     bounds: &Bounds,
 ) -> (Model, Vec<f64>, Vec<f64>, usize) {
     let p0 = outlier_density(cloud);
@@ -253,12 +263,12 @@ pub(crate) fn ems(
     let screen_source = screen_points.unwrap_or(cloud);
     let screen_cloud: Vec<Point3<f64>> = screen_source.iter().step_by(screen_source.len().div_ceil(SCREEN_POINTS)).copied().collect();
     let mut screen = Mixture { cloud: &screen_cloud, p0, fixed_w: outlier_ratio, bounds, evaluations: 0 };
-    let mut screened: Vec<State> = starts.iter().flat_map(axis_orders).map(|m| screen.run(seed_state(m), screen_rounds)).collect();
+    let mut screened: Vec<State> = starts.iter().flat_map(axis_orders).map(|m| screen.run(seed_state(m), search.rounds)).collect();
     screened.sort_by(|a, b| a.nll.total_cmp(&b.nll));
     let best_start = screened
-        .into_iter()
-        .take(survivors)
-        .map(|s| coarse.run(State { nll: f64::INFINITY, ..s }, COARSE_EM_ITERATIONS))
+        .iter()
+        .take(search.survivors)
+        .map(|s| coarse.run(State { nll: f64::INFINITY, ..*s }, COARSE_EM_ITERATIONS))
         .min_by(|a, b| a.nll.total_cmp(&b.nll))
         .expect("at least one start");
     // A large cloud converges and switches on a subsample of MEDIUM_POINTS, is polished on one of
@@ -286,18 +296,53 @@ pub(crate) fn ems(
             _ => break,
         }
     }
-    let mut passes = [(&screen, screen_cloud.len()), (&coarse, coarse_cloud.len()), (&medium, medium_cloud.len())]
+    let polish_cloud = (medium_cloud.len() < cloud.len()).then(|| super::every_kth(cloud, POLISH_POINTS));
+    let mut polish = polish_cloud.as_deref().map(|c| Mixture { cloud: c, p0, fixed_w: outlier_ratio, bounds, evaluations: 0 });
+    best = polished(&mut polish, best);
+    let mut distances = radial_distances(&best.model, cloud);
+    let mut inlier = posteriors(&distances, &best, p0);
+    // A patch explained as a sliver of a far larger solid — its inliers spanning little of two
+    // or more axes — is where the likeliest start can lead to a wrong optimum that fits the patch
+    // closely (a 30 % view of a flat-faced solid, 21× its volume). The likeliest screened starts
+    // that span the patch are then run to convergence too, and one kept if it is likelier.
+    // (Judged on the medium subsample, which is the cloud itself unless it was polished.)
+    let unobserved = |s: &State| unobserved_axes(&s.model, &medium_cloud, &posteriors(&radial_distances(&s.model, &medium_cloud), s, p0));
+    let sliver = || if polish.is_none() { unobserved_axes(&best.model, cloud, &inlier) } else { unobserved(&best) } >= 2;
+    if search.rescues > 0 && sliver() {
+        let current = medium.e_step(&best, &mut Vec::new());
+        let rescued = screened
+            .iter()
+            .filter(|s| unobserved(s) <= 1)
+            .take(search.rescues)
+            .map(|s| medium.run(State { nll: f64::INFINITY, ..*s }, MAX_EM_ITERATIONS))
+            .min_by(|a, b| a.nll.total_cmp(&b.nll));
+        if let Some(rescued) = rescued.filter(|r| r.nll < current) {
+            best = polished(&mut polish, rescued);
+            distances = radial_distances(&best.model, cloud);
+            inlier = posteriors(&distances, &best, p0);
+        }
+    }
+    let passes = [(&screen, screen_cloud.len()), (&coarse, coarse_cloud.len()), (&medium, medium_cloud.len())]
         .iter()
         .map(|(m, n)| m.evaluations * n)
-        .sum::<usize>();
-    if medium_cloud.len() < cloud.len() {
-        let polish_cloud = super::every_kth(cloud, POLISH_POINTS);
-        let mut polish = Mixture { cloud: &polish_cloud, p0, fixed_w: outlier_ratio, bounds, evaluations: 0 };
-        best = polish.run(State { nll: f64::INFINITY, ..best }, POLISH_EM_ITERATIONS);
-        passes += polish.evaluations * polish_cloud.len();
+        .sum::<usize>()
+        + polish.map_or(0, |m| m.evaluations * m.cloud.len());
+    (best.model, inlier, distances, passes.div_ceil(cloud.len()) + 1)
+}
+
+/// `state` after the polishing rounds on `polish`'s cloud, if there is one.
+fn polished(polish: &mut Option<Mixture<'_>>, state: State) -> State {
+    match polish {
+        Some(mixture) => mixture.run(State { nll: f64::INFINITY, ..state }, POLISH_EM_ITERATIONS),
+        None => state,
     }
-    let distances = radial_distances(&best.model, cloud);
-    (best.model, posteriors(&distances, &best, p0), distances, passes.div_ceil(cloud.len()) + 1)
+}
+
+/// How many semi-axes of `model` its inliers (posterior above ½) span less than
+/// [`super::Fit::OBSERVED_EXTENT_MIN`] of.
+fn unobserved_axes(model: &Model, cloud: &[Point3<f64>], posteriors: &[f64]) -> usize {
+    let inliers: Vec<usize> = (0..cloud.len()).filter(|&i| posteriors[i] > 0.5).collect();
+    super::observed_extent(model, cloud, &inliers).iter().filter(|&&e| e < super::Fit::OBSERVED_EXTENT_MIN).count()
 }
 
 /// The uniform outlier density: one over the volume of the cloud's bounding box.

@@ -104,21 +104,26 @@ impl FitOptions {
 pub enum Screening {
     /// After 15 EM rounds on 100 points, the best three refined further: one object seen in
     /// part or among many outliers (measured on 30 % views of 300 points: 94 % above IoU 0.9,
-    /// against 86 % ranked after 4 rounds). The default.
+    /// against 86 % ranked after 4 rounds). A fit whose inliers span little of two or more of
+    /// its axes — a patch explained as a sliver of a far larger solid — also runs the three
+    /// likeliest screened starts that span the patch to convergence, and keeps the likeliest.
+    /// The default.
     Converged,
     /// After 4 rounds, the best two refined: regions of a larger object, as shape abstraction
     /// fits them, where a start taken far enough to explain the whole region as one fat solid
     /// outranks the tight fit of its main part (measured: 88 % against 80 % of synthetic
-    /// multi-part objects above IoU 0.9), and ~2× cheaper.
+    /// multi-part objects above IoU 0.9), and ~2× cheaper. No second look at slivers: a region
+    /// is often one (its cost judges the fat solid), and looking costs 11 % of an abstraction.
     Quick,
 }
 
 impl Screening {
-    /// EM rounds per start, and the starts kept for refinement.
-    fn rounds_and_survivors(self) -> (usize, usize) {
+    /// EM rounds per start, the starts kept for refinement, and the starts run again for a
+    /// sliver.
+    fn search(self) -> ems::Search {
         match self {
-            Screening::Converged => (15, 3),
-            Screening::Quick => (4, 2),
+            Screening::Converged => ems::Search { rounds: 15, survivors: 3, rescues: 3 },
+            Screening::Quick => ems::Search { rounds: 4, survivors: 2, rescues: 0 },
         }
     }
 }
@@ -412,7 +417,7 @@ fn fit_with_start(points: &[Point3<f64>], options: &FitOptions, warm: Option<&Su
                 .into_iter()
                 .flatten()
                 .collect();
-            ems::ems(&cloud, core.as_deref(), &starts, options.outlier_ratio, options.screening.rounds_and_survivors(), &bounds)
+            ems::ems(&cloud, core.as_deref(), &starts, options.outlier_ratio, options.screening.search(), &bounds)
         }
         FitMethod::Radial | FitMethod::Lsq => {
             let residual = |m: &Model, _: usize, p: &Point3<f64>| match options.method {
