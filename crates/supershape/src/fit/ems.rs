@@ -230,8 +230,9 @@ pub(crate) struct Search {
     pub rounds: usize,
     /// The likeliest screened starts refined further.
     pub survivors: usize,
-    /// Screened starts run to convergence when the fit spans little of two or more of its axes.
-    pub rescues: usize,
+    /// Whether the screened starts that span the patch are run to convergence when the fit
+    /// spans little of two or more of its axes.
+    pub rescue: bool,
 }
 
 /// EMS from `starts`. Returns the model, the inlier posteriors, the points' radial distances and
@@ -303,17 +304,16 @@ pub(crate) fn ems(
     let mut inlier = posteriors(&distances, &best, p0);
     // A patch explained as a sliver of a far larger solid — its inliers spanning little of two
     // or more axes — is where the likeliest start can lead to a wrong optimum that fits the patch
-    // closely (a 30 % view of a flat-faced solid, 21× its volume). The likeliest screened starts
-    // that span the patch are then run to convergence too, and one kept if it is likelier.
+    // closely (a 30 % view of a flat-faced solid, 21× its volume). Every screened start that
+    // spans the patch is then run to convergence too, and the likeliest kept if it is likelier.
     // (Judged on the medium subsample, which is the cloud itself unless it was polished.)
     let unobserved = |s: &State| unobserved_axes(&s.model, &medium_cloud, &posteriors(&radial_distances(&s.model, &medium_cloud), s, p0));
     let sliver = || if polish.is_none() { unobserved_axes(&best.model, cloud, &inlier) } else { unobserved(&best) } >= 2;
-    if search.rescues > 0 && sliver() {
+    if search.rescue && sliver() {
         let current = medium.e_step(&best, &mut Vec::new());
         let rescued = screened
             .iter()
             .filter(|s| unobserved(s) <= 1)
-            .take(search.rescues)
             .map(|s| medium.run(State { nll: f64::INFINITY, ..*s }, MAX_EM_ITERATIONS))
             .min_by(|a, b| a.nll.total_cmp(&b.nll));
         if let Some(rescued) = rescued.filter(|r| r.nll < current) {

@@ -105,9 +105,8 @@ pub enum Screening {
     /// After 15 EM rounds on 100 points, the best three refined further: one object seen in
     /// part or among many outliers (measured on 30 % views of 300 points: 94 % above IoU 0.9,
     /// against 86 % ranked after 4 rounds). A fit whose inliers span little of two or more of
-    /// its axes — a patch explained as a sliver of a far larger solid — also runs the three
-    /// likeliest screened starts that span the patch to convergence, and keeps the likeliest.
-    /// The default.
+    /// its axes — a patch explained as a sliver of a far larger solid — also runs every
+    /// screened start that spans the patch to convergence, and keeps the likeliest. The default.
     Converged,
     /// After 4 rounds, the best two refined: regions of a larger object, as shape abstraction
     /// fits them, where a start taken far enough to explain the whole region as one fat solid
@@ -118,12 +117,12 @@ pub enum Screening {
 }
 
 impl Screening {
-    /// EM rounds per start, the starts kept for refinement, and the starts run again for a
-    /// sliver.
+    /// EM rounds per start, the starts kept for refinement, and whether a sliver is looked at
+    /// again.
     fn search(self) -> ems::Search {
         match self {
-            Screening::Converged => ems::Search { rounds: 15, survivors: 3, rescues: 3 },
-            Screening::Quick => ems::Search { rounds: 4, survivors: 2, rescues: 0 },
+            Screening::Converged => ems::Search { rounds: 15, survivors: 3, rescue: true },
+            Screening::Quick => ems::Search { rounds: 4, survivors: 2, rescue: false },
         }
     }
 }
