@@ -161,7 +161,7 @@ impl Cloud<'_> {
                 |(wall, deep), (p, &d)| {
                     if d < self.tau {
                         (wall + 1, deep)
-                    } else if part.surface.shape.inside_outside(p) < 1.0 {
+                    } else if part.surface.shape.is_inside(p) {
                         (wall, deep + 1)
                     } else {
                         (wall, deep)
@@ -200,7 +200,7 @@ impl Cloud<'_> {
     /// Clusters (of at least m points) of the points farther than τ from every surface by
     /// `nearest` that lie inside `kept` parts and outside `subtracted` ones, largest first.
     fn enclosed_clusters(&self, kept: &[&Part], subtracted: &[&Part], nearest: &[(usize, f64)]) -> Vec<Vec<usize>> {
-        let inside = |p: &Point3<f64>, parts: &[&Part]| parts.iter().any(|q| q.surface.shape.inside_outside(p) < 1.0);
+        let inside = |p: &Point3<f64>, parts: &[&Part]| parts.iter().any(|q| q.surface.shape.is_inside(p));
         let enclosed: Vec<usize> = (0..self.points.len())
             .filter(|&i| nearest[i].1 >= self.tau && inside(&self.points[i], kept) && !inside(&self.points[i], subtracted))
             .collect();
@@ -294,7 +294,7 @@ impl Cloud<'_> {
         }
         let base = *shape.base();
         let (centre, rotation) = (base.pose().translation.vector, base.pose().rotation);
-        let in_solid = |x: &Vector3<f64>| solid.iter().any(|p| p.surface.shape.inside_outside(&Point3::from(*x)) < 1.0);
+        let in_solid = |x: &Vector3<f64>| solid.iter().any(|p| p.surface.shape.is_inside(&Point3::from(*x)));
         let direction = rotation * Vector3::ith(axis, side);
         let mut scale = base.scale();
         let a = scale[axis];
@@ -330,8 +330,6 @@ fn samples_inside(a: &Part, b: &Part) -> Vec<bool> {
         .sampled
         .points
         .iter()
-        .map(|q| {
-            q.coords.iter().zip(lo.iter().zip(hi.iter())).all(|(x, (l, h))| x >= l && x <= h) && b.surface.shape.inside_outside(q) < 1.0
-        })
+        .map(|q| q.coords.iter().zip(lo.iter().zip(hi.iter())).all(|(x, (l, h))| x >= l && x <= h) && b.surface.shape.is_inside(q))
         .collect()
 }

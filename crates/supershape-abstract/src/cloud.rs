@@ -181,7 +181,7 @@ impl<'a> Cloud<'a> {
         if let Some(mask) = self.inside.lock().expect("not poisoned").get(&(a.id, b.id)) {
             return mask.clone();
         }
-        let mask = std::sync::Arc::new(a.probes.iter().map(|q| b.surface.shape.inside_outside(q) < 1.0).collect::<Vec<bool>>());
+        let mask = std::sync::Arc::new(a.probes.iter().map(|q| b.surface.shape.is_inside(q)).collect::<Vec<bool>>());
         self.inside.lock().expect("not poisoned").insert((a.id, b.id), mask.clone());
         mask
     }

@@ -89,7 +89,7 @@ pub fn carved_iou<P: Solid3 + Sync>(
             let (mut both, mut either) = (0usize, 0usize);
             for _ in 0..per {
                 let p = Point3::from(Vector3::from_fn(|k, _| rng.random_range(lo[k]..=hi[k])));
-                let a = parts.iter().any(|s| s.contains(&p)) && !subtracted.iter().any(|s| s.inside_outside(&p) < 1.0);
+                let a = parts.iter().any(|s| s.contains(&p)) && !subtracted.iter().any(|s| s.is_inside(&p));
                 let b = inside(&p);
                 both += usize::from(a && b);
                 either += usize::from(a || b);

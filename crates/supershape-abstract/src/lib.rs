@@ -369,9 +369,7 @@ fn abstract_surface(mesh: &TriMesh, options: &AbstractOptions, progress: &(dyn F
 fn grid_iou(grid: &SdfGrid, abstraction: &Abstraction) -> Result<f64, Error> {
     use rayon::prelude::*;
     let parts = abstraction.parts()?;
-    let inside = |p: &Point3<f64>| {
-        parts.iter().any(|s| s.inside_outside(p) < 1.0) && !abstraction.subtracted.iter().any(|s| s.inside_outside(p) < 1.0)
-    };
+    let inside = |p: &Point3<f64>| parts.iter().any(|s| s.is_inside(p)) && !abstraction.subtracted.iter().any(|s| s.is_inside(p));
     let (both, either) = (0..grid.values.len())
         .into_par_iter()
         .map(|n| {

@@ -167,8 +167,7 @@ fn fit_component(
 /// (redundant), then keeps the `max` covering the most interior nodes.
 fn prune(nodes: &[Point3<f64>], sdf: &[f64], mut primitives: Vec<Superellipsoid>, min_voxels: usize, max: usize) -> Vec<Superellipsoid> {
     let interior: Vec<usize> = (0..sdf.len()).filter(|&n| sdf[n] < 0.0).collect();
-    let mut inside: Vec<Vec<bool>> =
-        primitives.par_iter().map(|s| interior.iter().map(|&n| s.inside_outside(&nodes[n]) < 1.0).collect()).collect();
+    let mut inside: Vec<Vec<bool>> = primitives.par_iter().map(|s| interior.iter().map(|&n| s.is_inside(&nodes[n])).collect()).collect();
     // How many primitives cover each interior node.
     let mut cover: Vec<u32> = (0..interior.len()).map(|m| inside.iter().filter(|row| row[m]).count() as u32).collect();
     while !primitives.is_empty() {

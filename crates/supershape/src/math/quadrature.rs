@@ -47,10 +47,14 @@ impl Integral {
 const MAX_LEVEL: usize = 10;
 const T_MAX: f64 = 6.2;
 const MAX_BISECTIONS: u32 = 14;
+/// A term w·f below this share of the level-0 estimate of ∫|f| (times 1/h) is negligible: the
+/// terms past it, falling doubly exponentially, add less than one rounding of the sum.
+const NEGLIGIBLE: f64 = f64::EPSILON * f64::EPSILON;
 
 /// One node of the rule on [−1, 1]: its distance to the nearer end, and its weight.
 #[derive(Clone, Copy)]
 struct Node {
+    t: f64,
     /// 1 − tanh(π/2·sinh t) = 2 / (exp(π sinh t) + 1), exact for large t.
     offset: f64,
     weight: f64,
@@ -74,7 +78,7 @@ fn nodes() -> &'static [Vec<Node>] {
                     let cosh_u = u.cosh();
                     let weight = half_pi * t.cosh() / (cosh_u * cosh_u);
                     if weight > 0.0 && offset > 0.0 {
-                        out.push(Node { offset, weight });
+                        out.push(Node { t, offset, weight });
                     }
                     t += step;
                 }
@@ -158,22 +162,45 @@ where
     let mut abs_sum = sum.abs();
     let mut previous = f64::NAN;
     let mut h = 1.0;
+    // Per side, the t past which level 0 found every term negligible: finer levels stop there
+    // (about a third of the nodes, which only a singular end needs, costing ~nothing to skip).
+    let mut cut = [f64::INFINITY; 2];
+    let mut coarse_terms: Vec<(f64, [f64; 2])> = Vec::new();
     for (level, level_nodes) in nodes().iter().enumerate() {
         if level > 0 {
             h *= 0.5;
         }
         for node in level_nodes {
+            if node.t > cut[0] && node.t > cut[1] {
+                break;
+            }
             let d = half * node.offset;
             if d <= 0.0 || d >= width {
                 continue;
             }
-            let (xl, dal, dbl) = left_node(d);
-            let (xr, dar, dbr) = right_node(d);
-            let fl = eval(xl, dal, dbl)?;
-            let fr = eval(xr, dar, dbr)?;
-            evaluations += 2;
-            sum += node.weight * (fl + fr);
-            abs_sum += node.weight * (fl.abs() + fr.abs());
+            let mut terms = [0.0; 2];
+            for (side, (x, da, db)) in [left_node(d), right_node(d)].into_iter().enumerate() {
+                if node.t <= cut[side] {
+                    let y = eval(x, da, db)?;
+                    evaluations += 1;
+                    sum += node.weight * y;
+                    abs_sum += node.weight * y.abs();
+                    terms[side] = node.weight * y.abs();
+                }
+            }
+            if level == 0 {
+                coarse_terms.push((node.t, terms));
+            }
+        }
+        if level == 0 {
+            for (side, end) in cut.iter_mut().enumerate() {
+                for &(t, terms) in coarse_terms.iter().rev() {
+                    if terms[side] >= NEGLIGIBLE * abs_sum {
+                        break;
+                    }
+                    *end = t;
+                }
+            }
         }
         let estimate = half * h * sum;
         let l1 = half * h * abs_sum;
@@ -203,16 +230,25 @@ where
     Ok(total)
 }
 
-/// ∫ₐᵇ ∫꜀ᵈ f(x, y) dy dx by nested [`integrate`] (the inner integrals to a tenth of
-/// `rel_tol`); an inner integral that fails is the error.
-pub fn integrate_2d(f: impl Fn(f64, f64) -> f64, (a, b): (f64, f64), (c, d): (f64, f64), rel_tol: f64) -> Result<Integral, Error> {
+/// ∫ₐᵇ ∫꜀ᵈ f(x)(y) dy dx by nested [`integrate`] (the inner integrals to a tenth of
+/// `rel_tol`); an inner integral that fails is the error. `f(x)` is the inner integrand at x,
+/// so what depends on x alone is computed once per outer node, not once per inner one.
+pub fn integrate_2d<G: Fn(f64) -> f64>(
+    f: impl Fn(f64) -> G,
+    (a, b): (f64, f64),
+    (c, d): (f64, f64),
+    rel_tol: f64,
+) -> Result<Integral, Error> {
     let failure = std::cell::Cell::new(None);
     let outer = integrate(
-        |x, _, _| match integrate(|y, _, _| f(x, y), c, d, rel_tol * 0.1) {
-            Ok(r) => r.value,
-            Err(e) => {
-                failure.set(Some(e));
-                f64::NAN
+        |x, _, _| {
+            let inner = f(x);
+            match integrate(|y, _, _| inner(y), c, d, rel_tol * 0.1) {
+                Ok(r) => r.value,
+                Err(e) => {
+                    failure.set(Some(e));
+                    f64::NAN
+                }
             }
         },
         a,

@@ -128,21 +128,23 @@ impl DeformedSuperellipsoid {
             let (sx, sy, sz) = (sign(0), sign(1), sign(2));
             for (near_equator, near_x_axis) in [(true, true), (true, false), (false, true), (false, false)] {
                 // |cof(J)·(∂P/∂w_η × ∂P/∂w_ω)| at the substituted angles (w_η, w_ω).
-                let element = |w_eta: f64, w_omega: f64| -> f64 {
-                    let [(ring, d_ring), (height, d_height)] = trig_powers(w_eta, e1, near_equator);
+                let element = |w_omega: f64| {
                     let [(cx, d_cx), (cy, d_cy)] = trig_powers(w_omega, e2, near_x_axis);
-                    let p = Point3::new(sx * a1 * ring * cx, sy * a2 * ring * cy, sz * a3 * height);
-                    let d_eta = Vector3::new(sx * a1 * d_ring * cx, sy * a2 * d_ring * cy, sz * a3 * d_height);
-                    let d_omega = Vector3::new(sx * a1 * ring * d_cx, sy * a2 * ring * d_cy, 0.0);
-                    let normal = d_eta.cross(&d_omega);
-                    let scale = normal.amax();
-                    if scale == 0.0 {
-                        return 0.0;
+                    move |w_eta: f64| -> f64 {
+                        let [(ring, d_ring), (height, d_height)] = trig_powers(w_eta, e1, near_equator);
+                        let p = Point3::new(sx * a1 * ring * cx, sy * a2 * ring * cy, sz * a3 * height);
+                        let d_eta = Vector3::new(sx * a1 * d_ring * cx, sy * a2 * d_ring * cy, sz * a3 * d_height);
+                        let d_omega = Vector3::new(sx * a1 * ring * d_cx, sy * a2 * ring * d_cy, 0.0);
+                        let normal = d_eta.cross(&d_omega);
+                        let scale = normal.amax();
+                        if scale == 0.0 {
+                            return 0.0;
+                        }
+                        // Scaled first: next to an edge the factors are large enough to overflow.
+                        self.carry_normal(&p, &(normal / scale)).norm() * scale
                     }
-                    // Scaled first: next to an edge the factors are large enough to overflow.
-                    self.carry_normal(&p, &(normal / scale)).norm() * scale
                 };
-                total += integrate_2d(|w_omega, w_eta| element(w_eta, w_omega), (0.0, top_omega), (0.0, top_eta), rel_tol)?.value;
+                total += integrate_2d(element, (0.0, top_omega), (0.0, top_eta), rel_tol)?.value;
             }
         }
         Ok(total)

@@ -89,9 +89,9 @@ impl Superellipsoid {
         let mut total = 0.0;
         for near_equator in [true, false] {
             for near_x_axis in [true, false] {
-                let element = |w: f64, v: f64| {
+                let element = |w: f64| {
                     let (t1, t2) = omega_terms(w, near_x_axis);
-                    eta_value(v, near_equator, t1, t2)
+                    move |v: f64| eta_value(v, near_equator, t1, t2)
                 };
                 total += integrate_2d(element, (0.0, w_omega), (0.0, w_eta), rel_tol)?.value;
             }

@@ -407,8 +407,7 @@ pub fn carved_surface_samples<P: Copy + Into<DeformedSuperellipsoid>>(
         })
         .collect::<Result<Vec<f64>, Error>>()?;
     let total: f64 = areas.iter().sum();
-    let inside =
-        |p: &Point3<f64>, own: usize, range: std::ops::Range<usize>| range.filter(|&j| j != own).any(|j| parts[j].inside_outside(p) < 1.0);
+    let inside = |p: &Point3<f64>, own: usize, range: std::ops::Range<usize>| range.filter(|&j| j != own).any(|j| parts[j].is_inside(p));
     let hidden = |p: &Point3<f64>, own: usize| {
         inside(p, own, kept..parts.len()) || if own < kept { inside(p, own, 0..kept) } else { !inside(p, own, 0..kept) }
     };

@@ -273,6 +273,15 @@ impl DeformedSuperellipsoid {
         self.base.inside_outside_local(&self.undeform(&self.pose().inverse_transform_point(p)))
     }
 
+    /// Whether F(T⁻¹(B⁻¹(p))) < 1 (strictly inside), decided as `inside_outside(p) < 1.0`
+    /// ([`Superellipsoid::is_inside_local`] at the undeformed point).
+    pub fn is_inside(&self, p: &Point3<f64>) -> bool {
+        if self.deformation.is_none() {
+            return self.base.is_inside(p);
+        }
+        self.base.is_inside_local(&self.undeform(&self.pose().inverse_transform_point(p)))
+    }
+
     /// ∇(F∘D⁻¹) at a world point, world coordinates: J⁻ᵀ∇F at the undeformed point.
     pub fn gradient(&self, p: &Point3<f64>) -> Vector3<f64> {
         if self.deformation.is_none() {

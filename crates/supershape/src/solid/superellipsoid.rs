@@ -67,6 +67,21 @@ impl Superellipsoid {
         self.inside_outside_local(&self.pose.inverse_transform_point(p))
     }
 
+    /// Whether F < 1 at a world point (strictly inside), decided as `inside_outside(p) < 1.0`.
+    pub fn is_inside(&self, p: &Point3<f64>) -> bool {
+        self.is_inside_local(&self.pose.inverse_transform_point(p))
+    }
+
+    /// [`Superellipsoid::is_inside`] at a point given in the shape frame. A point outside the
+    /// box of the semi-axes is outside without a power: |x| ≥ a1 makes (x/a1)^(2/ε2) ≥ 1 in
+    /// floating point too, and so F ≥ 1 (likewise y, z) — most points of a scene are far from
+    /// most of its parts.
+    #[inline]
+    pub fn is_inside_local(&self, q: &Point3<f64>) -> bool {
+        let [a1, a2, a3] = self.scale;
+        q.x.abs() < a1 && q.y.abs() < a2 && q.z.abs() < a3 && self.inside_outside_local(q) < 1.0
+    }
+
     /// ∇F at a world point, in world coordinates.
     ///
     /// ∂F/∂x = (2/ε1)·G^(ε2/ε1 − 1)·spow(x/a1, 2/ε2 − 1)/a1 with G = |x/a1|^(2/ε2) + |y/a2|^(2/ε2)
