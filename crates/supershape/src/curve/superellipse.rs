@@ -124,13 +124,26 @@ impl Superellipse {
     /// coordinates have bounded slope in their octant, unlike the angle parametrisation, whose
     /// flat faces collapse into a parameter interval of width ~2^(−n) for large n.
     pub fn sample(&self, s: f64) -> CurveSample {
+        let (x, y) = self.normalised(s);
+        self.sample_at_normalised(x, y)
+    }
+
+    /// The point alone at `s` (see [`Superellipse::sample`]): half its powers, for the
+    /// arc-length tables that evaluate a curve thousands of times.
+    pub fn point_at(&self, s: f64) -> Point2<f64> {
+        let (x, y) = self.normalised(s);
+        Point2::new(self.a * x, self.b * y)
+    }
+
+    /// Normalised (X, Y) on the curve at `s`.
+    fn normalised(&self, s: f64) -> (f64, f64) {
         let s = s.rem_euclid(8.0);
         let octant = (s.floor() as i32).min(7);
         let f = s - octant as f64;
         let quadrant = octant / 2;
         // 0..2 through the quadrant; odd quadrants walk the first-quadrant arc backwards.
         let along = if octant % 2 == 0 { f } else { 1.0 + f };
-        let (x, y) = match quadrant {
+        match quadrant {
             0 => self.first_quadrant(along),
             1 => {
                 let (x, y) = self.first_quadrant(2.0 - along);
@@ -144,8 +157,7 @@ impl Superellipse {
                 let (x, y) = self.first_quadrant(2.0 - along);
                 (x, -y)
             }
-        };
-        self.sample_at_normalised(x, y)
+        }
     }
 
     /// Point and support-normalised normal at normalised coordinates (X, Y) on the curve.
@@ -196,7 +208,7 @@ impl Curve2 for Superellipse {
         true
     }
     fn point(&self, t: f64) -> Point2<f64> {
-        self.sample(t).point
+        self.point_at(t)
     }
 }
 

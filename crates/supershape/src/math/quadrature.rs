@@ -290,6 +290,26 @@ mod tests {
     }
 
     #[test]
+    fn negligible_tails_are_evaluated_only_at_level_0() {
+        // A bounded integrand's terms past t ≈ 4.2 (offsets below 1e-40) are below 1e-32 of the
+        // sum: only level 0's nodes there (t = 5, 6 on each side) are evaluated, not the finer
+        // levels' ~30, and the value keeps every digit.
+        let deep = std::cell::Cell::new(0);
+        let r = integrate(
+            |x, da, db| {
+                deep.set(deep.get() + usize::from(da.min(db) < 1e-40));
+                x.exp()
+            },
+            0.0,
+            1.0,
+            1e-14,
+        )
+        .unwrap();
+        assert!((r.value - (std::f64::consts::E - 1.0)).abs() <= 2.0 * f64::EPSILON, "{}", r.value);
+        assert!(deep.get() <= 4, "{} evaluations at offsets below 1e-40", deep.get());
+    }
+
+    #[test]
     fn interior_kink_needs_bisection_or_breaks() {
         let r = integrate_pieces(|_, x, _, _| (x - 0.3).abs(), &[0.0, 0.3, 1.0], 1e-14).unwrap();
         assert!((r.value - (0.045 + 0.245)).abs() < 1e-15);

@@ -119,10 +119,10 @@ impl Superellipsoid {
         // the sample itself comes from the unit-radial profile at the same parameter.
         let placement = Superellipse::new(0.5 * (a1 + a2), a3, 2.0 / self.eps1())?;
         let unit = Superellipse::new(1.0, a3, 2.0 / self.eps1())?;
-        let cross_length = curve_length(|s| cross_curve.sample(s).point, 0.0, 8.0, true);
-        let profile_length = curve_length(|s| placement.sample(s).point, -2.0, 2.0, false);
+        let cross_length = curve_length(|s| cross_curve.point_at(s), 0.0, 8.0, true);
+        let profile_length = curve_length(|s| placement.point_at(s), -2.0, 2.0, false);
         let segments = profile_segments(n, cross_length, profile_length, n / 4);
-        let params = even_parameters(|s| placement.sample(s).point, -2.0, 2.0, segments + 1, false);
+        let params = even_parameters(|s| placement.point_at(s), -2.0, 2.0, segments + 1, false);
         let product = Product {
             cross,
             profile: params[1..segments].iter().map(|&s| unit.sample(s)).collect(),
@@ -161,8 +161,8 @@ impl Supertoroid {
         let cross: Vec<CurveSample> = cross_curve.even_parameters(n).into_iter().map(|s| cross_curve.sample(s)).collect();
         let placement = Superellipse::new(0.5 * (a1 + a2), a3, 2.0 / self.eps1())?;
         let unit = Superellipse::new(1.0, a3, 2.0 / self.eps1())?;
-        let cross_length = curve_length(|s| cross_curve.sample(s).point, 0.0, 8.0, true) * self.a4();
-        let profile_length = curve_length(|s| placement.sample(s).point, 0.0, 8.0, true);
+        let cross_length = curve_length(|s| cross_curve.point_at(s), 0.0, 8.0, true) * self.a4();
+        let profile_length = curve_length(|s| placement.point_at(s), 0.0, 8.0, true);
         let segments = profile_segments(n, cross_length, profile_length, 8);
         let product = Product {
             cross,

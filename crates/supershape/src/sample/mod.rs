@@ -30,12 +30,12 @@ pub fn equal_distance_samples(s: &Superellipsoid, spacing: f64) -> Result<Vec<Po
     let ring = Superellipse::new(a1, a2, 2.0 / s.eps2())?;
     let placement = Superellipse::new(0.5 * (a1 + a2), a3, 2.0 / s.eps1())?;
     let unit = Superellipse::new(1.0, a3, 2.0 / s.eps1())?;
-    let ring_table = ArcLengthTable::new(|t| ring.sample(t).point, 0.0, 8.0, 1 << 15, true, 0.0);
-    let profile_table = ArcLengthTable::new(|t| placement.sample(t).point, -2.0, 2.0, 1 << 15, false, 0.0);
+    let ring_table = ArcLengthTable::new(|t| ring.point_at(t), 0.0, 8.0, 1 << 15, true, 0.0);
+    let profile_table = ArcLengthTable::new(|t| placement.point_at(t), -2.0, 2.0, 1 << 15, false, 0.0);
     let latitudes = ((profile_table.length() / spacing).round() as usize).max(2) + 1;
     let mut points = Vec::new();
     for (j, &t) in profile_table.parameters(latitudes).iter().enumerate() {
-        let q = unit.sample(t).point;
+        let q = unit.point_at(t);
         if j == 0 || j == latitudes - 1 {
             points.push(Point3::new(0.0, 0.0, q.y));
             continue;
