@@ -11,6 +11,7 @@ use kiddo::{ImmutableKdTree, SquaredEuclidean};
 use nalgebra::{Point3, Vector3};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
+use std::num::NonZeroUsize;
 use supershape::solid::DeformedSuperellipsoid;
 use supershape::Error;
 
@@ -96,7 +97,15 @@ impl Samples {
         if outside.norm() >= cap {
             return cap;
         }
-        let k = self.tree.query(&[p.x, p.y, p.z]).nearest_one::<SquaredEuclidean<f64>>().execute().item as usize;
+        // Only a sample within the cap, or within the reach of the tangent-plane correction,
+        // can give less than the cap: the bounded search prunes the rest of the tree (~3× faster
+        // than an unbounded one from inside a part's box, same result).
+        let reach = cap.max(3.0 * self.spacing);
+        let nearest =
+            self.tree.query(&[p.x, p.y, p.z]).nearest_n::<SquaredEuclidean<f64>>(NonZeroUsize::MIN).within(reach * reach).execute();
+        let Some(k) = nearest.first().map(|n| n.item as usize) else {
+            return cap;
+        };
         let offset = p - self.points[k];
         let d = offset.norm();
         let n = &self.normals[k];
