@@ -107,6 +107,21 @@ fn a_patch_is_not_a_sliver_of_a_far_larger_solid() {
 }
 
 #[test]
+fn a_clean_view_missed_by_far_more_than_its_noise_is_looked_at_again() {
+    // Seed 2 cloud 30 and seed 31 cloud 58: clean 30 % views that the usual starts fitted as
+    // solids 32 and 3.3 times the true volume, missing the patch by 4 % and 5 % of its size
+    // (RMS radial distance) where the surface itself has no noise. The sphere start with other
+    // exponents reaches the exact solid.
+    for (seed, index) in [(2, 30), (31, 58)] {
+        let c = synthesize(SynthSet::Partial30, seed, index, 1000).unwrap();
+        let f = fit(&c.points, &opts(FitMethod::Ems)).unwrap();
+        let iou = metrics::volumetric_iou(&f.superellipsoid, &c.truth, 20_000, 5);
+        assert!(iou > 0.95, "seed {seed} cloud {index}: IoU {iou}, volume {} of the truth", f.superellipsoid.volume() / c.truth.volume());
+        assert!(f.residual < 1e-3 * c.truth.scale().iter().sum::<f64>(), "residual {}", f.residual);
+    }
+}
+
+#[test]
 fn fit_is_deterministic() {
     let c = synthesize(SynthSet::Demo, 2, 1, 500).unwrap();
     let a = fit(&c.points, &opts(FitMethod::Ems)).unwrap();

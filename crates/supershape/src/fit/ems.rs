@@ -223,6 +223,9 @@ const POLISH_POINTS: usize = 50_000;
 const POLISH_EM_ITERATIONS: usize = 6;
 /// Points of the screening of all starts (`Screening` says how many rounds).
 const SCREEN_POINTS: usize = 100;
+/// The screened second-look starts refined further (see [`ems`]): the rare fit that gets a
+/// second look is a wrong optimum the screening's ranking already favoured once.
+const SECOND_LOOK_SURVIVORS: usize = 6;
 /// How many starts EMS screens and refines (see [`super::Screening`]).
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct Search {
@@ -242,6 +245,11 @@ pub(crate) struct Search {
 /// every switching candidate is first refined by EM on a regular subsample of `screen_points`
 /// (the dense core when there is one: outliers are sparser than the surface); the likeliest
 /// few are refined on a coarse subsample of the cloud, and only the best on all points.
+///
+/// `second_look`, given the final fit, its radial distances and inlier posteriors over the cloud,
+/// returns more starts when the fit looks like a wrong optimum (see `fit_with_start`); they are
+/// searched the same way and the likelier fit kept (`Screening::Converged` only).
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn ems(
     cloud: &[Point3<f64>],
     screen_points: Option<&[Point3<f64>]>,
@@ -249,6 +257,7 @@ pub(crate) fn ems(
     outlier_ratio: Option<f64>,
     search: Search,
     bounds: &Bounds,
+    second_look: &dyn Fn(&Model, &[f64], &[f64]) -> Vec<Model>,
 ) -> (Model, Vec<f64>, Vec<f64>, usize) {
     let p0 = outlier_density(cloud);
     let stride = cloud.len().div_ceil(COARSE_POINTS);
@@ -264,39 +273,49 @@ pub(crate) fn ems(
     let screen_source = screen_points.unwrap_or(cloud);
     let screen_cloud: Vec<Point3<f64>> = screen_source.iter().step_by(screen_source.len().div_ceil(SCREEN_POINTS)).copied().collect();
     let mut screen = Mixture { cloud: &screen_cloud, p0, fixed_w: outlier_ratio, bounds, evaluations: 0 };
-    let mut screened: Vec<State> = starts.iter().flat_map(axis_orders).map(|m| screen.run(seed_state(m), search.rounds)).collect();
-    screened.sort_by(|a, b| a.nll.total_cmp(&b.nll));
-    let best_start = screened
-        .iter()
-        .take(search.survivors)
-        .map(|s| coarse.run(State { nll: f64::INFINITY, ..*s }, COARSE_EM_ITERATIONS))
-        .min_by(|a, b| a.nll.total_cmp(&b.nll))
-        .expect("at least one start");
+    // Every start screened, the likeliest first, and the best of the survivors refined coarsely.
+    let search_from = |starts: &[Model], survivors: usize, screen: &mut Mixture, coarse: &mut Mixture| -> (Vec<State>, Option<State>) {
+        let mut screened: Vec<State> = starts.iter().flat_map(axis_orders).map(|m| screen.run(seed_state(m), search.rounds)).collect();
+        screened.sort_by(|a, b| a.nll.total_cmp(&b.nll));
+        let best = screened
+            .iter()
+            .take(survivors)
+            .map(|s| coarse.run(State { nll: f64::INFINITY, ..*s }, COARSE_EM_ITERATIONS))
+            .min_by(|a, b| a.nll.total_cmp(&b.nll));
+        (screened, best)
+    };
+    let (screened, best_start) = search_from(starts, search.survivors, &mut screen, &mut coarse);
+    let best_start = best_start.expect("at least one start");
     // A large cloud converges and switches on a subsample of MEDIUM_POINTS, is polished on one of
     // at most POLISH_POINTS, and only the final posteriors are computed for every point: past
     // ~50 000 points the parameters' statistical error is far below any model error, while the
     // passes would cost ~0.1 s per million points each.
     let medium_cloud = super::every_kth(cloud, MEDIUM_POINTS);
     let mut medium = Mixture { cloud: &medium_cloud, p0, fixed_w: outlier_ratio, bounds, evaluations: 0 };
-    let mut best = medium.run(best_start, MAX_EM_ITERATIONS);
-    for _ in 0..MAX_SWITCHES {
-        let current = screen.e_step(&best, &mut Vec::new());
-        let candidate = similar(&best.model, bounds)
-            .into_iter()
-            .map(|m| screen.run(State { model: m, ..best }, COARSE_EM_ITERATIONS))
-            .min_by(|a, b| a.nll.total_cmp(&b.nll));
-        match candidate {
-            Some(c) if c.nll < current - 1e-6 * current.abs().max(1.0) => {
-                let refined = medium.run(c, MAX_EM_ITERATIONS);
-                if refined.nll < best.nll {
-                    best = refined;
-                } else {
-                    break;
+    // EM to convergence on the medium subsample, then the switches to similar parameter sets.
+    let converge = |start: State, screen: &mut Mixture, medium: &mut Mixture| -> State {
+        let mut best = medium.run(start, MAX_EM_ITERATIONS);
+        for _ in 0..MAX_SWITCHES {
+            let current = screen.e_step(&best, &mut Vec::new());
+            let candidate = similar(&best.model, bounds)
+                .into_iter()
+                .map(|m| screen.run(State { model: m, ..best }, COARSE_EM_ITERATIONS))
+                .min_by(|a, b| a.nll.total_cmp(&b.nll));
+            match candidate {
+                Some(c) if c.nll < current - 1e-6 * current.abs().max(1.0) => {
+                    let refined = medium.run(c, MAX_EM_ITERATIONS);
+                    if refined.nll < best.nll {
+                        best = refined;
+                    } else {
+                        break;
+                    }
                 }
+                _ => break,
             }
-            _ => break,
         }
-    }
+        best
+    };
+    let mut best = converge(best_start, &mut screen, &mut medium);
     let polish_cloud = (medium_cloud.len() < cloud.len()).then(|| super::every_kth(cloud, POLISH_POINTS));
     let mut polish = polish_cloud.as_deref().map(|c| Mixture { cloud: c, p0, fixed_w: outlier_ratio, bounds, evaluations: 0 });
     best = polished(&mut polish, best);
@@ -318,6 +337,16 @@ pub(crate) fn ems(
             .min_by(|a, b| a.nll.total_cmp(&b.nll));
         if let Some(rescued) = rescued.filter(|r| r.nll < current) {
             best = polished(&mut polish, rescued);
+            distances = radial_distances(&best.model, cloud);
+            inlier = posteriors(&distances, &best, p0);
+        }
+    }
+    let more = if search.rescue { second_look(&best.model, &distances, &inlier) } else { Vec::new() };
+    if let (_, Some(start)) = search_from(&more, SECOND_LOOK_SURVIVORS, &mut screen, &mut coarse) {
+        let current = medium.e_step(&best, &mut Vec::new());
+        let looked = converge(start, &mut screen, &mut medium);
+        if looked.nll < current {
+            best = polished(&mut polish, looked);
             distances = radial_distances(&best.model, cloud);
             inlier = posteriors(&distances, &best, p0);
         }

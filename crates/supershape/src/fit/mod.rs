@@ -12,6 +12,7 @@ mod ems;
 mod lm;
 pub mod metrics;
 mod model;
+mod noise;
 mod outline;
 mod rose;
 mod sdf;
@@ -364,6 +365,14 @@ fn sphere_start(points: &[Point3<f64>], eigen: &Axes) -> Option<Model> {
     Some(Model { translation: centre, scale: [r; 3], ..initial_model(eigen) })
 }
 
+/// An inlier RMS radial distance (normalised cloud: unit RMS radius) below which a fit is never
+/// looked at again.
+const VISIBLE_RESIDUAL: f64 = 1e-4;
+/// A fit whose inliers' RMS exceeds this many times the surface noise gets a second look.
+const WRONG_OPTIMUM_NOISE: f64 = 3.0;
+/// The exponents ε1, ε2 of the second look's sphere starts (each pair but the first start's).
+const SECOND_LOOK_EPS: [f64; 3] = [0.3, 1.0, 1.7];
+
 fn bounds(options: &FitOptions) -> Bounds {
     Bounds { eps: options.eps_bounds, scale: [1e-3, 20.0] }
 }
@@ -416,7 +425,30 @@ fn fit_with_start(points: &[Point3<f64>], options: &FitOptions, warm: Option<&Su
                 .into_iter()
                 .flatten()
                 .collect();
-            ems::ems(&cloud, core.as_deref(), &starts, options.outlier_ratio, options.screening.search(), &bounds)
+            // A view whose fit misses the points by far more than the surface's own noise is
+            // at a wrong optimum: clean 30 % views of flat-faced solids ended as solids 1.4–30×
+            // their volume whose surface missed the patch by 1–10 % of its size, where the
+            // sphere start with other exponents reaches the truth. Those starts are then searched
+            // too. Only views (an axis not spanned): a whole object no superquadric fits (a
+            // scanned animal) misses its points as much, and more starts only cost it time.
+            let second_look = |model: &Model, distances: &[f64], inlier: &[f64]| -> Vec<Model> {
+                let inliers: Vec<usize> = (0..inlier.len()).filter(|&i| inlier[i] > 0.5).collect();
+                let rms = (inliers.iter().map(|&i| distances[i].powi(2)).sum::<f64>() / inliers.len().max(1) as f64).sqrt();
+                let view = observed_extent(model, &cloud, &inliers).iter().any(|&e| e < Fit::OBSERVED_EXTENT_MIN);
+                if !(view && rms > VISIBLE_RESIDUAL) || rms <= WRONG_OPTIMUM_NOISE * noise::surface_noise(&start_cloud) {
+                    return Vec::new();
+                }
+                let Some(sphere) = sphere_start(&start_cloud, &eigen) else {
+                    return Vec::new();
+                };
+                SECOND_LOOK_EPS
+                    .iter()
+                    .flat_map(|&e1| SECOND_LOOK_EPS.map(|e2| [e1, e2]))
+                    .filter(|&eps| eps != sphere.eps)
+                    .map(|eps| Model { eps, ..sphere })
+                    .collect()
+            };
+            ems::ems(&cloud, core.as_deref(), &starts, options.outlier_ratio, options.screening.search(), &bounds, &second_look)
         }
         FitMethod::Radial | FitMethod::Lsq => {
             let residual = |m: &Model, _: usize, p: &Point3<f64>| match options.method {
