@@ -238,6 +238,10 @@ pub(crate) struct Search {
     pub rescue: bool,
 }
 
+/// Given a final fit, its radial distances and inlier posteriors over the cloud: more starts
+/// if the fit looks like a wrong optimum, none otherwise.
+pub(crate) type SecondLook<'a> = dyn Fn(&Model, &[f64], &[f64]) -> Vec<Model> + 'a;
+
 /// EMS from `starts`. Returns the model, the inlier posteriors, the points' radial distances and
 /// the number of passes.
 ///
@@ -257,7 +261,7 @@ pub(crate) fn ems(
     outlier_ratio: Option<f64>,
     search: Search,
     bounds: &Bounds,
-    second_look: &dyn Fn(&Model, &[f64], &[f64]) -> Vec<Model>,
+    second_look: &SecondLook,
 ) -> (Model, Vec<f64>, Vec<f64>, usize) {
     let p0 = outlier_density(cloud);
     let stride = cloud.len().div_ceil(COARSE_POINTS);
