@@ -233,8 +233,9 @@ pub(crate) struct Search {
     pub rounds: usize,
     /// The likeliest screened starts refined further.
     pub survivors: usize,
-    /// Whether the screened starts that span the patch are run to convergence when the fit
-    /// spans little of two or more of its axes.
+    /// Whether a fit that may be a wrong optimum is looked at again: the screened starts that
+    /// span the patch when the fit spans little of two or more of its axes, and the starts of
+    /// `second_look` (see [`ems`]).
     pub rescue: bool,
 }
 
