@@ -434,8 +434,8 @@ fn fit_with_start(points: &[Point3<f64>], options: &FitOptions, warm: Option<&Su
             let second_look = |model: &Model, distances: &[f64], inlier: &[f64]| -> Vec<Model> {
                 let inliers: Vec<usize> = (0..inlier.len()).filter(|&i| inlier[i] > 0.5).collect();
                 let rms = (inliers.iter().map(|&i| distances[i].powi(2)).sum::<f64>() / inliers.len().max(1) as f64).sqrt();
-                let view = observed_extent(model, &cloud, &inliers).iter().any(|&e| e < Fit::OBSERVED_EXTENT_MIN);
-                if !(view && rms > VISIBLE_RESIDUAL) || rms <= WRONG_OPTIMUM_NOISE * noise::surface_noise(&start_cloud) {
+                let view = || observed_extent(model, &cloud, &inliers).iter().any(|&e| e < Fit::OBSERVED_EXTENT_MIN);
+                if !(rms > VISIBLE_RESIDUAL && view()) || rms <= WRONG_OPTIMUM_NOISE * noise::surface_noise(&start_cloud) {
                     return Vec::new();
                 }
                 let Some(sphere) = sphere_start(&start_cloud, &eigen) else {
