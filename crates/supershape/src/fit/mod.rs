@@ -433,7 +433,7 @@ fn fit_with_start(points: &[Point3<f64>], options: &FitOptions, warm: Option<&Su
             // scanned animal) misses its points as much, and more starts only cost it time.
             let second_look = |model: &Model, distances: &[f64], inlier: &[f64]| -> Vec<Model> {
                 let inliers: Vec<usize> = (0..inlier.len()).filter(|&i| inlier[i] > 0.5).collect();
-                let rms = (inliers.iter().map(|&i| distances[i].powi(2)).sum::<f64>() / inliers.len().max(1) as f64).sqrt();
+                let rms = rms_of(distances, &inliers);
                 let view = || observed_extent(model, &cloud, &inliers).iter().any(|&e| e < Fit::OBSERVED_EXTENT_MIN);
                 if !(rms > VISIBLE_RESIDUAL && view()) || rms <= WRONG_OPTIMUM_NOISE * noise::surface_noise(&start_cloud) {
                     return Vec::new();
@@ -467,11 +467,7 @@ fn fit_with_start(points: &[Point3<f64>], options: &FitOptions, warm: Option<&Su
     };
     let world = world_superellipsoid(&model, &frame)?;
     let inliers: Vec<usize> = (0..cloud.len()).filter(|&i| posteriors[i] > 0.5).collect();
-    let residual = if inliers.is_empty() {
-        0.0
-    } else {
-        (inliers.iter().map(|&i| distances[i].powi(2)).sum::<f64>() / inliers.len() as f64).sqrt() * frame.scale
-    };
+    let residual = rms_of(&distances, &inliers) * frame.scale;
     Ok(Fit {
         superellipsoid: world,
         inlier_ratio: inliers.len() as f64 / cloud.len() as f64,
@@ -480,6 +476,14 @@ fn fit_with_start(points: &[Point3<f64>], options: &FitOptions, warm: Option<&Su
         evaluations,
         observed_extent: observed_extent(&model, &cloud, &inliers),
     })
+}
+
+/// RMS of `distances` over `indices` (0 for none).
+fn rms_of(distances: &[f64], indices: &[usize]) -> f64 {
+    if indices.is_empty() {
+        return 0.0;
+    }
+    (indices.iter().map(|&i| distances[i].powi(2)).sum::<f64>() / indices.len() as f64).sqrt()
 }
 
 /// The world-frame superellipsoid of a model fitted in the normalised `frame`.
