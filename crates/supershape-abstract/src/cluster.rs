@@ -95,9 +95,17 @@ pub(crate) fn local_spacing(points: &[Point3<f64>]) -> Vec<f64> {
 }
 
 /// The noise of a sampled surface: the median, over up to 1000 evenly chosen points, of the
-/// RMS distance of its 16 nearest neighbours to their least-squares plane (√ of the smallest
-/// covariance eigenvalue). Exact for Gaussian noise on planes; curvature adds r²/(2R)-ish with r
-/// the neighbourhood radius, negligible at the densities abstraction needs.
+/// RMS distance of its nearest neighbours to their least-squares plane (√ of the smallest
+/// covariance eigenvalue), the smaller of two neighbourhoods: the 16 nearest, and the 8 nearest
+/// times [`SMALL_NEIGHBOURHOOD_BIAS`]. On Gaussian noise σ on a plane both read 0.86–0.88σ
+/// (measured, the spacing of the points well above σ).
+///
+/// Anything else a neighbourhood holds inflates its reading, the more the wider it is: curvature
+/// (r²/(2R)-ish with r its radius), and the second sheet of a thin wall once the wall is thinner
+/// than the neighbourhood is wide. The wall of a mug sampled at 5 000 points read as noise 4×
+/// its true noise at 16 neighbours, which widened the tolerance to the wall's thickness: one
+/// part then explained both sheets and the hollow was lost (10 of 16 samplings); 8 neighbours
+/// stay on one sheet.
 pub(crate) fn surface_noise(points: &[Point3<f64>]) -> f64 {
     const NEIGHBOURS: usize = 16;
     if points.len() <= NEIGHBOURS {
@@ -115,13 +123,24 @@ pub(crate) fn surface_noise(points: &[Point3<f64>]) -> f64 {
         .map(|q| {
             let near: Vec<nalgebra::Vector3<f64>> =
                 tree.query(q).nearest_n::<SquaredEuclidean<f64>>(k).execute().into_iter().map(|n| points[n.item as usize].coords).collect();
-            let centre = near.iter().sum::<nalgebra::Vector3<f64>>() / near.len() as f64;
-            let cov = near.iter().fold(nalgebra::Matrix3::zeros(), |a, p| a + (p - centre) * (p - centre).transpose()) / near.len() as f64;
-            cov.symmetric_eigenvalues().min().max(0.0).sqrt()
+            plane_spread(&near).min(SMALL_NEIGHBOURHOOD_BIAS * plane_spread(&near[..NEIGHBOURS / 2]))
         })
         .collect();
     sigmas.sort_by(f64::total_cmp);
     sigmas[sigmas.len() / 2]
+}
+
+/// The ratio of the plane spreads of 16 and of 8 neighbours on Gaussian noise on a plane (0.87σ
+/// and 0.72σ, measured on 5 000 points of the unit square, σ = 0.001 and 0.003): the 8-point
+/// reading scaled to the 16-point one's convention.
+const SMALL_NEIGHBOURHOOD_BIAS: f64 = 1.2;
+
+/// The RMS distance of points to their least-squares plane: √ of the smallest eigenvalue of
+/// their covariance.
+fn plane_spread(near: &[nalgebra::Vector3<f64>]) -> f64 {
+    let centre = near.iter().sum::<nalgebra::Vector3<f64>>() / near.len() as f64;
+    let cov = near.iter().fold(nalgebra::Matrix3::zeros(), |a, p| a + (p - centre) * (p - centre).transpose()) / near.len() as f64;
+    cov.symmetric_eigenvalues().min().max(0.0).sqrt()
 }
 
 #[cfg(test)]
@@ -137,5 +156,25 @@ mod tests {
         assert_eq!(clusters.iter().map(Vec::len).collect::<Vec<_>>(), vec![50, 30]);
         assert!((median_spacing(&points) - 0.1).abs() < 1e-9);
         assert_eq!(euclidean_clusters(&points, &all, &|_| 2.0).len(), 1);
+    }
+
+    #[test]
+    fn surface_noise_reads_the_noise_of_a_plane_and_not_the_width_of_a_thin_wall() {
+        use rand::{RngExt, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+        // Uniform noise of half-width h has σ = h/√3.
+        let (h, sigma) = (0.002 * 3f64.sqrt(), 0.002);
+        let mut sheet = |z: f64, n: usize| -> Vec<Point3<f64>> {
+            (0..n).map(|_| Point3::new(rng.random_range(0.0..1.0), rng.random_range(0.0..1.0), z + rng.random_range(-h..h))).collect()
+        };
+        let plane = sheet(0.0, 5000);
+        let read = surface_noise(&plane) / sigma;
+        assert!((0.8..0.95).contains(&read), "one plane: {read} σ");
+        // Two sheets 0.03 apart (the 16 nearest of 2 × 5000 points reach 0.03 from a point;
+        // the 8 nearest, 0.02): the wall's width is not noise.
+        let mut wall = sheet(0.0, 5000);
+        wall.extend(sheet(0.03, 5000));
+        let read = surface_noise(&wall) / sigma;
+        assert!((0.7..1.2).contains(&read), "a thin wall: {read} σ");
     }
 }
