@@ -13,7 +13,8 @@
 //! squareness ambiguities.
 
 use super::lm::Normal;
-use super::model::{Bounds, Model, N_PARAMS};
+use super::model::{Bounds, Model, RadialChunk, CHUNK, N_PARAMS};
+use crate::math::elementary;
 use nalgebra::{Point3, Rotation3, Vector3};
 use rayon::prelude::*;
 
@@ -31,6 +32,26 @@ pub(crate) trait Distance<const N: usize>: Copy {
     fn distance(&self, p: &Point3<f64>) -> f64;
     /// The model after a parameter step, within `bounds`.
     fn stepped(&self, step: &[f64; N], bounds: &Bounds) -> Self;
+
+    /// The distance of every point of `cloud`, in order, into `out`.
+    fn distances(&self, cloud: &[Point3<f64>], out: &mut Vec<f64>) {
+        out.clear();
+        out.extend(cloud.iter().map(|p| self.distance(p)));
+    }
+
+    /// One pass of EM over `cloud`: for every point in order, `visit(d, posterior, gradient)`
+    /// with its distance d, its [`Weighing::posterior`], and the gradient of d if the point
+    /// is wanted ([`Weighing::wants`]).
+    fn weigh(&self, cloud: &[Point3<f64>], weighing: &Weighing, mut visit: impl FnMut(f64, (f64, f64), Option<[f64; N]>)) {
+        for p in cloud {
+            let mut posterior = (0.0, 0.0);
+            let (d, g) = self.distance_lazy(p, |d| {
+                posterior = weighing.posterior(d);
+                Weighing::wants(posterior.0)
+            });
+            visit(d, posterior, g);
+        }
+    }
 }
 
 impl Distance<N_PARAMS> for Model {
@@ -44,6 +65,77 @@ impl Distance<N_PARAMS> for Model {
     }
     fn stepped(&self, step: &[f64; N_PARAMS], bounds: &Bounds) -> Self {
         Model::stepped(self, step, bounds)
+    }
+
+    /// [`CHUNK`] points at a time, each step a loop that vectorises.
+    fn distances(&self, cloud: &[Point3<f64>], out: &mut Vec<f64>) {
+        out.clear();
+        let mut chunk = RadialChunk::default();
+        elementary::vectorised(
+            #[inline(always)]
+            || {
+                for points in cloud.chunks(CHUNK) {
+                    self.radial_chunk(points, &mut chunk);
+                    out.extend_from_slice(&chunk.d[..points.len()]);
+                }
+            },
+        )
+    }
+
+    /// [`CHUNK`] points at a time: their distances and posteriors in loops that vectorise, then
+    /// the gradients of the wanted points from the distances' terms.
+    fn weigh(&self, cloud: &[Point3<f64>], weighing: &Weighing, mut visit: impl FnMut(f64, (f64, f64), Option<[f64; N_PARAMS]>)) {
+        let mut chunk = RadialChunk::default();
+        let mut posteriors = [(0.0, 0.0); CHUNK];
+        elementary::vectorised(
+            #[inline(always)]
+            || {
+                for points in cloud.chunks(CHUNK) {
+                    self.radial_chunk(points, &mut chunk);
+                    for (posterior, &d) in posteriors.iter_mut().zip(&chunk.d) {
+                        *posterior = weighing.posterior(d);
+                    }
+                    for (j, &posterior) in posteriors.iter().enumerate().take(points.len()) {
+                        let g = Weighing::wants(posterior.0).then(|| self.chunk_gradient(&chunk, j));
+                        visit(chunk.d[j], posterior, g);
+                    }
+                }
+            },
+        )
+    }
+}
+
+/// The mixture's densities at one state: a Gaussian of variance σ² in the distance (weight
+/// 1 − w) and the uniform outlier density p0 (weight w).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Weighing {
+    sigma2: f64,
+    /// (1 − w)·(2πσ²)^(−3/2).
+    inlier_norm: f64,
+    /// w·p0.
+    outlier: f64,
+}
+
+impl Weighing {
+    fn new(sigma2: f64, w: f64, p0: f64) -> Weighing {
+        Weighing { sigma2, inlier_norm: (1.0 - w) * (std::f64::consts::TAU * sigma2).powf(-1.5), outlier: w * p0 }
+    }
+
+    /// The inlier posterior of a point at distance `d` and the log of its mixture density
+    /// (of at least the smallest normal float; a non-finite distance is an outlier).
+    #[inline(always)]
+    pub fn posterior(&self, d: f64) -> (f64, f64) {
+        let d_sq = if d.is_finite() { d * d } else { f64::INFINITY };
+        let inlier = self.inlier_norm * elementary::exp(-0.5 * d_sq / self.sigma2);
+        let total = inlier + self.outlier;
+        (if total > 0.0 { inlier / total } else { 0.0 }, elementary::ln(total.max(f64::MIN_POSITIVE)))
+    }
+
+    /// Whether a point of inlier posterior `z` takes part in the M-step (its gradient is
+    /// computed): the others weigh nothing in Σ zᵢdᵢ².
+    #[inline(always)]
+    pub fn wants(z: f64) -> bool {
+        z > 1e-12
     }
 }
 
@@ -69,31 +161,20 @@ pub(crate) struct Mixture<'a> {
 }
 
 impl Mixture<'_> {
-    /// Inlier posterior and mixture density of a point at squared distance `d_sq`.
-    #[inline]
-    fn posterior((w, sigma2): (f64, f64), norm: f64, outlier: f64, d_sq: f64) -> (f64, f64) {
-        let inlier = (1.0 - w) * norm * (-0.5 * d_sq / sigma2).exp();
-        let total = inlier + outlier;
-        (if total > 0.0 { inlier / total } else { 0.0 }, total)
-    }
-
-    /// The Gaussian's normalisation (2πσ²)^(−3/2).
-    fn gaussian_norm(sigma2: f64) -> f64 {
-        (std::f64::consts::TAU * sigma2).powf(-1.5)
+    fn weighing<M>(&self, state: &State<M>) -> Weighing {
+        Weighing::new(state.sigma2, state.w, self.p0)
     }
 
     /// Posteriors and the negative log-likelihood at `state` (distances only).
     pub fn e_step<M: Distance<N>, const N: usize>(&mut self, state: &State<M>, z: &mut Vec<f64>) -> f64 {
         self.evaluations += 1;
-        z.clear();
-        let norm = Self::gaussian_norm(state.sigma2);
-        let outlier = state.w * self.p0;
+        let weighing = self.weighing(state);
+        state.model.distances(self.cloud, z);
         let mut nll = 0.0;
-        for p in self.cloud {
-            let d = state.model.distance(p);
-            let (zi, total) = Self::posterior((state.w, state.sigma2), norm, outlier, if d.is_finite() { d * d } else { f64::INFINITY });
-            z.push(zi);
-            nll -= total.max(f64::MIN_POSITIVE).ln();
+        for zi in z.iter_mut() {
+            let (posterior, ln_density) = weighing.posterior(*zi);
+            *zi = posterior;
+            nll -= ln_density;
         }
         nll
     }
@@ -112,27 +193,19 @@ impl Mixture<'_> {
         let mut accepted: Option<(State<M>, Normal<N>)> = None;
         for _ in 0..iterations {
             self.evaluations += 1;
-            let norm = Self::gaussian_norm(state.sigma2);
-            let outlier = state.w * self.p0;
+            let weighing = self.weighing(&state);
             let mut normal = Normal::zero();
             let (mut nll, mut zsum, mut zd2) = (0.0, 0.0, 0.0);
             z.clear();
-            for p in self.cloud {
-                let mut posterior = (0.0, 0.0);
-                let (d, g) = state.model.distance_lazy(p, |d| {
-                    let d_sq = if d.is_finite() { d * d } else { f64::INFINITY };
-                    posterior = Self::posterior((state.w, state.sigma2), norm, outlier, d_sq);
-                    posterior.0 > 1e-12
-                });
-                let (zi, total) = posterior;
+            state.model.weigh(self.cloud, &weighing, |d, (zi, ln_density), g| {
                 z.push(zi);
-                nll -= total.max(f64::MIN_POSITIVE).ln();
+                nll -= ln_density;
                 if let Some(g) = g.filter(|g| d.is_finite() && g.iter().all(|v| v.is_finite())) {
                     zsum += zi;
                     zd2 += zi * d * d;
                     normal.add(zi, d, &g);
                 }
-            }
+            });
             normal.mirror();
             state.nll = nll;
             // The step is taken unchecked and judged by the next pass, which computes the new
@@ -271,7 +344,9 @@ pub(crate) fn ems(
     let seed_state = |m: Model| {
         // A robust initial σ²: the median squared radial distance, not the mean, which
         // outliers dominate.
-        let mut d2: Vec<f64> = coarse_cloud.iter().map(|p| m.radial_distance(p).powi(2)).collect();
+        let mut d2 = Vec::new();
+        m.distances(&coarse_cloud, &mut d2);
+        d2.iter_mut().for_each(|d| *d *= *d);
         d2.sort_by(f64::total_cmp);
         State { model: m, sigma2: (d2[d2.len() / 2] / 3.0).max(1e-4), w: outlier_ratio.unwrap_or(0.3), nll: f64::INFINITY }
     };
@@ -394,18 +469,23 @@ fn posteriors(distances: &[f64], state: &State, p0: f64) -> Vec<f64> {
 /// The inlier posterior of every point at `distances` from a model, for the mixture of a
 /// Gaussian of variance `sigma2` (weight 1 − w) and the uniform density `p0` (weight w).
 pub(crate) fn inlier_posteriors(distances: &[f64], sigma2: f64, w: f64, p0: f64) -> Vec<f64> {
-    let norm = Mixture::gaussian_norm(sigma2);
-    let outlier = w * p0;
-    distances.iter().map(|d| Mixture::posterior((w, sigma2), norm, outlier, if d.is_finite() { d * d } else { f64::INFINITY }).0).collect()
+    let weighing = Weighing::new(sigma2, w, p0);
+    distances.iter().map(|&d| weighing.posterior(d).0).collect()
 }
 
 /// The signed radial distance of every point to `model` (in parallel for large clouds; the same
 /// bits either way).
 pub(crate) fn radial_distances(model: &Model, cloud: &[Point3<f64>]) -> Vec<f64> {
     const PARALLEL_POINTS: usize = 50_000;
+    let mut out = Vec::with_capacity(cloud.len());
     if cloud.len() > PARALLEL_POINTS {
-        cloud.par_iter().map(|p| model.radial_distance(p)).collect()
+        out.par_extend(cloud.par_chunks(PARALLEL_POINTS / 8).flat_map_iter(|part| {
+            let mut d = Vec::new();
+            model.distances(part, &mut d);
+            d
+        }));
     } else {
-        cloud.iter().map(|p| model.radial_distance(p)).collect()
+        model.distances(cloud, &mut out);
     }
+    out
 }

@@ -7,6 +7,7 @@
 //! ∂/∂x terms, which are zero on the axes), and nothing overflows for far outliers and ε → 0,
 //! where F itself is 1e300 or infinite.
 
+use crate::math::elementary;
 use nalgebra::{Point3, Rotation3, Vector3};
 
 /// Number of free parameters: ε1, ε2, a1, a2, a3, rotation (3, a local rotation vector),
@@ -26,16 +27,63 @@ pub(crate) struct Model {
 pub(crate) type Row = (f64, [f64; N_PARAMS]);
 
 /// (ln(eᵃ + eᵇ), eᵃ/(eᵃ + eᵇ), eᵇ/(eᵃ + eᵇ)); all shares 0 when both are −∞.
-#[inline]
+#[inline(always)]
 fn lse_shares(a: f64, b: f64) -> (f64, f64, f64) {
     let m = a.max(b);
-    if m == f64::NEG_INFINITY {
-        return (m, 0.0, 0.0);
-    }
-    let e = (-(a - b).abs()).exp();
+    let e = elementary::exp(-(a - b).abs());
     let (big, small) = (1.0 / (1.0 + e), e / (1.0 + e));
     let (sa, sb) = if a >= b { (big, small) } else { (small, big) };
-    (m + e.ln_1p(), sa, sb)
+    if m == f64::NEG_INFINITY {
+        (m, 0.0, 0.0)
+    } else {
+        (m + elementary::ln_1p(e), sa, sb)
+    }
+}
+
+/// The terms of the radial distance at one shape-frame point, from which its gradient follows
+/// without another transcendental function.
+#[derive(Clone, Copy, Debug)]
+struct RadialTerms {
+    /// ln|x/a1|, ln|y/a2|, ln|z/a3|.
+    logs: [f64; 3],
+    ln_g: f64,
+    ln_f: f64,
+    /// w_x, w_y, s_G, s_Z.
+    shares: [f64; 4],
+    /// |x|.
+    norm: f64,
+    /// F^(−ε1/2).
+    k: f64,
+    /// The signed radial distance.
+    d: f64,
+}
+
+/// Points whose radial distances [`Model::radial_chunk`] computes together.
+pub(crate) const CHUNK: usize = 16;
+
+/// The radial distances of up to [`CHUNK`] points and their terms, one array per quantity: the
+/// loop that fills it runs the same branch-free arithmetic on every point (see
+/// [`crate::math::elementary`]), which the compiler turns into vector instructions.
+#[derive(Clone, Debug)]
+pub(crate) struct RadialChunk {
+    /// How many of the entries are points.
+    pub len: usize,
+    local: [[f64; CHUNK]; 3],
+    logs: [[f64; CHUNK]; 3],
+    ln_g: [f64; CHUNK],
+    ln_f: [f64; CHUNK],
+    shares: [[f64; CHUNK]; 4],
+    norm: [f64; CHUNK],
+    k: [f64; CHUNK],
+    /// The signed radial distances.
+    pub d: [f64; CHUNK],
+}
+
+impl Default for RadialChunk {
+    fn default() -> Self {
+        let zero = [0.0; CHUNK];
+        RadialChunk { len: 0, local: [zero; 3], logs: [zero; 3], ln_g: zero, ln_f: zero, shares: [zero; 4], norm: zero, k: zero, d: zero }
+    }
 }
 
 /// ln F and its derivatives at a local point.
@@ -67,11 +115,11 @@ impl Model {
     /// ln G, ln F and the shares (w_x, w_y, s_G, s_Z) of their terms, from one exp and one
     /// ln_1p per log-sum-exp: with e = exp(−|a − b|), lse = max + ln(1 + e) and the shares are
     /// 1/(1+e) and e/(1+e).
-    #[inline]
+    #[inline(always)]
     fn log_terms(&self, x: &Vector3<f64>) -> ([f64; 3], f64, f64, [f64; 4]) {
         let [e1, e2] = self.eps;
         let [a1, a2, a3] = self.scale;
-        let logs = [(x.x.abs() / a1).ln(), (x.y.abs() / a2).ln(), (x.z.abs() / a3).ln()];
+        let logs = [elementary::ln(x.x.abs() / a1), elementary::ln(x.y.abs() / a2), elementary::ln(x.z.abs() / a3)];
         let (u, v) = (2.0 / e2 * logs[0], 2.0 / e2 * logs[1]);
         let (ln_g, wx, wy) = lse_shares(u, v);
         let p = e2 / e1 * ln_g;
@@ -80,18 +128,12 @@ impl Model {
         (logs, ln_g, ln_f, [wx, wy, sg, sz])
     }
 
-    /// ln F only.
-    #[inline]
-    pub fn ln_f(&self, x: &Vector3<f64>) -> f64 {
-        self.log_terms(x).2
-    }
-
     fn log_f(&self, x: &Vector3<f64>) -> LogF {
         self.log_f_from(x, self.log_terms(x))
     }
 
     /// ln F and its derivatives from the terms of [`Model::log_terms`].
-    #[inline]
+    #[inline(always)]
     fn log_f_from(&self, x: &Vector3<f64>, terms: ([f64; 3], f64, f64, [f64; 4])) -> LogF {
         let [e1, e2] = self.eps;
         let [a1, a2, a3] = self.scale;
@@ -110,7 +152,7 @@ impl Model {
     }
 
     /// Chains ∂r/∂shape and ∂r/∂x_local into the full parameter gradient.
-    #[inline]
+    #[inline(always)]
     fn row(&self, r: f64, d_shape: [f64; 5], g: Vector3<f64>, x: &Vector3<f64>) -> Row {
         let d_rot = g.cross(x);
         let d_t = -(self.rotation * g);
@@ -129,34 +171,83 @@ impl Model {
     #[inline]
     pub fn radial_lazy(&self, p: &Point3<f64>, want: impl FnOnce(f64) -> bool) -> (f64, Option<[f64; N_PARAMS]>) {
         let x = self.local(p);
-        let n = x.norm();
-        if n == 0.0 {
-            return (-self.scale.iter().fold(f64::INFINITY, |m, &a| m.min(a)), Some([0.0; N_PARAMS]));
-        }
-        let terms = self.log_terms(&x);
-        let half = 0.5 * self.eps[0];
-        let k = (-half * terms.2).exp();
-        let d = n * (1.0 - k);
-        if !want(d) {
-            return (d, None);
-        }
-        let lf = self.log_f_from(&x, terms);
-        // ∂k/∂θ = −k·(ε1/2)·∂lnF/∂θ, plus −k·lnF/2 for ε1
-        let mut d_shape = lf.d_shape.map(|v| n * k * half * v);
-        d_shape[0] += n * k * 0.5 * lf.ln_f;
-        let g = x * ((1.0 - k) / n) + lf.d_x * (n * k * half);
-        let (_, row) = self.row(d, d_shape, g, &x);
-        (d, Some(row))
+        let terms = self.radial_terms(&x);
+        (terms.d, want(terms.d).then(|| self.radial_gradient(&x, &terms)))
     }
 
     /// Radial distance only (no gradient).
     pub fn radial_distance(&self, p: &Point3<f64>) -> f64 {
-        let x = self.local(p);
-        let n = x.norm();
+        self.radial_terms(&self.local(p)).d
+    }
+
+    /// The terms of the signed radial distance d = |x|(1 − F^(−ε1/2)) at a shape-frame point;
+    /// at the centre, where the ray is undefined, d = −(smallest semi-axis). Branch-free, so
+    /// that [`Model::radial_chunk`] vectorises.
+    #[inline(always)]
+    fn radial_terms(&self, x: &Vector3<f64>) -> RadialTerms {
+        let (logs, ln_g, ln_f, shares) = self.log_terms(x);
+        let norm = x.norm();
+        let k = elementary::exp(-0.5 * self.eps[0] * ln_f);
+        let smallest = self.scale[0].min(self.scale[1]).min(self.scale[2]);
+        let d = if norm == 0.0 { -smallest } else { norm * (1.0 - k) };
+        RadialTerms { logs, ln_g, ln_f, shares, norm, k, d }
+    }
+
+    /// The gradient of the radial distance at shape-frame point `x` from its terms.
+    #[inline(always)]
+    fn radial_gradient(&self, x: &Vector3<f64>, terms: &RadialTerms) -> [f64; N_PARAMS] {
+        let RadialTerms { norm: n, k, d, .. } = *terms;
         if n == 0.0 {
-            return -self.scale.iter().fold(f64::INFINITY, |m, &a| m.min(a));
+            return [0.0; N_PARAMS];
         }
-        n * (1.0 - (-0.5 * self.eps[0] * self.ln_f(&x)).exp())
+        let lf = self.log_f_from(x, (terms.logs, terms.ln_g, terms.ln_f, terms.shares));
+        let half = 0.5 * self.eps[0];
+        // ∂k/∂θ = −k·(ε1/2)·∂lnF/∂θ, plus −k·lnF/2 for ε1
+        let mut d_shape = lf.d_shape.map(|v| n * k * half * v);
+        d_shape[0] += n * k * 0.5 * lf.ln_f;
+        let g = x * ((1.0 - k) / n) + lf.d_x * (n * k * half);
+        self.row(d, d_shape, g, x).1
+    }
+
+    /// The radial distances of `points` (at most [`CHUNK`]) and their terms into `chunk`
+    /// (inlined, to be compiled for the caller's vector instructions: see
+    /// [`elementary::vectorised`]).
+    #[inline(always)]
+    pub fn radial_chunk(&self, points: &[Point3<f64>], chunk: &mut RadialChunk) {
+        debug_assert!(points.len() <= CHUNK);
+        chunk.len = points.len();
+        for (j, p) in points.iter().enumerate() {
+            let x = self.local(p);
+            [chunk.local[0][j], chunk.local[1][j], chunk.local[2][j]] = [x.x, x.y, x.z];
+        }
+        // Every entry, points or not, so that the loop has a fixed length.
+        for j in 0..CHUNK {
+            let t = self.radial_terms(&Vector3::new(chunk.local[0][j], chunk.local[1][j], chunk.local[2][j]));
+            for a in 0..3 {
+                chunk.logs[a][j] = t.logs[a];
+            }
+            for a in 0..4 {
+                chunk.shares[a][j] = t.shares[a];
+            }
+            (chunk.ln_g[j], chunk.ln_f[j], chunk.norm[j], chunk.k[j], chunk.d[j]) = (t.ln_g, t.ln_f, t.norm, t.k, t.d);
+        }
+    }
+
+    /// The gradient of the radial distance of point `j` of `chunk` (filled by
+    /// [`Model::radial_chunk`] for this model).
+    #[inline(always)]
+    pub fn chunk_gradient(&self, chunk: &RadialChunk, j: usize) -> [f64; N_PARAMS] {
+        let x = Vector3::new(chunk.local[0][j], chunk.local[1][j], chunk.local[2][j]);
+        let terms = RadialTerms {
+            logs: [0, 1, 2].map(|a| chunk.logs[a][j]),
+            ln_g: chunk.ln_g[j],
+            ln_f: chunk.ln_f[j],
+            shares: [0, 1, 2, 3].map(|a| chunk.shares[a][j]),
+            norm: chunk.norm[j],
+            k: chunk.k[j],
+            d: chunk.d[j],
+        };
+        self.radial_gradient(&x, &terms)
     }
 
     /// Solina & Bajcsy (1990): √(a1a2a3)·(F^ε1 − 1), and its gradient.

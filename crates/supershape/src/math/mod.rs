@@ -4,6 +4,7 @@
 //! available crates lack; the reason is given in each module.
 
 pub mod dual;
+pub(crate) mod elementary;
 pub mod elliptic;
 pub mod quadrature;
 pub mod roots;
