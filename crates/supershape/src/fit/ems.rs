@@ -355,7 +355,13 @@ pub(crate) fn ems(
     let mut screen = Mixture { cloud: &screen_cloud, p0, fixed_w: outlier_ratio, bounds, evaluations: 0 };
     // Every start screened, the likeliest first, and the best of the survivors refined coarsely.
     let search_from = |starts: &[Model], survivors: usize, screen: &mut Mixture, coarse: &mut Mixture| -> (Vec<State>, Option<State>) {
-        let mut screened: Vec<State> = starts.iter().flat_map(axis_orders).map(|m| screen.run(seed_state(m), search.rounds)).collect();
+        // An ellipsoid start is one surface in all three axis orders: its σ² is computed once.
+        let seeded = starts.iter().flat_map(|m| {
+            let orders = axis_orders(m);
+            let shared = (m.eps == [1.0, 1.0]).then(|| seed_state(*m));
+            orders.into_iter().map(move |o| shared.map_or_else(|| seed_state(o), |s| State { model: o, ..s }))
+        });
+        let mut screened: Vec<State> = seeded.map(|s| screen.run(s, search.rounds)).collect();
         screened.sort_by(|a, b| a.nll.total_cmp(&b.nll));
         let best = screened
             .iter()
