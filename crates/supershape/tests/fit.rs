@@ -211,8 +211,8 @@ fn deformed_clouds_are_recovered_and_rigid_ones_stay_rigid() {
             "seed {seed} {}: deformed fit IoU > 0.9 on {good}/{CLOUDS}, rigid fit on {rigid_good}/{CLOUDS}; IoUs {ious:?}",
             set.name()
         );
-        // Measured: 19, 20, 19 of 20 on seed 11 and 20, 20, 18 on seed 12; over seeds 11–26
-        // (320 clouds a set) 312, 320 and 302 — 94 % for taper_bend, whose 20-cloud sets read
+        // Measured: 19, 20, 20 of 20 on seed 11 and 20, 20, 18 on seed 12; over seeds 11–26
+        // (320 clouds a set) 312, 320 and 303 — 95 % for taper_bend, whose 20-cloud sets read
         // 18–20 (the target of issue 18 is 19).
         assert!(good >= 18, "seed {seed} {}: IoU > 0.9 on only {good}/{CLOUDS}: {ious:?}", set.name());
     }

@@ -14,7 +14,7 @@
 
 use super::lm::Normal;
 use super::model::{Bounds, Model, RadialChunk, CHUNK, N_PARAMS};
-use crate::math::elementary;
+use crate::math::elementary::{self, Elementary, Lanes, Libm};
 use nalgebra::{Point3, Rotation3, Vector3};
 use rayon::prelude::*;
 
@@ -46,7 +46,7 @@ pub(crate) trait Distance<const N: usize>: Copy {
         for p in cloud {
             let mut posterior = (0.0, 0.0);
             let (d, g) = self.distance_lazy(p, |d| {
-                posterior = weighing.posterior(d);
+                posterior = weighing.posterior::<Libm>(d);
                 Weighing::wants(posterior.0)
             });
             visit(d, posterior, g);
@@ -93,7 +93,7 @@ impl Distance<N_PARAMS> for Model {
                 for points in cloud.chunks(CHUNK) {
                     self.radial_chunk(points, &mut chunk);
                     for (posterior, &d) in posteriors.iter_mut().zip(&chunk.d) {
-                        *posterior = weighing.posterior(d);
+                        *posterior = weighing.posterior::<Lanes>(d);
                     }
                     for (j, &posterior) in posteriors.iter().enumerate().take(points.len()) {
                         let g = Weighing::wants(posterior.0).then(|| self.chunk_gradient(&chunk, j));
@@ -122,13 +122,14 @@ impl Weighing {
     }
 
     /// The inlier posterior of a point at distance `d` and the log of its mixture density
-    /// (of at least the smallest normal float; a non-finite distance is an outlier).
+    /// (of at least the smallest normal float; a non-finite distance is an outlier), with the
+    /// exp and ln of `E` ([`Lanes`] in loops over a chunk).
     #[inline(always)]
-    pub fn posterior(&self, d: f64) -> (f64, f64) {
+    pub fn posterior<E: Elementary>(&self, d: f64) -> (f64, f64) {
         let d_sq = if d.is_finite() { d * d } else { f64::INFINITY };
-        let inlier = self.inlier_norm * elementary::exp(-0.5 * d_sq / self.sigma2);
+        let inlier = self.inlier_norm * E::exp(-0.5 * d_sq / self.sigma2);
         let total = inlier + self.outlier;
-        (if total > 0.0 { inlier / total } else { 0.0 }, elementary::ln(total.max(f64::MIN_POSITIVE)))
+        (if total > 0.0 { inlier / total } else { 0.0 }, E::ln(total.max(f64::MIN_POSITIVE)))
     }
 
     /// Whether a point of inlier posterior `z` takes part in the M-step (its gradient is
@@ -172,7 +173,7 @@ impl Mixture<'_> {
         state.model.distances(self.cloud, z);
         let mut nll = 0.0;
         for zi in z.iter_mut() {
-            let (posterior, ln_density) = weighing.posterior(*zi);
+            let (posterior, ln_density) = weighing.posterior::<Lanes>(*zi);
             *zi = posterior;
             nll -= ln_density;
         }
@@ -476,7 +477,7 @@ fn posteriors(distances: &[f64], state: &State, p0: f64) -> Vec<f64> {
 /// Gaussian of variance `sigma2` (weight 1 − w) and the uniform density `p0` (weight w).
 pub(crate) fn inlier_posteriors(distances: &[f64], sigma2: f64, w: f64, p0: f64) -> Vec<f64> {
     let weighing = Weighing::new(sigma2, w, p0);
-    distances.iter().map(|&d| weighing.posterior(d).0).collect()
+    distances.iter().map(|&d| weighing.posterior::<Lanes>(d).0).collect()
 }
 
 /// The signed radial distance of every point to `model` (in parallel for large clouds; the same

@@ -7,7 +7,7 @@
 //! ∂/∂x terms, which are zero on the axes), and nothing overflows for far outliers and ε → 0,
 //! where F itself is 1e300 or infinite.
 
-use crate::math::elementary;
+use crate::math::elementary::{Elementary, Lanes, Libm};
 use nalgebra::{Point3, Rotation3, Vector3};
 
 /// Number of free parameters: ε1, ε2, a1, a2, a3, rotation (3, a local rotation vector),
@@ -28,15 +28,15 @@ pub(crate) type Row = (f64, [f64; N_PARAMS]);
 
 /// (ln(eᵃ + eᵇ), eᵃ/(eᵃ + eᵇ), eᵇ/(eᵃ + eᵇ)); all shares 0 when both are −∞.
 #[inline(always)]
-fn lse_shares(a: f64, b: f64) -> (f64, f64, f64) {
+fn lse_shares<E: Elementary>(a: f64, b: f64) -> (f64, f64, f64) {
     let m = a.max(b);
-    let e = elementary::exp(-(a - b).abs());
+    let e = E::exp(-(a - b).abs());
     let (big, small) = (1.0 / (1.0 + e), e / (1.0 + e));
     let (sa, sb) = if a >= b { (big, small) } else { (small, big) };
     if m == f64::NEG_INFINITY {
         (m, 0.0, 0.0)
     } else {
-        (m + elementary::ln_1p(e), sa, sb)
+        (m + E::ln_1p(e), sa, sb)
     }
 }
 
@@ -116,20 +116,20 @@ impl Model {
     /// ln_1p per log-sum-exp: with e = exp(−|a − b|), lse = max + ln(1 + e) and the shares are
     /// 1/(1+e) and e/(1+e).
     #[inline(always)]
-    fn log_terms(&self, x: &Vector3<f64>) -> ([f64; 3], f64, f64, [f64; 4]) {
+    fn log_terms<E: Elementary>(&self, x: &Vector3<f64>) -> ([f64; 3], f64, f64, [f64; 4]) {
         let [e1, e2] = self.eps;
         let [a1, a2, a3] = self.scale;
-        let logs = [elementary::ln(x.x.abs() / a1), elementary::ln(x.y.abs() / a2), elementary::ln(x.z.abs() / a3)];
+        let logs = [E::ln(x.x.abs() / a1), E::ln(x.y.abs() / a2), E::ln(x.z.abs() / a3)];
         let (u, v) = (2.0 / e2 * logs[0], 2.0 / e2 * logs[1]);
-        let (ln_g, wx, wy) = lse_shares(u, v);
+        let (ln_g, wx, wy) = lse_shares::<E>(u, v);
         let p = e2 / e1 * ln_g;
         let q = 2.0 / e1 * logs[2];
-        let (ln_f, sg, sz) = lse_shares(p, q);
+        let (ln_f, sg, sz) = lse_shares::<E>(p, q);
         (logs, ln_g, ln_f, [wx, wy, sg, sz])
     }
 
     fn log_f(&self, x: &Vector3<f64>) -> LogF {
-        self.log_f_from(x, self.log_terms(x))
+        self.log_f_from(x, self.log_terms::<Libm>(x))
     }
 
     /// ln F and its derivatives from the terms of [`Model::log_terms`].
@@ -171,23 +171,23 @@ impl Model {
     #[inline]
     pub fn radial_lazy(&self, p: &Point3<f64>, want: impl FnOnce(f64) -> bool) -> (f64, Option<[f64; N_PARAMS]>) {
         let x = self.local(p);
-        let terms = self.radial_terms(&x);
+        let terms = self.radial_terms::<Libm>(&x);
         (terms.d, want(terms.d).then(|| self.radial_gradient(&x, &terms)))
     }
 
     /// Radial distance only (no gradient).
     pub fn radial_distance(&self, p: &Point3<f64>) -> f64 {
-        self.radial_terms(&self.local(p)).d
+        self.radial_terms::<Libm>(&self.local(p)).d
     }
 
     /// The terms of the signed radial distance d = |x|(1 − F^(−ε1/2)) at a shape-frame point;
     /// at the centre, where the ray is undefined, d = −(smallest semi-axis). Branch-free, so
     /// that [`Model::radial_chunk`] vectorises.
     #[inline(always)]
-    fn radial_terms(&self, x: &Vector3<f64>) -> RadialTerms {
-        let (logs, ln_g, ln_f, shares) = self.log_terms(x);
+    fn radial_terms<E: Elementary>(&self, x: &Vector3<f64>) -> RadialTerms {
+        let (logs, ln_g, ln_f, shares) = self.log_terms::<E>(x);
         let norm = x.norm();
-        let k = elementary::exp(-0.5 * self.eps[0] * ln_f);
+        let k = E::exp(-0.5 * self.eps[0] * ln_f);
         let smallest = self.scale[0].min(self.scale[1]).min(self.scale[2]);
         let d = if norm == 0.0 { -smallest } else { norm * (1.0 - k) };
         RadialTerms { logs, ln_g, ln_f, shares, norm, k, d }
@@ -211,7 +211,7 @@ impl Model {
 
     /// The radial distances of `points` (at most [`CHUNK`]) and their terms into `chunk`
     /// (inlined, to be compiled for the caller's vector instructions: see
-    /// [`elementary::vectorised`]).
+    /// [`crate::math::elementary::vectorised`]).
     #[inline(always)]
     pub fn radial_chunk(&self, points: &[Point3<f64>], chunk: &mut RadialChunk) {
         debug_assert!(points.len() <= CHUNK);
@@ -222,7 +222,7 @@ impl Model {
         }
         // Every entry, points or not, so that the loop has a fixed length.
         for j in 0..CHUNK {
-            let t = self.radial_terms(&Vector3::new(chunk.local[0][j], chunk.local[1][j], chunk.local[2][j]));
+            let t = self.radial_terms::<Lanes>(&Vector3::new(chunk.local[0][j], chunk.local[1][j], chunk.local[2][j]));
             for a in 0..3 {
                 chunk.logs[a][j] = t.logs[a];
             }

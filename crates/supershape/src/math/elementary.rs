@@ -13,6 +13,51 @@
 //! against std in the tests).
 //! No fused multiply-adds: the result is the same bits on every target, vectorised or not.
 
+/// exp, ln and ln(1 + x), from one of two sources: [`Libm`], the platform's, fastest one value
+/// at a time (table-driven, with fused multiply-adds where the CPU has them), or [`Lanes`], this
+/// module's, which vectorise in a loop. Code generic over it is written once for both.
+pub(crate) trait Elementary {
+    fn exp(x: f64) -> f64;
+    fn ln(x: f64) -> f64;
+    fn ln_1p(x: f64) -> f64;
+}
+
+/// The platform's libm (std's `f64` methods): for values computed one at a time.
+pub(crate) struct Libm;
+
+impl Elementary for Libm {
+    #[inline(always)]
+    fn exp(x: f64) -> f64 {
+        x.exp()
+    }
+    #[inline(always)]
+    fn ln(x: f64) -> f64 {
+        x.ln()
+    }
+    #[inline(always)]
+    fn ln_1p(x: f64) -> f64 {
+        x.ln_1p()
+    }
+}
+
+/// This module's [`exp`], [`ln`] and [`ln_1p`]: for loops over arrays, which they vectorise.
+pub(crate) struct Lanes;
+
+impl Elementary for Lanes {
+    #[inline(always)]
+    fn exp(x: f64) -> f64 {
+        exp(x)
+    }
+    #[inline(always)]
+    fn ln(x: f64) -> f64 {
+        ln(x)
+    }
+    #[inline(always)]
+    fn ln_1p(x: f64) -> f64 {
+        ln_1p(x)
+    }
+}
+
 /// Runs `f` compiled for AVX2 when the CPU has it (x86-64 only): the loops of these functions
 /// that `f` inlines then work on four lanes instead of SSE2's two. The bits are the same either
 /// way (no instruction set changes the arithmetic's rounding, and nothing here uses FMA).
