@@ -96,9 +96,9 @@ pub(crate) fn local_spacing(points: &[Point3<f64>]) -> Vec<f64> {
 
 /// The noise of a sampled surface: the median, over up to 1000 evenly chosen points, of the
 /// RMS distance of its nearest neighbours to their least-squares plane (√ of the smallest
-/// covariance eigenvalue), the smaller of two neighbourhoods: the 16 nearest, and the 8 nearest
-/// times [`SMALL_NEIGHBOURHOOD_BIAS`]. On Gaussian noise σ on a plane both read 0.86–0.88σ
-/// (measured, the spacing of the points well above σ).
+/// covariance eigenvalue) of the 16 nearest — or of the 8 nearest (times
+/// [`SMALL_NEIGHBOURHOOD_BIAS`]) where the 16 read [`STRUCTURE_EXCESS`] times more. On Gaussian
+/// noise σ on a plane both read 0.86–0.88σ (measured, the spacing of the points well above σ).
 ///
 /// Anything else a neighbourhood holds inflates its reading, the more the wider it is: curvature
 /// (r²/(2R)-ish with r its radius), and the second sheet of a thin wall once the wall is thinner
@@ -123,12 +123,23 @@ pub(crate) fn surface_noise(points: &[Point3<f64>]) -> f64 {
         .map(|q| {
             let near: Vec<nalgebra::Vector3<f64>> =
                 tree.query(q).nearest_n::<SquaredEuclidean<f64>>(k).execute().into_iter().map(|n| points[n.item as usize].coords).collect();
-            plane_spread(&near).min(SMALL_NEIGHBOURHOOD_BIAS * plane_spread(&near[..NEIGHBOURS / 2]))
+            let (wide, narrow) = (plane_spread(&near), SMALL_NEIGHBOURHOOD_BIAS * plane_spread(&near[..NEIGHBOURS / 2]));
+            if wide > STRUCTURE_EXCESS * narrow {
+                narrow
+            } else {
+                wide
+            }
         })
         .collect();
     sigmas.sort_by(f64::total_cmp);
     sigmas[sigmas.len() / 2]
 }
+
+/// How many times the 8-neighbour reading the 16-neighbour one must be to be taken for
+/// structure rather than noise: on Gaussian noise alone the two readings scatter about each other
+/// (the smaller of the two would read 10–25 % low), and this excess moves the median by under 3 %
+/// (measured on the planes of [`SMALL_NEIGHBOURHOOD_BIAS`], σ up to the points' spacing).
+const STRUCTURE_EXCESS: f64 = 2.0;
 
 /// The ratio of the plane spreads of 16 and of 8 neighbours on Gaussian noise on a plane (0.87σ
 /// and 0.72σ, measured on 5 000 points of the unit square, σ = 0.001 and 0.003): the 8-point
