@@ -61,13 +61,12 @@ struct RadialTerms {
 /// Points whose radial distances [`Model::radial_chunk`] computes together.
 pub(crate) const CHUNK: usize = 16;
 
-/// The radial distances of up to [`CHUNK`] points and their terms, one array per quantity: the
-/// loop that fills it runs the same branch-free arithmetic on every point (see
-/// [`crate::math::elementary`]), which the compiler turns into vector instructions.
+/// The radial distances of up to [`CHUNK`] points and their terms, one array per quantity (the
+/// entries past the caller's points are stale): the loop that fills it runs the same
+/// branch-free arithmetic on every entry (see [`crate::math::elementary`]), which the compiler
+/// turns into vector instructions.
 #[derive(Clone, Debug)]
 pub(crate) struct RadialChunk {
-    /// How many of the entries are points.
-    pub len: usize,
     local: [[f64; CHUNK]; 3],
     logs: [[f64; CHUNK]; 3],
     ln_g: [f64; CHUNK],
@@ -82,7 +81,7 @@ pub(crate) struct RadialChunk {
 impl Default for RadialChunk {
     fn default() -> Self {
         let zero = [0.0; CHUNK];
-        RadialChunk { len: 0, local: [zero; 3], logs: [zero; 3], ln_g: zero, ln_f: zero, shares: [zero; 4], norm: zero, k: zero, d: zero }
+        RadialChunk { local: [zero; 3], logs: [zero; 3], ln_g: zero, ln_f: zero, shares: [zero; 4], norm: zero, k: zero, d: zero }
     }
 }
 
@@ -215,7 +214,6 @@ impl Model {
     #[inline(always)]
     pub fn radial_chunk(&self, points: &[Point3<f64>], chunk: &mut RadialChunk) {
         debug_assert!(points.len() <= CHUNK);
-        chunk.len = points.len();
         for (j, p) in points.iter().enumerate() {
             let x = self.local(p);
             [chunk.local[0][j], chunk.local[1][j], chunk.local[2][j]] = [x.x, x.y, x.z];
