@@ -198,20 +198,15 @@ impl Mixture<'_> {
             let mut normal = Normal::zero();
             let (mut nll, mut zsum, mut zd2) = (0.0, 0.0, 0.0);
             z.clear();
-            state.model.weigh(
-                self.cloud,
-                &weighing,
-                #[inline(always)]
-                |d, (zi, ln_density), g| {
-                    z.push(zi);
-                    nll -= ln_density;
-                    if let Some(g) = g.filter(|g| d.is_finite() && g.iter().all(|v| v.is_finite())) {
-                        zsum += zi;
-                        zd2 += zi * d * d;
-                        normal.add(zi, d, &g);
-                    }
-                },
-            );
+            state.model.weigh(self.cloud, &weighing, |d, (zi, ln_density), g| {
+                z.push(zi);
+                nll -= ln_density;
+                if let Some(g) = g.filter(|g| d.is_finite() && g.iter().all(|v| v.is_finite())) {
+                    zsum += zi;
+                    zd2 += zi * d * d;
+                    normal.add(zi, d, &g);
+                }
+            });
             normal.mirror();
             state.nll = nll;
             // The step is taken unchecked and judged by the next pass, which computes the new

@@ -23,20 +23,15 @@ impl<const N: usize> Normal<N> {
         Normal { cost: 0.0, jtj: SMatrix::zeros(), jtr: SVector::zeros() }
     }
 
-    /// Adds one weighted residual row (only the upper triangle of JᵀWJ is kept; see
-    /// [`Normal::mirror`]). Whole columns are summed, the lower triangle wasted, because a
-    /// column's N products are one loop that vectorises where a triangle's are not; each kept
-    /// entry is the same product summed in the same order.
-    #[inline(always)]
+    /// Adds one weighted residual row (upper triangle of JᵀWJ only; see [`Normal::mirror`]).
+    #[inline]
     pub fn add(&mut self, w: f64, r: f64, g: &[f64; N]) {
         self.cost += w * r * r;
-        let weighted: [f64; N] = std::array::from_fn(|a| w * g[a]);
         for a in 0..N {
-            self.jtr[a] += weighted[a] * r;
-        }
-        for (b, &gb) in g.iter().enumerate() {
-            for (entry, wa) in self.jtj.column_mut(b).iter_mut().zip(&weighted) {
-                *entry += wa * gb;
+            let wa = w * g[a];
+            self.jtr[a] += wa * r;
+            for (b, gb) in g.iter().enumerate().skip(a) {
+                self.jtj[(a, b)] += wa * gb;
             }
         }
     }

@@ -24,6 +24,7 @@ pub use rose::{MAX_K as ROSE_MAX_K, MAX_Q as ROSE_MAX_Q};
 pub use sdf::{fit_sdf, SdfFit};
 pub use spiral::Spiral;
 
+use crate::math::principal::{principal_frame, PrincipalFrame};
 use crate::solid::Superellipsoid;
 use crate::{Error, Pose};
 use model::{Bounds, Model};
@@ -197,36 +198,12 @@ fn normalise(points: &[Point3<f64>]) -> Result<(Vec<Point3<f64>>, Frame, Axes), 
     if let Some((i, p)) = points.iter().enumerate().find(|(_, p)| !p.coords.iter().all(|c| c.is_finite())) {
         return Err(Error::InvalidInput(format!("point {i} is not finite: {p}")));
     }
-    let n = points.len() as f64;
-    let centre = points.iter().fold(Vector3::zeros(), |acc, p| acc + p.coords) / n;
-    let mut cov = Matrix3::zeros();
-    for p in points {
-        let d = p.coords - centre;
-        cov += d * d.transpose();
-    }
-    cov /= n;
-    let scale = cov.trace().sqrt();
-    if !(scale > 1e-300 && scale.is_finite()) {
+    let Some(PrincipalFrame { centroid: centre, rms_radius: scale, rotation, variances }) = principal_frame(points) else {
         return Err(Error::InvalidInput("all points are identical".into()));
-    }
-    let eigen = SymmetricEigen::new(cov / (scale * scale));
-    let mut order = [0, 1, 2];
-    order.sort_by(|&i, &j| eigen.eigenvalues[j].total_cmp(&eigen.eigenvalues[i]));
-    let variances = Vector3::from(order.map(|k| eigen.eigenvalues[k]));
+    };
     if variances[1] < 1e-12 * variances[0] {
         return Err(Error::InvalidInput("the points are collinear".into()));
     }
-    // Each axis points to the side of the cloud's larger third moment (a sign that moves with
-    // the cloud), and the frame is right-handed.
-    let mut columns = order.map(|k| eigen.eigenvectors.column(k).into_owned());
-    for axis in &mut columns[..2] {
-        let skew: f64 = points.iter().map(|p| (p.coords - centre).dot(axis).powi(3)).sum();
-        if skew < 0.0 {
-            axis.neg_mut();
-        }
-    }
-    columns[2] = columns[0].cross(&columns[1]);
-    let rotation = Rotation3::from_matrix_unchecked(Matrix3::from_columns(&columns));
     // Rounded to 2⁻²⁶ of the RMS radius (far below any scanner's noise): the same cloud moved,
     // turned or rescaled then normalises to the same bits, where 1e-16 differences would
     // otherwise flip one of EM's accept/reject decisions and, now and then, the basin it ends in.

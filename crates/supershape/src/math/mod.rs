@@ -6,6 +6,7 @@
 pub mod dual;
 pub(crate) mod elementary;
 pub mod elliptic;
+pub mod principal;
 pub mod quadrature;
 pub mod roots;
 pub mod special;
