@@ -4,8 +4,10 @@
 //! field — as a handful of superquadrics, for grasping, collision checking and planning.
 //!
 //! Two methods, both working on a copy of the input normalised to its bounding box (centre at
-//! the origin, diagonal 1), so every default means the same at any units and the result of a
-//! scaled or rigidly moved input is the original result scaled or moved likewise:
+//! the origin, diagonal 1), so every default means the same at any units. A point cloud is also
+//! turned into its principal axes and rounded to 2⁻²⁶ of the diagonal, so the result of a scaled
+//! or rigidly moved cloud is the original result scaled or moved likewise (up to the axes its
+//! covariance leaves undetermined); a mesh's grid stays aligned with the mesh's axes:
 //! - [`Method::Hierarchical`] (point clouds; the default for them): hierarchical EMS followed
 //!   by a joint refinement with split, merge and prune moves on one cost, the carving of hollows
 //!   and bores into subtracted parts, and — when there are none — a refinement that charges
@@ -33,8 +35,9 @@ mod surface;
 
 pub use grid::{MeshSolid, SdfGrid};
 
-use nalgebra::{Point3, Vector3};
+use nalgebra::{Point3, Rotation3, UnitQuaternion, Vector3};
 use supershape::implicit::{Blend, Csg, Primitive};
+use supershape::math::principal::principal_frame;
 use supershape::mesh::TriMesh;
 use supershape::solid::{Bend, Deformation, DeformedSuperellipsoid, Solid};
 use supershape::{Error, Pose, Superellipsoid};
@@ -164,12 +167,14 @@ impl Abstraction {
     }
 }
 
-/// The normalisation q = (p − centre)/scale: centre and diagonal of the bounding box along the
-/// principal axes.
+/// The normalisation q = Rᵀ(p − centre)/scale: R the principal axes (oriented as
+/// [`supershape::math::principal`] does, so that they turn with the points), centre and diagonal
+/// of the bounding box along them.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct Frame {
     pub centre: Vector3<f64>,
     pub scale: f64,
+    pub rotation: Rotation3<f64>,
 }
 
 impl Frame {
@@ -177,36 +182,37 @@ impl Frame {
         if let Some(i) = points.iter().position(|p| !p.coords.iter().all(|c| c.is_finite())) {
             return Err(Error::InvalidInput(format!("point {i} is not finite")));
         }
-        let Some(first) = points.first() else {
-            return Err(Error::InvalidInput("no points".into()));
+        let Some(principal) = principal_frame(points) else {
+            return Err(Error::InvalidInput(if points.is_empty() { "no points" } else { "all points are identical" }.into()));
         };
-        // The box along the principal axes: its diagonal, unlike an axis-aligned box's, does not
-        // change when the object turns.
-        let n = points.len() as f64;
-        let mean = points.iter().fold(Vector3::zeros(), |a, p| a + p.coords) / n;
-        let cov = points.iter().fold(nalgebra::Matrix3::zeros(), |a, p| a + (p.coords - mean) * (p.coords - mean).transpose()) / n;
-        let axes = cov.symmetric_eigen().eigenvectors;
-        let local = |p: &Point3<f64>| axes.transpose() * (p.coords - mean);
-        let start = local(first);
+        let rotation = principal.rotation;
+        let local = |p: &Point3<f64>| rotation.inverse_transform_vector(&(p.coords - principal.centroid));
+        let start = local(&points[0]);
         let (lo, hi) = points.iter().fold((start, start), |(lo, hi), p| {
             let q = local(p);
             (lo.inf(&q), hi.sup(&q))
         });
+        Ok(Frame { centre: principal.centroid + rotation * (lo + hi) / 2.0, scale: (hi - lo).norm(), rotation })
+    }
+
+    /// The box from `lo` to `hi` (a grid's, kept axis-aligned): its centre and diagonal.
+    pub fn of_box(lo: Point3<f64>, hi: Point3<f64>) -> Result<Frame, Error> {
         let scale = (hi - lo).norm();
         if !(scale > 1e-300 && scale.is_finite()) {
-            return Err(Error::InvalidInput("all points are identical".into()));
+            return Err(Error::InvalidInput(format!("a degenerate box from {lo} to {hi}")));
         }
-        Ok(Frame { centre: mean + axes * (lo + hi) / 2.0, scale })
+        Ok(Frame { centre: nalgebra::center(&lo, &hi).coords, scale, rotation: Rotation3::identity() })
     }
 
     pub fn apply(&self, p: &Point3<f64>) -> Point3<f64> {
-        Point3::from((p.coords - self.centre) / self.scale)
+        Point3::from(self.rotation.inverse_transform_vector(&(p.coords - self.centre)) / self.scale)
     }
 
     pub fn world(&self, s: &Superellipsoid) -> Result<Superellipsoid, Error> {
         let pose = s.pose();
+        let turn = UnitQuaternion::from_rotation_matrix(&self.rotation);
         Superellipsoid::new(s.eps1(), s.eps2(), s.scale().map(|a| a * self.scale))?
-            .with_pose(Pose::from_parts((pose.translation.vector * self.scale + self.centre).into(), pose.rotation))
+            .with_pose(Pose::from_parts((self.rotation * pose.translation.vector * self.scale + self.centre).into(), turn * pose.rotation))
     }
 
     /// A deformed part back to world units: tapers are ratios and stay; the curvature scales as
@@ -235,7 +241,11 @@ pub fn abstract_points(points: &[Point3<f64>], options: &AbstractOptions, progre
         return Err(Error::InvalidInput(format!("{} points; an abstraction needs at least {MIN_POINTS}", points.len())));
     }
     let frame = Frame::of(points)?;
-    let all: Vec<Point3<f64>> = points.iter().map(|p| frame.apply(p)).collect();
+    // Rounded to 2⁻²⁶ of the diagonal (far below any scanner's noise): the same cloud moved,
+    // turned or rescaled then normalises to the same bits, and the abstraction of the moved cloud
+    // is the moved abstraction (1e-16 differences would otherwise flip a decision now and then).
+    const GRID: f64 = (1u64 << 26) as f64;
+    let all: Vec<Point3<f64>> = points.iter().map(|p| Point3::from((frame.apply(p).coords * GRID).map(f64::round) / GRID)).collect();
     // Beyond WORKING_POINTS the surface is oversampled for the parts abstraction resolves: work
     // on an even subsample, label every point at the end.
     let normalised: Vec<Point3<f64>> = all.iter().step_by(all.len().div_ceil(WORKING_POINTS)).copied().collect();

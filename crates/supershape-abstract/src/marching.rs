@@ -29,7 +29,7 @@ const FAR_SAMPLES: usize = 2000;
 /// Marching-Primitives on `grid` (world frame).
 pub(crate) fn abstract_grid(grid: &SdfGrid, options: &AbstractOptions, progress: &(dyn Fn(&str) + Sync)) -> Result<Abstraction, Error> {
     let (lo, hi) = grid.bounds();
-    let frame = Frame::of(&[lo, hi])?;
+    let frame = Frame::of_box(lo, hi)?;
     let h = grid.cell / frame.scale;
     let nodes: Vec<Point3<f64>> = (0..grid.values.len()).map(|n| frame.apply(&grid.node(n))).collect();
     let sdf: Vec<f64> = grid.values.iter().map(|v| v / frame.scale).collect();
@@ -154,7 +154,7 @@ fn fit_component(
         .with_pose(Pose::from_parts(centre.into(), UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(axes))))
         .ok()?;
     let (lo, hi) = box_of(nodes, component, level + 2.0 * truncation);
-    let frame = Frame::of(&[grid.origin, grid.bounds().1]).ok()?;
+    let frame = Frame::of_box(grid.origin, grid.bounds().1).ok()?;
     let candidates = nodes_in_box(grid, &frame, lo, hi);
     let stride = candidates.len().div_ceil(MAX_SAMPLES).max(1);
     let chosen: Vec<usize> = candidates.into_iter().step_by(stride).chain(far_outside.iter().copied()).collect();

@@ -217,14 +217,24 @@ fn thin_table_legs_each_get_a_primitive() {
 
 #[test]
 fn abstraction_is_invariant_to_scale_and_pose() {
+    // The normalisation turns the cloud into its principal frame and rounds it: a moved, turned
+    // or rescaled cloud gives the moved parts, not merely parts about as good.
     let object = synthesize_multi(1, 2, 2000, 0.002).unwrap();
     let reference = abstract_points(&object.points, &AbstractOptions::default(), &quiet).unwrap();
-    let motion = Pose::from_parts(Translation3::new(30.0, -7.0, 2.5), UnitQuaternion::from_euler_angles(0.4, -1.1, 2.0));
-    for scale in [0.01, 100.0] {
+    let diagonal = {
+        let (lo, hi) = box_of(&object.points);
+        (hi - lo).norm()
+    };
+    let motions = [
+        (0.01, Pose::from_parts(Translation3::new(30.0, -7.0, 2.5), UnitQuaternion::from_euler_angles(0.4, -1.1, 2.0))),
+        (100.0, Pose::from_parts(Translation3::new(-3.0, 0.5, 9.0), UnitQuaternion::from_euler_angles(-2.7, 0.3, -0.9))),
+        (1.0, Pose::from_parts(Translation3::new(0.0, 0.0, 0.0), UnitQuaternion::from_euler_angles(0.0, 0.0, std::f64::consts::FRAC_PI_2))),
+    ];
+    for (scale, motion) in motions {
         let moved: Vec<Point3<f64>> = object.points.iter().map(|p| motion * Point3::from(p.coords * scale)).collect();
         let result = abstract_points(&moved, &AbstractOptions::default(), &quiet).unwrap();
         assert_eq!(result.primitives.len(), reference.primitives.len(), "scale {scale}");
-        // Map the primitives back and compare the solids.
+        // Map the primitives back and compare them with the reference's, part by part.
         let inverse = motion.inverse();
         let back: Vec<Superellipsoid> = result
             .primitives
@@ -235,8 +245,13 @@ fn abstraction_is_invariant_to_scale_and_pose() {
                 Superellipsoid::new(s.eps1(), s.eps2(), s.scale().map(|a| a / scale)).unwrap().with_pose(pose).unwrap()
             })
             .collect();
+        for (b, r) in back.iter().zip(&reference.primitives) {
+            let centre_shift = (b.pose().translation.vector - r.pose().translation.vector).norm();
+            assert!(centre_shift < 1e-6 * diagonal, "scale {scale}: a part moved by {centre_shift}");
+            assert!((b.eps1() - r.eps1()).abs() < 1e-6 && (b.eps2() - r.eps2()).abs() < 1e-6, "scale {scale}: {b:?} vs {r:?}");
+        }
         let iou = union_iou(&back, &reference.primitives, &object.points);
-        assert!(iou > 0.97, "scale {scale}: IoU with the unscaled result {iou}");
+        assert!(iou > 0.999, "scale {scale}: IoU with the unmoved result {iou}");
         assert!((result.tolerance / scale - reference.tolerance).abs() < 1e-6 * reference.tolerance);
     }
 }
