@@ -16,7 +16,8 @@
 //! 1.5 spacings of a point (60 % before its ends are opened); the parts around it must show as
 //! much of their own exposed surface (a solid part nested in bloated ones that contain it shows
 //! its whole surface, as a cavity does, while theirs floats off the data: 54–59 % supported
-//! against 82–91 % around true cavities); and its inside must be void of points.
+//! against 82–91 % around true cavities); its inside must be void of points; and not nearly all
+//! the points on its surface may be within τ of the solid's too (a shell thinner than τ).
 
 use crate::cloud::{probe_stride, Cloud, Part};
 use crate::cluster::euclidean_clusters;
@@ -38,6 +39,13 @@ const WALL_SUPPORT: f64 = 0.75;
 /// The same before its ends are opened: a bore's ends still plug it (77 % of the wall of a bore
 /// four times longer than wide shows data then).
 const UNOPENED_WALL_SUPPORT: f64 = 0.6;
+/// Least share of the points on a cavity's surface (within τ) that are also within τ of the
+/// solid's for it to be refused: a shell thinner than τ all over, which points on the surface
+/// alone cannot show — a solid plate's noisy sheet split between its surface and a copy of it
+/// shrunk by 1.7σ (97 % of the copy's points shared, measured), or a wall below the tolerance.
+/// True hollows and bores share where their walls are thin: 3–90 % measured on random cups and
+/// plates.
+const SHARED_WALL: f64 = 0.95;
 
 /// The parts split into kept and subtracted ones, and per point its nearest exposed surface
 /// (an index into kept then subtracted parts) and the distance to it ([`Cloud::nearest`]'s
@@ -192,8 +200,9 @@ impl Cloud<'_> {
             }
         }
         let cavity = opened.as_ref().unwrap_or(part);
-        let supported =
-            self.wall_support(cavity, solid, masks) >= WALL_SUPPORT && self.host_support(cavity, solid, subtracted, masks) >= WALL_SUPPORT;
+        let supported = self.wall_support(cavity, solid, masks) >= WALL_SUPPORT
+            && self.host_support(cavity, solid, subtracted, masks) >= WALL_SUPPORT
+            && self.shared_wall(cavity, solid) < SHARED_WALL;
         (costed.0 < cost && supported).then_some((opened, costed))
     }
 
@@ -275,6 +284,14 @@ impl Cloud<'_> {
             }
         }
         supported as f64 / exposed.max(1) as f64
+    }
+
+    /// The share of the points within τ of `cavity`'s surface that lie within τ of a part of
+    /// `solid` too.
+    fn shared_wall(&self, cavity: &Part, solid: &[&Part]) -> f64 {
+        let near: Vec<usize> = (0..self.points.len()).filter(|&i| cavity.column[i] < self.tau).collect();
+        let shared = near.iter().filter(|&&i| solid.iter().any(|p| p.column[i] < self.tau)).count();
+        shared as f64 / near.len().max(1) as f64
     }
 
     /// The share of `cavity`'s probes inside `solid` that data supports.

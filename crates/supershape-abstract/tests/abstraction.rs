@@ -116,6 +116,37 @@ fn hollows_and_bores_become_subtracted_parts() {
 }
 
 #[test]
+fn a_noisy_solid_plate_is_not_hollowed_into_a_shell() {
+    // A plate with two bores under noise of 0.4 % of its diagonal (τ 1.2 %): its noisy sheet of
+    // points lies within τ of both the plate's surface and a copy of it shrunk by 1.7σ, and that
+    // copy lowered the cost as a cavity — a shell with the plate's surface, IoU 0.05.
+    let turn = UnitQuaternion::new_normalize(nalgebra::Quaternion::new(
+        0.5533393235127074,
+        -0.7941691613446801,
+        0.25092145173155767,
+        0.012221345446162879,
+    ));
+    let at = |scale: [f64; 3], centre: [f64; 3]| -> DeformedSuperellipsoid {
+        Superellipsoid::new(0.1, 1.0, scale)
+            .unwrap()
+            .with_pose(Pose::from_parts(Translation3::from(Vector3::from(centre)), turn))
+            .unwrap()
+            .into()
+    };
+    let plate =
+        [at([1.009952204723116, 1.009952204723116, 0.3029856614169348], [0.5977100858558675, -2.5331922690598008, 2.8669126649079635])];
+    let bores = [
+        at([0.13131967244855802, 0.13131967244855802, 0.6059713228338696], [0.07264575860646205, -2.327208845890551, 2.98744908561225]),
+        at([0.11591419073551938, 0.11591419073551938, 0.6059713228338696], [0.776523734134334, -2.848474994870723, 2.265752236224573]),
+    ];
+    let points = carved_surface_samples(&plate, &bores, 5000, 0.0040398, &mut ChaCha8Rng::seed_from_u64(14)).unwrap().0;
+    let result = abstract_points(&points, &AbstractOptions::default(), &quiet).unwrap();
+    let inside = |p: &Point3<f64>| plate[0].inside_outside(p) <= 1.0 && !bores.iter().any(|s| s.inside_outside(p) < 1.0);
+    let iou = eval::carved_iou(&result.parts().unwrap(), &result.subtracted, inside, box_of(&points), 200_000, 9);
+    assert!(iou > 0.9, "{} parts less {} subtracted, IoU {iou:.3}", result.primitives.len(), result.subtracted.len());
+}
+
+#[test]
 fn bent_and_tapered_objects_take_fewer_deformed_parts() {
     // Object 3 of seed 1 of the deformed multi-part set: two bent parts, which rigid parts
     // explain only as a chain of five.
