@@ -140,6 +140,21 @@ fn recovery(c: &mut Criterion) {
         group
             .bench_function(format!("{}_fit_1k_points_noise", method.name()), |b| b.iter(|| fit(black_box(&cloud.points), &opts).unwrap()));
     }
+    // What Marching-Primitives fits per core: the truncated field on 8 000 grid nodes.
+    let truth = Superellipsoid::new(0.4, 0.8, [1.2, 0.7, 0.5])
+        .unwrap()
+        .with_pose(Pose::from_parts(Translation3::new(0.3, -0.2, 0.1), UnitQuaternion::from_euler_angles(0.2, 0.1, 0.4)))
+        .unwrap();
+    let truncation = 0.3;
+    let nodes: Vec<Point3<f64>> = (0..8000)
+        .map(|n| Point3::new((n % 20) as f64, (n / 20 % 20) as f64, (n / 400) as f64) * (3.0 / 19.0) - nalgebra::Vector3::repeat(1.5))
+        .collect();
+    let field: Vec<f64> = nodes.iter().map(|p| supershape::fit::signed_radial_distance(&truth, p).clamp(-truncation, truncation)).collect();
+    let sphere = Superellipsoid::new(1.0, 1.0, [0.8; 3]).unwrap();
+    group.throughput(Throughput::Elements(nodes.len() as u64));
+    group.bench_function("sdf_fit_8k_nodes", |b| {
+        b.iter(|| supershape::fit::fit_sdf(black_box(&nodes), &field, truncation, &sphere, &FitOptions::default()).unwrap())
+    });
     group.finish();
     // A scan-sized cloud: converged on 2 000 points, polished on 50 000, posteriors for all.
     let large = synthesize(SynthSet::Noise, 1, 0, 1_000_000).unwrap();

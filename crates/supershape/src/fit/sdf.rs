@@ -9,8 +9,11 @@
 //! EM alternates the posteriors zᵢ with a few weighted Levenberg–Marquardt steps on Σ zᵢrᵢ²
 //! and the updates of σ² and of the outlier share.
 
-use super::model::{Model, N_PARAMS};
-use super::{bounds, lm, normalise, normalised_model, world_superellipsoid, FitOptions};
+use super::ems::Distance;
+use super::lm::{self, Normal};
+use super::model::{Model, RadialChunk, CHUNK};
+use super::{bounds, normalise, normalised_model, world_superellipsoid, FitOptions};
+use crate::math::elementary;
 use crate::solid::Superellipsoid;
 use crate::Error;
 use nalgebra::Point3;
@@ -51,20 +54,12 @@ pub fn fit_sdf(
     let (cloud, frame, _) = normalise(points)?;
     let t = truncation / frame.scale;
     let target: Vec<f64> = sdf.iter().map(|v| (v / frame.scale).clamp(-t, t)).collect();
-    let residual = |m: &Model, i: usize, p: &Point3<f64>| {
-        let (d, g) = m.radial(p);
-        // Clipped, the model's distance no longer depends on the parameters.
-        if d.abs() >= t {
-            (d.signum() * t - target[i], [0.0; N_PARAMS])
-        } else {
-            (d - target[i], g)
-        }
-    };
     let bounds = bounds(options);
     let mut model = normalised_model(start, &frame);
     let outlier_density = 1.0 / (2.0 * t);
     let mut w = options.outlier_ratio.unwrap_or(0.2);
-    let mut r: Vec<f64> = cloud.iter().enumerate().map(|(i, p)| residual(&model, i, p).0).collect();
+    let mut r = Vec::with_capacity(cloud.len());
+    residuals(&model, &cloud, &target, t, &mut r);
     let mut sigma2 = (r.iter().map(|v| v * v).sum::<f64>() / r.len() as f64).max(1e-10);
     let mut z = vec![1.0; cloud.len()];
     let mut previous_cost = f64::INFINITY;
@@ -74,9 +69,15 @@ pub fn fit_sdf(
             let inlier = (1.0 - w) * norm * (-0.5 * ri * ri / sigma2).exp();
             *zi = inlier / (inlier + w * outlier_density);
         }
-        let minimum = lm::minimise(model, &cloud, Some(&z), residual, &bounds, LM_STEPS, 1e-8);
-        model = minimum.model;
-        r = cloud.iter().enumerate().map(|(i, p)| residual(&model, i, p).0).collect();
+        let (minimum, cost, _) = lm::descend(
+            model,
+            |m: &Model| normal_equations(m, &cloud, &target, &z, t),
+            |m: &Model, step| m.stepped(step, &bounds),
+            LM_STEPS,
+            1e-8,
+        );
+        model = minimum;
+        residuals(&model, &cloud, &target, t, &mut r);
         let zsum: f64 = z.iter().sum();
         if zsum <= 0.0 {
             break;
@@ -85,14 +86,57 @@ pub fn fit_sdf(
         if options.outlier_ratio.is_none() {
             w = (1.0 - zsum / cloud.len() as f64).clamp(1e-3, 0.9);
         }
-        if (previous_cost - minimum.cost).abs() <= 1e-6 * minimum.cost.max(1e-300) {
+        if (previous_cost - cost).abs() <= 1e-6 * cost.max(1e-300) {
             break;
         }
-        previous_cost = minimum.cost;
+        previous_cost = cost;
     }
     let inliers: Vec<f64> = r.iter().zip(&z).filter(|(_, &zi)| zi > 0.5).map(|(ri, _)| ri * ri).collect();
     let residual = if inliers.is_empty() { 0.0 } else { (inliers.iter().sum::<f64>() / inliers.len() as f64).sqrt() * frame.scale };
     Ok(SdfFit { superellipsoid: world_superellipsoid(&model, &frame)?, inlier_posteriors: z, residual })
+}
+
+/// The residuals rᵢ = clamp(d(xᵢ), −t, t) − sᵢ of `model` at every point of `cloud` into `out`.
+fn residuals(model: &Model, cloud: &[Point3<f64>], target: &[f64], t: f64, out: &mut Vec<f64>) {
+    model.distances(cloud, out);
+    for (r, s) in out.iter_mut().zip(target) {
+        *r = r.clamp(-t, t) - s;
+    }
+}
+
+/// The normal equations of Σ zᵢrᵢ² at `model`, [`CHUNK`] points at a time: the distances in
+/// loops that vectorise (the samples are thousands of grid nodes per primitive, EM and
+/// Levenberg–Marquardt pass over them ~100 times), the gradients of the unclipped ones from the
+/// distances' terms.
+fn normal_equations(model: &Model, cloud: &[Point3<f64>], target: &[f64], z: &[f64], t: f64) -> Normal {
+    let mut normal = Normal::zero();
+    let mut chunk = RadialChunk::default();
+    elementary::vectorised(
+        #[inline(always)]
+        || {
+            for ((points, targets), weights) in cloud.chunks(CHUNK).zip(target.chunks(CHUNK)).zip(z.chunks(CHUNK)) {
+                model.radial_chunk(points, &mut chunk);
+                for (j, (&s, &w)) in targets.iter().zip(weights).enumerate() {
+                    if w <= 1e-12 {
+                        continue;
+                    }
+                    let d = chunk.d[j];
+                    if d.abs() >= t {
+                        // Clipped, the model's distance no longer depends on the parameters.
+                        let r = d.signum() * t - s;
+                        normal.cost += w * r * r;
+                    } else {
+                        let (r, g) = (d - s, model.chunk_gradient(&chunk, j));
+                        if r.is_finite() && g.iter().all(|v| v.is_finite()) {
+                            normal.add(w, r, &g);
+                        }
+                    }
+                }
+            }
+        },
+    );
+    normal.mirror();
+    normal
 }
 
 #[cfg(test)]
