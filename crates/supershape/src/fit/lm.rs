@@ -8,7 +8,8 @@
 //! Damping follows Marquardt (1963): (JᵀWJ + λ·diag(JᵀWJ))Δ = −JᵀWr, λ ÷ 3 on success, × 4 on
 //! failure.
 
-use super::model::{Bounds, Model, Row, N_PARAMS};
+use super::model::{Bounds, Model, RadialChunk, Row, CHUNK, N_PARAMS};
+use crate::math::elementary;
 use nalgebra::{Point3, SMatrix, SVector};
 
 /// The normal equations at one model of `N` parameters (the superquadric's 11 by default).
@@ -59,7 +60,8 @@ impl<const N: usize> Normal<N> {
 pub(crate) trait Residual: Fn(&Model, usize, &Point3<f64>) -> Row {}
 impl<F: Fn(&Model, usize, &Point3<f64>) -> Row> Residual for F {}
 
-fn accumulate(model: &Model, points: &[Point3<f64>], weights: Option<&[f64]>, residual: &impl Residual) -> Normal {
+/// The normal equations of Σ wᵢrᵢ² at `model` for a residual computed point by point.
+pub(crate) fn accumulate(model: &Model, points: &[Point3<f64>], weights: Option<&[f64]>, residual: &impl Residual) -> Normal {
     let mut normal = Normal::<N_PARAMS>::zero();
     for (i, p) in points.iter().enumerate() {
         let w = weights.map_or(1.0, |w| w[i]);
@@ -75,6 +77,47 @@ fn accumulate(model: &Model, points: &[Point3<f64>], weights: Option<&[f64]>, re
     normal
 }
 
+/// The normal equations of Σ wᵢrᵢ² at `model` for a residual of the radial distance dᵢ:
+/// `residual(i, dᵢ)` is rᵢ and whether it moves with dᵢ (∂rᵢ = ∂dᵢ) or not (clipped: ∂rᵢ = 0).
+/// [`CHUNK`] points at a time, the distances in loops that vectorise and the gradients of the
+/// points that need one from the distances' terms; points of weight ≤ 1e-12 are skipped.
+pub(crate) fn radial_normal(
+    model: &Model,
+    points: &[Point3<f64>],
+    weights: Option<&[f64]>,
+    residual: impl Fn(usize, f64) -> (f64, bool),
+) -> Normal {
+    let mut normal = Normal::<N_PARAMS>::zero();
+    let mut chunk = RadialChunk::default();
+    elementary::vectorised(
+        #[inline(always)]
+        || {
+            for (c, chunk_points) in points.chunks(CHUNK).enumerate() {
+                model.radial_chunk(chunk_points, &mut chunk);
+                for j in 0..chunk_points.len() {
+                    let i = c * CHUNK + j;
+                    let w = weights.map_or(1.0, |w| w[i]);
+                    if w <= 1e-12 {
+                        continue;
+                    }
+                    match residual(i, chunk.d[j]) {
+                        (r, true) => {
+                            let g = model.chunk_gradient(&chunk, j);
+                            if r.is_finite() && g.iter().all(|v| v.is_finite()) {
+                                normal.add(w, r, &g);
+                            }
+                        }
+                        (r, false) if r.is_finite() => normal.cost += w * r * r,
+                        _ => {}
+                    }
+                }
+            }
+        },
+    );
+    normal.mirror();
+    normal
+}
+
 /// Result of a minimisation.
 pub(crate) struct Minimum {
     pub model: Model,
@@ -82,24 +125,12 @@ pub(crate) struct Minimum {
     pub evaluations: usize,
 }
 
-/// Minimises Σ wᵢ rᵢ² from `start` for at most `max_iterations` accepted or rejected steps,
-/// stopping when a step lowers the cost by less than `rel_tol` of it.
-pub(crate) fn minimise(
-    start: Model,
-    points: &[Point3<f64>],
-    weights: Option<&[f64]>,
-    residual: impl Residual,
-    bounds: &Bounds,
-    max_iterations: usize,
-    rel_tol: f64,
-) -> Minimum {
-    let (model, cost, evaluations) = descend(
-        start,
-        |m: &Model| accumulate(m, points, weights, &residual),
-        |m: &Model, step: &[f64; N_PARAMS]| m.stepped(step, bounds),
-        max_iterations,
-        rel_tol,
-    );
+/// Minimises the cost whose normal equations `normal` accumulates at a model, from `start`, for
+/// at most `max_iterations` accepted or rejected steps, stopping when a step lowers the cost by
+/// less than `rel_tol` of it.
+pub(crate) fn minimise(start: Model, normal: impl Fn(&Model) -> Normal, bounds: &Bounds, max_iterations: usize, rel_tol: f64) -> Minimum {
+    let (model, cost, evaluations) =
+        descend(start, normal, |m: &Model, step: &[f64; N_PARAMS]| m.stepped(step, bounds), max_iterations, rel_tol);
     Minimum { model, cost, evaluations }
 }
 

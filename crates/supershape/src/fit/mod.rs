@@ -428,18 +428,18 @@ fn fit_with_start(points: &[Point3<f64>], options: &FitOptions, warm: Option<&Su
             ems::ems(&cloud, core.as_deref(), &starts, options.outlier_ratio, options.screening.search(), &bounds, &second_look)
         }
         FitMethod::Radial | FitMethod::Lsq => {
-            let residual = |m: &Model, _: usize, p: &Point3<f64>| match options.method {
-                FitMethod::Lsq => m.implicit(p),
-                _ => m.radial(p),
+            let normal = |m: &Model| match options.method {
+                FitMethod::Lsq => lm::accumulate(m, &cloud, None, &|m: &Model, _, p: &Point3<f64>| m.implicit(p)),
+                _ => lm::radial_normal(m, &cloud, None, |_, d| (d, true)),
             };
-            let mut best = least_squares(&cloud, start, residual, &bounds);
+            let mut best = least_squares(start, normal, &bounds);
             if let Some(warm) = warm {
-                let m = lm::minimise(normalised_model(warm, &frame), &cloud, None, residual, &bounds, 60, 1e-10);
-                if m.cost < best.3 {
-                    best = (m.model, best.1, best.2 + m.evaluations, m.cost);
+                let m = lm::minimise(normalised_model(warm, &frame), normal, &bounds, 60, 1e-10);
+                if m.cost < best.cost {
+                    best = lm::Minimum { evaluations: best.evaluations + m.evaluations, ..m };
                 }
             }
-            (best.0, best.1, ems::radial_distances(&best.0, &cloud), best.2)
+            (best.model, vec![1.0; cloud.len()], ems::radial_distances(&best.model, &cloud), best.evaluations)
         }
     };
     let world = world_superellipsoid(&model, &frame)?;
@@ -477,23 +477,17 @@ fn world_superellipsoid(model: &Model, frame: &Frame) -> Result<Superellipsoid, 
 }
 
 /// Plain least squares from the start and from its "similar" alternatives; the lowest cost wins.
-fn least_squares(
-    cloud: &[Point3<f64>],
-    start: Model,
-    residual: impl Fn(&Model, usize, &Point3<f64>) -> model::Row + Copy,
-    bounds: &Bounds,
-) -> (Model, Vec<f64>, usize, f64) {
+fn least_squares(start: Model, normal: impl Fn(&Model) -> lm::Normal + Copy, bounds: &Bounds) -> lm::Minimum {
     let mut evaluations = 0;
     let mut best: Option<lm::Minimum> = None;
     for candidate in ems::axis_orders(&start) {
-        let m = lm::minimise(candidate, cloud, None, residual, bounds, 60, 1e-10);
+        let m = lm::minimise(candidate, normal, bounds, 60, 1e-10);
         evaluations += m.evaluations;
         if best.as_ref().is_none_or(|b| m.cost < b.cost) {
             best = Some(m);
         }
     }
-    let best = best.expect("at least one candidate");
-    (best.model, vec![1.0; cloud.len()], evaluations, best.cost)
+    lm::Minimum { evaluations, ..best.expect("at least one candidate") }
 }
 
 /// The signed radial distance of a world point to `s`: |x|(1 − F(x)^(−ε1/2)) with x in the

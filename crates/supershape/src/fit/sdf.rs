@@ -10,10 +10,9 @@
 //! and the updates of σ² and of the outlier share.
 
 use super::ems::Distance;
-use super::lm::{self, Normal};
-use super::model::{Model, RadialChunk, CHUNK};
+use super::lm;
+use super::model::Model;
 use super::{bounds, normalise, normalised_model, world_superellipsoid, FitOptions};
-use crate::math::elementary;
 use crate::solid::Superellipsoid;
 use crate::Error;
 use nalgebra::Point3;
@@ -69,14 +68,10 @@ pub fn fit_sdf(
             let inlier = (1.0 - w) * norm * (-0.5 * ri * ri / sigma2).exp();
             *zi = inlier / (inlier + w * outlier_density);
         }
-        let (minimum, cost, _) = lm::descend(
-            model,
-            |m: &Model| normal_equations(m, &cloud, &target, &z, t),
-            |m: &Model, step| m.stepped(step, &bounds),
-            LM_STEPS,
-            1e-8,
-        );
-        model = minimum;
+        // Clipped, the model's distance no longer depends on the parameters.
+        let clipped = |i: usize, d: f64| if d.abs() >= t { (d.signum() * t - target[i], false) } else { (d - target[i], true) };
+        let minimum = lm::minimise(model, |m: &Model| lm::radial_normal(m, &cloud, Some(&z), clipped), &bounds, LM_STEPS, 1e-8);
+        model = minimum.model;
         residuals(&model, &cloud, &target, t, &mut r);
         let zsum: f64 = z.iter().sum();
         if zsum <= 0.0 {
@@ -86,10 +81,10 @@ pub fn fit_sdf(
         if options.outlier_ratio.is_none() {
             w = (1.0 - zsum / cloud.len() as f64).clamp(1e-3, 0.9);
         }
-        if (previous_cost - cost).abs() <= 1e-6 * cost.max(1e-300) {
+        if (previous_cost - minimum.cost).abs() <= 1e-6 * minimum.cost.max(1e-300) {
             break;
         }
-        previous_cost = cost;
+        previous_cost = minimum.cost;
     }
     let inliers: Vec<f64> = r.iter().zip(&z).filter(|(_, &zi)| zi > 0.5).map(|(ri, _)| ri * ri).collect();
     let residual = if inliers.is_empty() { 0.0 } else { (inliers.iter().sum::<f64>() / inliers.len() as f64).sqrt() * frame.scale };
@@ -102,41 +97,6 @@ fn residuals(model: &Model, cloud: &[Point3<f64>], target: &[f64], t: f64, out: 
     for (r, s) in out.iter_mut().zip(target) {
         *r = r.clamp(-t, t) - s;
     }
-}
-
-/// The normal equations of Σ zᵢrᵢ² at `model`, [`CHUNK`] points at a time: the distances in
-/// loops that vectorise (the samples are thousands of grid nodes per primitive, EM and
-/// Levenberg–Marquardt pass over them ~100 times), the gradients of the unclipped ones from the
-/// distances' terms.
-fn normal_equations(model: &Model, cloud: &[Point3<f64>], target: &[f64], z: &[f64], t: f64) -> Normal {
-    let mut normal = Normal::zero();
-    let mut chunk = RadialChunk::default();
-    elementary::vectorised(
-        #[inline(always)]
-        || {
-            for ((points, targets), weights) in cloud.chunks(CHUNK).zip(target.chunks(CHUNK)).zip(z.chunks(CHUNK)) {
-                model.radial_chunk(points, &mut chunk);
-                for (j, (&s, &w)) in targets.iter().zip(weights).enumerate() {
-                    if w <= 1e-12 {
-                        continue;
-                    }
-                    let d = chunk.d[j];
-                    if d.abs() >= t {
-                        // Clipped, the model's distance no longer depends on the parameters.
-                        let r = d.signum() * t - s;
-                        normal.cost += w * r * r;
-                    } else {
-                        let (r, g) = (d - s, model.chunk_gradient(&chunk, j));
-                        if r.is_finite() && g.iter().all(|v| v.is_finite()) {
-                            normal.add(w, r, &g);
-                        }
-                    }
-                }
-            }
-        },
-    );
-    normal.mirror();
-    normal
 }
 
 #[cfg(test)]
