@@ -24,24 +24,27 @@ impl<const N: usize> Normal<N> {
         Normal { cost: 0.0, jtj: SMatrix::zeros(), jtr: SVector::zeros() }
     }
 
-    /// Adds one weighted residual row (upper triangle of JᵀWJ only; see [`Normal::mirror`]).
+    /// Adds one weighted residual row (lower triangle of JᵀWJ only, whose columns are
+    /// contiguous in nalgebra's column-major storage, so the inner loop vectorises; see
+    /// [`Normal::mirror`]).
     #[inline]
     pub fn add(&mut self, w: f64, r: f64, g: &[f64; N]) {
         self.cost += w * r * r;
         for a in 0..N {
             let wa = w * g[a];
             self.jtr[a] += wa * r;
+            let mut column = self.jtj.column_mut(a);
             for (b, gb) in g.iter().enumerate().skip(a) {
-                self.jtj[(a, b)] += wa * gb;
+                column[b] += wa * gb;
             }
         }
     }
 
-    /// Completes JᵀWJ from its upper triangle.
+    /// Completes JᵀWJ from its lower triangle.
     pub fn mirror(&mut self) {
         for a in 0..N {
             for b in 0..a {
-                self.jtj[(a, b)] = self.jtj[(b, a)];
+                self.jtj[(b, a)] = self.jtj[(a, b)];
             }
         }
     }
