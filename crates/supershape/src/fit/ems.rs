@@ -129,7 +129,7 @@ impl Weighing {
         let d_sq = if d.is_finite() { d * d } else { f64::INFINITY };
         let inlier = self.inlier_norm * E::exp(-0.5 * d_sq / self.sigma2);
         let total = inlier + self.outlier;
-        (if total > 0.0 { inlier / total } else { 0.0 }, E::ln(total.max(f64::MIN_POSITIVE)))
+        (if total > 0.0 { inlier / total } else { 0.0 }, E::ln_normal(total.max(f64::MIN_POSITIVE)))
     }
 
     /// Whether a point of inlier posterior `z` takes part in the M-step (its gradient is

@@ -19,6 +19,8 @@
 pub(crate) trait Elementary {
     fn exp(x: f64) -> f64;
     fn ln(x: f64) -> f64;
+    /// ln x for a positive, normal, finite x (see [`ln_normal`]).
+    fn ln_normal(x: f64) -> f64;
     fn ln_1p(x: f64) -> f64;
 }
 
@@ -32,6 +34,10 @@ impl Elementary for Libm {
     }
     #[inline(always)]
     fn ln(x: f64) -> f64 {
+        x.ln()
+    }
+    #[inline(always)]
+    fn ln_normal(x: f64) -> f64 {
         x.ln()
     }
     #[inline(always)]
@@ -51,6 +57,10 @@ impl Elementary for Lanes {
     #[inline(always)]
     fn ln(x: f64) -> f64 {
         ln(x)
+    }
+    #[inline(always)]
+    fn ln_normal(x: f64) -> f64 {
+        ln_normal(x)
     }
     #[inline(always)]
     fn ln_1p(x: f64) -> f64 {
@@ -123,35 +133,11 @@ fn power_of_two(k: f64) -> f64 {
 /// ln x within 1 ulp; −∞ at 0, NaN below 0 and for NaN, +∞ at +∞.
 #[inline(always)]
 pub(crate) fn ln(x: f64) -> f64 {
-    const LG1: f64 = 0.666_666_666_666_673_5;
-    const LG2: f64 = 0.399_999_999_994_094_2;
-    const LG3: f64 = 0.285_714_287_436_623_9;
-    const LG4: f64 = 0.222_221_984_321_497_84;
-    const LG5: f64 = 0.181_835_721_616_180_5;
-    const LG6: f64 = 0.153_138_376_992_093_73;
-    const LG7: f64 = 0.147_981_986_051_165_86;
     const TWO_54: f64 = 18_014_398_509_481_984.0;
-    const MANTISSA: u64 = (1 << 52) - 1;
     // A subnormal is scaled into the normal range first.
     let subnormal = x < f64::MIN_POSITIVE;
     let scaled = if subnormal { x * TWO_54 } else { x };
-    let bits = scaled.to_bits();
-    // The exponent field as a float without an integer conversion (none vectorises): its bits
-    // placed in the mantissa of 2⁵², minus 2⁵².
-    let field = f64::from_bits((bits >> 52) | 0x4330_0000_0000_0000) - 4_503_599_627_370_496.0;
-    let m = f64::from_bits((bits & MANTISSA) | 1.0f64.to_bits());
-    // m in [1, 2) to [√2/2, √2).
-    let above = m > std::f64::consts::SQRT_2;
-    let m = if above { 0.5 * m } else { m };
-    let k = field - 1023.0 + if above { 1.0 } else { 0.0 } - if subnormal { 54.0 } else { 0.0 };
-    let f = m - 1.0;
-    let s = f / (2.0 + f);
-    let z = s * s;
-    let w = z * z;
-    let t1 = w * (LG2 + w * (LG4 + w * LG6));
-    let t2 = z * (LG1 + w * (LG3 + w * (LG5 + w * LG7)));
-    let half_f2 = 0.5 * f * f;
-    let y = k * LN2_HI - ((half_f2 - (s * (half_f2 + t1 + t2) + k * LN2_LO)) - f);
+    let y = ln_scaled(scaled, if subnormal { 54.0 } else { 0.0 });
     if x > 0.0 && x < f64::INFINITY {
         y
     } else if x == 0.0 {
@@ -163,12 +149,51 @@ pub(crate) fn ln(x: f64) -> f64 {
     }
 }
 
-/// ln(1 + x) for x ≥ 0 within 1 ulp: ln u corrected by the rounding of u = 1 + x (Goldberg,
-/// 1991, theorem 4's form).
+/// ln x within 1 ulp for a positive, normal, finite x — the same bits as [`ln`] without its
+/// special cases, which cost a fifth of it: for arguments that cannot be anything else (the
+/// 1 + x of [`ln_1p`], a density floored at the smallest normal float).
+#[inline(always)]
+pub(crate) fn ln_normal(x: f64) -> f64 {
+    ln_scaled(x, 0.0)
+}
+
+/// ln(x·2^(−shift)) for a positive, normal, finite x: fdlibm's reduction to [√2/2, √2) and the
+/// series of ln((1+s)/(1−s)).
+#[inline(always)]
+fn ln_scaled(x: f64, shift: f64) -> f64 {
+    const LG1: f64 = 0.666_666_666_666_673_5;
+    const LG2: f64 = 0.399_999_999_994_094_2;
+    const LG3: f64 = 0.285_714_287_436_623_9;
+    const LG4: f64 = 0.222_221_984_321_497_84;
+    const LG5: f64 = 0.181_835_721_616_180_5;
+    const LG6: f64 = 0.153_138_376_992_093_73;
+    const LG7: f64 = 0.147_981_986_051_165_86;
+    const MANTISSA: u64 = (1 << 52) - 1;
+    let bits = x.to_bits();
+    // The exponent field as a float without an integer conversion (none vectorises): its bits
+    // placed in the mantissa of 2⁵², minus 2⁵².
+    let field = f64::from_bits((bits >> 52) | 0x4330_0000_0000_0000) - 4_503_599_627_370_496.0;
+    let m = f64::from_bits((bits & MANTISSA) | 1.0f64.to_bits());
+    // m in [1, 2) to [√2/2, √2).
+    let above = m > std::f64::consts::SQRT_2;
+    let m = if above { 0.5 * m } else { m };
+    let k = field - 1023.0 + if above { 1.0 } else { 0.0 } - shift;
+    let f = m - 1.0;
+    let s = f / (2.0 + f);
+    let z = s * s;
+    let w = z * z;
+    let t1 = w * (LG2 + w * (LG4 + w * LG6));
+    let t2 = z * (LG1 + w * (LG3 + w * (LG5 + w * LG7)));
+    let half_f2 = 0.5 * f * f;
+    k * LN2_HI - ((half_f2 - (s * (half_f2 + t1 + t2) + k * LN2_LO)) - f)
+}
+
+/// ln(1 + x) for finite x ≥ 0 within 1 ulp: ln u corrected by the rounding of u = 1 + x
+/// (Goldberg, 1991, theorem 4's form).
 #[inline(always)]
 pub(crate) fn ln_1p(x: f64) -> f64 {
     let u = 1.0 + x;
-    ln(u) - ((u - 1.0) - x) / u
+    ln_normal(u) - ((u - 1.0) - x) / u
 }
 
 #[cfg(test)]
@@ -240,5 +265,17 @@ mod tests {
         assert!(worst <= 2.0, "worst {worst} half-ulps");
         assert_eq!(ln_1p(0.0), 0.0);
         assert_eq!(ln_1p(1e-300), 1e-300);
+    }
+
+    #[test]
+    fn ln_normal_is_ln_on_positive_normal_floats() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(4);
+        for _ in 0..100_000 {
+            let x = 10f64.powf(rng.random_range(-307.0..308.0));
+            assert_eq!(ln_normal(x).to_bits(), ln(x).to_bits(), "{x}");
+        }
+        for x in [f64::MIN_POSITIVE, 1.0, f64::MAX, std::f64::consts::SQRT_2] {
+            assert_eq!(ln_normal(x).to_bits(), ln(x).to_bits(), "{x}");
+        }
     }
 }
