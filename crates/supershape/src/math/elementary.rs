@@ -150,8 +150,8 @@ pub(crate) fn ln(x: f64) -> f64 {
 }
 
 /// ln x within 1 ulp for a positive, normal, finite x — the same bits as [`ln`] without its
-/// special cases, which cost a fifth of it: for arguments that cannot be anything else (the
-/// 1 + x of [`ln_1p`], a density floored at the smallest normal float).
+/// subnormal scaling and special cases: for arguments that cannot be anything else (the 1 + x
+/// of [`ln_1p`], a density floored at the smallest normal float).
 #[inline(always)]
 pub(crate) fn ln_normal(x: f64) -> f64 {
     ln_scaled(x, 0.0)
