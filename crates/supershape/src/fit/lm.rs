@@ -176,3 +176,52 @@ pub(crate) fn descend<M: Copy, const N: usize>(
     }
     (model, current.cost, evaluations)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::{Rotation3, Vector3};
+    use proptest::prelude::*;
+
+    proptest! {
+        /// The vectorised normal equations are the point-by-point ones (the platform's libm
+        /// against this crate's vectorised exp and ln: within rounding), clipped residuals and
+        /// zero weights included.
+        #[test]
+        fn radial_normal_equations_match_the_point_by_point_ones(
+            eps in (0.1f64..1.9, 0.1f64..1.9),
+            scale in (0.3f64..2.0, 0.3f64..2.0, 0.3f64..2.0),
+            angles in (-3.0f64..3.0, -1.5f64..1.5, -3.0f64..3.0),
+            coords in prop::collection::vec((-3.0f64..3.0, -3.0f64..3.0, -3.0f64..3.0, 0.0f64..1.0), 1..70),
+            clip in 0.05f64..2.0,
+        ) {
+            let model = Model {
+                eps: [eps.0, eps.1],
+                scale: [scale.0, scale.1, scale.2],
+                rotation: Rotation3::from_euler_angles(angles.0, angles.1, angles.2),
+                translation: Vector3::new(0.1, -0.2, 0.3),
+            };
+            let points: Vec<Point3<f64>> = coords.iter().map(|c| Point3::new(c.0, c.1, c.2)).collect();
+            // Every fourth point weighs nothing.
+            let weights: Vec<f64> = coords.iter().enumerate().map(|(i, c)| if i % 4 == 3 { 0.0 } else { c.3 }).collect();
+            let target = |i: usize| 0.3 * coords[i].3 - 0.1;
+            let vectorised = radial_normal(&model, &points, Some(&weights), |i, d| {
+                if d.abs() >= clip { (d.signum() * clip - target(i), false) } else { (d - target(i), true) }
+            });
+            let by_point = accumulate(&model, &points, Some(&weights), &|m: &Model, i, p: &Point3<f64>| {
+                let (d, g) = m.radial(p);
+                if d.abs() >= clip { (d.signum() * clip - target(i), [0.0; N_PARAMS]) } else { (d - target(i), g) }
+            });
+            let close = |a: f64, b: f64, scale: f64| (a - b).abs() <= 1e-9 * (scale + 1e-12);
+            prop_assert!(close(vectorised.cost, by_point.cost, by_point.cost), "{} vs {}", vectorised.cost, by_point.cost);
+            let jtj_scale = by_point.jtj.amax();
+            for (a, b) in vectorised.jtj.iter().zip(by_point.jtj.iter()) {
+                prop_assert!(close(*a, *b, jtj_scale), "JᵀWJ {a} vs {b}");
+            }
+            let jtr_scale = by_point.jtr.amax();
+            for (a, b) in vectorised.jtr.iter().zip(by_point.jtr.iter()) {
+                prop_assert!(close(*a, *b, jtr_scale), "JᵀWr {a} vs {b}");
+            }
+        }
+    }
+}
