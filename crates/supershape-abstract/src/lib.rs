@@ -37,7 +37,7 @@ pub use grid::{MeshSolid, SdfGrid};
 
 use nalgebra::{Point3, Rotation3, UnitQuaternion, Vector3};
 use supershape::implicit::{Blend, Csg, Primitive};
-use supershape::math::principal::principal_frame;
+use supershape::math::principal::{principal_frame, round_normalised};
 use supershape::mesh::TriMesh;
 use supershape::solid::{Bend, Deformation, DeformedSuperellipsoid, Solid};
 use supershape::{Error, Pose, Superellipsoid};
@@ -241,11 +241,8 @@ pub fn abstract_points(points: &[Point3<f64>], options: &AbstractOptions, progre
         return Err(Error::InvalidInput(format!("{} points; an abstraction needs at least {MIN_POINTS}", points.len())));
     }
     let frame = Frame::of(points)?;
-    // Rounded to 2⁻²⁶ of the diagonal (far below any scanner's noise): the same cloud moved,
-    // turned or rescaled then normalises to the same bits, and the abstraction of the moved cloud
-    // is the moved abstraction (1e-16 differences would otherwise flip a decision now and then).
-    const GRID: f64 = (1u64 << 26) as f64;
-    let all: Vec<Point3<f64>> = points.iter().map(|p| Point3::from((frame.apply(p).coords * GRID).map(f64::round) / GRID)).collect();
+    // Rounded to 2⁻²⁶ of the diagonal: the abstraction of a moved cloud is the moved abstraction.
+    let all: Vec<Point3<f64>> = points.iter().map(|p| Point3::from(round_normalised(frame.apply(p).coords))).collect();
     // Beyond WORKING_POINTS the surface is oversampled for the parts abstraction resolves: work
     // on an even subsample, label every point at the end.
     let normalised: Vec<Point3<f64>> = all.iter().step_by(all.len().div_ceil(WORKING_POINTS)).copied().collect();

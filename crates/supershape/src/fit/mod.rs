@@ -24,7 +24,7 @@ pub use rose::{MAX_K as ROSE_MAX_K, MAX_Q as ROSE_MAX_Q};
 pub use sdf::{fit_sdf, SdfFit};
 pub use spiral::Spiral;
 
-use crate::math::principal::{principal_frame, PrincipalFrame};
+use crate::math::principal::{principal_frame, round_normalised, PrincipalFrame};
 use crate::solid::Superellipsoid;
 use crate::{Error, Pose};
 use model::{Bounds, Model};
@@ -204,14 +204,9 @@ fn normalise(points: &[Point3<f64>]) -> Result<(Vec<Point3<f64>>, Frame, Axes), 
     if variances[1] < 1e-12 * variances[0] {
         return Err(Error::InvalidInput("the points are collinear".into()));
     }
-    // Rounded to 2⁻²⁶ of the RMS radius (far below any scanner's noise): the same cloud moved,
-    // turned or rescaled then normalises to the same bits, where 1e-16 differences would
-    // otherwise flip one of EM's accept/reject decisions and, now and then, the basin it ends in.
-    const GRID: f64 = (1u64 << 26) as f64;
-    let normalised = points
-        .iter()
-        .map(|p| Point3::from((rotation.inverse_transform_vector(&(p.coords - centre)) / scale * GRID).map(f64::round) / GRID))
-        .collect();
+    // Rounded to 2⁻²⁶ of the RMS radius: a moved, turned or rescaled cloud gives the same bits.
+    let normalised =
+        points.iter().map(|p| Point3::from(round_normalised(rotation.inverse_transform_vector(&(p.coords - centre)) / scale))).collect();
     let axes = Axes { eigenvectors: Matrix3::identity(), eigenvalues: variances };
     Ok((normalised, Frame { centre, scale, rotation }, axes))
 }

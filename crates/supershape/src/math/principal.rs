@@ -59,6 +59,15 @@ pub fn principal_frame(points: &[Point3<f64>]) -> Option<PrincipalFrame> {
     })
 }
 
+/// `v`, a coordinate in a normalised frame (unit size), rounded to a multiple of 2⁻²⁶ — far
+/// below any scanner's noise. The same cloud moved, turned or rescaled then normalises to the
+/// same bits, where 1e-16 differences would otherwise flip one of EM's accept/reject decisions
+/// and, now and then, the basin a fit ends in.
+pub fn round_normalised(v: Vector3<f64>) -> Vector3<f64> {
+    const GRID: f64 = (1u64 << 26) as f64;
+    (v * GRID).map(f64::round) / GRID
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
