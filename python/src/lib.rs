@@ -381,14 +381,15 @@ fn synth<'py>(py: Python<'py>, set: &str, index: u64, points: usize, seed: u64) 
 
 /// The points of a cloud or mesh file (PLY, PCD, XYZ/CSV/TXT/PTS, OBJ/STL/OFF): N×3.
 #[pyfunction]
-#[pyo3(signature = (path, max_points = None, sample = None))]
+#[pyo3(signature = (path, max_points = None, sample = None, vertices = false))]
 fn read_points<'py>(
     py: Python<'py>,
     path: PathBuf,
     max_points: Option<usize>,
     sample: Option<usize>,
+    vertices: bool,
 ) -> PyResult<Bound<'py, PyArray2<f64>>> {
-    let mesh_points = sample.map_or(MeshPoints::Vertices, |count| MeshPoints::Sample { count, seed: 0 });
+    let mesh_points = MeshPoints::from_options(sample, vertices).map_err(|e| read_error(&path, e))?;
     let points = py.detach(|| supershape_io::read_points_at_most(&path, mesh_points, max_points)).map_err(|e| read_error(&path, e))?;
     points_array(py, &points)
 }
@@ -472,7 +473,7 @@ fn optimize(
     Ok(value.to_string())
 }
 
-/// A dataset job from its JSON: `{"kind": "fit", "method", "outlier_ratio", "sample",
+/// A dataset job from its JSON: `{"kind": "fit", "method", "outlier_ratio", "sample", "vertices",
 /// "max_points", "deform" (a mode)}` or `{"kind": "abstract", "method", "max_primitives",
 /// "tolerance", "resolution", "labels", "max_points", "deform" (true or false)}` (every key but `kind` optional).
 fn job_of(text: &str) -> PyResult<Job> {
@@ -484,6 +485,8 @@ fn job_of(text: &str) -> PyResult<Job> {
         outlier_ratio: Option<f64>,
         screening: Option<String>,
         sample: Option<usize>,
+        #[serde(default)]
+        vertices: bool,
         max_points: Option<usize>,
         max_primitives: Option<usize>,
         tolerance: Option<f64>,
@@ -506,7 +509,10 @@ fn job_of(text: &str) -> PyResult<Job> {
                 spec.outlier_ratio,
                 spec.screening.as_deref().unwrap_or("converged"),
             )?,
-            reading: Reading { sample: spec.sample, max_points: spec.max_points },
+            reading: Reading {
+                mesh_points: MeshPoints::from_options(spec.sample, spec.vertices).map_err(value_error)?,
+                max_points: spec.max_points,
+            },
             deform: match spec.deform {
                 None => None,
                 Some(DeformSpec::Mode(mode)) => Some(mode.parse().map_err(value_error)?),

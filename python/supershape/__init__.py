@@ -425,11 +425,14 @@ def synth(set: str, index: int = 0, points: int = 1000, seed: int = 0) -> Tuple[
     return cloud, Superquadric.from_entry(json.loads(truth)), is_outlier
 
 
-def read_points(path: str, max_points: Optional[int] = None, sample: Optional[int] = None) -> np.ndarray:
-    """The points of a cloud or mesh file (PLY, PCD, XYZ/CSV/TXT/PTS, OBJ/STL/OFF), at most
-    ``max_points`` (every k-th, streamed); for a mesh, ``sample`` area-uniform surface points
-    instead of its vertices."""
-    return _native.read_points(str(path), max_points, sample)
+def read_points(
+    path: str, max_points: Optional[int] = None, sample: Optional[int] = None, vertices: bool = False
+) -> np.ndarray:
+    """The points of a cloud or mesh file (PLY, PCD, XYZ/CSV/TXT/PTS, OBJ/STL/OFF/GLB), at most
+    ``max_points`` (every k-th, streamed). A mesh is a surface: it is read as area-uniform
+    samples of it — ``sample`` of them, or twice its vertex count within [20 000, 200 000] —
+    and as its vertices only with ``vertices=True``."""
+    return _native.read_points(str(path), max_points, sample, vertices)
 
 
 def write_points(path: str, points: Any, ascii: bool = False) -> None:

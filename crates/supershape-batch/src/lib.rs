@@ -62,7 +62,7 @@ fn io_error(path: &Path) -> impl FnOnce(std::io::Error) -> BatchError + '_ {
 }
 
 /// File extensions taken as inputs in a folder tree (clouds and meshes `supershape_io` reads).
-pub const INPUT_EXTENSIONS: [&str; 9] = ["ply", "pcd", "xyz", "csv", "txt", "pts", "obj", "stl", "off"];
+pub const INPUT_EXTENSIONS: [&str; 11] = ["ply", "pcd", "xyz", "csv", "txt", "pts", "obj", "stl", "off", "glb", "gltf"];
 
 /// Whether `path` has one of the [`INPUT_EXTENSIONS`] (any case).
 pub fn is_input(path: &Path) -> bool {
@@ -165,12 +165,12 @@ impl Shard {
     }
 }
 
-/// How `fit` reads an input: mesh vertices or `sample` area-uniform surface points, at most
+/// How `fit` reads an input: a mesh as area-uniform surface samples (or its vertices), at most
 /// `max_points` of a larger cloud (every k-th, streamed).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct Reading {
-    /// For a mesh input: fit this many surface samples instead of its vertices.
-    pub sample: Option<usize>,
+    /// How a mesh input becomes points.
+    pub mesh_points: MeshPoints,
     /// Keep at most this many points (`None`: all).
     pub max_points: Option<usize>,
 }
@@ -209,8 +209,7 @@ impl Job {
         let located = |e: &dyn std::fmt::Display| supershape::said_of(&path.display().to_string(), &e.to_string());
         let mut doc = match *self {
             Job::Fit { options, reading, deform } => {
-                let mesh_points = reading.sample.map_or(MeshPoints::Vertices, |count| MeshPoints::Sample { count, seed: 0 });
-                let points = read_points_at_most(path, mesh_points, reading.max_points).map_err(|e| located(&e))?;
+                let points = read_points_at_most(path, reading.mesh_points, reading.max_points).map_err(|e| located(&e))?;
                 let start = Instant::now();
                 match deform {
                     None => {

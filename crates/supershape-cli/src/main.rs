@@ -23,6 +23,7 @@ use std::process::ExitCode;
 use supershape::measure as measures;
 use supershape::mesh::MeshOptions;
 use supershape_batch::{Job, Reading};
+use supershape_io::MeshPoints;
 
 #[derive(Parser)]
 #[command(name = "supershape", version, about = "Superquadrics and Gielis supershapes: shapes, exact measures, watertight meshes.")]
@@ -124,7 +125,7 @@ enum Command {
     /// Recover a superquadric from a point cloud (PLY, PCD, XYZ/CSV/TXT, or a mesh OBJ/STL/OFF/PLY),
     /// or from every cloud in a folder, in parallel.
     #[command(
-        after_help = "Examples:\n  supershape fit scan.ply\n  supershape fit scan.pcd --method radial --json -o fitted.glb\n  supershape fit mesh.obj --sample 2000\n  supershape fit clouds/ --json > fits.json\n  supershape fit banana.ply --deform auto -o banana_fit.glb\n  supershape fit --manifest list.txt --shard 3/16 --out results_3.jsonl   # one Slurm array task\n  supershape fit dataset/ --out results.jsonl                           # a folder tree, resumable"
+        after_help = "Examples:\n  supershape fit scan.ply\n  supershape fit scan.pcd --method radial --json -o fitted.glb\n  supershape fit mesh.obj --sample 2000\n  supershape fit scan_mesh.ply --vertices   # the vertices are the measurements\n  supershape fit clouds/ --json > fits.json\n  supershape fit banana.ply --deform auto -o banana_fit.glb\n  supershape fit --manifest list.txt --shard 3/16 --out results_3.jsonl   # one Slurm array task\n  supershape fit dataset/ --out results.jsonl                           # a folder tree, resumable"
     )]
     Fit {
         /// A point cloud or mesh file, or a folder of them (with --out: the whole tree).
@@ -138,9 +139,14 @@ enum Command {
         /// EMS outlier prior w in [0, 0.99); default: estimated from the data.
         #[arg(long)]
         outlier_ratio: Option<f64>,
-        /// For a mesh input: fit N area-uniform surface samples instead of its vertices.
-        #[arg(long, value_name = "N")]
+        /// For a mesh input (OBJ, STL, OFF, PLY with faces, GLB/glTF): fit N area-uniform
+        /// samples of its surface [default: twice its vertex count, within 20 000–200 000].
+        #[arg(long, value_name = "N", conflicts_with = "vertices")]
         sample: Option<usize>,
+        /// For a mesh input: fit its vertices instead of its surface (a scan whose vertices are
+        /// the measurements; a CAD mesh has vertices only where its surface bends).
+        #[arg(long)]
+        vertices: bool,
         /// Keep at most N points of a larger cloud, every k-th, read as a stream (PLY, PCD): a
         /// 10⁸-point scan fits in bounded memory. 0 keeps every point.
         #[arg(long, value_name = "N", default_value_t = 4_000_000)]
@@ -453,6 +459,9 @@ enum Command {
         /// Fit a rose: the rhodonea factor cos(k(φ − θ)) times the superformula, k = p/q searched (q ≤ 3, k ≤ 12); the curve passes through its centre (about 1 s an outline).
         #[arg(long)]
         rose: bool,
+        /// Fit every outline of the file — each filled region of an SVG — one CSV row (or JSON fit) each, largest first.
+        #[arg(long)]
+        all: bool,
         /// Print JSON: m, n1, n2, n3, b, scale, rotation_deg, centre, functions, residuals, R², shape, code, measures of fit and outline.
         #[arg(long)]
         json: bool,
@@ -654,16 +663,17 @@ fn run(cli: Cli) -> Result<()> {
         Command::Stress { shape, code, centre, plate, field, output, json } => {
             design::run_stress(shape, code.as_deref(), &centre, &plate, field, output.as_deref(), json)?
         }
-        Command::FitOutline { input, output, csv, max_m, functions, spiral, cpoints, rose, json } => {
+        Command::FitOutline { input, output, csv, max_m, functions, spiral, cpoints, rose, all, json } => {
             let options = outline::OutlineOptions { cpoints, rose, ..outline::options(max_m, &functions, spiral.as_deref())? };
-            outline::run(&input, output.as_deref(), csv.as_deref(), &options, json)?
+            outline::run(&input, output.as_deref(), csv.as_deref(), &options, json, all)?
         }
         Command::Query { kind, a, b, json, resolution } => query::run_query(kind, &a, &b, json, resolution)?,
         Command::Minkowski { a, b, cspace, output, resolution, json } => {
             query::run_minkowski(&a, &b, cspace, required_output(&output)?, resolution, json)?
         }
-        Command::Fit { input, dataset, method, outlier_ratio, sample, max_points, deform, output, json } => {
-            let reading = Reading { sample, max_points: (max_points > 0).then_some(max_points) };
+        Command::Fit { input, dataset, method, outlier_ratio, sample, vertices, max_points, deform, output, json } => {
+            let reading =
+                Reading { mesh_points: MeshPoints::from_options(sample, vertices)?, max_points: (max_points > 0).then_some(max_points) };
             let options = recover::options(&method, outlier_ratio)?;
             let deform = deform.as_deref().map(str::parse).transpose()?;
             match input {

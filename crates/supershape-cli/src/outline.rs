@@ -22,6 +22,9 @@ const EXTENSIONS: [&str; 6] = ["csv", "txt", "xy", "svg", "png", "jpg"];
 struct Fitted {
     points: Vec<Point2<f64>>,
     notes: Vec<String>,
+    /// Holes inside the outline (SVG), and millimetres per unit where the file says.
+    holes: Vec<Vec<Point2<f64>>>,
+    mm_per_unit: Option<f64>,
     fit: OutlineFit,
     /// The measures of the fitted curve and of the outline as polygons (closed outlines).
     fit_measures: Option<PolygonMeasures>,
@@ -33,8 +36,12 @@ struct Fitted {
 
 fn fit_file(path: &Path, options: &OutlineOptions) -> Result<Fitted> {
     let input = supershape_io::read_outline(path).with_context(|| path.display().to_string())?;
+    fit_input(input, options).with_context(|| path.display().to_string())
+}
+
+fn fit_input(input: supershape_io::OutlineInput, options: &OutlineOptions) -> Result<Fitted> {
     let start = std::time::Instant::now();
-    let fit = fit_outline(&input.points, options).with_context(|| path.display().to_string())?;
+    let fit = fit_outline(&input.points, options)?;
     let seconds = start.elapsed().as_secs_f64();
     // A spiral and a rose enclose no area of their own (a rose's petals are traced twice when
     // p·q is odd, and meet at its centre): no polygon measures.
@@ -44,6 +51,8 @@ fn fit_file(path: &Path, options: &OutlineOptions) -> Result<Fitted> {
         return Ok(Fitted {
             points: input.points,
             notes: input.notes,
+            holes: input.holes,
+            mm_per_unit: input.mm_per_unit,
             fit,
             fit_measures: None,
             outline_measures: None,
@@ -63,6 +72,8 @@ fn fit_file(path: &Path, options: &OutlineOptions) -> Result<Fitted> {
         outline_measures: polygon_measures(&ordered),
         points: input.points,
         notes: input.notes,
+        holes: input.holes,
+        mm_per_unit: input.mm_per_unit,
         fit,
         fit_measures,
         arc_lengths: None,
@@ -89,7 +100,8 @@ fn fitted_shape(fit: &OutlineFit) -> Shape {
 fn report(path: &Path, f: &Fitted) -> serde_json::Value {
     let shape = fitted_shape(&f.fit);
     json!({
-        "file": path, "points": f.points.len(), "notes": f.notes,
+        "file": path, "points": f.points.len(), "notes": f.notes, "mm_per_unit": f.mm_per_unit,
+        "holes": f.holes.iter().map(|h| json!({"points": h.len(), "area": supershape::measure::signed_area(h).abs()})).collect::<Vec<_>>(),
         "m": f.fit.m, "n1": f.fit.n[0], "n2": f.fit.n[1], "n3": f.fit.n[2], "b": f.fit.b, "scale": f.fit.scale,
         "rotation_deg": f.fit.rotation.to_degrees(), "centre": [f.fit.centre.x, f.fit.centre.y], "functions": pair_text(&f.fit),
         "rms_residual": f.fit.rms_residual, "fold": f.fit.fold, "relative_residual": f.fit.relative_residual, "relative_residual_all": f.fit.relative_residual_all, "r_squared": f.fit.r_squared,
@@ -242,9 +254,17 @@ fn pair_text(fit: &OutlineFit) -> String {
     }
 }
 
-/// `supershape fit-outline INPUT`.
-pub fn run(input: &Path, output: Option<&Path>, csv: Option<&Path>, options: &OutlineOptions, json_out: bool) -> Result<()> {
+/// `supershape fit-outline INPUT`; `all`: every outline of the file (each filled region of an
+/// SVG), fitted and reported as the folder mode reports files.
+pub fn run(input: &Path, output: Option<&Path>, csv: Option<&Path>, options: &OutlineOptions, json_out: bool, all: bool) -> Result<()> {
     let options = *options;
+    if all && !input.is_dir() {
+        let outlines = supershape_io::read_outlines(input).with_context(|| input.display().to_string())?;
+        let labels: Vec<PathBuf> = (0..outlines.len()).map(|k| PathBuf::from(format!("{}#{k}", input.display()))).collect();
+        let start = std::time::Instant::now();
+        let results: Vec<Result<Fitted>> = outlines.into_par_iter().map(|o| fit_input(o, &options)).collect();
+        return table(&labels, &results, start.elapsed().as_secs_f64(), csv, json_out);
+    }
     if input.is_dir() {
         let mut files: Vec<PathBuf> = std::fs::read_dir(input)
             .with_context(|| format!("reading {}", input.display()))?
@@ -271,34 +291,7 @@ pub fn run(input: &Path, output: Option<&Path>, csv: Option<&Path>, options: &Ou
             })
             .collect();
         bar.finish_and_clear();
-        let seconds = start.elapsed().as_secs_f64();
-        let mut table = format!("{COLUMNS}\n");
-        for (f, r) in files.iter().zip(&results) {
-            table.push_str(&csv_row(f, r));
-            table.push('\n');
-        }
-        match csv {
-            Some(path) => std::fs::write(path, &table).with_context(|| format!("writing {}", path.display()))?,
-            None if !json_out => print!("{table}"),
-            None => {}
-        }
-        let failed = results.iter().filter(|r| r.is_err()).count();
-        if json_out {
-            let fits: Vec<serde_json::Value> = files
-                .iter()
-                .zip(&results)
-                .map(|(f, r)| match r {
-                    Ok(fit) => report(f, fit),
-                    Err(e) => json!({"file": f, "error": format!("{e:#}")}),
-                })
-                .collect();
-            crate::print_json(
-                &json!({"fits": fits, "files": files.len(), "failed": failed, "seconds": seconds, "outlines_per_second": files.len() as f64 / seconds}),
-            );
-        } else {
-            eprintln!("{} outlines in {seconds:.2} s ({:.0} per second), {failed} failed", files.len(), files.len() as f64 / seconds);
-        }
-        return Ok(());
+        return table(&files, &results, start.elapsed().as_secs_f64(), csv, json_out);
     }
     let fitted = fit_file(input, &options)?;
     if let Some(path) = output {
@@ -473,6 +466,37 @@ pub fn run_eval(dir: &Path, json_out: bool) -> Result<()> {
                 r["median_ms"].as_f64().unwrap_or(f64::NAN)
             );
         }
+    }
+    Ok(())
+}
+
+/// The folder mode's report of several fits: a CSV row each (or JSON with `json_out`).
+fn table(files: &[PathBuf], results: &[Result<Fitted>], seconds: f64, csv: Option<&Path>, json_out: bool) -> Result<()> {
+    let mut table = format!("{COLUMNS}\n");
+    for (f, r) in files.iter().zip(results) {
+        table.push_str(&csv_row(f, r));
+        table.push('\n');
+    }
+    match csv {
+        Some(path) => std::fs::write(path, &table).with_context(|| format!("writing {}", path.display()))?,
+        None if !json_out => print!("{table}"),
+        None => {}
+    }
+    let failed = results.iter().filter(|r| r.is_err()).count();
+    if json_out {
+        let fits: Vec<serde_json::Value> = files
+            .iter()
+            .zip(results)
+            .map(|(f, r)| match r {
+                Ok(fit) => report(f, fit),
+                Err(e) => json!({"file": f, "error": format!("{e:#}")}),
+            })
+            .collect();
+        crate::print_json(
+            &json!({"fits": fits, "files": files.len(), "failed": failed, "seconds": seconds, "outlines_per_second": files.len() as f64 / seconds}),
+        );
+    } else {
+        eprintln!("{} outlines in {seconds:.2} s ({:.0} per second), {failed} failed", files.len(), files.len() as f64 / seconds);
     }
     Ok(())
 }

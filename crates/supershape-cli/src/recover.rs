@@ -20,10 +20,6 @@ pub fn options(method: &str, outlier_ratio: Option<f64>) -> Result<FitOptions> {
     Ok(FitOptions { method: method.parse()?, outlier_ratio, ..FitOptions::default() })
 }
 
-fn mesh_points(sample: Option<usize>) -> MeshPoints {
-    sample.map_or(MeshPoints::Vertices, |count| MeshPoints::Sample { count, seed: 0 })
-}
-
 /// The input files directly in `dir` (not below it: a tree is a dataset, `--out`).
 fn clouds_in(dir: &Path) -> Result<Vec<PathBuf>> {
     let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
@@ -132,7 +128,7 @@ fn run_fit_deformed(
     output: Option<&Path>,
     json_out: bool,
 ) -> Result<()> {
-    let points = read_points_at_most(input, mesh_points(reading.sample), reading.max_points)?;
+    let points = read_points_at_most(input, reading.mesh_points, reading.max_points)?;
     let start = Instant::now();
     let f = fit_deformed(&points, opts, mode).with_context(|| input.display().to_string())?;
     let seconds = start.elapsed().as_secs_f64();
@@ -161,7 +157,7 @@ fn run_fit_deformed(
 }
 
 fn fit_file(path: &Path, opts: &FitOptions, reading: Reading) -> Result<(FitDocument, Fit)> {
-    let points = read_points_at_most(path, mesh_points(reading.sample), reading.max_points)?;
+    let points = read_points_at_most(path, reading.mesh_points, reading.max_points)?;
     let start = Instant::now();
     let f = fit(&points, opts).with_context(|| path.display().to_string())?;
     let seconds = start.elapsed().as_secs_f64();

@@ -1,7 +1,9 @@
 //! Point clouds in: PLY (ASCII, binary little/big endian, float/double; extra properties
 //! ignored), PCD (ascii, binary, binary_compressed; NaN points of organised clouds dropped;
 //! extra fields ignored), XYZ/CSV/TXT/PTS (whitespace or comma separated), and meshes
-//! (OBJ, STL, OFF, PLY with faces) either as their vertices or as area-uniform surface samples.
+//! (OBJ, STL, OFF, PLY with faces, glTF/GLB) as area-uniform samples of their surface — a CAD
+//! mesh has vertices only where the surface bends, none on its flat faces — or, when asked, as
+//! their vertices.
 
 use crate::ply::ReadPlan;
 use crate::IoError;
@@ -39,6 +41,7 @@ pub fn read_surface_at_most(path: &Path, max_points: Option<usize>) -> Result<Su
             Some(crate::validated(TriMesh { positions: data.positions, normals: data.normals, triangles: data.triangles }, "PLY")?)
         }
         "off" => Some(read_off(&std::fs::read(path)?)?),
+        "glb" | "gltf" => Some(crate::read_gltf(&std::fs::read(path)?, path.parent())?),
         "obj" | "stl" => {
             let format = crate::MeshFormat::from_path(path, false)?;
             Some(crate::read_mesh(&mut std::io::BufReader::new(std::fs::File::open(path)?), format)?)
@@ -59,7 +62,13 @@ pub fn read_surface_at_most(path: &Path, max_points: Option<usize>) -> Result<Su
 /// How to turn a mesh file into points.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum MeshPoints {
-    /// Use the mesh's vertices.
+    /// Area-uniform samples of the surface, [`surface_sample_count`] of them (seeded): what a
+    /// mesh given as data means. The default.
+    Surface {
+        /// Random seed.
+        seed: u64,
+    },
+    /// Use the mesh's vertices (a scan whose vertices are its measurements).
     Vertices,
     /// Draw this many area-uniform points on its surface (seeded).
     Sample {
@@ -68,6 +77,33 @@ pub enum MeshPoints {
         /// Random seed.
         seed: u64,
     },
+}
+
+impl Default for MeshPoints {
+    fn default() -> Self {
+        MeshPoints::Surface { seed: 0 }
+    }
+}
+
+impl MeshPoints {
+    /// From the usual options (seed 0): `count` samples when given, the vertices when
+    /// `vertices`, else the default surface sample. Asking for both is an error.
+    pub fn from_options(count: Option<usize>, vertices: bool) -> Result<MeshPoints, IoError> {
+        match (count, vertices) {
+            (Some(_), true) => Err(IoError::Unsupported("a mesh is read as samples or as its vertices, not both".into())),
+            (Some(0), false) => Err(IoError::Unsupported("0 surface samples".into())),
+            (Some(count), false) => Ok(MeshPoints::Sample { count, seed: 0 }),
+            (None, true) => Ok(MeshPoints::Vertices),
+            (None, false) => Ok(MeshPoints::default()),
+        }
+    }
+}
+
+/// How many points [`MeshPoints::Surface`] draws on a mesh: twice its vertex count, at least
+/// 20 000 (a low-poly CAD mesh of 8 or 66 vertices is still a whole surface) and at most 200 000
+/// (a denser sample adds no information to one superquadric or a few).
+pub fn surface_sample_count(mesh: &TriMesh) -> usize {
+    mesh.positions.len().saturating_mul(2).clamp(20_000, 200_000)
 }
 
 /// Reads a point cloud (or a mesh, turned into points by `mesh_points`) from `path`, the format
@@ -86,7 +122,8 @@ pub fn read_points_at_most(path: &Path, mesh_points: MeshPoints, max_points: Opt
 }
 
 /// [`read_points`] of a file's bytes (an upload, say): `extension` names the format (`ply`,
-/// `pcd`, `xyz`, `csv`, `txt`, `pts`, `obj`, `stl`, `off`), `name` is used in error messages.
+/// `pcd`, `xyz`, `csv`, `txt`, `pts`, `obj`, `stl`, `off`, `glb`), `name` is used in error
+/// messages.
 pub fn read_points_from(bytes: &[u8], extension: &str, name: &str, mesh_points: MeshPoints) -> Result<Vec<Point3<f64>>, IoError> {
     read_cloud(&mut Cursor::new(bytes), extension, name, mesh_points, None)
 }
@@ -112,15 +149,15 @@ fn read_cloud<R: BufRead>(
     let points = match extension.as_str() {
         "pcd" => read_pcd(input, max_points)?,
         "ply" => {
-            let faces = matches!(mesh_points, MeshPoints::Sample { .. });
+            let faces = mesh_points != MeshPoints::Vertices;
+            // A cloud streams, thinned as it is read; a mesh is read whole, then sampled.
             let data = crate::ply::read_data(input, ReadPlan { faces, max_points })?;
-            match mesh_points {
-                MeshPoints::Sample { count, seed } if !data.triangles.is_empty() => {
-                    let mesh =
-                        crate::validated(TriMesh { positions: data.positions, normals: data.normals, triangles: data.triangles }, "PLY")?;
-                    sample(&mesh, count, seed)?
-                }
-                _ => data.positions,
+            if data.triangles.is_empty() {
+                thinned(data.positions, max_points)
+            } else {
+                let mesh =
+                    crate::validated(TriMesh { positions: data.positions, normals: data.normals, triangles: data.triangles }, "PLY")?;
+                thinned(mesh_to_points(mesh, mesh_points)?, max_points)
             }
         }
         "xyz" | "csv" | "txt" | "pts" => thinned(read_xyz(&whole(input)?)?, max_points),
@@ -129,7 +166,12 @@ fn read_cloud<R: BufRead>(
             let format = if extension == "obj" { crate::MeshFormat::Obj } else { crate::MeshFormat::StlBinary };
             thinned(mesh_to_points(crate::read_mesh(&mut Cursor::new(whole(input)?), format)?, mesh_points)?, max_points)
         }
-        _ => return Err(IoError::Unsupported(format!("{name}: expected .ply, .pcd, .xyz, .csv, .txt, .pts, .obj, .stl or .off"))),
+        "glb" | "gltf" => thinned(mesh_to_points(crate::read_gltf(&whole(input)?, None)?, mesh_points)?, max_points),
+        _ => {
+            return Err(IoError::Unsupported(format!(
+                "{name}: expected .ply, .pcd, .xyz, .csv, .txt, .pts, .obj, .stl, .off, .glb or .gltf"
+            )))
+        }
     };
     finite(points, name)
 }
@@ -158,6 +200,7 @@ fn mesh_to_points(mesh: TriMesh, how: MeshPoints) -> Result<Vec<Point3<f64>>, Io
     match how {
         MeshPoints::Vertices => Ok(mesh.positions),
         MeshPoints::Sample { count, seed } => sample(&mesh, count, seed),
+        MeshPoints::Surface { seed } => sample(&mesh, surface_sample_count(&mesh), seed),
     }
 }
 

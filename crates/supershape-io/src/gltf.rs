@@ -6,7 +6,7 @@
 use crate::IoError;
 use bytemuck::cast_slice;
 use nalgebra::{Point3, Vector3};
-use serde_json::{json, Value};
+use serde_json::json;
 use std::io::Write;
 use supershape::mesh::TriMesh;
 
@@ -121,75 +121,137 @@ pub fn write_glb<W: Write>(out: &mut W, nodes: &[GlbNode]) -> Result<(), IoError
     Ok(())
 }
 
-/// Reads the triangle primitives of a GLB written by [`write_glb`] (or any GLB with float
-/// positions/normals and integer indices in its BIN chunk) into one mesh. Node transforms are
-/// not applied.
+/// Reads every triangle mesh of a GLB (glTF 2.0 binary) into one mesh, each placed by its
+/// node's world transform (the default scene's nodes, or every scene's when none is default;
+/// meshes no node uses are left out). Triangle lists, strips and fans; non-indexed primitives;
+/// point and line primitives skipped. Parsed by the `gltf` crate; the accessors are checked
+/// against their buffers here first, since its reader indexes them unchecked.
 pub fn read_glb(bytes: &[u8]) -> Result<TriMesh, IoError> {
-    let bad = |reason: &str| IoError::malformed("GLB", reason);
-    let word = |at: usize| -> Result<u32, IoError> {
-        bytes.get(at..at + 4).map(|b| u32::from_le_bytes([b[0], b[1], b[2], b[3]])).ok_or_else(|| bad("truncated"))
-    };
-    if word(0)? != MAGIC || word(4)? != 2 {
-        return Err(bad("not a glTF 2.0 binary"));
+    read_gltf(bytes, None)
+}
+
+/// [`read_glb`] of a `.glb` or a `.gltf` (JSON) file's bytes: buffers from the BIN chunk,
+/// `data:` URIs (base64), or files relative to `folder` (none: external buffers are an error).
+pub fn read_gltf(bytes: &[u8], folder: Option<&std::path::Path>) -> Result<TriMesh, IoError> {
+    use ::gltf::buffer::Source;
+    use base64::Engine as _;
+    let bad = |reason: String| IoError::malformed("glTF", reason);
+    let document = ::gltf::Gltf::from_slice(bytes).map_err(|e| bad(e.to_string()))?;
+    let mut buffers = Vec::new();
+    for buffer in document.buffers() {
+        let data = match buffer.source() {
+            Source::Bin => document.blob.clone().ok_or_else(|| bad("a buffer refers to a missing BIN chunk".into()))?,
+            Source::Uri(uri) if uri.starts_with("data:") => {
+                let payload = uri.split_once(";base64,").map(|(_, p)| p).ok_or_else(|| bad("a data URI that is not base64".into()))?;
+                base64::engine::general_purpose::STANDARD.decode(payload).map_err(|e| bad(format!("a data URI: {e}")))?
+            }
+            Source::Uri(uri) => match folder {
+                Some(folder) => std::fs::read(folder.join(uri)).map_err(|e| bad(format!("buffer {uri}: {e}")))?,
+                None => return Err(bad(format!("buffer {uri} is an external file"))),
+            },
+        };
+        if data.len() < buffer.length() {
+            return Err(bad(format!("buffer {} holds {} bytes of the {} declared", buffer.index(), data.len(), buffer.length())));
+        }
+        buffers.push(data);
     }
-    let json_len = word(12)? as usize;
-    if word(16)? != CHUNK_JSON {
-        return Err(bad("first chunk is not JSON"));
-    }
-    let json_bytes = bytes.get(20..20 + json_len).ok_or_else(|| bad("truncated JSON chunk"))?;
-    let doc: Value = serde_json::from_slice(json_bytes).map_err(|e| bad(&e.to_string()))?;
-    let bin_at = 20 + json_len;
-    let bin_len = word(bin_at)? as usize;
-    if word(bin_at + 4)? != CHUNK_BIN {
-        return Err(bad("second chunk is not BIN"));
-    }
-    let bin = bytes.get(bin_at + 8..bin_at + 8 + bin_len).ok_or_else(|| bad("truncated BIN chunk"))?;
-    let accessor_bytes = |index: &Value, width: usize| -> Result<(&[u8], u64), IoError> {
-        let acc = &doc["accessors"][index.as_u64().ok_or_else(|| bad("accessor index"))? as usize];
-        let view = &doc["bufferViews"][acc["bufferView"].as_u64().ok_or_else(|| bad("bufferView index"))? as usize];
-        let count = acc["count"].as_u64().ok_or_else(|| bad("accessor count"))? as usize;
-        let kind = acc["componentType"].as_u64().ok_or_else(|| bad("componentType"))?;
-        let start = (view["byteOffset"].as_u64().unwrap_or(0) + acc["byteOffset"].as_u64().unwrap_or(0)) as usize;
-        let size = count.checked_mul(width).ok_or_else(|| bad("accessor size"))?;
-        let data = bin.get(start..start + size).ok_or_else(|| bad("accessor outside the BIN chunk"))?;
-        Ok((data, kind))
+    let roots: Vec<::gltf::Node> = match document.default_scene() {
+        Some(scene) => scene.nodes().collect(),
+        None => document.scenes().flat_map(|s| s.nodes()).collect(),
     };
     let mut mesh = TriMesh::default();
-    for m in doc["meshes"].as_array().into_iter().flatten() {
-        for prim in m["primitives"].as_array().into_iter().flatten() {
-            if prim["mode"].as_u64().unwrap_or(4) != 4 {
-                return Err(bad("only triangle primitives are supported"));
-            }
-            let base = mesh.positions.len() as u32;
-            let (data, kind) = accessor_bytes(&prim["attributes"]["POSITION"], 12)?;
-            if kind != u64::from(FLOAT) {
-                return Err(bad("POSITION must be float"));
-            }
-            let floats: Vec<f32> = data.chunks_exact(4).map(|b| f32::from_le_bytes([b[0], b[1], b[2], b[3]])).collect();
-            mesh.positions.extend(floats.chunks_exact(3).map(|c| Point3::new(c[0].into(), c[1].into(), c[2].into())));
-            if prim["attributes"]["NORMAL"].is_u64() {
-                let (data, _) = accessor_bytes(&prim["attributes"]["NORMAL"], 12)?;
-                let floats: Vec<f32> = data.chunks_exact(4).map(|b| f32::from_le_bytes([b[0], b[1], b[2], b[3]])).collect();
-                mesh.normals.extend(floats.chunks_exact(3).map(|c| Vector3::new(c[0].into(), c[1].into(), c[2].into())));
-            }
-            let index_width =
-                match doc["accessors"][prim["indices"].as_u64().ok_or_else(|| bad("indices"))? as usize]["componentType"].as_u64() {
-                    Some(5125) => 4,
-                    Some(5123) => 2,
-                    Some(5121) => 1,
-                    _ => return Err(bad("indices must be unsigned integers")),
-                };
-            let (data, _) = accessor_bytes(&prim["indices"], index_width)?;
-            let idx: Vec<u32> = data
-                .chunks_exact(index_width)
-                .map(|b| match index_width {
-                    4 => u32::from_le_bytes([b[0], b[1], b[2], b[3]]),
-                    2 => u32::from(u16::from_le_bytes([b[0], b[1]])),
-                    _ => u32::from(b[0]),
-                })
-                .collect();
-            mesh.triangles.extend(idx.chunks_exact(3).map(|c| [c[0] + base, c[1] + base, c[2] + base]));
+    // Depth-first with each node's world matrix; a node graph that is not a tree is refused.
+    let mut stack: Vec<(::gltf::Node, nalgebra::Matrix4<f64>, usize)> =
+        roots.into_iter().map(|n| (n, nalgebra::Matrix4::identity(), 0)).collect();
+    while let Some((node, parent, depth)) = stack.pop() {
+        if depth > 64 {
+            return Err(bad("nodes nested deeper than 64 (a cycle?)".into()));
         }
+        let local = nalgebra::Matrix4::from_fn(|r, c| f64::from(node.transform().matrix()[c][r]));
+        let world = parent * local;
+        if let Some(m) = node.mesh() {
+            for primitive in m.primitives() {
+                append_primitive(&mut mesh, &primitive, &buffers, &world)?;
+            }
+        }
+        stack.extend(node.children().map(|c| (c, world, depth + 1)));
     }
-    crate::validated(mesh, "GLB")
+    if mesh.triangles.is_empty() {
+        return Err(bad("no triangle mesh in the scene".into()));
+    }
+    crate::validated(TriMesh { normals: vec![], ..mesh }, "glTF")
+}
+
+/// Whether `accessor` lies inside its buffer view and the view inside its buffer (sparse
+/// accessors and accessors without a view are refused).
+fn check_accessor(accessor: &::gltf::Accessor, buffers: &[Vec<u8>]) -> Result<(), IoError> {
+    let bad = |reason: &str| IoError::malformed("glTF", format!("accessor {}: {reason}", accessor.index()));
+    if accessor.sparse().is_some() {
+        return Err(bad("sparse accessors are not supported"));
+    }
+    let view = accessor.view().ok_or_else(|| bad("no buffer view"))?;
+    let element = accessor.size();
+    let stride = view.stride().unwrap_or(element);
+    let end = match accessor.count() {
+        0 => Some(accessor.offset()),
+        n => (n - 1).checked_mul(stride).and_then(|s| s.checked_add(accessor.offset() + element)),
+    };
+    if end.is_none_or(|e| e > view.length()) || stride < element {
+        return Err(bad("outside its buffer view"));
+    }
+    let data = &buffers[view.buffer().index()];
+    if view.offset().checked_add(view.length()).is_none_or(|e| e > data.len()) {
+        return Err(bad("its buffer view is outside the buffer"));
+    }
+    Ok(())
+}
+
+fn append_primitive(
+    mesh: &mut TriMesh,
+    primitive: &::gltf::Primitive,
+    buffers: &[Vec<u8>],
+    world: &nalgebra::Matrix4<f64>,
+) -> Result<(), IoError> {
+    use ::gltf::mesh::Mode;
+    let Some(positions) = primitive.get(&::gltf::Semantic::Positions) else { return Ok(()) };
+    check_accessor(&positions, buffers)?;
+    if positions.data_type() != ::gltf::accessor::DataType::F32 || positions.dimensions() != ::gltf::accessor::Dimensions::Vec3 {
+        return Err(IoError::malformed("glTF", "POSITION must be float VEC3"));
+    }
+    if let Some(indices) = primitive.indices() {
+        check_accessor(&indices, buffers)?;
+    }
+    let reader = primitive.reader(|b| buffers.get(b.index()).map(Vec::as_slice));
+    let base = mesh.positions.len();
+    let Some(read) = reader.read_positions() else { return Ok(()) };
+    mesh.positions.extend(read.map(|p| {
+        Point3::from_homogeneous(world * nalgebra::Vector4::new(p[0].into(), p[1].into(), p[2].into(), 1.0)).unwrap_or(Point3::new(
+            f64::NAN,
+            0.0,
+            0.0,
+        ))
+    }));
+    let count = mesh.positions.len() - base;
+    let indices: Vec<usize> = match reader.read_indices() {
+        Some(read) => read.into_u32().map(|i| i as usize).collect(),
+        None => (0..count).collect(),
+    };
+    if let Some(&i) = indices.iter().find(|&&i| i >= count) {
+        return Err(IoError::malformed("glTF", format!("index {i} past the primitive's {count} vertices")));
+    }
+    let corner = |i: usize| (base + indices[i]) as u32;
+    match primitive.mode() {
+        Mode::Triangles => mesh.triangles.extend((0..indices.len() / 3).map(|t| [corner(3 * t), corner(3 * t + 1), corner(3 * t + 2)])),
+        // Every other strip triangle is wound the other way: swap two corners to keep the orientation.
+        Mode::TriangleStrip => mesh.triangles.extend((2..indices.len()).map(|k| {
+            if k % 2 == 0 {
+                [corner(k - 2), corner(k - 1), corner(k)]
+            } else {
+                [corner(k - 1), corner(k - 2), corner(k)]
+            }
+        })),
+        Mode::TriangleFan => mesh.triangles.extend((2..indices.len()).map(|k| [corner(0), corner(k - 1), corner(k)])),
+        Mode::Points | Mode::Lines | Mode::LineLoop | Mode::LineStrip => {}
+    }
+    Ok(())
 }

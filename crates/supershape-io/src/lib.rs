@@ -16,14 +16,17 @@ mod obj;
 mod outline;
 mod ply;
 mod stl;
+mod svg;
 
 pub use cloud::{
-    read_points, read_points_at_most, read_points_from, read_surface, read_surface_at_most, write_points, MeshPoints, Surface,
+    read_points, read_points_at_most, read_points_from, read_surface, read_surface_at_most, surface_sample_count, write_points, MeshPoints,
+    Surface,
 };
 pub use curve::{write_csv, write_svg};
-pub use gltf::{read_glb, write_glb, GlbNode};
+pub use gltf::{read_glb, read_gltf, write_glb, GlbNode};
 pub use json::{BatchEntry, DeformationEntry, FitDocument, SuperquadricEntry};
-pub use outline::{parse_points, parse_svg, read_outline, read_outline_from, trace_silhouette, OutlineInput};
+pub use outline::{parse_points, parse_svg, parse_svg_all, read_outline, read_outline_from, read_outlines, trace_silhouette, OutlineInput};
+pub use svg::{parse_svg_outlines, SvgOutlines, SvgShape};
 
 use std::io::{BufRead, Read, Seek, Write};
 use std::path::Path;

@@ -1,5 +1,5 @@
-//! Reading 2D outlines for fitting: point lists (CSV / TXT), SVG files (their closed paths,
-//! polygons and polylines, curves flattened) and images (PNG / JPEG silhouettes: a dark object on
+//! Reading 2D outlines for fitting: point lists (CSV / TXT), SVG files (every filled region,
+//! see `svg.rs`) and images (PNG / JPEG silhouettes: a dark object on
 //! a light ground).
 
 use crate::IoError;
@@ -13,8 +13,19 @@ use supershape::measure::signed_area;
 pub struct OutlineInput {
     /// The points; y up (images and SVG are flipped from their y-down pixels).
     pub points: Vec<Point2<f64>>,
-    /// Notes: holes ignored, several paths and which was taken.
+    /// Boundaries of holes inside the outline (SVG, by its fill rule), clockwise.
+    pub holes: Vec<Vec<Point2<f64>>>,
+    /// Millimetres per unit of the points, where the file says (SVG's width and viewBox).
+    pub mm_per_unit: Option<f64>,
+    /// Notes: what was taken as the outline, units, holes, other regions.
     pub notes: Vec<String>,
+}
+
+impl OutlineInput {
+    /// An outline of `points` with no holes, units or notes.
+    pub fn of_points(points: Vec<Point2<f64>>) -> OutlineInput {
+        OutlineInput { points, holes: vec![], mm_per_unit: None, notes: vec![] }
+    }
 }
 
 /// Reads an outline by extension: `.csv`, `.txt`, `.xy` (x,y per line, comma, semicolon or
@@ -24,11 +35,22 @@ pub fn read_outline(path: &Path) -> Result<OutlineInput, IoError> {
     read_outline_from(&std::fs::read(path)?, extension)
 }
 
+/// Every outline a file holds, largest first: each filled region of an SVG; one for the other
+/// formats.
+pub fn read_outlines(path: &Path) -> Result<Vec<OutlineInput>, IoError> {
+    let extension = path.extension().and_then(|e| e.to_str()).unwrap_or_default();
+    let bytes = std::fs::read(path)?;
+    if extension.eq_ignore_ascii_case("svg") {
+        return parse_svg_all(std::str::from_utf8(&bytes).map_err(|_| IoError::malformed("SVG", "not UTF-8 text"))?);
+    }
+    Ok(vec![read_outline_from(&bytes, extension)?])
+}
+
 /// [`read_outline`] of a file's bytes, its format named by `extension`.
 pub fn read_outline_from(bytes: &[u8], extension: &str) -> Result<OutlineInput, IoError> {
     let text = || std::str::from_utf8(bytes).map_err(|_| IoError::malformed("outline", "not UTF-8 text"));
     match extension.to_ascii_lowercase().as_str() {
-        "csv" | "txt" | "xy" => Ok(OutlineInput { points: parse_points(text()?)?, notes: vec![] }),
+        "csv" | "txt" | "xy" => Ok(OutlineInput::of_points(parse_points(text()?)?)),
         "svg" => parse_svg(text()?),
         "png" | "jpg" | "jpeg" => {
             let image = image::load_from_memory(bytes).map_err(|e| IoError::malformed("image", e.to_string()))?;
@@ -60,85 +82,33 @@ pub fn parse_points(text: &str) -> Result<Vec<Point2<f64>>, IoError> {
     Ok(points)
 }
 
-/// The closed subpaths of every `<path>`, `<polygon>` and `<polyline>` (Bézier segments
-/// flattened to 16 pieces, arcs through svgtypes' conversion to curves; transforms ignored); the
-/// one enclosing the largest area is the outline.
+/// The largest filled region of an SVG (see [`crate::parse_svg_outlines`]: every basic shape,
+/// transforms applied, holes by the fill rule); its holes are kept and named in the notes.
 pub fn parse_svg(text: &str) -> Result<OutlineInput, IoError> {
-    let document = roxmltree::Document::parse(text).map_err(|e| IoError::malformed("SVG", e.to_string()))?;
-    let mut loops: Vec<Vec<Point2<f64>>> = Vec::new();
-    for node in document.descendants().filter(|n| n.is_element()) {
-        match node.tag_name().name() {
-            "polygon" | "polyline" => {
-                let points: Vec<Point2<f64>> =
-                    svgtypes::PointsParser::from(node.attribute("points").unwrap_or("")).map(|(x, y)| Point2::new(x, -y)).collect();
-                loops.push(points);
-            }
-            "path" => {
-                let mut current: Vec<Point2<f64>> = Vec::new();
-                let mut at = Point2::origin();
-                for segment in svgtypes::SimplifyingPathParser::from(node.attribute("d").unwrap_or("")) {
-                    let segment = segment.map_err(|e| IoError::malformed("SVG path", e.to_string()))?;
-                    let flip = |x: f64, y: f64| Point2::new(x, -y);
-                    match segment {
-                        svgtypes::SimplePathSegment::MoveTo { x, y } => {
-                            if current.len() > 2 {
-                                loops.push(std::mem::take(&mut current));
-                            }
-                            current.clear();
-                            at = flip(x, y);
-                            current.push(at);
-                        }
-                        svgtypes::SimplePathSegment::LineTo { x, y } => {
-                            at = flip(x, y);
-                            current.push(at);
-                        }
-                        svgtypes::SimplePathSegment::CurveTo { x1, y1, x2, y2, x, y } => {
-                            let (p0, p1, p2, p3) = (at, flip(x1, y1), flip(x2, y2), flip(x, y));
-                            for k in 1..=16 {
-                                let t = k as f64 / 16.0;
-                                let u = 1.0 - t;
-                                current.push(Point2::from(
-                                    p0.coords * u * u * u
-                                        + p1.coords * 3.0 * u * u * t
-                                        + p2.coords * 3.0 * u * t * t
-                                        + p3.coords * t * t * t,
-                                ));
-                            }
-                            at = p3;
-                        }
-                        svgtypes::SimplePathSegment::Quadratic { x1, y1, x, y } => {
-                            let (p0, p1, p2) = (at, flip(x1, y1), flip(x, y));
-                            for k in 1..=16 {
-                                let t = k as f64 / 16.0;
-                                let u = 1.0 - t;
-                                current.push(Point2::from(p0.coords * u * u + p1.coords * 2.0 * u * t + p2.coords * t * t));
-                            }
-                            at = p2;
-                        }
-                        svgtypes::SimplePathSegment::ClosePath => {
-                            if current.len() > 2 {
-                                at = current[0];
-                                loops.push(std::mem::take(&mut current));
-                            }
-                        }
-                    }
-                }
-                if current.len() > 2 {
-                    loops.push(current);
-                }
-            }
-            _ => {}
-        }
+    let mut all = parse_svg_all(text)?;
+    let count = all.len();
+    let mut first = all.swap_remove(0);
+    if count > 1 {
+        first.notes.push(format!("{count} filled regions: the largest was taken (--all fits every one)"));
     }
-    let count = loops.len();
-    let best = loops.into_iter().filter(|l| l.len() >= 3).max_by(|a, b| signed_area(a).abs().total_cmp(&signed_area(b).abs()));
-    match best {
-        Some(points) => {
-            let notes = if count > 1 { vec![format!("{count} paths: the one enclosing the largest area was taken")] } else { vec![] };
-            Ok(OutlineInput { points, notes })
-        }
-        None => Err(IoError::malformed("SVG", "no path, polygon or polyline with at least 3 points")),
-    }
+    Ok(first)
+}
+
+/// Every filled region of an SVG as an outline, largest first.
+pub fn parse_svg_all(text: &str) -> Result<Vec<OutlineInput>, IoError> {
+    let svg = crate::svg::parse_svg_outlines(text)?;
+    Ok(svg
+        .shapes
+        .into_iter()
+        .map(|shape| {
+            let mut notes = vec![format!("<{}>; {}", shape.element, svg.units)];
+            if !shape.holes.is_empty() {
+                let area: f64 = shape.holes.iter().map(|h| signed_area(h).abs()).sum();
+                notes.push(format!("{} hole(s) of area {area:.6} inside the outline, not part of the fit", shape.holes.len()));
+            }
+            OutlineInput { points: shape.outline, holes: shape.holes, mm_per_unit: Some(svg.mm_per_unit), notes }
+        })
+        .collect())
 }
 
 /// Otsu's threshold of a grey-level histogram.
@@ -239,5 +209,5 @@ pub fn trace_silhouette(image: &image::GrayImage) -> Result<OutlineInput, IoErro
         notes.push(format!("{} other dark regions ignored", next - 2));
     }
     let points = boundary.into_iter().map(|(x, y)| Point2::new(x as f64 + 0.5, -(y as f64 + 0.5))).collect();
-    Ok(OutlineInput { points, notes })
+    Ok(OutlineInput { notes, ..OutlineInput::of_points(points) })
 }
