@@ -261,20 +261,30 @@ pub fn abstract_points(points: &[Point3<f64>], options: &AbstractOptions, progre
     let median = supershape::fit::metrics::median(spacing.iter().copied()).unwrap_or(0.0);
     let mut run = cloud::Cloud::new(&normalised, tau, min_points, link, spacing, options.max_primitives, progress);
     run.deform = options.deform;
-    let hierarchy = run.hierarchy();
-    if hierarchy.is_empty() {
-        return Err(Error::InvalidInput("no superquadric explains enough of the points".into()));
-    }
-    let parts = run.refine(hierarchy);
-    progress("cavities");
-    let mut carved = run.carve(parts);
-    if carved.subtracted.is_empty() {
-        // No hollow to keep: bulges past the data cost up to 2τ (the `cloud` module's stage 3).
-        run.exposure_cap = cloud::BULGE_CAP * tau;
-        progress("refinement against bulges");
-        let parts = run.refine(carved.kept);
-        carved = run.carve(parts);
-    }
+    let single = single_part(&normalised, tau).and_then(|s| run.part(&s.into()));
+    let carved = match single {
+        Some(part) => {
+            progress("one superquadric explains the points");
+            carve::Carved { nearest: run.nearest(std::slice::from_ref(&part)), kept: vec![part], subtracted: vec![] }
+        }
+        None => {
+            let hierarchy = run.hierarchy();
+            if hierarchy.is_empty() {
+                return Err(Error::InvalidInput("no superquadric explains enough of the points".into()));
+            }
+            let parts = run.refine(hierarchy);
+            progress("cavities");
+            let mut carved = run.carve(parts);
+            if carved.subtracted.is_empty() {
+                // No hollow to keep: bulges past the data cost up to 2τ (the `cloud` module's stage 3).
+                run.exposure_cap = cloud::BULGE_CAP * tau;
+                progress("refinement against bulges");
+                let parts = run.refine(carved.kept);
+                carved = run.carve(parts);
+            }
+            carved
+        }
+    };
     let carve::Carved { mut kept, mut subtracted, mut nearest } = carved;
     if normalised.len() < all.len() {
         progress("labelling every point");
@@ -310,7 +320,41 @@ pub fn abstract_points(points: &[Point3<f64>], options: &AbstractOptions, progre
     })
 }
 
-/// Abstracts a triangle mesh: Marching-Primitives on its signed distance grid when it is a
+/// One superquadric is the whole abstraction when the points' mean distance to its surface is
+/// at most this share of τ (the Chamfer term of the data, as the tolerance reads it) ...
+const ONE_PART_MEAN: f64 = 0.5;
+/// ... and no feature is left out: at least this share of the points lies within 3τ of it. A
+/// cylinder, a box, a sphere, a capsule (the best superquadric strays 2.7 % of the diagonal at
+/// its seams, 0.35 % on average) are one part, not a chain of seven; a table's legs, a mug's
+/// inside or handle, a boss of 1 % of the area standing 3τ out are not explained.
+const ONE_PART_SHARE: f64 = 0.99;
+
+/// The superquadric of one EMS fit of `points` when it explains them as one part
+/// ([`ONE_PART_MEAN`], [`ONE_PART_SHARE`]; distances to its surface, not the fit's radial ones).
+fn single_part(points: &[Point3<f64>], tau: f64) -> Option<Superellipsoid> {
+    use rayon::prelude::*;
+    let fit = supershape::fit::fit(points, &supershape::fit::FitOptions::default()).ok()?;
+    let surface = surface::PartSurface::new(fit.superellipsoid, tau, 1).ok()?;
+    let cap = 3.0 * tau;
+    let (sum, within) = points
+        .par_iter()
+        .map(|p| {
+            let d = surface.distance(p, cap);
+            (d, usize::from(d < cap))
+        })
+        .reduce(|| (0.0, 0), |a, b| (a.0 + b.0, a.1 + b.1));
+    let n = points.len() as f64;
+    (sum / n <= ONE_PART_MEAN * tau && within as f64 >= ONE_PART_SHARE * n).then_some(fit.superellipsoid)
+}
+
+/// Most a one-part answer for a closed mesh may differ from the mesh's volume: surface points
+/// alone cannot tell a solid from a shell thinner than the tolerance (a thin-walled cup).
+const ONE_PART_VOLUME: f64 = 0.05;
+
+/// Abstracts a triangle mesh. First, when no method is asked for, one superquadric fitted to
+/// 10 000 area-uniform surface samples is the answer if it explains 99 % of them within the
+/// tolerance (and, for a closed mesh, its volume is within 5 % of the mesh's). Otherwise:
+/// Marching-Primitives on its signed distance grid when it is a
 /// closed manifold (or when `options.method` asks for it), otherwise the hierarchical method
 /// on 10 000 area-uniform surface samples (labels are then left empty). When the method is
 /// chosen here and the marching result agrees with the mesh's volume on less than 90 % of the
@@ -319,6 +363,27 @@ pub fn abstract_points(points: &[Point3<f64>], options: &AbstractOptions, progre
 pub fn abstract_mesh(mesh: &TriMesh, options: &AbstractOptions, progress: &(dyn Fn(&str) + Sync)) -> Result<Abstraction, Error> {
     options.check()?;
     let closed = mesh.is_closed_manifold();
+    if options.method.is_none() {
+        let samples = surface_samples(mesh)?;
+        let first = *samples.first().ok_or_else(|| Error::InvalidInput("the mesh has no surface".into()))?;
+        let (lo, hi) = samples.iter().fold((first, first), |(lo, hi), p| (lo.inf(p), hi.sup(p)));
+        let tau = options.tolerance * (hi - lo).norm();
+        if let Some(part) = single_part(&samples, tau) {
+            let volume = mesh.volume().abs();
+            if !closed || ((part.volume() - volume).abs() <= ONE_PART_VOLUME * volume) {
+                progress("one superquadric explains the surface");
+                return Ok(Abstraction {
+                    primitives: vec![part],
+                    deformations: vec![Deformation::NONE],
+                    subtracted: vec![],
+                    labels: vec![],
+                    method: Method::Hierarchical,
+                    coverage: eval::mesh_coverage(mesh, &[part], tau, 20_000)?,
+                    tolerance: tau,
+                });
+            }
+        }
+    }
     // Deformed parts come from the hierarchical method's refits: asking for them picks it.
     let method = options.method.unwrap_or(if closed && !options.deform { Method::Marching } else { Method::Hierarchical });
     match method {
@@ -365,11 +430,16 @@ const MARCHING_IOU: f64 = 0.9;
 
 /// The hierarchical method on 10 000 area-uniform samples of `mesh` (no labels).
 fn abstract_surface(mesh: &TriMesh, options: &AbstractOptions, progress: &(dyn Fn(&str) + Sync)) -> Result<Abstraction, Error> {
-    let mut rng = <rand_chacha::ChaCha8Rng as rand::SeedableRng>::seed_from_u64(7);
-    let points = supershape::sample::mesh_surface_samples(mesh, 10_000, &mut rng)?;
+    let points = surface_samples(mesh)?;
     let mut result = abstract_points(&points, &AbstractOptions { method: Some(Method::Hierarchical), ..*options }, progress)?;
     result.labels.clear();
     Ok(result)
+}
+
+/// 10 000 area-uniform samples of a mesh's surface (seeded).
+fn surface_samples(mesh: &TriMesh) -> Result<Vec<Point3<f64>>, Error> {
+    let mut rng = <rand_chacha::ChaCha8Rng as rand::SeedableRng>::seed_from_u64(7);
+    supershape::sample::mesh_surface_samples(mesh, 10_000, &mut rng)
 }
 
 /// IoU of an abstraction's solid and the grid's interior (d < 0), counted over the nodes.
