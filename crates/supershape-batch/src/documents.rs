@@ -1,7 +1,7 @@
 //! The fit document (ARCHITECTURE.md §5) of one fit and of one abstraction.
 
 use nalgebra::Point3;
-use supershape::fit::{signed_radial_distance, DeformedFit, Fit, FitMethod};
+use supershape::fit::{signed_radial_distance, DeformedFit, Fit, FitMethod, ToroidFit};
 use supershape::solid::{DeformedSuperellipsoid, Solid};
 use supershape_abstract::Abstraction;
 use supershape_io::{FitDocument, SuperquadricEntry};
@@ -14,6 +14,11 @@ pub fn fit_document(f: &Fit, method: FitMethod, points: usize, seconds: f64) -> 
         ..SuperquadricEntry::new(&f.superellipsoid, f.inlier_ratio, f.residual)
     };
     FitDocument::new(vec![entry], method.name(), points, seconds)
+}
+
+/// The fit document of a supertoroid fit (method `supertoroid`).
+pub fn toroid_fit_document(f: &ToroidFit, points: usize, seconds: f64) -> FitDocument {
+    FitDocument::new(vec![SuperquadricEntry::supertoroid(&f.supertoroid, f.inlier_ratio, f.residual)], "supertoroid", points, seconds)
 }
 
 /// The fit document of a deformed fit: the deformed superquadric's entry (with its

@@ -22,7 +22,7 @@
 
 mod documents;
 
-pub use documents::{abstraction_document, deformed_fit_document, fit_document};
+pub use documents::{abstraction_document, deformed_fit_document, fit_document, toroid_fit_document};
 
 use rayon::prelude::*;
 use std::collections::HashSet;

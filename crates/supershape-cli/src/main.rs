@@ -125,7 +125,7 @@ enum Command {
     /// Recover a superquadric from a point cloud (PLY, PCD, XYZ/CSV/TXT, or a mesh OBJ/STL/OFF/PLY),
     /// or from every cloud in a folder, in parallel.
     #[command(
-        after_help = "Examples:\n  supershape fit scan.ply\n  supershape fit scan.pcd --method radial --json -o fitted.glb\n  supershape fit mesh.obj --sample 2000\n  supershape fit scan_mesh.ply --vertices   # the vertices are the measurements\n  supershape fit clouds/ --json > fits.json\n  supershape fit banana.ply --deform auto -o banana_fit.glb\n  supershape fit --manifest list.txt --shard 3/16 --out results_3.jsonl   # one Slurm array task\n  supershape fit dataset/ --out results.jsonl                           # a folder tree, resumable"
+        after_help = "Examples:\n  supershape fit scan.ply\n  supershape fit scan.pcd --method radial --json -o fitted.glb\n  supershape fit mesh.obj --sample 2000\n  supershape fit scan_mesh.ply --vertices   # the vertices are the measurements\n  supershape fit clouds/ --json > fits.json\n  supershape fit banana.ply --deform auto -o banana_fit.glb\n  supershape fit tyre.stl --model auto --json   # a supertoroid where it explains the points better\n  supershape fit --manifest list.txt --shard 3/16 --out results_3.jsonl   # one Slurm array task\n  supershape fit dataset/ --out results.jsonl                           # a folder tree, resumable"
     )]
     Fit {
         /// A point cloud or mesh file, or a folder of them (with --out: the whole tree).
@@ -155,6 +155,10 @@ enum Command {
         /// only where it pays by the information criterion). One cloud at a time.
         #[arg(long, value_name = "MODE")]
         deform: Option<String>,
+        /// The family fitted: superellipsoid, supertoroid (a ring, a torus, a tyre), or auto (the
+        /// one of lower information criterion). One cloud at a time.
+        #[arg(long, value_name = "MODEL", default_value = "superellipsoid", conflicts_with = "deform")]
+        model: String,
         /// Write the fitted superquadric as a mesh (.glb, .obj, .stl, .ply).
         #[arg(short, long)]
         output: Option<PathBuf>,
@@ -671,12 +675,19 @@ fn run(cli: Cli) -> Result<()> {
         Command::Minkowski { a, b, cspace, output, resolution, json } => {
             query::run_minkowski(&a, &b, cspace, required_output(&output)?, resolution, json)?
         }
-        Command::Fit { input, dataset, method, outlier_ratio, sample, vertices, max_points, deform, output, json } => {
+        Command::Fit { input, dataset, method, outlier_ratio, sample, vertices, max_points, deform, model, output, json } => {
             let reading =
                 Reading { mesh_points: MeshPoints::from_options(sample, vertices)?, max_points: (max_points > 0).then_some(max_points) };
             let options = recover::options(&method, outlier_ratio)?;
             let deform = deform.as_deref().map(str::parse).transpose()?;
+            let model: supershape::fit::FitModel = model.parse()?;
             match input {
+                Some(input) if !dataset.is_batch() && model != supershape::fit::FitModel::Superellipsoid => {
+                    recover::run_fit_model(&input, &options, reading, model, output.as_deref(), json)?
+                }
+                _ if model != supershape::fit::FitModel::Superellipsoid => {
+                    bail!("--model {model:?} fits one cloud at a time, not a folder or a dataset")
+                }
                 Some(input) if !dataset.is_batch() => recover::run_fit(&input, &options, reading, deform, output.as_deref(), json)?,
                 input => dataset::run_dataset(input.as_deref(), &dataset, &Job::Fit { options, reading, deform }, json)?,
             }

@@ -1,35 +1,10 @@
 //! End-to-end tests of the `supershape` binary.
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
 
-fn supershape(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_supershape")).args(args).output().expect("binary runs")
-}
+mod util;
 
-fn stdout(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stdout).into_owned()
-}
-
-fn json(args: &[&str]) -> serde_json::Value {
-    let o = supershape(args);
-    assert!(o.status.success(), "{args:?}: {}", String::from_utf8_lossy(&o.stderr));
-    serde_json::from_slice(&o.stdout).expect("valid JSON")
-}
-
-/// Bad input: a non-zero exit and one line of error.
-fn fails_in_one_line(args: &[&str]) {
-    let o = supershape(args);
-    let err = String::from_utf8_lossy(&o.stderr);
-    assert!(!o.status.success() && err.lines().count() == 1, "{args:?}: {err}");
-}
-
-/// A path in Cargo's per-target scratch directory (`target/tmp`), so runs do not pile up in `/tmp`.
-fn temp(name: &str) -> PathBuf {
-    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("cli");
-    std::fs::create_dir_all(&dir).unwrap();
-    dir.join(name)
-}
+use util::{fails_in_one_line, json, stdout, supershape, temp};
 
 #[test]
 fn mesh_writes_every_format_and_reads_back_closed() {

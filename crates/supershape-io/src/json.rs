@@ -10,7 +10,7 @@
 use crate::IoError;
 use serde::{Deserialize, Serialize};
 use std::path::PathBuf;
-use supershape::solid::{Bend, Deformation, DeformedSuperellipsoid, Solid};
+use supershape::solid::{Bend, Deformation, DeformedSuperellipsoid, Solid, Supertoroid};
 use supershape::spec::{rotation_rows, Placement};
 use supershape::Superellipsoid;
 
@@ -45,6 +45,9 @@ pub struct SuperquadricEntry {
     /// A tapered and/or bent superquadric: its deformation (absent: rigid).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub deformation: Option<DeformationEntry>,
+    /// A supertoroid: its ring offset a4 > 1 (ARCHITECTURE.md §3; absent: a superellipsoid).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub a4: Option<f64>,
 }
 
 /// The deformation of a superquadric entry (`supershape::solid::Deformation`): tapers Kx, Ky,
@@ -74,6 +77,7 @@ impl SuperquadricEntry {
             observed_extent: None,
             unobserved_axes: None,
             deformation: None,
+            a4: None,
         }
     }
 
@@ -86,8 +90,34 @@ impl SuperquadricEntry {
         }
     }
 
-    /// The solid: the superellipsoid, deformed if the entry has a (non-zero) deformation.
+    /// The entry of a supertoroid.
+    pub fn supertoroid(t: &Supertoroid, inlier_ratio: f64, residual: f64) -> SuperquadricEntry {
+        let tr = t.pose().translation.vector;
+        SuperquadricEntry {
+            eps1: t.eps1(),
+            eps2: t.eps2(),
+            scale: t.scale(),
+            rotation: rotation_rows(&t.pose().rotation),
+            translation: [tr.x, tr.y, tr.z],
+            inlier_ratio,
+            residual,
+            observed_extent: None,
+            unobserved_axes: None,
+            deformation: None,
+            a4: Some(t.a4()),
+        }
+    }
+
+    /// The solid: the supertoroid when the entry has `a4`, else the superellipsoid, deformed if
+    /// the entry has a (non-zero) deformation.
     pub fn solid(&self) -> Result<Solid, supershape::Error> {
+        if let Some(a4) = self.a4 {
+            if self.deformation.is_some() {
+                return Err(supershape::Error::InvalidInput("a supertoroid entry with a deformation".into()));
+            }
+            let placement = Placement { translation: Some(self.translation), rotation: Some(self.rotation), euler_zyx_deg: None };
+            return Ok(Solid::Supertoroid(Supertoroid::new(self.eps1, self.eps2, self.scale, a4)?.with_pose(placement.pose()?)?));
+        }
         let part = self.part()?;
         Ok(if part.deformation().is_none() { Solid::Superellipsoid(*part.base()) } else { Solid::Deformed(part) })
     }
@@ -106,6 +136,9 @@ impl SuperquadricEntry {
     /// The superellipsoid (the rotation re-orthonormalised: rows read back from decimal text
     /// can be 1e-16 off).
     pub fn superellipsoid(&self) -> Result<Superellipsoid, supershape::Error> {
+        if self.a4.is_some() {
+            return Err(supershape::Error::InvalidInput("a supertoroid, not a superellipsoid".into()));
+        }
         let placement = Placement { translation: Some(self.translation), rotation: Some(self.rotation), euler_zyx_deg: None };
         Superellipsoid::new(self.eps1, self.eps2, self.scale)?.with_pose(placement.pose()?)
     }

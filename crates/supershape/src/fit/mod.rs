@@ -17,12 +17,14 @@ mod outline;
 mod rose;
 mod sdf;
 mod spiral;
+mod supertoroid;
 
 pub use deformed::{fit_deformed, fit_deformed_from, DeformMode, DeformedFit};
 pub use outline::{fit_outline, OutlineFit, OutlineOptions};
 pub use rose::{MAX_K as ROSE_MAX_K, MAX_Q as ROSE_MAX_Q};
 pub use sdf::{fit_sdf, SdfFit};
 pub use spiral::Spiral;
+pub use supertoroid::{fit_supertoroid, superellipsoid_bic, FitModel, ToroidFit};
 
 use crate::math::principal::{principal_frame, round_normalised, PrincipalFrame};
 use crate::solid::Superellipsoid;
