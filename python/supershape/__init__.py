@@ -106,6 +106,9 @@ class Superquadric:
     deformation: Optional[Dict[str, Any]] = None
     """A tapered and/or bent superquadric: ``{"taper": [Kx, Ky], "bend": k, "bend_angle":
     degrees}`` (ARCHITECTURE.md §3); ``None`` when rigid."""
+    a4: Optional[float] = None
+    """A supertoroid (a ring, a tyre): its ring offset a4 > 1, the ring's radius a1·a4 along x
+    (ARCHITECTURE.md §3); ``None`` for a superellipsoid."""
 
     @classmethod
     def from_entry(cls, entry: Mapping[str, Any]) -> "Superquadric":
@@ -119,6 +122,7 @@ class Superquadric:
             float(entry.get("inlier_ratio", 1.0)),
             float(entry.get("residual", 0.0)),
             entry.get("deformation"),
+            None if entry.get("a4") is None else float(entry["a4"]),
         )
 
     @property
@@ -141,13 +145,15 @@ class Superquadric:
     def shape(self) -> Dict[str, Any]:
         """The shape description (what :func:`mesh`, :func:`measure`, :func:`encode` take)."""
         shape = {
-            "kind": "superellipsoid",
+            "kind": "superellipsoid" if self.a4 is None else "supertoroid",
             "eps1": self.eps1,
             "eps2": self.eps2,
             "scale": self.scale.tolist(),
             "translation": self.translation.tolist(),
             "rotation": self.rotation.tolist(),
         }
+        if self.a4 is not None:
+            shape["a4"] = self.a4
         if self.deformation is not None:
             d = self.deformation
             shape.update(taper_x=d["taper"][0], taper_y=d["taper"][1], bend=d["bend"], bend_angle=d["bend_angle"])
@@ -161,6 +167,8 @@ class Superquadric:
             local = self._undeform(local)
         x, y, z = np.abs(local / self.scale).T
         xy = x ** (2.0 / self.eps2) + y ** (2.0 / self.eps2)
+        if self.a4 is not None:
+            return np.abs(xy ** (self.eps2 / 2.0) - self.a4) ** (2.0 / self.eps1) + z ** (2.0 / self.eps1)
         return xy ** (self.eps2 / self.eps1) + z ** (2.0 / self.eps1)
 
     def _undeform(self, local: np.ndarray) -> np.ndarray:
@@ -196,6 +204,7 @@ class Superquadric:
             "inlier_ratio": self.inlier_ratio,
             "residual": self.residual,
             **({"deformation": self.deformation} if self.deformation is not None else {}),
+            **({"a4": self.a4} if self.a4 is not None else {}),
         }
 
 

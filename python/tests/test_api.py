@@ -283,3 +283,20 @@ def test_deformed_fit():
     assert rigid.deformation is None
     with pytest.raises(ValueError, match="deform"):
         supershape.fit(v, deform="sideways")
+
+
+def test_a_ring_is_one_supertoroid_and_a_mesh_is_read_as_its_surface(tmp_path):
+    v, f, _ = supershape.mesh({"kind": "supertoroid", "eps1": 1, "eps2": 1, "scale": [0.5, 0.5, 0.5], "a4": 4}, 64)
+    result = supershape.abstract((v, f))
+    assert len(result.parts) == 1 and result.parts[0].a4 is not None, result.to_dict()
+    ring = result.parts[0]
+    assert abs(ring.scale[0] * ring.a4 - 2.0) < 0.02 and abs(ring.scale[2] - 0.5) < 0.01
+    assert np.abs(ring.inside_outside(v) - 1.0).max() < 0.05
+    assert result.to_dict()["superquadrics"][0]["a4"] == ring.a4 and ring.shape["kind"] == "supertoroid"
+    path = tmp_path / "ring.stl"
+    supershape.write_mesh(path, v, f)
+    # A mesh is a surface: 20 000 area-uniform samples of it, its vertices only when asked.
+    assert supershape.read_points(path).shape == (20000, 3)
+    assert supershape.read_points(path, vertices=True).shape[0] <= len(v)
+    with pytest.raises(Exception):
+        supershape.read_points(path, sample=10, vertices=True)

@@ -9,9 +9,11 @@ use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
 use supershape::fit::metrics::Solid3;
+use supershape::implicit::{Field, Primitive};
+use supershape::mesh::MeshOptions;
 use supershape::mesh::TriMesh;
 use supershape::sample::synth::carved_surface_samples;
-use supershape::solid::DeformedSuperellipsoid;
+use supershape::solid::{DeformedSuperellipsoid, Solid};
 use supershape::Error;
 
 fn tree(points: &[Point3<f64>]) -> Result<ImmutableKdTree<f64, 3>, Error> {
@@ -51,6 +53,55 @@ pub fn carved_chamfer_l1<P: Copy + Into<DeformedSuperellipsoid>>(
     let forward = mean_nearest(surface, &tree(&union)?);
     let backward = mean_nearest(&union, &tree(surface)?);
     Ok(0.5 * (forward + backward) / frame.scale)
+}
+
+/// [`chamfer_l1`] for parts of any kind ([`crate::Abstraction::solids`], supertoroids among
+/// them): each part's mesh (128 segments) sampled area-uniformly, in proportion to its area,
+/// the samples inside another part dropped.
+pub fn solids_chamfer_l1(surface: &[Point3<f64>], solids: &[Solid], seed: u64) -> Result<f64, Error> {
+    let frame = Frame::of(surface)?;
+    if solids.is_empty() {
+        return Err(Error::InvalidInput("no primitives".into()));
+    }
+    let fields = solids.iter().map(|s| Primitive::solid(s.clone())).collect::<Result<Vec<_>, _>>()?;
+    let meshes = solids.iter().map(|s| s.mesh(&MeshOptions::with_resolution(128))).collect::<Result<Vec<TriMesh>, _>>()?;
+    let total: f64 = meshes.iter().map(TriMesh::surface_area).sum();
+    let count = (4 * surface.len()).clamp(20_000, 200_000) as f64;
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let mut union = Vec::new();
+    for (k, mesh) in meshes.iter().enumerate() {
+        let n = (count * mesh.surface_area() / total).ceil() as usize;
+        let samples = supershape::sample::mesh_surface_samples(mesh, n, &mut rng)?;
+        union.extend(samples.into_iter().filter(|p| !fields.iter().enumerate().any(|(j, f)| j != k && f.value(p) > 0.0)));
+    }
+    let forward = mean_nearest(surface, &tree(&union)?);
+    let backward = mean_nearest(&union, &tree(surface)?);
+    Ok(0.5 * (forward + backward) / frame.scale)
+}
+
+/// A part of any kind as a [`Solid3`]: its R-function field (inside where f ≥ 0) and bounds.
+struct FieldSolid(Primitive);
+
+impl Solid3 for FieldSolid {
+    fn contains(&self, p: &Point3<f64>) -> bool {
+        self.0.value(p) >= 0.0
+    }
+    fn bounding_box(&self) -> (Point3<f64>, Point3<f64>) {
+        let b = self.0.bounds();
+        (b.min, b.max)
+    }
+}
+
+/// [`iou`] for parts of any kind (as [`solids_chamfer_l1`]).
+pub fn solids_iou(
+    solids: &[Solid],
+    inside: impl Fn(&Point3<f64>) -> bool + Sync,
+    solid_box: (Point3<f64>, Point3<f64>),
+    samples: usize,
+    seed: u64,
+) -> Result<f64, Error> {
+    let parts = solids.iter().map(|s| Ok(FieldSolid(Primitive::solid(s.clone())?))).collect::<Result<Vec<_>, Error>>()?;
+    Ok(iou(&parts, inside, solid_box, samples, seed))
 }
 
 /// Volumetric IoU of the union of `parts` and a solid given by its inside test, by Monte Carlo

@@ -39,7 +39,7 @@ use nalgebra::{Point3, Rotation3, UnitQuaternion, Vector3};
 use supershape::implicit::{Blend, Csg, Primitive};
 use supershape::math::principal::{principal_frame, round_normalised};
 use supershape::mesh::TriMesh;
-use supershape::solid::{Bend, Deformation, DeformedSuperellipsoid, Solid};
+use supershape::solid::{Bend, Deformation, DeformedSuperellipsoid, Solid, Supertoroid};
 use supershape::{Error, Pose, Superellipsoid};
 
 /// How to abstract.
@@ -125,12 +125,17 @@ pub struct Abstraction {
     pub primitives: Vec<Superellipsoid>,
     /// Per primitive, its taper and bend in its own frame ([`Deformation::NONE`] for a rigid one).
     pub deformations: Vec<Deformation>,
+    /// Parts that are supertoroids, world frame — a ring, a tyre: the one-part answer when one
+    /// supertoroid explains the input (the hierarchical and marching methods use none yet).
+    /// The object is ⋃ primitives ∪ ⋃ toroids − ⋃ subtracted.
+    pub toroids: Vec<Supertoroid>,
     /// Parts subtracted from the union of the primitives, world frame: the object is
     /// ⋃ primitives − ⋃ subtracted. Cavities — the inside of a mug, a bore — whose walls the
     /// points show (hierarchical method); empty when there are none.
     pub subtracted: Vec<DeformedSuperellipsoid>,
-    /// Per input point (clouds) the part that explains it — an index into `primitives`, or
-    /// `primitives.len() + j` for `subtracted[j]` — `None` for points farther than twice the
+    /// Per input point (clouds) the part that explains it — an index into `primitives`,
+    /// `primitives.len() + t` for `toroids[t]`, then `primitives.len() + toroids.len() + j` for
+    /// `subtracted[j]` — `None` for points farther than twice the
     /// tolerance from every part's exposed surface (outliers); empty for mesh input.
     pub labels: Vec<Option<usize>>,
     /// The method used.
@@ -147,18 +152,28 @@ impl Abstraction {
         self.primitives.iter().zip(&self.deformations).map(|(&s, &d)| DeformedSuperellipsoid::new(s, d)).collect()
     }
 
+    /// Every part as a solid, in the labels' order: the primitives (deformed ones as they are),
+    /// then the toroids.
+    pub fn solids(&self) -> Result<Vec<Solid>, Error> {
+        let parts =
+            self.parts()?
+                .into_iter()
+                .map(|p| if p.deformation().is_none() { Solid::Superellipsoid(*p.base()) } else { Solid::Deformed(p) });
+        Ok(parts.chain(self.toroids.iter().map(|&t| Solid::Supertoroid(t))).collect())
+    }
+
     /// The object as one solid: the union of the parts less the union of the subtracted parts,
     /// an R-function field with min/max blends (exact zero set), to mesh with
     /// [`supershape::mesh::isosurface::mesh_field`] or query inside/outside.
     pub fn csg(&self) -> Result<Csg, Error> {
-        let field = |parts: &[DeformedSuperellipsoid]| -> Result<Vec<Csg>, Error> {
-            parts.iter().map(|&p| Ok(Csg::primitive(Primitive::solid(Solid::Deformed(p))?))).collect()
+        let field = |parts: Vec<Solid>| -> Result<Vec<Csg>, Error> {
+            parts.into_iter().map(|p| Ok(Csg::primitive(Primitive::solid(p)?))).collect()
         };
-        let union = Csg::union(field(&self.parts()?)?, Blend::MinMax)?;
+        let union = Csg::union(field(self.solids()?)?, Blend::MinMax)?;
         if self.subtracted.is_empty() {
             return Ok(union);
         }
-        Csg::difference(union, field(&self.subtracted)?, Blend::MinMax)
+        Csg::difference(union, field(self.subtracted.iter().map(|&p| Solid::Deformed(p)).collect())?, Blend::MinMax)
     }
 
     /// How many parts are tapered or bent.
@@ -215,6 +230,14 @@ impl Frame {
             .with_pose(Pose::from_parts((self.rotation * pose.translation.vector * self.scale + self.centre).into(), turn * pose.rotation))
     }
 
+    /// A supertoroid back to world units (a4 is a ratio and stays).
+    pub fn world_toroid(&self, t: &Supertoroid) -> Result<Supertoroid, Error> {
+        let pose = t.pose();
+        let turn = UnitQuaternion::from_rotation_matrix(&self.rotation);
+        Supertoroid::new(t.eps1(), t.eps2(), t.scale().map(|a| a * self.scale), t.a4())?
+            .with_pose(Pose::from_parts((self.rotation * pose.translation.vector * self.scale + self.centre).into(), turn * pose.rotation))
+    }
+
     /// A deformed part back to world units: tapers are ratios and stay; the curvature scales as
     /// 1/length.
     pub fn world_deformation(&self, d: &Deformation) -> Deformation {
@@ -262,6 +285,23 @@ pub fn abstract_points(points: &[Point3<f64>], options: &AbstractOptions, progre
     let mut run = cloud::Cloud::new(&normalised, tau, min_points, link, spacing, options.max_primitives, progress);
     run.deform = options.deform;
     let single = single_part(&normalised, tau).and_then(|s| run.part(&s.into()));
+    if single.is_none() {
+        if let Some((toroid, samples)) = single_toroid(&normalised, tau) {
+            progress("one supertoroid explains the points");
+            use rayon::prelude::*;
+            let distances: Vec<f64> = all.par_iter().map(|p| samples.distance(p, 2.0 * tau)).collect();
+            return Ok(Abstraction {
+                primitives: vec![],
+                deformations: vec![],
+                toroids: vec![frame.world_toroid(&toroid)?],
+                subtracted: vec![],
+                labels: distances.iter().map(|&d| (d < 2.0 * tau).then_some(0)).collect(),
+                method: Method::Hierarchical,
+                coverage: distances.iter().filter(|&&d| d < tau).count() as f64 / points.len() as f64,
+                tolerance: tau * frame.scale,
+            });
+        }
+    }
     let carved = match single {
         Some(part) => {
             progress("one superquadric explains the points");
@@ -312,6 +352,7 @@ pub fn abstract_points(points: &[Point3<f64>], options: &AbstractOptions, progre
     Ok(Abstraction {
         primitives,
         deformations,
+        toroids: vec![],
         subtracted,
         labels,
         method: Method::Hierarchical,
@@ -329,22 +370,49 @@ const ONE_PART_MEAN: f64 = 0.5;
 /// inside or handle, a boss of 1 % of the area standing 3τ out are not explained.
 const ONE_PART_SHARE: f64 = 0.99;
 
-/// The superquadric of one EMS fit of `points` when it explains them as one part
-/// ([`ONE_PART_MEAN`], [`ONE_PART_SHARE`]; distances to its surface, not the fit's radial ones).
-fn single_part(points: &[Point3<f64>], tau: f64) -> Option<Superellipsoid> {
+/// Whether one surface, given by its distance function `distance(p, cap)`, explains `points`
+/// as the whole abstraction ([`ONE_PART_MEAN`], [`ONE_PART_SHARE`]).
+fn explains(points: &[Point3<f64>], tau: f64, distance: impl Fn(&Point3<f64>, f64) -> f64 + Sync) -> bool {
     use rayon::prelude::*;
-    let fit = supershape::fit::fit(points, &supershape::fit::FitOptions::default()).ok()?;
-    let surface = surface::PartSurface::new(fit.superellipsoid, tau, 1).ok()?;
     let cap = 3.0 * tau;
     let (sum, within) = points
         .par_iter()
         .map(|p| {
-            let d = surface.distance(p, cap);
+            let d = distance(p, cap);
             (d, usize::from(d < cap))
         })
         .reduce(|| (0.0, 0), |a, b| (a.0 + b.0, a.1 + b.1));
     let n = points.len() as f64;
-    (sum / n <= ONE_PART_MEAN * tau && within as f64 >= ONE_PART_SHARE * n).then_some(fit.superellipsoid)
+    sum / n <= ONE_PART_MEAN * tau && within as f64 >= ONE_PART_SHARE * n
+}
+
+/// The superquadric of one EMS fit of `points` when it explains them as one part (distances to
+/// its surface, not the fit's radial ones).
+fn single_part(points: &[Point3<f64>], tau: f64) -> Option<Superellipsoid> {
+    let fit = supershape::fit::fit(points, &supershape::fit::FitOptions::default()).ok()?;
+    let surface = surface::PartSurface::new(fit.superellipsoid, tau, 1).ok()?;
+    explains(points, tau, |p, cap| surface.distance(p, cap)).then_some(fit.superellipsoid)
+}
+
+/// Points a supertoroid is first tried on: a ring is told from the rest on a few hundred.
+const TOROID_TRIAL: usize = 400;
+
+/// The supertoroid fitted to `points` when it explains them as one part — a ring, a tyre, a
+/// torus — with its sampled surface (distances as [`single_part`]'s, to 20 000 samples of its
+/// mesh). Screened on 400 of the points first, so an object that is no ring costs a fraction
+/// of a full fit.
+fn single_toroid(points: &[Point3<f64>], tau: f64) -> Option<(Supertoroid, surface::Samples)> {
+    let check = |cloud: &[Point3<f64>], tau: f64| -> Option<(Supertoroid, surface::Samples)> {
+        let fit = supershape::fit::fit_supertoroid(cloud).ok()?;
+        let mesh = Solid::Supertoroid(fit.supertoroid).mesh(&supershape::mesh::MeshOptions::with_resolution(128)).ok()?;
+        let samples = surface::Samples::of_mesh(&mesh, 20_000, 1)?;
+        explains(cloud, tau, |p, cap| samples.distance(p, cap)).then_some((fit.supertoroid, samples))
+    };
+    // The trial only screens (at twice the tolerance: a fit of 400 points is rougher); the
+    // answer is the fit of every point, held to the tolerance itself.
+    let trial: Vec<Point3<f64>> = points.iter().step_by(points.len().div_ceil(TOROID_TRIAL).max(1)).copied().collect();
+    check(&trial, 2.0 * tau)?;
+    check(points, tau)
 }
 
 /// Most a one-part answer for a closed mesh may differ from the mesh's volume: surface points
@@ -368,20 +436,34 @@ pub fn abstract_mesh(mesh: &TriMesh, options: &AbstractOptions, progress: &(dyn 
         let first = *samples.first().ok_or_else(|| Error::InvalidInput("the mesh has no surface".into()))?;
         let (lo, hi) = samples.iter().fold((first, first), |(lo, hi), p| (lo.inf(p), hi.sup(p)));
         let tau = options.tolerance * (hi - lo).norm();
-        if let Some(part) = single_part(&samples, tau) {
-            let volume = mesh.volume().abs();
-            if !closed || ((part.volume() - volume).abs() <= ONE_PART_VOLUME * volume) {
-                progress("one superquadric explains the surface");
-                return Ok(Abstraction {
-                    primitives: vec![part],
-                    deformations: vec![Deformation::NONE],
-                    subtracted: vec![],
-                    labels: vec![],
-                    method: Method::Hierarchical,
-                    coverage: eval::mesh_coverage(mesh, &[part], tau, 20_000)?,
-                    tolerance: tau,
-                });
-            }
+        let volume = mesh.volume().abs();
+        let agrees = |v: f64| !closed || (v - volume).abs() <= ONE_PART_VOLUME * volume;
+        if let Some(part) = single_part(&samples, tau).filter(|p| agrees(p.volume())) {
+            progress("one superquadric explains the surface");
+            return Ok(Abstraction {
+                primitives: vec![part],
+                deformations: vec![Deformation::NONE],
+                toroids: vec![],
+                subtracted: vec![],
+                labels: vec![],
+                method: Method::Hierarchical,
+                coverage: eval::mesh_coverage(mesh, &[part], tau, 20_000)?,
+                tolerance: tau,
+            });
+        }
+        if let Some((toroid, surface)) = single_toroid(&samples, tau).filter(|(t, _)| agrees(t.volume())) {
+            progress("one supertoroid explains the surface");
+            let covered = samples.iter().filter(|p| surface.distance(p, 2.0 * tau) < tau).count();
+            return Ok(Abstraction {
+                primitives: vec![],
+                deformations: vec![],
+                toroids: vec![toroid],
+                subtracted: vec![],
+                labels: vec![],
+                method: Method::Hierarchical,
+                coverage: covered as f64 / samples.len() as f64,
+                tolerance: tau,
+            });
         }
     }
     // Deformed parts come from the hierarchical method's refits: asking for them picks it.

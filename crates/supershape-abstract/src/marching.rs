@@ -86,6 +86,7 @@ pub(crate) fn abstract_grid(grid: &SdfGrid, options: &AbstractOptions, progress:
     Ok(Abstraction {
         deformations: vec![supershape::solid::Deformation::NONE; primitives.len()],
         primitives,
+        toroids: Vec::new(),
         subtracted: Vec::new(),
         labels: Vec::new(),
         method: Method::Marching,

@@ -33,7 +33,7 @@ pub fn deformed_fit_document(f: &DeformedFit, method: FitMethod, points: usize, 
 }
 
 /// The fit document of an abstraction: one entry per primitive (with its `deformation` if it is
-/// tapered or bent), its inlier ratio the share of the points it explains and its residual their
+/// tapered or bent), then one per toroid (with its `a4`), its inlier ratio the share of the points it explains and its residual their
 /// RMS radial distance (in the undeformed frame for a deformed part). `points` are the
 /// abstracted points (empty for a mesh input: no per-point shares then). Errors if a
 /// deformation is not valid for its primitive.
@@ -43,27 +43,30 @@ pub fn abstraction_document(
     seconds: f64,
     with_labels: bool,
 ) -> Result<FitDocument, supershape::Error> {
-    let entry = |k: usize, part: &DeformedSuperellipsoid| {
-        let own: Vec<f64> = points
-            .iter()
-            .zip(&result.labels)
-            .filter(|(_, l)| **l == Some(k))
-            .map(|(p, _)| {
-                if part.deformation().is_none() { signed_radial_distance(part.base(), p) } else { part.radial_distance(p) }.powi(2)
-            })
-            .collect();
+    // The share of the points labelled `k` and their RMS distance to the part.
+    let share = |k: usize, distance: &dyn Fn(&Point3<f64>) -> f64| {
+        let own: Vec<f64> = points.iter().zip(&result.labels).filter(|(_, l)| **l == Some(k)).map(|(p, _)| distance(p).powi(2)).collect();
         let ratio = if points.is_empty() { 0.0 } else { own.len() as f64 / points.len() as f64 };
         let rms = if own.is_empty() { 0.0 } else { (own.iter().sum::<f64>() / own.len() as f64).sqrt() };
+        (ratio, rms)
+    };
+    let entry = |k: usize, part: &DeformedSuperellipsoid| {
         if part.deformation().is_none() {
+            let (ratio, rms) = share(k, &|p| signed_radial_distance(part.base(), p));
             SuperquadricEntry::new(part.base(), ratio, rms)
         } else {
+            let (ratio, rms) = share(k, &|p| part.radial_distance(p));
             SuperquadricEntry::deformed(part, ratio, rms)
         }
     };
     let parts = result.parts()?;
-    let entries: Vec<SuperquadricEntry> = parts.iter().enumerate().map(|(k, part)| entry(k, part)).collect();
-    // Labels number the subtracted parts after the others.
-    let subtracted = result.subtracted.iter().enumerate().map(|(j, part)| entry(parts.len() + j, part)).collect();
+    let mut entries: Vec<SuperquadricEntry> = parts.iter().enumerate().map(|(k, part)| entry(k, part)).collect();
+    // Labels number the toroids after the primitives, the subtracted parts after both.
+    entries.extend(result.toroids.iter().enumerate().map(|(t, toroid)| {
+        let (ratio, rms) = share(parts.len() + t, &|p| toroid.radial_distance(p));
+        SuperquadricEntry::supertoroid(toroid, ratio, rms)
+    }));
+    let subtracted = result.subtracted.iter().enumerate().map(|(j, part)| entry(entries.len() + j, part)).collect();
     Ok(FitDocument {
         subtracted,
         coverage: Some(result.coverage),

@@ -152,6 +152,7 @@ fn abstraction_documents_keep_deformed_parts() {
             supershape::Superellipsoid::new(1.0, 1.0, [0.5; 3]).unwrap(),
         ],
         deformations: vec![bent, Deformation::NONE],
+        toroids: vec![],
         subtracted: vec![supershape::Superellipsoid::new(0.1, 1.0, [0.2, 0.2, 0.8]).unwrap().into()],
         labels: vec![Some(0), Some(1), None, Some(2)],
         method: Method::Hierarchical,

@@ -2,13 +2,14 @@
 
 use anyhow::{bail, Context, Result};
 use indicatif::ProgressBar;
+use nalgebra::Point3;
 use serde_json::json;
 use std::path::Path;
 use std::time::Instant;
 use supershape::fit::metrics;
 use supershape::mesh::isosurface::{mesh_field, IsosurfaceOptions};
 use supershape::mesh::{MeshOptions, TriMesh};
-use supershape::solid::DeformedSuperellipsoid;
+use supershape::solid::{DeformedSuperellipsoid, Solid};
 use supershape_abstract::{abstract_mesh, abstract_points, eval, AbstractOptions, Abstraction, MeshSolid};
 use supershape_batch::abstraction_document;
 use supershape_io::{read_surface, read_surface_at_most, FitDocument, GlbNode, Surface};
@@ -32,7 +33,7 @@ const CARVED_CELLS: usize = 96;
 /// isosurface mesh instead: overlapping meshes cannot show a hollow.
 pub fn write_parts(path: &Path, abstraction: &Abstraction) -> Result<()> {
     let meshes = if abstraction.subtracted.is_empty() {
-        abstraction.parts()?.iter().map(|p| p.mesh(&MeshOptions::with_resolution(64))).collect::<Result<Vec<TriMesh>, _>>()?
+        abstraction.solids()?.iter().map(|p| p.mesh(&MeshOptions::with_resolution(64))).collect::<Result<Vec<TriMesh>, _>>()?
     } else {
         vec![mesh_field(&abstraction.csg()?, &IsosurfaceOptions::cells(CARVED_CELLS))?]
     };
@@ -114,9 +115,13 @@ pub fn run_abstract(input: &Path, args: &AbstractArgs) -> Result<()> {
         println!("{}", serde_json::to_string_pretty(&doc)?);
     } else {
         println!(
-            "{}: {} primitives{}{} by {} in {:.2} s; {:.1} % of the surface within {:.4} of a primitive{}",
+            "{}: {} primitives{}{}{} by {} in {:.2} s; {:.1} % of the surface within {:.4} of a primitive{}",
             input.display(),
-            result.primitives.len(),
+            result.primitives.len() + result.toroids.len(),
+            match result.toroids.len() {
+                0 => String::new(),
+                n => format!(" ({n} supertoroid)"),
+            },
             match result.deformed_count() {
                 0 => String::new(),
                 n => format!(" ({n} tapered or bent)"),
@@ -152,6 +157,22 @@ pub fn run_abstract(input: &Path, args: &AbstractArgs) -> Result<()> {
                 t.z
             );
         }
+        for (k, s) in result.toroids.iter().enumerate() {
+            let t = s.pose().translation.vector;
+            println!(
+                "  {:2}: supertoroid, eps = ({:.3}, {:.3}), scale = ({:.4}, {:.4}, {:.4}), a4 = {:.4}, centre = ({:.4}, {:.4}, {:.4})",
+                result.primitives.len() + result.subtracted.len() + k,
+                s.eps1(),
+                s.eps2(),
+                s.scale()[0],
+                s.scale()[1],
+                s.scale()[2],
+                s.a4(),
+                t.x,
+                t.y,
+                t.z
+            );
+        }
     }
     Ok(())
 }
@@ -169,15 +190,9 @@ pub fn measure(
     (parts, subtracted): (&[DeformedSuperellipsoid], &[DeformedSuperellipsoid]),
     truth: Option<&[DeformedSuperellipsoid]>,
 ) -> Result<Measures> {
-    let points = match surface {
-        Surface::Points(p) => p.clone(),
-        Surface::Mesh(mesh) => {
-            let mut rng = <rand_chacha::ChaCha8Rng as rand::SeedableRng>::seed_from_u64(11);
-            supershape::sample::mesh_surface_samples(mesh, 20_000, &mut rng)?
-        }
-    };
+    let points = surface_points(surface)?;
     let chamfer = eval::carved_chamfer_l1(&points, parts, subtracted, 5)?;
-    let (lo, hi) = points.iter().fold((points[0], points[0]), |(lo, hi), p| (lo.inf(p), hi.sup(p)));
+    let (lo, hi) = bounds(&points);
     let iou = match (truth, surface) {
         (Some(truth), _) => {
             Some(eval::carved_iou(parts, subtracted, |p| truth.iter().any(|s| s.inside_outside(p) <= 1.0), (lo, hi), 400_000, 3))
@@ -191,25 +206,74 @@ pub fn measure(
     Ok(Measures { chamfer, iou })
 }
 
+/// The parts of a parts file: superquadrics (deformed ones as they are), or solids of any kind
+/// when supertoroids are among them.
+enum Parts {
+    Superquadrics(Vec<DeformedSuperellipsoid>),
+    Solids(Vec<Solid>),
+}
+
 /// The parts and subtracted parts of a parts file, and the document.
-fn read_parts(path: &Path) -> Result<(Vec<DeformedSuperellipsoid>, Vec<DeformedSuperellipsoid>, FitDocument)> {
+fn read_parts(path: &Path) -> Result<(Parts, Vec<DeformedSuperellipsoid>, FitDocument)> {
     let text = std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
     let doc = FitDocument::from_json(&text).with_context(|| path.display().to_string())?;
-    let parts = doc.parts().with_context(|| path.display().to_string())?;
+    let parts = if doc.superquadrics.iter().any(|e| e.a4.is_some()) {
+        Parts::Solids(doc.superquadrics.iter().map(|e| e.solid()).collect::<Result<_, _>>().with_context(|| path.display().to_string())?)
+    } else {
+        Parts::Superquadrics(doc.parts().with_context(|| path.display().to_string())?)
+    };
     let subtracted = doc.subtracted_parts().with_context(|| path.display().to_string())?;
     Ok((parts, subtracted, doc))
+}
+
+/// The points of a cloud, or 20 000 samples of a mesh.
+fn surface_points(surface: &Surface) -> Result<Vec<Point3<f64>>> {
+    Ok(match surface {
+        Surface::Points(p) => p.clone(),
+        Surface::Mesh(mesh) => {
+            let mut rng = <rand_chacha::ChaCha8Rng as rand::SeedableRng>::seed_from_u64(11);
+            supershape::sample::mesh_surface_samples(mesh, 20_000, &mut rng)?
+        }
+    })
+}
+
+fn bounds(points: &[Point3<f64>]) -> (Point3<f64>, Point3<f64>) {
+    points.iter().fold((points[0], points[0]), |(lo, hi), p| (lo.inf(p), hi.sup(p)))
+}
+
+/// [`measure`] of parts of any kind (supertoroids among them), none subtracted.
+fn measure_solids(surface: &Surface, solids: &[Solid]) -> Result<Measures> {
+    let points = surface_points(surface)?;
+    let chamfer = eval::solids_chamfer_l1(&points, solids, 5)?;
+    let iou = match surface {
+        Surface::Mesh(mesh) if mesh.is_closed_manifold() => {
+            let solid = MeshSolid::new(mesh)?;
+            Some(eval::solids_iou(solids, |p| solid.signed_distance(p) < 0.0, bounds(&points), 200_000, 3)?)
+        }
+        _ => None,
+    };
+    Ok(Measures { chamfer, iou })
 }
 
 pub fn run_eval_abstraction(input: &Path, parts_path: &Path, truth: Option<&Path>, json: bool) -> Result<()> {
     let surface = read_surface(input).with_context(|| format!("reading {}", input.display()))?;
     let (parts, subtracted, doc) = read_parts(parts_path)?;
-    if parts.is_empty() {
-        bail!("{}: no superquadrics", parts_path.display());
-    }
-    // Ground truth is a union of parts (`synth --multi`).
-    let truth = truth.map(read_parts).transpose()?.map(|t| t.0);
-    let m = measure(&surface, (&parts, &subtracted), truth.as_deref())?;
-    let report = json!({"input": input, "parts": parts_path, "primitives": parts.len(), "chamfer_l1_over_diagonal": m.chamfer,
+    // Ground truth is a union of superquadrics (`synth --multi`).
+    let truth = match truth.map(read_parts).transpose()?.map(|t| t.0) {
+        None => None,
+        Some(Parts::Superquadrics(t)) => Some(t),
+        Some(Parts::Solids(_)) => bail!("ground truth with supertoroids is not measured"),
+    };
+    let m = match parts {
+        Parts::Superquadrics(parts) if !parts.is_empty() => measure(&surface, (&parts, &subtracted), truth.as_deref())?,
+        Parts::Superquadrics(_) => bail!("{}: no superquadrics", parts_path.display()),
+        Parts::Solids(_) if !subtracted.is_empty() || truth.is_some() => {
+            bail!("{}: parts with supertoroids are measured against the input alone, with nothing subtracted", parts_path.display())
+        }
+        Parts::Solids(solids) => measure_solids(&surface, &solids)?,
+    };
+    let count = doc.superquadrics.len();
+    let report = json!({"input": input, "parts": parts_path, "primitives": count, "chamfer_l1_over_diagonal": m.chamfer,
         "iou": m.iou, "seconds": doc.seconds, "truth_primitives": truth.as_ref().map(Vec::len)});
     if json {
         crate::print_json(&report);
@@ -217,7 +281,7 @@ pub fn run_eval_abstraction(input: &Path, parts_path: &Path, truth: Option<&Path
         println!(
             "{}: {} primitives, Chamfer-L1 {:.3} % of the diagonal{}{}",
             input.display(),
-            parts.len(),
+            count,
             100.0 * m.chamfer,
             m.iou.map_or(String::new(), |v| format!(", IoU {v:.3}")),
             if doc.seconds > 0.0 { format!(", abstracted in {:.2} s", doc.seconds) } else { String::new() }

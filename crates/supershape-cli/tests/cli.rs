@@ -1,6 +1,6 @@
 //! End-to-end tests of the `supershape` binary.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 mod util;
 

@@ -36,6 +36,14 @@ fn a_torus_is_fitted_as_a_supertoroid_where_auto_is_asked() {
         assert!((a1 * a4 - 2.0).abs() < 0.02 && (a1 - 0.49).abs() < 0.015 && (a3 - 0.49).abs() < 0.015, "{file}: {e}");
         assert!(supershape_io::read_glb(&std::fs::read(&out).unwrap()).unwrap().is_closed_manifold());
     }
+    // Abstracted: one supertoroid, measured by eval-abstraction.
+    let parts = temp("torus_parts.json");
+    let doc = json(&["abstract", &other_tools("torus.obj"), "--json"]);
+    assert_eq!(doc["superquadrics"].as_array().unwrap().len(), 1);
+    assert!(doc["superquadrics"][0]["a4"].as_f64().unwrap() > 3.5, "{doc}");
+    std::fs::write(&parts, doc.to_string()).unwrap();
+    let m = json(&["eval-abstraction", &other_tools("torus.obj"), parts.to_str().unwrap(), "--json"]);
+    assert!(m["chamfer_l1_over_diagonal"].as_f64().unwrap() < 0.01 && m["iou"].as_f64().unwrap() > 0.97, "{m}");
     // A box stays a superellipsoid under auto.
     assert_eq!(json(&["fit", &other_tools("box.stl"), "--model", "auto", "--json"])["model"]["chosen"], "superellipsoid");
     fails_in_one_line(&["fit", &other_tools("box.stl"), "--model", "ring"]);

@@ -542,15 +542,23 @@ async fn fit_cloud(State(state): State<AppState>, Query(query): Query<FitQuery>,
                     // The abstraction subsamples large clouds itself and labels every point.
                     let options = AbstractOptions { deform: matches!(query.parts, Parts::ManyDeformed), ..AbstractOptions::default() };
                     let abstraction = supershape_abstract::abstract_points(&points, &options, &|_| {})?;
-                    // Labels count the subtracted parts after the primitives.
-                    let mut counts = vec![0usize; abstraction.primitives.len() + abstraction.subtracted.len()];
+                    // Labels count the toroids after the primitives, the subtracted parts after both.
+                    let kept = abstraction.primitives.len() + abstraction.toroids.len();
+                    let mut counts = vec![0usize; kept + abstraction.subtracted.len()];
                     abstraction.labels.iter().flatten().for_each(|&i| counts[i] += 1);
                     let found = abstraction.parts()?;
                     let mut parts: Vec<(f64, &DeformedSuperellipsoid)> =
                         found.iter().zip(&counts).map(|(s, &c)| (c as f64 / points.len() as f64, s)).collect();
                     parts.sort_by(|a, b| b.0.total_cmp(&a.0));
-                    let entries = parts.iter().map(|(share, s)| entry_of(s, *share, 0.0)).collect();
-                    let share = |j: usize| counts[abstraction.primitives.len() + j] as f64 / points.len() as f64;
+                    let share = |k: usize| counts[k] as f64 / points.len() as f64;
+                    let toroids: Vec<(f64, &supershape::solid::Supertoroid)> =
+                        abstraction.toroids.iter().enumerate().map(|(t, s)| (share(found.len() + t), s)).collect();
+                    let entries = parts
+                        .iter()
+                        .map(|(share, s)| entry_of(s, *share, 0.0))
+                        .chain(toroids.iter().map(|(share, t)| SuperquadricEntry::supertoroid(t, *share, 0.0)))
+                        .collect();
+                    let share = |j: usize| share(kept + j);
                     let subtracted: Vec<(f64, &DeformedSuperellipsoid)> =
                         abstraction.subtracted.iter().enumerate().map(|(j, s)| (share(j), s)).collect();
                     let fit_json = FitDocument {
@@ -559,7 +567,14 @@ async fn fit_cloud(State(state): State<AppState>, Query(query): Query<FitQuery>,
                         tolerance: Some(abstraction.tolerance),
                         ..FitDocument::new(entries, abstraction.method.name(), points.len(), start.elapsed().as_secs_f64())
                     };
-                    let parts: Vec<Value> = parts.iter().map(|(share, s)| part(s, *share)).collect();
+                    let parts: Vec<Value> = parts
+                        .iter()
+                        .map(|(share, s)| part(s, *share))
+                        .chain(toroids.iter().map(|(share, t)| {
+                            let shape = Shape::Supertoroid(**t);
+                            json!({ "shape": Spec::from_shape(&shape), "code": code_of(&shape).ok(), "share": share })
+                        }))
+                        .collect();
                     // Cavities (the inside of a mug, bores), shown apart: the solid is the parts less these.
                     let subtracted: Vec<Value> = subtracted.iter().map(|(share, s)| part(s, *share)).collect();
                     Ok(Json(json!({ "points": shown, "fit": fit_json, "parts": parts, "subtracted": subtracted })))

@@ -2,19 +2,15 @@
 //! on a radial distance measured in the tube's cross-section, from principal-axis starts, with
 //! one trimmed refit against outliers.
 //!
-//! The distance: in the shape frame a point q has the ring coordinate
-//! ρ = (|x/a1|^(2/ε2) + |y/a2|^(2/ε2))^(ε2/2) and lies in the cross-section through the point
-//! c = (x·a4/ρ, y·a4/ρ, 0) of the tube's centre line (ρ(c) = a4: c is on it, at the same ring
-//! angle); F = |ρ − a4|^(2/ε1) + |z/a3|^(2/ε1) is the supertoroid's inside-outside function and
-//! d = |q − c|·(1 − F^(−ε1/2)) the distance from q to the tube along the ray from c — Jaklič et
-//! al.'s radial Euclidean distance of superquadrics, with the ring's centre line in place of the
-//! centre. It is exact for a torus (ε1 = ε2 = 1, a1 = a2 = a3) up to the offset of c.
+//! The distance is [`Supertoroid::radial_distance`]'s: along the ray from the
+//! tube's centre line in the point's cross-section.
 //!
 //! Gradients by forward differences of the 12 parameters: the closed forms would add a page of
 //! exponent derivatives for a fit that runs on a subsample of 2 000 points.
 
 use super::lm::{descend, Normal};
 use crate::math::principal::principal_frame;
+use crate::solid::supertoroid::radial_distance_local;
 use crate::solid::{Pose, Supertoroid};
 use crate::Error;
 use nalgebra::{Point3, Rotation3, Translation3, UnitQuaternion, Vector3};
@@ -99,18 +95,9 @@ impl Params {
 
     /// The signed distance of `p` (normalised frame) to the surface, outside positive.
     fn distance(&self, p: &Point3<f64>) -> f64 {
-        let ([a1, a2, a3], a4, [e1, e2]) = self.shape();
+        let (scale, a4, eps) = self.shape();
         let q = self.rotation().inverse_transform_vector(&(p.coords - Vector3::new(self.x[9], self.x[10], self.x[11])));
-        let rho = ((q.x / a1).abs().powf(2.0 / e2) + (q.y / a2).abs().powf(2.0 / e2)).powf(e2 / 2.0);
-        let f = (rho - a4).abs().powf(2.0 / e1) + (q.z / a3).abs().powf(2.0 / e1);
-        let towards = if rho > 1e-12 { 1.0 - a4 / rho } else { 1.0 };
-        let offset = Vector3::new(q.x * towards, q.y * towards, q.z).norm();
-        let d = offset * (1.0 - f.powf(-e1 / 2.0));
-        if d.is_finite() {
-            d
-        } else {
-            offset
-        }
+        radial_distance_local(&Point3::from(q), scale, a4, eps)
     }
 
     /// The parameters moved by `step`, kept in range.
@@ -119,8 +106,8 @@ impl Params {
         for (v, s) in x.iter_mut().zip(step) {
             *v += s;
         }
-        for k in 0..3 {
-            x[k] = x[k].clamp(-12.0, 6.0);
+        for v in &mut x[..3] {
+            *v = v.clamp(-12.0, 6.0);
         }
         x[3] = x[3].clamp(x[0] + MIN_HOLE.ln_1p(), x[0] + 12.0);
         x[4] = x[4].clamp(EPS_RANGE[0], EPS_RANGE[1]);
@@ -196,8 +183,8 @@ pub fn fit_supertoroid(points: &[Point3<f64>]) -> Result<ToroidFit, Error> {
     };
     // Ranked on 400 points, the best polished on all the working ones.
     let coarse: Vec<Point3<f64>> = working.iter().step_by(working.len().div_ceil(COARSE)).copied().collect();
-    let (ranked, _, _) = starts.iter().take(4).map(|s| refine(s.1, &coarse, 100, 1e-6)).min_by(|a, b| a.1.total_cmp(&b.1)).expect("starts");
-    let (best, _, _) = refine(ranked, &working, 100, 1e-10);
+    let (ranked, _, _) = starts.iter().take(4).map(|s| refine(s.1, &coarse, 200, 1e-8)).min_by(|a, b| a.1.total_cmp(&b.1)).expect("starts");
+    let (best, _, _) = refine(ranked, &working, 300, 1e-12);
     // One trimmed refit on every point: those within 3 RMS of the first fit.
     let rms = (best.cost(&working) / working.len() as f64).sqrt();
     let kept: Vec<Point3<f64>> = normalised.iter().filter(|p| best.distance(p).abs() <= 3.0 * rms.max(1e-9)).copied().collect();
@@ -234,7 +221,8 @@ mod tests {
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
         (0..n)
             .map(|_| {
-                let p = t.point(rng.random_range(-3.14159..3.14159), rng.random_range(-3.14159..3.14159));
+                let pi = std::f64::consts::PI;
+                let p = t.point(rng.random_range(-pi..pi), rng.random_range(-pi..pi));
                 p + Vector3::new(rng.random::<f64>() - 0.5, rng.random::<f64>() - 0.5, rng.random::<f64>() - 0.5) * noise
             })
             .collect()

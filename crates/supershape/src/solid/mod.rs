@@ -6,7 +6,7 @@
 mod deformed;
 mod superellipsoid;
 mod supershape3d;
-mod supertoroid;
+pub(crate) mod supertoroid;
 mod sweep;
 
 pub use deformed::{Bend, Deformation, DeformedSuperellipsoid};

@@ -68,6 +68,17 @@ impl Supertoroid {
         (ring - self.a4).abs().powf(2.0 / self.eps1) + (q.z / a3).abs().powf(2.0 / self.eps1)
     }
 
+    /// Signed radial distance from a world point to the surface, outside positive: with the
+    /// ring coordinate ρ = (|x/a1|^(2/ε2) + |y/a2|^(2/ε2))^(ε2/2), the point q (shape frame) lies
+    /// in the cross-section through c = (x·a4/ρ, y·a4/ρ, 0) on the tube's centre line
+    /// (ρ(c) = a4); F scales as t^(2/ε1) along the ray c + t(q − c), so the surface is at
+    /// t = F^(−ε1/2) and d = |q − c|·(1 − F^(−ε1/2)) — Jaklič et al.'s radial Euclidean
+    /// distance of superquadrics with the centre line for the centre. Exact for a torus
+    /// (ε1 = ε2 = 1, a1 = a2 = a3).
+    pub fn radial_distance(&self, p: &Point3<f64>) -> f64 {
+        radial_distance_local(&self.pose.inverse_transform_point(p), self.scale, self.a4, [self.eps1, self.eps2])
+    }
+
     /// The surface point at (η, ω) ∈ [−π, π)², world frame.
     pub fn point(&self, eta: f64, omega: f64) -> Point3<f64> {
         let [a1, a2, a3] = self.scale;
@@ -75,6 +86,22 @@ impl Supertoroid {
         let (so, co) = omega.sin_cos();
         let ring = self.a4 + spow(ce, self.eps1);
         self.pose * Point3::new(a1 * ring * spow(co, self.eps2), a2 * ring * spow(so, self.eps2), a3 * spow(se, self.eps1))
+    }
+}
+
+/// [`Supertoroid::radial_distance`] of a shape-frame point, from the shape's parameters (the
+/// fit evaluates it without building a checked solid).
+pub(crate) fn radial_distance_local(q: &Point3<f64>, [a1, a2, a3]: [f64; 3], a4: f64, [e1, e2]: [f64; 2]) -> f64 {
+    let rho = ((q.x / a1).abs().powf(2.0 / e2) + (q.y / a2).abs().powf(2.0 / e2)).powf(e2 / 2.0);
+    let f = (rho - a4).abs().powf(2.0 / e1) + (q.z / a3).abs().powf(2.0 / e1);
+    let towards = if rho > 1e-12 { 1.0 - a4 / rho } else { 1.0 };
+    let offset = nalgebra::Vector3::new(q.x * towards, q.y * towards, q.z).norm();
+    let d = offset * (1.0 - f.powf(-e1 / 2.0));
+    // At the centre line itself (F = 0) the ray has no direction: the tube's half-width.
+    if d.is_finite() {
+        d
+    } else {
+        -offset
     }
 }
 
