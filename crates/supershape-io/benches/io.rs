@@ -1,5 +1,5 @@
 //! Reading and writing large clouds and meshes (issue 15 targets: a million points read in
-//! ≤ 50 ms, written as fast).
+//! ≤ 50 ms, written as fast; issue 46: a 1 M-triangle mesh sampled as a surface in ≤ 50 ms).
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use nalgebra::Point3;
@@ -66,6 +66,16 @@ fn clouds(c: &mut Criterion) {
     });
     group.bench_function(format!("read_binary_ply_{}k_vertex_mesh", mesh.positions.len() / 1000), |b| {
         b.iter(|| supershape_io::read_surface(black_box(&mesh_ply)).unwrap())
+    });
+    // A mesh taken as data is its surface (issue 46: a 1 M-triangle mesh sampled in ≤ 50 ms):
+    // the default count, 200 000 area-uniform points, and the whole read of the file.
+    let triangles = mesh.triangles.len() / 1000;
+    group.bench_function(format!("sample_{triangles}k_triangle_mesh_surface"), |b| {
+        let mut rng = <rand_chacha::ChaCha8Rng as rand::SeedableRng>::seed_from_u64(1);
+        b.iter(|| supershape::sample::mesh_surface_samples(black_box(&mesh), supershape_io::surface_sample_count(&mesh), &mut rng).unwrap())
+    });
+    group.bench_function(format!("read_binary_ply_{triangles}k_triangle_mesh_as_surface_points"), |b| {
+        b.iter(|| read_points(black_box(&mesh_ply), MeshPoints::default()).unwrap())
     });
     group.finish();
     std::fs::remove_dir_all(&dir).ok();

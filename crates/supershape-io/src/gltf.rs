@@ -179,7 +179,11 @@ pub fn read_gltf(bytes: &[u8], folder: Option<&std::path::Path>) -> Result<TriMe
     if mesh.triangles.is_empty() {
         return Err(bad("no triangle mesh in the scene".into()));
     }
-    crate::validated(TriMesh { normals: vec![], ..mesh }, "glTF")
+    // The file's normals when every primitive has them, else normals from the faces.
+    if mesh.normals.len() != mesh.positions.len() {
+        mesh.normals.clear();
+    }
+    crate::validated(mesh, "glTF")
 }
 
 /// Whether `accessor` lies inside its buffer view and the view inside its buffer (sparse
@@ -224,14 +228,28 @@ fn append_primitive(
     let reader = primitive.reader(|b| buffers.get(b.index()).map(Vec::as_slice));
     let base = mesh.positions.len();
     let Some(read) = reader.read_positions() else { return Ok(()) };
-    mesh.positions.extend(read.map(|p| {
-        Point3::from_homogeneous(world * nalgebra::Vector4::new(p[0].into(), p[1].into(), p[2].into(), 1.0)).unwrap_or(Point3::new(
-            f64::NAN,
-            0.0,
-            0.0,
-        ))
-    }));
+    // A projective node matrix (w ≠ 1) is applied as such; w = 0 gives a non-finite vertex,
+    // refused with the others.
+    let nowhere = Point3::new(f64::NAN, 0.0, 0.0);
+    mesh.positions.extend(
+        read.map(|p| {
+            Point3::from_homogeneous(world * nalgebra::Vector4::new(p[0].into(), p[1].into(), p[2].into(), 1.0)).unwrap_or(nowhere)
+        }),
+    );
     let count = mesh.positions.len() - base;
+    // Normals turn by the inverse transpose of the node's linear part.
+    let normal_matrix = world.fixed_view::<3, 3>(0, 0).try_inverse().map(|m| m.transpose());
+    match (primitive.get(&::gltf::Semantic::Normals), normal_matrix) {
+        (Some(normals), Some(turn)) if mesh.normals.len() == base && normals.count() == count => {
+            check_accessor(&normals, buffers)?;
+            if let Some(read) = reader.read_normals() {
+                mesh.normals.extend(read.map(|n| {
+                    (turn * Vector3::new(n[0].into(), n[1].into(), n[2].into())).try_normalize(0.0).unwrap_or_else(Vector3::zeros)
+                }));
+            }
+        }
+        _ => mesh.normals.clear(),
+    }
     let indices: Vec<usize> = match reader.read_indices() {
         Some(read) => read.into_u32().map(|i| i as usize).collect(),
         None => (0..count).collect(),
