@@ -3,8 +3,13 @@ trimesh's primitives exported by trimesh (STL, OBJ, PLY, OFF, GLB, a two-node GL
 figure saved by matplotlib's SVG backend. Run by hand (not in CI):
 
     python -m venv /tmp/venv && /tmp/venv/bin/pip install trimesh==5.2.5 matplotlib==3.11.2 scipy
+    apt-get install inkscape   # 1.2.2 on Debian 12
     /tmp/venv/bin/python tools/other-tools/make_files.py tests/data/other-tools
+
+`inkscape_source.svg` is written by hand (an ellipse turned by its own transform and a rounded
+rectangle in a translated layer); Inkscape's rewrite of it is what the tests read.
 """
+import subprocess
 import sys
 from pathlib import Path
 
@@ -42,3 +47,11 @@ ax.add_patch(matplotlib.patches.Ellipse((0.5, 0.5), 0.6, 0.3, angle=30, color="k
 ax.set_xlim(0, 1)
 ax.set_ylim(0, 1)
 fig.savefig(out / "matplotlib_ellipse.svg")
+
+# Inkscape (Debian's 1.2.2) turning every shape of a drawing into paths, as it saves them:
+# arcs with repeated parameters, rounded corners as Béziers, its namedview and namespaces.
+subprocess.run(
+    ["inkscape", str(out / "inkscape_source.svg"), "--actions=select-all:all;object-to-path", "--export-type=svg",
+     f"--export-filename={out / 'inkscape_object_to_path.svg'}"],
+    check=True,
+)

@@ -65,12 +65,17 @@ pub struct DeformationEntry {
 impl SuperquadricEntry {
     /// The entry of `s`.
     pub fn new(s: &Superellipsoid, inlier_ratio: f64, residual: f64) -> SuperquadricEntry {
-        let t = s.pose().translation.vector;
+        SuperquadricEntry::posed([s.eps1(), s.eps2()], s.scale(), s.pose(), inlier_ratio, residual)
+    }
+
+    /// A rigid entry of these exponents, semi-axes and pose.
+    fn posed(eps: [f64; 2], scale: [f64; 3], pose: &supershape::Pose, inlier_ratio: f64, residual: f64) -> SuperquadricEntry {
+        let t = pose.translation.vector;
         SuperquadricEntry {
-            eps1: s.eps1(),
-            eps2: s.eps2(),
-            scale: s.scale(),
-            rotation: rotation_rows(&s.pose().rotation),
+            eps1: eps[0],
+            eps2: eps[1],
+            scale,
+            rotation: rotation_rows(&pose.rotation),
             translation: [t.x, t.y, t.z],
             inlier_ratio,
             residual,
@@ -92,19 +97,9 @@ impl SuperquadricEntry {
 
     /// The entry of a supertoroid.
     pub fn supertoroid(t: &Supertoroid, inlier_ratio: f64, residual: f64) -> SuperquadricEntry {
-        let tr = t.pose().translation.vector;
         SuperquadricEntry {
-            eps1: t.eps1(),
-            eps2: t.eps2(),
-            scale: t.scale(),
-            rotation: rotation_rows(&t.pose().rotation),
-            translation: [tr.x, tr.y, tr.z],
-            inlier_ratio,
-            residual,
-            observed_extent: None,
-            unobserved_axes: None,
-            deformation: None,
             a4: Some(t.a4()),
+            ..SuperquadricEntry::posed([t.eps1(), t.eps2()], t.scale(), t.pose(), inlier_ratio, residual)
         }
     }
 

@@ -156,3 +156,26 @@ fn a_matplotlib_figure_gives_its_patch_not_its_background() {
     assert!((fit.n[1] - 2.0).abs() < 0.05 && (fit.n[0] - 2.0).abs() < 0.05, "{:?}", fit.n);
     assert!((input.mm_per_unit.unwrap() - 25.4 / 72.0).abs() < 1e-12);
 }
+
+#[test]
+fn inkscape_paths_are_the_shapes_it_was_given() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/data/other-tools");
+    let read = |name: &str| supershape_io::read_outlines(&dir.join(name)).unwrap();
+    let (source, inkscape) = (read("inkscape_source.svg"), read("inkscape_object_to_path.svg"));
+    assert_eq!((source.len(), inkscape.len()), (2, 2));
+    // The ellipse: Inkscape's four arcs (endpoints written exactly) are the element's points.
+    same(&source[0].points, &inkscape[0].points, 1e-9, "the ellipse");
+    // The rounded rectangle: Inkscape's Béziers stand for the quarter circles to ~3e-4 of r.
+    let (a, b) = (polygon_measures(&source[1].points).unwrap(), polygon_measures(&inkscape[1].points).unwrap());
+    assert!((a.area - b.area).abs() < 1e-3 * a.area && (a.perimeter - b.perimeter).abs() < 1e-3 * a.perimeter, "{a:?} {b:?}");
+    // The exact area less what the chords cut off: 256 per turn, each ½r²(Δθ − sin Δθ).
+    let step = std::f64::consts::TAU / 256.0;
+    let chords = 256.0 * 0.5 * 4.0 * (step - step.sin());
+    assert!((a.area - (200.0 - (4.0 - std::f64::consts::PI) * 4.0 - chords)).abs() < 1e-9, "{}", a.area);
+    for input in inkscape.iter().chain(&source) {
+        assert_eq!(input.mm_per_unit, Some(1.0));
+    }
+    // The layer's translate and the ellipse's own rotation: centre (50, 50), y up.
+    let fit = fit_outline(&inkscape[0].points, &OutlineOptions::default()).unwrap();
+    assert!((fit.centre.x - 50.0).abs() < 1e-6 && (fit.centre.y + 50.0).abs() < 1e-6, "{:?}", fit.centre);
+}
