@@ -399,8 +399,8 @@ const TOROID_TRIAL: usize = 400;
 
 /// The supertoroid fitted to `points` when it explains them as one part — a ring, a tyre, a
 /// torus — with its sampled surface (distances as [`single_part`]'s, to 20 000 samples of its
-/// mesh). Screened on 400 of the points first, so an object that is no ring costs a fraction
-/// of a full fit.
+/// mesh). Screened by [`supershape::fit::has_ring_hole`], then on 400 of the points, so an
+/// object that is no ring costs a fraction of a fit.
 fn single_toroid(points: &[Point3<f64>], tau: f64) -> Option<(Supertoroid, surface::Samples)> {
     let check = |cloud: &[Point3<f64>], tau: f64| -> Option<(Supertoroid, surface::Samples)> {
         let fit = supershape::fit::fit_supertoroid(cloud).ok()?;
@@ -410,6 +410,9 @@ fn single_toroid(points: &[Point3<f64>], tau: f64) -> Option<(Supertoroid, surfa
     };
     // The trial only screens (at twice the tolerance: a fit of 400 points is rougher); the
     // answer is the fit of every point, held to the tolerance itself.
+    if !supershape::fit::has_ring_hole(points) {
+        return None;
+    }
     let trial: Vec<Point3<f64>> = points.iter().step_by(points.len().div_ceil(TOROID_TRIAL).max(1)).copied().collect();
     check(&trial, 2.0 * tau)?;
     check(points, tau)

@@ -24,7 +24,7 @@ pub use outline::{fit_outline, OutlineFit, OutlineOptions};
 pub use rose::{MAX_K as ROSE_MAX_K, MAX_Q as ROSE_MAX_Q};
 pub use sdf::{fit_sdf, SdfFit};
 pub use spiral::Spiral;
-pub use supertoroid::{fit_supertoroid, superellipsoid_bic, FitModel, ToroidFit};
+pub use supertoroid::{fit_supertoroid, has_ring_hole, superellipsoid_bic, FitModel, ToroidFit};
 
 use crate::math::principal::{principal_frame, round_normalised, PrincipalFrame};
 use crate::solid::Superellipsoid;

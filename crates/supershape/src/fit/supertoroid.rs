@@ -68,7 +68,7 @@ pub fn superellipsoid_bic(fit: &super::Fit) -> f64 {
 #[derive(Clone, Copy, Debug)]
 struct Params {
     x: [f64; 12],
-    /// The start's rotation; x[6..9] turns it further.
+    /// The rotation so far; x[6..9] turns it further (zero after every step).
     turn: Rotation3<f64>,
 }
 
@@ -112,7 +112,12 @@ impl Params {
         x[3] = x[3].clamp(x[0] + MIN_HOLE.ln_1p(), x[0] + 12.0);
         x[4] = x[4].clamp(EPS_RANGE[0], EPS_RANGE[1]);
         x[5] = x[5].clamp(EPS_RANGE[0], EPS_RANGE[1]);
-        Params { x, turn: self.turn }
+        // The rotation step folded into `turn`: every step's rotation vector starts at zero,
+        // where its three components act independently (far from zero they couple, and a round
+        // ring's free spin about its axis would carry them there).
+        let turn = self.rotation() * Rotation3::new(Vector3::new(step[6], step[7], step[8]));
+        (x[6], x[7], x[8]) = (0.0, 0.0, 0.0);
+        Params { x, turn }
     }
 
     fn normal(&self, points: &[Point3<f64>]) -> Normal<12> {
@@ -159,12 +164,8 @@ pub fn fit_supertoroid(points: &[Point3<f64>]) -> Result<ToroidFit, Error> {
     // from the axis, the tube's half-width and half-height the 95 % quantiles of the distance
     // from that circle in its plane and along the axis, and ε1 of 1, 0.5 or 0.2; the four of
     // least cost are refined.
-    let golden = std::f64::consts::PI * (3.0 - 5f64.sqrt());
-    let mut starts: Vec<(f64, Params)> = (0..AXES)
-        .flat_map(|k| {
-            let z = 1.0 - (k as f64 + 0.5) / AXES as f64;
-            let r = (1.0 - z * z).sqrt();
-            let axis = Vector3::new(r * (golden * k as f64).cos(), r * (golden * k as f64).sin(), z);
+    let mut starts: Vec<(f64, Params)> = half_sphere(AXES)
+        .flat_map(|axis| {
             let turn = Rotation3::rotation_between(&Vector3::z(), &axis).unwrap_or_else(Rotation3::identity);
             let local: Vec<Vector3<f64>> = working.iter().map(|p| turn.inverse_transform_vector(&p.coords)).collect();
             let radii: Vec<f64> = local.iter().map(|q| q.x.hypot(q.y)).collect();
@@ -183,13 +184,13 @@ pub fn fit_supertoroid(points: &[Point3<f64>]) -> Result<ToroidFit, Error> {
     };
     // Ranked on 400 points, the best polished on all the working ones.
     let coarse: Vec<Point3<f64>> = working.iter().step_by(working.len().div_ceil(COARSE)).copied().collect();
-    let (ranked, _, _) = starts.iter().take(4).map(|s| refine(s.1, &coarse, 200, 1e-8)).min_by(|a, b| a.1.total_cmp(&b.1)).expect("starts");
-    let (best, _, _) = refine(ranked, &working, 300, 1e-12);
+    let (ranked, _, _) = starts.iter().take(4).map(|s| refine(s.1, &coarse, 50, 1e-6)).min_by(|a, b| a.1.total_cmp(&b.1)).expect("starts");
+    let (best, _, _) = refine(ranked, &working, 100, 1e-9);
     // One trimmed refit on every point: those within 3 RMS of the first fit.
     let rms = (best.cost(&working) / working.len() as f64).sqrt();
     let kept: Vec<Point3<f64>> = normalised.iter().filter(|p| best.distance(p).abs() <= 3.0 * rms.max(1e-9)).copied().collect();
     let kept_working: Vec<Point3<f64>> = kept.iter().step_by(kept.len().div_ceil(WORKING).max(1)).copied().collect();
-    let (best, _, _) = if kept_working.len() >= 12 { refine(best, &kept_working, 50, 1e-10) } else { (best, 0.0, 0) };
+    let (best, _, _) = if kept_working.len() >= 12 { refine(best, &kept_working, 50, 1e-9) } else { (best, 0.0, 0) };
     let n = kept.len().max(1) as f64;
     let sum: f64 = kept.iter().map(|p| best.distance(p).powi(2)).sum();
     let residual = (sum / n).sqrt() * scale;
@@ -200,6 +201,32 @@ pub fn fit_supertoroid(points: &[Point3<f64>]) -> Result<ToroidFit, Error> {
     let supertoroid = Supertoroid::new(e1, e2, [a1 * scale, a2 * scale, a3 * scale], a4)?.with_pose(pose)?;
     let bic = n * ((sum * scale * scale / n).max(f64::MIN_POSITIVE)).ln() + 12.0 * n.ln();
     Ok(ToroidFit { supertoroid, inlier_ratio: kept.len() as f64 / points.len() as f64, residual, bic })
+}
+
+/// `count` directions spread evenly over the half sphere z > 0 (a Fibonacci lattice).
+fn half_sphere(count: usize) -> impl Iterator<Item = Vector3<f64>> {
+    let golden = std::f64::consts::PI * (3.0 - 5f64.sqrt());
+    (0..count).map(move |k| {
+        let z = 1.0 - (k as f64 + 0.5) / count as f64;
+        let r = (1.0 - z * z).sqrt();
+        Vector3::new(r * (golden * k as f64).cos(), r * (golden * k as f64).sin(), z)
+    })
+}
+
+/// Whether the points leave a hole along some axis through their centroid — fewer than 1 % of
+/// them nearer that axis than half their median distance from it (of 64 axes spread over the
+/// half sphere; an even subsample of 2 000 points) — as a ring, a torus or a tyre seen whole
+/// does and a solid, seen from any side, does not. A screen before [`fit_supertoroid`] that
+/// costs a few hundred thousand multiplications.
+pub fn has_ring_hole(points: &[Point3<f64>]) -> bool {
+    let Some(frame) = principal_frame(points) else { return false };
+    let sample: Vec<Vector3<f64>> =
+        points.iter().step_by(points.len().div_ceil(WORKING).max(1)).map(|p| p.coords - frame.centroid).collect();
+    half_sphere(AXES).any(|axis| {
+        let radii: Vec<f64> = sample.iter().map(|q| (q - axis * q.dot(&axis)).norm()).collect();
+        let inner = 0.5 * quantile(radii.iter().copied(), 0.5);
+        inner > 0.0 && (radii.iter().filter(|&&r| r < inner).count() as f64) < 0.01 * radii.len() as f64
+    })
 }
 
 /// The `q` quantile of the finite values (0 when there are none).
@@ -248,6 +275,20 @@ mod tests {
             }
             assert!((t.pose().translation.vector - pose.translation.vector).norm() < 0.02, "{eps1} {eps2}");
             assert!(fit.residual < 0.01, "{eps1} {eps2}: residual {}", fit.residual);
+        }
+    }
+
+    #[test]
+    fn a_ring_has_a_hole_and_a_solid_has_none() {
+        let pose = Pose::from_parts(Translation3::new(1.0, -2.0, 0.5), UnitQuaternion::from_euler_angles(0.4, -0.3, 1.1));
+        let ring = Supertoroid::new(1.0, 1.0, [0.5, 0.5, 0.5], 3.0).unwrap().with_pose(pose).unwrap();
+        assert!(has_ring_hole(&surface(&ring, 3000, 0.002, 1)));
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(2);
+        for s in
+            [crate::Superellipsoid::new(1.0, 1.0, [1.0, 1.0, 1.0]).unwrap(), crate::Superellipsoid::new(0.1, 0.1, [2.0, 1.0, 0.3]).unwrap()]
+        {
+            let points = crate::sample::random_surface_samples(&s, 3000, &mut rng).unwrap();
+            assert!(!has_ring_hole(&points), "{s:?}");
         }
     }
 
