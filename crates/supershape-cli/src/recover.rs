@@ -387,7 +387,7 @@ pub fn run_eval(dir: &Path, opts: &FitOptions, json_out: bool) -> Result<()> {
         bar.set_message(cloud.file_name().and_then(|n| n.to_str()).unwrap_or("").to_string());
         let doc = FitDocument::from_json(&std::fs::read_to_string(truth_path)?).with_context(|| truth_path.display().to_string())?;
         let truth = doc.superquadrics.first().context("ground truth has no superquadric")?.solid()?;
-        let points: Vec<Point3<f64>> = read_points(cloud, MeshPoints::Vertices)?;
+        let points: Vec<Point3<f64>> = read_points(cloud, MeshPoints::default())?;
         let start = Instant::now();
         // A deformed truth is fitted deformed (taper and bend), and its rigid fit scored beside.
         let (posteriors, seconds, iou, rigid_iou, chamfer_rel, volume_ratio) = match &truth {

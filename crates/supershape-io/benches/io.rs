@@ -72,7 +72,10 @@ fn clouds(c: &mut Criterion) {
     let triangles = mesh.triangles.len() / 1000;
     group.bench_function(format!("sample_{triangles}k_triangle_mesh_surface"), |b| {
         let mut rng = <rand_chacha::ChaCha8Rng as rand::SeedableRng>::seed_from_u64(1);
-        b.iter(|| supershape::sample::mesh_surface_samples(black_box(&mesh), supershape_io::surface_sample_count(&mesh), &mut rng).unwrap())
+        b.iter(|| {
+            supershape::sample::mesh_surface_samples_stratified(black_box(&mesh), supershape_io::surface_sample_count(&mesh), &mut rng)
+                .unwrap()
+        })
     });
     group.bench_function(format!("read_binary_ply_{triangles}k_triangle_mesh_as_surface_points"), |b| {
         b.iter(|| read_points(black_box(&mesh_ply), MeshPoints::default()).unwrap())

@@ -207,7 +207,7 @@ fn mesh_to_points(mesh: TriMesh, how: MeshPoints) -> Result<Vec<Point3<f64>>, Io
 fn sample(mesh: &TriMesh, count: usize, seed: u64) -> Result<Vec<Point3<f64>>, IoError> {
     use rand::SeedableRng;
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
-    supershape::sample::mesh_surface_samples(mesh, count, &mut rng).map_err(|e| IoError::malformed("mesh", e.to_string()))
+    supershape::sample::mesh_surface_samples_stratified(mesh, count, &mut rng).map_err(|e| IoError::malformed("mesh", e.to_string()))
 }
 
 /// Whitespace- or comma-separated text, x y z in the first three columns; leading lines that do

@@ -49,6 +49,46 @@ pub fn equal_distance_samples(s: &Superellipsoid, spacing: f64) -> Result<Vec<Po
     Ok(points.into_iter().map(|p| s.pose() * p).collect())
 }
 
+/// `count` points area-uniform on a triangle mesh, stratified: the k-th falls at a uniform
+/// place in the k-th of `count` equal shares of the area (jittered sampling: denser than
+/// i.i.d. nowhere, each triangle gets its area's share of points to within one), returned in
+/// random order. One pass over the triangles and one over the points, where i.i.d. draws
+/// search the triangles for each point: a 10⁶-triangle mesh in milliseconds.
+pub fn mesh_surface_samples_stratified(mesh: &TriMesh, count: usize, rng: &mut impl Rng) -> Result<Vec<Point3<f64>>, Error> {
+    use rayon::prelude::*;
+    let corners = |t: &[u32; 3]| t.map(|i| mesh.positions[i as usize]);
+    let areas: Vec<f64> = mesh.triangles.par_iter().map(|t| triangle_area(corners(t))).collect();
+    let total: f64 = areas.iter().sum();
+    if !(total.is_finite() && total > 0.0) {
+        return Err(Error::Mesh("the mesh has no area to sample".into()));
+    }
+    let mut points = Vec::with_capacity(count);
+    let (mut k, mut below) = (0usize, 0.0);
+    for i in 0..count {
+        let target = (i as f64 + rng.random::<f64>()) / count as f64 * total;
+        // Forward to the triangle holding the target (rounding may leave the last short).
+        while below + areas[k] < target && k + 1 < areas.len() {
+            below += areas[k];
+            k += 1;
+        }
+        let [a, b, c] = corners(&mesh.triangles[k]);
+        let (mut u, mut v) = (rng.random::<f64>(), rng.random::<f64>());
+        if u + v > 1.0 {
+            (u, v) = (1.0 - u, 1.0 - v);
+        }
+        points.push(a + (b - a) * u + (c - a) * v);
+    }
+    // Fisher–Yates: callers take every k-th point or a prefix as a subsample.
+    for i in (1..points.len()).rev() {
+        points.swap(i, rng.random_range(0..=i));
+    }
+    Ok(points)
+}
+
+fn triangle_area([a, b, c]: [Point3<f64>; 3]) -> f64 {
+    0.5 * (b - a).cross(&(c - a)).norm()
+}
+
 /// `count` points i.i.d. with density proportional to surface area on a triangle mesh.
 pub fn mesh_surface_samples(mesh: &TriMesh, count: usize, rng: &mut impl Rng) -> Result<Vec<Point3<f64>>, Error> {
     let mut cumulative = Vec::with_capacity(mesh.triangles.len());
@@ -133,6 +173,42 @@ pub fn random_rotation(rng: &mut impl Rng) -> Rotation3<f64> {
 mod tests {
     use super::*;
     use rand::SeedableRng;
+
+    #[test]
+    fn stratified_mesh_samples_give_each_triangle_its_share_to_within_one() {
+        // Four triangles in the plane z = 0 of areas 1, 3, 0 (degenerate) and 6, in separate
+        // places so each point tells its triangle.
+        let positions = vec![
+            Point3::new(0.0, 0.0, 0.0),
+            Point3::new(2.0, 0.0, 0.0),
+            Point3::new(0.0, 1.0, 0.0),
+            Point3::new(10.0, 0.0, 0.0),
+            Point3::new(16.0, 0.0, 0.0),
+            Point3::new(10.0, 1.0, 0.0),
+            Point3::new(20.0, 0.0, 0.0),
+            Point3::new(21.0, 0.0, 0.0),
+            Point3::new(22.0, 0.0, 0.0),
+            Point3::new(30.0, 0.0, 0.0),
+            Point3::new(33.0, 0.0, 0.0),
+            Point3::new(30.0, 4.0, 0.0),
+        ];
+        let mesh = TriMesh::from_faces(positions, vec![[0, 1, 2], [3, 4, 5], [6, 7, 8], [9, 10, 11]]);
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+        let points = mesh_surface_samples_stratified(&mesh, 1000, &mut rng).unwrap();
+        assert_eq!(points.len(), 1000);
+        let count = |lo: f64, hi: f64| points.iter().filter(|p| p.x >= lo && p.x <= hi).count() as i64;
+        for (lo, hi, want) in [(0.0, 2.0, 100), (10.0, 16.0, 300), (20.0, 22.0, 0), (30.0, 33.0, 600)] {
+            assert!((count(lo, hi) - want).abs() <= 1, "[{lo}, {hi}]: {} against {want}", count(lo, hi));
+        }
+        // Every point on its triangle: x/a + y/b ≤ 1 in its corner's frame.
+        assert!(points.iter().all(|p| p.z == 0.0 && p.y >= 0.0));
+        assert!(points.iter().filter(|p| p.x >= 30.0).all(|p| (p.x - 30.0) / 3.0 + p.y / 4.0 <= 1.0 + 1e-12));
+        // In random order: the first tenth is spread like the whole.
+        let first: Vec<Point3<f64>> = points[..100].to_vec();
+        assert!(first.iter().filter(|p| p.x >= 30.0).count() > 40);
+        let flat = TriMesh::from_faces(vec![Point3::origin(); 3], vec![[0, 1, 2]]);
+        assert!(mesh_surface_samples_stratified(&flat, 10, &mut rng).is_err());
+    }
 
     #[test]
     fn equal_distance_points_are_on_the_surface_and_evenly_spaced() {
