@@ -122,7 +122,7 @@ fn fit_one(points: &[Point3<f64>], options: &FitOptions) -> Result<(String, Vec<
 
 /// Fits one superquadric; returns (fit document JSON, inlier posterior per point).
 #[pyfunction]
-#[pyo3(signature = (points, method = "ems", outlier_ratio = None, screening = "converged", deform = None))]
+#[pyo3(signature = (points, method = "ems", outlier_ratio = None, screening = "converged", deform = None, model = "superellipsoid"))]
 fn fit<'py>(
     py: Python<'py>,
     points: PyReadonlyArray2<'py, f64>,
@@ -130,13 +130,21 @@ fn fit<'py>(
     outlier_ratio: Option<f64>,
     screening: &str,
     deform: Option<&str>,
+    model: &str,
 ) -> PyResult<(String, Bound<'py, PyArray1<f64>>)> {
     let options = fit_options(method, outlier_ratio, screening)?;
+    let model: supershape::fit::FitModel = model.parse().map_err(value_error)?;
+    if deform.is_some() && model != supershape::fit::FitModel::Superellipsoid {
+        return Err(PyValueError::new_err("deform fits a superellipsoid: it takes no model"));
+    }
     let cloud = points_of(&points)?;
     let (doc, posterior) = py
-        .detach(|| match deform {
-            Some(mode) => fit_deformed_one(cloud, &options, mode),
-            None => fit_one(cloud, &options),
+        .detach(|| match (deform, model) {
+            (Some(mode), _) => fit_deformed_one(cloud, &options, mode),
+            (None, supershape::fit::FitModel::Superellipsoid) => fit_one(cloud, &options),
+            (None, model) => supershape_batch::model_fit(cloud, &options, model)
+                .map(|f| (f.document.to_string(), f.posterior))
+                .map_err(|e| supershape::one_line(&e.to_string())),
         })
         .map_err(PyValueError::new_err)?;
     Ok((doc, posterior.into_pyarray(py)))

@@ -238,6 +238,7 @@ class Fit(Superquadric):
             base.inlier_ratio,
             base.residual,
             base.deformation,
+            base.a4,
             posterior=posterior,
             observed_extent=np.array(entry.get("observed_extent", [1.0, 1.0, 1.0])),
             unobserved_axes=tuple(entry.get("unobserved_axes", ())),
@@ -301,7 +302,12 @@ class Abstraction:
 
 
 def fit(
-    points: Any, method: str = "ems", outlier_ratio: Optional[float] = None, screening: str = "converged", deform: Optional[str] = None
+    points: Any,
+    method: str = "ems",
+    outlier_ratio: Optional[float] = None,
+    screening: str = "converged",
+    deform: Optional[str] = None,
+    model: str = "superellipsoid",
 ) -> Fit:
     """Recover one superquadric from an N×3 point cloud.
 
@@ -311,13 +317,16 @@ def fit(
     (default) or ``"quick"`` (~2× cheaper, for regions of a larger object). ``deform``:
     ``"taper"``, ``"bend"``, ``"both"`` or ``"auto"`` fits a tapered and/or bent superquadric
     (``auto``: only where the deformation pays by the BIC); the fit's ``deformation`` says which.
+    ``model``: ``"supertoroid"`` fits a ring, a torus, a tyre (the fit's ``a4`` is set);
+    ``"auto"`` keeps whichever of it and the superellipsoid has the lower BIC
+    (``to_dict()["model"]`` says which).
 
     >>> points, _, _ = synth("clean", points=500, seed=3)
     >>> f = fit(points)
     >>> f.posterior.shape == (500,) and f.to_dict()["method"] == "ems"
     True
     """
-    document, posterior = _native.fit(_cloud(points), method, outlier_ratio, screening, deform)
+    document, posterior = _native.fit(_cloud(points), method, outlier_ratio, screening, deform, model)
     return Fit._of(document, posterior)
 
 

@@ -300,3 +300,12 @@ def test_a_ring_is_one_supertoroid_and_a_mesh_is_read_as_its_surface(tmp_path):
     assert supershape.read_points(path, vertices=True).shape[0] <= len(v)
     with pytest.raises(Exception):
         supershape.read_points(path, sample=10, vertices=True)
+    # The single fit of the same ring: a supertoroid where asked, and where auto chooses.
+    points = supershape.read_points(path)
+    for model in ("supertoroid", "auto"):
+        f = supershape.fit(points, model=model)
+        assert f.a4 is not None and f.to_dict()["model"]["chosen"] == "supertoroid", model
+        assert abs(f.scale[0] * f.a4 - 2.0) < 0.02 and f.posterior.shape == (len(points),)
+    assert supershape.fit(points).a4 is None
+    with pytest.raises(ValueError):
+        supershape.fit(points, model="ring")

@@ -1,7 +1,10 @@
 //! The fit document (ARCHITECTURE.md §5) of one fit and of one abstraction.
 
 use nalgebra::Point3;
-use supershape::fit::{signed_radial_distance, DeformedFit, Fit, FitMethod, ToroidFit};
+use serde_json::json;
+use supershape::fit::{
+    fit, fit_supertoroid, signed_radial_distance, superellipsoid_bic, DeformedFit, Fit, FitMethod, FitModel, FitOptions, ToroidFit,
+};
 use supershape::solid::{DeformedSuperellipsoid, Solid};
 use supershape_abstract::Abstraction;
 use supershape_io::{FitDocument, SuperquadricEntry};
@@ -14,6 +17,51 @@ pub fn fit_document(f: &Fit, method: FitMethod, points: usize, seconds: f64) -> 
         ..SuperquadricEntry::new(&f.superellipsoid, f.inlier_ratio, f.residual)
     };
     FitDocument::new(vec![entry], method.name(), points, seconds)
+}
+
+/// A fit of a chosen family ([`FitModel`]): its document — with `"model": {"asked", "chosen",
+/// "bic": {"superellipsoid", "supertoroid"}}` beside the fit document's keys — the solid, and the
+/// per-point inlier posterior (1 for the supertoroid's kept points, 0 for the trimmed).
+pub struct ModelFit {
+    /// The fit document with its `model` key.
+    pub document: serde_json::Value,
+    /// The fitted solid, world frame.
+    pub solid: Solid,
+    /// Per input point, the inlier posterior.
+    pub posterior: Vec<f64>,
+}
+
+/// [`FitModel::Supertoroid`]: the supertoroid; [`FitModel::Auto`]: whichever of it and the
+/// superellipsoid has the lower information criterion; [`FitModel::Superellipsoid`]: the
+/// superellipsoid alone.
+pub fn model_fit(points: &[Point3<f64>], options: &FitOptions, model: FitModel) -> Result<ModelFit, supershape::Error> {
+    let start = std::time::Instant::now();
+    let toroid = (model != FitModel::Superellipsoid).then(|| fit_supertoroid(points)).transpose()?;
+    let rigid = (model != FitModel::Supertoroid).then(|| fit(points, options)).transpose()?;
+    let seconds = start.elapsed().as_secs_f64();
+    let bic = json!({"superellipsoid": rigid.as_ref().map(superellipsoid_bic), "supertoroid": toroid.as_ref().map(|t| t.bic)});
+    let rigid_wins = match (&rigid, &toroid) {
+        (Some(f), Some(t)) => superellipsoid_bic(f) <= t.bic,
+        (rigid, _) => rigid.is_some(),
+    };
+    let (document, solid, posterior) = match (rigid, toroid) {
+        (Some(f), _) if rigid_wins => {
+            (fit_document(&f, options.method, points.len(), seconds), Solid::Superellipsoid(f.superellipsoid), f.inlier_posteriors)
+        }
+        (_, Some(t)) => {
+            let rms = t.residual;
+            let posterior = points
+                .iter()
+                .map(|p| f64::from(u8::from(t.supertoroid.radial_distance(p).abs() <= 3.0 * rms.max(f64::MIN_POSITIVE))))
+                .collect();
+            (toroid_fit_document(&t, points.len(), seconds), Solid::Supertoroid(t.supertoroid), posterior)
+        }
+        _ => unreachable!("one family is always fitted"),
+    };
+    let chosen = if matches!(solid, Solid::Supertoroid(_)) { "supertoroid" } else { "superellipsoid" };
+    let mut document = serde_json::to_value(&document).expect("a fit document serialises");
+    document["model"] = json!({"asked": model.name(), "chosen": chosen, "bic": bic});
+    Ok(ModelFit { document, solid, posterior })
 }
 
 /// The fit document of a supertoroid fit (method `supertoroid`).

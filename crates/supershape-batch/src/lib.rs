@@ -22,7 +22,7 @@
 
 mod documents;
 
-pub use documents::{abstraction_document, deformed_fit_document, fit_document, toroid_fit_document};
+pub use documents::{abstraction_document, deformed_fit_document, fit_document, model_fit, toroid_fit_document, ModelFit};
 
 use rayon::prelude::*;
 use std::collections::HashSet;

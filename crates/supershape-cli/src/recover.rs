@@ -7,13 +7,13 @@ use rayon::prelude::*;
 use serde_json::json;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
-use supershape::fit::{fit, fit_deformed, fit_supertoroid, metrics, superellipsoid_bic, DeformMode, Fit, FitModel, FitOptions};
+use supershape::fit::{fit, fit_deformed, metrics, DeformMode, Fit, FitModel, FitOptions};
 use supershape::mesh::MeshOptions;
 use supershape::sample::synth::{synthesize, synthesize_deformed, DeformedSet, SynthSet};
 use supershape::solid::Solid;
 use supershape::spec::euler_zyx_deg;
 use supershape::Shape;
-use supershape_batch::{deformed_fit_document, fit_document, is_input, toroid_fit_document, Job, Reading};
+use supershape_batch::{deformed_fit_document, fit_document, is_input, model_fit, Job, Reading};
 use supershape_io::{read_points, read_points_at_most, write_points, BatchEntry, FitDocument, MeshPoints, SuperquadricEntry};
 
 pub fn options(method: &str, outlier_ratio: Option<f64>) -> Result<FitOptions> {
@@ -130,32 +130,17 @@ pub fn run_fit_model(
     json_out: bool,
 ) -> Result<()> {
     let points = read_points_at_most(input, reading.mesh_points, reading.max_points)?;
-    let start = Instant::now();
-    let toroid = fit_supertoroid(&points).with_context(|| input.display().to_string())?;
-    let rigid = match model {
-        FitModel::Auto => Some(fit(&points, opts).with_context(|| input.display().to_string())?),
-        _ => None,
-    };
-    let seconds = start.elapsed().as_secs_f64();
-    let bic = [rigid.as_ref().map(superellipsoid_bic), Some(toroid.bic)];
-    let (doc, solid) = match rigid {
-        Some(f) if superellipsoid_bic(&f) <= toroid.bic => {
-            (fit_document(&f, opts.method, points.len(), seconds), Solid::Superellipsoid(f.superellipsoid))
-        }
-        _ => (toroid_fit_document(&toroid, points.len(), seconds), Solid::Supertoroid(toroid.supertoroid)),
-    };
+    let fitted = model_fit(&points, opts, model).with_context(|| input.display().to_string())?;
     if let Some(path) = output {
-        let mesh = solid.mesh(&MeshOptions::with_resolution(128))?;
+        let mesh = fitted.solid.mesh(&MeshOptions::with_resolution(128))?;
         supershape_io::save_mesh(path, &mesh, false).with_context(|| format!("writing {}", path.display()))?;
     }
-    let chosen = if matches!(solid, Solid::Supertoroid(_)) { "supertoroid" } else { "superellipsoid" };
     if json_out {
-        let mut value = serde_json::to_value(&doc)?;
-        value["model"] = json!({"asked": format!("{model:?}").to_lowercase(), "chosen": chosen, "bic": {"superellipsoid": bic[0], "supertoroid": bic[1]}});
-        println!("{}", serde_json::to_string_pretty(&value)?);
+        println!("{}", serde_json::to_string_pretty(&fitted.document)?);
     } else {
+        let doc: FitDocument = serde_json::from_value(fitted.document.clone())?;
         let e = &doc.superquadrics[0];
-        println!("{chosen}  points {}  {:.2} ms", points.len(), seconds * 1e3);
+        println!("{}  points {}  {:.2} ms", fitted.document["model"]["chosen"].as_str().unwrap_or(""), points.len(), doc.seconds * 1e3);
         println!("eps1 {:.6}  eps2 {:.6}{}", e.eps1, e.eps2, e.a4.map_or(String::new(), |a4| format!("  a4 {a4:.6}")));
         println!("scale {:.6} {:.6} {:.6}", e.scale[0], e.scale[1], e.scale[2]);
         println!("translation {:.6} {:.6} {:.6}", e.translation[0], e.translation[1], e.translation[2]);

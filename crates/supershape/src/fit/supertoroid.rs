@@ -42,6 +42,17 @@ pub enum FitModel {
     Auto,
 }
 
+impl FitModel {
+    /// The name `--model` takes.
+    pub fn name(&self) -> &'static str {
+        match self {
+            FitModel::Superellipsoid => "superellipsoid",
+            FitModel::Supertoroid => "supertoroid",
+            FitModel::Auto => "auto",
+        }
+    }
+}
+
 impl std::str::FromStr for FitModel {
     type Err = Error;
     fn from_str(s: &str) -> Result<Self, Error> {
