@@ -355,7 +355,9 @@ def abstract(
 ) -> Abstraction:
     """Abstract an object as a handful of superquadrics: a point cloud (N×3), or a mesh given
     as ``(vertices, faces)`` or ``points`` with ``faces``. ``method``: ``"hierarchical"``
-    (clouds, open meshes) or ``"marching"`` (closed meshes); default by input. ``tolerance``
+    (clouds, open meshes) or ``"marching"`` (closed meshes); default by input, and first one
+    part — a superellipsoid or a supertoroid — when it explains the input (the result's
+    ``method`` is then ``"one-part"``). ``tolerance``
     is a fraction of the bounding-box diagonal. ``deform=True`` lets parts be tapered and bent
     (hierarchical method; each part's ``deformation`` then says how)."""
     if faces is None and isinstance(points, tuple) and len(points) >= 2:

@@ -76,8 +76,11 @@ def test_abstraction_of_a_cloud_and_of_a_mesh():
     v, f, _ = result.mesh(16)
     assert f.max() < len(v)
     vertices, faces, _ = supershape.mesh({"kind": "superellipsoid", "eps1": 0.3, "eps2": 0.3, "scale": [1, 1, 2]}, 48)
+    # One superquadric's mesh is one part; Marching-Primitives when asked.
     on_mesh = supershape.abstract((vertices, faces), max_primitives=3)
-    assert on_mesh.method == "marching" and len(on_mesh.parts) >= 1 and on_mesh.labels.size == 0
+    assert on_mesh.method == "one-part" and len(on_mesh.parts) == 1 and on_mesh.labels.size == 0
+    marched = supershape.abstract((vertices, faces), method="marching", max_primitives=3)
+    assert marched.method == "marching" and len(marched.parts) >= 1 and marched.labels.size == 0
 
 
 def test_a_hollow_cloud_is_abstracted_with_a_subtracted_part():

@@ -49,6 +49,9 @@ pub enum Method {
     Hierarchical,
     /// Marching-Primitives on a signed distance grid (closed meshes, SDFs).
     Marching,
+    /// No method ran: one superquadric or supertoroid explains the input (see
+    /// [`abstract_mesh`]); never asked for, only reported.
+    OnePart,
 }
 
 impl Method {
@@ -57,6 +60,7 @@ impl Method {
         match self {
             Method::Hierarchical => "hierarchical",
             Method::Marching => "marching",
+            Method::OnePart => "one-part",
         }
     }
 }
@@ -104,6 +108,9 @@ impl Default for AbstractOptions {
 impl AbstractOptions {
     /// Checks every option's range (the abstraction calls it; a batch calls it once first).
     pub fn check(&self) -> Result<(), Error> {
+        if self.method == Some(Method::OnePart) {
+            return Err(Error::invalid("method", "one-part", "a result, not a method: leave the method unset to allow it"));
+        }
         if !(1..=200).contains(&self.max_primitives) {
             return Err(Error::invalid("max_primitives", self.max_primitives, "expected 1 to 200"));
         }
@@ -296,12 +303,13 @@ pub fn abstract_points(points: &[Point3<f64>], options: &AbstractOptions, progre
                 toroids: vec![frame.world_toroid(&toroid)?],
                 subtracted: vec![],
                 labels: distances.iter().map(|&d| (d < 2.0 * tau).then_some(0)).collect(),
-                method: Method::Hierarchical,
+                method: Method::OnePart,
                 coverage: distances.iter().filter(|&&d| d < tau).count() as f64 / points.len() as f64,
                 tolerance: tau * frame.scale,
             });
         }
     }
+    let method = if single.is_some() { Method::OnePart } else { Method::Hierarchical };
     let carved = match single {
         Some(part) => {
             progress("one superquadric explains the points");
@@ -349,16 +357,7 @@ pub fn abstract_points(points: &[Point3<f64>], options: &AbstractOptions, progre
         .iter()
         .map(|p| DeformedSuperellipsoid::new(frame.world(p.surface.shape.base())?, frame.world_deformation(p.surface.shape.deformation())))
         .collect::<Result<Vec<_>, _>>()?;
-    Ok(Abstraction {
-        primitives,
-        deformations,
-        toroids: vec![],
-        subtracted,
-        labels,
-        method: Method::Hierarchical,
-        coverage,
-        tolerance: run.tau * frame.scale,
-    })
+    Ok(Abstraction { primitives, deformations, toroids: vec![], subtracted, labels, method, coverage, tolerance: run.tau * frame.scale })
 }
 
 /// One superquadric is the whole abstraction when the points' mean distance to its surface is
@@ -449,7 +448,7 @@ pub fn abstract_mesh(mesh: &TriMesh, options: &AbstractOptions, progress: &(dyn 
                 toroids: vec![],
                 subtracted: vec![],
                 labels: vec![],
-                method: Method::Hierarchical,
+                method: Method::OnePart,
                 coverage: eval::mesh_coverage(mesh, &[part], tau, 20_000)?,
                 tolerance: tau,
             });
@@ -463,7 +462,7 @@ pub fn abstract_mesh(mesh: &TriMesh, options: &AbstractOptions, progress: &(dyn 
                 toroids: vec![toroid],
                 subtracted: vec![],
                 labels: vec![],
-                method: Method::Hierarchical,
+                method: Method::OnePart,
                 coverage: covered as f64 / samples.len() as f64,
                 tolerance: tau,
             });
@@ -505,7 +504,8 @@ pub fn abstract_mesh(mesh: &TriMesh, options: &AbstractOptions, progress: &(dyn 
             }
             Ok(result)
         }
-        Method::Hierarchical => abstract_surface(mesh, options, progress),
+        // `check` refuses a one-part method asked for.
+        Method::Hierarchical | Method::OnePart => abstract_surface(mesh, options, progress),
     }
 }
 
