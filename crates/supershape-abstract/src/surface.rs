@@ -70,35 +70,17 @@ impl PartSurface {
 }
 
 impl Samples {
-    /// `count` area-uniform samples of a mesh's surface (seeded), each with its triangle's
-    /// normal: the surface of a solid that has no closed-form sampling here (a supertoroid).
+    /// `count` area-uniform samples of a mesh's surface (stratified, seeded), each with its
+    /// triangle's normal: the surface of a solid that has no closed-form sampling here (a
+    /// supertoroid).
     pub fn of_mesh(mesh: &supershape::mesh::TriMesh, count: usize, seed: u64) -> Option<Samples> {
-        use rand::RngExt;
-        let corners = |t: &[u32; 3]| t.map(|i| mesh.positions[i as usize]);
-        let mut cumulative = Vec::with_capacity(mesh.triangles.len());
-        let mut total = 0.0;
-        for t in &mesh.triangles {
-            let [a, b, c] = corners(t);
-            total += 0.5 * (b - a).cross(&(c - a)).norm();
-            cumulative.push(total);
-        }
-        if !(total > 0.0 && total.is_finite()) {
-            return None;
-        }
-        let mut rng = ChaCha8Rng::seed_from_u64(seed);
-        let (points, normals) = (0..count)
-            .map(|_| {
-                let target = rng.random::<f64>() * total;
-                let k = cumulative.partition_point(|&c| c < target).min(mesh.triangles.len() - 1);
-                let [a, b, c] = corners(&mesh.triangles[k]);
-                let (mut u, mut v) = (rng.random::<f64>(), rng.random::<f64>());
-                if u + v > 1.0 {
-                    (u, v) = (1.0 - u, 1.0 - v);
-                }
-                (a + (b - a) * u + (c - a) * v, (b - a).cross(&(c - a)).try_normalize(0.0).unwrap_or_else(Vector3::zeros))
-            })
-            .unzip();
-        Samples::new(points, normals, (total / count as f64).sqrt())
+        let samples = supershape::sample::mesh_surface_samples_on_faces(mesh, count, &mut ChaCha8Rng::seed_from_u64(seed)).ok()?;
+        let normal = |k: usize| {
+            let [a, b, c] = mesh.triangles[k].map(|i| mesh.positions[i as usize]);
+            (b - a).cross(&(c - a)).try_normalize(0.0).unwrap_or_else(Vector3::zeros)
+        };
+        let (points, normals) = samples.into_iter().map(|(p, k)| (p, normal(k))).unzip();
+        Samples::new(points, normals, (mesh.surface_area() / count as f64).sqrt())
     }
 
     /// `None` without points.

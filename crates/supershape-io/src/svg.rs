@@ -235,6 +235,18 @@ impl Reader<'_, '_> {
         Ok(value)
     }
 
+    /// An ellipse's or a rounded rectangle's `rx`, `ry` (SVG 2: an absent or `auto` radius takes
+    /// the other's value; neither is 0).
+    fn radii(&self, node: &roxmltree::Node) -> Result<(f64, f64), IoError> {
+        let given = |name| node.attribute(name).filter(|v| *v != "auto").is_some();
+        Ok(match (given("rx"), given("ry")) {
+            (true, true) => (self.length(node, "rx", Axis::X, 0.0)?, self.length(node, "ry", Axis::Y, 0.0)?),
+            (true, false) => (self.length(node, "rx", Axis::X, 0.0)?, self.length(node, "rx", Axis::X, 0.0)?),
+            (false, true) => (self.length(node, "ry", Axis::Y, 0.0)?, self.length(node, "ry", Axis::Y, 0.0)?),
+            (false, false) => (0.0, 0.0),
+        })
+    }
+
     /// The element's closed loops in its own coordinates (empty for anything that is not a shape).
     fn element_loops(&self, node: &roxmltree::Node) -> Result<Vec<Vec<Point2<f64>>>, IoError> {
         let len = |attribute, axis| self.length(node, attribute, axis, 0.0);
@@ -250,24 +262,12 @@ impl Reader<'_, '_> {
                 vec![ellipse(Point2::new(len("cx", Axis::X)?, len("cy", Axis::Y)?), r, r)]
             }
             "ellipse" => {
-                // SVG 2: an absent or `auto` radius takes the other's value.
-                let (rx, ry) = (node.attribute("rx").filter(|v| *v != "auto"), node.attribute("ry").filter(|v| *v != "auto"));
-                let (rx, ry) = match (rx, ry) {
-                    (Some(_), Some(_)) => (len("rx", Axis::X)?, len("ry", Axis::Y)?),
-                    (Some(_), None) => (len("rx", Axis::X)?, len("rx", Axis::X)?),
-                    (None, Some(_)) => (len("ry", Axis::Y)?, len("ry", Axis::Y)?),
-                    (None, None) => (0.0, 0.0),
-                };
+                let (rx, ry) = self.radii(node)?;
                 vec![ellipse(Point2::new(len("cx", Axis::X)?, len("cy", Axis::Y)?), rx, ry)]
             }
             "rect" => {
                 let (x, y, w, h) = (len("x", Axis::X)?, len("y", Axis::Y)?, len("width", Axis::X)?, len("height", Axis::Y)?);
-                let (rx, ry) = match (node.attribute("rx").filter(|v| *v != "auto"), node.attribute("ry").filter(|v| *v != "auto")) {
-                    (Some(_), Some(_)) => (len("rx", Axis::X)?, len("ry", Axis::Y)?),
-                    (Some(_), None) => (len("rx", Axis::X)?, len("rx", Axis::X)?),
-                    (None, Some(_)) => (len("ry", Axis::Y)?, len("ry", Axis::Y)?),
-                    (None, None) => (0.0, 0.0),
-                };
+                let (rx, ry) = self.radii(node)?;
                 if w > 0.0 && h > 0.0 {
                     vec![rounded_rect(x, y, w, h, rx.clamp(0.0, w / 2.0), ry.clamp(0.0, h / 2.0))]
                 } else {

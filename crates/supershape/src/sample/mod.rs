@@ -55,6 +55,11 @@ pub fn equal_distance_samples(s: &Superellipsoid, spacing: f64) -> Result<Vec<Po
 /// random order. One pass over the triangles and one over the points, where i.i.d. draws
 /// search the triangles for each point: a 10⁶-triangle mesh in milliseconds.
 pub fn mesh_surface_samples_stratified(mesh: &TriMesh, count: usize, rng: &mut impl Rng) -> Result<Vec<Point3<f64>>, Error> {
+    Ok(mesh_surface_samples_on_faces(mesh, count, rng)?.into_iter().map(|(p, _)| p).collect())
+}
+
+/// [`mesh_surface_samples_stratified`] with the index of each point's triangle (for its normal).
+pub fn mesh_surface_samples_on_faces(mesh: &TriMesh, count: usize, rng: &mut impl Rng) -> Result<Vec<(Point3<f64>, usize)>, Error> {
     use rayon::prelude::*;
     let corners = |t: &[u32; 3]| t.map(|i| mesh.positions[i as usize]);
     let areas: Vec<f64> = mesh.triangles.par_iter().map(|t| triangle_area(corners(t))).collect();
@@ -76,7 +81,7 @@ pub fn mesh_surface_samples_stratified(mesh: &TriMesh, count: usize, rng: &mut i
         if u + v > 1.0 {
             (u, v) = (1.0 - u, 1.0 - v);
         }
-        points.push(a + (b - a) * u + (c - a) * v);
+        points.push((a + (b - a) * u + (c - a) * v, k));
     }
     // Fisher–Yates: callers take every k-th point or a prefix as a subsample.
     for i in (1..points.len()).rev() {
